@@ -1,0 +1,570 @@
+//! First-harmonic response of a Timoshenko-Rayleigh tail (MODEL.md section 4).
+//!
+//! With every field `X(x, t) = Re(X^(x) e^(i w t))`, the state
+//! `s = (Y, psi, M, Q)` (lateral deflection, cross-section rotation, bending
+//! moment, shear force; lab frame, primes are `d/dx`) obeys the
+//! constant-coefficient system
+//!
+//! ```text
+//! Y'   = psi + Q / (kappa G A)
+//! psi' = M / (E I)
+//! M'   = -Q - w^2 rho_t I psi
+//! Q'   = beta Y,            beta = i w zeta_n - w^2 rho_t A
+//! ```
+//!
+//! i.e. paper Eq. 1 loaded by the RFT normal drag `-i w zeta_n Y` and with the
+//! shear, rotary-inertia and mass corrections of paper Eq. 6. Euler-Bernoulli
+//! is the limit `1 / (kappa G A) = 0`, `rho_t = 0`.
+//!
+//! # Exact solution
+//! Seeking `s = v e^(lambda x)` and eliminating `Q = beta Y / lambda`,
+//! `psi = (lambda - beta c_s / lambda) Y` (`c_s = 1 / (kappa G A)`) and
+//! `M = E I lambda psi` gives the characteristic equation, a quadratic in
+//! `mu = lambda^2`:
+//!
+//! ```text
+//! E I mu^2 + (w^2 rho_t I - E I beta c_s) mu + beta (1 - w^2 rho_t I c_s) = 0
+//! ```
+//!
+//! Its roots `mu_1, mu_2` give the four exponents `+-sqrt(mu_1)`,
+//! `+-sqrt(mu_2)`. To keep the basis bounded at any sperm number, a mode
+//! with `Re lambda >= 0` is written `e^(lambda (x - x_1))` (anchored at the
+//! upper end) and one with `Re lambda < 0` as `e^(lambda (x - x_0))`
+//! (anchored at the lower end): every basis function has modulus <= 1 on
+//! `[x_0, x_1]`, so no exponential ever grows and the boundary-value problem
+//! stays well conditioned as `Sp -> inf`. As `Sp -> 0` the four modes
+//! approach one another and the basis loses about `3 log10(1/Sp)` digits; at
+//! `Sp = 0.1` that leaves nine.
+//!
+//! Integrals over the tail of products of modes (the mean thrust, the lateral
+//! force and moment) are evaluated in closed form, see [`exp_integral`].
+
+use super::BeamModel;
+use crate::error::{Error, Result};
+use crate::swimmer::Tail;
+use nalgebra::{Matrix4, Matrix4x2};
+use num_complex::Complex64 as C;
+
+/// Section properties entering the beam equations (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Section {
+    /// Bending stiffness `E I` (N m^2).
+    pub bending_stiffness: f64,
+    /// Shear compliance `1 / (kappa G A)` (1/N); 0 for Euler-Bernoulli.
+    pub shear_compliance: f64,
+    /// Mass per length `rho_t A` (kg/m); 0 for Euler-Bernoulli.
+    pub mass_per_length: f64,
+    /// Rotary inertia per length `rho_t I` (kg m); 0 for Euler-Bernoulli.
+    pub rotary_inertia: f64,
+}
+
+impl Section {
+    /// The section of `tail` under the beam theory `model`.
+    pub fn new(tail: &Tail, model: BeamModel) -> Section {
+        let ei = tail.bending_stiffness();
+        match model {
+            BeamModel::EulerBernoulli => Section {
+                bending_stiffness: ei,
+                shear_compliance: 0.0,
+                mass_per_length: 0.0,
+                rotary_inertia: 0.0,
+            },
+            BeamModel::TimoshenkoRayleigh => Section {
+                bending_stiffness: ei,
+                shear_compliance: 1.0 / (tail.shear_coefficient * tail.shear_modulus * tail.area()),
+                mass_per_length: tail.density * tail.area(),
+                rotary_inertia: tail.density * tail.second_moment(),
+            },
+        }
+    }
+}
+
+/// Which end of the interval `[x_0, x_1]` a tail is clamped at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum End {
+    /// The lower end `x_0` (tail A: clamped at `+a_h`, tip at `+a_h + l`).
+    Lower,
+    /// The upper end `x_1` (tail B: tip at `-a_h - l`, clamped at `-a_h`).
+    Upper,
+}
+
+/// The beam operator of one tail at one angular frequency: its four modes.
+#[derive(Debug, Clone, Copy)]
+pub struct HarmonicBeam {
+    section: Section,
+    omega: f64,
+    /// `beta = i w zeta_n - w^2 rho_t A`.
+    beta: C,
+    /// Exponents: `[sqrt(mu_1), -sqrt(mu_1), sqrt(mu_2), -sqrt(mu_2)]`, the
+    /// principal root having `Re >= 0`.
+    lambda: [C; 4],
+    /// Mode vectors `(Y, psi, M, Q)` with `Y = 1`.
+    vector: [[C; 4]; 4],
+}
+
+impl HarmonicBeam {
+    /// The modes of a tail of section `section` with normal drag coefficient
+    /// `zeta_n` (N s/m^2) at angular frequency `omega` (rad/s, > 0).
+    pub fn new(section: Section, zeta_n: f64, omega: f64) -> Result<Self> {
+        crate::error::require_positive("omega", omega)?;
+        crate::error::require_positive("zeta_n", zeta_n)?;
+        let Section {
+            bending_stiffness: ei,
+            shear_compliance: cs,
+            rotary_inertia: rho_i,
+            ..
+        } = section;
+        let beta = C::new(-omega * omega * section.mass_per_length, omega * zeta_n);
+        let w2ri = omega * omega * rho_i;
+        // E I mu^2 + b mu + c = 0.
+        let b = C::from(w2ri) - beta * (ei * cs);
+        let c = beta * (1.0 - w2ri * cs);
+        let [mu1, mu2] = quadratic_roots(C::from(ei), b, c);
+        let mut lambda = [C::default(); 4];
+        let mut vector = [[C::default(); 4]; 4];
+        for (j, mu) in [mu1, mu2].into_iter().enumerate() {
+            let s = mu.sqrt();
+            for (k, l) in [(2 * j, s), (2 * j + 1, -s)] {
+                if l.norm() == 0.0 || !l.is_finite() {
+                    return Err(Error::Numerical {
+                        what: "beam exponents (degenerate characteristic roots)".into(),
+                        residual: l.norm(),
+                        tolerance: 0.0,
+                    });
+                }
+                let q = beta / l;
+                let psi = l - q * cs;
+                lambda[k] = l;
+                vector[k] = [C::from(1.0), psi, psi * l * ei, q];
+            }
+        }
+        Ok(HarmonicBeam {
+            section,
+            omega,
+            beta,
+            lambda,
+            vector,
+        })
+    }
+
+    /// The four exponents `lambda_k` (1/m).
+    pub fn exponents(&self) -> [C; 4] {
+        self.lambda
+    }
+
+    /// The section the beam was built with.
+    pub fn section(&self) -> Section {
+        self.section
+    }
+
+    /// Angular frequency (rad/s).
+    pub fn omega(&self) -> f64 {
+        self.omega
+    }
+
+    /// Where mode `k` is anchored on `[x0, x1]`: the end at which its modulus
+    /// is 1.
+    fn anchor(&self, k: usize, x0: f64, x1: f64) -> f64 {
+        if self.lambda[k].re >= 0.0 { x1 } else { x0 }
+    }
+
+    /// The response of a tail occupying `[x0, x1]` with a free tip at one end
+    /// (`M = Q = 0`) and clamped at `joint`: the two solutions with unit joint
+    /// deflection and unit joint rotation, and the joint moment and shear
+    /// they produce (the tail's dynamic stiffness).
+    pub fn clamped_free(&self, x0: f64, x1: f64, joint: End) -> Result<JointResponse> {
+        if !(x0.is_finite() && x1.is_finite() && x1 > x0) {
+            return Err(Error::invalid(
+                "tail interval length",
+                x1 - x0,
+                "a finite value > 0",
+            ));
+        }
+        let (xj, xt) = match joint {
+            End::Lower => (x0, x1),
+            End::Upper => (x1, x0),
+        };
+        let at = |x: f64| -> [C; 4] {
+            std::array::from_fn(|k| (self.lambda[k] * (x - self.anchor(k, x0, x1))).exp())
+        };
+        let (ej, et) = (at(xj), at(xt));
+        // Rows: tip M = 0, tip Q = 0, joint Y = Y_j, joint psi = psi_j.
+        let mut a = Matrix4::<C>::zeros();
+        for k in 0..4 {
+            let v = &self.vector[k];
+            a[(0, k)] = v[2] * et[k];
+            a[(1, k)] = v[3] * et[k];
+            a[(2, k)] = v[0] * ej[k];
+            a[(3, k)] = v[1] * ej[k];
+        }
+        let mut rhs = Matrix4x2::<C>::zeros();
+        rhs[(2, 0)] = C::from(1.0);
+        rhs[(3, 1)] = C::from(1.0);
+        // Equilibrate: each row is one physical quantity with its own unit.
+        for r in 0..4 {
+            let scale = (0..4).map(|k| a[(r, k)].norm()).fold(0.0, f64::max);
+            if !(scale.is_finite() && scale > 0.0) {
+                return Err(Error::Numerical {
+                    what: "tail boundary-value problem (row scale)".into(),
+                    residual: scale,
+                    tolerance: 0.0,
+                });
+            }
+            for k in 0..4 {
+                a[(r, k)] /= scale;
+            }
+            for k in 0..2 {
+                rhs[(r, k)] /= scale;
+            }
+        }
+        let coef = a.lu().solve(&rhs).ok_or_else(|| Error::Numerical {
+            what: "tail boundary-value problem (singular matrix)".into(),
+            residual: f64::INFINITY,
+            tolerance: 0.0,
+        })?;
+        let unit_y: [C; 4] = std::array::from_fn(|k| coef[(k, 0)]);
+        let unit_psi: [C; 4] = std::array::from_fn(|k| coef[(k, 1)]);
+        let joint_value = |c: &[C; 4], comp: usize| -> C {
+            (0..4).map(|k| c[k] * self.vector[k][comp] * ej[k]).sum()
+        };
+        Ok(JointResponse {
+            beam: *self,
+            x0,
+            x1,
+            joint,
+            moment: [joint_value(&unit_y, 2), joint_value(&unit_psi, 2)],
+            shear: [joint_value(&unit_y, 3), joint_value(&unit_psi, 3)],
+            unit_y,
+            unit_psi,
+        })
+    }
+}
+
+/// The two roots of `a z^2 + b z + c = 0` (complex), without cancellation.
+fn quadratic_roots(a: C, b: C, c: C) -> [C; 2] {
+    let d = (b * b - a * c * 4.0).sqrt();
+    // Choose the sign that adds |b| and |d| rather than cancelling them.
+    let q = if (b.conj() * d).re >= 0.0 {
+        -(b + d) * 0.5
+    } else {
+        -(b - d) * 0.5
+    };
+    [q / a, c / q]
+}
+
+/// A tail's dynamic stiffness at its joint and the two solutions behind it.
+#[derive(Debug, Clone, Copy)]
+pub struct JointResponse {
+    beam: HarmonicBeam,
+    x0: f64,
+    x1: f64,
+    joint: End,
+    unit_y: [C; 4],
+    unit_psi: [C; 4],
+    /// Joint bending moment `M_j` for unit joint deflection and for unit
+    /// joint rotation: `M_j = moment[0] Y_j + moment[1] psi_j`.
+    pub moment: [C; 2],
+    /// Joint shear force `Q_j = shear[0] Y_j + shear[1] psi_j`.
+    pub shear: [C; 2],
+}
+
+impl JointResponse {
+    /// The tail's solution for joint deflection `y_joint` (m) and joint
+    /// rotation `psi_joint` (rad).
+    pub fn solution(&self, y_joint: C, psi_joint: C) -> BeamSolution {
+        BeamSolution {
+            beam: self.beam,
+            x0: self.x0,
+            x1: self.x1,
+            joint: self.joint,
+            coef: std::array::from_fn(|k| self.unit_y[k] * y_joint + self.unit_psi[k] * psi_joint),
+        }
+    }
+}
+
+/// The first-harmonic shape of one tail, exact in `x`.
+#[derive(Debug, Clone, Copy)]
+pub struct BeamSolution {
+    beam: HarmonicBeam,
+    x0: f64,
+    x1: f64,
+    joint: End,
+    coef: [C; 4],
+}
+
+impl BeamSolution {
+    /// The tail's interval `[x0, x1]` (m, lab x).
+    pub fn interval(&self) -> (f64, f64) {
+        (self.x0, self.x1)
+    }
+
+    /// Where the tail is clamped.
+    pub fn joint(&self) -> End {
+        self.joint
+    }
+
+    /// Complex amplitudes of the state `[Y, psi, M, Q]` at `x` (m, rad, N m,
+    /// N). Valid on `[x0, x1]`; outside it the basis may overflow.
+    pub fn state(&self, x: f64) -> [C; 4] {
+        let mut s = [C::default(); 4];
+        for k in 0..4 {
+            let e = self.coef[k] * (self.beam.lambda[k] * (x - self.anchor(k))).exp();
+            for (comp, sc) in s.iter_mut().enumerate() {
+                *sc += e * self.beam.vector[k][comp];
+            }
+        }
+        s
+    }
+
+    /// Complex amplitude of the centreline slope `dY/dx` at `x` (differs
+    /// from `psi` by the shear strain `Q / (kappa G A)`).
+    pub fn slope(&self, x: f64) -> C {
+        (0..4)
+            .map(|k| {
+                self.coef[k]
+                    * self.beam.lambda[k]
+                    * (self.beam.lambda[k] * (x - self.anchor(k))).exp()
+            })
+            .sum()
+    }
+
+    fn anchor(&self, k: usize) -> f64 {
+        self.beam.anchor(k, self.x0, self.x1)
+    }
+
+    /// Log of mode `k`'s basis function at the lower and upper ends.
+    fn log_ends(&self, k: usize) -> (C, C) {
+        let a = self.anchor(k);
+        (
+            self.beam.lambda[k] * (self.x0 - a),
+            self.beam.lambda[k] * (self.x1 - a),
+        )
+    }
+
+    /// The mean-thrust integral `int <dY/dt dY/dx> dx` over the tail
+    /// (m^2/s), where `<a b> = Re(a conj(b)) / 2`. Multiplied by
+    /// `zeta_n - zeta_t` it is the mean x force of the fluid on the tail
+    /// (MODEL.md section 4; paper Eq. 3 in the small-amplitude limit).
+    ///
+    /// With `Y = sum_k c_k E_k` and `Y' = sum_k c_k lambda_k E_k`:
+    /// `int Y conj(Y') = sum_kl c_k conj(c_l lambda_l) int E_k conj(E_l)`,
+    /// each integral in closed form ([`exp_integral`]).
+    pub fn thrust_integral(&self) -> f64 {
+        let len = self.x1 - self.x0;
+        let ends: [(C, C); 4] = std::array::from_fn(|k| self.log_ends(k));
+        let mut total = C::default();
+        for k in 0..4 {
+            for l in 0..4 {
+                let a0 = ends[k].0 + ends[l].0.conj();
+                let a1 = ends[k].1 + ends[l].1.conj();
+                let w = self.coef[k] * (self.coef[l] * self.beam.lambda[l]).conj();
+                total += w * exp_integral(a0, a1, len);
+            }
+        }
+        // <Y_t Y'> = Re(i w Y conj(Y')) / 2.
+        (C::i() * total).re * self.beam.omega / 2.0
+    }
+
+    /// The lateral force and the moment about `x = 0` that the fluid and the
+    /// tail's inertia exert on the rest of the robot through this tail,
+    /// computed as volume integrals:
+    /// `int (w^2 rho_t A - i w zeta_n) Y dx` and
+    /// `int [x (w^2 rho_t A - i w zeta_n) Y + w^2 rho_t I psi] dx`.
+    /// They equal the boundary terms `-[Q]` and `-[x Q + M]`, which the
+    /// steady solve uses; the pair is its balance check.
+    pub fn load_integrals(&self) -> (C, C) {
+        let len = self.x1 - self.x0;
+        let (mut int_y, mut int_xy, mut int_psi) = (C::default(), C::default(), C::default());
+        for k in 0..4 {
+            let (a0, a1) = self.log_ends(k);
+            let i0 = exp_integral(a0, a1, len);
+            let i1 = exp_moment(a0, a1, len) + i0 * self.x0;
+            int_y += self.coef[k] * i0;
+            int_xy += self.coef[k] * i1;
+            int_psi += self.coef[k] * self.beam.vector[k][1] * i0;
+        }
+        let w2 = self.beam.omega * self.beam.omega;
+        let force = -self.beam.beta * int_y;
+        let torque = -self.beam.beta * int_xy + int_psi * (w2 * self.beam.section.rotary_inertia);
+        (force, torque)
+    }
+}
+
+/// `(e^z - 1) / z`, accurate for all `z` with `Re z <= 0`.
+fn phi1(z: C) -> C {
+    if z.norm() < 1.0 {
+        // sum z^n / (n + 1)!; 1/25! < 1e-25.
+        let (mut term, mut sum) = (C::from(1.0), C::from(1.0));
+        for n in 1..24 {
+            term = term * z / (n as f64 + 1.0);
+            sum += term;
+        }
+        sum
+    } else {
+        (z.exp() - 1.0) / z
+    }
+}
+
+/// `int_0^1 u e^(z u) du = (e^z (z - 1) + 1) / z^2`, accurate for `Re z <= 0`.
+fn phi2(z: C) -> C {
+    if z.norm() < 1.0 {
+        // sum z^n / (n! (n + 2)).
+        let (mut fact, mut sum) = (C::from(1.0), C::from(0.5));
+        for n in 1..24 {
+            fact = fact * z / n as f64;
+            sum += fact / (n as f64 + 2.0);
+        }
+        sum
+    } else {
+        (z.exp() * (z - 1.0) + 1.0) / (z * z)
+    }
+}
+
+/// `int_0^L exp(a0 + (a1 - a0) t / L) dt`, the integral of an exponential
+/// given by its logarithm at both ends. Factored about the end with the
+/// larger real part so that nothing overflows: with `a1` the larger,
+/// `L e^a1 phi1(a0 - a1)`, and `Re(a0 - a1) <= 0`.
+pub(crate) fn exp_integral(a0: C, a1: C, len: f64) -> C {
+    if a1.re >= a0.re {
+        phi1(a0 - a1) * a1.exp() * len
+    } else {
+        phi1(a1 - a0) * a0.exp() * len
+    }
+}
+
+/// `int_0^L t exp(a0 + (a1 - a0) t / L) dt`, factored like [`exp_integral`]:
+/// `L^2 e^a0 phi2(a1 - a0)` when `a0` is the larger, else (with `t = L - u`)
+/// `L I - L^2 e^a1 phi2(a0 - a1)`.
+pub(crate) fn exp_moment(a0: C, a1: C, len: f64) -> C {
+    if a0.re >= a1.re {
+        phi2(a1 - a0) * a0.exp() * (len * len)
+    } else {
+        exp_integral(a0, a1, len) * len - phi2(a0 - a1) * a1.exp() * (len * len)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quad(f: impl Fn(f64) -> C, a: f64, b: f64, n: usize) -> C {
+        // Composite Simpson.
+        let h = (b - a) / n as f64;
+        let mut s = f(a) + f(b);
+        for i in 1..n {
+            s += f(a + h * i as f64) * if i % 2 == 1 { 4.0 } else { 2.0 };
+        }
+        s * (h / 3.0)
+    }
+
+    #[test]
+    fn exp_integrals_match_quadrature() {
+        for &(a0, a1) in &[
+            (C::new(0.0, 0.0), C::new(-3.0, 2.0)),
+            (C::new(-5.0, 1.0), C::new(0.0, 0.0)),
+            (C::new(0.1, 0.2), C::new(0.3, -0.1)),
+            (C::new(-0.2, 7.0), C::new(-0.2, 7.0)),
+            (C::new(-40.0, 3.0), C::new(-1.0, -9.0)),
+        ] {
+            let len = 2.5;
+            let f = |t: f64| (a0 + (a1 - a0) * (t / len)).exp();
+            let g = |t: f64| (a0 + (a1 - a0) * (t / len)).exp() * t;
+            let (i, m) = (exp_integral(a0, a1, len), exp_moment(a0, a1, len));
+            let (qi, qm) = (quad(f, 0.0, len, 20000), quad(g, 0.0, len, 20000));
+            assert!(
+                (i - qi).norm() < 1e-10 * (1.0 + qi.norm()),
+                "{a0} {a1}: {i} vs {qi}"
+            );
+            assert!(
+                (m - qm).norm() < 1e-10 * (1.0 + qm.norm()),
+                "{a0} {a1}: {m} vs {qm}"
+            );
+        }
+    }
+
+    #[test]
+    fn phi_series_and_closed_form_meet() {
+        for z in [C::new(-0.999, 0.0), C::new(0.0, 0.9999), C::new(-0.7, -0.7)] {
+            let z_out = z * 1.0001 / z.norm() * z.norm().max(1.0);
+            // Just outside: closed form; just inside: series; continuity.
+            let z_in = z_out * (1.0 - 2e-4);
+            assert!((phi1(z_out) - phi1(z_in)).norm() < 1e-3);
+            assert!(((z_in.exp() - 1.0) / z_in - phi1(z_in)).norm() < 1e-14);
+            assert!(
+                ((z_in.exp() * (z_in - 1.0) + 1.0) / (z_in * z_in) - phi2(z_in)).norm() < 1e-13
+            );
+        }
+    }
+
+    fn tr_section() -> Section {
+        let tail = Tail::isotropic(200e-6, 8e-6, 1e6, 0.3, 2000.0);
+        Section::new(&tail, BeamModel::TimoshenkoRayleigh)
+    }
+
+    #[test]
+    fn modes_satisfy_the_state_equations() {
+        let sec = tr_section();
+        let beam = HarmonicBeam::new(sec, 3.0, 2.0 * std::f64::consts::PI * 500.0).unwrap();
+        for k in 0..4 {
+            let l = beam.lambda[k];
+            let [y, psi, m, q] = beam.vector[k];
+            let r = [
+                l * y - psi - q * sec.shear_compliance,
+                l * psi - m / sec.bending_stiffness,
+                l * m + q + psi * (beam.omega.powi(2) * sec.rotary_inertia),
+                l * q - beam.beta * y,
+            ];
+            let scale = [
+                y.norm() * l.norm(),
+                psi.norm() * l.norm(),
+                m.norm() * l.norm(),
+                q.norm() * l.norm(),
+            ];
+            for i in 0..4 {
+                assert!(r[i].norm() < 1e-12 * scale[i], "mode {k} eq {i}: {}", r[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn boundary_conditions_and_balance_identities_hold() {
+        let sec = tr_section();
+        let beam = HarmonicBeam::new(sec, 3.0, 2.0 * std::f64::consts::PI * 50.0).unwrap();
+        for joint in [End::Lower, End::Upper] {
+            let (x0, x1) = (-0.3e-3, -0.1e-3);
+            let resp = beam.clamped_free(x0, x1, joint).unwrap();
+            let sol = resp.solution(C::new(1e-6, 2e-7), C::new(0.1, -0.05));
+            let (xj, xt) = if joint == End::Lower {
+                (x0, x1)
+            } else {
+                (x1, x0)
+            };
+            let sj = sol.state(xj);
+            let st = sol.state(xt);
+            assert!((sj[0] - C::new(1e-6, 2e-7)).norm() < 1e-18);
+            assert!((sj[1] - C::new(0.1, -0.05)).norm() < 1e-13);
+            assert!(st[2].norm() < 1e-12 * sj[2].norm().max(1e-30));
+            assert!(st[3].norm() < 1e-12 * sj[3].norm().max(1e-30));
+            // Volume integrals = boundary terms.
+            let (f, t) = sol.load_integrals();
+            let (s0, s1) = (sol.state(x0), sol.state(x1));
+            let f_b = -(s1[3] - s0[3]);
+            let t_b = -((s1[3] * x1 + s1[2]) - (s0[3] * x0 + s0[2]));
+            assert!((f - f_b).norm() < 1e-10 * f_b.norm(), "{f} vs {f_b}");
+            assert!((t - t_b).norm() < 1e-10 * t_b.norm(), "{t} vs {t_b}");
+            // Closed-form thrust against quadrature of the same shape.
+            let q = quad(
+                |x| {
+                    let y = sol.state(x)[0];
+                    let yp = sol.slope(x);
+                    C::from((C::i() * beam.omega * y * yp.conj()).re / 2.0)
+                },
+                x0,
+                x1,
+                4000,
+            );
+            let th = sol.thrust_integral();
+            assert!((th - q.re).abs() < 1e-9 * q.re.abs(), "{th} vs {}", q.re);
+        }
+    }
+}

@@ -1,0 +1,110 @@
+//! The crate's one error type.
+//!
+//! Every variant carries the numbers that explain the failure, so that a
+//! message such as `tails.radius_um = -2 is out of range: expected a finite
+//! value > 0` can be shown to a user as it is.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in `twotail`.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A parameter is outside its valid range. `name` is the field or flag
+    /// as the user spells it (`tails.radius_um`, `--freq`), `value` is in
+    /// the units of that name.
+    #[error("{name} = {value} is out of range: expected {expected}")]
+    InvalidParameter {
+        /// Field or flag, as spelt in the file or on the command line.
+        name: String,
+        /// The offending value, in the units of `name`.
+        value: f64,
+        /// The valid range, in words.
+        expected: String,
+    },
+
+    /// An input that is not a single number is malformed (a grid
+    /// specification, a JSON document).
+    #[error("{name}: {message}")]
+    InvalidInput {
+        /// Field, flag or file that is malformed.
+        name: String,
+        /// What is wrong and what the valid forms are.
+        message: String,
+    },
+
+    /// A linear system of the model is singular or a balance check failed:
+    /// the parameters are outside the range where the numerics are reliable.
+    #[error("numerical failure in {what}: residual {residual:e} (tolerance {tolerance:e})")]
+    Numerical {
+        /// Which step failed.
+        what: String,
+        /// The residual or condition measure that exceeded the tolerance.
+        residual: f64,
+        /// The tolerance it was held to.
+        tolerance: f64,
+    },
+
+    /// A root finder was handed an interval over which the function does not
+    /// change sign, or did not converge in its iteration budget.
+    #[error("root finding on [{lower}, {upper}] failed: {reason}")]
+    RootFinding {
+        /// Lower end of the bracket.
+        lower: f64,
+        /// Upper end of the bracket.
+        upper: f64,
+        /// Why it failed.
+        reason: String,
+    },
+
+    /// A computed quantity is NaN or infinite: it must never reach an
+    /// output file.
+    #[error("non-finite {quantity} at {context}")]
+    NonFinite {
+        /// The quantity that is not finite.
+        quantity: String,
+        /// Where it was computed (ratio and frequency, say).
+        context: String,
+    },
+
+    /// Reading or writing a file failed.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating-system error.
+        source: std::io::Error,
+    },
+}
+
+/// `Result` with the crate's [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// Shorthand for [`Error::InvalidParameter`].
+    pub fn invalid(name: impl Into<String>, value: f64, expected: impl Into<String>) -> Self {
+        Error::InvalidParameter {
+            name: name.into(),
+            value,
+            expected: expected.into(),
+        }
+    }
+
+    /// True for errors caused by the user's input (the CLI exits with 2 on
+    /// these), false for numerical failures.
+    pub fn is_input_error(&self) -> bool {
+        matches!(
+            self,
+            Error::InvalidParameter { .. } | Error::InvalidInput { .. } | Error::Io { .. }
+        )
+    }
+}
+
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn require_positive(name: &str, value: f64) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::invalid(name, value, "a finite value > 0"))
+    }
+}

@@ -1,0 +1,82 @@
+//! # twotail
+//!
+//! Soft, magnetically driven, two-tailed microrobots swimming at low Reynolds
+//! number: the system of "Swimming Back and Forth Using Planar Flagellar
+//! Propulsion at Low Reynolds Numbers". A rigid magnetic head (a prolate
+//! spheroid) carries two collinear, opposite elastic tails of unequal length;
+//! an oscillating field makes the head rock, and each tail beats. Below a
+//! *reversal frequency* the long tail wins and the robot swims one way; above
+//! it the short tail wins and the robot swims back, without a U-turn.
+//!
+//! ## Units
+//! SI everywhere inside the crate (m, s, kg, N, T, A m^2, Pa s). Micrometres,
+//! millitesla and hertz appear only at the edges, and every name there
+//! carries its unit: robot files ([`Robot`]: `short_length_um`, `field_mt`),
+//! CLI flags and CSV columns (`frequency_hz`, `velocity_um_s`).
+//!
+//! ## Frames and signs
+//! Body frame: x along the axis, y in the beat plane, origin at the head
+//! centre. Tail A (short) is clamped at `x = +a_h` and points along +x, tail B
+//! (long) at `x = -a_h` along -x. A positive velocity is motion toward +x: the
+//! long tail trailing and pushing, as at low frequency.
+//!
+//! ## A tour, in the order the data flows
+//! | piece | where | equations |
+//! |---|---|---|
+//! | robot file, defaults, validation | [`robot`] | the paper's Figure 2a robot |
+//! | the robot in SI | [`swimmer`] | MODEL.md section 1 |
+//! | RFT drag of a tail | [`hydro::rft`] | paper Eq. 3 |
+//! | spheroid head resistances | [`hydro::spheroid`] | Chwang & Wu 1975 |
+//! | 6x6 resistance matrices | [`hydro::resistance`] | paper Eqs. 8-10 |
+//! | Timoshenko-Rayleigh tail, exact harmonic solution | [`beam::harmonic`] | paper Eqs. 1, 6, 7 |
+//! | force-free steady-periodic swimmer | [`swim::steady`] | MODEL.md section 4 |
+//! | grids, parallel sweeps, reversal frequencies | [`sweep`] | Figure 2a |
+//! | Brent's root finder | [`roots`] | |
+//! | CSV output with units, atomic writes | [`io`] | |
+//! | reference problems with known answers | [`reference`] | |
+//!
+//! ## Example
+//! ```
+//! use twotail::{Robot, swim::{SteadyModel, SteadyParams}};
+//!
+//! let robot = Robot::default(); // the paper's Figure 2a robot, ratio 1.5
+//! let model = SteadyModel::new(&robot.swimmer()?, SteadyParams::default())?;
+//! let low = model.solve(2.0)?;  // long tail wins: swims toward +x
+//! let high = model.solve(10.0)?; // short tail wins: swims back
+//! assert!(low.velocity > 0.0 && high.velocity < 0.0);
+//! println!("{:.3} um/s at 2 Hz, {:.3} um/s at 10 Hz", low.velocity * 1e6, high.velocity * 1e6);
+//! # Ok::<(), twotail::Error>(())
+//! ```
+//!
+//! ## What the model says, and what the paper says
+//! The steady model, implemented as MODEL.md states it, gives reversal
+//! frequencies that *fall* as the length ratio grows (5.86, 4.38, 3.51 and
+//! 3.02 Hz for ratios 1.25, 1.5, 1.75 and 2 on the default robot), while the
+//! paper's Figure 2a has them rising (3.2, 4.2, 6.4 Hz and none). No
+//! parameter of the model is tuned to the figure; see the README.
+//!
+//! ## Features
+//! `cli` (default) builds the `twotail` binary and pulls in clap, indicatif,
+//! anyhow and plotters (through `plot`). With `default-features = false` the
+//! library needs only nalgebra, num-complex, rayon, serde, serde_json, csv,
+//! tempfile and thiserror.
+
+#![warn(missing_docs)]
+
+pub mod beam;
+pub mod error;
+pub mod hydro;
+pub mod io;
+#[cfg(feature = "plot")]
+pub mod plot;
+pub mod reference;
+pub mod robot;
+pub mod roots;
+pub mod sweep;
+pub mod swim;
+pub mod swimmer;
+
+pub use beam::BeamModel;
+pub use error::{Error, Result};
+pub use robot::Robot;
+pub use swimmer::Swimmer;

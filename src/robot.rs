@@ -1,0 +1,444 @@
+//! The robot description users write: JSON, lengths in micrometres.
+//!
+//! ```json
+//! {
+//!   "head":  { "major_diameter_um": 80.0, "minor_diameter_um": 25.0, "magnetic_moment_a_m2": 2.78e-9 },
+//!   "tails": { "short_length_um": 215.0, "ratio": 1.5, "radius_um": 2.2, "youngs_modulus_pa": 0.58e9,
+//!              "poisson_ratio": 0.2, "density_kg_m3": 1050.0 },
+//!   "fluid": { "viscosity_pa_s": 0.95, "density_kg_m3": 1260.0 },
+//!   "drive": { "field_mt": 18.0, "swing_rad": 0.7853981633974483, "band_hz": [1.0, 20.0] }
+//! }
+//! ```
+//!
+//! A key the program does not know is an error, so a typo never passes
+//! silently; a key left out takes the value of the paper's robot
+//! ([`Robot::default`]). [`Robot::validate`] checks every field and names
+//! the first one out of range; [`Robot::swimmer`] converts to SI once.
+
+use crate::error::{Error, Result};
+use crate::swimmer::{Head as SiHead, Swimmer, Tail as SiTail};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Micrometres to metres, correctly rounded (`40 um -> 4e-5 m` exactly).
+fn um(x: f64) -> f64 {
+    x / 1e6
+}
+
+/// Magnetisation of iron at saturation (A/m), behind the default moment.
+pub const IRON_SATURATION_MAGNETISATION: f64 = 1.7e6;
+
+/// A two-tailed robot, as written in a robot file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Robot {
+    /// Where these numbers come from (free text; optional).
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub provenance: String,
+    /// The magnetic head.
+    pub head: Head,
+    /// The two tails.
+    pub tails: Tails,
+    /// The fluid.
+    pub fluid: Fluid,
+    /// The magnetic drive.
+    pub drive: Drive,
+}
+
+/// The head, a prolate spheroid carrying a permanent moment along the body
+/// axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Head {
+    /// Length of the head along the body axis (um). Default 80 (paper,
+    /// Figure 2a).
+    pub major_diameter_um: f64,
+    /// Width of the head (um), at most `major_diameter_um`. Default 25
+    /// (paper, Figure 2a).
+    pub minor_diameter_um: f64,
+    /// Permanent magnetic moment along the body axis (A m^2). The paper does
+    /// not state it. Default `2.78e-9`: the head's iron content magnetised at
+    /// iron's saturation `1.7e6 A/m` — iron:polystyrene 1:2 by weight, with
+    /// densities 7874 and 1050 kg/m^3, is 6.25 % iron by volume, in a head of
+    /// volume `(pi/6) 80 x 25^2 um^3` (see [`Head::saturated_iron_moment`]).
+    /// It sets the beat amplitude, not the reversal frequencies.
+    pub magnetic_moment_a_m2: f64,
+}
+
+/// The two tails: collinear, opposite, of the same material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Tails {
+    /// Length of the short tail A (um). Default 215 (paper, Figure 2a).
+    pub short_length_um: f64,
+    /// Length ratio `l_B / l_A >= 1` of the long tail B to the short one.
+    /// Default 1.5.
+    pub ratio: f64,
+    /// Tail radius (um); the short tail's if `long_radius_um` is set. The
+    /// paper does not state the radius behind Figure 2a. Default 2.2, the
+    /// value that places the steady model's ratio-1.5 reversal near the
+    /// paper's 4.2 Hz (the steady model gives 4.375 Hz).
+    pub radius_um: f64,
+    /// Radius of the long tail (um), if it differs from `radius_um`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub long_radius_um: Option<f64>,
+    /// Young's modulus (Pa). Default `0.58e9`: the paper's nanoindentation
+    /// result, 0.58 +- 0.054 GPa.
+    pub youngs_modulus_pa: f64,
+    /// Poisson ratio, in (-1, 0.5]. Default 0.2 (paper, Eq. 4).
+    pub poisson_ratio: f64,
+    /// Density (kg/m^3). Default 1050 (polystyrene).
+    pub density_kg_m3: f64,
+}
+
+/// The fluid.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Fluid {
+    /// Dynamic viscosity (Pa s). Default 0.95 (glycerine, paper).
+    pub viscosity_pa_s: f64,
+    /// Density (kg/m^3). Default 1260 (glycerine). Only used to report the
+    /// Reynolds number: the models are inertia-free in the fluid.
+    pub density_kg_m3: f64,
+}
+
+/// The magnetic drive: a field of constant magnitude whose direction swings
+/// about the heading, `phi_B(t) = swing cos(2 pi f t)` in the body frame
+/// (paper Eqs. 11-12).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Drive {
+    /// Field magnitude (mT). Default 18 (paper).
+    pub field_mt: f64,
+    /// Swing amplitude of the field direction (rad), in (0, pi/2].
+    /// Default pi/4 (paper Eqs. 11-12).
+    pub swing_rad: f64,
+    /// Frequency band of the drive `[low, high]` (Hz): reversal frequencies
+    /// are sought in it. Default `[1, 20]` (paper).
+    pub band_hz: [f64; 2],
+}
+
+impl Default for Head {
+    fn default() -> Self {
+        Head {
+            major_diameter_um: 80.0,
+            minor_diameter_um: 25.0,
+            magnetic_moment_a_m2: 2.78e-9,
+        }
+    }
+}
+
+impl Default for Tails {
+    fn default() -> Self {
+        Tails {
+            short_length_um: 215.0,
+            ratio: 1.5,
+            radius_um: 2.2,
+            long_radius_um: None,
+            youngs_modulus_pa: 0.58e9,
+            poisson_ratio: 0.2,
+            density_kg_m3: 1050.0,
+        }
+    }
+}
+
+impl Default for Fluid {
+    fn default() -> Self {
+        Fluid {
+            viscosity_pa_s: 0.95,
+            density_kg_m3: 1260.0,
+        }
+    }
+}
+
+impl Default for Drive {
+    fn default() -> Self {
+        Drive {
+            field_mt: 18.0,
+            swing_rad: std::f64::consts::FRAC_PI_4,
+            band_hz: [1.0, 20.0],
+        }
+    }
+}
+
+impl Head {
+    /// The moment of a head whose iron fraction `iron_volume_fraction` is
+    /// magnetised at saturation: `M_s phi (pi/6) D d^2` (A m^2).
+    pub fn saturated_iron_moment(&self, iron_volume_fraction: f64) -> f64 {
+        let volume =
+            std::f64::consts::PI / 6.0 * self.major_diameter_um * self.minor_diameter_um.powi(2)
+                / 1e18;
+        IRON_SATURATION_MAGNETISATION * iron_volume_fraction * volume
+    }
+}
+
+/// Volume fraction of iron in a mixture of `iron_to_polymer` parts iron by
+/// weight per part polymer, from the two densities (kg/m^3).
+pub fn iron_volume_fraction(iron_to_polymer: f64, iron_density: f64, polymer_density: f64) -> f64 {
+    let v_iron = iron_to_polymer / iron_density;
+    v_iron / (v_iron + 1.0 / polymer_density)
+}
+
+fn positive(name: &str, value: f64) -> Result<()> {
+    crate::error::require_positive(name, value)
+}
+
+fn within(name: &str, value: f64, lo: f64, hi: f64, expected: &str) -> Result<()> {
+    if value.is_finite() && value >= lo && value <= hi {
+        Ok(())
+    } else {
+        Err(Error::invalid(name, value, expected))
+    }
+}
+
+impl Robot {
+    /// Reads and validates a robot file.
+    pub fn from_file(path: &Path) -> Result<Robot> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        Robot::from_json(&text).map_err(|e| match e {
+            Error::InvalidInput { message, .. } => Error::InvalidInput {
+                name: path.display().to_string(),
+                message,
+            },
+            other => other,
+        })
+    }
+
+    /// Parses and validates a robot from JSON text.
+    pub fn from_json(text: &str) -> Result<Robot> {
+        let robot: Robot = serde_json::from_str(text).map_err(|e| Error::InvalidInput {
+            name: "robot".into(),
+            message: e.to_string(),
+        })?;
+        robot.validate()?;
+        Ok(robot)
+    }
+
+    /// The robot as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a Robot always serialises")
+    }
+
+    /// Length of the long tail (um).
+    pub fn long_length_um(&self) -> f64 {
+        self.tails.short_length_um * self.tails.ratio
+    }
+
+    /// The same robot with another length ratio (short tail kept).
+    pub fn with_ratio(&self, ratio: f64) -> Robot {
+        let mut r = self.clone();
+        r.tails.ratio = ratio;
+        r
+    }
+
+    /// Checks every field; the error names the first field out of range, its
+    /// value and the valid range.
+    pub fn validate(&self) -> Result<()> {
+        let h = &self.head;
+        positive("head.major_diameter_um", h.major_diameter_um)?;
+        positive("head.minor_diameter_um", h.minor_diameter_um)?;
+        if h.minor_diameter_um > h.major_diameter_um {
+            return Err(Error::invalid(
+                "head.minor_diameter_um",
+                h.minor_diameter_um,
+                format!(
+                    "<= head.major_diameter_um = {} (a prolate head)",
+                    h.major_diameter_um
+                ),
+            ));
+        }
+        positive("head.magnetic_moment_a_m2", h.magnetic_moment_a_m2)?;
+        let t = &self.tails;
+        positive("tails.short_length_um", t.short_length_um)?;
+        within("tails.ratio", t.ratio, 1.0, 100.0, "a value in [1, 100]")?;
+        positive("tails.radius_um", t.radius_um)?;
+        if let Some(r) = t.long_radius_um {
+            positive("tails.long_radius_um", r)?;
+        }
+        positive("tails.youngs_modulus_pa", t.youngs_modulus_pa)?;
+        if !(t.poisson_ratio.is_finite() && t.poisson_ratio > -1.0 && t.poisson_ratio <= 0.5) {
+            return Err(Error::invalid(
+                "tails.poisson_ratio",
+                t.poisson_ratio,
+                "a value in (-1, 0.5]",
+            ));
+        }
+        positive("tails.density_kg_m3", t.density_kg_m3)?;
+        let min_aspect = crate::hydro::rft::MIN_ASPECT_RATIO;
+        if t.short_length_um < min_aspect * t.radius_um {
+            return Err(Error::invalid(
+                "tails.short_length_um",
+                t.short_length_um,
+                format!(
+                    ">= {min_aspect} x tails.radius_um = {} um (resistive-force theory needs slender tails)",
+                    min_aspect * t.radius_um
+                ),
+            ));
+        }
+        if let Some(r) = t.long_radius_um {
+            if self.long_length_um() < min_aspect * r {
+                return Err(Error::invalid(
+                    "tails.long_radius_um",
+                    r,
+                    format!(
+                        "<= long tail length / {min_aspect} = {} um (resistive-force theory needs slender tails)",
+                        self.long_length_um() / min_aspect
+                    ),
+                ));
+            }
+        }
+        positive("fluid.viscosity_pa_s", self.fluid.viscosity_pa_s)?;
+        positive("fluid.density_kg_m3", self.fluid.density_kg_m3)?;
+        let d = &self.drive;
+        positive("drive.field_mt", d.field_mt)?;
+        if !(d.swing_rad.is_finite()
+            && d.swing_rad > 0.0
+            && d.swing_rad <= std::f64::consts::FRAC_PI_2)
+        {
+            return Err(Error::invalid(
+                "drive.swing_rad",
+                d.swing_rad,
+                "a value in (0, pi/2]",
+            ));
+        }
+        positive("drive.band_hz[0]", d.band_hz[0])?;
+        positive("drive.band_hz[1]", d.band_hz[1])?;
+        if d.band_hz[1] <= d.band_hz[0] {
+            return Err(Error::invalid(
+                "drive.band_hz[1]",
+                d.band_hz[1],
+                format!("> drive.band_hz[0] = {}", d.band_hz[0]),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The robot in SI units, tail A the short tail at +x and tail B the
+    /// long tail at -x. Validates first.
+    pub fn swimmer(&self) -> Result<Swimmer> {
+        self.validate()?;
+        let t = &self.tails;
+        let tail = |length_um: f64, radius_um: f64| {
+            SiTail::isotropic(
+                um(length_um),
+                um(radius_um),
+                t.youngs_modulus_pa,
+                t.poisson_ratio,
+                t.density_kg_m3,
+            )
+        };
+        Ok(Swimmer {
+            head: SiHead {
+                semi_major: um(self.head.major_diameter_um / 2.0),
+                semi_minor: um(self.head.minor_diameter_um / 2.0),
+                magnetic_moment: self.head.magnetic_moment_a_m2,
+            },
+            tail_a: Some(tail(t.short_length_um, t.radius_um)),
+            tail_b: Some(tail(
+                self.long_length_um(),
+                t.long_radius_um.unwrap_or(t.radius_um),
+            )),
+            viscosity: self.fluid.viscosity_pa_s,
+            field: self.drive.field_mt / 1e3,
+            swing: self.drive.swing_rad,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_moment_is_saturated_iron() {
+        let phi = iron_volume_fraction(0.5, 7874.0, 1050.0);
+        assert!((phi - 0.0625).abs() < 2e-4, "{phi}");
+        let m = Head::default().saturated_iron_moment(phi);
+        assert!((m / 2.78e-9 - 1.0).abs() < 2e-3, "{m}");
+    }
+
+    #[test]
+    fn issue_example_parses_to_the_default() {
+        let text = r#"{
+          "head":  { "major_diameter_um": 80.0, "minor_diameter_um": 25.0, "magnetic_moment_a_m2": 2.78e-9 },
+          "tails": { "short_length_um": 215.0, "ratio": 1.5, "radius_um": 2.2, "youngs_modulus_pa": 0.58e9,
+                     "poisson_ratio": 0.2, "density_kg_m3": 1050.0 },
+          "fluid": { "viscosity_pa_s": 0.95, "density_kg_m3": 1260.0 },
+          "drive": { "field_mt": 18.0, "swing_rad": 0.7853981633974483, "band_hz": [1.0, 20.0] }
+        }"#;
+        assert_eq!(Robot::from_json(text).unwrap(), Robot::default());
+        let round = Robot::from_json(&Robot::default().to_json()).unwrap();
+        assert_eq!(round, Robot::default());
+    }
+
+    #[test]
+    fn unknown_key_is_an_error() {
+        let e = Robot::from_json(r#"{"tails": {"radius": 2.0}}"#).unwrap_err();
+        assert!(e.to_string().contains("unknown field `radius`"), "{e}");
+        let e = Robot::from_json(r#"{"tail": {}}"#).unwrap_err();
+        assert!(e.to_string().contains("unknown field `tail`"), "{e}");
+    }
+
+    #[test]
+    fn every_bad_field_is_named() {
+        let cases: Vec<(fn(&mut Robot), &str)> = vec![
+            (
+                |r| r.head.major_diameter_um = -1.0,
+                "head.major_diameter_um",
+            ),
+            (
+                |r| r.head.minor_diameter_um = 100.0,
+                "head.minor_diameter_um",
+            ),
+            (
+                |r| r.head.magnetic_moment_a_m2 = f64::NAN,
+                "head.magnetic_moment_a_m2",
+            ),
+            (|r| r.tails.short_length_um = 0.0, "tails.short_length_um"),
+            (|r| r.tails.ratio = 0.9, "tails.ratio"),
+            (|r| r.tails.radius_um = f64::INFINITY, "tails.radius_um"),
+            (|r| r.tails.radius_um = 30.0, "tails.short_length_um"),
+            (
+                |r| r.tails.long_radius_um = Some(40.0),
+                "tails.long_radius_um",
+            ),
+            (
+                |r| r.tails.youngs_modulus_pa = 0.0,
+                "tails.youngs_modulus_pa",
+            ),
+            (|r| r.tails.poisson_ratio = 0.6, "tails.poisson_ratio"),
+            (|r| r.tails.poisson_ratio = -1.0, "tails.poisson_ratio"),
+            (|r| r.tails.density_kg_m3 = -5.0, "tails.density_kg_m3"),
+            (|r| r.fluid.viscosity_pa_s = 0.0, "fluid.viscosity_pa_s"),
+            (|r| r.fluid.density_kg_m3 = 0.0, "fluid.density_kg_m3"),
+            (|r| r.drive.field_mt = -18.0, "drive.field_mt"),
+            (|r| r.drive.swing_rad = 2.0, "drive.swing_rad"),
+            (|r| r.drive.band_hz = [5.0, 1.0], "drive.band_hz[1]"),
+            (|r| r.drive.band_hz = [0.0, 1.0], "drive.band_hz[0]"),
+        ];
+        for (mutate, field) in cases {
+            let mut r = Robot::default();
+            mutate(&mut r);
+            let e = r.validate().unwrap_err();
+            match &e {
+                Error::InvalidParameter { name, .. } => assert_eq!(name, field, "{e}"),
+                other => panic!("{other}"),
+            }
+            assert!(e.to_string().contains("expected"), "{e}");
+        }
+    }
+
+    #[test]
+    fn swimmer_is_in_si() {
+        let s = Robot::default().swimmer().unwrap();
+        assert_eq!(s.head.semi_major, 40e-6);
+        assert!((s.tail_b.unwrap().length - 322.5e-6).abs() < 1e-18);
+        assert_eq!(s.field, 0.018);
+        let t = s.tail_a.unwrap();
+        assert!((t.shear_modulus - 0.58e9 / 2.4).abs() < 1e-3);
+        assert!((t.shear_coefficient - 7.2 / 8.2).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,8 @@
+//! Swimming models: the whole robot, force- and torque-free.
+//!
+//! - [`steady`]: the steady-periodic (frequency-domain) model, linear in the
+//!   beat amplitude, mean velocity at second order (MODEL.md section 4).
+
+pub mod steady;
+
+pub use steady::{SteadyModel, SteadyParams, SteadySolution};

@@ -1,0 +1,302 @@
+//! The steady-periodic model: first-harmonic beating, second-order mean
+//! swimming (MODEL.md section 4; the paper's model behind its Figure 2a).
+//!
+//! # First order
+//! Complex amplitudes of the head's lateral displacement `Y_h` and angle
+//! `theta`, and of each tail's state ([`crate::beam::harmonic`]). Each tail is
+//! clamped to the head (`Y = Y_h + theta x_j`, `psi = theta` at
+//! `x_j = +-a_h`) and free at its tip. Through its joint a tail exerts on the
+//! head the lateral force `sigma Q_j` and the moment about the head centre
+//! `sigma (x_j Q_j + M_j)`, `sigma = +1` for tail A (joint at its lower end)
+//! and `-1` for tail B; these are the boundary forms of the volume integrals
+//! of MODEL.md section 4, so the balances of the whole robot read
+//!
+//! ```text
+//! -i w xi_perp Y_h                  + sum sigma Q_j               = 0
+//! -i w xi_rot theta + m B0 (swing - theta) + sum sigma (x_j Q_j + M_j) = 0
+//! ```
+//!
+//! With each tail's dynamic stiffness (`M_j`, `Q_j` linear in the joint
+//! deflection and rotation) this is a 2x2 complex system for
+//! `(Y_h, theta)`. The drive enters only through `m B0 swing`, and the
+//! magnetic stiffness `m B0` only in the `theta` equation, so the shape of
+//! the response, and hence the sign of the mean velocity and the reversal
+//! frequencies, do not depend on `m`, `B0` or `swing`.
+//!
+//! # Second order
+//! With `<a b> = Re(a conj(b)) / 2`: each tail's mean x force
+//! `F_i = (zeta_n,i - zeta_t,i) int <dY/dt dY/dx> dx`, the head's
+//! `F_h = (xi_perp - xi_par) <theta dY_h/dt>`, and the mean velocity
+//!
+//! `U = (F_h + F_A + F_B) / (xi_par + zeta_t,A l_A + zeta_t,B l_B)`,
+//!
+//! positive toward +x (long tail B trailing, pushing).
+//!
+//! # Balance check
+//! Every solve recomputes the lateral force and moment from the volume
+//! integrals of drag and inertia over the tails (closed form) and reports the
+//! relative residual of both balances; a solve whose residual exceeds
+//! [`SteadyParams::max_residual`] is an error.
+
+use crate::beam::{BeamModel, BeamSolution, End, HarmonicBeam, Section};
+use crate::error::{Error, Result};
+use crate::hydro::{RftCoefficients, SpheroidResistance};
+use crate::swimmer::{Swimmer, Tail};
+use num_complex::Complex64 as C;
+use std::f64::consts::PI;
+
+/// Parameters of the steady solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyParams {
+    /// Beam theory of the tails. Default: Timoshenko-Rayleigh.
+    pub beam: BeamModel,
+    /// Largest relative force or torque balance residual accepted.
+    /// Default `1e-8`; well-posed solves give about `1e-14`.
+    pub max_residual: f64,
+}
+
+impl Default for SteadyParams {
+    fn default() -> Self {
+        SteadyParams {
+            beam: BeamModel::TimoshenkoRayleigh,
+            max_residual: 1e-8,
+        }
+    }
+}
+
+/// One tail, prepared for repeated solves.
+#[derive(Debug, Clone, Copy)]
+struct TailModel {
+    tail: Tail,
+    rft: RftCoefficients,
+    section: Section,
+    x0: f64,
+    x1: f64,
+    joint: End,
+    /// Joint position `x_j` (m).
+    xj: f64,
+    /// `+1` for tail A, `-1` for tail B.
+    sign: f64,
+}
+
+/// A swimmer prepared for steady solves at any frequency: drag coefficients
+/// and sections are computed once.
+#[derive(Debug, Clone)]
+pub struct SteadyModel {
+    swimmer: Swimmer,
+    params: SteadyParams,
+    head: SpheroidResistance,
+    tails: [Option<TailModel>; 2],
+}
+
+/// The steady-periodic state of the robot at one frequency (SI).
+#[derive(Debug, Clone)]
+pub struct SteadySolution {
+    /// Drive frequency `f` (Hz).
+    pub frequency: f64,
+    /// Mean swimming velocity `U` (m/s), positive toward +x.
+    pub velocity: f64,
+    /// Complex amplitude of the head angle `theta` (rad).
+    pub head_angle: C,
+    /// Complex amplitude of the head's lateral displacement `Y_h` (m).
+    pub head_lateral: C,
+    /// Mean x force of the fluid on the head, `F_h` (N).
+    pub thrust_head: f64,
+    /// Mean x force on tail A (N); 0 without tail A. Negative: it pushes
+    /// toward -x.
+    pub thrust_a: f64,
+    /// Mean x force on tail B (N); 0 without tail B. Positive: toward +x.
+    pub thrust_b: f64,
+    /// Axial drag coefficient of the straight robot,
+    /// `xi_par + zeta_t,A l_A + zeta_t,B l_B` (N s/m).
+    pub axial_drag: f64,
+    /// Largest relative residual of the lateral force and torque balances.
+    pub balance_residual: f64,
+    /// Sperm numbers of tails A and B at this frequency (0 where absent).
+    pub sperm_numbers: [f64; 2],
+    /// Shape of tail A, if present.
+    pub shape_a: Option<BeamSolution>,
+    /// Shape of tail B, if present.
+    pub shape_b: Option<BeamSolution>,
+}
+
+impl SteadyModel {
+    /// Prepares `swimmer` for steady solves. Errors if a parameter is out of
+    /// range.
+    pub fn new(swimmer: &Swimmer, params: SteadyParams) -> Result<Self> {
+        swimmer.check()?;
+        if !(params.max_residual.is_finite() && params.max_residual > 0.0) {
+            return Err(Error::invalid(
+                "max_residual",
+                params.max_residual,
+                "a finite value > 0",
+            ));
+        }
+        let head = SpheroidResistance::new(
+            swimmer.head.semi_major,
+            swimmer.head.semi_minor,
+            swimmer.viscosity,
+        )?;
+        let a = swimmer.head.semi_major;
+        let prepare = |tail: Option<Tail>, sign: f64| -> Result<Option<TailModel>> {
+            let Some(tail) = tail else { return Ok(None) };
+            let rft = RftCoefficients::new(tail.length, tail.radius, swimmer.viscosity)?;
+            let (x0, x1, joint, xj) = if sign > 0.0 {
+                (a, a + tail.length, End::Lower, a)
+            } else {
+                (-a - tail.length, -a, End::Upper, -a)
+            };
+            Ok(Some(TailModel {
+                tail,
+                rft,
+                section: Section::new(&tail, params.beam),
+                x0,
+                x1,
+                joint,
+                xj,
+                sign,
+            }))
+        };
+        Ok(SteadyModel {
+            swimmer: *swimmer,
+            params,
+            head,
+            tails: [
+                prepare(swimmer.tail_a, 1.0)?,
+                prepare(swimmer.tail_b, -1.0)?,
+            ],
+        })
+    }
+
+    /// The swimmer this model was built for.
+    pub fn swimmer(&self) -> &Swimmer {
+        &self.swimmer
+    }
+
+    /// The head's resistances.
+    pub fn head_resistance(&self) -> &SpheroidResistance {
+        &self.head
+    }
+
+    /// `xi_par + sum zeta_t l`: the axial drag of the straight robot (N s/m).
+    pub fn axial_drag(&self) -> f64 {
+        self.head.axial
+            + self
+                .tails
+                .iter()
+                .flatten()
+                .map(|t| t.rft.tangential * t.tail.length)
+                .sum::<f64>()
+    }
+
+    /// Solves the steady-periodic problem at drive frequency `frequency` (Hz,
+    /// finite and > 0).
+    pub fn solve(&self, frequency: f64) -> Result<SteadySolution> {
+        if !(frequency.is_finite() && frequency > 0.0) {
+            return Err(Error::invalid(
+                "frequency_hz",
+                frequency,
+                "a finite value > 0",
+            ));
+        }
+        let omega = 2.0 * PI * frequency;
+        let iw = C::new(0.0, omega);
+        let mb = self.swimmer.head.magnetic_moment * self.swimmer.field;
+
+        // Assemble the 2x2 system for (Y_h, theta).
+        let mut a11 = -iw * self.head.transverse;
+        let mut a12 = C::default();
+        let mut a21 = C::default();
+        let mut a22 = -iw * self.head.rotation - mb;
+        let rhs2 = C::from(-mb * self.swimmer.swing);
+        let mut responses = [None, None];
+        for (slot, tm) in responses.iter_mut().zip(&self.tails) {
+            let Some(tm) = tm else { continue };
+            let beam = HarmonicBeam::new(tm.section, tm.rft.normal, omega)?;
+            let r = beam.clamped_free(tm.x0, tm.x1, tm.joint)?;
+            // Joint deflection Y_h + theta x_j and rotation theta.
+            let (q_y, q_t) = (r.shear[0], r.shear[0] * tm.xj + r.shear[1]);
+            let (m_y, m_t) = (r.moment[0], r.moment[0] * tm.xj + r.moment[1]);
+            a11 += q_y * tm.sign;
+            a12 += q_t * tm.sign;
+            a21 += (q_y * tm.xj + m_y) * tm.sign;
+            a22 += (q_t * tm.xj + m_t) * tm.sign;
+            *slot = Some(r);
+        }
+        let det = a11 * a22 - a12 * a21;
+        let det_scale = (a11 * a22).norm() + (a12 * a21).norm();
+        if !(det.norm() > 1e-14 * det_scale) {
+            return Err(Error::Numerical {
+                what: format!("body balance at {frequency} Hz (singular 2x2 system)"),
+                residual: det.norm() / det_scale,
+                tolerance: 1e-14,
+            });
+        }
+        let head_lateral = -a12 * rhs2 / det;
+        let theta = a11 * rhs2 / det;
+
+        // Shapes, thrusts and the balance check from volume integrals.
+        let mut force_sum = -iw * self.head.transverse * head_lateral;
+        let mut force_scale = force_sum.norm();
+        let magnetic = (C::from(self.swimmer.swing) - theta) * mb;
+        let mut torque_sum = -iw * self.head.rotation * theta + magnetic;
+        let mut torque_scale = (iw * self.head.rotation * theta).norm() + magnetic.norm();
+        let mut thrust = [0.0; 2];
+        let mut shapes = [None, None];
+        let mut sperm = [0.0; 2];
+        for i in 0..2 {
+            let (Some(tm), Some(r)) = (&self.tails[i], &responses[i]) else {
+                continue;
+            };
+            let sol = r.solution(head_lateral + theta * tm.xj, theta);
+            thrust[i] = (tm.rft.normal - tm.rft.tangential) * sol.thrust_integral();
+            let (f, t) = sol.load_integrals();
+            force_sum += f;
+            force_scale += f.norm();
+            torque_sum += t;
+            torque_scale += t.norm();
+            sperm[i] = tm.tail.sperm_number(tm.rft.normal, omega);
+            shapes[i] = Some(sol);
+        }
+        let rel = |sum: C, scale: f64| if scale > 0.0 { sum.norm() / scale } else { 0.0 };
+        let residual = rel(force_sum, force_scale).max(rel(torque_sum, torque_scale));
+        if !(residual <= self.params.max_residual) {
+            return Err(Error::Numerical {
+                what: format!("lateral force and torque balance at {frequency} Hz"),
+                residual,
+                tolerance: self.params.max_residual,
+            });
+        }
+        // F_h = (xi_perp - xi_par) <theta dY_h/dt>.
+        let thrust_head = (self.head.transverse - self.head.axial)
+            * (theta * (iw * head_lateral).conj()).re
+            / 2.0;
+        let axial_drag = self.axial_drag();
+        let velocity = (thrust_head + thrust[0] + thrust[1]) / axial_drag;
+        if !velocity.is_finite() {
+            return Err(Error::NonFinite {
+                quantity: "velocity".into(),
+                context: format!("{frequency} Hz"),
+            });
+        }
+        Ok(SteadySolution {
+            frequency,
+            velocity,
+            head_angle: theta,
+            head_lateral,
+            thrust_head,
+            thrust_a: thrust[0],
+            thrust_b: thrust[1],
+            axial_drag,
+            balance_residual: residual,
+            sperm_numbers: sperm,
+            shape_a: shapes[0],
+            shape_b: shapes[1],
+        })
+    }
+}
+
+/// One-shot steady solve: [`SteadyModel::new`] then [`SteadyModel::solve`].
+pub fn solve(swimmer: &Swimmer, frequency: f64, params: SteadyParams) -> Result<SteadySolution> {
+    SteadyModel::new(swimmer, params)?.solve(frequency)
+}
