@@ -1,1 +1,55 @@
-fn main() {}
+//! Hot loops of the steady model: one solve, and sweeps.
+//!
+//! `cargo bench --bench steady`. Throughput is reported in points (solves)
+//! per second.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use std::hint::black_box;
+use twotail::sweep::{Grid, SweepParams, reversals_from_sweep, sweep};
+use twotail::swim::{SteadyModel, SteadyParams};
+use twotail::{BeamModel, Robot};
+
+fn single_solve(c: &mut Criterion) {
+    let swimmer = Robot::default().swimmer().unwrap();
+    let mut group = c.benchmark_group("steady_solve");
+    group.throughput(Throughput::Elements(1));
+    for beam in [BeamModel::EulerBernoulli, BeamModel::TimoshenkoRayleigh] {
+        let model = SteadyModel::new(
+            &swimmer,
+            SteadyParams {
+                beam,
+                ..SteadyParams::default()
+            },
+        )
+        .unwrap();
+        group.bench_function(beam.name(), |b| {
+            b.iter(|| model.solve(black_box(4.2)).unwrap().velocity)
+        });
+    }
+    group.finish();
+}
+
+fn sweeps(c: &mut Criterion) {
+    let robot = Robot::default();
+    let params = SweepParams::default();
+    let mut group = c.benchmark_group("sweep");
+    group.sample_size(10);
+    for (name, r, f) in [
+        ("figure2a_101x191", "1:2:101", "1:20:191"),
+        ("large_201x400", "1:2:201", "1:20:400"),
+    ] {
+        let ratios = Grid::parse("--ratio", r, 1.0, 100.0).unwrap();
+        let freqs = Grid::parse("--freq", f, 0.0, 1e6).unwrap();
+        group.throughput(Throughput::Elements((ratios.len() * freqs.len()) as u64));
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let s = sweep(&robot, &ratios, &freqs, &params, &|_| {}).unwrap();
+                reversals_from_sweep(&robot, &s, &params).unwrap()
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, single_solve, sweeps);
+criterion_main!(benches);

@@ -25,11 +25,16 @@ where
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".twotail-")
-        .suffix(".tmp")
-        .tempfile_in(dir)
-        .map_err(io_err)?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".twotail-").suffix(".tmp");
+    // A temporary file is private (0600) by default; the output is an
+    // ordinary file, so ask for 0666 and let the umask decide, as `File::create` does.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    let mut tmp = builder.tempfile_in(dir).map_err(io_err)?;
     {
         let mut buf = std::io::BufWriter::new(tmp.as_file_mut());
         write(&mut buf)?;
@@ -39,30 +44,17 @@ where
     Ok(())
 }
 
-/// Formats a finite number in its shortest round-trip form, or fails
-/// naming the column and row.
-fn cell(column: &str, row: usize, value: f64) -> Result<String> {
-    if value.is_finite() {
-        Ok(format!("{value}"))
-    } else {
-        Err(Error::NonFinite {
+/// Appends `value` in its shortest round-trip form (Ryu: `1.5`, `20.0`,
+/// `1.2364659126331194e-25`), or fails naming the column and row.
+fn push(buf: &mut Vec<u8>, column: &str, row: usize, value: f64) -> Result<()> {
+    if !value.is_finite() {
+        return Err(Error::NonFinite {
             quantity: column.to_string(),
             context: format!("row {row}"),
-        })
+        });
     }
-}
-
-/// Formats a physical result in scientific notation (shortest round-trip
-/// mantissa), or fails naming the column and row.
-fn sci(column: &str, row: usize, value: f64) -> Result<String> {
-    if value.is_finite() {
-        Ok(format!("{value:e}"))
-    } else {
-        Err(Error::NonFinite {
-            quantity: column.to_string(),
-            context: format!("row {row}"),
-        })
-    }
+    buf.extend_from_slice(ryu::Buffer::new().format_finite(value).as_bytes());
+    Ok(())
 }
 
 /// Columns of the sweep CSV, in order.
@@ -81,13 +73,6 @@ pub const SWEEP_COLUMNS: [&str; 12] = [
     "balance_residual",
 ];
 
-fn csv_err(path: &Path) -> impl Fn(csv::Error) -> Error + '_ {
-    move |e| Error::Io {
-        path: path.to_owned(),
-        source: std::io::Error::other(e),
-    }
-}
-
 /// Writes a sweep as CSV with the columns [`SWEEP_COLUMNS`].
 pub fn write_sweep_csv(path: &Path, sweep: &Sweep) -> Result<()> {
     atomic_write(path, |w| {
@@ -101,37 +86,69 @@ fn relabel(e: Error, path: &Path) -> Error {
             quantity,
             context: format!("{context} of {}", path.display()),
         },
+        Error::Io { source, .. } => Error::Io {
+            path: path.to_owned(),
+            source,
+        },
         other => other,
     }
 }
 
-/// Writes a sweep as CSV to any writer.
-pub fn write_sweep(w: &mut dyn Write, sweep: &Sweep) -> Result<()> {
-    let path = Path::new("<sweep>");
-    let mut out = csv::Writer::from_writer(w);
-    out.write_record(SWEEP_COLUMNS).map_err(csv_err(path))?;
-    for (i, p) in sweep.points.iter().enumerate() {
-        let c = &SWEEP_COLUMNS;
-        let rec = [
-            cell(c[0], i, p.ratio)?,
-            cell(c[1], i, p.frequency)?,
-            sci(c[2], i, p.velocity * 1e6)?,
-            sci(c[3], i, p.head_angle_amplitude)?,
-            sci(c[4], i, p.thrust_short)?,
-            sci(c[5], i, p.thrust_long)?,
-            sci(c[6], i, p.thrust_head)?,
-            sci(c[7], i, p.head_lateral_amplitude * 1e6)?,
-            sci(c[8], i, p.sperm_short)?,
-            sci(c[9], i, p.sperm_long)?,
-            sci(c[10], i, p.velocity_scale * 1e6)?,
-            sci(c[11], i, p.balance_residual)?,
-        ];
-        out.write_record(&rec).map_err(csv_err(path))?;
+fn write_err(source: std::io::Error) -> Error {
+    Error::Io {
+        path: "<output>".into(),
+        source,
     }
-    out.flush().map_err(|e| Error::Io {
-        path: path.to_owned(),
-        source: e,
-    })
+}
+
+/// Rows formatted per parallel work unit.
+const ROWS_PER_CHUNK: usize = 2048;
+
+/// Writes a sweep as CSV to any writer. Rows are formatted in parallel,
+/// chunk by chunk, and written in order: the bytes do not depend on the
+/// thread count. No number is ever quoted, so no CSV quoting is needed.
+pub fn write_sweep(w: &mut dyn Write, sweep: &Sweep) -> Result<()> {
+    use rayon::prelude::*;
+    w.write_all(SWEEP_COLUMNS.join(",").as_bytes())
+        .map_err(write_err)?;
+    w.write_all(b"\n").map_err(write_err)?;
+    let chunks: Vec<Vec<u8>> = sweep
+        .points
+        .par_chunks(ROWS_PER_CHUNK)
+        .enumerate()
+        .map(|(ci, chunk)| {
+            let mut buf = Vec::with_capacity(chunk.len() * 256);
+            for (j, p) in chunk.iter().enumerate() {
+                let i = ci * ROWS_PER_CHUNK + j;
+                let values = [
+                    p.ratio,
+                    p.frequency,
+                    p.velocity * 1e6,
+                    p.head_angle_amplitude,
+                    p.thrust_short,
+                    p.thrust_long,
+                    p.thrust_head,
+                    p.head_lateral_amplitude * 1e6,
+                    p.sperm_short,
+                    p.sperm_long,
+                    p.velocity_scale * 1e6,
+                    p.balance_residual,
+                ];
+                for (c, v) in values.into_iter().enumerate() {
+                    if c > 0 {
+                        buf.push(b',');
+                    }
+                    push(&mut buf, SWEEP_COLUMNS[c], i, v)?;
+                }
+                buf.push(b'\n');
+            }
+            Ok(buf)
+        })
+        .collect::<Result<_>>()?;
+    for c in chunks {
+        w.write_all(&c).map_err(write_err)?;
+    }
+    Ok(())
 }
 
 /// Writes reversal frequencies as CSV `ratio,reversal_hz`: one row per root;
@@ -144,25 +161,20 @@ pub fn write_reversal_csv(path: &Path, rows: &[ReversalRow]) -> Result<()> {
 
 /// Writes reversal frequencies as CSV to any writer.
 pub fn write_reversals(w: &mut dyn Write, rows: &[ReversalRow]) -> Result<()> {
-    let path = Path::new("<reversals>");
-    let mut out = csv::Writer::from_writer(w);
-    out.write_record(["ratio", "reversal_hz"])
-        .map_err(csv_err(path))?;
+    let mut buf = b"ratio,reversal_hz\n".to_vec();
     for (i, r) in rows.iter().enumerate() {
-        let ratio = cell("ratio", i, r.ratio)?;
         if r.roots.is_empty() {
-            out.write_record([ratio.as_str(), ""])
-                .map_err(csv_err(path))?;
+            push(&mut buf, "ratio", i, r.ratio)?;
+            buf.extend_from_slice(b",\n");
         }
         for &f in &r.roots {
-            out.write_record([ratio.clone(), cell("reversal_hz", i, f)?])
-                .map_err(csv_err(path))?;
+            push(&mut buf, "ratio", i, r.ratio)?;
+            buf.push(b',');
+            push(&mut buf, "reversal_hz", i, f)?;
+            buf.push(b'\n');
         }
     }
-    out.flush().map_err(|e| Error::Io {
-        path: path.to_owned(),
-        source: e,
-    })
+    w.write_all(&buf).map_err(write_err)
 }
 
 #[cfg(test)]
@@ -224,7 +236,7 @@ mod tests {
         write_reversals(&mut buf, &rows).unwrap();
         assert_eq!(
             String::from_utf8(buf).unwrap(),
-            "ratio,reversal_hz\n1,\n1.5,4.5\n1.5,9.25\n"
+            "ratio,reversal_hz\n1.0,\n1.5,4.5\n1.5,9.25\n"
         );
     }
 }

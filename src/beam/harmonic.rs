@@ -42,7 +42,6 @@
 use super::BeamModel;
 use crate::error::{Error, Result};
 use crate::swimmer::Tail;
-use nalgebra::{Matrix4, Matrix4x2};
 use num_complex::Complex64 as C;
 
 /// Section properties entering the beam equations (SI).
@@ -123,7 +122,7 @@ impl HarmonicBeam {
         let mut lambda = [C::default(); 4];
         let mut vector = [[C::default(); 4]; 4];
         for (j, mu) in [mu1, mu2].into_iter().enumerate() {
-            let s = mu.sqrt();
+            let s = csqrt(mu);
             for (k, l) in [(2 * j, s), (2 * j + 1, -s)] {
                 if l.norm() == 0.0 || !l.is_finite() {
                     return Err(Error::Numerical {
@@ -180,29 +179,39 @@ impl HarmonicBeam {
                 "a finite value > 0",
             ));
         }
-        let (xj, xt) = match joint {
-            End::Lower => (x0, x1),
-            End::Upper => (x1, x0),
+        // Basis values at both ends: 1 at a mode's anchor, e^(-|..|) at the
+        // other end.
+        let len = x1 - x0;
+        let ends: [[C; 2]; 4] = std::array::from_fn(|k| {
+            let l = self.lambda[k];
+            if l.re >= 0.0 {
+                [(-l * len).exp(), C::from(1.0)]
+            } else {
+                [C::from(1.0), (l * len).exp()]
+            }
+        });
+        let (ji, ti) = match joint {
+            End::Lower => (0, 1),
+            End::Upper => (1, 0),
         };
-        let at = |x: f64| -> [C; 4] {
-            std::array::from_fn(|k| (self.lambda[k] * (x - self.anchor(k, x0, x1))).exp())
-        };
-        let (ej, et) = (at(xj), at(xt));
+        let ej: [C; 4] = std::array::from_fn(|k| ends[k][ji]);
+        let et: [C; 4] = std::array::from_fn(|k| ends[k][ti]);
         // Rows: tip M = 0, tip Q = 0, joint Y = Y_j, joint psi = psi_j.
-        let mut a = Matrix4::<C>::zeros();
+        let mut a = [[C::default(); 4]; 4];
         for k in 0..4 {
             let v = &self.vector[k];
-            a[(0, k)] = v[2] * et[k];
-            a[(1, k)] = v[3] * et[k];
-            a[(2, k)] = v[0] * ej[k];
-            a[(3, k)] = v[1] * ej[k];
+            a[0][k] = v[2] * et[k];
+            a[1][k] = v[3] * et[k];
+            a[2][k] = v[0] * ej[k];
+            a[3][k] = v[1] * ej[k];
         }
-        let mut rhs = Matrix4x2::<C>::zeros();
-        rhs[(2, 0)] = C::from(1.0);
-        rhs[(3, 1)] = C::from(1.0);
+        let mut rhs = [[C::default(); 2]; 4];
+        rhs[2][0] = C::from(1.0);
+        rhs[3][1] = C::from(1.0);
         // Equilibrate: each row is one physical quantity with its own unit.
-        for r in 0..4 {
-            let scale = (0..4).map(|k| a[(r, k)].norm()).fold(0.0, f64::max);
+        for (row, b) in a.iter_mut().zip(rhs.iter_mut()) {
+            // The 1-norm |re| + |im| avoids four hypot calls per row.
+            let scale = row.iter().map(|v| v.l1_norm()).fold(0.0, f64::max);
             if !(scale.is_finite() && scale > 0.0) {
                 return Err(Error::Numerical {
                     what: "tail boundary-value problem (row scale)".into(),
@@ -210,20 +219,17 @@ impl HarmonicBeam {
                     tolerance: 0.0,
                 });
             }
-            for k in 0..4 {
-                a[(r, k)] /= scale;
-            }
-            for k in 0..2 {
-                rhs[(r, k)] /= scale;
-            }
+            let inv = 1.0 / scale;
+            row.iter_mut().for_each(|v| *v *= inv);
+            b.iter_mut().for_each(|v| *v *= inv);
         }
-        let coef = a.lu().solve(&rhs).ok_or_else(|| Error::Numerical {
+        let coef = solve4(a, rhs).ok_or_else(|| Error::Numerical {
             what: "tail boundary-value problem (singular matrix)".into(),
             residual: f64::INFINITY,
             tolerance: 0.0,
         })?;
-        let unit_y: [C; 4] = std::array::from_fn(|k| coef[(k, 0)]);
-        let unit_psi: [C; 4] = std::array::from_fn(|k| coef[(k, 1)]);
+        let unit_y: [C; 4] = std::array::from_fn(|k| coef[k][0]);
+        let unit_psi: [C; 4] = std::array::from_fn(|k| coef[k][1]);
         let joint_value = |c: &[C; 4], comp: usize| -> C {
             (0..4).map(|k| c[k] * self.vector[k][comp] * ej[k]).sum()
         };
@@ -232,6 +238,7 @@ impl HarmonicBeam {
             x0,
             x1,
             joint,
+            ends,
             moment: [joint_value(&unit_y, 2), joint_value(&unit_psi, 2)],
             shear: [joint_value(&unit_y, 3), joint_value(&unit_psi, 3)],
             unit_y,
@@ -240,9 +247,29 @@ impl HarmonicBeam {
     }
 }
 
+/// Principal square root (`Re >= 0`), by the half-angle formulas rather
+/// than through polar form: `t = sqrt((|x| + |z|) / 2)`, then
+/// `(t, y / 2t)` for `x >= 0` and `(|y| / 2t, sign(y) t)` otherwise. Same
+/// branch cut as [`num_complex::Complex::sqrt`] (tested), a fraction of
+/// the cost (no atan2, no sin/cos).
+fn csqrt(z: C) -> C {
+    let (x, y) = (z.re, z.im);
+    let m = x.abs().max(y.abs());
+    if m == 0.0 {
+        return C::default();
+    }
+    let modulus = m * ((x / m).powi(2) + (y / m).powi(2)).sqrt();
+    let t = ((x.abs() + modulus) / 2.0).sqrt();
+    if x >= 0.0 {
+        C::new(t, y / (2.0 * t))
+    } else {
+        C::new(y.abs() / (2.0 * t), t.copysign(y))
+    }
+}
+
 /// The two roots of `a z^2 + b z + c = 0` (complex), without cancellation.
 fn quadratic_roots(a: C, b: C, c: C) -> [C; 2] {
-    let d = (b * b - a * c * 4.0).sqrt();
+    let d = csqrt(b * b - a * c * 4.0);
     // Choose the sign that adds |b| and |d| rather than cancelling them.
     let q = if (b.conj() * d).re >= 0.0 {
         -(b + d) * 0.5
@@ -252,6 +279,46 @@ fn quadratic_roots(a: C, b: C, c: C) -> [C; 2] {
     [q / a, c / q]
 }
 
+/// Solves `a x = b` (4x4, two right-hand sides) by Gaussian elimination with
+/// partial pivoting on the 1-norm `|re| + |im|`. `None` if a pivot vanishes.
+fn solve4(mut a: [[C; 4]; 4], mut b: [[C; 2]; 4]) -> Option<[[C; 2]; 4]> {
+    for col in 0..4 {
+        let p = (col..4).max_by(|&i, &j| a[i][col].l1_norm().total_cmp(&a[j][col].l1_norm()))?;
+        if !(a[p][col].l1_norm() > 0.0) {
+            return None;
+        }
+        a.swap(col, p);
+        b.swap(col, p);
+        let inv = a[col][col].inv();
+        for r in col + 1..4 {
+            let f = a[r][col] * inv;
+            for c in col..4 {
+                let v = a[col][c];
+                a[r][c] -= f * v;
+            }
+            for c in 0..2 {
+                let v = b[col][c];
+                b[r][c] -= f * v;
+            }
+        }
+    }
+    let mut x = [[C::default(); 2]; 4];
+    for r in (0..4).rev() {
+        for c in 0..2 {
+            let mut s = b[r][c];
+            for k in r + 1..4 {
+                s -= a[r][k] * x[k][c];
+            }
+            x[r][c] = s / a[r][r];
+        }
+    }
+    if x.iter().flatten().all(|v| v.is_finite()) {
+        Some(x)
+    } else {
+        None
+    }
+}
+
 /// A tail's dynamic stiffness at its joint and the two solutions behind it.
 #[derive(Debug, Clone, Copy)]
 pub struct JointResponse {
@@ -259,6 +326,8 @@ pub struct JointResponse {
     x0: f64,
     x1: f64,
     joint: End,
+    /// Basis values `E_k(x0)`, `E_k(x1)`.
+    ends: [[C; 2]; 4],
     unit_y: [C; 4],
     unit_psi: [C; 4],
     /// Joint bending moment `M_j` for unit joint deflection and for unit
@@ -277,6 +346,7 @@ impl JointResponse {
             x0: self.x0,
             x1: self.x1,
             joint: self.joint,
+            ends: self.ends,
             coef: std::array::from_fn(|k| self.unit_y[k] * y_joint + self.unit_psi[k] * psi_joint),
         }
     }
@@ -289,6 +359,7 @@ pub struct BeamSolution {
     x0: f64,
     x1: f64,
     joint: End,
+    ends: [[C; 2]; 4],
     coef: [C; 4],
 }
 
@@ -332,15 +403,6 @@ impl BeamSolution {
         self.beam.anchor(k, self.x0, self.x1)
     }
 
-    /// Log of mode `k`'s basis function at the lower and upper ends.
-    fn log_ends(&self, k: usize) -> (C, C) {
-        let a = self.anchor(k);
-        (
-            self.beam.lambda[k] * (self.x0 - a),
-            self.beam.lambda[k] * (self.x1 - a),
-        )
-    }
-
     /// The mean-thrust integral `int <dY/dt dY/dx> dx` over the tail
     /// (m^2/s), where `<a b> = Re(a conj(b)) / 2`. Multiplied by
     /// `zeta_n - zeta_t` it is the mean x force of the fluid on the tail
@@ -348,17 +410,27 @@ impl BeamSolution {
     ///
     /// With `Y = sum_k c_k E_k` and `Y' = sum_k c_k lambda_k E_k`:
     /// `int Y conj(Y') = sum_kl c_k conj(c_l lambda_l) int E_k conj(E_l)`,
-    /// each integral in closed form ([`exp_integral`]).
+    /// where `E_k conj(E_l)` is the exponential of rate
+    /// `lambda_k + conj(lambda_l)`, integrated in closed form by
+    /// [`exp_integral`]; `int E_l conj(E_k)` is the conjugate, so ten
+    /// integrals serve all sixteen terms.
     pub fn thrust_integral(&self) -> f64 {
         let len = self.x1 - self.x0;
-        let ends: [(C, C); 4] = std::array::from_fn(|k| self.log_ends(k));
+        let (lam, e, c) = (&self.beam.lambda, &self.ends, &self.coef);
         let mut total = C::default();
         for k in 0..4 {
-            for l in 0..4 {
-                let a0 = ends[k].0 + ends[l].0.conj();
-                let a1 = ends[k].1 + ends[l].1.conj();
-                let w = self.coef[k] * (self.coef[l] * self.beam.lambda[l]).conj();
-                total += w * exp_integral(a0, a1, len);
+            for l in k..4 {
+                let rate = lam[k] + lam[l].conj();
+                let i_kl = exp_integral(
+                    rate,
+                    e[k][0] * e[l][0].conj(),
+                    e[k][1] * e[l][1].conj(),
+                    len,
+                );
+                total += c[k] * (c[l] * lam[l]).conj() * i_kl;
+                if l != k {
+                    total += c[l] * (c[k] * lam[k]).conj() * i_kl.conj();
+                }
             }
         }
         // <Y_t Y'> = Re(i w Y conj(Y')) / 2.
@@ -376,9 +448,10 @@ impl BeamSolution {
         let len = self.x1 - self.x0;
         let (mut int_y, mut int_xy, mut int_psi) = (C::default(), C::default(), C::default());
         for k in 0..4 {
-            let (a0, a1) = self.log_ends(k);
-            let i0 = exp_integral(a0, a1, len);
-            let i1 = exp_moment(a0, a1, len) + i0 * self.x0;
+            let [e0, e1] = self.ends[k];
+            let l = self.beam.lambda[k];
+            let i0 = exp_integral(l, e0, e1, len);
+            let i1 = exp_moment(l, e0, e1, len, i0) + i0 * self.x0;
             int_y += self.coef[k] * i0;
             int_xy += self.coef[k] * i1;
             int_psi += self.coef[k] * self.beam.vector[k][1] * i0;
@@ -390,56 +463,62 @@ impl BeamSolution {
     }
 }
 
-/// `(e^z - 1) / z`, accurate for all `z` with `Re z <= 0`.
+/// Below this `|rate L|` the integrals use power series instead of the
+/// difference of end values, whose relative rounding error grows like
+/// `eps / |rate L|`.
+const SERIES_BELOW: f64 = 0.25;
+
+/// `(e^z - 1) / z` for `|z| < SERIES_BELOW`: `sum z^n / (n + 1)!`, to
+/// `0.25^14 / 15! < 1e-20`.
 fn phi1(z: C) -> C {
-    if z.norm() < 1.0 {
-        // sum z^n / (n + 1)!; 1/25! < 1e-25.
-        let (mut term, mut sum) = (C::from(1.0), C::from(1.0));
-        for n in 1..24 {
-            term = term * z / (n as f64 + 1.0);
-            sum += term;
-        }
-        sum
-    } else {
-        (z.exp() - 1.0) / z
+    let (mut term, mut sum) = (C::from(1.0), C::from(1.0));
+    for n in 1..15 {
+        term = term * z / (n as f64 + 1.0);
+        sum += term;
     }
+    sum
 }
 
-/// `int_0^1 u e^(z u) du = (e^z (z - 1) + 1) / z^2`, accurate for `Re z <= 0`.
+/// `int_0^1 u e^(z u) du = (e^z (z - 1) + 1) / z^2` for `|z| <
+/// SERIES_BELOW`: `sum z^n / (n! (n + 2))`.
 fn phi2(z: C) -> C {
-    if z.norm() < 1.0 {
-        // sum z^n / (n! (n + 2)).
-        let (mut fact, mut sum) = (C::from(1.0), C::from(0.5));
-        for n in 1..24 {
-            fact = fact * z / n as f64;
-            sum += fact / (n as f64 + 2.0);
-        }
-        sum
+    let (mut fact, mut sum) = (C::from(1.0), C::from(0.5));
+    for n in 1..15 {
+        fact = fact * z / n as f64;
+        sum += fact / (n as f64 + 2.0);
+    }
+    sum
+}
+
+/// `int_{x0}^{x0+L} p(x) dx` for an exponential `p` of rate `rate` (1/m)
+/// with end values `p0 = p(x0)` and `p1 = p(x0 + L)`. Since `p' = rate p`,
+/// the integral is `(p1 - p0) / rate`; for `|rate L| < SERIES_BELOW` it is
+/// the larger end value times `L phi1(-+rate L)`, which avoids the
+/// cancellation. The end values are never larger than 1 for this crate's
+/// bounded basis, so nothing overflows.
+pub(crate) fn exp_integral(rate: C, p0: C, p1: C, len: f64) -> C {
+    let z = rate * len;
+    if z.norm_sqr() >= SERIES_BELOW * SERIES_BELOW {
+        (p1 - p0) / rate
+    } else if p1.norm_sqr() >= p0.norm_sqr() {
+        p1 * phi1(-z) * len
     } else {
-        (z.exp() * (z - 1.0) + 1.0) / (z * z)
+        p0 * phi1(z) * len
     }
 }
 
-/// `int_0^L exp(a0 + (a1 - a0) t / L) dt`, the integral of an exponential
-/// given by its logarithm at both ends. Factored about the end with the
-/// larger real part so that nothing overflows: with `a1` the larger,
-/// `L e^a1 phi1(a0 - a1)`, and `Re(a0 - a1) <= 0`.
-pub(crate) fn exp_integral(a0: C, a1: C, len: f64) -> C {
-    if a1.re >= a0.re {
-        phi1(a0 - a1) * a1.exp() * len
+/// `int_{x0}^{x0+L} (x - x0) p(x) dx` for the exponential of
+/// [`exp_integral`], given that integral `i0`: by parts,
+/// `(L p1 - i0) / rate`; for small `|rate L|`, with `t = L - u` about the
+/// larger end, `L i0 - p1 L^2 phi2(-rate L)` or `p0 L^2 phi2(rate L)`.
+pub(crate) fn exp_moment(rate: C, p0: C, p1: C, len: f64, i0: C) -> C {
+    let z = rate * len;
+    if z.norm_sqr() >= SERIES_BELOW * SERIES_BELOW {
+        (p1 * len - i0) / rate
+    } else if p1.norm_sqr() >= p0.norm_sqr() {
+        i0 * len - p1 * phi2(-z) * (len * len)
     } else {
-        phi1(a1 - a0) * a0.exp() * len
-    }
-}
-
-/// `int_0^L t exp(a0 + (a1 - a0) t / L) dt`, factored like [`exp_integral`]:
-/// `L^2 e^a0 phi2(a1 - a0)` when `a0` is the larger, else (with `t = L - u`)
-/// `L I - L^2 e^a1 phi2(a0 - a1)`.
-pub(crate) fn exp_moment(a0: C, a1: C, len: f64) -> C {
-    if a0.re >= a1.re {
-        phi2(a1 - a0) * a0.exp() * (len * len)
-    } else {
-        exp_integral(a0, a1, len) * len - phi2(a0 - a1) * a1.exp() * (len * len)
+        p0 * phi2(z) * (len * len)
     }
 }
 
@@ -459,41 +538,84 @@ mod tests {
 
     #[test]
     fn exp_integrals_match_quadrature() {
-        for &(a0, a1) in &[
-            (C::new(0.0, 0.0), C::new(-3.0, 2.0)),
-            (C::new(-5.0, 1.0), C::new(0.0, 0.0)),
-            (C::new(0.1, 0.2), C::new(0.3, -0.1)),
-            (C::new(-0.2, 7.0), C::new(-0.2, 7.0)),
-            (C::new(-40.0, 3.0), C::new(-1.0, -9.0)),
+        // Rates on both sides of the series threshold, end values <= 1.
+        for &(rate, p0) in &[
+            (C::new(-3.0, 2.0), C::new(1.0, 0.0)),
+            (C::new(5.0, -1.0), C::new(-5f64.exp(), 0.0)),
+            (C::new(0.04, 0.08), C::new(0.3, -0.4)),
+            (C::new(-0.01, 0.0), C::new(0.0, 1.0)),
+            (C::new(0.0, 7.0), C::new(0.6, 0.8)),
+            (C::new(-16.0, -3.0), C::new(1.0, 0.0)),
         ] {
             let len = 2.5;
-            let f = |t: f64| (a0 + (a1 - a0) * (t / len)).exp();
-            let g = |t: f64| (a0 + (a1 - a0) * (t / len)).exp() * t;
-            let (i, m) = (exp_integral(a0, a1, len), exp_moment(a0, a1, len));
+            let p1 = p0 * (rate * len).exp();
+            let f = |t: f64| p0 * (rate * t).exp();
+            let g = |t: f64| p0 * (rate * t).exp() * t;
+            let i = exp_integral(rate, p0, p1, len);
+            let m = exp_moment(rate, p0, p1, len, i);
             let (qi, qm) = (quad(f, 0.0, len, 20000), quad(g, 0.0, len, 20000));
             assert!(
-                (i - qi).norm() < 1e-10 * (1.0 + qi.norm()),
-                "{a0} {a1}: {i} vs {qi}"
+                (i - qi).norm() < 1e-11 * (qi.norm() + 1e-3),
+                "{rate}: {i} vs {qi}"
             );
             assert!(
-                (m - qm).norm() < 1e-10 * (1.0 + qm.norm()),
-                "{a0} {a1}: {m} vs {qm}"
+                (m - qm).norm() < 1e-11 * (qm.norm() + 1e-3),
+                "{rate}: {m} vs {qm}"
             );
         }
     }
 
     #[test]
-    fn phi_series_and_closed_form_meet() {
-        for z in [C::new(-0.999, 0.0), C::new(0.0, 0.9999), C::new(-0.7, -0.7)] {
-            let z_out = z * 1.0001 / z.norm() * z.norm().max(1.0);
-            // Just outside: closed form; just inside: series; continuity.
-            let z_in = z_out * (1.0 - 2e-4);
-            assert!((phi1(z_out) - phi1(z_in)).norm() < 1e-3);
-            assert!(((z_in.exp() - 1.0) / z_in - phi1(z_in)).norm() < 1e-14);
-            assert!(
-                ((z_in.exp() * (z_in - 1.0) + 1.0) / (z_in * z_in) - phi2(z_in)).norm() < 1e-13
-            );
+    fn series_and_closed_forms_meet_at_the_threshold() {
+        for dir in [C::new(1.0, 0.0), C::new(0.0, 1.0), C::new(-0.6, 0.8)] {
+            let z = dir * (SERIES_BELOW * 0.999);
+            assert!(((z.exp() - 1.0) / z - phi1(z)).norm() < 1e-14);
+            assert!(((z.exp() * (z - 1.0) + 1.0) / (z * z) - phi2(z)).norm() < 1e-13);
         }
+    }
+
+    #[test]
+    fn csqrt_matches_the_library_branch() {
+        for &(x, y) in &[
+            (4.0, 0.0),
+            (-4.0, 0.0),
+            (-4.0, -0.0),
+            (0.0, 2.0),
+            (0.0, -2.0),
+            (-1.0, 1e-300),
+            (3.0, -7.0),
+            (-1e-200, 5e-201),
+            (1e150, -3e150),
+        ] {
+            let z = C::new(x, y);
+            let (a, b) = (csqrt(z), z.sqrt());
+            assert!((a - b).norm() <= 1e-15 * b.norm(), "{z}: {a} vs {b}");
+            assert!(a.re >= 0.0);
+        }
+    }
+
+    #[test]
+    fn solve4_solves() {
+        let a: [[C; 4]; 4] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| {
+                C::new((i * 3 + j) as f64 % 5.0 - 2.0, (i + 2 * j) as f64 % 3.0)
+            })
+        });
+        let x: [[C; 2]; 4] =
+            std::array::from_fn(|i| [C::new(i as f64, 1.0), C::new(-1.0, i as f64 * 0.5)]);
+        let mut b = [[C::default(); 2]; 4];
+        for i in 0..4 {
+            for c in 0..2 {
+                b[i][c] = (0..4).map(|k| a[i][k] * x[k][c]).sum();
+            }
+        }
+        let got = solve4(a, b).unwrap();
+        for i in 0..4 {
+            for c in 0..2 {
+                assert!((got[i][c] - x[i][c]).norm() < 1e-12, "{i} {c}");
+            }
+        }
+        assert!(solve4([[C::default(); 4]; 4], b).is_none());
     }
 
     fn tr_section() -> Section {

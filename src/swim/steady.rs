@@ -110,7 +110,8 @@ pub struct SteadySolution {
     /// Axial drag coefficient of the straight robot,
     /// `xi_par + zeta_t,A l_A + zeta_t,B l_B` (N s/m).
     pub axial_drag: f64,
-    /// Largest relative residual of the lateral force and torque balances.
+    /// Largest relative residual of the lateral force and torque balances:
+    /// `|sum of terms| / sum of |terms|`, moduli taken as `|re| + |im|`.
     pub balance_residual: f64,
     /// Sperm numbers of tails A and B at this frequency (0 where absent).
     pub sperm_numbers: [f64; 2],
@@ -224,11 +225,11 @@ impl SteadyModel {
             *slot = Some(r);
         }
         let det = a11 * a22 - a12 * a21;
-        let det_scale = (a11 * a22).norm() + (a12 * a21).norm();
-        if !(det.norm() > 1e-14 * det_scale) {
+        let det_scale = (a11 * a22).l1_norm() + (a12 * a21).l1_norm();
+        if !(det.l1_norm() > 1e-14 * det_scale) {
             return Err(Error::Numerical {
                 what: format!("body balance at {frequency} Hz (singular 2x2 system)"),
-                residual: det.norm() / det_scale,
+                residual: det.l1_norm() / det_scale,
                 tolerance: 1e-14,
             });
         }
@@ -237,10 +238,10 @@ impl SteadyModel {
 
         // Shapes, thrusts and the balance check from volume integrals.
         let mut force_sum = -iw * self.head.transverse * head_lateral;
-        let mut force_scale = force_sum.norm();
+        let mut force_scale = force_sum.l1_norm();
         let magnetic = (C::from(self.swimmer.swing) - theta) * mb;
         let mut torque_sum = -iw * self.head.rotation * theta + magnetic;
-        let mut torque_scale = (iw * self.head.rotation * theta).norm() + magnetic.norm();
+        let mut torque_scale = (iw * self.head.rotation * theta).l1_norm() + magnetic.l1_norm();
         let mut thrust = [0.0; 2];
         let mut shapes = [None, None];
         let mut sperm = [0.0; 2];
@@ -252,13 +253,19 @@ impl SteadyModel {
             thrust[i] = (tm.rft.normal - tm.rft.tangential) * sol.thrust_integral();
             let (f, t) = sol.load_integrals();
             force_sum += f;
-            force_scale += f.norm();
+            force_scale += f.l1_norm();
             torque_sum += t;
-            torque_scale += t.norm();
+            torque_scale += t.l1_norm();
             sperm[i] = tm.tail.sperm_number(tm.rft.normal, omega);
             shapes[i] = Some(sol);
         }
-        let rel = |sum: C, scale: f64| if scale > 0.0 { sum.norm() / scale } else { 0.0 };
+        let rel = |sum: C, scale: f64| {
+            if scale > 0.0 {
+                sum.l1_norm() / scale
+            } else {
+                0.0
+            }
+        };
         let residual = rel(force_sum, force_scale).max(rel(torque_sum, torque_scale));
         if !(residual <= self.params.max_residual) {
             return Err(Error::Numerical {

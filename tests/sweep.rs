@@ -1,0 +1,133 @@
+//! Sweeps: grids, order, determinism across thread counts.
+
+use twotail::Robot;
+use twotail::sweep::{Grid, SweepParams, reversals_from_sweep, sweep};
+
+fn run(threads: usize, r: &str, f: &str) -> (Vec<u8>, Vec<u8>) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let robot = Robot::default();
+        let p = SweepParams::default();
+        let ratios = Grid::parse("--ratio", r, 1.0, 100.0).unwrap();
+        let freqs = Grid::parse("--freq", f, 0.0, 1e6).unwrap();
+        let s = sweep(&robot, &ratios, &freqs, &p, &|_| {}).unwrap();
+        let rows = reversals_from_sweep(&robot, &s, &p).unwrap();
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        twotail::io::write_sweep(&mut a, &s).unwrap();
+        twotail::io::write_reversals(&mut b, &rows).unwrap();
+        (a, b)
+    })
+}
+
+#[test]
+fn same_bytes_whatever_the_thread_count() {
+    let one = run(1, "1:2:21", "1:20:96");
+    let two = run(2, "1:2:21", "1:20:96");
+    let three = run(3, "1:2:21", "1:20:96");
+    assert_eq!(one, two);
+    assert_eq!(one, three);
+}
+
+#[test]
+fn rows_come_in_input_order() {
+    let (csv, _) = run(2, "1.1,1.6", "2,3,5");
+    let text = String::from_utf8(csv).unwrap();
+    let keys: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let mut it = l.splitn(3, ',');
+            let (a, b) = (it.next().unwrap(), it.next().unwrap());
+            &l[..a.len() + 1 + b.len()]
+        })
+        .collect();
+    assert_eq!(
+        keys,
+        [
+            "1.1,2.0", "1.1,3.0", "1.1,5.0", "1.6,2.0", "1.6,3.0", "1.6,5.0"
+        ]
+    );
+    assert!(text.starts_with(
+        "ratio,frequency_hz,velocity_um_s,head_angle_amplitude_rad,thrust_short_n,thrust_long_n,"
+    ));
+}
+
+#[test]
+fn sweep_agrees_with_single_solves() {
+    let robot = Robot::default();
+    let p = SweepParams::default();
+    let ratios = Grid::list("--ratio", vec![1.3, 1.9]).unwrap();
+    let freqs = Grid::list("--freq", vec![2.5, 11.0]).unwrap();
+    let s = sweep(&robot, &ratios, &freqs, &p, &|_| {}).unwrap();
+    for pt in &s.points {
+        let m = twotail::swim::SteadyModel::new(
+            &robot.with_ratio(pt.ratio).swimmer().unwrap(),
+            p.steady,
+        )
+        .unwrap();
+        assert_eq!(m.solve(pt.frequency).unwrap().velocity, pt.velocity);
+    }
+}
+
+#[test]
+fn progress_counts_every_point() {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    let n = AtomicU64::new(0);
+    let ratios = Grid::parse("--ratio", "1:2:7", 1.0, 100.0).unwrap();
+    let freqs = Grid::parse("--freq", "1:20:301", 0.0, 1e6).unwrap();
+    sweep(
+        &Robot::default(),
+        &ratios,
+        &freqs,
+        &SweepParams::default(),
+        &|k| {
+            n.fetch_add(k, Ordering::Relaxed);
+        },
+    )
+    .unwrap();
+    assert_eq!(n.load(Ordering::Relaxed), 7 * 301);
+}
+
+#[test]
+fn grids_parse_lists_and_ranges() {
+    assert_eq!(
+        Grid::parse("--ratio", "1.25,1.5,2", 1.0, 100.0)
+            .unwrap()
+            .values(),
+        &[1.25, 1.5, 2.0]
+    );
+    let g = Grid::parse("--freq", "1:20:191", 0.0, 1e6).unwrap();
+    assert_eq!(g.len(), 191);
+    assert_eq!(g.values()[0], 1.0);
+    assert_eq!(g.values()[1], 1.1);
+    assert_eq!(g.values()[32], 4.2);
+    assert_eq!(g.values()[190], 20.0);
+    assert_eq!(
+        Grid::parse("--freq", "3:3:1", 0.0, 1e6).unwrap().values(),
+        &[3.0]
+    );
+}
+
+#[test]
+fn bad_grids_name_the_flag_and_the_valid_forms() {
+    for (text, needle) in [
+        ("0.5:2:10", "[1, 100]"),
+        ("1:2", "START:STOP:COUNT"),
+        ("1:2:0", "COUNT"),
+        ("2:1:5", "> START"),
+        ("1,x", "'x' is not a number"),
+        ("1.5,1.2", "strictly increasing"),
+        ("1:2:2.5", "whole number"),
+        ("nan", "finite"),
+        ("", "not a number"),
+    ] {
+        let e = Grid::parse("--ratio", text, 1.0, 100.0)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--ratio"), "{text}: {e}");
+        assert!(e.contains(needle), "{text}: {e}");
+    }
+}
