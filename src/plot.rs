@@ -1,1 +1,625 @@
-//! Pictures of sweeps.
+//! Pictures of sweeps: a velocity map over (ratio, frequency) with the
+//! reversal curve on top, as SVG or PNG.
+//!
+//! Built only with the `plot` feature (on by default through `cli`). Text
+//! is set in DejaVu Sans, embedded in the crate (`data/fonts`), so the
+//! pictures look the same on every machine and need no system fonts.
+//!
+//! Files are written atomically ([`crate::io::atomic_write`]): a failed
+//! render never leaves a partial picture.
+
+use crate::error::{Error, Result};
+use crate::sweep::{ReversalRow, Sweep};
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use std::ops::Range;
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// Size of the picture in pixels (width, height).
+const SIZE: (u32, u32) = (900, 650);
+/// Font family used for all text; registered from the embedded font.
+const FONT: &str = "sans-serif";
+/// DejaVu Sans, embedded so that no system font is needed.
+const FONT_BYTES: &[u8] = include_bytes!("../data/fonts/DejaVuSans.ttf");
+/// Colour levels per sign: colours are quantised to `2 * HALF_LEVELS + 1`
+/// levels (255), with zero exactly white.
+const HALF_LEVELS: f64 = 127.0;
+/// Exponent of the colour compression `c = sign(U) (|U| / Umax)^GAMMA`.
+const GAMMA: f64 = 0.5;
+/// The diverging colour scale (ColorBrewer RdBu, with pure white at zero),
+/// as stops in the compressed coordinate `c`.
+const STOPS: [(f64, (u8, u8, u8)); 7] = [
+    (-1.0, (33, 102, 172)),
+    (-2.0 / 3.0, (103, 169, 207)),
+    (-1.0 / 3.0, (209, 229, 240)),
+    (0.0, (255, 255, 255)),
+    (1.0 / 3.0, (253, 219, 199)),
+    (2.0 / 3.0, (239, 138, 98)),
+    (1.0, (178, 24, 43)),
+];
+
+/// Draws the velocity map of a sweep to `path`: a heatmap of the mean
+/// velocity `U` (um/s) over length ratio (x) and frequency (y), with the
+/// reversal frequencies of `reversals` drawn over it as black points, joined
+/// by a line between consecutive ratios that both have exactly one root,
+/// with a legend entry "reversal frequency" (only if there is a root to
+/// show; roots outside the sweep's cells are left out).
+///
+/// The colour scale is diverging and symmetric, `+-max|U|`: blue for
+/// negative `U` (short tail pushing), white at zero, red for positive `U`
+/// (long tail pushing). Because `|U|` spans orders of magnitude, colours
+/// follow the signed compression `c = sign(U) (|U| / max|U|)^0.5`; the colour
+/// bar at the right is labelled in actual um/s. Each grid point is a cell
+/// whose edges are the midpoints between neighbouring grid values (half a
+/// spacing beyond the ends; 1% of the value, or 0.01, for a single value).
+///
+/// The format follows the extension: `.png` (any case) gives a PNG bitmap,
+/// anything else an SVG document, both 900 x 650 px. The file is written
+/// atomically.
+///
+/// # Errors
+/// [`Error::NonFinite`] if a grid value, velocity or reversal frequency is
+/// NaN or infinite (nothing is written); [`Error::InvalidInput`] if the
+/// sweep is empty, its grids are not strictly increasing, or its number of
+/// points does not match them; [`Error::Io`] if rendering or writing fails.
+pub fn velocity_map(path: &Path, sweep: &Sweep, reversals: &[ReversalRow]) -> Result<()> {
+    let map = Map::new(sweep, reversals)?;
+    register_font().map_err(|m| plot_error(path, m))?;
+    let png = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if png {
+        write_png(path, &map)
+    } else {
+        write_svg(path, &map)
+    }
+}
+
+/// Registers the embedded font with plotters, once per process.
+fn register_font() -> std::result::Result<(), String> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err("the embedded font DejaVuSans.ttf could not be loaded".to_string())
+    }
+}
+
+/// A rendering failure, reported against the output file.
+fn plot_error(path: &Path, message: String) -> Error {
+    Error::Io {
+        path: path.to_owned(),
+        source: std::io::Error::other(message),
+    }
+}
+
+/// Turns any displayable error (plotters' errors) into a message.
+fn msg<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+fn write_svg(path: &Path, map: &Map) -> Result<()> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        draw(&root, map).map_err(|m| plot_error(path, m))?;
+        root.present().map_err(|e| plot_error(path, msg(e)))?;
+    }
+    crate::io::atomic_write(path, |w| {
+        w.write_all(svg.as_bytes()).map_err(|source| Error::Io {
+            path: path.to_owned(),
+            source,
+        })
+    })
+}
+
+/// Renders into an RGB buffer in memory, encodes it as PNG and writes the
+/// bytes atomically.
+fn write_png(path: &Path, map: &Map) -> Result<()> {
+    let (w, h) = SIZE;
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
+        draw(&root, map).map_err(|m| plot_error(path, m))?;
+        root.present().map_err(|e| plot_error(path, msg(e)))?;
+    }
+    let mut bytes = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut bytes, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut writer = enc.write_header().map_err(|e| plot_error(path, msg(e)))?;
+        writer
+            .write_image_data(&rgb)
+            .map_err(|e| plot_error(path, msg(e)))?;
+    }
+    crate::io::atomic_write(path, |out| {
+        out.write_all(&bytes).map_err(|source| Error::Io {
+            path: path.to_owned(),
+            source,
+        })
+    })
+}
+
+/// A sweep checked and reduced to what the picture needs.
+struct Map {
+    /// Cell edges along the ratio axis (`ratios + 1` values).
+    x_edges: Vec<f64>,
+    /// Cell edges along the frequency axis, Hz (`frequencies + 1` values).
+    y_edges: Vec<f64>,
+    /// Quantised colour level of each cell, ratio outer, frequency inner.
+    levels: Vec<u8>,
+    /// `max |U|` (um/s), or 1 if every velocity is zero; the colour limits
+    /// are `+-u_max`.
+    u_max: f64,
+    /// Reversal frequencies: per row, (ratio, roots in Hz).
+    roots: Vec<(f64, Vec<f64>)>,
+}
+
+impl Map {
+    fn new(sweep: &Sweep, reversals: &[ReversalRow]) -> Result<Map> {
+        let bad = |message: String| Error::InvalidInput {
+            name: "sweep".to_string(),
+            message,
+        };
+        let (nr, nf) = (sweep.ratios.len(), sweep.frequencies.len());
+        if nr == 0 || nf == 0 {
+            return Err(bad(format!(
+                "nothing to plot: {nr} ratios x {nf} frequencies"
+            )));
+        }
+        if nr.checked_mul(nf) != Some(sweep.points.len()) {
+            return Err(bad(format!(
+                "{} points do not fill a grid of {nr} ratios x {nf} frequencies",
+                sweep.points.len()
+            )));
+        }
+        let x_edges = edges("ratio", &sweep.ratios)?;
+        let y_edges = edges("frequency", &sweep.frequencies)?;
+        let mut u_max = 0.0f64;
+        for (i, p) in sweep.points.iter().enumerate() {
+            if !p.velocity.is_finite() {
+                return Err(Error::NonFinite {
+                    quantity: "velocity".to_string(),
+                    context: format!(
+                        "ratio {}, {} Hz",
+                        sweep.ratios[i / nf],
+                        sweep.frequencies[i % nf]
+                    ),
+                });
+            }
+            u_max = u_max.max(p.velocity.abs() * 1e6);
+        }
+        if !u_max.is_finite() {
+            return Err(Error::NonFinite {
+                quantity: "velocity (um/s)".to_string(),
+                context: "max |U| of the sweep".to_string(),
+            });
+        }
+        if u_max == 0.0 {
+            // All zero (identical tails): white cells, a bar of +-1 um/s.
+            u_max = 1.0;
+        }
+        let levels = sweep
+            .points
+            .iter()
+            .map(|p| level(compress(p.velocity * 1e6, u_max)))
+            .collect();
+        let mut roots = Vec::with_capacity(reversals.len());
+        for row in reversals {
+            if !row.ratio.is_finite() || row.roots.iter().any(|f| !f.is_finite()) {
+                return Err(Error::NonFinite {
+                    quantity: "reversal frequency".to_string(),
+                    context: format!("ratio {}", row.ratio),
+                });
+            }
+            // Roots outside the plotted region (from another sweep) are
+            // left out rather than drawn over the axes.
+            let (rx, fy) = (&x_edges, &y_edges);
+            if row.ratio >= rx[0] && row.ratio <= rx[rx.len() - 1] {
+                let inside = |f: &&f64| **f >= fy[0] && **f <= fy[fy.len() - 1];
+                roots.push((
+                    row.ratio,
+                    row.roots.iter().filter(inside).copied().collect(),
+                ));
+            }
+        }
+        Ok(Map {
+            x_edges,
+            y_edges,
+            levels,
+            u_max,
+            roots,
+        })
+    }
+}
+
+/// Cell edges of a grid axis: midpoints between neighbours, half a spacing
+/// beyond the ends; a single value gets a cell 1% of its size (or 0.01).
+fn edges(name: &str, values: &[f64]) -> Result<Vec<f64>> {
+    for (i, &v) in values.iter().enumerate() {
+        if !v.is_finite() {
+            return Err(Error::NonFinite {
+                quantity: format!("{name} grid value"),
+                context: format!("index {i}"),
+            });
+        }
+        if i > 0 && v <= values[i - 1] {
+            return Err(Error::InvalidInput {
+                name: "sweep".to_string(),
+                message: format!(
+                    "{name} values must be strictly increasing ({v} follows {})",
+                    values[i - 1]
+                ),
+            });
+        }
+    }
+    let n = values.len();
+    if n == 1 {
+        let v = values[0];
+        let w = if v != 0.0 { 0.01 * v.abs() } else { 0.01 };
+        return Ok(vec![v - w / 2.0, v + w / 2.0]);
+    }
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(values[0] - (values[1] - values[0]) / 2.0);
+    e.extend(values.windows(2).map(|w| w[0] + (w[1] - w[0]) / 2.0));
+    e.push(values[n - 1] + (values[n - 1] - values[n - 2]) / 2.0);
+    Ok(e)
+}
+
+/// The signed compression `c = sign(u) (|u| / u_max)^GAMMA`, in `[-1, 1]`;
+/// zero everywhere when `u_max` is zero.
+fn compress(u: f64, u_max: f64) -> f64 {
+    if u_max > 0.0 {
+        (u.abs() / u_max).min(1.0).powf(GAMMA).copysign(u)
+    } else {
+        0.0
+    }
+}
+
+/// Quantises `c` in `[-1, 1]` to a level in `0..=254`; 127 is zero.
+fn level(c: f64) -> u8 {
+    ((c.clamp(-1.0, 1.0) + 1.0) * HALF_LEVELS).round() as u8
+}
+
+/// The colour of a level: the diverging scale at `c = level / 127 - 1`.
+fn level_colour(level: u8) -> RGBColor {
+    let c = f64::from(level) / HALF_LEVELS - 1.0;
+    let i = STOPS
+        .windows(2)
+        .position(|w| c <= w[1].0)
+        .unwrap_or(STOPS.len() - 2);
+    let ((c0, a), (c1, b)) = (STOPS[i], STOPS[i + 1]);
+    let t = ((c - c0) / (c1 - c0)).clamp(0.0, 1.0);
+    let mix = |a: u8, b: u8| (f64::from(a) + t * (f64::from(b) - f64::from(a))).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// The colour bar's axis: velocity in um/s, placed by the same compression
+/// as the colours, with ticks at round values.
+struct SqrtAxis {
+    u_max: f64,
+    ticks: Vec<f64>,
+}
+
+impl SqrtAxis {
+    fn new(u_max: f64) -> SqrtAxis {
+        SqrtAxis {
+            u_max,
+            ticks: ticks(u_max),
+        }
+    }
+}
+
+impl Ranged for SqrtAxis {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let t = (compress(*value, self.u_max) + 1.0) / 2.0;
+        limit.0 + (f64::from(limit.1 - limit.0) * t).round() as i32
+    }
+
+    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        if hint.max_num_points() == 0 {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        -self.u_max..self.u_max
+    }
+}
+
+/// Round tick values (1, 2, 5 times a power of ten) for a sqrt-compressed
+/// axis over `[-u_max, u_max]`, spaced at least 0.13 apart in `c` and
+/// clear of the zero tick; symmetric, increasing, zero included.
+fn ticks(u_max: f64) -> Vec<f64> {
+    if u_max.is_nan() || u_max <= 0.0 {
+        return vec![0.0];
+    }
+    let top = u_max.log10().floor() as i32;
+    let mut positive = Vec::new();
+    let mut last_c = f64::INFINITY;
+    'outer: for k in (top - 8..=top).rev() {
+        for m in [5.0, 2.0, 1.0] {
+            let v = if k >= 0 {
+                m * 10f64.powi(k)
+            } else {
+                m / 10f64.powi(-k)
+            };
+            if v > u_max * (1.0 + 1e-12) {
+                continue;
+            }
+            let c = compress(v, u_max);
+            if c < 0.15 {
+                break 'outer;
+            }
+            if last_c - c >= 0.13 {
+                positive.push(v);
+                last_c = c;
+            }
+        }
+    }
+    let mut all: Vec<f64> = positive.iter().map(|v| -v).collect();
+    all.push(0.0);
+    all.extend(positive.iter().rev());
+    all
+}
+
+/// A tick label: round values print without noise (`0.005`, `20`, `-2`).
+fn tick_label(v: f64) -> String {
+    let s = format!("{v}");
+    if s.len() <= 8 { s } else { format!("{v:.3e}") }
+}
+
+/// Largest number of tick labels on each axis of the heatmap.
+const AXIS_TICKS: usize = 10;
+
+/// The number of decimals that shows every tick of an axis exactly (up to
+/// float noise), so that all labels of an axis have the same form.
+fn decimals(ticks: &[f64]) -> usize {
+    ticks
+        .iter()
+        .map(|&t| {
+            let clean: f64 = format!("{t:.9e}").parse().unwrap_or(t);
+            (0..12)
+                .find(|&d| format!("{clean:.d$}").parse::<f64>().ok() == Some(clean))
+                .unwrap_or(12)
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+/// Draws the whole picture on `root` (which must start at pixel (0, 0)).
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    map: &Map,
+) -> std::result::Result<(), String> {
+    root.fill(&WHITE).map_err(msg)?;
+    let body = root
+        .titled(
+            "mean velocity, steady model (+: long tail pushes)",
+            (FONT, 22),
+        )
+        .map_err(msg)?;
+    let (left, right) = body.split_horizontally(785);
+    let top = 8;
+    let bottom = 55;
+
+    // The heatmap and its axes.
+    let (x0, x1) = (map.x_edges[0], map.x_edges[map.x_edges.len() - 1]);
+    let (y0, y1) = (map.y_edges[0], map.y_edges[map.y_edges.len() - 1]);
+    let mut chart = ChartBuilder::on(&left)
+        .margin_top(top)
+        .margin_right(12)
+        .margin_left(6)
+        .x_label_area_size(bottom)
+        .y_label_area_size(62)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(msg)?;
+    draw_cells(root, &chart, map)?;
+    let x_decimals = decimals(&RangedCoordf64::from(x0..x1).key_points(AXIS_TICKS));
+    let y_decimals = decimals(&RangedCoordf64::from(y0..y1).key_points(AXIS_TICKS));
+    let x_fmt = |v: &f64| format!("{v:.x_decimals$}");
+    let y_fmt = |v: &f64| format!("{v:.y_decimals$}");
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(AXIS_TICKS)
+        .y_labels(AXIS_TICKS)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .set_all_tick_mark_size(5)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 18))
+        .x_desc("length ratio l_long / l_short")
+        .y_desc("frequency (Hz)")
+        .draw()
+        .map_err(msg)?;
+    let (px0, py0) = chart.backend_coord(&(x0, y1));
+    let (px1, py1) = chart.backend_coord(&(x1, y0));
+    root.draw(&Rectangle::new([(px0, py0), (px1, py1)], BLACK))
+        .map_err(msg)?;
+    draw_reversals(&mut chart, map)?;
+
+    // The colour bar.
+    let mut bar = ChartBuilder::on(&right)
+        .margin_top(top)
+        .margin_left(14)
+        .x_label_area_size(bottom)
+        .margin_right(6)
+        .right_y_label_area_size(72)
+        .build_cartesian_2d(0f64..1f64, SqrtAxis::new(map.u_max))
+        .map_err(msg)?;
+    let (bx0, by0) = bar.backend_coord(&(0.0, map.u_max));
+    let (bx1, by1) = bar.backend_coord(&(1.0, -map.u_max));
+    let mut run_start = by0;
+    let mut run_level = None;
+    for py in by0..=by1 {
+        let lv = if py < by1 {
+            let c = 1.0 - 2.0 * f64::from(py - by0) / f64::from((by1 - by0).max(1));
+            Some(level(c))
+        } else {
+            None
+        };
+        if lv != run_level {
+            if let Some(l) = run_level {
+                root.draw(&Rectangle::new(
+                    [(bx0, run_start), (bx1, py)],
+                    level_colour(l).filled(),
+                ))
+                .map_err(msg)?;
+            }
+            run_start = py;
+            run_level = lv;
+        }
+    }
+    root.draw(&Rectangle::new([(bx0, by0), (bx1, by1)], BLACK))
+        .map_err(msg)?;
+    let fmt = |v: &f64| tick_label(*v);
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .x_labels(0)
+        .y_labels(20)
+        .set_all_tick_mark_size(5)
+        .y_label_formatter(&fmt)
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
+        .y_desc("velocity (um/s), sqrt colour scale")
+        .draw()
+        .map_err(msg)?;
+    Ok(())
+}
+
+/// Draws the heatmap cells in backend pixels, merging runs of cells of the
+/// same colour along the frequency axis into one rectangle and skipping
+/// cells narrower than a pixel.
+fn draw_cells<DB: DrawingBackend, X, Y>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
+    map: &Map,
+) -> std::result::Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let ymid = map.y_edges[0];
+    let xmid = map.x_edges[0];
+    let px: Vec<i32> = map
+        .x_edges
+        .iter()
+        .map(|&x| chart.backend_coord(&(x, ymid)).0)
+        .collect();
+    let py: Vec<i32> = map
+        .y_edges
+        .iter()
+        .map(|&y| chart.backend_coord(&(xmid, y)).1)
+        .collect();
+    let nf = map.y_edges.len() - 1;
+    for (r, row) in map.levels.chunks(nf).enumerate() {
+        let (xa, xb) = (px[r], px[r + 1]);
+        if xa == xb {
+            continue;
+        }
+        let mut start = 0;
+        while start < nf {
+            let l = row[start];
+            let mut end = start + 1;
+            while end < nf && row[end] == l {
+                end += 1;
+            }
+            // Frequency grows upward: pixel y falls.
+            let (ya, yb) = (py[end], py[start]);
+            if ya != yb {
+                root.draw(&Rectangle::new(
+                    [(xa.min(xb), ya.min(yb)), (xa.max(xb), ya.max(yb))],
+                    level_colour(l).filled(),
+                ))
+                .map_err(msg)?;
+            }
+            start = end;
+        }
+    }
+    Ok(())
+}
+
+/// Draws the reversal frequencies: every root as a point, consecutive
+/// single-root rows joined by a black line, and a legend entry.
+fn draw_reversals<'a, DB: DrawingBackend + 'a, X, Y>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
+    map: &Map,
+) -> std::result::Result<(), String>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    for (ratio, roots) in &map.roots {
+        if roots.len() == 1 {
+            current.push((*ratio, roots[0]));
+        } else {
+            if current.len() > 1 {
+                lines.push(std::mem::take(&mut current));
+            }
+            current.clear();
+        }
+    }
+    if current.len() > 1 {
+        lines.push(current);
+    }
+    for line in &lines {
+        chart
+            .draw_series(LineSeries::new(line.iter().copied(), BLACK.stroke_width(2)))
+            .map_err(msg)?;
+    }
+    let points: Vec<(f64, f64)> = map
+        .roots
+        .iter()
+        .flat_map(|(ratio, roots)| roots.iter().map(move |&f| (*ratio, f)))
+        .collect();
+    if points.is_empty() {
+        return Ok(());
+    }
+    let with_line = !lines.is_empty();
+    chart
+        .draw_series(points.iter().map(|&p| Circle::new(p, 2, BLACK.filled())))
+        .map_err(msg)?
+        .label("reversal frequency")
+        .legend(move |(x, y)| {
+            let line = if with_line {
+                vec![(x, y), (x + 20, y)]
+            } else {
+                vec![]
+            };
+            EmptyElement::at((x, y))
+                + PathElement::new(
+                    line.into_iter()
+                        .map(|(a, b)| (a - x, b - y))
+                        .collect::<Vec<_>>(),
+                    BLACK.stroke_width(2),
+                )
+                + Circle::new((10, 0), 3, BLACK.filled())
+        });
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font((FONT, 15))
+        .draw()
+        .map_err(msg)?;
+    Ok(())
+}

@@ -384,7 +384,8 @@ mod tests {
 
     #[test]
     fn every_bad_field_is_named() {
-        let cases: Vec<(fn(&mut Robot), &str)> = vec![
+        type Case = (fn(&mut Robot), &'static str);
+        let cases: Vec<Case> = vec![
             (
                 |r| r.head.major_diameter_um = -1.0,
                 "head.major_diameter_um",

@@ -57,7 +57,7 @@ where
     }
     let (mut a, mut b) = (lower, upper);
     let (mut fa, mut fb) = (f(a)?, f(b)?);
-    let mut evaluations = 2;
+    let mut evaluations: usize = 2;
     if !(fa.is_finite() && fb.is_finite()) {
         return Err(fail(format!(
             "f is not finite at an end: f(a) = {fa}, f(b) = {fb}"
@@ -85,7 +85,7 @@ where
     let (mut c, mut fc) = (a, fa);
     let mut d = b - a;
     let mut e = d;
-    for _ in 0..params.max_iterations {
+    while evaluations < params.max_iterations + 2 {
         if fb.signum() == fc.signum() {
             c = a;
             fc = fa;

@@ -32,7 +32,10 @@ fn rel(a: f64, b: f64) -> f64 {
 /// Values from an independent solver (Chebyshev spectral collocation on each
 /// tail, cross-checked by scipy's solve_bvp, converged to about 1e-11),
 /// default robot: (ratio, f Hz, U um/s, |theta| rad, |Y_h| um, F_A, F_B, F_h N).
-const EB_REFERENCE: [(f64, f64, f64, f64, f64, f64, f64, f64); 4] = [
+/// (ratio, f Hz, U um/s, |theta| rad, |Y_h| um, F_A, F_B, F_h N).
+type Reference = (f64, f64, f64, f64, f64, f64, f64, f64);
+
+const EB_REFERENCE: [Reference; 4] = [
     (
         1.25,
         1.0,
@@ -74,7 +77,7 @@ const EB_REFERENCE: [(f64, f64, f64, f64, f64, f64, f64, f64); 4] = [
         3.6515072974551e-12,
     ),
 ];
-const TR_REFERENCE: [(f64, f64, f64, f64, f64, f64, f64, f64); 4] = [
+const TR_REFERENCE: [Reference; 4] = [
     (
         1.25,
         1.0,

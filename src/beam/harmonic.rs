@@ -284,7 +284,8 @@ fn quadratic_roots(a: C, b: C, c: C) -> [C; 2] {
 fn solve4(mut a: [[C; 4]; 4], mut b: [[C; 2]; 4]) -> Option<[[C; 2]; 4]> {
     for col in 0..4 {
         let p = (col..4).max_by(|&i, &j| a[i][col].l1_norm().total_cmp(&a[j][col].l1_norm()))?;
-        if !(a[p][col].l1_norm() > 0.0) {
+        let pivot = a[p][col].l1_norm();
+        if pivot.is_nan() || pivot == 0.0 {
             return None;
         }
         a.swap(col, p);
@@ -292,13 +293,13 @@ fn solve4(mut a: [[C; 4]; 4], mut b: [[C; 2]; 4]) -> Option<[[C; 2]; 4]> {
         let inv = a[col][col].inv();
         for r in col + 1..4 {
             let f = a[r][col] * inv;
-            for c in col..4 {
-                let v = a[col][c];
-                a[r][c] -= f * v;
+            let (pivot_row, a_r) = (a[col], &mut a[r]);
+            for (x, v) in a_r.iter_mut().zip(pivot_row).skip(col) {
+                *x -= f * v;
             }
-            for c in 0..2 {
-                let v = b[col][c];
-                b[r][c] -= f * v;
+            let (pivot_b, b_r) = (b[col], &mut b[r]);
+            for (x, v) in b_r.iter_mut().zip(pivot_b) {
+                *x -= f * v;
             }
         }
     }

@@ -326,7 +326,7 @@ fn table(rows: &[ReversalRow], s: &Setup) -> String {
         f[f.len() - 1],
         f.len()
     );
-    let _ = writeln!(t, "{:>10}  {}", "ratio", "reversal_hz");
+    let _ = writeln!(t, "{:>10}  reversal_hz", "ratio");
     for r in rows {
         let cell = if r.balanced {
             "none (identical tails: no net thrust at any frequency)".to_string()

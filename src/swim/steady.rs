@@ -226,7 +226,8 @@ impl SteadyModel {
         }
         let det = a11 * a22 - a12 * a21;
         let det_scale = (a11 * a22).l1_norm() + (a12 * a21).l1_norm();
-        if !(det.l1_norm() > 1e-14 * det_scale) {
+        let det_size = det.l1_norm();
+        if det_size.is_nan() || det_size <= 1e-14 * det_scale {
             return Err(Error::Numerical {
                 what: format!("body balance at {frequency} Hz (singular 2x2 system)"),
                 residual: det.l1_norm() / det_scale,
@@ -267,7 +268,7 @@ impl SteadyModel {
             }
         };
         let residual = rel(force_sum, force_scale).max(rel(torque_sum, torque_scale));
-        if !(residual <= self.params.max_residual) {
+        if residual.is_nan() || residual > self.params.max_residual {
             return Err(Error::Numerical {
                 what: format!("lateral force and torque balance at {frequency} Hz"),
                 residual,
