@@ -76,6 +76,11 @@ pub mod sweep;
 pub mod swim;
 pub mod swimmer;
 
+/// The README's code blocks, compiled and run as doc tests so they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
+
 pub use beam::BeamModel;
 pub use error::{Error, Result};
 pub use robot::Robot;

@@ -36,7 +36,8 @@ pub struct Grid {
 impl Grid {
     /// Parses a grid as given on the command line: a list `1.25,1.5,2` or an
     /// inclusive range `START:STOP:COUNT`. `flag` names the flag in errors;
-    /// every value must lie in `[min, max]`.
+    /// every value must lie in `[min, max]`, or in `(0, max]` if `min` is 0
+    /// (a frequency grid).
     pub fn parse(flag: &str, text: &str, min: f64, max: f64) -> Result<Grid> {
         let bad = |message: String| Error::InvalidInput {
             name: flag.to_string(),
@@ -65,13 +66,16 @@ impl Grid {
             let values = text.split(',').map(number).collect::<Result<Vec<f64>>>()?;
             Grid::list(flag, values)?
         };
+        // A lower bound of 0 is open: frequencies must be positive.
+        let range = if min == 0.0 {
+            format!("(0, {max:e}]")
+        } else {
+            format!("[{min}, {max}]")
+        };
         for &v in &grid.values {
-            if !(v >= min && v <= max) {
-                return Err(Error::invalid(
-                    flag,
-                    v,
-                    format!("every value in [{min}, {max}]"),
-                ));
+            let above = if min == 0.0 { v > 0.0 } else { v >= min };
+            if !(above && v <= max) {
+                return Err(Error::invalid(flag, v, format!("every value in {range}")));
             }
         }
         Ok(grid)

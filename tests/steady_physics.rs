@@ -398,6 +398,11 @@ fn angle_driven_filament_limits_and_maximum() {
         err(0.1),
         err(0.2)
     );
+    // Deep in the stiff limit the thrust is 1e-11 of its scale; the series
+    // path keeps it to 1e-9 (the modal basis alone was 5 % off at 0.002).
+    for sp in [0.002, 0.005, 0.01, 0.03] {
+        assert!(err(sp).abs() < 1e-9, "Sp {sp}: {}", err(sp));
+    }
     let order = (err(0.8) / err(0.4)).log2();
     assert!((order - 8.0).abs() < 0.1, "order {order}");
     // Large Sp: F^ = ((2 - sqrt 2)/4) / Sp^2 (1 + O(exponentially small)).

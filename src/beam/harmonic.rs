@@ -33,13 +33,17 @@
 //! (anchored at the lower end): every basis function has modulus <= 1 on
 //! `[x_0, x_1]`, so no exponential ever grows and the boundary-value problem
 //! stays well conditioned as `Sp -> inf`. As `Sp -> 0` the four modes
-//! approach one another and the basis loses about `3 log10(1/Sp)` digits; at
-//! `Sp = 0.1` that leaves nine.
+//! approach one another and the basis loses about `3 log10(1/Sp)` digits, so
+//! where every `|lambda_k| l < 1` the same problem is solved instead with the
+//! Taylor-series fundamental solution of `super::series`, which is well
+//! conditioned there (the thrust of the angle-driven filament is then right
+//! to 1e-9 down to `Sp = 0.002`, where the modal basis was 5 % off).
 //!
 //! Integrals over the tail of products of modes (the mean thrust, the lateral
 //! force and moment) are evaluated in closed form, see [`exp_integral`].
 
 use super::BeamModel;
+use super::series::SeriesTail;
 use crate::error::{Error, Result};
 use crate::swimmer::Tail;
 use num_complex::Complex64 as C;
@@ -161,6 +165,11 @@ impl HarmonicBeam {
         self.omega
     }
 
+    /// `beta = i w zeta_n - w^2 rho_t A` (N/m^2): `Q' = beta Y`.
+    pub fn beta(&self) -> C {
+        self.beta
+    }
+
     /// Where mode `k` is anchored on `[x0, x1]`: the end at which its modulus
     /// is 1.
     fn anchor(&self, k: usize, x0: f64, x1: f64) -> f64 {
@@ -171,13 +180,65 @@ impl HarmonicBeam {
     /// (`M = Q = 0`) and clamped at `joint`: the two solutions with unit joint
     /// deflection and unit joint rotation, and the joint moment and shear
     /// they produce (the tail's dynamic stiffness).
+    ///
+    /// Uses the bounded exponential basis, except for short or stiff tails
+    /// (every `|lambda_k| l < 1`, and the dimensionless coefficients of
+    /// [`super::series`] at most 1), where that basis is ill conditioned and
+    /// the Taylor-series fundamental solution is used instead.
     pub fn clamped_free(&self, x0: f64, x1: f64, joint: End) -> Result<JointResponse> {
+        let method = if self.series_suits(x1 - x0) {
+            Method::Series
+        } else {
+            Method::Modal
+        };
+        self.clamped_free_with(x0, x1, joint, method)
+    }
+
+    /// True where the series path is accurate and the modal one is not.
+    fn series_suits(&self, len: f64) -> bool {
+        let (eps, r, b) = super::series::coefficients(self, len);
+        self.lambda.iter().all(|l| l.norm_sqr() * len * len < 1.0)
+            && eps <= 1.0
+            && r <= 1.0
+            && b.norm_sqr() <= 1.0
+    }
+
+    /// [`Self::clamped_free`] with the method forced.
+    pub(crate) fn clamped_free_with(
+        &self,
+        x0: f64,
+        x1: f64,
+        joint: End,
+        method: Method,
+    ) -> Result<JointResponse> {
         if !(x0.is_finite() && x1.is_finite() && x1 > x0) {
             return Err(Error::invalid(
                 "tail interval length",
                 x1 - x0,
                 "a finite value > 0",
             ));
+        }
+        if method == Method::Series {
+            let tail = SeriesTail::new(self, x0, x1, joint);
+            let super::series::SeriesResponse {
+                moment,
+                shear,
+                unit_y,
+                unit_psi,
+            } = tail.joint_response()?;
+            return Ok(JointResponse {
+                beam: *self,
+                x0,
+                x1,
+                joint,
+                repr: Repr::Series {
+                    tail,
+                    unit_y,
+                    unit_psi,
+                },
+                moment,
+                shear,
+            });
         }
         // Basis values at both ends: 1 at a mode's anchor, e^(-|..|) at the
         // other end.
@@ -238,11 +299,13 @@ impl HarmonicBeam {
             x0,
             x1,
             joint,
-            ends,
             moment: [joint_value(&unit_y, 2), joint_value(&unit_psi, 2)],
             shear: [joint_value(&unit_y, 3), joint_value(&unit_psi, 3)],
-            unit_y,
-            unit_psi,
+            repr: Repr::Modal {
+                ends,
+                unit_y,
+                unit_psi,
+            },
         })
     }
 }
@@ -320,6 +383,45 @@ fn solve4(mut a: [[C; 4]; 4], mut b: [[C; 2]; 4]) -> Option<[[C; 2]; 4]> {
     }
 }
 
+/// How a tail's boundary-value problem is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Method {
+    /// Bounded exponential modes (any sperm number, best above about 1).
+    Modal,
+    /// Taylor-series fundamental solution (sperm numbers below about 1).
+    Series,
+}
+
+/// The two unit solutions behind a joint response.
+#[derive(Debug, Clone, Copy)]
+enum Repr {
+    /// Mode coefficients, and the modes' values `E_k(x0)`, `E_k(x1)`.
+    Modal {
+        ends: [[C; 2]; 4],
+        unit_y: [C; 4],
+        unit_psi: [C; 4],
+    },
+    /// Dimensionless joint states, propagated by series.
+    Series {
+        tail: SeriesTail,
+        unit_y: [C; 4],
+        unit_psi: [C; 4],
+    },
+}
+
+/// One solution, in the representation it was solved in.
+#[derive(Debug, Clone, Copy)]
+enum Shape {
+    Modal {
+        ends: [[C; 2]; 4],
+        coef: [C; 4],
+    },
+    Series {
+        tail: SeriesTail,
+        joint_state: [C; 4],
+    },
+}
+
 /// A tail's dynamic stiffness at its joint and the two solutions behind it.
 #[derive(Debug, Clone, Copy)]
 pub struct JointResponse {
@@ -327,10 +429,7 @@ pub struct JointResponse {
     x0: f64,
     x1: f64,
     joint: End,
-    /// Basis values `E_k(x0)`, `E_k(x1)`.
-    ends: [[C; 2]; 4],
-    unit_y: [C; 4],
-    unit_psi: [C; 4],
+    repr: Repr,
     /// Joint bending moment `M_j` for unit joint deflection and for unit
     /// joint rotation: `M_j = moment[0] Y_j + moment[1] psi_j`.
     pub moment: [C; 2],
@@ -342,13 +441,31 @@ impl JointResponse {
     /// The tail's solution for joint deflection `y_joint` (m) and joint
     /// rotation `psi_joint` (rad).
     pub fn solution(&self, y_joint: C, psi_joint: C) -> BeamSolution {
+        let mix =
+            |a: &[C; 4], b: &[C; 4]| std::array::from_fn(|k| a[k] * y_joint + b[k] * psi_joint);
         BeamSolution {
             beam: self.beam,
             x0: self.x0,
             x1: self.x1,
             joint: self.joint,
-            ends: self.ends,
-            coef: std::array::from_fn(|k| self.unit_y[k] * y_joint + self.unit_psi[k] * psi_joint),
+            shape: match &self.repr {
+                Repr::Modal {
+                    ends,
+                    unit_y,
+                    unit_psi,
+                } => Shape::Modal {
+                    ends: *ends,
+                    coef: mix(unit_y, unit_psi),
+                },
+                Repr::Series {
+                    tail,
+                    unit_y,
+                    unit_psi,
+                } => Shape::Series {
+                    tail: *tail,
+                    joint_state: mix(unit_y, unit_psi),
+                },
+            },
         }
     }
 }
@@ -360,8 +477,7 @@ pub struct BeamSolution {
     x0: f64,
     x1: f64,
     joint: End,
-    ends: [[C; 2]; 4],
-    coef: [C; 4],
+    shape: Shape,
 }
 
 impl BeamSolution {
@@ -378,9 +494,13 @@ impl BeamSolution {
     /// Complex amplitudes of the state `[Y, psi, M, Q]` at `x` (m, rad, N m,
     /// N). Valid on `[x0, x1]`; outside it the basis may overflow.
     pub fn state(&self, x: f64) -> [C; 4] {
+        let coef = match &self.shape {
+            Shape::Modal { coef, .. } => coef,
+            Shape::Series { tail, joint_state } => return tail.state(joint_state, x),
+        };
         let mut s = [C::default(); 4];
-        for k in 0..4 {
-            let e = self.coef[k] * (self.beam.lambda[k] * (x - self.anchor(k))).exp();
+        for (k, c) in coef.iter().enumerate() {
+            let e = c * (self.beam.lambda[k] * (x - self.anchor(k))).exp();
             for (comp, sc) in s.iter_mut().enumerate() {
                 *sc += e * self.beam.vector[k][comp];
             }
@@ -391,11 +511,13 @@ impl BeamSolution {
     /// Complex amplitude of the centreline slope `dY/dx` at `x` (differs
     /// from `psi` by the shear strain `Q / (kappa G A)`).
     pub fn slope(&self, x: f64) -> C {
+        let coef = match &self.shape {
+            Shape::Modal { coef, .. } => coef,
+            Shape::Series { tail, joint_state } => return tail.slope(joint_state, x),
+        };
         (0..4)
             .map(|k| {
-                self.coef[k]
-                    * self.beam.lambda[k]
-                    * (self.beam.lambda[k] * (x - self.anchor(k))).exp()
+                coef[k] * self.beam.lambda[k] * (self.beam.lambda[k] * (x - self.anchor(k))).exp()
             })
             .sum()
     }
@@ -416,8 +538,12 @@ impl BeamSolution {
     /// [`exp_integral`]; `int E_l conj(E_k)` is the conjugate, so ten
     /// integrals serve all sixteen terms.
     pub fn thrust_integral(&self) -> f64 {
+        let (e, c) = match &self.shape {
+            Shape::Modal { ends, coef } => (ends, coef),
+            Shape::Series { tail, joint_state } => return tail.thrust_integral(joint_state),
+        };
         let len = self.x1 - self.x0;
-        let (lam, e, c) = (&self.beam.lambda, &self.ends, &self.coef);
+        let lam = &self.beam.lambda;
         let mut total = C::default();
         for k in 0..4 {
             for l in k..4 {
@@ -446,16 +572,20 @@ impl BeamSolution {
     /// They equal the boundary terms `-[Q]` and `-[x Q + M]`, which the
     /// steady solve uses; the pair is its balance check.
     pub fn load_integrals(&self) -> (C, C) {
+        let (ends, coef) = match &self.shape {
+            Shape::Modal { ends, coef } => (ends, coef),
+            Shape::Series { tail, joint_state } => return tail.load_integrals(joint_state),
+        };
         let len = self.x1 - self.x0;
         let (mut int_y, mut int_xy, mut int_psi) = (C::default(), C::default(), C::default());
         for k in 0..4 {
-            let [e0, e1] = self.ends[k];
+            let [e0, e1] = ends[k];
             let l = self.beam.lambda[k];
             let i0 = exp_integral(l, e0, e1, len);
             let i1 = exp_moment(l, e0, e1, len, i0) + i0 * self.x0;
-            int_y += self.coef[k] * i0;
-            int_xy += self.coef[k] * i1;
-            int_psi += self.coef[k] * self.beam.vector[k][1] * i0;
+            int_y += coef[k] * i0;
+            int_xy += coef[k] * i1;
+            int_psi += coef[k] * self.beam.vector[k][1] * i0;
         }
         let w2 = self.beam.omega * self.beam.omega;
         let force = -self.beam.beta * int_y;
@@ -617,6 +747,77 @@ mod tests {
             }
         }
         assert!(solve4([[C::default(); 4]; 4], b).is_none());
+    }
+
+    #[test]
+    fn modal_and_series_paths_agree_where_both_work() {
+        // A thick, soft, heavy tail so that the TR terms are visible; the
+        // frequency sets |lambda| l from about 0.4 to 2.
+        let tail = Tail::isotropic(300e-6, 6e-6, 2e6, 0.3, 3000.0);
+        for model in [BeamModel::TimoshenkoRayleigh, BeamModel::EulerBernoulli] {
+            let sec = Section::new(&tail, model);
+            for f in [0.002, 0.05, 0.5] {
+                let beam = HarmonicBeam::new(sec, 3.0, 2.0 * std::f64::consts::PI * f).unwrap();
+                let lmax = beam.lambda.iter().map(|l| l.norm()).fold(0.0, f64::max) * tail.length;
+                for joint in [End::Lower, End::Upper] {
+                    let (x0, x1) = (-0.1e-3, -0.1e-3 + tail.length);
+                    let m = beam
+                        .clamped_free_with(x0, x1, joint, Method::Modal)
+                        .unwrap();
+                    let s = beam
+                        .clamped_free_with(x0, x1, joint, Method::Series)
+                        .unwrap();
+                    let ctx = format!("{model} |lambda| l = {lmax:.2} {joint:?}");
+                    for i in 0..2 {
+                        assert!(
+                            (m.moment[i] - s.moment[i]).norm() < 1e-9 * m.moment[i].norm(),
+                            "{ctx}: M"
+                        );
+                        assert!(
+                            (m.shear[i] - s.shear[i]).norm() < 1e-9 * m.shear[i].norm(),
+                            "{ctx}: Q"
+                        );
+                    }
+                    let (ym, ys) = (
+                        m.solution(C::new(2e-6, 1e-6), C::new(0.1, 0.03)),
+                        s.solution(C::new(2e-6, 1e-6), C::new(0.1, 0.03)),
+                    );
+                    let (tm, ts) = (ym.thrust_integral(), ys.thrust_integral());
+                    assert!(
+                        (tm - ts).abs() < 1e-8 * tm.abs(),
+                        "{ctx}: thrust {tm} vs {ts}"
+                    );
+                    let (fm, qm) = ym.load_integrals();
+                    let (fs, qs) = ys.load_integrals();
+                    assert!(
+                        (fm - fs).norm() < 1e-9 * fm.norm() && (qm - qs).norm() < 1e-9 * qm.norm(),
+                        "{ctx}: loads"
+                    );
+                    let xm = 0.5 * (x0 + x1);
+                    let (am, as_) = (ym.state(xm), ys.state(xm));
+                    for c in 0..4 {
+                        assert!(
+                            (am[c] - as_[c]).norm() < 1e-9 * am[c].norm().max(1e-30),
+                            "{ctx}: state {c}"
+                        );
+                    }
+                    assert!((ym.slope(xm) - ys.slope(xm)).norm() < 1e-9 * ym.slope(xm).norm());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_series_path_is_chosen_for_small_sperm_numbers_only() {
+        let tail = Tail::isotropic(300e-6, 2e-6, 1e9, 0.3, 1000.0);
+        let sec = Section::new(&tail, BeamModel::EulerBernoulli);
+        let series = |f: f64| {
+            HarmonicBeam::new(sec, 3.0, 2.0 * std::f64::consts::PI * f)
+                .unwrap()
+                .series_suits(tail.length)
+        };
+        assert!(series(1e-4));
+        assert!(!series(100.0));
     }
 
     fn tr_section() -> Section {

@@ -2,9 +2,12 @@
 //!
 //! - [`harmonic`]: the frequency-domain (first-harmonic) Timoshenko-Rayleigh
 //!   beam of the steady-periodic model, solved exactly with a bounded
-//!   exponential basis (MODEL.md section 4; paper Eqs. 1, 6, 7).
+//!   exponential basis (MODEL.md section 4; paper Eqs. 1, 6, 7), and, for
+//!   short or stiff tails (sperm numbers below about 1), with a
+//!   Taylor-series fundamental solution (`series`).
 
 pub mod harmonic;
+mod series;
 
 pub use harmonic::{BeamSolution, End, HarmonicBeam, JointResponse, Section};
 

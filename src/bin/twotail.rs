@@ -117,7 +117,12 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("twotail: error: {e:#}");
+            // The crate's errors say everything in their own message (an I/O
+            // error includes its cause); others print their chain of causes.
+            match e.downcast_ref::<twotail::Error>() {
+                Some(ours) => eprintln!("twotail: error: {ours}"),
+                None => eprintln!("twotail: error: {e:#}"),
+            }
             let input = e
                 .downcast_ref::<twotail::Error>()
                 .is_none_or(twotail::Error::is_input_error);
@@ -152,10 +157,16 @@ fn setup(g: &GridArgs) -> anyhow::Result<Setup> {
         None => Robot::default(),
     };
     let ratios = Grid::parse("--ratio", &g.ratio, 1.0, 100.0)?;
-    let freqs = Grid::parse("--freq", &g.freq, f64::MIN_POSITIVE, MAX_FREQUENCY_HZ)?;
+    let freqs = Grid::parse("--freq", &g.freq, 0.0, MAX_FREQUENCY_HZ)?;
     // Every ratio must give a valid robot (the long tail must stay slender).
     for &r in ratios.values() {
-        robot.with_ratio(r).validate()?;
+        robot
+            .with_ratio(r)
+            .validate()
+            .map_err(|e| twotail::Error::InvalidInput {
+                name: "--ratio".into(),
+                message: format!("at ratio {r}: {e}"),
+            })?;
     }
     let threads = match g.threads {
         Some(n) if (1..=MAX_THREADS).contains(&n) => n,
@@ -216,6 +227,23 @@ fn check_output(flag: &str, path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// True if two output paths name the same file (their directories exist).
+fn same_file(a: &Path, b: &Path) -> bool {
+    let resolve = |p: &Path| {
+        let dir = match p.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        dir.canonicalize()
+            .ok()
+            .map(|d| d.join(p.file_name().unwrap_or_default()))
+    };
+    match (resolve(a), resolve(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    }
+}
+
 fn progress_bar(total: u64) -> ProgressBar {
     // Hidden automatically when stderr is not a terminal.
     let bar = ProgressBar::new(total);
@@ -246,7 +274,7 @@ fn run_sweep(args: SweepArgs) -> anyhow::Result<()> {
             }
             .into());
         }
-        if p == &args.out {
+        if same_file(p, &args.out) {
             return Err(twotail::Error::InvalidInput {
                 name: "--plot".into(),
                 message: "the picture and the CSV cannot be the same file".into(),

@@ -1,0 +1,619 @@
+//! End-to-end tests of the `twotail` command-line tool.
+//!
+//! Every command runs in its own temporary directory, so nothing lands in
+//! the repository and every test can check exactly which files a command
+//! left behind.
+
+use assert_cmd::Command;
+use assert_cmd::cargo::cargo_bin_cmd;
+use predicates::prelude::*;
+use std::collections::BTreeSet;
+use std::fs;
+use std::path::{Path, PathBuf};
+use twotail::Robot;
+
+/// A small grid: 2 ratios x 20 frequencies.
+const SMALL: [&str; 4] = ["--ratio", "1.2,1.6", "--freq", "1:20:20"];
+
+/// Columns every sweep CSV starts with.
+const SWEEP_HEADER_PREFIX: &str =
+    "ratio,frequency_hz,velocity_um_s,head_angle_amplitude_rad,thrust_short_n,thrust_long_n";
+
+/// The five ratios of the reversal tests.
+const RATIOS: &str = "1,1.25,1.5,1.75,2";
+
+/// `twotail`, run in `dir`.
+fn twotail(dir: &Path) -> Command {
+    let mut cmd = cargo_bin_cmd!("twotail");
+    cmd.current_dir(dir);
+    cmd
+}
+
+fn tempdir() -> tempfile::TempDir {
+    tempfile::tempdir().expect("a temporary directory")
+}
+
+/// Names of the entries of `dir`, hidden ones included.
+fn listing(dir: &Path) -> BTreeSet<String> {
+    fs::read_dir(dir)
+        .expect("a readable directory")
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect()
+}
+
+fn names(list: &[&str]) -> BTreeSet<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+fn stdout_of(cmd: &mut Command) -> String {
+    let out = cmd.assert().success().get_output().stdout.clone();
+    String::from_utf8(out).expect("UTF-8 output")
+}
+
+fn robots_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/robots")
+}
+
+// ---------------------------------------------------------------- params
+
+#[test]
+fn params_prints_the_default_robot_and_it_feeds_back() {
+    let dir = tempdir();
+    let json = stdout_of(twotail(dir.path()).arg("params"));
+    let value: serde_json::Value = serde_json::from_str(&json).expect("params prints JSON");
+    for key in ["head", "tails", "fluid", "drive"] {
+        assert!(value.get(key).is_some(), "no `{key}` in\n{json}");
+    }
+    assert_eq!(Robot::from_json(&json).unwrap(), Robot::default());
+    assert!(listing(dir.path()).is_empty(), "params wrote a file");
+
+    // The printed robot is a valid robot file, and it is the default robot.
+    fs::write(dir.path().join("p.json"), &json).unwrap();
+    let args = ["reversal", "--ratio", "1.5", "--freq", "1:20:20"];
+    let with = stdout_of(twotail(dir.path()).args(args).args(["--config", "p.json"]));
+    let without = stdout_of(twotail(dir.path()).args(args));
+    assert_eq!(with, without);
+    assert!(with.contains("4.375"), "{with}");
+    assert_eq!(listing(dir.path()), names(&["p.json"]));
+}
+
+// ----------------------------------------------------------------- sweep
+
+#[test]
+fn sweep_with_defaults_writes_the_figure_2a_map() {
+    let dir = tempdir();
+    twotail(dir.path())
+        .arg("sweep")
+        .assert()
+        .success()
+        .stdout(predicate::str::contains(
+            "19291 points (101 ratios x 191 frequencies)",
+        ))
+        .stdout(predicate::str::contains(
+            "wrote figure2a.csv and figure2a.svg",
+        ));
+    assert_eq!(
+        listing(dir.path()),
+        names(&["figure2a.csv", "figure2a.svg"]),
+        "only the two outputs, no temporaries"
+    );
+    let csv = fs::read_to_string(dir.path().join("figure2a.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().expect("a header");
+    assert!(header.starts_with(SWEEP_HEADER_PREFIX), "{header}");
+    let columns = header.split(',').count();
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 101 * 191);
+    for row in &rows {
+        assert_eq!(row.split(',').count(), columns, "ragged row {row}");
+    }
+    assert!(rows[0].starts_with("1.0,1.0,"), "{}", rows[0]);
+    assert!(rows[190].starts_with("1.0,20.0,"), "{}", rows[190]);
+    assert!(rows[191].starts_with("1.01,1.0,"), "{}", rows[191]);
+    assert!(rows[rows.len() - 1].starts_with("2.0,20.0,"));
+    assert!(csv.ends_with('\n'));
+    let svg = fs::read_to_string(dir.path().join("figure2a.svg")).unwrap();
+    assert!(svg.trim_start().starts_with("<svg"), "not an SVG");
+    assert!(svg.trim_end().ends_with("</svg>"), "truncated SVG");
+}
+
+#[test]
+fn sweep_out_and_png_plot() {
+    let dir = tempdir();
+    twotail(dir.path())
+        .arg("sweep")
+        .args(SMALL)
+        .args(["--out", "x.csv", "--plot", "y.png"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("wrote x.csv and y.png"));
+    assert_eq!(listing(dir.path()), names(&["x.csv", "y.png"]));
+    let png = fs::read(dir.path().join("y.png")).unwrap();
+    assert!(
+        png.starts_with(b"\x89PNG\r\n\x1a\n"),
+        "no PNG signature: {:?}",
+        &png[..png.len().min(8)]
+    );
+    let csv = fs::read_to_string(dir.path().join("x.csv")).unwrap();
+    assert!(csv.starts_with(SWEEP_HEADER_PREFIX));
+    assert_eq!(csv.lines().count(), 1 + 2 * 20);
+}
+
+#[test]
+fn sweep_no_plot_writes_only_the_csv() {
+    let dir = tempdir();
+    twotail(dir.path())
+        .arg("sweep")
+        .args(SMALL)
+        .arg("--no-plot")
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("wrote figure2a.csv\n"));
+    assert_eq!(listing(dir.path()), names(&["figure2a.csv"]));
+}
+
+#[test]
+fn sweep_default_plot_sits_beside_the_csv() {
+    let dir = tempdir();
+    fs::create_dir(dir.path().join("run")).unwrap();
+    twotail(dir.path())
+        .arg("sweep")
+        .args(SMALL)
+        .args(["--out", "run/a.csv"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("wrote run/a.csv and run/a.svg"));
+    assert_eq!(listing(dir.path()), names(&["run"]));
+    assert_eq!(listing(&dir.path().join("run")), names(&["a.csv", "a.svg"]));
+    let svg = fs::read_to_string(dir.path().join("run/a.svg")).unwrap();
+    assert!(svg.trim_start().starts_with("<svg"));
+}
+
+#[test]
+fn sweep_bytes_do_not_depend_on_the_thread_count() {
+    let dir = tempdir();
+    // 1056 points: enough for the work to be split between threads.
+    let grid = ["--ratio", "1:2:11", "--freq", "1:20:96"];
+    for n in ["1", "2"] {
+        twotail(dir.path())
+            .arg("sweep")
+            .args(grid)
+            .args(["--threads", n, "--out", &format!("t{n}.csv")])
+            .assert()
+            .success()
+            .stdout(predicate::str::contains(format!("on {n} threads")));
+    }
+    assert_eq!(
+        listing(dir.path()),
+        names(&["t1.csv", "t1.svg", "t2.csv", "t2.svg"])
+    );
+    let read = |name: &str| fs::read(dir.path().join(name)).unwrap();
+    let csv = read("t1.csv");
+    assert_eq!(csv.iter().filter(|&&b| b == b'\n').count(), 1 + 11 * 96);
+    assert!(csv == read("t2.csv"), "CSVs differ between 1 and 2 threads");
+    assert!(
+        read("t1.svg") == read("t2.svg"),
+        "SVGs differ between 1 and 2 threads"
+    );
+}
+
+// -------------------------------------------------------------- reversal
+
+/// The table rows of `reversal`'s output: first token (the ratio) -> rest.
+fn table_rows(table: &str) -> Vec<(String, String)> {
+    table
+        .lines()
+        .skip(2)
+        .map(|l| {
+            let l = l.trim_start();
+            let (ratio, rest) = l.split_once(' ').unwrap_or((l, ""));
+            (ratio.to_string(), rest.trim().to_string())
+        })
+        .collect()
+}
+
+fn check_reversal_table(table: &str, beam: &str, roots: [&str; 4]) {
+    assert!(table.contains(&format!("{beam} beams")), "{table}");
+    assert!(table.contains("reversal_hz"), "{table}");
+    let rows = table_rows(table);
+    let ratios: Vec<&str> = rows.iter().map(|(r, _)| r.as_str()).collect();
+    assert_eq!(ratios, ["1", "1.25", "1.5", "1.75", "2"], "{table}");
+    assert!(rows[0].1.contains("identical tails"), "{table}");
+    for (row, root) in rows[1..].iter().zip(roots) {
+        assert_eq!(row.1, root, "ratio {}: {table}", row.0);
+    }
+}
+
+#[test]
+fn reversal_table_timoshenko_rayleigh_by_default() {
+    let dir = tempdir();
+    let table = stdout_of(twotail(dir.path()).args(["reversal", "--ratio", RATIOS]));
+    check_reversal_table(
+        &table,
+        "timoshenko-rayleigh",
+        ["5.857664", "4.375107", "3.514004", "3.020874"],
+    );
+    assert!(listing(dir.path()).is_empty(), "the table run wrote a file");
+}
+
+#[test]
+fn reversal_table_euler_bernoulli() {
+    let dir = tempdir();
+    let table = stdout_of(twotail(dir.path()).args([
+        "reversal",
+        "--ratio",
+        RATIOS,
+        "--beam",
+        "euler-bernoulli",
+    ]));
+    check_reversal_table(
+        &table,
+        "euler-bernoulli",
+        ["5.857849", "4.375162", "3.513979", "3.020782"],
+    );
+}
+
+#[test]
+fn reversal_csv_has_an_empty_cell_for_identical_tails() {
+    let dir = tempdir();
+    twotail(dir.path())
+        .args(["reversal", "--ratio", RATIOS, "--out", "r.csv"])
+        .assert()
+        .success()
+        .stdout("wrote r.csv\n");
+    assert_eq!(listing(dir.path()), names(&["r.csv"]));
+    let csv = fs::read_to_string(dir.path().join("r.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "ratio,reversal_hz");
+    assert_eq!(lines[1], "1.0,");
+    assert_eq!(lines.len(), 6, "{csv}");
+    let expected = [
+        (1.25, 5.857664),
+        (1.5, 4.375107),
+        (1.75, 3.514004),
+        (2.0, 3.020874),
+    ];
+    for (line, (ratio, root)) in lines[2..].iter().zip(expected) {
+        let (r, f) = line.split_once(',').expect("two cells");
+        assert_eq!(r.parse::<f64>().unwrap(), ratio, "{line}");
+        let f: f64 = f.parse().expect("a number");
+        assert!((f - root).abs() < 1e-6, "{line}: expected ~{root}");
+    }
+}
+
+#[test]
+fn shipped_robots_run() {
+    let mut files: Vec<PathBuf> = fs::read_dir(robots_dir())
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "no robot files in {:?}", robots_dir());
+    let dir = tempdir();
+    for file in &files {
+        let text = fs::read_to_string(file).unwrap();
+        let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let ratio = value["tails"]["ratio"]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{}: no tails.ratio", file.display()));
+        let ratio = format!("{ratio}");
+        let table = stdout_of(
+            twotail(dir.path())
+                .args(["reversal", "--config"])
+                .arg(file)
+                .args(["--ratio", &ratio]),
+        );
+        let rows = table_rows(&table);
+        assert_eq!(rows.len(), 1, "{}:\n{table}", file.display());
+        assert_eq!(rows[0].0, ratio, "{}:\n{table}", file.display());
+    }
+    assert!(listing(dir.path()).is_empty());
+}
+
+#[test]
+fn sweep_help_lists_every_flag() {
+    let dir = tempdir();
+    let help = stdout_of(twotail(dir.path()).args(["sweep", "--help"]));
+    for flag in [
+        "--config",
+        "--ratio",
+        "--freq",
+        "--beam",
+        "--threads",
+        "--out",
+        "--plot",
+        "--no-plot",
+    ] {
+        assert!(help.contains(flag), "`{flag}` missing from\n{help}");
+    }
+    assert!(help.contains("timoshenko-rayleigh") && help.contains("euler-bernoulli"));
+    assert!(listing(dir.path()).is_empty());
+}
+
+// ------------------------------------------------------------- bad input
+
+/// Runs `twotail ARGS` in a fresh directory holding `files` (name, text):
+/// exit code 2, every needle in stderr, nothing on stdout, and no file
+/// besides `files` left behind. Returns stderr.
+fn rejected(args: &[&str], files: &[(&str, &str)], needles: &[&str]) -> String {
+    let dir = tempdir();
+    for (name, text) in files {
+        fs::write(dir.path().join(name), text).unwrap();
+    }
+    let out = twotail(dir.path())
+        .args(args)
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    for needle in needles {
+        assert!(
+            stderr.contains(needle),
+            "`twotail {}`: stderr lacks `{needle}`:\n{stderr}",
+            args.join(" ")
+        );
+    }
+    assert!(
+        out.stdout.is_empty(),
+        "`twotail {}` printed {:?}",
+        args.join(" "),
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let kept: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
+    assert_eq!(
+        listing(dir.path()),
+        names(&kept),
+        "`twotail {}` left files behind",
+        args.join(" ")
+    );
+    stderr
+}
+
+/// [`rejected`] for `sweep` (with its default outputs) and for
+/// `reversal --out r.csv`, on the grid flags `grid`.
+fn rejected_by_both(grid: &[&str], files: &[(&str, &str)], needles: &[&str]) {
+    let sweep: Vec<&str> = ["sweep"].iter().chain(grid).copied().collect();
+    rejected(&sweep, files, needles);
+    let reversal: Vec<&str> = ["reversal", "--out", "r.csv"]
+        .iter()
+        .chain(grid)
+        .copied()
+        .collect();
+    rejected(&reversal, files, needles);
+}
+
+#[test]
+fn bad_ratio_range_below_one() {
+    rejected_by_both(
+        &["--ratio", "0.5:2:10", "--freq", "1:20:20"],
+        &[],
+        &["--ratio", "0.5", "[1, 100]"],
+    );
+}
+
+#[test]
+fn bad_ratio_range_with_two_fields() {
+    rejected_by_both(
+        &["--ratio", "1:2", "--freq", "1:20:20"],
+        &[],
+        &["--ratio", "'1:2'", "START:STOP:COUNT"],
+    );
+}
+
+#[test]
+fn bad_freq_from_zero() {
+    rejected_by_both(
+        &["--ratio", "1.2,1.6", "--freq", "0:20:10"],
+        &[],
+        &["--freq", "= 0 ", "(0, 1e6]"],
+    );
+}
+
+// Regression: the lower end of the `--freq` range was shown as
+// f64::MIN_POSITIVE written out in full (300+ digits).
+#[test]
+fn bad_freq_message_shows_a_readable_range() {
+    for freq in ["0:20:10", "1e7"] {
+        let stderr = rejected(
+            &["sweep", "--ratio", "1.5", "--freq", freq],
+            &[],
+            &["--freq", "(0, "],
+        );
+        assert!(
+            !stderr.contains("0000000000"),
+            "unreadable range:\n{stderr}"
+        );
+        assert!(stderr.len() < 200, "overlong message:\n{stderr}");
+    }
+}
+
+#[test]
+fn bad_freq_list_decreasing() {
+    rejected_by_both(
+        &["--ratio", "1.2,1.6", "--freq", "5,3"],
+        &[],
+        &["--freq", "= 3 ", "strictly increasing"],
+    );
+}
+
+#[test]
+fn bad_freq_above_the_cap() {
+    rejected_by_both(
+        &["--ratio", "1.5", "--freq", "1e7"],
+        &[],
+        &["--freq", "10000000", "(0, 1e6]"],
+    );
+    // The cap itself is accepted.
+    let dir = tempdir();
+    twotail(dir.path())
+        .args(["sweep", "--ratio", "1.5", "--freq", "1e6", "--no-plot"])
+        .assert()
+        .success();
+    assert_eq!(listing(dir.path()), names(&["figure2a.csv"]));
+}
+
+#[test]
+fn bad_threads() {
+    for n in ["0", "1025"] {
+        let mut grid = SMALL.to_vec();
+        grid.extend(["--threads", n]);
+        rejected_by_both(&grid, &[], &["--threads", "[1, 1024]"]);
+    }
+}
+
+#[test]
+fn bad_beam_is_a_clap_error() {
+    let mut grid = SMALL.to_vec();
+    grid.extend(["--beam", "foo"]);
+    rejected_by_both(
+        &grid,
+        &[],
+        &["--beam", "'foo'", "timoshenko-rayleigh", "euler-bernoulli"],
+    );
+}
+
+#[test]
+fn bad_plot_extension() {
+    let mut args = vec!["sweep"];
+    args.extend(SMALL);
+    args.extend(["--plot", "out.txt"]);
+    rejected(&args, &[], &["--plot", "out.txt", ".svg or .png"]);
+}
+
+#[test]
+fn plot_and_no_plot_conflict() {
+    let mut args = vec!["sweep"];
+    args.extend(SMALL);
+    args.extend(["--plot", "y.svg", "--no-plot"]);
+    rejected(&args, &[], &["--no-plot", "--plot"]);
+}
+
+#[test]
+fn bad_out_directory_missing() {
+    let mut args = vec!["sweep"];
+    args.extend(SMALL);
+    args.extend(["--out", "nodir/x.csv"]);
+    rejected(&args, &[], &["--out", "nodir", "does not exist"]);
+    let mut args = vec!["reversal"];
+    args.extend(SMALL);
+    args.extend(["--out", "nodir/x.csv"]);
+    rejected(&args, &[], &["--out", "nodir", "does not exist"]);
+}
+
+#[test]
+fn bad_plot_directory_missing() {
+    let mut args = vec!["sweep"];
+    args.extend(SMALL);
+    args.extend(["--plot", "nodir/y.svg"]);
+    rejected(&args, &[], &["--plot", "nodir", "does not exist"]);
+}
+
+#[test]
+fn plot_and_csv_cannot_be_the_same_file() {
+    let mut args = vec!["sweep"];
+    args.extend(SMALL);
+    // The default picture of `x.svg` is `x.svg` itself.
+    args.extend(["--out", "x.svg"]);
+    rejected(&args, &[], &["--plot", "same file"]);
+}
+
+// Regression: the same-file check compared the paths as spelt, so `--out
+// a.png --plot ./a.png` overwrote the CSV with the picture.
+#[test]
+fn plot_and_csv_cannot_be_the_same_file_spelt_differently() {
+    let mut args = vec!["sweep"];
+    args.extend(SMALL);
+    args.extend(["--out", "a.png", "--plot", "./a.png"]);
+    rejected(&args, &[], &["--plot", "same file"]);
+}
+
+#[test]
+fn config_with_unknown_key() {
+    let stderr = rejected(
+        &["sweep", "--config", "c.json", "--ratio", "1.2,1.6"],
+        &[("c.json", r#"{"tails": {"radiuss_um": 2.0}}"#)],
+        &["c.json", "unknown field", "radiuss_um", "radius_um"],
+    );
+    assert!(stderr.contains("twotail: error:"), "{stderr}");
+    rejected(
+        &["reversal", "--config", "c.json", "--out", "r.csv"],
+        &[("c.json", r#"{"tail": {}}"#)],
+        &["c.json", "unknown field", "`tail`"],
+    );
+}
+
+#[test]
+fn config_with_negative_radius() {
+    rejected_by_both(
+        &[
+            "--config", "c.json", "--ratio", "1.2,1.6", "--freq", "1:20:20",
+        ],
+        &[("c.json", r#"{"tails": {"radius_um": -2}}"#)],
+        &["tails.radius_um", "-2", "> 0"],
+    );
+}
+
+#[test]
+fn config_with_invalid_json() {
+    rejected_by_both(
+        &[
+            "--config", "bad.json", "--ratio", "1.2,1.6", "--freq", "1:20:20",
+        ],
+        &[("bad.json", r#"{"tails": {"radius_um": }}"#)],
+        &["bad.json", "line 1"],
+    );
+}
+
+#[test]
+fn config_file_missing() {
+    rejected_by_both(
+        &[
+            "--config",
+            "missing.json",
+            "--ratio",
+            "1.2,1.6",
+            "--freq",
+            "1:20:20",
+        ],
+        &[],
+        &["missing.json", "No such file"],
+    );
+}
+
+// Regression: the operating-system error was printed twice (`Error::Io`
+// prints its source and the `{:#}` chain printed it again).
+#[test]
+fn config_file_missing_says_it_once() {
+    let stderr = rejected(
+        &["sweep", "--config", "missing.json"],
+        &[],
+        &["missing.json"],
+    );
+    assert_eq!(stderr.matches("No such file").count(), 1, "{stderr}");
+}
+
+#[test]
+fn config_long_tail_too_stubby_for_a_grid_ratio() {
+    // Long tail 15 um thick: slender enough at the file's ratio 2
+    // (200 um >= 10 x 15 um) but not at ratio 1.2 (120 um).
+    let robot = r#"{"tails": {"short_length_um": 100.0, "ratio": 2.0,
+        "radius_um": 2.0, "long_radius_um": 15.0}}"#;
+    let files = [("c.json", robot)];
+    rejected_by_both(
+        &[
+            "--config", "c.json", "--ratio", "1.2,2", "--freq", "1:20:20",
+        ],
+        &files,
+        &["tails.long_radius_um", "15", "slender"],
+    );
+    // The same robot at its own ratio is fine.
+    let dir = tempdir();
+    fs::write(dir.path().join("c.json"), robot).unwrap();
+    twotail(dir.path())
+        .args(["reversal", "--config", "c.json", "--ratio", "2"])
+        .args(["--freq", "1:20:20"])
+        .assert()
+        .success();
+}
