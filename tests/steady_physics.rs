@@ -489,3 +489,29 @@ fn bad_frequencies_are_refused() {
         assert!(e.to_string().contains("frequency_hz"), "{e}");
     }
 }
+
+#[test]
+fn rigid_tails_do_not_swim() {
+    // Scallop theorem: a rigid body driven through one reciprocal degree of
+    // freedom cannot swim. For a rigid robot the force balance makes Y_h a
+    // real multiple of theta, so every mean force vanishes; what is left is
+    // the elastic correction, U ~ Sp^4 ~ 1 / E: stiffening the tails by 1e4
+    // must cut the velocity by 1e4.
+    let sw = default_at(1.5);
+    let u = |k: f64| {
+        let stiff = |t: twotail::swimmer::Tail| twotail::swimmer::Tail {
+            youngs_modulus: t.youngs_modulus * k,
+            shear_modulus: t.shear_modulus * k,
+            ..t
+        };
+        let s = Swimmer {
+            tail_a: sw.tail_a.map(stiff),
+            tail_b: sw.tail_b.map(stiff),
+            ..sw
+        };
+        solve(&s, 3.0, BeamModel::EulerBernoulli).velocity
+    };
+    let (u4, u8) = (u(1e4), u(1e8));
+    assert!(u4 != 0.0 && (u4 / u8 / 1e4 - 1.0).abs() < 1e-3, "{u4} {u8}");
+    assert!(u4.abs() < 1e-3 * u(1.0).abs());
+}

@@ -52,15 +52,19 @@ impl RftCoefficients {
 }
 
 /// Checks that a tail of this length and radius is slender enough for RFT.
+///
+/// A relative allowance of `1e-12` keeps a tail that passed the check in
+/// micrometres ([`crate::Robot::validate`]) from failing it in metres by
+/// round-off.
 pub(crate) fn check_slender(name: &str, length: f64, radius: f64) -> Result<()> {
     crate::error::require_positive(name, length)?;
     crate::error::require_positive("radius", radius)?;
-    if length / radius < MIN_ASPECT_RATIO {
+    if length / radius < MIN_ASPECT_RATIO * (1.0 - 1e-12) {
         return Err(Error::invalid(
             name,
             length,
             format!(
-                ">= {MIN_ASPECT_RATIO} x radius = {} (resistive-force theory needs slender tails)",
+                ">= {MIN_ASPECT_RATIO} x radius = {:e} (resistive-force theory needs slender tails)",
                 MIN_ASPECT_RATIO * radius
             ),
         ));
