@@ -268,7 +268,9 @@ impl Robot {
         }
         positive("tails.density_kg_m3", t.density_kg_m3)?;
         let min_aspect = crate::hydro::rft::MIN_ASPECT_RATIO;
-        if t.short_length_um < min_aspect * t.radius_um {
+        // The same round-off allowance as the swimmer's own check.
+        let slack = 1.0 - 1e-12;
+        if t.short_length_um < min_aspect * t.radius_um * slack {
             return Err(Error::invalid(
                 "tails.short_length_um",
                 t.short_length_um,
@@ -279,7 +281,7 @@ impl Robot {
             ));
         }
         if let Some(r) = t.long_radius_um {
-            if self.long_length_um() < min_aspect * r {
+            if self.long_length_um() < min_aspect * r * slack {
                 return Err(Error::invalid(
                     "tails.long_radius_um",
                     r,

@@ -41,7 +41,14 @@ fn symmetric(z: &Matrix6<f64>) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
+    // A fixed seed keeps CI reproducible; PROPTEST_CASES and a different
+    // seed here explore further.
+    #![proptest_config(ProptestConfig {
+        cases: 200,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x2026_1214),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn tail_resistance_is_symmetric_positive_semidefinite(pts in centreline()) {

@@ -43,7 +43,14 @@ fn robot() -> impl Strategy<Value = Robot> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
+    // A fixed seed keeps CI reproducible; PROPTEST_CASES and a different
+    // seed here explore further.
+    #![proptest_config(ProptestConfig {
+        cases: 300,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x2026_1214),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn every_valid_robot_solves_balances_and_mirrors(r in robot(), f in 0.01..1000.0f64, eb in any::<bool>()) {
@@ -69,7 +76,7 @@ proptest! {
 #[test]
 fn slender_boundary_survives_the_unit_conversion() {
     let mut r = Robot::default();
-    for short in [30.0, 47.825382573555494, 123.4, 215.0] {
+    for short in [30.0, 40.45604252007406, 47.825382573555494, 123.4, 215.0] {
         r.tails.short_length_um = short;
         r.tails.radius_um = short / 10.0;
         r.tails.ratio = 1.0;
