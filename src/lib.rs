@@ -28,12 +28,12 @@
 //! | RFT drag of a tail | [`hydro::rft`] | paper Eq. 3 |
 //! | spheroid head resistances | [`hydro::spheroid`] | Chwang & Wu 1975 |
 //! | 6x6 resistance matrices | [`hydro::resistance`] | paper Eqs. 8-10 |
-//! | Timoshenko-Rayleigh tail, exact harmonic solution | [`beam::harmonic`] | paper Eqs. 1, 6, 7 |
+//! | Timoshenko-Rayleigh tail, exact harmonic solution (bounded modes; Taylor series for small sperm numbers) | [`beam::harmonic`] | paper Eqs. 1, 6, 7 |
 //! | force-free steady-periodic swimmer | [`swim::steady`] | MODEL.md section 4 |
 //! | grids, parallel sweeps, reversal frequencies | [`sweep`] | Figure 2a |
 //! | Brent's root finder | [`roots`] | |
 //! | CSV output with units, atomic writes | [`io`] | |
-//! | reference problems with known answers | [`reference`] | |
+//! | reference problems with known answers | [`mod@reference`] | |
 //!
 //! ## Example
 //! ```

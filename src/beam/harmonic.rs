@@ -40,7 +40,7 @@
 //! to 1e-9 down to `Sp = 0.002`, where the modal basis was 5 % off).
 //!
 //! Integrals over the tail of products of modes (the mean thrust, the lateral
-//! force and moment) are evaluated in closed form, see [`exp_integral`].
+//! force and moment) are evaluated in closed form, (`exp_integral`).
 
 use super::BeamModel;
 use super::series::SeriesTail;
@@ -183,7 +183,7 @@ impl HarmonicBeam {
     ///
     /// Uses the bounded exponential basis, except for short or stiff tails
     /// (every `|lambda_k| l < 1`, and the dimensionless coefficients of
-    /// [`super::series`] at most 1), where that basis is ill conditioned and
+    /// `series` at most 1), where that basis is ill conditioned and
     /// the Taylor-series fundamental solution is used instead.
     pub fn clamped_free(&self, x0: f64, x1: f64, joint: End) -> Result<JointResponse> {
         let method = if self.series_suits(x1 - x0) {
@@ -535,7 +535,7 @@ impl BeamSolution {
     /// `int Y conj(Y') = sum_kl c_k conj(c_l lambda_l) int E_k conj(E_l)`,
     /// where `E_k conj(E_l)` is the exponential of rate
     /// `lambda_k + conj(lambda_l)`, integrated in closed form by
-    /// [`exp_integral`]; `int E_l conj(E_k)` is the conjugate, so ten
+    /// `exp_integral`; `int E_l conj(E_k)` is the conjugate, so ten
     /// integrals serve all sixteen terms.
     pub fn thrust_integral(&self) -> f64 {
         let (e, c) = match &self.shape {

@@ -43,6 +43,7 @@ struct GridArgs {
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
     /// Length ratios l_long / l_short, each in [1, 100]: a list `1.25,1.5,2` or a range `START:STOP:COUNT`.
+    /// Overrides the robot file's tails.ratio; the short tail keeps its length.
     #[arg(
         long,
         value_name = "R",

@@ -32,6 +32,15 @@
 //!
 //! positive toward +x (long tail B trailing, pushing).
 //!
+//! # Timoshenko-Rayleigh against Euler-Bernoulli
+//! At the paper's parameters (tail radius 2.2 um, 215-430 um long, 1-20 Hz)
+//! the shear, rotary-inertia and mass corrections are tiny: over the default
+//! Figure 2a map the velocities of the two beam theories differ by at most
+//! 2.2e-4 of the velocity scale (1.1e-3 relative where `|U|` exceeds a tenth
+//! of its scale) and the reversal frequencies by at most 5.2e-5 relative.
+//! They grow for thick, short tails at high frequency; the tests drive such a
+//! tail where they change the speed by more than 1 %.
+//!
 //! # Balance check
 //! Every solve recomputes the lateral force and moment from the volume
 //! integrals of drag and inertia over the tails (closed form) and reports the
