@@ -67,6 +67,7 @@ pub mod beam;
 pub mod error;
 pub mod hydro;
 pub mod io;
+pub mod magnet;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod reference;

@@ -1,0 +1,317 @@
+//! The field of one circular current loop (MODEL.md section 3).
+//!
+//! Two independent routes to the same field:
+//!
+//! - **Biot-Savart quadrature**, `B(p) = (mu0 I / 4 pi) oint dl x (p - q) / |p - q|^3`,
+//!   by the equal-weight trapezoid rule over the loop angle. The integrand is
+//!   periodic and analytic in a strip `|Im phi| < s` with
+//!   `cosh s = 2 / m - 1` (`m` below), so the error falls like `e^(-s N)`:
+//!   the number of nodes is chosen from the distance to the wire for a
+//!   requested accuracy, and capped.
+//! - **Closed form** with complete elliptic integrals (Jackson; Simpson et
+//!   al., NASA/TM-2001-211209). In the loop's frame (`z` along its axis,
+//!   `rho` from it), with radius `a`, `alpha^2 = (a - rho)^2 + z^2`,
+//!   `beta^2 = (a + rho)^2 + z^2`, `m = 4 a rho / beta^2`, `m1 = alpha^2 / beta^2`
+//!   and `C = mu0 I / pi`:
+//!
+//!   `B_z = C / (2 alpha^2 beta) [(a^2 - rho^2 - z^2) E(m) + alpha^2 K(m)]
+//!        = C / (2 alpha^2 beta) [2 a (a - rho) K(m) - m D(m) (a^2 - rho^2 - z^2)]`,
+//!
+//!   `B_rho = C z / (2 alpha^2 beta rho) [(a^2 + rho^2 + z^2) E(m) - alpha^2 K(m)]
+//!          = C z a / (alpha^2 beta) [K(m) - (2 - m) D(m)]`,
+//!
+//!   the second form, with `D = (K - E) / m`, obtained by substituting
+//!   `alpha^2 = a^2 + rho^2 + z^2 - 2 a rho` and `(a^2 + rho^2 + z^2) / beta^2 = 1 - m/2`:
+//!   it has no `1 / rho`, so it holds on the axis. The bracket
+//!   `G(m) = K - (2 - m) D` vanishes like `(3 pi / 16) m` there and is summed
+//!   from its series for small `m`. `K` comes from the complementary
+//!   parameter `m1`, accurate next to the wire.
+//!
+//! The paper's Eqs. 13-17 are the same field with misprints (MODEL.md): the
+//! exponent of `F0` in Eqs. 16-17 belongs in the numerator, and the Helmholtz
+//! factors of Eqs. 13-14 cancel to `mu0 N I / (4 pi r)`.
+//!
+//! The gradient `dB_i / dx_j` is the same trapezoid rule applied to the
+//! analytic derivative of the Biot-Savart integrand,
+//! `d/dp_j [t x r / |r|^3] = (t x e_j) / |r|^3 - 3 (t x r) r_j / |r|^5`,
+//! which converges at the same rate.
+
+use super::elliptic::complete_k_e_d;
+use crate::error::{Error, Result};
+use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::PI;
+
+/// Vacuum permeability `mu0` (N/A^2), CODATA 2022.
+pub const MU0: f64 = 1.256_637_061_27e-6;
+
+/// Largest number of quadrature nodes; beyond it the point is too close to
+/// the wire for the requested accuracy and an error is returned.
+pub const MAX_NODES: usize = 1 << 20;
+
+/// Points closer to the wire than this fraction of the radius are "on the
+/// wire": the field of an ideal filament diverges there.
+pub const WIRE_TOLERANCE: f64 = 1e-9;
+
+/// A circular filament of current.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurrentLoop {
+    /// Centre (m).
+    pub center: Vector3<f64>,
+    /// Unit normal; the current circulates counter-clockwise about it, so a
+    /// positive current gives a moment `I pi a^2` along it.
+    pub axis: Vector3<f64>,
+    /// Radius `a` (m).
+    pub radius: f64,
+    /// Current `I` (A).
+    pub current: f64,
+}
+
+/// The loop-frame coordinates of a point.
+struct Local {
+    rho: f64,
+    z: f64,
+    /// Unit vector from the axis toward the point (any normal on the axis).
+    e_rho: Vector3<f64>,
+    alpha2: f64,
+    beta2: f64,
+}
+
+impl CurrentLoop {
+    /// A loop, checked: finite centre, non-zero axis (normalised), positive
+    /// radius, finite current.
+    pub fn new(
+        center: Vector3<f64>,
+        axis: Vector3<f64>,
+        radius: f64,
+        current: f64,
+    ) -> Result<Self> {
+        if !center.iter().all(|c| c.is_finite()) {
+            return Err(Error::InvalidInput {
+                name: "loop center".into(),
+                message: format!("must be finite, got {center:?}"),
+            });
+        }
+        let n = axis.norm();
+        if !(n.is_finite() && n > 0.0) {
+            return Err(Error::invalid("loop axis length", n, "a finite value > 0"));
+        }
+        crate::error::require_positive("loop radius", radius)?;
+        if !current.is_finite() {
+            return Err(Error::invalid("loop current", current, "a finite value"));
+        }
+        Ok(CurrentLoop {
+            center,
+            axis: axis / n,
+            radius,
+            current,
+        })
+    }
+
+    fn local(&self, p: &Vector3<f64>) -> Result<Local> {
+        if !p.iter().all(|c| c.is_finite()) {
+            return Err(Error::InvalidInput {
+                name: "field point".into(),
+                message: format!("must be finite, got {p:?}"),
+            });
+        }
+        let d = p - self.center;
+        let z = d.dot(&self.axis);
+        let radial = d - self.axis * z;
+        let rho = radial.norm();
+        let e_rho = if rho > 0.0 {
+            radial / rho
+        } else {
+            any_normal(&self.axis)
+        };
+        let a = self.radius;
+        let alpha2 = (a - rho).powi(2) + z * z;
+        let beta2 = (a + rho).powi(2) + z * z;
+        if alpha2.sqrt() <= WIRE_TOLERANCE * a {
+            return Err(Error::InvalidInput {
+                name: "field point".into(),
+                message: format!(
+                    "({:e}, {:e}, {:e}) m lies on the wire of a loop of radius {a:e} m (distance {:e} m): the field of a filament diverges there",
+                    p.x,
+                    p.y,
+                    p.z,
+                    alpha2.sqrt()
+                ),
+            });
+        }
+        Ok(Local {
+            rho,
+            z,
+            e_rho,
+            alpha2,
+            beta2,
+        })
+    }
+
+    /// The field `B` (T) at `p` (m), closed form.
+    pub fn field(&self, p: &Vector3<f64>) -> Result<Vector3<f64>> {
+        let l = self.local(p)?;
+        let a = self.radius;
+        let m = 4.0 * a * l.rho / l.beta2;
+        let m1 = l.alpha2 / l.beta2;
+        let (k, e, d) = complete_k_e_d(m, m1);
+        let c = MU0 * self.current / PI;
+        let beta = l.beta2.sqrt();
+        // (a^2 - rho^2 - z^2) E + alpha^2 K, rewritten with E = K - m D as
+        // 2 a (a - rho) K - m D (a^2 - rho^2 - z^2): exact on the axis, and
+        // it cancels like rho / a rather than (rho^2 + z^2) / a^2 far away.
+        let _ = e;
+        let bz = c / (2.0 * l.alpha2 * beta)
+            * (2.0 * a * (a - l.rho) * k - m * d * (a * a - l.rho * l.rho - l.z * l.z));
+        let g = if m < 0.05 {
+            g_series(m)
+        } else {
+            k - (2.0 - m) * d
+        };
+        let brho = c * l.z * a / (l.alpha2 * beta) * g;
+        Ok(self.axis * bz + l.e_rho * brho)
+    }
+
+    /// Quadrature nodes needed at `p` for relative accuracy `rel_tol`.
+    fn nodes(&self, l: &Local, rel_tol: f64) -> Result<usize> {
+        let m = 4.0 * self.radius * l.rho / l.beta2;
+        // Half-width of the strip of analyticity: cosh s = 2/m - 1 (infinite on the axis).
+        let s = if m > 0.0 {
+            (2.0 / m - 1.0).acosh()
+        } else {
+            f64::INFINITY
+        };
+        // Error ~ e^(-s N) times a modest constant; 4 extra e-foldings of margin.
+        let n = ((rel_tol.ln().abs() + 4.0) / s).ceil();
+        let n = if n.is_finite() {
+            (n as usize).max(8)
+        } else {
+            8
+        };
+        if n > MAX_NODES {
+            return Err(Error::Numerical {
+                what: format!(
+                    "Biot-Savart quadrature {:e} m from the wire",
+                    l.alpha2.sqrt()
+                ),
+                residual: n as f64,
+                tolerance: MAX_NODES as f64,
+            });
+        }
+        Ok(n)
+    }
+
+    /// The field `B` (T) at `p` (m) by trapezoid quadrature of the
+    /// Biot-Savart law to relative accuracy about `rel_tol` (> 0), and the
+    /// number of nodes used.
+    pub fn field_quadrature(
+        &self,
+        p: &Vector3<f64>,
+        rel_tol: f64,
+    ) -> Result<(Vector3<f64>, usize)> {
+        let (b, _, n) = self.quadrature(p, rel_tol, false)?;
+        Ok((b, n))
+    }
+
+    /// The gradient `G[(i, j)] = dB_i / dx_j` (T/m) at `p`, by quadrature of
+    /// the differentiated Biot-Savart integrand, and the field with it.
+    pub fn field_and_gradient(
+        &self,
+        p: &Vector3<f64>,
+        rel_tol: f64,
+    ) -> Result<(Vector3<f64>, Matrix3<f64>)> {
+        let (b, g, _) = self.quadrature(p, rel_tol, true)?;
+        Ok((b, g))
+    }
+
+    fn quadrature(
+        &self,
+        p: &Vector3<f64>,
+        rel_tol: f64,
+        gradient: bool,
+    ) -> Result<(Vector3<f64>, Matrix3<f64>, usize)> {
+        if !(rel_tol.is_finite() && rel_tol > 0.0) {
+            return Err(Error::invalid(
+                "quadrature tolerance",
+                rel_tol,
+                "a finite value > 0",
+            ));
+        }
+        let l = self.local(p)?;
+        let n = self.nodes(&l, rel_tol)?;
+        let u = any_normal(&self.axis);
+        let v = self.axis.cross(&u);
+        let a = self.radius;
+        let (mut b, mut g) = (Vector3::zeros(), Matrix3::zeros());
+        for i in 0..n {
+            let phi = 2.0 * PI * i as f64 / n as f64;
+            let (s, c) = phi.sin_cos();
+            let q = self.center + (u * c + v * s) * a;
+            let t = (v * c - u * s) * a; // dq/dphi
+            let r = p - q;
+            let r2 = r.norm_squared();
+            let inv3 = 1.0 / (r2 * r2.sqrt());
+            let txr = t.cross(&r);
+            b += txr * inv3;
+            if gradient {
+                let inv5 = inv3 / r2;
+                for j in 0..3 {
+                    let mut ej = Vector3::zeros();
+                    ej[j] = 1.0;
+                    let col = t.cross(&ej) * inv3 - txr * (3.0 * r[j] * inv5);
+                    for k in 0..3 {
+                        g[(k, j)] += col[k];
+                    }
+                }
+            }
+        }
+        let scale = MU0 * self.current / (4.0 * PI) * (2.0 * PI / n as f64);
+        Ok((b * scale, g * scale, n))
+    }
+
+    /// The loop's magnetic moment `I pi a^2 n` (A m^2).
+    pub fn moment(&self) -> Vector3<f64> {
+        self.axis * (self.current * PI * self.radius * self.radius)
+    }
+}
+
+/// `G(m) = K - (2 - m) D = (pi/2) sum_(n>=1) g_n m^n`, with
+/// `g_n = c_n^2 - 2 c_n c_(n+1) + c_(n-1) c_n` and `c_n = (2n)! / (4^n n!^2)`,
+/// from `K = (pi/2) sum c_n^2 m^n` and `D = (pi/2) sum c_n c_(n+1) m^n`.
+/// For `m < 0.05`, 14 terms leave less than `0.05^15 < 1e-19`.
+fn g_series(m: f64) -> f64 {
+    let (mut c_prev, mut c) = (1.0, 0.5); // c_0, c_1
+    let (mut sum, mut power) = (0.0, m);
+    for n in 1..15 {
+        let c_next = c * (2 * n + 1) as f64 / (2 * n + 2) as f64;
+        sum += (c * c - 2.0 * c * c_next + c_prev * c) * power;
+        power *= m;
+        c_prev = c;
+        c = c_next;
+    }
+    std::f64::consts::FRAC_PI_2 * sum
+}
+
+/// A unit vector normal to the unit vector `n`.
+fn any_normal(n: &Vector3<f64>) -> Vector3<f64> {
+    let helper = if n.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    n.cross(&helper).normalize()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn g_series_meets_the_closed_form() {
+        for m in [0.03f64, 0.049, 0.051, 0.08] {
+            let (k, _, d) = complete_k_e_d(m, 1.0 - m);
+            let closed = k - (2.0 - m) * d;
+            assert!((g_series(m) / closed - 1.0).abs() < 1e-13, "m = {m}");
+        }
+        assert!((g_series(1e-8) / (3.0 * PI / 16.0 * 1e-8) - 1.0).abs() < 1e-7);
+    }
+}

@@ -1,0 +1,220 @@
+//! The paper's four-coil electromagnet and its currents (paper Eqs. 11-12).
+//!
+//! Coils A and C sit on the x axis (+x and -x), B and D on the y axis, their
+//! faces at distance `d` from the centre, each pair's moments along the same
+//! direction (+x for A and C, +y for B and D) so that their fields add at the
+//! centre. The currents are
+//!
+//! `I_A = I_C = I_max sin(phi)`, `I_B = I_D = I_max cos(phi)`,
+//! `phi(t) = Omega_z + swing cos(2 pi f t)`,
+//!
+//! so the field at the centre is `B0 (sin phi, cos phi, 0)`: constant
+//! magnitude, its direction swinging about the heading `Omega_z` (an angle
+//! from +y; MODEL.md section 3).
+//!
+//! Defaults (MODEL.md): inner radius 10 mm, outer 20 mm, length 80 mm,
+//! 20 layers of 160 turns (the paper's 3200 turns of 0.7 mm wire do not fit
+//! that winding space, so the layer counts are configurable), faces
+//! 11.94 mm from the centre, which gives 18 mT at 1 A with air cores, core
+//! gain 1.
+
+use super::coil::{Coil, CoilSystem};
+use crate::error::{Error, Result};
+use crate::roots::{BrentParams, brent};
+use nalgebra::{Matrix3, Vector3};
+
+/// The drive signal: the field direction's angle
+/// `phi(t) = heading + swing cos(2 pi f t)`, from +y (rad).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveSignal {
+    /// Drive frequency `f` (Hz), >= 0.
+    pub frequency: f64,
+    /// Swing amplitude (rad). Default pi/4 (paper Eqs. 11-12).
+    pub swing: f64,
+    /// Heading `Omega_z` (rad), the mean field direction from +y.
+    pub heading: f64,
+}
+
+impl Default for DriveSignal {
+    fn default() -> Self {
+        DriveSignal {
+            frequency: 1.0,
+            swing: std::f64::consts::FRAC_PI_4,
+            heading: 0.0,
+        }
+    }
+}
+
+impl DriveSignal {
+    /// `phi(t)` (rad).
+    pub fn angle(&self, t: f64) -> f64 {
+        self.heading + self.swing * (2.0 * std::f64::consts::PI * self.frequency * t).cos()
+    }
+
+    /// Checks the signal.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.frequency.is_finite() && self.frequency >= 0.0) {
+            return Err(Error::invalid(
+                "frequency_hz",
+                self.frequency,
+                "a finite value >= 0",
+            ));
+        }
+        if !self.swing.is_finite() {
+            return Err(Error::invalid("swing_rad", self.swing, "a finite value"));
+        }
+        if !self.heading.is_finite() {
+            return Err(Error::invalid(
+                "omega_z_rad",
+                self.heading,
+                "a finite value",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Geometry of the four identical coils.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriverGeometry {
+    /// Inner radius of each winding (m). Default 10 mm.
+    pub inner_radius: f64,
+    /// Outer radius (m). Default 20 mm.
+    pub outer_radius: f64,
+    /// Length of each winding (m). Default 80 mm.
+    pub length: f64,
+    /// Layers. Default 20.
+    pub layers: usize,
+    /// Turns per layer. Default 160.
+    pub turns_per_layer: usize,
+    /// Distance from the centre to each coil's face (m). Default 11.94 mm.
+    pub face_distance: f64,
+    /// Core gain multiplying the field. Default 1 (air).
+    pub core_gain: f64,
+}
+
+impl Default for DriverGeometry {
+    fn default() -> Self {
+        DriverGeometry {
+            inner_radius: 10e-3,
+            outer_radius: 20e-3,
+            length: 80e-3,
+            layers: 20,
+            turns_per_layer: 160,
+            face_distance: 11.94e-3,
+            core_gain: 1.0,
+        }
+    }
+}
+
+/// The coil names, positions (unit vectors toward each coil) and axes.
+const LAYOUT: [(&str, [f64; 3], [f64; 3]); 4] = [
+    ("A", [1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+    ("B", [0.0, 1.0, 0.0], [0.0, 1.0, 0.0]),
+    ("C", [-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+    ("D", [0.0, -1.0, 0.0], [0.0, 1.0, 0.0]),
+];
+
+/// The four-coil driver: each coil's field at unit current, scaled by the
+/// currents of paper Eqs. 11-12.
+#[derive(Debug, Clone)]
+pub struct FourCoilDriver {
+    geometry: DriverGeometry,
+    /// Coils A, B, C, D at 1 A.
+    unit: [CoilSystem; 4],
+}
+
+impl FourCoilDriver {
+    /// The driver of `geometry`.
+    pub fn new(geometry: DriverGeometry) -> Result<Self> {
+        crate::error::require_positive("face_distance", geometry.face_distance)?;
+        let coils = Self::coils_at(&geometry, [1.0; 4]);
+        let unit = [
+            CoilSystem::new(&coils[0..1], geometry.core_gain)?,
+            CoilSystem::new(&coils[1..2], geometry.core_gain)?,
+            CoilSystem::new(&coils[2..3], geometry.core_gain)?,
+            CoilSystem::new(&coils[3..4], geometry.core_gain)?,
+        ];
+        Ok(FourCoilDriver { geometry, unit })
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &DriverGeometry {
+        &self.geometry
+    }
+
+    /// Coils A, B, C, D with the given currents (A).
+    pub fn coils_at(g: &DriverGeometry, currents: [f64; 4]) -> Vec<Coil> {
+        LAYOUT
+            .iter()
+            .zip(currents)
+            .map(|((name, dir, axis), current)| Coil {
+                name: name.to_string(),
+                center: Vector3::from(*dir) * (g.face_distance + g.length / 2.0),
+                axis: Vector3::from(*axis),
+                inner_radius: g.inner_radius,
+                outer_radius: g.outer_radius,
+                length: g.length,
+                layers: g.layers,
+                turns_per_layer: g.turns_per_layer,
+                current,
+            })
+            .collect()
+    }
+
+    /// Currents of coils A, B, C, D at time `t` (paper Eqs. 11-12).
+    pub fn currents(signal: &DriveSignal, i_max: f64, t: f64) -> [f64; 4] {
+        let (s, c) = signal.angle(t).sin_cos();
+        [i_max * s, i_max * c, i_max * s, i_max * c]
+    }
+
+    /// The field (T) at `p` (m) for coil currents `currents` (A), closed form.
+    pub fn field(&self, p: &Vector3<f64>, currents: [f64; 4]) -> Result<Vector3<f64>> {
+        let mut b = Vector3::zeros();
+        for (sys, i) in self.unit.iter().zip(currents) {
+            if i != 0.0 {
+                b += sys.field(p)? * i;
+            }
+        }
+        Ok(b)
+    }
+
+    /// The field and its gradient at `p` for `currents`, by quadrature to
+    /// relative accuracy `rel_tol`.
+    pub fn field_and_gradient(
+        &self,
+        p: &Vector3<f64>,
+        currents: [f64; 4],
+        rel_tol: f64,
+    ) -> Result<(Vector3<f64>, Matrix3<f64>)> {
+        let (mut b, mut g) = (Vector3::zeros(), Matrix3::zeros());
+        for (sys, i) in self.unit.iter().zip(currents) {
+            if i != 0.0 {
+                let (bs, gs) = sys.field_and_gradient(p, rel_tol)?;
+                b += bs * i;
+                g += gs * i;
+            }
+        }
+        Ok((b, g))
+    }
+
+    /// The face distance (m) at which a pair of coils at current `current`
+    /// gives a field of magnitude `target` (T) at the centre, by Brent's
+    /// method on `[1e-4, 1]` m (the field falls monotonically with the
+    /// distance).
+    pub fn face_distance_for(geometry: &DriverGeometry, target: f64, current: f64) -> Result<f64> {
+        crate::error::require_positive("target field", target)?;
+        crate::error::require_positive("current", current)?;
+        let centre_field = |d: f64| -> Result<f64> {
+            let g = DriverGeometry {
+                face_distance: d,
+                ..*geometry
+            };
+            let coils = Self::coils_at(&g, [current, 0.0, current, 0.0]);
+            let sys = CoilSystem::new(&[coils[0].clone(), coils[2].clone()], g.core_gain)?;
+            Ok(sys.field(&Vector3::zeros())?.norm() - target)
+        };
+        let info = brent(centre_field, 1e-4, 1.0, &BrentParams::default())?;
+        Ok(info.root)
+    }
+}

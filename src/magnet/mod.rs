@@ -1,0 +1,23 @@
+//! Magnetic actuation: the field of the four-coil electromagnet and what the
+//! robot feels (MODEL.md section 3; paper Eqs. 11-17).
+//!
+//! - [`elliptic`]: complete elliptic integrals `K`, `E` (and `(K - E) / m`).
+//! - [`current_loop`]: one circular loop, by Biot-Savart quadrature and by
+//!   the closed form; its gradient.
+//! - [`coil`]: a multi-layer winding as a sum of loops; systems of coils.
+//! - [`driver`]: the paper's four coils and their currents (Eqs. 11-12).
+//! - [`source`]: the field sources the swimmers use (ideal uniform field or
+//!   the coils), torque `m x B` and force `(m . grad) B`.
+
+pub mod coil;
+pub mod current_loop;
+pub mod driver;
+pub mod elliptic;
+pub mod source;
+
+pub use coil::{Coil, CoilSystem};
+pub use current_loop::{CurrentLoop, MU0};
+pub use driver::{DriveSignal, DriverGeometry, FourCoilDriver};
+pub use source::{
+    CoilField, FieldSample, FieldSource, IdealField, magnetic_force, magnetic_torque,
+};

@@ -1,0 +1,375 @@
+//! The coil field: closed form against quadrature, textbook limits, Maxwell's
+//! equations off the wires, the solenoid, and the paper's driver.
+
+use nalgebra::Vector3;
+use std::f64::consts::PI;
+use twotail::magnet::{
+    Coil, CoilSystem, CurrentLoop, DriveSignal, DriverGeometry, FieldSource, FourCoilDriver,
+    IdealField, MU0, magnetic_force, magnetic_torque,
+};
+
+fn tilted_loop() -> CurrentLoop {
+    CurrentLoop::new(
+        Vector3::new(1e-3, -2e-3, 0.5e-3),
+        Vector3::new(0.3, -0.4, 0.866),
+        5e-3,
+        2.5,
+    )
+    .unwrap()
+}
+
+/// Points around a loop at distances from 0.05 to 20 radii from its wire.
+fn sample_points(l: &CurrentLoop) -> Vec<Vector3<f64>> {
+    let u = l.axis.cross(&Vector3::x()).normalize();
+    let v = l.axis.cross(&u);
+    let mut pts = Vec::new();
+    for (i, &rho) in [0.0, 1e-7, 0.3, 0.9, 0.95, 1.05, 1.5, 4.0]
+        .iter()
+        .enumerate()
+    {
+        for &z in &[0.0, 0.05, -0.2, 1.0, 7.0] {
+            let phi = 0.7 * i as f64;
+            let p = l.center
+                + (u * phi.cos() + v * phi.sin()) * (rho * l.radius)
+                + l.axis * (z * l.radius);
+            let wire_dist = ((rho - 1.0).powi(2) + z * z).sqrt();
+            if wire_dist >= 0.05 {
+                pts.push(p);
+            }
+        }
+    }
+    pts
+}
+
+fn rel(a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
+    (a - b).norm() / b.norm()
+}
+
+#[test]
+fn quadrature_and_closed_form_agree_to_1e12() {
+    let l = tilted_loop();
+    for p in sample_points(&l) {
+        let closed = l.field(&p).unwrap();
+        let (quad, n) = l.field_quadrature(&p, 1e-14).unwrap();
+        assert!(
+            rel(&closed, &quad) < 1e-12,
+            "{p:?}: {closed:?} vs {quad:?} ({n} nodes)"
+        );
+    }
+}
+
+#[test]
+fn quadrature_nodes_follow_the_distance_to_the_wire() {
+    let l = CurrentLoop::new(Vector3::zeros(), Vector3::z(), 1.0, 1.0).unwrap();
+    let n = |rho: f64, z: f64| {
+        l.field_quadrature(&Vector3::new(rho, 0.0, z), 1e-12)
+            .unwrap()
+            .1
+    };
+    assert_eq!(n(0.0, 0.3), 8, "on the axis the integrand is constant");
+    assert!(n(0.9, 0.0) < n(0.99, 0.0) && n(0.99, 0.0) < n(0.999, 0.0));
+    // Exponential convergence: the error at the chosen count meets the request.
+    for (rho, z) in [(0.99, 0.0), (0.5, 0.02), (3.0, 0.1)] {
+        let p = Vector3::new(rho, 0.0, z);
+        for tol in [1e-6, 1e-10] {
+            let (b, _) = l.field_quadrature(&p, tol).unwrap();
+            assert!(
+                rel(&b, &l.field(&p).unwrap()) < tol,
+                "({rho}, {z}) at {tol}"
+            );
+        }
+    }
+}
+
+#[test]
+fn on_axis_and_centre_fields() {
+    let (r, i) = (7e-3, 3.0);
+    let l = CurrentLoop::new(Vector3::zeros(), Vector3::z(), r, i).unwrap();
+    let centre = l.field(&Vector3::zeros()).unwrap();
+    assert!((centre.z / (MU0 * i / (2.0 * r)) - 1.0).abs() < 1e-15);
+    assert_eq!((centre.x, centre.y), (0.0, 0.0));
+    for z in [-0.1, -1e-3, 2e-3, 0.05] {
+        let b = l.field(&Vector3::new(0.0, 0.0, z)).unwrap();
+        let want = MU0 * i * r * r / (2.0 * (r * r + z * z).powf(1.5));
+        assert!((b.z / want - 1.0).abs() < 1e-14, "z = {z}");
+        assert!(b.x.abs() + b.y.abs() < 1e-30);
+        // Just off the axis: continuous, radial part linear in rho:
+        // B_rho = -(rho / 2) dB_z/dz = (3/4) mu0 I r^2 z rho / (r^2 + z^2)^(5/2).
+        let rho = 1e-9 * r;
+        let near = l.field(&Vector3::new(rho, 0.0, z)).unwrap();
+        let brho = 0.75 * MU0 * i * r * r * z * rho / (r * r + z * z).powf(2.5);
+        assert!((near.z / want - 1.0).abs() < 1e-14);
+        assert!(
+            (near.x / brho - 1.0).abs() < 1e-9,
+            "z = {z}: {} vs {brho}",
+            near.x
+        );
+    }
+}
+
+#[test]
+fn maxwell_off_the_wires_and_gradient_against_differences() {
+    let l = tilted_loop();
+    for p in sample_points(&l) {
+        let (b, g) = l.field_and_gradient(&p, 1e-13).unwrap();
+        assert!(rel(&b, &l.field(&p).unwrap()) < 1e-12);
+        // The gradient vanishes at the loop's centre: judge it against |B| / a.
+        let scale = g.norm().max(b.norm() / l.radius);
+        assert!(
+            g.trace().abs() < 1e-11 * scale,
+            "div B at {p:?}: {}",
+            g.trace()
+        );
+        let curl = Vector3::new(
+            g[(2, 1)] - g[(1, 2)],
+            g[(0, 2)] - g[(2, 0)],
+            g[(1, 0)] - g[(0, 1)],
+        );
+        assert!(curl.norm() < 1e-11 * scale, "curl B at {p:?}: {curl:?}");
+        // Fourth-order central differences of the closed form, with a step
+        // of 1e-3 of the distance to the wire.
+        let d = p - l.center;
+        let z = d.dot(&l.axis);
+        let rho = (d - l.axis * z).norm();
+        let h = 1e-3 * ((rho - l.radius).powi(2) + z * z).sqrt();
+        for j in 0..3 {
+            let mut e = Vector3::zeros();
+            e[j] = h;
+            let f = |s: f64| l.field(&(p + e * s)).unwrap();
+            let d = (f(-2.0) - f(-1.0) * 8.0 + f(1.0) * 8.0 - f(2.0)) / (12.0 * h);
+            for i in 0..3 {
+                assert!(
+                    (d[i] - g[(i, j)]).abs() < 1e-9 * scale,
+                    "dB{i}/dx{j} at {p:?}: {} vs {}",
+                    d[i],
+                    g[(i, j)]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn far_field_is_a_dipole() {
+    let l = tilted_loop();
+    let m = l.moment();
+    let dipole = |r: &Vector3<f64>| {
+        let d = r.norm();
+        let rh = r / d;
+        (rh * (3.0 * m.dot(&rh)) - m) * (MU0 / (4.0 * PI * d.powi(3)))
+    };
+    let dir = Vector3::new(0.2, 0.9, -0.4).normalize();
+    let err = |k: f64| {
+        let r = dir * (k * l.radius);
+        rel(&l.field(&(l.center + r)).unwrap(), &dipole(&r))
+    };
+    // The first correction is the octupole, relative order (a / r)^2.
+    assert!(err(100.0) < 1e-3 && err(1000.0) < 1e-5);
+    let order = (err(100.0) / err(1000.0)).log10();
+    assert!((order - 2.0).abs() < 0.05, "order {order}");
+}
+
+#[test]
+fn on_the_wire_is_an_error_not_nan() {
+    let l = CurrentLoop::new(Vector3::zeros(), Vector3::z(), 1.0, 1.0).unwrap();
+    let p = Vector3::new(1.0, 0.0, 0.0);
+    let e = l.field(&p).unwrap_err();
+    assert!(e.to_string().contains("on the wire"), "{e}");
+    assert!(l.field_quadrature(&p, 1e-12).is_err());
+    assert!(l.field(&Vector3::new(f64::NAN, 0.0, 0.0)).is_err());
+    assert!(CurrentLoop::new(Vector3::zeros(), Vector3::zeros(), 1.0, 1.0).is_err());
+    assert!(CurrentLoop::new(Vector3::zeros(), Vector3::z(), -1.0, 1.0).is_err());
+}
+
+/// On-axis field of a thick finite solenoid of uniform current density
+/// (turns N over the cross-section (r2 - r1) x L):
+/// `B_z = mu0 N I / (2 L (r2 - r1)) [u ln((r2 + sqrt(r2^2 + u^2)) / (r1 + sqrt(r1^2 + u^2)))]`
+/// evaluated between `u = z - L/2` and `u = z + L/2`.
+fn thick_solenoid(r1: f64, r2: f64, len: f64, turns: f64, i: f64, z: f64) -> f64 {
+    let f = |u: f64| u * ((r2 + (r2 * r2 + u * u).sqrt()) / (r1 + (r1 * r1 + u * u).sqrt())).ln();
+    MU0 * turns * i / (2.0 * len * (r2 - r1)) * (f(z + len / 2.0) - f(z - len / 2.0))
+}
+
+#[test]
+fn thick_solenoid_on_axis_converges_to_the_analytic_formula() {
+    let coil = |layers: usize, turns: usize| Coil {
+        name: "S".into(),
+        center: Vector3::zeros(),
+        axis: Vector3::z(),
+        inner_radius: 10e-3,
+        outer_radius: 20e-3,
+        length: 80e-3,
+        layers,
+        turns_per_layer: turns,
+        current: 1.0,
+    };
+    for z in [0.0, 30e-3, 60e-3] {
+        let want = thick_solenoid(10e-3, 20e-3, 80e-3, 3200.0, 1.0, z);
+        let err = |k: usize| {
+            let c = coil(5 * k, 40 * k);
+            let n = (c.layers * c.turns_per_layer) as f64;
+            let b = CoilSystem::new(&[c], 1.0)
+                .unwrap()
+                .field(&Vector3::new(0.0, 0.0, z))
+                .unwrap();
+            (b.z * 3200.0 / n / want - 1.0).abs()
+        };
+        let (e1, e2) = (err(2), err(4));
+        assert!(e1 < 1e-3 && e2 < 1e-4, "z = {z}: {e1} {e2}");
+        // The midpoint rule is second order: halving the grid quarters the error.
+        let order = (e1 / e2).log2();
+        assert!(
+            (order - 2.0).abs() < 0.2,
+            "z = {z}: order {order} ({e1}, {e2})"
+        );
+    }
+}
+
+#[test]
+fn default_driver_gives_18_mt_constant_magnitude_and_follows_phi() {
+    let driver = FourCoilDriver::new(DriverGeometry::default()).unwrap();
+    let signal = DriveSignal {
+        frequency: 5.0,
+        ..DriveSignal::default()
+    };
+    let mut b0 = None;
+    for k in 0..16 {
+        let t = k as f64 / 16.0 / signal.frequency;
+        let b = driver
+            .field(&Vector3::zeros(), FourCoilDriver::currents(&signal, 1.0, t))
+            .unwrap();
+        let mag = b.norm();
+        assert!((mag / 18e-3 - 1.0).abs() < 1e-3, "|B| = {mag}");
+        let b0 = *b0.get_or_insert(mag);
+        assert!(
+            (mag / b0 - 1.0).abs() < 1e-12,
+            "magnitude changes over the period"
+        );
+        let angle = b.x.atan2(b.y);
+        assert!((angle - signal.angle(t)).abs() < 1e-12);
+        assert!(b.z.abs() < 1e-15 * mag);
+    }
+}
+
+#[test]
+fn face_distance_for_18_mt_is_the_default() {
+    let d = FourCoilDriver::face_distance_for(&DriverGeometry::default(), 18e-3, 1.0).unwrap();
+    assert!((d - 11.94e-3).abs() < 0.02e-3, "{d}");
+}
+
+#[test]
+fn workspace_uniformity_and_gradient() {
+    // MODEL.md: about 1.5e-3 relative over a 1 mm cube at the centre.
+    let driver = FourCoilDriver::new(DriverGeometry::default()).unwrap();
+    let currents = FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.0);
+    let b0 = driver.field(&Vector3::zeros(), currents).unwrap().norm();
+    let mut worst: f64 = 0.0;
+    for x in [-0.5e-3, 0.0, 0.5e-3] {
+        for y in [-0.5e-3, 0.0, 0.5e-3] {
+            for z in [-0.5e-3, 0.0, 0.5e-3] {
+                let b = driver
+                    .field(&Vector3::new(x, y, z), currents)
+                    .unwrap()
+                    .norm();
+                worst = worst.max((b / b0 - 1.0).abs());
+            }
+        }
+    }
+    assert!(worst > 1e-3 && worst < 2e-3, "uniformity {worst}");
+    // At the centre the gradient vanishes by symmetry.
+    let (_, g) = driver
+        .field_and_gradient(&Vector3::zeros(), currents, 1e-10)
+        .unwrap();
+    assert!(g.norm() < 1e-9, "{g}");
+}
+
+#[test]
+fn ideal_source_torque_and_force() {
+    let src = IdealField {
+        magnitude: 18e-3,
+        signal: DriveSignal::default(),
+    };
+    let s = src.sample(&Vector3::new(1.0, 2.0, 3.0), 0.1).unwrap();
+    assert!((s.field.norm() - 18e-3).abs() < 1e-18);
+    assert_eq!(s.gradient.norm(), 0.0);
+    let m = Vector3::new(2.78e-9, 0.0, 0.0);
+    let b = Vector3::new(0.0, 18e-3, 0.0);
+    assert!((magnetic_torque(&m, &b).z - 2.78e-9 * 18e-3).abs() < 1e-25);
+    let g = nalgebra::Matrix3::new(1.0, 2.0, 0.0, 2.0, -1.0, 0.0, 0.0, 0.0, 0.0);
+    assert_eq!(
+        magnetic_force(&m, &g),
+        Vector3::new(2.78e-9, 2.0 * 2.78e-9, 0.0)
+    );
+}
+
+#[test]
+fn bad_coils_are_refused_with_the_field_named() {
+    let good = Coil {
+        name: "A".into(),
+        center: Vector3::zeros(),
+        axis: Vector3::x(),
+        inner_radius: 1e-2,
+        outer_radius: 2e-2,
+        length: 0.08,
+        layers: 2,
+        turns_per_layer: 3,
+        current: 1.0,
+    };
+    assert!(good.validate().is_ok());
+    assert_eq!(good.loops().unwrap().len(), 6);
+    let cases: Vec<(Coil, &str)> = vec![
+        (
+            Coil {
+                inner_radius: 0.0,
+                ..good.clone()
+            },
+            "inner_radius",
+        ),
+        (
+            Coil {
+                outer_radius: 0.5e-2,
+                ..good.clone()
+            },
+            "outer_radius",
+        ),
+        (
+            Coil {
+                layers: 0,
+                ..good.clone()
+            },
+            "layers",
+        ),
+        (
+            Coil {
+                turns_per_layer: 0,
+                ..good.clone()
+            },
+            "turns_per_layer",
+        ),
+        (
+            Coil {
+                length: -1.0,
+                ..good.clone()
+            },
+            "length",
+        ),
+        (
+            Coil {
+                axis: Vector3::zeros(),
+                ..good.clone()
+            },
+            "axis",
+        ),
+        (
+            Coil {
+                current: f64::NAN,
+                ..good.clone()
+            },
+            "current",
+        ),
+    ];
+    for (c, field) in cases {
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("coil A") && e.contains(field), "{e}");
+    }
+}
