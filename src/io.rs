@@ -177,6 +177,129 @@ pub fn write_reversals(w: &mut dyn Write, rows: &[ReversalRow]) -> Result<()> {
     w.write_all(&buf).map_err(write_err)
 }
 
+/// Largest number of points read from a points file.
+pub const MAX_POINTS: usize = 10_000_000;
+
+/// Reads a points file: CSV with the columns `x_mm,y_mm,z_mm` (a header row,
+/// any other columns ignored), returning the points in metres. Errors name
+/// the file, the line and the problem.
+pub fn read_points(path: &Path) -> Result<Vec<nalgebra::Vector3<f64>>> {
+    let bad = |message: String| Error::InvalidInput {
+        name: path.display().to_string(),
+        message,
+    };
+    let file = std::fs::File::open(path).map_err(|source| Error::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(file);
+    let headers = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
+    let column = |name: &str| {
+        headers.iter().position(|h| h == name).ok_or_else(|| {
+            bad(format!(
+                "no column '{name}': expected the columns x_mm,y_mm,z_mm"
+            ))
+        })
+    };
+    let idx = [column("x_mm")?, column("y_mm")?, column("z_mm")?];
+    let mut points = Vec::new();
+    for (i, record) in reader.records().enumerate() {
+        let line = i + 2;
+        let record = record.map_err(|e| bad(format!("line {line}: {e}")))?;
+        let mut p = nalgebra::Vector3::zeros();
+        for (k, &c) in idx.iter().enumerate() {
+            let text = record.get(c).unwrap_or("");
+            let v: f64 = text.parse().map_err(|_| {
+                bad(format!(
+                    "line {line}: {} = '{text}' is not a number",
+                    &headers[c]
+                ))
+            })?;
+            if !v.is_finite() {
+                return Err(bad(format!(
+                    "line {line}: {} = {v} is not finite",
+                    &headers[c]
+                )));
+            }
+            p[k] = v / 1e3;
+        }
+        points.push(p);
+        if points.len() > MAX_POINTS {
+            return Err(bad(format!("more than {MAX_POINTS} points")));
+        }
+    }
+    if points.is_empty() {
+        return Err(bad(
+            "no points: expected rows under the header x_mm,y_mm,z_mm".into(),
+        ));
+    }
+    Ok(points)
+}
+
+/// Columns of the field CSV, in order: the point, the field, and the
+/// gradient `dB_i/dx_j` row by row.
+pub const FIELD_COLUMNS: [&str; 15] = [
+    "x_mm",
+    "y_mm",
+    "z_mm",
+    "bx_mt",
+    "by_mt",
+    "bz_mt",
+    "dbx_dx_t_m",
+    "dbx_dy_t_m",
+    "dbx_dz_t_m",
+    "dby_dx_t_m",
+    "dby_dy_t_m",
+    "dby_dz_t_m",
+    "dbz_dx_t_m",
+    "dbz_dy_t_m",
+    "dbz_dz_t_m",
+];
+
+/// Writes field samples at points (m) as CSV with [`FIELD_COLUMNS`].
+pub fn write_field_csv(
+    path: &Path,
+    points: &[nalgebra::Vector3<f64>],
+    samples: &[crate::magnet::FieldSample],
+) -> Result<()> {
+    if points.len() != samples.len() {
+        return Err(Error::InvalidInput {
+            name: path.display().to_string(),
+            message: format!("{} points but {} samples", points.len(), samples.len()),
+        });
+    }
+    atomic_write(path, |w| {
+        let mut buf = FIELD_COLUMNS.join(",").into_bytes();
+        buf.push(b'\n');
+        for (i, (p, s)) in points.iter().zip(samples).enumerate() {
+            let mut values = vec![
+                p.x * 1e3,
+                p.y * 1e3,
+                p.z * 1e3,
+                s.field.x * 1e3,
+                s.field.y * 1e3,
+                s.field.z * 1e3,
+            ];
+            for r in 0..3 {
+                for c in 0..3 {
+                    values.push(s.gradient[(r, c)]);
+                }
+            }
+            for (c, v) in values.into_iter().enumerate() {
+                if c > 0 {
+                    buf.push(b',');
+                }
+                push(&mut buf, FIELD_COLUMNS[c], i, v)?;
+            }
+            buf.push(b'\n');
+        }
+        w.write_all(&buf).map_err(write_err)
+    })
+    .map_err(|e| relabel(e, path))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

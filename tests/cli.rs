@@ -617,3 +617,190 @@ fn config_long_tail_too_stubby_for_a_grid_ratio() {
         .assert()
         .success();
 }
+
+// ---------------------------------------------------------------- field, coils
+
+const POINTS: &str = "x_mm,y_mm,z_mm\n0,0,0\n0.5,0,0\n0,0.5,-0.5\n";
+
+#[test]
+fn field_of_the_default_driver_is_18_mt_at_the_centre() {
+    let dir = tempdir();
+    fs::write(dir.path().join("p.csv"), POINTS).unwrap();
+    twotail(dir.path())
+        .args(["field", "--points", "p.csv", "--out", "f.csv"])
+        .assert()
+        .success();
+    let text = fs::read_to_string(dir.path().join("f.csv")).unwrap();
+    let mut lines = text.lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("x_mm,y_mm,z_mm,bx_mt,by_mt,bz_mt,dbx_dx_t_m")
+    );
+    let centre: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap())
+        .collect();
+    assert_eq!(centre.len(), 15);
+    let b = (centre[3].powi(2) + centre[4].powi(2) + centre[5].powi(2)).sqrt();
+    assert!((b / 18.0 - 1.0).abs() < 1e-3, "|B| = {b} mT");
+    // At t = 0 the direction is phi = swing = 45 degrees from +y.
+    assert!((centre[3] / centre[4] - 1.0).abs() < 1e-12);
+    assert_eq!(listing(dir.path()), names(&["f.csv", "p.csv"]));
+}
+
+#[test]
+fn coils_file_round_trips_through_field() {
+    let dir = tempdir();
+    fs::write(dir.path().join("p.csv"), POINTS).unwrap();
+    let json = stdout_of(twotail(dir.path()).args(["coils", "--time-s", "0.1", "--freq", "2"]));
+    assert!(
+        json.contains("\"center_mm\"") && json.contains("51.94"),
+        "{json}"
+    );
+    fs::write(dir.path().join("c.json"), &json).unwrap();
+    twotail(dir.path())
+        .args([
+            "field", "--coils", "c.json", "--points", "p.csv", "--out", "a.csv",
+        ])
+        .assert()
+        .success();
+    twotail(dir.path())
+        .args([
+            "field", "--points", "p.csv", "--out", "b.csv", "--time-s", "0.1", "--freq", "2",
+        ])
+        .assert()
+        .success();
+    assert_eq!(
+        fs::read(dir.path().join("a.csv")).unwrap(),
+        fs::read(dir.path().join("b.csv")).unwrap()
+    );
+}
+
+#[test]
+fn bad_field_input_exits_2_and_writes_nothing() {
+    let coil = |inner: &str, outer: &str, layers: &str| {
+        format!(
+            r#"{{"coils": [{{"name": "A", "center_mm": [50, 0, 0], "axis": [1, 0, 0], "inner_radius_mm": {inner},
+            "outer_radius_mm": {outer}, "length_mm": 80, "layers": {layers}, "turns_per_layer": 10, "current_a": 1}}]}}"#
+        )
+    };
+    let args = [
+        "field", "--coils", "c.json", "--points", "p.csv", "--out", "f.csv",
+    ];
+    rejected(
+        &args,
+        &[
+            ("c.json", &coil("10", "20", "2")),
+            ("p.csv", "x_mm,y_mm\n0,0\n"),
+        ],
+        &["z_mm"],
+    );
+    rejected(
+        &args,
+        &[("c.json", &coil("-1", "20", "2")), ("p.csv", POINTS)],
+        &["coil A", "inner_radius"],
+    );
+    rejected(
+        &args,
+        &[("c.json", &coil("30", "20", "2")), ("p.csv", POINTS)],
+        &["coil A", "outer_radius"],
+    );
+    rejected(
+        &args,
+        &[("c.json", &coil("10", "20", "0")), ("p.csv", POINTS)],
+        &["coil A", "layers"],
+    );
+    rejected(
+        &args,
+        &[
+            ("c.json", "{\"coils\": [], \"extra\": 1}"),
+            ("p.csv", POINTS),
+        ],
+        &["unknown field"],
+    );
+    rejected(
+        &args,
+        &[
+            ("c.json", &coil("10", "20", "2")),
+            ("p.csv", "x_mm,y_mm,z_mm\n1,x,3\n"),
+        ],
+        &["line 2", "not a number"],
+    );
+    // A point on a wire: a single loop of radius 10 mm through (50, 10, 0) mm.
+    let single = r#"{"coils": [{"name": "L", "center_mm": [50, 0, 0], "axis": [1, 0, 0], "inner_radius_mm": 10,
+        "outer_radius_mm": 10, "length_mm": 0, "layers": 1, "turns_per_layer": 1, "current_a": 1}]}"#;
+    rejected(
+        &args,
+        &[("c.json", single), ("p.csv", "x_mm,y_mm,z_mm\n50,10,0\n")],
+        &["on the wire"],
+    );
+    rejected(
+        &[
+            "field", "--coils", "c.json", "--points", "p.csv", "--out", "f.csv", "--time-s", "1",
+        ],
+        &[("c.json", &coil("10", "20", "2")), ("p.csv", POINTS)],
+        &["default driver only"],
+    );
+    rejected(
+        &[
+            "field",
+            "--points",
+            "p.csv",
+            "--out",
+            "f.csv",
+            "--tolerance",
+            "0",
+        ],
+        &[("p.csv", POINTS)],
+        &["--tolerance"],
+    );
+    rejected(&["coils", "--freq", "-1"], &[], &["--freq"]);
+}
+
+#[test]
+fn field_map_draws_both_pictures() {
+    let dir = tempdir();
+    twotail(dir.path())
+        .args([
+            "field-map",
+            "--resolution",
+            "21",
+            "--out",
+            "m.svg",
+            "--period-plot",
+            "p.png",
+            "--freq",
+            "5",
+        ])
+        .assert()
+        .success();
+    let svg = fs::read_to_string(dir.path().join("m.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("x (mm)") && svg.contains("|B|"));
+    assert!(
+        fs::read(dir.path().join("p.png"))
+            .unwrap()
+            .starts_with(b"\x89PNG\r\n\x1a\n")
+    );
+    assert_eq!(listing(dir.path()), names(&["m.svg", "p.png"]));
+    rejected(
+        &["field-map", "--out", "m.txt"],
+        &[],
+        &["--out", ".svg or .png"],
+    );
+    rejected(
+        &["field-map", "--resolution", "1"],
+        &[],
+        &["--resolution", "[2, 2000]"],
+    );
+    rejected(&["field-map", "--extent-mm", "-5"], &[], &["--extent-mm"]);
+    rejected(&["field-map", "--plane", "xw"], &[], &["--plane"]);
+    rejected(
+        &["field-map", "--out", "a.svg", "--period-plot", "./a.svg"],
+        &[],
+        &["same file"],
+    );
+}

@@ -1,7 +1,10 @@
-//! The velocity map: SVG and PNG output, and refusal of non-finite data.
+//! The pictures: velocity map, field map and field period; SVG and PNG
+//! output, and refusal of non-finite or mismatched data.
 #![cfg(feature = "plot")]
 
-use twotail::plot::velocity_map;
+use nalgebra::Vector3;
+use twotail::magnet::map::{FieldMap, Plane};
+use twotail::plot::{field_map, field_period, velocity_map};
 use twotail::sweep::{ReversalRow, Sweep, SweepPoint};
 
 fn point(ratio: f64, frequency: f64, velocity: f64) -> SweepPoint {
@@ -149,4 +152,248 @@ fn large_grid_renders_small() {
     velocity_map(&path, &sweep, &reversals).unwrap();
     let size = std::fs::metadata(&path).unwrap().len();
     assert!(size < 8_000_000, "{size} bytes");
+}
+
+/// A synthetic field map: the field of a point dipole along +x, 5 mm below
+/// the centre of a 21 x 21 grid over +-50 mm (so |B| spans orders of
+/// magnitude), with two cells without a field and two windings.
+fn dipole_map(plane: Plane) -> FieldMap {
+    let n = 21;
+    let grid: Vec<f64> = (0..n).map(|i| -0.05 + 0.1 * i as f64 / 20.0).collect();
+    let source = Vector3::new(0.0, 0.0, -0.005);
+    let m = Vector3::new(1e-3, 0.0, 0.0);
+    let mut field = Vec::new();
+    for &v in &grid {
+        for &u in &grid {
+            let r = plane.point(u, v) - source;
+            let d = r.norm();
+            let rh = r / d;
+            field.push(Some((rh * (3.0 * m.dot(&rh)) - m) * (1e-7 / d.powi(3))));
+        }
+    }
+    field[3 * n + 4] = None;
+    field[3 * n + 5] = None;
+    FieldMap {
+        plane,
+        u: grid.clone(),
+        v: grid,
+        field,
+        windings: vec![
+            ("A".to_string(), (0.02, 0.01, 0.06, 0.02)),
+            ("B".to_string(), (-0.03, -0.06, -0.02, -0.01)),
+        ],
+    }
+}
+
+#[test]
+fn field_map_svg_and_png_are_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = dipole_map(Plane::Xy);
+
+    let svg = dir.path().join("field.svg");
+    field_map(&svg, &map, "a dipole").unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg"));
+    assert!(text.contains("x (mm)"));
+    assert!(text.contains("y (mm)"));
+    assert!(text.contains("|B| (mT), log scale"));
+    assert!(text.contains("a dipole"));
+    assert!(
+        text.contains("\nA\n") && text.contains("\nB\n"),
+        "coil names"
+    );
+
+    let png = dir.path().join("field.Png");
+    field_map(&png, &map, "a dipole").unwrap();
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"));
+
+    let mut names = files_in(dir.path());
+    names.sort();
+    assert_eq!(names, ["field.Png", "field.svg"]);
+}
+
+#[test]
+fn field_map_axes_follow_the_plane() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("yz.svg");
+    field_map(&path, &dipole_map(Plane::Yz), "yz").unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("y (mm)"));
+    assert!(text.contains("z (mm)"));
+    assert!(!text.contains("x (mm)"));
+}
+
+#[test]
+fn uniform_single_cell_and_empty_field_maps_render() {
+    let dir = tempfile::tempdir().unwrap();
+    // The same field everywhere: a colour scale of one decade about it.
+    let mut map = dipole_map(Plane::Xy);
+    for b in map.field.iter_mut().flatten() {
+        *b = Vector3::new(0.0, 0.018, 0.0);
+    }
+    // A winding partly outside the map is clipped; one wholly outside is
+    // left out.
+    map.windings
+        .push(("C".to_string(), (0.04, -0.01, 0.2, 0.01)));
+    map.windings.push(("D".to_string(), (0.3, 0.3, 0.4, 0.4)));
+    let path = dir.path().join("uniform.png");
+    field_map(&path, &map, "uniform").unwrap();
+    assert!(std::fs::read(&path).unwrap().starts_with(b"\x89PNG"));
+
+    let one = FieldMap {
+        plane: Plane::Xz,
+        u: vec![0.0],
+        v: vec![0.0],
+        field: vec![Some(Vector3::new(0.0, 1e-3, 0.0))],
+        windings: vec![],
+    };
+    field_map(&dir.path().join("one.svg"), &one, "one").unwrap();
+
+    // No field anywhere (all inside windings) or no field at all.
+    let mut grey = dipole_map(Plane::Xy);
+    grey.field.iter_mut().for_each(|b| *b = None);
+    field_map(&dir.path().join("grey.svg"), &grey, "grey").unwrap();
+    let mut zero = dipole_map(Plane::Xy);
+    zero.field
+        .iter_mut()
+        .for_each(|b| *b = Some(Vector3::zeros()));
+    field_map(&dir.path().join("zero.svg"), &zero, "zero").unwrap();
+}
+
+#[test]
+fn non_finite_field_is_an_error_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut map = dipole_map(Plane::Xy);
+    map.field[100] = Some(Vector3::new(0.0, f64::NAN, 0.0));
+    for name in ["nan.svg", "nan.png"] {
+        let path = dir.path().join(name);
+        let err = field_map(&path, &map, "nan").unwrap_err();
+        assert!(
+            matches!(err, twotail::Error::NonFinite { .. }),
+            "{name}: {err}"
+        );
+        assert!(!path.exists());
+    }
+
+    let mut map = dipole_map(Plane::Xy);
+    map.u[3] = f64::INFINITY;
+    let err = field_map(&dir.path().join("inf.svg"), &map, "inf").unwrap_err();
+    assert!(matches!(err, twotail::Error::NonFinite { .. }), "{err}");
+
+    let mut map = dipole_map(Plane::Xy);
+    map.windings[0].1.2 = f64::NAN;
+    let err = field_map(&dir.path().join("w.svg"), &map, "w").unwrap_err();
+    assert!(matches!(err, twotail::Error::NonFinite { .. }), "{err}");
+    assert!(files_in(dir.path()).is_empty());
+}
+
+#[test]
+fn mismatched_or_unordered_field_maps_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.svg");
+    let mut map = dipole_map(Plane::Xy);
+    map.field.pop();
+    let err = field_map(&path, &map, "bad").unwrap_err();
+    assert!(matches!(err, twotail::Error::InvalidInput { .. }), "{err}");
+
+    let mut map = dipole_map(Plane::Xy);
+    map.v.swap(2, 3);
+    let err = field_map(&path, &map, "bad").unwrap_err();
+    assert!(matches!(err, twotail::Error::InvalidInput { .. }), "{err}");
+
+    let mut map = dipole_map(Plane::Xy);
+    map.u.clear();
+    map.field.clear();
+    let err = field_map(&path, &map, "bad").unwrap_err();
+    assert!(matches!(err, twotail::Error::InvalidInput { .. }), "{err}");
+    assert!(files_in(dir.path()).is_empty());
+}
+
+/// A field of constant magnitude 18 mT swinging +-45 deg about +y over one
+/// period of a 5 Hz drive, and the commanded angle.
+fn rotating(n: usize) -> (Vec<f64>, Vec<Vector3<f64>>, Vec<f64>) {
+    let times: Vec<f64> = (0..n).map(|k| k as f64 / n as f64 / 5.0).collect();
+    let commanded: Vec<f64> = times
+        .iter()
+        .map(|t| std::f64::consts::FRAC_PI_4 * (2.0 * std::f64::consts::PI * 5.0 * t).cos())
+        .collect();
+    let fields = commanded
+        .iter()
+        .map(|a| Vector3::new(a.sin(), a.cos(), 0.0) * 0.018)
+        .collect();
+    (times, fields, commanded)
+}
+
+#[test]
+fn field_period_renders() {
+    let dir = tempfile::tempdir().unwrap();
+    let (times, fields, commanded) = rotating(64);
+    let svg = dir.path().join("period.svg");
+    field_period(&svg, &times, &fields, &commanded).unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("time (s)"));
+    assert!(text.contains("|B| (mT)"));
+    assert!(text.contains("(deg)"));
+    assert!(text.contains("commanded"));
+    let png = dir.path().join("period.png");
+    field_period(&png, &times, &fields, &commanded).unwrap();
+    assert!(
+        std::fs::read(&png)
+            .unwrap()
+            .starts_with(b"\x89PNG\r\n\x1a\n")
+    );
+
+    // A full turn (the angle wraps through 180 deg), a zero field and a
+    // single sample also render.
+    let times: Vec<f64> = (0..50).map(|k| k as f64 * 0.01).collect();
+    let commanded: Vec<f64> = times
+        .iter()
+        .map(|t| 2.0 * std::f64::consts::PI * t * 2.0)
+        .collect();
+    let mut fields: Vec<Vector3<f64>> = commanded
+        .iter()
+        .map(|a| Vector3::new(a.sin(), a.cos(), 0.0) * 0.01)
+        .collect();
+    fields[10] = Vector3::zeros();
+    field_period(&dir.path().join("turn.svg"), &times, &fields, &commanded).unwrap();
+    field_period(
+        &dir.path().join("single.svg"),
+        &[0.0],
+        &[Vector3::zeros()],
+        &[0.0],
+    )
+    .unwrap();
+}
+
+#[test]
+fn field_period_refuses_bad_input_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.png");
+    let (times, fields, commanded) = rotating(16);
+
+    let err = field_period(&path, &times[..15], &fields, &commanded).unwrap_err();
+    assert!(matches!(err, twotail::Error::InvalidInput { .. }), "{err}");
+    let err = field_period(&path, &times, &fields, &commanded[1..]).unwrap_err();
+    assert!(matches!(err, twotail::Error::InvalidInput { .. }), "{err}");
+    let err = field_period(&path, &[], &[], &[]).unwrap_err();
+    assert!(matches!(err, twotail::Error::InvalidInput { .. }), "{err}");
+    let mut backwards = times.clone();
+    backwards.swap(3, 4);
+    let err = field_period(&path, &backwards, &fields, &commanded).unwrap_err();
+    assert!(matches!(err, twotail::Error::InvalidInput { .. }), "{err}");
+
+    let mut nan = fields.clone();
+    nan[5].z = f64::NAN;
+    let err = field_period(&path, &times, &nan, &commanded).unwrap_err();
+    assert!(matches!(err, twotail::Error::NonFinite { .. }), "{err}");
+    let mut nan = commanded.clone();
+    nan[0] = f64::INFINITY;
+    let err = field_period(&path, &times, &fields, &nan).unwrap_err();
+    assert!(matches!(err, twotail::Error::NonFinite { .. }), "{err}");
+    let mut nan = times.clone();
+    nan[7] = f64::NAN;
+    let err = field_period(&path, &nan, &fields, &commanded).unwrap_err();
+    assert!(matches!(err, twotail::Error::NonFinite { .. }), "{err}");
+    assert!(files_in(dir.path()).is_empty());
 }

@@ -515,3 +515,20 @@ fn rigid_tails_do_not_swim() {
     assert!(u4 != 0.0 && (u4 / u8 / 1e4 - 1.0).abs() < 1e-3, "{u4} {u8}");
     assert!(u4.abs() < 1e-3 * u(1.0).abs());
 }
+
+#[test]
+fn a_balance_residual_above_the_tolerance_is_an_error() {
+    let sw = default_at(1.5);
+    let ok = solve(&sw, 5.0, BeamModel::TimoshenkoRayleigh);
+    assert!(ok.balance_residual > 0.0 && ok.balance_residual < 1e-12);
+    let strict = SteadyParams {
+        max_residual: ok.balance_residual / 2.0,
+        ..SteadyParams::default()
+    };
+    let e = SteadyModel::new(&sw, strict)
+        .unwrap()
+        .solve(5.0)
+        .unwrap_err();
+    assert!(matches!(e, twotail::Error::Numerical { .. }), "{e}");
+    assert!(e.to_string().contains("balance"), "{e}");
+}

@@ -131,3 +131,41 @@ fn bad_grids_name_the_flag_and_the_valid_forms() {
         assert!(e.contains(needle), "{text}: {e}");
     }
 }
+
+#[test]
+fn sweep_csv_carries_the_units_its_columns_name() {
+    // The independent collocation values of tests/steady_physics.rs, in um/s
+    // and um: ratio 1.25 at 1 Hz, Timoshenko-Rayleigh.
+    let ratios = Grid::list("--ratio", vec![1.25]).unwrap();
+    let freqs = Grid::list("--freq", vec![1.0]).unwrap();
+    let s = sweep(
+        &Robot::default(),
+        &ratios,
+        &freqs,
+        &SweepParams::default(),
+        &|_| {},
+    )
+    .unwrap();
+    let mut buf = Vec::new();
+    twotail::io::write_sweep(&mut buf, &s).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<f64> = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(|c| c.parse().unwrap())
+        .collect();
+    let col = |name: &str| row[header.iter().position(|h| *h == name).unwrap()];
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    assert!(rel(col("velocity_um_s"), 1.0027796389154) < 1e-9);
+    assert!(rel(col("head_lateral_amplitude_um"), 3.2014491780666) < 1e-9);
+    assert!(rel(col("head_angle_amplitude_rad"), 1.6804389897004e-1) < 1e-9);
+    assert!(rel(col("thrust_short_n"), -3.5508487893975e-10) < 1e-9);
+    assert!(rel(col("thrust_long_n"), 1.3150516492922e-9) < 1e-9);
+    assert!(rel(col("thrust_head_n"), 1.0730665151066e-10) < 1e-8);
+    let p = &s.points[0];
+    assert!(rel(col("velocity_scale_um_s"), p.velocity_scale * 1e6) < 1e-15);
+    assert!(col("balance_residual") < 1e-13);
+}

@@ -9,7 +9,7 @@
 //! centre. A single loop is a coil with equal radii, length 0 and one turn
 //! in one layer. A positive current gives a moment along `axis`.
 
-use super::current_loop::CurrentLoop;
+use super::current_loop::{CurrentLoop, MU0, WIRE_TOLERANCE, axial_radial};
 use crate::error::{Error, Result};
 use nalgebra::{Matrix3, Vector3};
 
@@ -120,11 +120,24 @@ impl Coil {
 }
 
 /// A set of coils with a common core gain, ready to evaluate: the field is
-/// the sum over every loop, times `core_gain`.
+/// the sum over every loop, times `core_gain`. The loops of one coil share
+/// its axis, so a point's distance from the axis and position along it are
+/// computed once per coil.
 #[derive(Debug, Clone)]
 pub struct CoilSystem {
-    loops: Vec<CurrentLoop>,
+    coils: Vec<PreparedCoil>,
     core_gain: f64,
+}
+
+/// One coil's loops: shared centre and axis, (radius, offset along the
+/// axis) per turn, and the current.
+#[derive(Debug, Clone)]
+struct PreparedCoil {
+    center: Vector3<f64>,
+    axis: Vector3<f64>,
+    turns: Vec<(f64, f64)>,
+    current: f64,
+    loops: Vec<CurrentLoop>,
 }
 
 impl CoilSystem {
@@ -133,23 +146,71 @@ impl CoilSystem {
     /// core", and its 5 T/m gradient needs a gain of about 3).
     pub fn new(coils: &[Coil], core_gain: f64) -> Result<Self> {
         crate::error::require_positive("core_gain", core_gain)?;
-        let mut loops = Vec::new();
+        let mut prepared = Vec::new();
         for c in coils {
-            loops.extend(c.loops()?);
+            let loops = c.loops()?;
+            let axis = c.axis.normalize();
+            let turns = loops
+                .iter()
+                .map(|l| (l.radius, (l.center - c.center).dot(&axis)))
+                .collect();
+            prepared.push(PreparedCoil {
+                center: c.center,
+                axis,
+                turns,
+                current: c.current,
+                loops,
+            });
         }
-        Ok(CoilSystem { loops, core_gain })
+        Ok(CoilSystem {
+            coils: prepared,
+            core_gain,
+        })
     }
 
     /// Every loop of the system.
-    pub fn loops(&self) -> &[CurrentLoop] {
-        &self.loops
+    pub fn loops(&self) -> impl Iterator<Item = &CurrentLoop> {
+        self.coils.iter().flat_map(|c| c.loops.iter())
+    }
+
+    /// Number of loops.
+    pub fn loop_count(&self) -> usize {
+        self.coils.iter().map(|c| c.loops.len()).sum()
     }
 
     /// The field (T) at `p` (m), closed form, summed over the loops.
     pub fn field(&self, p: &Vector3<f64>) -> Result<Vector3<f64>> {
+        if !p.iter().all(|c| c.is_finite()) {
+            return Err(Error::InvalidInput {
+                name: "field point".into(),
+                message: format!("must be finite, got {p:?}"),
+            });
+        }
         let mut b = Vector3::zeros();
-        for l in &self.loops {
-            b += l.field(p)?;
+        for c in &self.coils {
+            let d = p - c.center;
+            let z0 = d.dot(&c.axis);
+            let radial = d - c.axis * z0;
+            let rho = radial.norm();
+            let (mut bz, mut brho) = (0.0, 0.0);
+            for (&(a, offset), l) in c.turns.iter().zip(&c.loops) {
+                let z = z0 - offset;
+                let alpha2 = (a - rho).powi(2) + z * z;
+                if alpha2.sqrt() <= WIRE_TOLERANCE * a {
+                    // Let the loop itself say where and why.
+                    l.field(p)?;
+                }
+                let beta2 = (a + rho).powi(2) + z * z;
+                let (z_part, r_part) = axial_radial(a, rho, z, alpha2, beta2);
+                bz += z_part;
+                brho += r_part;
+            }
+            let e_rho = if rho > 0.0 {
+                radial / rho
+            } else {
+                Vector3::zeros()
+            };
+            b += (c.axis * bz + e_rho * brho) * (MU0 * c.current / std::f64::consts::PI);
         }
         Ok(b * self.core_gain)
     }
@@ -158,7 +219,7 @@ impl CoilSystem {
     /// relative accuracy `rel_tol`.
     pub fn field_quadrature(&self, p: &Vector3<f64>, rel_tol: f64) -> Result<Vector3<f64>> {
         let mut b = Vector3::zeros();
-        for l in &self.loops {
+        for l in self.loops() {
             b += l.field_quadrature(p, rel_tol)?.0;
         }
         Ok(b * self.core_gain)
@@ -171,7 +232,7 @@ impl CoilSystem {
         rel_tol: f64,
     ) -> Result<(Vector3<f64>, Matrix3<f64>)> {
         let (mut b, mut g) = (Vector3::zeros(), Matrix3::zeros());
-        for l in &self.loops {
+        for l in self.loops() {
             let (bl, gl) = l.field_and_gradient(p, rel_tol)?;
             b += bl;
             g += gl;

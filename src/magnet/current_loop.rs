@@ -150,25 +150,9 @@ impl CurrentLoop {
     /// The field `B` (T) at `p` (m), closed form.
     pub fn field(&self, p: &Vector3<f64>) -> Result<Vector3<f64>> {
         let l = self.local(p)?;
-        let a = self.radius;
-        let m = 4.0 * a * l.rho / l.beta2;
-        let m1 = l.alpha2 / l.beta2;
-        let (k, e, d) = complete_k_e_d(m, m1);
+        let (bz, brho) = axial_radial(self.radius, l.rho, l.z, l.alpha2, l.beta2);
         let c = MU0 * self.current / PI;
-        let beta = l.beta2.sqrt();
-        // (a^2 - rho^2 - z^2) E + alpha^2 K, rewritten with E = K - m D as
-        // 2 a (a - rho) K - m D (a^2 - rho^2 - z^2): exact on the axis, and
-        // it cancels like rho / a rather than (rho^2 + z^2) / a^2 far away.
-        let _ = e;
-        let bz = c / (2.0 * l.alpha2 * beta)
-            * (2.0 * a * (a - l.rho) * k - m * d * (a * a - l.rho * l.rho - l.z * l.z));
-        let g = if m < 0.05 {
-            g_series(m)
-        } else {
-            k - (2.0 - m) * d
-        };
-        let brho = c * l.z * a / (l.alpha2 * beta) * g;
-        Ok(self.axis * bz + l.e_rho * brho)
+        Ok((self.axis * bz + l.e_rho * brho) * c)
     }
 
     /// Quadrature nodes needed at `p` for relative accuracy `rel_tol`.
@@ -272,6 +256,26 @@ impl CurrentLoop {
     pub fn moment(&self) -> Vector3<f64> {
         self.axis * (self.current * PI * self.radius * self.radius)
     }
+}
+
+/// `(B_z, B_rho) / C` of a loop of radius `a` at `(rho, z)` in its frame,
+/// given `alpha^2` and `beta^2` (the closed form of the module docs).
+pub(crate) fn axial_radial(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) -> (f64, f64) {
+    let m = 4.0 * a * rho / beta2;
+    let m1 = alpha2 / beta2;
+    let (k, _, d) = complete_k_e_d(m, m1);
+    let beta = beta2.sqrt();
+    let inv = 1.0 / (alpha2 * beta);
+    // (a^2 - rho^2 - z^2) E + alpha^2 K, rewritten with E = K - m D as
+    // 2 a (a - rho) K - m D (a^2 - rho^2 - z^2): exact on the axis, and it
+    // cancels like rho / a rather than (rho^2 + z^2) / a^2 far away.
+    let bz = 0.5 * inv * (2.0 * a * (a - rho) * k - m * d * (a * a - rho * rho - z * z));
+    let g = if m < 0.05 {
+        g_series(m)
+    } else {
+        k - (2.0 - m) * d
+    };
+    (bz, z * a * inv * g)
 }
 
 /// `G(m) = K - (2 - m) D = (pi/2) sum_(n>=1) g_n m^n`, with

@@ -20,24 +20,25 @@ use std::f64::consts::FRAC_PI_2;
 /// `m` and `m1 = 1 - m` (`m1 > 0`).
 pub fn complete_k_e_d(m: f64, m1: f64) -> (f64, f64, f64) {
     let (mut a, mut b) = (1.0f64, m1.sqrt());
-    // sum_{n>=1} 2^(n-1) c_n^2 / m, with c_0^2 / m = 1 contributing 1/2.
-    let mut sum_over_m = 0.5;
-    // c_n^2 / m, kept as a ratio so that m = 0 is exact.
-    let mut c2_over_m = 1.0;
-    let mut weight = 0.5;
+    // First step: c_1 = c_0^2 / (4 a_1) = m / (4 a_1), so c_1^2 / m = m / (16 a_1^2),
+    // exact for small m where (a_0 - b_0) / 2 would cancel.
+    let a1 = 0.5 * (a + b);
+    let b1 = (a * b).sqrt();
+    // sum_{n>=0} 2^(n-1) c_n^2 / m: 1/2 from n = 0, then n = 1.
+    let mut sum_over_m = 0.5 + m / (16.0 * a1 * a1);
+    (a, b) = (a1, b1);
+    // Later c_n = (a_(n-1) - b_(n-1)) / 2 are O(m^(2^(n-1))): their rounding
+    // is far below the sum's, so the plain difference serves.
+    let mut weight = 1.0;
+    let inv_m = if m > 0.0 { 1.0 / m } else { 0.0 };
     for _ in 0..40 {
-        let a_next = 0.5 * (a + b);
-        let b_next = (a * b).sqrt();
-        // c_(n+1) = c_n^2 / (4 a_(n+1)), so c_(n+1)^2 / m = (c_n^2 / m)^2 m / (16 a_(n+1)^2).
-        c2_over_m = c2_over_m * c2_over_m * m / (16.0 * a_next * a_next);
-        weight *= 2.0;
-        let term = weight * c2_over_m;
-        sum_over_m += term;
-        a = a_next;
-        b = b_next;
-        if term <= 1e-17 * sum_over_m && (a - b).abs() <= 1e-15 * a {
+        if (a - b).abs() <= 1e-15 * a {
             break;
         }
+        let c = 0.5 * (a - b);
+        (a, b) = (0.5 * (a + b), (a * b).sqrt());
+        weight *= 2.0;
+        sum_over_m += weight * c * c * inv_m;
     }
     let k = FRAC_PI_2 / a;
     let d = k * sum_over_m;

@@ -6,6 +6,8 @@
 //!   the closed form; its gradient.
 //! - [`coil`]: a multi-layer winding as a sum of loops; systems of coils.
 //! - [`driver`]: the paper's four coils and their currents (Eqs. 11-12).
+//! - [`file`]: the coils file (JSON, millimetres).
+//! - [`map`]: the field over a plane of the workspace, for pictures.
 //! - [`source`]: the field sources the swimmers use (ideal uniform field or
 //!   the coils), torque `m x B` and force `(m . grad) B`.
 
@@ -13,6 +15,8 @@ pub mod coil;
 pub mod current_loop;
 pub mod driver;
 pub mod elliptic;
+pub mod file;
+pub mod map;
 pub mod source;
 
 pub use coil::{Coil, CoilSystem};

@@ -1,30 +1,21 @@
-//! Pictures of sweeps: a velocity map over (ratio, frequency) with the
-//! reversal curve on top, as SVG or PNG.
-//!
-//! Built only with the `plot` feature (on by default through `cli`). Text
-//! is set in DejaVu Sans, embedded in the crate (`data/fonts`), so the
-//! pictures look the same on every machine and need no system fonts.
-//!
-//! Files are written atomically ([`crate::io::atomic_write`]): a failed
-//! render never leaves a partial picture.
+//! The velocity map of a sweep over (ratio, frequency), with the reversal
+//! curve on top.
 
+use super::{
+    AXIS_TICKS, DrawResult, FONT, Picture, decimals, draw_cells, draw_colour_bar, edges, msg,
+    pixel_edges, ramp, tick_label, write_picture,
+};
 use crate::error::{Error, Result};
 use crate::sweep::{ReversalRow, Sweep};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 use std::ops::Range;
 use std::path::Path;
-use std::sync::OnceLock;
 
 /// Size of the picture in pixels (width, height).
 const SIZE: (u32, u32) = (900, 650);
-/// Font family used for all text; registered from the embedded font.
-const FONT: &str = "sans-serif";
-/// DejaVu Sans, embedded so that no system font is needed.
-const FONT_BYTES: &[u8] = include_bytes!("../data/fonts/DejaVuSans.ttf");
 /// Colour levels per sign: colours are quantised to `2 * HALF_LEVELS + 1`
 /// levels (255), with zero exactly white.
 const HALF_LEVELS: f64 = 127.0;
@@ -67,86 +58,7 @@ const STOPS: [(f64, (u8, u8, u8)); 7] = [
 /// sweep is empty, its grids are not strictly increasing, or its number of
 /// points does not match them; [`Error::Io`] if rendering or writing fails.
 pub fn velocity_map(path: &Path, sweep: &Sweep, reversals: &[ReversalRow]) -> Result<()> {
-    let map = Map::new(sweep, reversals)?;
-    register_font().map_err(|m| plot_error(path, m))?;
-    let png = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    if png {
-        write_png(path, &map)
-    } else {
-        write_svg(path, &map)
-    }
-}
-
-/// Registers the embedded font with plotters, once per process.
-fn register_font() -> std::result::Result<(), String> {
-    static REGISTERED: OnceLock<bool> = OnceLock::new();
-    let ok = *REGISTERED.get_or_init(|| {
-        plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()
-    });
-    if ok {
-        Ok(())
-    } else {
-        Err("the embedded font DejaVuSans.ttf could not be loaded".to_string())
-    }
-}
-
-/// A rendering failure, reported against the output file.
-fn plot_error(path: &Path, message: String) -> Error {
-    Error::Io {
-        path: path.to_owned(),
-        source: std::io::Error::other(message),
-    }
-}
-
-/// Turns any displayable error (plotters' errors) into a message.
-fn msg<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
-}
-
-fn write_svg(path: &Path, map: &Map) -> Result<()> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-        draw(&root, map).map_err(|m| plot_error(path, m))?;
-        root.present().map_err(|e| plot_error(path, msg(e)))?;
-    }
-    crate::io::atomic_write(path, |w| {
-        w.write_all(svg.as_bytes()).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })
-    })
-}
-
-/// Renders into an RGB buffer in memory, encodes it as PNG and writes the
-/// bytes atomically.
-fn write_png(path: &Path, map: &Map) -> Result<()> {
-    let (w, h) = SIZE;
-    let mut rgb = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
-        draw(&root, map).map_err(|m| plot_error(path, m))?;
-        root.present().map_err(|e| plot_error(path, msg(e)))?;
-    }
-    let mut bytes = Vec::new();
-    {
-        let mut enc = png::Encoder::new(&mut bytes, w, h);
-        enc.set_color(png::ColorType::Rgb);
-        enc.set_depth(png::BitDepth::Eight);
-        let mut writer = enc.write_header().map_err(|e| plot_error(path, msg(e)))?;
-        writer
-            .write_image_data(&rgb)
-            .map_err(|e| plot_error(path, msg(e)))?;
-    }
-    crate::io::atomic_write(path, |out| {
-        out.write_all(&bytes).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })
-    })
+    write_picture(path, &Map::new(sweep, reversals)?)
 }
 
 /// A sweep checked and reduced to what the picture needs.
@@ -182,8 +94,8 @@ impl Map {
                 sweep.points.len()
             )));
         }
-        let x_edges = edges("ratio", &sweep.ratios)?;
-        let y_edges = edges("frequency", &sweep.frequencies)?;
+        let x_edges = edges("sweep", "ratio", &sweep.ratios)?;
+        let y_edges = edges("sweep", "frequency", &sweep.frequencies)?;
         let mut u_max = 0.0f64;
         for (i, p) in sweep.points.iter().enumerate() {
             if !p.velocity.is_finite() {
@@ -242,39 +154,6 @@ impl Map {
     }
 }
 
-/// Cell edges of a grid axis: midpoints between neighbours, half a spacing
-/// beyond the ends; a single value gets a cell 1% of its size (or 0.01).
-fn edges(name: &str, values: &[f64]) -> Result<Vec<f64>> {
-    for (i, &v) in values.iter().enumerate() {
-        if !v.is_finite() {
-            return Err(Error::NonFinite {
-                quantity: format!("{name} grid value"),
-                context: format!("index {i}"),
-            });
-        }
-        if i > 0 && v <= values[i - 1] {
-            return Err(Error::InvalidInput {
-                name: "sweep".to_string(),
-                message: format!(
-                    "{name} values must be strictly increasing ({v} follows {})",
-                    values[i - 1]
-                ),
-            });
-        }
-    }
-    let n = values.len();
-    if n == 1 {
-        let v = values[0];
-        let w = if v != 0.0 { 0.01 * v.abs() } else { 0.01 };
-        return Ok(vec![v - w / 2.0, v + w / 2.0]);
-    }
-    let mut e = Vec::with_capacity(n + 1);
-    e.push(values[0] - (values[1] - values[0]) / 2.0);
-    e.extend(values.windows(2).map(|w| w[0] + (w[1] - w[0]) / 2.0));
-    e.push(values[n - 1] + (values[n - 1] - values[n - 2]) / 2.0);
-    Ok(e)
-}
-
 /// The signed compression `c = sign(u) (|u| / u_max)^GAMMA`, in `[-1, 1]`;
 /// zero everywhere when `u_max` is zero.
 fn compress(u: f64, u_max: f64) -> f64 {
@@ -292,15 +171,7 @@ fn level(c: f64) -> u8 {
 
 /// The colour of a level: the diverging scale at `c = level / 127 - 1`.
 fn level_colour(level: u8) -> RGBColor {
-    let c = f64::from(level) / HALF_LEVELS - 1.0;
-    let i = STOPS
-        .windows(2)
-        .position(|w| c <= w[1].0)
-        .unwrap_or(STOPS.len() - 2);
-    let ((c0, a), (c1, b)) = (STOPS[i], STOPS[i + 1]);
-    let t = ((c - c0) / (c1 - c0)).clamp(0.0, 1.0);
-    let mix = |a: u8, b: u8| (f64::from(a) + t * (f64::from(b) - f64::from(a))).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    ramp(&STOPS, f64::from(level) / HALF_LEVELS - 1.0)
 }
 
 /// The colour bar's axis: velocity in um/s, placed by the same compression
@@ -377,35 +248,18 @@ fn ticks(u_max: f64) -> Vec<f64> {
     all
 }
 
-/// A tick label: round values print without noise (`0.005`, `20`, `-2`).
-fn tick_label(v: f64) -> String {
-    let s = format!("{v}");
-    if s.len() <= 8 { s } else { format!("{v:.3e}") }
-}
+impl Picture for Map {
+    fn size(&self) -> (u32, u32) {
+        SIZE
+    }
 
-/// Largest number of tick labels on each axis of the heatmap.
-const AXIS_TICKS: usize = 10;
-
-/// The number of decimals that shows every tick of an axis exactly (up to
-/// float noise), so that all labels of an axis have the same form.
-fn decimals(ticks: &[f64]) -> usize {
-    ticks
-        .iter()
-        .map(|&t| {
-            let clean: f64 = format!("{t:.9e}").parse().unwrap_or(t);
-            (0..12)
-                .find(|&d| format!("{clean:.d$}").parse::<f64>().ok() == Some(clean))
-                .unwrap_or(12)
-        })
-        .max()
-        .unwrap_or(0)
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        draw(root, self)
+    }
 }
 
 /// Draws the whole picture on `root` (which must start at pixel (0, 0)).
-fn draw<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    map: &Map,
-) -> std::result::Result<(), String> {
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &Map) -> DrawResult {
     root.fill(&WHITE).map_err(msg)?;
     let body = root
         .titled(
@@ -428,7 +282,11 @@ fn draw<DB: DrawingBackend>(
         .y_label_area_size(62)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(msg)?;
-    draw_cells(root, &chart, map)?;
+    let (px, py) = pixel_edges(&chart, &map.x_edges, &map.y_edges);
+    let nf = map.y_edges.len() - 1;
+    draw_cells(root, &px, &py, |r, f| {
+        Some(level_colour(map.levels[r * nf + f]))
+    })?;
     let x_decimals = decimals(&RangedCoordf64::from(x0..x1).key_points(AXIS_TICKS));
     let y_decimals = decimals(&RangedCoordf64::from(y0..y1).key_points(AXIS_TICKS));
     let x_fmt = |v: &f64| format!("{v:.x_decimals$}");
@@ -464,29 +322,9 @@ fn draw<DB: DrawingBackend>(
         .map_err(msg)?;
     let (bx0, by0) = bar.backend_coord(&(0.0, map.u_max));
     let (bx1, by1) = bar.backend_coord(&(1.0, -map.u_max));
-    let mut run_start = by0;
-    let mut run_level = None;
-    for py in by0..=by1 {
-        let lv = if py < by1 {
-            let c = 1.0 - 2.0 * f64::from(py - by0) / f64::from((by1 - by0).max(1));
-            Some(level(c))
-        } else {
-            None
-        };
-        if lv != run_level {
-            if let Some(l) = run_level {
-                root.draw(&Rectangle::new(
-                    [(bx0, run_start), (bx1, py)],
-                    level_colour(l).filled(),
-                ))
-                .map_err(msg)?;
-            }
-            run_start = py;
-            run_level = lv;
-        }
-    }
-    root.draw(&Rectangle::new([(bx0, by0), (bx1, by1)], BLACK))
-        .map_err(msg)?;
+    draw_colour_bar(root, (bx0, by0), (bx1, by1), |t| {
+        level_colour(level(2.0 * t - 1.0))
+    })?;
     let fmt = |v: &f64| tick_label(*v);
     bar.configure_mesh()
         .disable_mesh()
@@ -503,64 +341,12 @@ fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Draws the heatmap cells in backend pixels, merging runs of cells of the
-/// same colour along the frequency axis into one rectangle and skipping
-/// cells narrower than a pixel.
-fn draw_cells<DB: DrawingBackend, X, Y>(
-    root: &DrawingArea<DB, Shift>,
-    chart: &ChartContext<'_, DB, Cartesian2d<X, Y>>,
-    map: &Map,
-) -> std::result::Result<(), String>
-where
-    X: Ranged<ValueType = f64>,
-    Y: Ranged<ValueType = f64>,
-{
-    let ymid = map.y_edges[0];
-    let xmid = map.x_edges[0];
-    let px: Vec<i32> = map
-        .x_edges
-        .iter()
-        .map(|&x| chart.backend_coord(&(x, ymid)).0)
-        .collect();
-    let py: Vec<i32> = map
-        .y_edges
-        .iter()
-        .map(|&y| chart.backend_coord(&(xmid, y)).1)
-        .collect();
-    let nf = map.y_edges.len() - 1;
-    for (r, row) in map.levels.chunks(nf).enumerate() {
-        let (xa, xb) = (px[r], px[r + 1]);
-        if xa == xb {
-            continue;
-        }
-        let mut start = 0;
-        while start < nf {
-            let l = row[start];
-            let mut end = start + 1;
-            while end < nf && row[end] == l {
-                end += 1;
-            }
-            // Frequency grows upward: pixel y falls.
-            let (ya, yb) = (py[end], py[start]);
-            if ya != yb {
-                root.draw(&Rectangle::new(
-                    [(xa.min(xb), ya.min(yb)), (xa.max(xb), ya.max(yb))],
-                    level_colour(l).filled(),
-                ))
-                .map_err(msg)?;
-            }
-            start = end;
-        }
-    }
-    Ok(())
-}
-
 /// Draws the reversal frequencies: every root as a point, consecutive
 /// single-root rows joined by a black line, and a legend entry.
 fn draw_reversals<'a, DB: DrawingBackend + 'a, X, Y>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<X, Y>>,
     map: &Map,
-) -> std::result::Result<(), String>
+) -> DrawResult
 where
     X: Ranged<ValueType = f64>,
     Y: Ranged<ValueType = f64>,

@@ -1,0 +1,145 @@
+//! The coils file users write: JSON, lengths in millimetres.
+//!
+//! ```json
+//! { "core_gain": 1.0,
+//!   "coils": [ { "name": "A", "center_mm": [51.94, 0.0, 0.0], "axis": [1.0, 0.0, 0.0],
+//!                "inner_radius_mm": 10.0, "outer_radius_mm": 20.0, "length_mm": 80.0,
+//!                "layers": 20, "turns_per_layer": 160, "current_a": 1.0 } ] }
+//! ```
+//!
+//! `center_mm` is the centre of the winding; a single loop is a coil with
+//! equal radii, length 0 and one layer of one turn. Unknown keys are errors.
+
+use super::coil::{Coil, CoilSystem};
+use super::driver::{DriverGeometry, FourCoilDriver};
+use crate::error::{Error, Result};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// A coils file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoilsFile {
+    /// Gain multiplying the field (1 for air cores).
+    #[serde(default = "one")]
+    pub core_gain: f64,
+    /// The coils.
+    pub coils: Vec<CoilEntry>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// One coil of a coils file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoilEntry {
+    /// Name, for messages.
+    pub name: String,
+    /// Centre of the winding (mm).
+    pub center_mm: [f64; 3],
+    /// Axis direction (any length > 0); positive current gives a moment along it.
+    pub axis: [f64; 3],
+    /// Inner radius of the winding (mm).
+    pub inner_radius_mm: f64,
+    /// Outer radius of the winding (mm).
+    pub outer_radius_mm: f64,
+    /// Length of the winding (mm).
+    pub length_mm: f64,
+    /// Number of layers.
+    pub layers: usize,
+    /// Turns in each layer.
+    pub turns_per_layer: usize,
+    /// Current (A).
+    pub current_a: f64,
+}
+
+impl CoilEntry {
+    /// The coil in SI units.
+    pub fn coil(&self) -> Coil {
+        Coil {
+            name: self.name.clone(),
+            center: Vector3::from(self.center_mm) / 1e3,
+            axis: Vector3::from(self.axis),
+            inner_radius: self.inner_radius_mm / 1e3,
+            outer_radius: self.outer_radius_mm / 1e3,
+            length: self.length_mm / 1e3,
+            layers: self.layers,
+            turns_per_layer: self.turns_per_layer,
+            current: self.current_a,
+        }
+    }
+
+    fn from_coil(c: &Coil) -> CoilEntry {
+        // Metres to millimetres, rounded to the picometre so that 51.94 mm
+        // prints as 51.94.
+        let mm = |x: f64| (x * 1e12).round() / 1e9;
+        CoilEntry {
+            name: c.name.clone(),
+            center_mm: [mm(c.center.x), mm(c.center.y), mm(c.center.z)],
+            axis: c.axis.into(),
+            inner_radius_mm: mm(c.inner_radius),
+            outer_radius_mm: mm(c.outer_radius),
+            length_mm: mm(c.length),
+            layers: c.layers,
+            turns_per_layer: c.turns_per_layer,
+            current_a: c.current,
+        }
+    }
+}
+
+impl CoilsFile {
+    /// Parses and validates a coils file.
+    pub fn from_json(name: &str, text: &str) -> Result<CoilsFile> {
+        let f: CoilsFile = serde_json::from_str(text).map_err(|e| Error::InvalidInput {
+            name: name.to_string(),
+            message: e.to_string(),
+        })?;
+        f.system()?;
+        Ok(f)
+    }
+
+    /// Reads and validates a coils file.
+    pub fn from_file(path: &Path) -> Result<CoilsFile> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.to_owned(),
+            source,
+        })?;
+        CoilsFile::from_json(&path.display().to_string(), &text)
+    }
+
+    /// The coils in SI units.
+    pub fn coils(&self) -> Vec<Coil> {
+        self.coils.iter().map(CoilEntry::coil).collect()
+    }
+
+    /// The coil system, validated (the error names the coil and the field).
+    pub fn system(&self) -> Result<CoilSystem> {
+        if self.coils.is_empty() {
+            return Err(Error::InvalidInput {
+                name: "coils".into(),
+                message: "the file lists no coil".into(),
+            });
+        }
+        CoilSystem::new(&self.coils(), self.core_gain)
+    }
+
+    /// The default four-coil driver with the given currents of coils A, B,
+    /// C, D.
+    pub fn default_driver(geometry: &DriverGeometry, currents: [f64; 4]) -> CoilsFile {
+        CoilsFile {
+            core_gain: geometry.core_gain,
+            coils: FourCoilDriver::coils_at(geometry, currents)
+                .iter()
+                .map(CoilEntry::from_coil)
+                .collect(),
+        }
+    }
+
+    /// Pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a coils file always serialises")
+    }
+}

@@ -1,0 +1,166 @@
+//! What users look at: the field over a plane of the workspace, and the
+//! field at the centre over one period of the drive.
+
+use super::coil::{Coil, CoilSystem};
+use crate::error::{Error, Result};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+
+/// A coordinate plane through the origin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plane {
+    /// z = 0; picture axes (x, y).
+    Xy,
+    /// y = 0; picture axes (x, z).
+    Xz,
+    /// x = 0; picture axes (y, z).
+    Yz,
+}
+
+impl Plane {
+    /// The lab indices of the picture's horizontal and vertical axes.
+    pub fn axes(self) -> (usize, usize) {
+        match self {
+            Plane::Xy => (0, 1),
+            Plane::Xz => (0, 2),
+            Plane::Yz => (1, 2),
+        }
+    }
+
+    /// Axis names, `("x", "y")` for the xy plane.
+    pub fn names(self) -> (&'static str, &'static str) {
+        let n = ["x", "y", "z"];
+        let (u, v) = self.axes();
+        (n[u], n[v])
+    }
+
+    /// The lab point at picture coordinates `(u, v)` (m).
+    pub fn point(self, u: f64, v: f64) -> Vector3<f64> {
+        let (iu, iv) = self.axes();
+        let mut p = Vector3::zeros();
+        p[iu] = u;
+        p[iv] = v;
+        p
+    }
+}
+
+impl std::str::FromStr for Plane {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Plane> {
+        match s {
+            "xy" => Ok(Plane::Xy),
+            "xz" => Ok(Plane::Xz),
+            "yz" => Ok(Plane::Yz),
+            _ => Err(Error::InvalidInput {
+                name: "--plane".into(),
+                message: format!("unknown plane '{s}': expected xy, xz or yz"),
+            }),
+        }
+    }
+}
+
+/// A rectangle in picture coordinates (m): `(u_min, v_min, u_max, v_max)`.
+pub type Rect = (f64, f64, f64, f64);
+
+/// The field over a square of a plane.
+#[derive(Debug, Clone)]
+pub struct FieldMap {
+    /// The plane.
+    pub plane: Plane,
+    /// Picture coordinates of the columns (m), increasing.
+    pub u: Vec<f64>,
+    /// Picture coordinates of the rows (m), increasing.
+    pub v: Vec<f64>,
+    /// The field (T) at `(u[i], v[j])`, index `j * u.len() + i`; `None`
+    /// inside a winding, where the field of the discrete loops is not the
+    /// field of the coil.
+    pub field: Vec<Option<Vector3<f64>>>,
+    /// Cross-sections of the windings cut by the plane, with coil names.
+    pub windings: Vec<(String, Rect)>,
+}
+
+/// The winding cross-sections of `coil` in `plane`, if its axis lies in the
+/// plane (the others are not cut through their windings by a coordinate
+/// plane through the origin in the paper's layout).
+pub fn winding_sections(coil: &Coil, plane: Plane) -> Vec<Rect> {
+    let (iu, iv) = plane.axes();
+    let axis = coil.axis.normalize();
+    let normal_index = 3 - iu - iv;
+    if axis[normal_index].abs() > 1e-12 || coil.center[normal_index].abs() > 1e-12 {
+        return Vec::new();
+    }
+    // Axis along u or along v (the paper's coils); skip oblique ones.
+    let along_u = axis[iu].abs() > 1.0 - 1e-12;
+    let along_v = axis[iv].abs() > 1.0 - 1e-12;
+    if !(along_u || along_v) {
+        return Vec::new();
+    }
+    let (cu, cv) = (coil.center[iu], coil.center[iv]);
+    let h = coil.length / 2.0;
+    let (ri, ro) = (coil.inner_radius, coil.outer_radius);
+    if along_u {
+        vec![
+            (cu - h, cv + ri, cu + h, cv + ro),
+            (cu - h, cv - ro, cu + h, cv - ri),
+        ]
+    } else {
+        vec![
+            (cu + ri, cv - h, cu + ro, cv + h),
+            (cu - ro, cv - h, cu - ri, cv + h),
+        ]
+    }
+}
+
+/// The field of `coils` (with `core_gain`) over the square
+/// `[-half_width, half_width]^2` of `plane`, on an `n x n` grid, in parallel.
+pub fn field_map(
+    coils: &[Coil],
+    core_gain: f64,
+    plane: Plane,
+    half_width: f64,
+    n: usize,
+) -> Result<FieldMap> {
+    crate::error::require_positive("--extent-mm", half_width)?;
+    if !(2..=2000).contains(&n) {
+        return Err(Error::invalid(
+            "--resolution",
+            n as f64,
+            "a whole number in [2, 2000]",
+        ));
+    }
+    let system = CoilSystem::new(coils, core_gain)?;
+    let windings: Vec<(String, Rect)> = coils
+        .iter()
+        .flat_map(|c| {
+            winding_sections(c, plane)
+                .into_iter()
+                .map(move |r| (c.name.clone(), r))
+        })
+        .collect();
+    let grid: Vec<f64> = (0..n)
+        .map(|i| -half_width + 2.0 * half_width * i as f64 / (n - 1) as f64)
+        .collect();
+    let inside = |u: f64, v: f64| {
+        windings
+            .iter()
+            .any(|(_, r)| u >= r.0 && u <= r.2 && v >= r.1 && v <= r.3)
+    };
+    let field = (0..n * n)
+        .into_par_iter()
+        .map(|k| {
+            let (u, v) = (grid[k % n], grid[k / n]);
+            if inside(u, v) {
+                Ok(None)
+            } else {
+                system.field(&plane.point(u, v)).map(Some)
+            }
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(FieldMap {
+        plane,
+        u: grid.clone(),
+        v: grid,
+        field,
+        windings,
+    })
+}
