@@ -17,6 +17,11 @@ fn four_coils(c: &mut Criterion) {
         b.iter(|| driver.field(black_box(&p), currents).unwrap())
     });
     group.sample_size(20);
+    group.bench_function("quadrature_field_1e-12", |b| {
+        let coils = FourCoilDriver::coils_at(&DriverGeometry::default(), currents);
+        let sys = twotail::magnet::CoilSystem::new(&coils, 1.0).unwrap();
+        b.iter(|| sys.field_quadrature(black_box(&p), 1e-12).unwrap())
+    });
     group.bench_function("quadrature_field_and_gradient_1e-10", |b| {
         b.iter(|| {
             driver

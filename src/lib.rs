@@ -31,6 +31,7 @@
 //! | Timoshenko-Rayleigh tail, exact harmonic solution (bounded modes; Taylor series for small sperm numbers) | [`beam::harmonic`] | paper Eqs. 1, 6, 7 |
 //! | force-free steady-periodic swimmer | [`swim::steady`] | MODEL.md section 4 |
 //! | grids, parallel sweeps, reversal frequencies | [`sweep`] | Figure 2a |
+//! | coil field: loops, coils, the four-coil driver, field sources | [`magnet`] | paper Eqs. 11-17, MODEL.md section 3 |
 //! | Brent's root finder | [`roots`] | |
 //! | CSV output with units, atomic writes | [`io`] | |
 //! | reference problems with known answers | [`mod@reference`] | |
