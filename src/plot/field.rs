@@ -3,8 +3,8 @@
 //! ([`field_period`]).
 
 use super::{
-    AXIS_TICKS, DrawResult, FONT, Picture, decimals, draw_cells, draw_colour_bar, edges, msg,
-    pixel_edges, ramp, tick_label, write_picture,
+    AXIS_TICKS, DrawResult, FONT, Picture, decimals, draw_axes, draw_cells, draw_colour_bar, edges,
+    msg, pixel_edges, ramp, tick_label, write_picture,
 };
 use crate::error::{Error, Result};
 use crate::magnet::map::{FieldMap, Rect};
@@ -400,28 +400,12 @@ impl Picture for MapPicture {
         self.draw_arrows(root, &chart, &px, &py)?;
         self.draw_windings(root, &chart)?;
 
-        let u_dec = decimals(&RangedCoordf64::from(u0..u1).key_points(AXIS_TICKS));
-        let v_dec = decimals(&RangedCoordf64::from(v0..v1).key_points(AXIS_TICKS));
-        let u_fmt = |x: &f64| format!("{x:.u_dec$}");
-        let v_fmt = |x: &f64| format!("{x:.v_dec$}");
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_labels(AXIS_TICKS)
-            .y_labels(AXIS_TICKS)
-            .x_label_formatter(&u_fmt)
-            .y_label_formatter(&v_fmt)
-            .set_all_tick_mark_size(5)
-            .label_style((FONT, 15))
-            .axis_desc_style((FONT, 18))
-            .x_desc(self.u_desc.as_str())
-            .y_desc(self.v_desc.as_str())
-            .draw()
-            .map_err(msg)?;
-        let (ax0, ay0) = chart.backend_coord(&(u0, v1));
-        let (ax1, ay1) = chart.backend_coord(&(u1, v0));
-        root.draw(&Rectangle::new([(ax0, ay0), (ax1, ay1)], BLACK))
-            .map_err(msg)?;
+        draw_axes(
+            root,
+            &mut chart,
+            (u0..u1, v0..v1),
+            (self.u_desc.as_str(), self.v_desc.as_str()),
+        )?;
 
         // The colour bar, as tall as the plot area.
         let mut bar = ChartBuilder::on(&bar_area)

@@ -21,6 +21,7 @@ pub use velocity::velocity_map;
 use crate::error::{Error, Result};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::Ranged;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 use std::path::Path;
@@ -255,6 +256,38 @@ fn draw_cells<DB: DrawingBackend>(
         }
     }
     Ok(())
+}
+
+/// Labels the axes of a heatmap chart over `x` x `y` with the same number
+/// of decimals on every tick, and frames its plot area.
+fn draw_axes<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+    (x_desc, y_desc): (&str, &str),
+) -> std::result::Result<(), String> {
+    let x_dec = decimals(&RangedCoordf64::from(x.clone()).key_points(AXIS_TICKS));
+    let y_dec = decimals(&RangedCoordf64::from(y.clone()).key_points(AXIS_TICKS));
+    let x_fmt = |v: &f64| format!("{v:.x_dec$}");
+    let y_fmt = |v: &f64| format!("{v:.y_dec$}");
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(AXIS_TICKS)
+        .y_labels(AXIS_TICKS)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .set_all_tick_mark_size(5)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 18))
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .draw()
+        .map_err(msg)?;
+    let (px0, py0) = chart.backend_coord(&(x.start, y.end));
+    let (px1, py1) = chart.backend_coord(&(x.end, y.start));
+    root.draw(&Rectangle::new([(px0, py0), (px1, py1)], BLACK))
+        .map_err(msg)
 }
 
 /// Fills the colour bar `[(x0, y0), (x1, y1)]` (backend pixels, `y0` at

@@ -2,14 +2,13 @@
 //! curve on top.
 
 use super::{
-    AXIS_TICKS, DrawResult, FONT, Picture, decimals, draw_cells, draw_colour_bar, edges, msg,
-    pixel_edges, ramp, tick_label, write_picture,
+    DrawResult, FONT, Picture, draw_axes, draw_cells, draw_colour_bar, edges, msg, pixel_edges,
+    ramp, tick_label, write_picture,
 };
 use crate::error::{Error, Result};
 use crate::sweep::{ReversalRow, Sweep};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
-use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::ops::Range;
 use std::path::Path;
@@ -287,28 +286,12 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &Map) -> DrawRes
     draw_cells(root, &px, &py, |r, f| {
         Some(level_colour(map.levels[r * nf + f]))
     })?;
-    let x_decimals = decimals(&RangedCoordf64::from(x0..x1).key_points(AXIS_TICKS));
-    let y_decimals = decimals(&RangedCoordf64::from(y0..y1).key_points(AXIS_TICKS));
-    let x_fmt = |v: &f64| format!("{v:.x_decimals$}");
-    let y_fmt = |v: &f64| format!("{v:.y_decimals$}");
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_labels(AXIS_TICKS)
-        .y_labels(AXIS_TICKS)
-        .x_label_formatter(&x_fmt)
-        .y_label_formatter(&y_fmt)
-        .set_all_tick_mark_size(5)
-        .label_style((FONT, 15))
-        .axis_desc_style((FONT, 18))
-        .x_desc("length ratio l_long / l_short")
-        .y_desc("frequency (Hz)")
-        .draw()
-        .map_err(msg)?;
-    let (px0, py0) = chart.backend_coord(&(x0, y1));
-    let (px1, py1) = chart.backend_coord(&(x1, y0));
-    root.draw(&Rectangle::new([(px0, py0), (px1, py1)], BLACK))
-        .map_err(msg)?;
+    draw_axes(
+        root,
+        &mut chart,
+        (x0..x1, y0..y1),
+        ("length ratio l_long / l_short", "frequency (Hz)"),
+    )?;
     draw_reversals(&mut chart, map)?;
 
     // The colour bar.
