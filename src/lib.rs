@@ -69,6 +69,7 @@ pub mod error;
 pub mod hydro;
 pub mod io;
 pub mod magnet;
+pub mod ode;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod reference;

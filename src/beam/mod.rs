@@ -6,6 +6,7 @@
 //!   short or stiff tails (sperm numbers below about 1), with a
 //!   Taylor-series fundamental solution (`series`).
 
+pub mod elastica;
 pub mod harmonic;
 mod series;
 

@@ -1,0 +1,438 @@
+//! The time-domain model: geometrically nonlinear, inertia-free planar
+//! swimming (MODEL.md section 5).
+//!
+//! # State
+//! `q = (X, Y, theta, phi_A1..phi_AN, phi_B1..phi_BN)`: the head centre (m),
+//! the head angle from the lab x axis (rad), and the absolute tangent angles
+//! of each tail's segments ([`crate::beam::elastica`]). Inextensibility is
+//! exact by construction.
+//!
+//! # Equations
+//! Overdamped (Re ~ 1e-5): at every instant the fluid's forces balance the
+//! elastic and magnetic ones. Their virtual work on `dq` gives
+//!
+//! `R(q) dq/dt = Q_elastic(q) + Q_magnetic(q, t)`,
+//!
+//! with the generalised resistance `R = sum_segments ds J_k^T K_k J_k
+//! + (zeta_n ds^3 / 12) e_k e_k^T + head`: `J_k` maps `dq/dt` to the
+//! velocity of segment `k`'s midpoint, `K_k = zeta_t t t^T + zeta_n (1 - t t^T)`
+//! is the RFT drag of paper Eq. 8 on the deformed shape, the second term is
+//! the drag of the segment's own rotation about its midpoint (exact for a
+//! straight segment), and the head adds its spheroid resistances rotated with
+//! it. `R` is symmetric positive definite; the rows of `X`, `Y` and of a
+//! rigid rotation are the robot's force and torque balance, so the motion is
+//! force- and torque-free at every instant. The magnetic torque is exact,
+//! `(m x B)_z` with the moment along the head axis, and the force
+//! `(m . grad) B` acts on the head centre when the field has a gradient.
+
+use crate::beam::elastica::Elastica;
+use crate::error::{Error, Result};
+use crate::hydro::{RftCoefficients, SpheroidResistance};
+use crate::magnet::FieldSource;
+use crate::ode::OdeSystem;
+use crate::swimmer::Swimmer;
+use nalgebra::{DMatrix, DVector, Matrix2, Vector2, Vector3};
+
+/// Parameters of the time-domain model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransientParams {
+    /// Segments per tail. Default 20.
+    pub segments: usize,
+}
+
+impl Default for TransientParams {
+    fn default() -> Self {
+        TransientParams { segments: 20 }
+    }
+}
+
+#[derive(Debug, Clone, Copy)]
+struct TailGeom {
+    sigma: f64,
+    elastica: Elastica,
+    rft: RftCoefficients,
+    /// Index of `phi_1` in `q`.
+    offset: usize,
+}
+
+/// The robot in the time domain, with a field source.
+pub struct TransientModel<'a> {
+    swimmer: Swimmer,
+    head: SpheroidResistance,
+    tails: Vec<TailGeom>,
+    dim: usize,
+    source: &'a dyn FieldSource,
+}
+
+fn u(a: f64) -> Vector2<f64> {
+    Vector2::new(a.cos(), a.sin())
+}
+
+fn du(a: f64) -> Vector2<f64> {
+    Vector2::new(-a.sin(), a.cos())
+}
+
+impl<'a> TransientModel<'a> {
+    /// The model of `swimmer` driven by `source`.
+    pub fn new(
+        swimmer: &Swimmer,
+        params: TransientParams,
+        source: &'a dyn FieldSource,
+    ) -> Result<Self> {
+        swimmer.check()?;
+        if !(1..=2000).contains(&params.segments) {
+            return Err(Error::invalid(
+                "segments",
+                params.segments as f64,
+                "a whole number in [1, 2000]",
+            ));
+        }
+        let head = SpheroidResistance::new(
+            swimmer.head.semi_major,
+            swimmer.head.semi_minor,
+            swimmer.viscosity,
+        )?;
+        let mut tails = Vec::new();
+        let mut offset = 3;
+        for (tail, sigma) in [(swimmer.tail_a, 1.0), (swimmer.tail_b, -1.0)] {
+            if let Some(t) = tail {
+                tails.push(TailGeom {
+                    sigma,
+                    elastica: Elastica::new(t.bending_stiffness(), t.length, params.segments),
+                    rft: RftCoefficients::new(t.length, t.radius, swimmer.viscosity)?,
+                    offset,
+                });
+                offset += params.segments;
+            }
+        }
+        Ok(TransientModel {
+            swimmer: *swimmer,
+            head,
+            tails,
+            dim: offset,
+            source,
+        })
+    }
+
+    /// The straight robot at the origin with its axis at angle `theta` (rad).
+    pub fn straight(&self, theta: f64) -> DVector<f64> {
+        let mut q = DVector::from_element(self.dim, theta);
+        q[0] = 0.0;
+        q[1] = 0.0;
+        q
+    }
+
+    /// Segment count per tail.
+    pub fn segments(&self) -> usize {
+        self.tails.first().map_or(0, |t| t.elastica.segments)
+    }
+
+    /// The generalised resistance `R(q)` (SI).
+    pub fn resistance(&self, q: &DVector<f64>) -> DMatrix<f64> {
+        let n = self.dim;
+        let mut r = DMatrix::zeros(n, n);
+        let theta = q[2];
+        // Head: translation of the centre, rotation.
+        let a = u(theta);
+        let aa = a * a.transpose();
+        let d = aa * self.head.axial + (Matrix2::identity() - aa) * self.head.transverse;
+        let mut head_block = r.fixed_view_mut::<2, 2>(0, 0);
+        head_block += d;
+        r[(2, 2)] += self.head.rotation;
+        let ah = self.swimmer.head.semi_major;
+        let mut idx: Vec<usize> = Vec::new();
+        let mut cols: Vec<Vector2<f64>> = Vec::new();
+        for tg in &self.tails {
+            let ds = tg.elastica.segment;
+            let sg = tg.sigma;
+            for k in 0..tg.elastica.segments {
+                let phi_k = q[tg.offset + k];
+                let t = u(phi_k);
+                let tt = t * t.transpose();
+                let kmat =
+                    (tt * tg.rft.tangential + (Matrix2::identity() - tt) * tg.rft.normal) * ds;
+                idx.clear();
+                cols.clear();
+                idx.extend([0, 1, 2]);
+                cols.extend([Vector2::x(), Vector2::y(), du(theta) * (sg * ah)]);
+                for i in 0..=k {
+                    let w = if i < k { ds } else { 0.5 * ds };
+                    idx.push(tg.offset + i);
+                    cols.push(du(q[tg.offset + i]) * (sg * w));
+                }
+                let kc: Vec<Vector2<f64>> = cols.iter().map(|c| kmat * c).collect();
+                for (ia, &a_i) in idx.iter().enumerate() {
+                    for (ib, &b_i) in idx.iter().enumerate() {
+                        r[(a_i, b_i)] += cols[ia].dot(&kc[ib]);
+                    }
+                }
+                r[(tg.offset + k, tg.offset + k)] += tg.rft.normal * ds.powi(3) / 12.0;
+            }
+        }
+        r
+    }
+
+    /// The generalised forces at `q` and time `t`: elastic, the magnetic
+    /// torque on `theta` and the gradient force on the head centre.
+    pub fn forces(&self, t: f64, q: &DVector<f64>) -> Result<DVector<f64>> {
+        let mut f = DVector::zeros(self.dim);
+        let theta = q[2];
+        for tg in &self.tails {
+            let n = tg.elastica.segments;
+            let phi: Vec<f64> = (0..n).map(|k| q[tg.offset + k]).collect();
+            let mut fp = vec![0.0; n];
+            tg.elastica.add_forces(theta, &phi, &mut f[2], &mut fp);
+            for k in 0..n {
+                f[tg.offset + k] += fp[k];
+            }
+        }
+        let sample = self.source.sample(&Vector3::new(q[0], q[1], 0.0), t)?;
+        let m = Vector3::new(theta.cos(), theta.sin(), 0.0) * self.swimmer.head.magnetic_moment;
+        let torque = crate::magnet::magnetic_torque(&m, &sample.field);
+        let force = crate::magnet::magnetic_force(&m, &sample.gradient);
+        f[0] += force.x;
+        f[1] += force.y;
+        f[2] += torque.z;
+        Ok(f)
+    }
+
+    /// `dq/dt = R(q)^-1 Q(t, q)`.
+    pub fn velocity(&self, t: f64, q: &DVector<f64>) -> Result<DVector<f64>> {
+        let r = self.resistance(q);
+        let f = self.forces(t, q)?;
+        let chol = r.cholesky().ok_or_else(|| Error::Numerical {
+            what: format!("generalised resistance not positive definite at t = {t:e} s"),
+            residual: f64::NAN,
+            tolerance: 0.0,
+        })?;
+        Ok(chol.solve(&f))
+    }
+
+    /// The net force (N) and torque about the head centre (N m) of the
+    /// fluid and the field on the whole robot at `(t, q)` moving with `dq`:
+    /// zero for a force-free swimmer (the balance check).
+    pub fn net_load(
+        &self,
+        t: f64,
+        q: &DVector<f64>,
+        dq: &DVector<f64>,
+    ) -> Result<(Vector2<f64>, f64)> {
+        // The rows of X and Y, and the sum of the rotation rows (a rigid
+        // rotation turns theta and every phi), of Q - R dq.
+        let res = self.forces(t, q)? - self.resistance(q) * dq;
+        let force = Vector2::new(res[0], res[1]);
+        let mut torque = res[2];
+        for tg in &self.tails {
+            for k in 0..tg.elastica.segments {
+                torque += res[tg.offset + k];
+            }
+        }
+        Ok((force, torque))
+    }
+
+    /// Dimension of `q`.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+}
+
+impl OdeSystem for TransientModel<'_> {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn rhs(&self, t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) -> Result<()> {
+        dy.copy_from(&self.velocity(t, y)?);
+        Ok(())
+    }
+}
+
+/// Parameters of [`periodic_state`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicParams {
+    /// Drive frequency (Hz).
+    pub frequency: f64,
+    /// The integrator's tolerances; the absolute tolerances default to
+    /// `rel_tol` times the robot's length (positions) and 1 rad (angles).
+    pub ode: crate::ode::OdeParams,
+    /// Relative change of the mean velocity between consecutive periods at
+    /// which the motion counts as periodic. Default `1e-4`.
+    pub tolerance: f64,
+    /// Fewest periods run. Default 3.
+    pub min_periods: usize,
+    /// Most periods run before giving up. Default 400.
+    pub max_periods: usize,
+    /// Steps per period at least (the head angle amplitude is read at step
+    /// ends). Default 64.
+    pub min_steps_per_period: usize,
+}
+
+impl Default for PeriodicParams {
+    fn default() -> Self {
+        PeriodicParams {
+            frequency: 1.0,
+            ode: crate::ode::OdeParams::default(),
+            tolerance: 1e-4,
+            min_periods: 3,
+            max_periods: 400,
+            min_steps_per_period: 64,
+        }
+    }
+}
+
+/// The periodic steady state of the time-domain model.
+#[derive(Debug, Clone)]
+pub struct PeriodicResult {
+    /// Mean velocity over the last period along the mean heading (m/s),
+    /// positive toward the body's +x (the long tail pushing).
+    pub mean_velocity: f64,
+    /// Half the peak-to-peak head angle over the last period (rad).
+    pub head_angle_amplitude: f64,
+    /// Periods run.
+    pub periods: usize,
+    /// Mean velocity of every period run (m/s).
+    pub period_velocities: Vec<f64>,
+    /// Integrator statistics over the whole run.
+    pub info: crate::ode::OdeInfo,
+    /// The state at the end.
+    pub state: DVector<f64>,
+}
+
+/// Runs `model` from `q0` (with mean heading `heading`, the angle of the
+/// body's +x axis from the lab x axis) until the mean velocity over whole
+/// periods has converged.
+pub fn periodic_state(
+    model: &TransientModel<'_>,
+    q0: DVector<f64>,
+    heading: f64,
+    params: &PeriodicParams,
+) -> Result<PeriodicResult> {
+    crate::error::require_positive("frequency_hz", params.frequency)?;
+    let period = 1.0 / params.frequency;
+    let mut ode = params.ode.clone();
+    let length = 2.0 * model.swimmer.head.semi_major
+        + model.swimmer.tail_a.map_or(0.0, |t| t.length)
+        + model.swimmer.tail_b.map_or(0.0, |t| t.length);
+    if ode.abs_tol.is_empty() {
+        ode.abs_tol = (0..model.dim())
+            .map(|i| {
+                if i < 2 {
+                    ode.rel_tol * length
+                } else {
+                    ode.rel_tol
+                }
+            })
+            .collect();
+    }
+    let cap = period / params.min_steps_per_period.max(1) as f64;
+    ode.max_step = if ode.max_step > 0.0 {
+        ode.max_step.min(cap)
+    } else {
+        cap
+    };
+    let e = Vector2::new(heading.cos(), heading.sin());
+    let mut q = q0;
+    let mut info = crate::ode::OdeInfo::default();
+    let mut stepper = crate::ode::Stepper { next_step: 0.0 };
+    let mut velocities = Vec::new();
+    let mut amplitude = 0.0;
+    for p in 0..params.max_periods {
+        let start = Vector2::new(q[0], q[1]);
+        let (t0, t1) = (p as f64 * period, (p + 1) as f64 * period);
+        let (mut lo, mut hi) = (q[2], q[2]);
+        let (mut lat_lo, mut lat_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let normal = Vector2::new(-e.y, e.x);
+        crate::ode::integrate(
+            model,
+            (t0, t1),
+            &mut q,
+            &ode,
+            &mut stepper,
+            &mut info,
+            |_, y| {
+                lo = lo.min(y[2]);
+                hi = hi.max(y[2]);
+                let lateral = Vector2::new(y[0], y[1]).dot(&normal);
+                lat_lo = lat_lo.min(lateral);
+                lat_hi = lat_hi.max(lateral);
+            },
+        )?;
+        let u = (Vector2::new(q[0], q[1]) - start).dot(&e) / period;
+        if !u.is_finite() {
+            return Err(Error::NonFinite {
+                quantity: "mean velocity".into(),
+                context: format!("period {p}"),
+            });
+        }
+        amplitude = 0.5 * (hi - lo);
+        velocities.push(u);
+        let n = velocities.len();
+        if n >= params.min_periods.max(2) {
+            let change = (velocities[n - 1] - velocities[n - 2]).abs();
+            // Near a reversal, or for identical tails, U itself is ~0: judge
+            // it against the speed of the beat, the head's lateral speed
+            // and the rocking of a half-length arm.
+            let w = 2.0 * std::f64::consts::PI * params.frequency;
+            let beat = w * (0.5 * (lat_hi - lat_lo) + amplitude * 0.5 * length);
+            let scale = velocities[n - 1].abs().max(1e-3 * beat);
+            if change <= params.tolerance * scale {
+                return Ok(PeriodicResult {
+                    mean_velocity: u,
+                    head_angle_amplitude: amplitude,
+                    periods: n,
+                    period_velocities: velocities,
+                    info,
+                    state: q,
+                });
+            }
+        }
+    }
+    let n = velocities.len();
+    Err(Error::Numerical {
+        what: format!(
+            "periodic steady state not reached in {} periods (last mean velocities {:e}, {:e} m/s; head amplitude {amplitude:e} rad)",
+            params.max_periods,
+            velocities[n.saturating_sub(2)],
+            velocities[n - 1]
+        ),
+        residual: (velocities[n - 1] - velocities[n.saturating_sub(2)]).abs(),
+        tolerance: params.tolerance,
+    })
+}
+
+/// A starting state close to the periodic one: the steady model's
+/// first-harmonic shape at `t = 0`, laid along `heading`.
+///
+/// The ideal field's angle from the body axis is `-swing cos(2 pi f t)`
+/// (the field's direction is measured from +y, MODEL.md section 3), the
+/// steady model's `+swing cos(2 pi f t)`: the linear response is the
+/// steady one negated. Starting there rather than straight removes most of
+/// the slow rotational transient (its time scale, the rotational drag over
+/// `m B0`, is seconds).
+pub fn start_from_steady(
+    model: &TransientModel<'_>,
+    steady: &crate::swim::SteadySolution,
+    heading: f64,
+) -> DVector<f64> {
+    let mut q = model.straight(heading);
+    let n = Vector2::new(-heading.sin(), heading.cos());
+    let lateral = -steady.head_lateral.re;
+    q[0] = n.x * lateral;
+    q[1] = n.y * lateral;
+    q[2] = heading - steady.head_angle.re;
+    let a = model.swimmer.head.semi_major;
+    for tg in &model.tails {
+        let shape = if tg.sigma > 0.0 {
+            &steady.shape_a
+        } else {
+            &steady.shape_b
+        };
+        let Some(shape) = shape else { continue };
+        let ds = tg.elastica.segment;
+        for k in 0..tg.elastica.segments {
+            let x = tg.sigma * (a + (k as f64 + 0.5) * ds);
+            q[tg.offset + k] = heading - shape.slope(x).re;
+        }
+    }
+    q
+}
