@@ -246,8 +246,12 @@ mod tests {
             |_, _| {},
         )
         .unwrap();
-        // y1 follows cos t (to 1e-6 lag), y2 = sin t.
-        assert!((y[1] - 2f64.sin()).abs() < 1e-6, "{}", y[1]);
+        // Exact: y1 = (k^2 cos t + k sin t) / (k^2 + 1) + e^(-kt) / (k^2 + 1),
+        // y2 its integral.
+        let k = 1e6f64;
+        let t = 2f64;
+        let exact = (k * k * t.sin() - k * t.cos() + k) / (k * k + 1.0) + 1.0 / ((k * k + 1.0) * k);
+        assert!((y[1] - exact).abs() < 1e-8, "{} vs {exact}", y[1]);
         assert!(info.steps < 20_000, "{info:?}");
     }
 
@@ -283,7 +287,11 @@ mod tests {
             .unwrap();
             (y[0] - (-3f64).exp()).abs() / (-3f64).exp()
         };
+        // A second-order method under local error control: the global error
+        // falls like tol^(2/3).
         let (e1, e2) = (run(1e-5), run(1e-8));
-        assert!(e1 < 1e-3 && e2 < 1e-6 && e2 < e1 / 100.0, "{e1} {e2}");
+        assert!(e1 < 1e-3 && e2 < 1e-5, "{e1} {e2}");
+        let order = (e1 / e2).log10() / 3.0;
+        assert!((order - 2.0 / 3.0).abs() < 0.1, "{order}");
     }
 }
