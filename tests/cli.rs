@@ -804,3 +804,56 @@ fn field_map_draws_both_pictures() {
         &["same file"],
     );
 }
+
+// ---------------------------------------------------------------- simulate
+
+#[test]
+fn simulate_writes_trajectory_shapes_and_summary() {
+    let dir = tempdir();
+    let out = stdout_of(twotail(dir.path()).args([
+        "simulate",
+        "--freq",
+        "4",
+        "--segments",
+        "8",
+        "--periods",
+        "2",
+        "--out",
+        "t.csv",
+        "--shapes",
+        "s.csv",
+        "--summary",
+        "j.json",
+    ]));
+    assert!(out.contains("mean velocity"), "{out}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("j.json")).unwrap()).unwrap();
+    assert_eq!(summary["periods"], 2);
+    let u = summary["mean_velocity_um_s"].as_f64().unwrap();
+    let steady = summary["steady_velocity_um_s"].as_f64().unwrap();
+    // At 4 Hz the default robot still swims forward, a little slower than the linear model says.
+    assert!(u > 0.0 && u < steady, "{u} vs {steady}");
+    assert!(summary["steps"].as_u64().unwrap() > 0);
+    let traj = fs::read_to_string(dir.path().join("t.csv")).unwrap();
+    assert!(traj.starts_with("time_s,x_um,y_um,head_angle_rad\n"));
+    let shapes = fs::read_to_string(dir.path().join("s.csv")).unwrap();
+    // 16 instants x 2 tails x 9 nodes.
+    assert_eq!(shapes.lines().count(), 1 + 16 * 2 * 9);
+    assert_eq!(listing(dir.path()), names(&["j.json", "s.csv", "t.csv"]));
+    rejected(&["simulate", "--freq", "-1"], &[], &["--freq", "(0, 1e4]"]);
+    rejected(
+        &["simulate", "--freq", "2", "--segments", "1"],
+        &[],
+        &["--segments"],
+    );
+    rejected(
+        &["simulate", "--freq", "2", "--ratio", "0.5"],
+        &[],
+        &["--ratio", "tails.ratio"],
+    );
+    rejected(
+        &["simulate", "--freq", "2", "--periods", "0"],
+        &[],
+        &["--periods"],
+    );
+}

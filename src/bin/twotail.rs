@@ -43,6 +43,44 @@ enum Command {
     Coils(SignalArgs),
     /// Pictures of the coil field: |B| and its direction over a plane, and the field at the centre over one period.
     FieldMap(FieldMapArgs),
+    /// Swim one robot in the time domain (geometrically nonlinear) to its periodic state.
+    Simulate(SimulateArgs),
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// Robot file (JSON); default: the paper's Figure 2a robot.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+    /// Length ratio l_long / l_short in [1, 100] (overrides the file's).
+    #[arg(long, value_name = "R", allow_hyphen_values = true)]
+    ratio: Option<f64>,
+    /// Drive frequency (Hz), in (0, 1e4].
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
+    freq: f64,
+    /// Run exactly N periods instead of running until the mean velocity has converged.
+    #[arg(long, value_name = "N")]
+    periods: Option<usize>,
+    /// Segments per tail, in [2, 400].
+    #[arg(long, value_name = "N", default_value_t = 20)]
+    segments: usize,
+    /// Relative tolerance of the time integration, in [1e-12, 1e-2].
+    #[arg(
+        long,
+        value_name = "TOL",
+        default_value_t = 1e-6,
+        allow_hyphen_values = true
+    )]
+    rel_tol: f64,
+    /// Trajectory CSV: time_s,x_um,y_um,head_angle_rad at every step.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Tail shapes over the last period, 16 instants: time_s,tail,node,x_um,y_um.
+    #[arg(long, value_name = "FILE")]
+    shapes: Option<PathBuf>,
+    /// Summary JSON: mean_velocity_um_s, head_angle_amplitude_rad, periods, steps, ...
+    #[arg(long, value_name = "FILE")]
+    summary: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -235,6 +273,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Reversal(args) => run_reversal(args),
         Command::Field(args) => run_field(args),
         Command::FieldMap(args) => run_field_map(args),
+        Command::Simulate(args) => run_simulate(args),
         Command::Coils(args) => {
             let (signal, i_max, t) = signal(&args)?;
             let currents = FourCoilDriver::currents(&signal, i_max, t);
@@ -623,6 +662,203 @@ fn run_field(args: FieldArgs) -> anyhow::Result<()> {
         args.out.display(),
         points.len(),
         system.loop_count()
+    );
+    Ok(())
+}
+
+fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
+    use twotail::swim::transient::{
+        PeriodicParams, TransientModel, TransientParams, periodic_state_observed, start_from_steady,
+    };
+    let mut robot = match &args.config {
+        Some(path) => Robot::from_file(path)?,
+        None => Robot::default(),
+    };
+    if let Some(r) = args.ratio {
+        robot.tails.ratio = r;
+        robot.validate().map_err(|e| twotail::Error::InvalidInput {
+            name: "--ratio".into(),
+            message: e.to_string(),
+        })?;
+    }
+    if !(args.freq.is_finite() && args.freq > 0.0 && args.freq <= 1e4) {
+        return Err(twotail::Error::invalid("--freq", args.freq, "a value in (0, 1e4] Hz").into());
+    }
+    if !(2..=400).contains(&args.segments) {
+        return Err(twotail::Error::invalid(
+            "--segments",
+            args.segments as f64,
+            "a whole number in [2, 400]",
+        )
+        .into());
+    }
+    if !(args.rel_tol.is_finite() && (1e-12..=1e-2).contains(&args.rel_tol)) {
+        return Err(
+            twotail::Error::invalid("--rel-tol", args.rel_tol, "a value in [1e-12, 1e-2]").into(),
+        );
+    }
+    if let Some(n) = args.periods {
+        if !(1..=100_000).contains(&n) {
+            return Err(twotail::Error::invalid(
+                "--periods",
+                n as f64,
+                "a whole number in [1, 100000]",
+            )
+            .into());
+        }
+    }
+    for (flag, p) in [
+        ("--out", &args.out),
+        ("--shapes", &args.shapes),
+        ("--summary", &args.summary),
+    ] {
+        if let Some(p) = p {
+            check_output(flag, p)?;
+        }
+    }
+    let sw = robot.swimmer()?;
+    let signal = DriveSignal {
+        frequency: args.freq,
+        swing: sw.swing,
+        heading: 0.0,
+    };
+    let source = twotail::magnet::IdealField {
+        magnitude: sw.field,
+        signal,
+    };
+    let model = TransientModel::new(
+        &sw,
+        TransientParams {
+            segments: args.segments,
+        },
+        &source,
+    )?;
+    // The field's mean direction is +y (heading Omega_z = 0): the robot's axis lies along it.
+    let heading = std::f64::consts::FRAC_PI_2;
+    let steady = twotail::swim::SteadyModel::new(
+        &sw,
+        SteadyParams {
+            beam: BeamModel::EulerBernoulli,
+            ..SteadyParams::default()
+        },
+    )?
+    .solve(args.freq)?;
+    let q0 = start_from_steady(&model, &steady, heading);
+    let params = PeriodicParams {
+        frequency: args.freq,
+        ode: twotail::ode::OdeParams {
+            rel_tol: args.rel_tol,
+            ..twotail::ode::OdeParams::default()
+        },
+        fixed_periods: args.periods,
+        ..PeriodicParams::default()
+    };
+    let mut trajectory: Vec<[f64; 4]> = vec![[0.0, q0[0], q0[1], q0[2]]];
+    let start = Instant::now();
+    let result = periodic_state_observed(&model, q0, heading, &params, &mut |t, q| {
+        trajectory.push([t, q[0], q[1], q[2]])
+    })?;
+    let elapsed = start.elapsed().as_secs_f64();
+    let period = 1.0 / args.freq;
+    if let Some(out) = &args.out {
+        twotail::io::atomic_write(out, |w| {
+            let mut text = String::from("time_s,x_um,y_um,head_angle_rad\n");
+            for [t, x, y, th] in &trajectory {
+                for (i, v) in [*t, x * 1e6, y * 1e6, *th].iter().enumerate() {
+                    if !v.is_finite() {
+                        return Err(twotail::Error::NonFinite {
+                            quantity: "trajectory".into(),
+                            context: format!("t = {t} s"),
+                        });
+                    }
+                    if i > 0 {
+                        text.push(',');
+                    }
+                    text.push_str(ryu::Buffer::new().format_finite(*v));
+                }
+                text.push('\n');
+            }
+            w.write_all(text.as_bytes())
+                .map_err(|source| twotail::Error::Io {
+                    path: out.clone(),
+                    source,
+                })
+        })?;
+    }
+    if let Some(path) = &args.shapes {
+        // Integrate one more period from the final state, sampling 16 instants.
+        let mut q = result.state.clone();
+        let t_end = result.periods as f64 * period;
+        let mut text = String::from("time_s,tail,node,x_um,y_um\n");
+        let mut stepper = twotail::ode::Stepper { next_step: 0.0 };
+        let mut info = twotail::ode::OdeInfo::default();
+        let mut ode = params.ode.clone();
+        ode.abs_tol = vec![];
+        for k in 0..16 {
+            let t = t_end + period * k as f64 / 16.0;
+            if k > 0 {
+                twotail::ode::integrate(
+                    &model,
+                    (t - period / 16.0, t),
+                    &mut q,
+                    &ode,
+                    &mut stepper,
+                    &mut info,
+                    |_, _| {},
+                )?;
+            }
+            for (name, nodes) in model.centrelines(&q) {
+                for (i, p) in nodes.iter().enumerate() {
+                    text.push_str(&format!(
+                        "{},{name},{i},{},{}\n",
+                        ryu::Buffer::new().format_finite(t),
+                        ryu::Buffer::new().format_finite(p.x * 1e6),
+                        ryu::Buffer::new().format_finite(p.y * 1e6)
+                    ));
+                }
+            }
+        }
+        twotail::io::atomic_write(path, |w| {
+            w.write_all(text.as_bytes())
+                .map_err(|source| twotail::Error::Io {
+                    path: path.clone(),
+                    source,
+                })
+        })?;
+    }
+    let summary = serde_json::json!({
+        "mean_velocity_um_s": result.mean_velocity * 1e6,
+        "head_angle_amplitude_rad": result.head_angle_amplitude,
+        "periods": result.periods,
+        "steps": result.info.steps,
+        "rejected_steps": result.info.rejected,
+        "rhs_evaluations": result.info.evaluations,
+        "frequency_hz": args.freq,
+        "ratio": robot.tails.ratio,
+        "segments": args.segments,
+        "rel_tol": args.rel_tol,
+        "period_velocities_um_s": result.period_velocities.iter().map(|v| v * 1e6).collect::<Vec<_>>(),
+        "steady_velocity_um_s": steady.velocity * 1e6,
+        "steady_head_angle_amplitude_rad": steady.head_angle.norm(),
+    });
+    if let Some(path) = &args.summary {
+        let text = serde_json::to_string_pretty(&summary).expect("a JSON value serialises");
+        twotail::io::atomic_write(path, |w| {
+            w.write_all(text.as_bytes())
+                .map_err(|source| twotail::Error::Io {
+                    path: path.clone(),
+                    source,
+                })
+        })?;
+    }
+    println!(
+        "mean velocity {:.6} um/s (steady model {:.6} um/s), head angle amplitude {:.5} rad, {} periods, {} steps, {:.2} s",
+        result.mean_velocity * 1e6,
+        steady.velocity * 1e6,
+        result.head_angle_amplitude,
+        result.periods,
+        result.info.steps,
+        elapsed
     );
     Ok(())
 }

@@ -234,6 +234,24 @@ impl<'a> TransientModel<'a> {
     pub fn dim(&self) -> usize {
         self.dim
     }
+
+    /// The tails' centrelines at `q`: for each tail present, its name (`"A"`
+    /// or `"B"`) and the lab positions (m) of its `N + 1` nodes, joint first.
+    pub fn centrelines(&self, q: &DVector<f64>) -> Vec<(&'static str, Vec<Vector2<f64>>)> {
+        let a = self.swimmer.head.semi_major;
+        self.tails
+            .iter()
+            .map(|tg| {
+                let mut p = Vector2::new(q[0], q[1]) + u(q[2]) * (tg.sigma * a);
+                let mut nodes = vec![p];
+                for k in 0..tg.elastica.segments {
+                    p += u(q[tg.offset + k]) * (tg.sigma * tg.elastica.segment);
+                    nodes.push(p);
+                }
+                (if tg.sigma > 0.0 { "A" } else { "B" }, nodes)
+            })
+            .collect()
+    }
 }
 
 impl OdeSystem for TransientModel<'_> {
@@ -265,6 +283,9 @@ pub struct PeriodicParams {
     /// Steps per period at least (the head angle amplitude is read at step
     /// ends). Default 64.
     pub min_steps_per_period: usize,
+    /// Run exactly this many periods and report the last, converged or not.
+    /// Default `None`: run until periodic.
+    pub fixed_periods: Option<usize>,
 }
 
 impl Default for PeriodicParams {
@@ -276,6 +297,7 @@ impl Default for PeriodicParams {
             min_periods: 3,
             max_periods: 400,
             min_steps_per_period: 64,
+            fixed_periods: None,
         }
     }
 }
@@ -307,6 +329,17 @@ pub fn periodic_state(
     heading: f64,
     params: &PeriodicParams,
 ) -> Result<PeriodicResult> {
+    periodic_state_observed(model, q0, heading, params, &mut |_, _| {})
+}
+
+/// [`periodic_state`], calling `observe(t, q)` after every accepted step.
+pub fn periodic_state_observed(
+    model: &TransientModel<'_>,
+    q0: DVector<f64>,
+    heading: f64,
+    params: &PeriodicParams,
+    observe: &mut dyn FnMut(f64, &DVector<f64>),
+) -> Result<PeriodicResult> {
     crate::error::require_positive("frequency_hz", params.frequency)?;
     let period = 1.0 / params.frequency;
     let mut ode = params.ode.clone();
@@ -336,7 +369,11 @@ pub fn periodic_state(
     let mut stepper = crate::ode::Stepper { next_step: 0.0 };
     let mut velocities = Vec::new();
     let mut amplitude = 0.0;
-    for p in 0..params.max_periods {
+    let max_periods = params.fixed_periods.unwrap_or(params.max_periods);
+    if max_periods == 0 {
+        return Err(Error::invalid("periods", 0.0, "a whole number >= 1"));
+    }
+    for p in 0..max_periods {
         let start = Vector2::new(q[0], q[1]);
         let (t0, t1) = (p as f64 * period, (p + 1) as f64 * period);
         let (mut lo, mut hi) = (q[2], q[2]);
@@ -349,7 +386,8 @@ pub fn periodic_state(
             &ode,
             &mut stepper,
             &mut info,
-            |_, y| {
+            |t, y| {
+                observe(t, y);
                 lo = lo.min(y[2]);
                 hi = hi.max(y[2]);
                 let lateral = Vector2::new(y[0], y[1]).dot(&normal);
@@ -367,7 +405,18 @@ pub fn periodic_state(
         amplitude = 0.5 * (hi - lo);
         velocities.push(u);
         let n = velocities.len();
-        if n >= params.min_periods.max(2) {
+        let done = |velocities: Vec<f64>, q: DVector<f64>, info| PeriodicResult {
+            mean_velocity: u,
+            head_angle_amplitude: amplitude,
+            periods: n,
+            period_velocities: velocities,
+            info,
+            state: q,
+        };
+        if params.fixed_periods == Some(n) {
+            return Ok(done(velocities, q, info));
+        }
+        if params.fixed_periods.is_none() && n >= params.min_periods.max(2) {
             let change = (velocities[n - 1] - velocities[n - 2]).abs();
             // Near a reversal, or for identical tails, U itself is ~0: judge
             // it against the speed of the beat, the head's lateral speed
@@ -376,14 +425,7 @@ pub fn periodic_state(
             let beat = w * (0.5 * (lat_hi - lat_lo) + amplitude * 0.5 * length);
             let scale = velocities[n - 1].abs().max(1e-3 * beat);
             if change <= params.tolerance * scale {
-                return Ok(PeriodicResult {
-                    mean_velocity: u,
-                    head_angle_amplitude: amplitude,
-                    periods: n,
-                    period_velocities: velocities,
-                    info,
-                    state: q,
-                });
+                return Ok(done(velocities, q, info));
             }
         }
     }
@@ -391,7 +433,7 @@ pub fn periodic_state(
     Err(Error::Numerical {
         what: format!(
             "periodic steady state not reached in {} periods (last mean velocities {:e}, {:e} m/s; head amplitude {amplitude:e} rad)",
-            params.max_periods,
+            max_periods,
             velocities[n.saturating_sub(2)],
             velocities[n - 1]
         ),
