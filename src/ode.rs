@@ -32,6 +32,19 @@ pub trait OdeSystem {
     fn dim(&self) -> usize;
     /// Writes `f(t, y)` into `dy`.
     fn rhs(&self, t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) -> Result<()>;
+
+    /// Writes `df/dy` at `(t, y)`, where `f = f(t, y)`, into `jac` and
+    /// returns true; or returns false (the default) to let the integrator
+    /// difference [`Self::rhs`] column by column.
+    fn jacobian(
+        &self,
+        _t: f64,
+        _y: &DVector<f64>,
+        _f: &DVector<f64>,
+        _jac: &mut DMatrix<f64>,
+    ) -> Result<bool> {
+        Ok(false)
+    }
 }
 
 /// Tolerances and limits of [`integrate`].
@@ -133,8 +146,10 @@ pub fn integrate<S: OdeSystem>(
         if last {
             h = t1 - t;
         }
-        // Jacobian and time derivative by forward differences.
-        for j in 0..n {
+        // Jacobian (the system's own, or forward differences) and time
+        // derivative by forward differences.
+        let own = sys.jacobian(t, y, &f0, &mut jac)?;
+        for j in (0..n).filter(|_| !own) {
             let dj = f64::EPSILON.sqrt() * y[j].abs().max(abs(j) / rel.max(1e-300));
             let keep = y[j];
             y[j] = keep + dj;
@@ -147,7 +162,7 @@ pub fn integrate<S: OdeSystem>(
         let dt = f64::EPSILON.sqrt() * t.abs().max(h);
         sys.rhs(t + dt, y, &mut tmp)?;
         let tdot = (&tmp - &f0) / dt;
-        info.evaluations += n + 1;
+        info.evaluations += if own { 1 } else { n + 1 };
         loop {
             let w = DMatrix::<f64>::identity(n, n) - &jac * (h * d);
             let lu = w.lu();

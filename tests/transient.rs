@@ -130,3 +130,111 @@ fn motion_is_force_and_torque_free() {
     assert!(r.cholesky().is_some());
     let _ = DVector::<f64>::zeros(1);
 }
+
+#[test]
+fn resistance_matches_the_kinematics_of_the_segments() {
+    // An independent assembly: the midpoint velocity Jacobians by finite
+    // differences of the centreline, R = sum ds J^T K J + rotation + head.
+    let sw = swimmer(1.3, 0.5);
+    let src = source(&sw, 3.0);
+    let n = 6;
+    let model = TransientModel::new(&sw, TransientParams { segments: n }, &src).unwrap();
+    let mut q = model.straight(0.4);
+    for i in 0..q.len() {
+        q[i] += 0.4 * ((i as f64) * 1.3).cos();
+    }
+    let mids = |q: &DVector<f64>| -> Vec<nalgebra::Vector2<f64>> {
+        model
+            .centrelines(q)
+            .iter()
+            .flat_map(|(_, nodes)| {
+                nodes
+                    .windows(2)
+                    .map(|w| (w[0] + w[1]) * 0.5)
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    };
+    let dim = model.dim();
+    let base = mids(&q);
+    let h = 1e-7;
+    let mut jac = vec![nalgebra::DMatrix::<f64>::zeros(2, dim); base.len()];
+    for j in 0..dim {
+        let (mut p, mut m) = (q.clone(), q.clone());
+        p[j] += h;
+        m[j] -= h;
+        let (mp, mm) = (mids(&p), mids(&m));
+        for k in 0..base.len() {
+            let d = (mp[k] - mm[k]) / (2.0 * h);
+            jac[k][(0, j)] = d.x;
+            jac[k][(1, j)] = d.y;
+        }
+    }
+    let mut want = nalgebra::DMatrix::<f64>::zeros(dim, dim);
+    let head = twotail::hydro::SpheroidResistance::new(
+        sw.head.semi_major,
+        sw.head.semi_minor,
+        sw.viscosity,
+    )
+    .unwrap();
+    let a = nalgebra::Vector2::new(q[2].cos(), q[2].sin());
+    let aa = a * a.transpose();
+    let d = aa * head.axial + (nalgebra::Matrix2::identity() - aa) * head.transverse;
+    for i in 0..2 {
+        for j in 0..2 {
+            want[(i, j)] += d[(i, j)];
+        }
+    }
+    want[(2, 2)] += head.rotation;
+    for (k, jk) in jac.iter().enumerate() {
+        let (tail, seg) = (k / n, k % n);
+        let t = if tail == 0 {
+            sw.tail_a.unwrap()
+        } else {
+            sw.tail_b.unwrap()
+        };
+        let rft = twotail::hydro::RftCoefficients::new(t.length, t.radius, sw.viscosity).unwrap();
+        let ds = t.length / n as f64;
+        let phi = q[3 + tail * n + seg];
+        let tv = nalgebra::Vector2::new(phi.cos(), phi.sin());
+        let tt = tv * tv.transpose();
+        let kmat = (tt * rft.tangential + (nalgebra::Matrix2::identity() - tt) * rft.normal) * ds;
+        want += jk.transpose() * kmat * jk;
+        want[(3 + tail * n + seg, 3 + tail * n + seg)] += rft.normal * ds.powi(3) / 12.0;
+    }
+    let got = model.resistance(&q);
+    assert!(
+        (&got - &want).amax() < 1e-7 * want.amax(),
+        "max difference {}",
+        (&got - &want).amax() / want.amax()
+    );
+}
+
+#[test]
+fn jacobian_matches_differences_of_the_velocity() {
+    use twotail::ode::OdeSystem;
+    let sw = swimmer(1.5, 0.7);
+    let src = source(&sw, 4.0);
+    let model = TransientModel::new(&sw, TransientParams { segments: 7 }, &src).unwrap();
+    let mut q = model.straight(1.0);
+    for i in 2..q.len() {
+        q[i] += 0.2 * ((i as f64) * 0.9).sin();
+    }
+    let n = model.dim();
+    let f = model.velocity(0.03, &q).unwrap();
+    let mut jac = nalgebra::DMatrix::zeros(n, n);
+    assert!(model.jacobian(0.03, &q, &f, &mut jac).unwrap());
+    for j in 0..n {
+        let h = 1e-6;
+        let (mut p, mut m) = (q.clone(), q.clone());
+        p[j] += h;
+        m[j] -= h;
+        let col =
+            (model.velocity(0.03, &p).unwrap() - model.velocity(0.03, &m).unwrap()) / (2.0 * h);
+        let scale = col.amax().max(1e-3 * f.amax());
+        assert!(
+            (jac.column(j) - &col).amax() < 1e-5 * scale.max(1e-30),
+            "column {j}"
+        );
+    }
+}

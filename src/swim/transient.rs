@@ -140,33 +140,60 @@ impl<'a> TransientModel<'a> {
         head_block += d;
         r[(2, 2)] += self.head.rotation;
         let ah = self.swimmer.head.semi_major;
-        let mut idx: Vec<usize> = Vec::new();
-        let mut cols: Vec<Vector2<f64>> = Vec::new();
+        let c_theta = du(theta) * ah;
         for tg in &self.tails {
             let ds = tg.elastica.segment;
             let sg = tg.sigma;
-            for k in 0..tg.elastica.segments {
-                let phi_k = q[tg.offset + k];
-                let t = u(phi_k);
-                let tt = t * t.transpose();
-                let kmat =
-                    (tt * tg.rft.tangential + (Matrix2::identity() - tt) * tg.rft.normal) * ds;
-                idx.clear();
-                cols.clear();
-                idx.extend([0, 1, 2]);
-                cols.extend([Vector2::x(), Vector2::y(), du(theta) * (sg * ah)]);
-                for i in 0..=k {
-                    let w = if i < k { ds } else { 0.5 * ds };
-                    idx.push(tg.offset + i);
-                    cols.push(du(q[tg.offset + i]) * (sg * w));
+            let nseg = tg.elastica.segments;
+            let o = tg.offset;
+            // K_k (with ds) and the suffix sums S_m = sum_(k >= m) K_k. With
+            // the midpoint velocity columns c_X = e_x, c_Y = e_y,
+            // c_theta = sigma a u'(theta), c_i = sigma w_ik u'(phi_i)
+            // (w = ds for i < k, ds/2 for i = k), every entry of
+            // sum_k c_a^T K_k c_b is a quadratic form in one of
+            // S_0, G_i = ds S_(i+1) + (ds/2) K_i, or ds^2 S_(i+1) + (ds^2/4) K_i:
+            // O(N^2) work instead of O(N^3).
+            let kmats: Vec<Matrix2<f64>> = (0..nseg)
+                .map(|k| {
+                    let t = u(q[o + k]);
+                    let tt = t * t.transpose();
+                    (tt * tg.rft.tangential + (Matrix2::identity() - tt) * tg.rft.normal) * ds
+                })
+                .collect();
+            let mut suffix = vec![Matrix2::zeros(); nseg + 1];
+            for k in (0..nseg).rev() {
+                suffix[k] = suffix[k + 1] + kmats[k];
+            }
+            let ct = c_theta * sg;
+            let s0 = suffix[0];
+            let mut xy = r.fixed_view_mut::<2, 2>(0, 0);
+            xy += s0;
+            let s0ct = s0 * ct;
+            r[(0, 2)] += s0ct.x;
+            r[(1, 2)] += s0ct.y;
+            r[(2, 0)] += s0ct.x;
+            r[(2, 1)] += s0ct.y;
+            r[(2, 2)] += ct.dot(&s0ct);
+            let dus: Vec<Vector2<f64>> = (0..nseg).map(|i| du(q[o + i]) * sg).collect();
+            for i in 0..nseg {
+                let g = suffix[i + 1] * ds + kmats[i] * (0.5 * ds);
+                let gdu = g * dus[i];
+                r[(0, o + i)] += gdu.x;
+                r[(1, o + i)] += gdu.y;
+                r[(o + i, 0)] += gdu.x;
+                r[(o + i, 1)] += gdu.y;
+                let th = ct.dot(&gdu);
+                r[(2, o + i)] += th;
+                r[(o + i, 2)] += th;
+                // phi_j phi_i for j < i: ds u'_j^T G_i u'_i.
+                for j in 0..i {
+                    let v = dus[j].dot(&gdu) * ds;
+                    r[(o + j, o + i)] += v;
+                    r[(o + i, o + j)] += v;
                 }
-                let kc: Vec<Vector2<f64>> = cols.iter().map(|c| kmat * c).collect();
-                for (ia, &a_i) in idx.iter().enumerate() {
-                    for (ib, &b_i) in idx.iter().enumerate() {
-                        r[(a_i, b_i)] += cols[ia].dot(&kc[ib]);
-                    }
-                }
-                r[(tg.offset + k, tg.offset + k)] += tg.rft.normal * ds.powi(3) / 12.0;
+                let diag = suffix[i + 1] * (ds * ds) + kmats[i] * (0.25 * ds * ds);
+                r[(o + i, o + i)] +=
+                    dus[i].dot(&(diag * dus[i])) + tg.rft.normal * ds.powi(3) / 12.0;
             }
         }
         r
@@ -262,6 +289,43 @@ impl OdeSystem for TransientModel<'_> {
     fn rhs(&self, t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) -> Result<()> {
         dy.copy_from(&self.velocity(t, y)?);
         Ok(())
+    }
+
+    /// `d(R^-1 Q)/dq_j = R^-1 (dQ/dq_j - (dR/dq_j) f)`, with `dR/dq_j` and
+    /// `dQ/dq_j` by forward differences: one Cholesky factorisation serves
+    /// every column, where differencing `f` itself would need one per column.
+    /// The positions `X, Y` enter neither `R` nor, in a uniform field, `Q`.
+    fn jacobian(
+        &self,
+        t: f64,
+        y: &DVector<f64>,
+        f: &DVector<f64>,
+        jac: &mut DMatrix<f64>,
+    ) -> Result<bool> {
+        let r = self.resistance(y);
+        let q = self.forces(t, y)?;
+        let chol = r.clone().cholesky().ok_or_else(|| Error::Numerical {
+            what: format!("generalised resistance not positive definite at t = {t:e} s"),
+            residual: f64::NAN,
+            tolerance: 0.0,
+        })?;
+        let rf = &r * f;
+        let mut yp = y.clone();
+        for j in 0..self.dim {
+            let h = f64::EPSILON.sqrt() * y[j].abs().max(if j < 2 { 1e-6 } else { 1.0 });
+            let keep = yp[j];
+            yp[j] = keep + h;
+            let dq = self.forces(t, &yp)? - &q;
+            let drf = if j < 2 {
+                DVector::zeros(self.dim)
+            } else {
+                self.resistance(&yp) * f - &rf
+            };
+            yp[j] = keep;
+            let col = chol.solve(&((dq - drf) / h));
+            jac.set_column(j, &col);
+        }
+        Ok(true)
     }
 }
 
