@@ -238,3 +238,42 @@ fn jacobian_matches_differences_of_the_velocity() {
         );
     }
 }
+
+#[test]
+fn converges_at_second_order_in_the_segment_count() {
+    // Swing 0.02 rad at 8 Hz (past the reversal): 1 - U/U_steady is
+    // 6.9e-3, 1.9e-3, 5.4e-4 for N = 10, 20, 40, tending to the O(swing^2)
+    // nonlinear correction (about 1e-4).
+    let (f, swing) = (8.0, 0.02);
+    let sw = swimmer(1.5, swing);
+    let steady = SteadyModel::new(
+        &sw,
+        SteadyParams {
+            beam: BeamModel::EulerBernoulli,
+            ..SteadyParams::default()
+        },
+    )
+    .unwrap()
+    .solve(f)
+    .unwrap();
+    let src = source(&sw, f);
+    let dev = |n: usize| {
+        let model = TransientModel::new(&sw, TransientParams { segments: n }, &src).unwrap();
+        let q0 = start_from_steady(&model, &steady, HEADING);
+        let mut p = params(f, 1e-9);
+        p.tolerance = 1e-6;
+        1.0 - periodic_state(&model, q0, HEADING, &p)
+            .unwrap()
+            .mean_velocity
+            / steady.velocity
+    };
+    let (d10, d20, d40) = (dev(10), dev(20), dev(40));
+    let order = ((d10 - d20) / (d20 - d40)).log2();
+    assert!(
+        (order - 2.0).abs() < 0.2,
+        "order {order} from {d10} {d20} {d40}"
+    );
+    // Richardson: the limit is the small nonlinear correction.
+    let limit = d40 - (d20 - d40) / 3.0;
+    assert!(limit.abs() < 5e-4, "{limit}");
+}
