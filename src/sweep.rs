@@ -373,6 +373,27 @@ fn reversal_row(
     row: &[SweepPoint],
     params: &SweepParams,
 ) -> Result<ReversalRow> {
+    find_roots(
+        &|f| Ok(model.solve(f)?.velocity),
+        ratio,
+        row,
+        params.zero_tolerance,
+        &params.brent,
+    )
+}
+
+/// Sign changes of `U` along `row`, refined by Brent's method on `velocity`.
+fn find_roots(
+    velocity: &(dyn Fn(f64) -> Result<f64> + Sync),
+    ratio: f64,
+    row: &[SweepPoint],
+    zero_tolerance: f64,
+    brent_params: &BrentParams,
+) -> Result<ReversalRow> {
+    let params = SweepParams {
+        zero_tolerance,
+        ..SweepParams::default()
+    };
     if !(params.zero_tolerance.is_finite() && params.zero_tolerance >= 0.0) {
         return Err(Error::invalid(
             "zero_tolerance",
@@ -388,12 +409,7 @@ fn reversal_row(
     for pair in signed.windows(2) {
         let (lo, hi) = (pair[0], pair[1]);
         if lo.velocity.signum() != hi.velocity.signum() {
-            let info = brent(
-                |f| Ok(model.solve(f)?.velocity),
-                lo.frequency,
-                hi.frequency,
-                &params.brent,
-            )?;
+            let info = brent(velocity, lo.frequency, hi.frequency, brent_params)?;
             roots.push(info.root);
         }
     }
@@ -402,4 +418,155 @@ fn reversal_row(
         roots,
         balanced: signed.is_empty(),
     })
+}
+
+/// Parameters of the time-domain (nonlinear) sweeps.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonlinearParams {
+    /// Segments per tail.
+    pub transient: crate::swim::transient::TransientParams,
+    /// Periodic-state run (its frequency is set per point).
+    pub periodic: crate::swim::transient::PeriodicParams,
+    /// Root refinement; default relative tolerance `1e-4`, the periodic
+    /// tolerance of `U`.
+    pub brent: BrentParams,
+    /// As [`SweepParams::zero_tolerance`]. Default `1e-6`.
+    pub zero_tolerance: f64,
+}
+
+impl Default for NonlinearParams {
+    fn default() -> Self {
+        NonlinearParams {
+            transient: crate::swim::transient::TransientParams::default(),
+            periodic: crate::swim::transient::PeriodicParams::default(),
+            brent: BrentParams {
+                rel_tol: 1e-4,
+                ..BrentParams::default()
+            },
+            zero_tolerance: 1e-6,
+        }
+    }
+}
+
+/// The time-domain model at one point, with the ideal drive: heading along
+/// the mean field, started from the steady model's shape.
+pub fn nonlinear_point(
+    robot: &Robot,
+    ratio: f64,
+    frequency: f64,
+    params: &NonlinearParams,
+) -> Result<SweepPoint> {
+    use crate::swim::transient::{TransientModel, periodic_state, start_from_steady};
+    let sw = robot.with_ratio(ratio).swimmer()?;
+    let steady = SteadyModel::new(
+        &sw,
+        SteadyParams {
+            beam: crate::BeamModel::EulerBernoulli,
+            ..SteadyParams::default()
+        },
+    )?;
+    let lin = steady.solve(frequency)?;
+    let source = crate::magnet::IdealField {
+        magnitude: sw.field,
+        signal: crate::magnet::DriveSignal {
+            frequency,
+            swing: sw.swing,
+            heading: 0.0,
+        },
+    };
+    let model = TransientModel::new(&sw, params.transient, &source)?;
+    let heading = std::f64::consts::FRAC_PI_2;
+    let periodic = crate::swim::transient::PeriodicParams {
+        frequency,
+        ..params.periodic.clone()
+    };
+    let r = periodic_state(
+        &model,
+        start_from_steady(&model, &lin, heading),
+        heading,
+        &periodic,
+    )?;
+    let e = nalgebra::Vector2::new(heading.cos(), heading.sin());
+    let ([fa, fb, fh], residual) = model.mean_loads(&r.last_period, r.mean_velocity, e)?;
+    let p = SweepPoint {
+        ratio,
+        frequency,
+        velocity: r.mean_velocity,
+        head_angle_amplitude: r.head_angle_amplitude,
+        head_lateral_amplitude: r.head_lateral_amplitude,
+        thrust_short: fa,
+        thrust_long: fb,
+        thrust_head: fh,
+        sperm_short: lin.sperm_numbers[0],
+        sperm_long: lin.sperm_numbers[1],
+        balance_residual: residual,
+        velocity_scale: (fa.abs() + fb.abs() + fh.abs()) / steady.axial_drag(),
+    };
+    for (name, v) in [
+        ("velocity", p.velocity),
+        ("thrust", fa + fb + fh),
+        ("balance residual", residual),
+    ] {
+        if !v.is_finite() {
+            return Err(Error::NonFinite {
+                quantity: name.into(),
+                context: format!("ratio {ratio}, {frequency} Hz (time domain)"),
+            });
+        }
+    }
+    Ok(p)
+}
+
+/// [`sweep`] with the time-domain model: every point run to its periodic
+/// state, in parallel (one point per task), in input order.
+pub fn sweep_nonlinear(
+    robot: &Robot,
+    ratios: &Grid,
+    frequencies: &Grid,
+    params: &NonlinearParams,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Sweep> {
+    let (nr, nf) = (ratios.len(), frequencies.len());
+    for &r in ratios.values() {
+        robot.with_ratio(r).validate()?;
+    }
+    let points = (0..nr * nf)
+        .into_par_iter()
+        .map(|i| {
+            let p = nonlinear_point(
+                robot,
+                ratios.values()[i / nf],
+                frequencies.values()[i % nf],
+                params,
+            );
+            progress(1);
+            p
+        })
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Sweep {
+        ratios: ratios.values().to_vec(),
+        frequencies: frequencies.values().to_vec(),
+        points,
+    })
+}
+
+/// [`reversals_from_sweep`] with the time-domain model.
+pub fn reversals_from_sweep_nonlinear(
+    robot: &Robot,
+    sweep: &Sweep,
+    params: &NonlinearParams,
+) -> Result<Vec<ReversalRow>> {
+    (0..sweep.ratios.len())
+        .into_par_iter()
+        .map(|r| {
+            let ratio = sweep.ratios[r];
+            find_roots(
+                &|f| Ok(nonlinear_point(robot, ratio, f, params)?.velocity),
+                ratio,
+                sweep.row(r),
+                params.zero_tolerance,
+                &params.brent,
+            )
+        })
+        .collect()
 }

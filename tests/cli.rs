@@ -857,3 +857,48 @@ fn simulate_writes_trajectory_shapes_and_summary() {
         &["--periods"],
     );
 }
+
+#[test]
+fn nonlinear_sweep_and_reversal_run() {
+    let dir = tempdir();
+    twotail(dir.path())
+        .args([
+            "sweep",
+            "--model",
+            "nonlinear",
+            "--segments",
+            "8",
+            "--ratio",
+            "1.5",
+            "--freq",
+            "3,6",
+            "--out",
+            "n.csv",
+            "--no-plot",
+        ])
+        .assert()
+        .success();
+    let text = fs::read_to_string(dir.path().join("n.csv")).unwrap();
+    assert!(text.starts_with(SWEEP_HEADER_PREFIX));
+    assert_eq!(text.lines().count(), 3);
+    let out = stdout_of(twotail(dir.path()).args([
+        "reversal",
+        "--model",
+        "nonlinear",
+        "--segments",
+        "8",
+        "--ratio",
+        "1.5",
+        "--freq",
+        "3,6",
+    ]));
+    assert!(
+        out.contains("time-domain model") && out.contains("4.3"),
+        "{out}"
+    );
+    rejected(
+        &["sweep", "--model", "nonlinear", "--segments", "1"],
+        &[],
+        &["--segments"],
+    );
+}

@@ -277,3 +277,37 @@ fn converges_at_second_order_in_the_segment_count() {
     let limit = d40 - (d20 - d40) / 3.0;
     assert!(limit.abs() < 5e-4, "{limit}");
 }
+
+#[test]
+fn time_domain_sweep_point_carries_the_steady_thrusts_at_small_amplitude() {
+    let mut robot = Robot::default();
+    robot.drive.swing_rad = 0.05;
+    let p = twotail::sweep::NonlinearParams::default();
+    let nl = twotail::sweep::nonlinear_point(&robot, 1.5, 2.0, &p).unwrap();
+    let steady = SteadyModel::new(
+        &robot.swimmer().unwrap(),
+        SteadyParams {
+            beam: BeamModel::EulerBernoulli,
+            ..SteadyParams::default()
+        },
+    )
+    .unwrap()
+    .solve(2.0)
+    .unwrap();
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    assert!(rel(nl.velocity, steady.velocity) < 0.01);
+    assert!(
+        rel(nl.thrust_short, steady.thrust_a) < 0.01,
+        "{} vs {}",
+        nl.thrust_short,
+        steady.thrust_a
+    );
+    assert!(
+        rel(nl.thrust_long, steady.thrust_b) < 0.01,
+        "{} vs {}",
+        nl.thrust_long,
+        steady.thrust_b
+    );
+    assert!(rel(nl.head_lateral_amplitude, steady.head_lateral.norm()) < 0.01);
+    assert!(nl.balance_residual < 1e-12);
+}

@@ -196,6 +196,21 @@ struct GridArgs {
     /// Worker threads (default: one per core). Results do not depend on it.
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
+    /// The model: the steady-periodic (linear) one, or the time-domain
+    /// (geometrically nonlinear) one, about 0.5 s a point.
+    #[arg(long, value_enum, default_value_t = ModelArg::Steady)]
+    model: ModelArg,
+    /// Segments per tail of the time-domain model, in [2, 400].
+    #[arg(long, value_name = "N", default_value_t = 20)]
+    segments: usize,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum ModelArg {
+    /// Frequency domain, linear in the beat amplitude (the paper's model).
+    Steady,
+    /// Time domain, geometrically nonlinear (Euler-Bernoulli tails).
+    Nonlinear,
 }
 
 #[derive(Args)]
@@ -288,6 +303,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
 
 /// Everything a grid command needs, validated before any work is done.
 struct Setup {
+    nonlinear: Option<twotail::sweep::NonlinearParams>,
     robot: Robot,
     ratios: Grid,
     freqs: Grid,
@@ -324,6 +340,14 @@ fn setup(g: &GridArgs) -> anyhow::Result<Setup> {
         }
         None => 0,
     };
+    if !(2..=400).contains(&g.segments) {
+        return Err(twotail::Error::invalid(
+            "--segments",
+            g.segments as f64,
+            "a whole number in [2, 400]",
+        )
+        .into());
+    }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
@@ -335,7 +359,14 @@ fn setup(g: &GridArgs) -> anyhow::Result<Setup> {
         },
         ..SweepParams::default()
     };
+    let nonlinear = (g.model == ModelArg::Nonlinear).then(|| twotail::sweep::NonlinearParams {
+        transient: twotail::swim::transient::TransientParams {
+            segments: g.segments,
+        },
+        ..twotail::sweep::NonlinearParams::default()
+    });
     Ok(Setup {
+        nonlinear,
         robot,
         ratios,
         freqs,
@@ -430,15 +461,31 @@ fn run_sweep(args: SweepArgs) -> anyhow::Result<()> {
     let bar = progress_bar(total);
     let start = Instant::now();
     let (result, rows) = s.pool.install(|| -> twotail::Result<_> {
-        let result = sweep::sweep(&s.robot, &s.ratios, &s.freqs, &s.params, &|n| bar.inc(n))?;
-        let rows = sweep::reversals_from_sweep(&s.robot, &result, &s.params)?;
-        Ok((result, rows))
+        match &s.nonlinear {
+            None => {
+                let result =
+                    sweep::sweep(&s.robot, &s.ratios, &s.freqs, &s.params, &|n| bar.inc(n))?;
+                let rows = sweep::reversals_from_sweep(&s.robot, &result, &s.params)?;
+                Ok((result, rows))
+            }
+            Some(np) => {
+                let result =
+                    sweep::sweep_nonlinear(&s.robot, &s.ratios, &s.freqs, np, &|n| bar.inc(n))?;
+                let rows = sweep::reversals_from_sweep_nonlinear(&s.robot, &result, np)?;
+                Ok((result, rows))
+            }
+        }
     })?;
     let elapsed = start.elapsed().as_secs_f64();
     bar.finish_and_clear();
     twotail::io::write_sweep_csv(&args.out, &result)?;
     if let Some(p) = &plot {
-        twotail::plot::velocity_map(p, &result, &rows)?;
+        let title = if s.nonlinear.is_some() {
+            "mean velocity, time-domain model (+: long tail pushes)"
+        } else {
+            "mean velocity, steady model (+: long tail pushes)"
+        };
+        twotail::plot::velocity_map_titled(p, &result, &rows, title)?;
     }
     let with_root = rows.iter().filter(|r| !r.roots.is_empty()).count();
     println!(
@@ -470,9 +517,11 @@ fn run_reversal(args: ReversalArgs) -> anyhow::Result<()> {
         check_output("--out", out)?;
     }
     let bar = progress_bar((s.ratios.len() * s.freqs.len()) as u64);
-    let rows = s
-        .pool
-        .install(|| sweep::reversals(&s.robot, &s.ratios, &s.freqs, &s.params, &|n| bar.inc(n)))?;
+    let rows = s.pool.install(|| match &s.nonlinear {
+        None => sweep::reversals(&s.robot, &s.ratios, &s.freqs, &s.params, &|n| bar.inc(n)),
+        Some(np) => sweep::sweep_nonlinear(&s.robot, &s.ratios, &s.freqs, np, &|n| bar.inc(n))
+            .and_then(|result| sweep::reversals_from_sweep_nonlinear(&s.robot, &result, np)),
+    })?;
     bar.finish_and_clear();
     match &args.out {
         Some(out) => {
@@ -870,8 +919,14 @@ fn table(rows: &[ReversalRow], s: &Setup) -> String {
     let mut t = String::new();
     let _ = writeln!(
         t,
-        "reversal frequencies, {} beams, short tail {} um, searched {}..{} Hz on {} frequencies",
-        s.params.steady.beam,
+        "reversal frequencies, {}, short tail {} um, searched {}..{} Hz on {} frequencies",
+        match &s.nonlinear {
+            None => format!("steady model, {} beams", s.params.steady.beam),
+            Some(np) => format!(
+                "time-domain model, {} segments per tail",
+                np.transient.segments
+            ),
+        },
         s.robot.tails.short_length_um,
         f[0],
         f[f.len() - 1],

@@ -16,7 +16,7 @@ mod field;
 mod velocity;
 
 pub use field::{field_map, field_period};
-pub use velocity::velocity_map;
+pub use velocity::{velocity_map, velocity_map_titled};
 
 use crate::error::{Error, Result};
 use plotters::coord::Shift;

@@ -57,7 +57,25 @@ const STOPS: [(f64, (u8, u8, u8)); 7] = [
 /// sweep is empty, its grids are not strictly increasing, or its number of
 /// points does not match them; [`Error::Io`] if rendering or writing fails.
 pub fn velocity_map(path: &Path, sweep: &Sweep, reversals: &[ReversalRow]) -> Result<()> {
-    write_picture(path, &Map::new(sweep, reversals)?)
+    velocity_map_titled(
+        path,
+        sweep,
+        reversals,
+        "mean velocity, steady model (+: long tail pushes)",
+    )
+}
+
+/// [`velocity_map`] with a title of the caller's choosing (the model's name,
+/// say).
+pub fn velocity_map_titled(
+    path: &Path,
+    sweep: &Sweep,
+    reversals: &[ReversalRow],
+    title: &str,
+) -> Result<()> {
+    let mut map = Map::new(sweep, reversals)?;
+    map.title = title.to_string();
+    write_picture(path, &map)
 }
 
 /// A sweep checked and reduced to what the picture needs.
@@ -73,6 +91,8 @@ struct Map {
     u_max: f64,
     /// Reversal frequencies: per row, (ratio, roots in Hz).
     roots: Vec<(f64, Vec<f64>)>,
+    /// The title.
+    title: String,
 }
 
 impl Map {
@@ -149,6 +169,7 @@ impl Map {
             levels,
             u_max,
             roots,
+            title: String::new(),
         })
     }
 }
@@ -260,12 +281,7 @@ impl Picture for Map {
 /// Draws the whole picture on `root` (which must start at pixel (0, 0)).
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &Map) -> DrawResult {
     root.fill(&WHITE).map_err(msg)?;
-    let body = root
-        .titled(
-            "mean velocity, steady model (+: long tail pushes)",
-            (FONT, 22),
-        )
-        .map_err(msg)?;
+    let body = root.titled(map.title.as_str(), (FONT, 22)).map_err(msg)?;
     let (left, right) = body.split_horizontally(785);
     let top = 8;
     let bottom = 55;

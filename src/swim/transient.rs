@@ -262,6 +262,77 @@ impl<'a> TransientModel<'a> {
         self.dim
     }
 
+    /// Mean loads over the samples `(t, q)` of one period (trapezoid rule
+    /// in time) along the unit heading `e`: the mean force of the fluid on
+    /// tail A, on tail B and on the head (N), each in the frame that moves
+    /// with the mean swimming velocity `u e` (so that, at small amplitude,
+    /// they are the steady model's thrusts), and the largest relative
+    /// residual of the instantaneous force balance of the whole robot
+    /// (fluid plus magnetic force), recomputed from the segments' velocities.
+    pub fn mean_loads(
+        &self,
+        samples: &[(f64, DVector<f64>)],
+        u_mean: f64,
+        e: Vector2<f64>,
+    ) -> Result<([f64; 3], f64)> {
+        let mut means = [0.0; 3];
+        let mut residual: f64 = 0.0;
+        let mut prev: Option<(f64, [f64; 3])> = None;
+        let a = self.swimmer.head.semi_major;
+        for (t, q) in samples {
+            let dq = self.velocity(*t, q)?;
+            let mut loads = [0.0; 3];
+            let (mut total, mut size) = (Vector2::zeros(), 0.0);
+            for tg in &self.tails {
+                let ds = tg.elastica.segment;
+                let mut base = Vector2::new(dq[0], dq[1]) + du(q[2]) * (tg.sigma * a * dq[2]);
+                let mut f_tail = Vector2::zeros();
+                for k in 0..tg.elastica.segments {
+                    let phi = q[tg.offset + k];
+                    let w = du(phi) * (tg.sigma * ds * dq[tg.offset + k]);
+                    let v = base + w * 0.5;
+                    base += w;
+                    let tv = u(phi);
+                    let tt = tv * tv.transpose();
+                    let kmat =
+                        (tt * tg.rft.tangential + (Matrix2::identity() - tt) * tg.rft.normal) * ds;
+                    let f = -(kmat * v);
+                    total += f;
+                    size += f.norm();
+                    f_tail += f + kmat * e * u_mean;
+                }
+                loads[if tg.sigma > 0.0 { 0 } else { 1 }] = f_tail.dot(&e);
+            }
+            let ah = u(q[2]);
+            let aa = ah * ah.transpose();
+            let d = aa * self.head.axial + (Matrix2::identity() - aa) * self.head.transverse;
+            let fh = -(d * Vector2::new(dq[0], dq[1]));
+            total += fh;
+            size += fh.norm();
+            loads[2] = (fh + d * e * u_mean).dot(&e);
+            let sample = self.source.sample(&Vector3::new(q[0], q[1], 0.0), *t)?;
+            let m = Vector3::new(q[2].cos(), q[2].sin(), 0.0) * self.swimmer.head.magnetic_moment;
+            let fm = crate::magnet::magnetic_force(&m, &sample.gradient);
+            total += Vector2::new(fm.x, fm.y);
+            if size > 0.0 {
+                residual = residual.max(total.norm() / size);
+            }
+            if let Some((tp, lp)) = prev {
+                for i in 0..3 {
+                    means[i] += 0.5 * (t - tp) * (lp[i] + loads[i]);
+                }
+            }
+            prev = Some((*t, loads));
+        }
+        let span = samples.last().map_or(0.0, |s| s.0) - samples.first().map_or(0.0, |s| s.0);
+        if span > 0.0 {
+            for m in &mut means {
+                *m /= span;
+            }
+        }
+        Ok((means, residual))
+    }
+
     /// The tails' centrelines at `q`: for each tail present, its name (`"A"`
     /// or `"B"`) and the lab positions (m) of its `N + 1` nodes, joint first.
     pub fn centrelines(&self, q: &DVector<f64>) -> Vec<(&'static str, Vec<Vector2<f64>>)> {
@@ -382,6 +453,12 @@ pub struct PeriodicResult {
     pub info: crate::ode::OdeInfo,
     /// The state at the end.
     pub state: DVector<f64>,
+    /// Half the peak-to-peak lateral excursion of the head centre over the
+    /// last period (m).
+    pub head_lateral_amplitude: f64,
+    /// The `(t, q)` of every accepted step of the last period, its start
+    /// included.
+    pub last_period: Vec<(f64, DVector<f64>)>,
 }
 
 /// Runs `model` from `q0` (with mean heading `heading`, the angle of the
@@ -437,8 +514,11 @@ pub fn periodic_state_observed(
     if max_periods == 0 {
         return Err(Error::invalid("periods", 0.0, "a whole number >= 1"));
     }
+    let mut samples: Vec<(f64, DVector<f64>)> = Vec::new();
     for p in 0..max_periods {
         let start = Vector2::new(q[0], q[1]);
+        samples.clear();
+        samples.push((p as f64 * period, q.clone()));
         let (t0, t1) = (p as f64 * period, (p + 1) as f64 * period);
         let (mut lo, mut hi) = (q[2], q[2]);
         let (mut lat_lo, mut lat_hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -452,6 +532,7 @@ pub fn periodic_state_observed(
             &mut info,
             |t, y| {
                 observe(t, y);
+                samples.push((t, y.clone()));
                 lo = lo.min(y[2]);
                 hi = hi.max(y[2]);
                 let lateral = Vector2::new(y[0], y[1]).dot(&normal);
@@ -467,15 +548,19 @@ pub fn periodic_state_observed(
             });
         }
         amplitude = 0.5 * (hi - lo);
+        // The head's mean motion drifts along e only: its lateral range is the beat.
+        let lateral_amplitude = 0.5 * (lat_hi - lat_lo);
         velocities.push(u);
         let n = velocities.len();
-        let done = |velocities: Vec<f64>, q: DVector<f64>, info| PeriodicResult {
+        let mut done = |velocities: Vec<f64>, q: DVector<f64>, info| PeriodicResult {
             mean_velocity: u,
             head_angle_amplitude: amplitude,
             periods: n,
             period_velocities: velocities,
             info,
             state: q,
+            head_lateral_amplitude: lateral_amplitude,
+            last_period: std::mem::take(&mut samples),
         };
         if params.fixed_periods == Some(n) {
             return Ok(done(velocities, q, info));
