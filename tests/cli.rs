@@ -902,3 +902,46 @@ fn nonlinear_sweep_and_reversal_run() {
         &["--segments"],
     );
 }
+
+#[test]
+fn simulate_a_schedule_forward_and_back() {
+    let dir = tempdir();
+    fs::write(
+        dir.path().join("s.csv"),
+        "duration_s,frequency_hz,omega_z_rad\n2,2,0\n1,10,0\n",
+    )
+    .unwrap();
+    twotail(dir.path())
+        .args([
+            "simulate",
+            "--schedule",
+            "s.csv",
+            "--segments",
+            "8",
+            "--summary",
+            "j.json",
+            "--out",
+            "t.csv",
+        ])
+        .assert()
+        .success();
+    let j: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("j.json")).unwrap()).unwrap();
+    let segs = j["segments"].as_array().unwrap();
+    assert!(segs[0]["mean_velocity_um_s"].as_f64().unwrap() > 0.0);
+    assert!(segs[1]["mean_velocity_um_s"].as_f64().unwrap() < 0.0);
+    assert!(
+        segs[1]["max_heading_deviation_rad"].as_f64().unwrap() < 0.5,
+        "no U-turn"
+    );
+    rejected(
+        &["simulate", "--schedule", "s.csv"],
+        &[("s.csv", "duration_s,frequency_hz,omega_z_rad\n-1,2,0\n")],
+        &["duration_s"],
+    );
+    rejected(
+        &["simulate", "--schedule", "s.csv", "--freq", "2"],
+        &[("s.csv", "duration_s,frequency_hz,omega_z_rad\n1,2,0\n")],
+        &["--freq"],
+    );
+}

@@ -311,3 +311,54 @@ fn time_domain_sweep_point_carries_the_steady_thrusts_at_small_amplitude() {
     assert!(rel(nl.head_lateral_amplitude, steady.head_lateral.norm()) < 0.01);
     assert!(nl.balance_residual < 1e-12);
 }
+
+#[test]
+fn a_schedule_swims_forward_then_back_without_a_u_turn() {
+    use twotail::magnet::schedule::{DriveSchedule, ScheduleSegment, ScheduledField};
+    // The ratio-1.5 robot reverses near 4.4 Hz: 2 Hz forward, 10 Hz back.
+    let sw = swimmer(1.5, std::f64::consts::FRAC_PI_4);
+    let schedule = DriveSchedule::new(vec![
+        ScheduleSegment {
+            duration: 2.0,
+            frequency: 2.0,
+            heading: 0.0,
+        },
+        ScheduleSegment {
+            duration: 1.0,
+            frequency: 10.0,
+            heading: 0.0,
+        },
+    ])
+    .unwrap();
+    let field = ScheduledField {
+        magnitude: sw.field,
+        swing: sw.swing,
+        schedule: schedule.clone(),
+    };
+    let model = TransientModel::new(&sw, TransientParams { segments: 10 }, &field).unwrap();
+    let steady = SteadyModel::new(
+        &sw,
+        SteadyParams {
+            beam: BeamModel::EulerBernoulli,
+            ..SteadyParams::default()
+        },
+    )
+    .unwrap()
+    .solve(2.0)
+    .unwrap();
+    let q0 = start_from_steady(&model, &steady, HEADING);
+    let (segs, _, _) = twotail::swim::transient::run_schedule(
+        &model,
+        q0,
+        &schedule,
+        &OdeParams::default(),
+        &mut |_, _| {},
+    )
+    .unwrap();
+    assert!(segs[0].mean_velocity > 0.0, "forward: {:?}", segs[0]);
+    assert!(segs[1].mean_velocity < 0.0, "back: {:?}", segs[1]);
+    // No U-turn: the head keeps within its beat of the heading.
+    for s in &segs {
+        assert!(s.max_heading_deviation < 0.5, "{s:?}");
+    }
+}

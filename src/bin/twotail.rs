@@ -56,8 +56,16 @@ struct SimulateArgs {
     #[arg(long, value_name = "R", allow_hyphen_values = true)]
     ratio: Option<f64>,
     /// Drive frequency (Hz), in (0, 1e4].
-    #[arg(long, value_name = "F", allow_hyphen_values = true)]
-    freq: f64,
+    #[arg(
+        long,
+        value_name = "F",
+        allow_hyphen_values = true,
+        required_unless_present = "schedule"
+    )]
+    freq: Option<f64>,
+    /// A drive schedule instead: CSV with columns duration_s,frequency_hz,omega_z_rad, run segment after segment.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["freq", "periods", "shapes"])]
+    schedule: Option<PathBuf>,
     /// Run exactly N periods instead of running until the mean velocity has converged.
     #[arg(long, value_name = "N")]
     periods: Option<usize>,
@@ -730,8 +738,10 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
             message: e.to_string(),
         })?;
     }
-    if !(args.freq.is_finite() && args.freq > 0.0 && args.freq <= 1e4) {
-        return Err(twotail::Error::invalid("--freq", args.freq, "a value in (0, 1e4] Hz").into());
+    if let Some(f) = args.freq {
+        if !(f.is_finite() && f > 0.0 && f <= 1e4) {
+            return Err(twotail::Error::invalid("--freq", f, "a value in (0, 1e4] Hz").into());
+        }
     }
     if !(2..=400).contains(&args.segments) {
         return Err(twotail::Error::invalid(
@@ -766,8 +776,12 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
         }
     }
     let sw = robot.swimmer()?;
+    if let Some(path) = &args.schedule {
+        return run_schedule_cli(&args, &robot, path);
+    }
+    let freq = args.freq.expect("clap requires --freq without --schedule");
     let signal = DriveSignal {
-        frequency: args.freq,
+        frequency: freq,
         swing: sw.swing,
         heading: 0.0,
     };
@@ -791,10 +805,10 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
             ..SteadyParams::default()
         },
     )?
-    .solve(args.freq)?;
+    .solve(freq)?;
     let q0 = start_from_steady(&model, &steady, heading);
     let params = PeriodicParams {
-        frequency: args.freq,
+        frequency: freq,
         ode: twotail::ode::OdeParams {
             rel_tol: args.rel_tol,
             ..twotail::ode::OdeParams::default()
@@ -808,31 +822,9 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
         trajectory.push([t, q[0], q[1], q[2]])
     })?;
     let elapsed = start.elapsed().as_secs_f64();
-    let period = 1.0 / args.freq;
+    let period = 1.0 / freq;
     if let Some(out) = &args.out {
-        twotail::io::atomic_write(out, |w| {
-            let mut text = String::from("time_s,x_um,y_um,head_angle_rad\n");
-            for [t, x, y, th] in &trajectory {
-                for (i, v) in [*t, x * 1e6, y * 1e6, *th].iter().enumerate() {
-                    if !v.is_finite() {
-                        return Err(twotail::Error::NonFinite {
-                            quantity: "trajectory".into(),
-                            context: format!("t = {t} s"),
-                        });
-                    }
-                    if i > 0 {
-                        text.push(',');
-                    }
-                    text.push_str(ryu::Buffer::new().format_finite(*v));
-                }
-                text.push('\n');
-            }
-            w.write_all(text.as_bytes())
-                .map_err(|source| twotail::Error::Io {
-                    path: out.clone(),
-                    source,
-                })
-        })?;
+        write_trajectory(out, &trajectory)?;
     }
     if let Some(path) = &args.shapes {
         // Integrate one more period from the final state, sampling 16 instants.
@@ -882,7 +874,7 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
         "steps": result.info.steps,
         "rejected_steps": result.info.rejected,
         "rhs_evaluations": result.info.evaluations,
-        "frequency_hz": args.freq,
+        "frequency_hz": freq,
         "ratio": robot.tails.ratio,
         "segments": args.segments,
         "rel_tol": args.rel_tol,
@@ -908,6 +900,128 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
         result.periods,
         result.info.steps,
         elapsed
+    );
+    Ok(())
+}
+
+/// Writes a trajectory CSV `time_s,x_um,y_um,head_angle_rad`.
+fn write_trajectory(path: &Path, trajectory: &[[f64; 4]]) -> twotail::Result<()> {
+    twotail::io::atomic_write(path, |w| {
+        let mut text = String::from("time_s,x_um,y_um,head_angle_rad\n");
+        for [t, x, y, th] in trajectory {
+            for (i, v) in [*t, x * 1e6, y * 1e6, *th].iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(twotail::Error::NonFinite {
+                        quantity: "trajectory".into(),
+                        context: format!("t = {t} s"),
+                    });
+                }
+                if i > 0 {
+                    text.push(',');
+                }
+                text.push_str(ryu::Buffer::new().format_finite(*v));
+            }
+            text.push('\n');
+        }
+        w.write_all(text.as_bytes())
+            .map_err(|source| twotail::Error::Io {
+                path: path.to_owned(),
+                source,
+            })
+    })
+}
+
+fn run_schedule_cli(args: &SimulateArgs, robot: &Robot, path: &Path) -> anyhow::Result<()> {
+    use twotail::magnet::schedule::{DriveSchedule, ScheduledField};
+    use twotail::swim::transient::{
+        TransientModel, TransientParams, run_schedule, start_from_steady,
+    };
+    let schedule = DriveSchedule::from_csv(path)?;
+    let sw = robot.swimmer()?;
+    let field = ScheduledField {
+        magnitude: sw.field,
+        swing: sw.swing,
+        schedule: schedule.clone(),
+    };
+    let model = TransientModel::new(
+        &sw,
+        TransientParams {
+            segments: args.segments,
+        },
+        &field,
+    )?;
+    let first = schedule.segments[0];
+    let heading = std::f64::consts::FRAC_PI_2 - first.heading;
+    let steady = twotail::swim::SteadyModel::new(
+        &sw,
+        SteadyParams {
+            beam: BeamModel::EulerBernoulli,
+            ..SteadyParams::default()
+        },
+    )?
+    .solve(first.frequency)?;
+    let q0 = start_from_steady(&model, &steady, heading);
+    let mut trajectory: Vec<[f64; 4]> = vec![[0.0, q0[0], q0[1], q0[2]]];
+    let ode = twotail::ode::OdeParams {
+        rel_tol: args.rel_tol,
+        ..twotail::ode::OdeParams::default()
+    };
+    let start = Instant::now();
+    let (segments, _, info) = run_schedule(&model, q0, &schedule, &ode, &mut |t, q| {
+        trajectory.push([t, q[0], q[1], q[2]])
+    })?;
+    if let Some(out) = &args.out {
+        write_trajectory(out, &trajectory)?;
+    }
+    let rows: Vec<serde_json::Value> = segments
+        .iter()
+        .zip(&schedule.segments)
+        .map(|(r, s)| {
+            serde_json::json!({
+                "start_s": r.span.0,
+                "end_s": r.span.1,
+                "frequency_hz": s.frequency,
+                "omega_z_rad": s.heading,
+                "mean_velocity_um_s": r.mean_velocity * 1e6,
+                "max_heading_deviation_rad": r.max_heading_deviation,
+            })
+        })
+        .collect();
+    if let Some(path) = &args.summary {
+        let summary = serde_json::json!({ "segments": rows, "steps": info.steps, "rejected_steps": info.rejected });
+        let text = serde_json::to_string_pretty(&summary).expect("a JSON value serialises");
+        twotail::io::atomic_write(path, |w| {
+            w.write_all(text.as_bytes())
+                .map_err(|source| twotail::Error::Io {
+                    path: path.clone(),
+                    source,
+                })
+        })?;
+    }
+    println!(
+        "{:>10} {:>10} {:>12} {:>12} {:>18} {:>22}",
+        "start_s",
+        "end_s",
+        "frequency_hz",
+        "omega_z_rad",
+        "mean_velocity_um_s",
+        "max_heading_dev_rad"
+    );
+    for (r, s) in segments.iter().zip(&schedule.segments) {
+        println!(
+            "{:>10.3} {:>10.3} {:>12} {:>12} {:>18.4} {:>22.4}",
+            r.span.0,
+            r.span.1,
+            s.frequency,
+            s.heading,
+            r.mean_velocity * 1e6,
+            r.max_heading_deviation
+        );
+    }
+    println!(
+        "{} steps in {:.2} s",
+        info.steps,
+        start.elapsed().as_secs_f64()
     );
     Ok(())
 }

@@ -8,6 +8,7 @@
 //! - [`driver`]: the paper's four coils and their currents (Eqs. 11-12).
 //! - [`file`]: the coils file (JSON, millimetres).
 //! - [`map`]: the field over a plane of the workspace, for pictures.
+//! - [`schedule`]: piecewise drives (duration, frequency, heading).
 //! - [`source`]: the field sources the swimmers use (ideal uniform field or
 //!   the coils), torque `m x B` and force `(m . grad) B`.
 
@@ -17,6 +18,7 @@ pub mod driver;
 pub mod elliptic;
 pub mod file;
 pub mod map;
+pub mod schedule;
 pub mod source;
 
 pub use coil::{Coil, CoilSystem};

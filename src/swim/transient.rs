@@ -627,3 +627,87 @@ pub fn start_from_steady(
     }
     q
 }
+
+/// What a scheduled run did in each segment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SegmentResult {
+    /// Start and end time (s).
+    pub span: (f64, f64),
+    /// Mean velocity over the segment along its heading (m/s): positive
+    /// when the robot swims toward the body's +x, the long tail pushing.
+    pub mean_velocity: f64,
+    /// Largest deviation of the head angle from the segment's heading (rad):
+    /// about the beat amplitude when the robot keeps its line, near pi after
+    /// a U-turn.
+    pub max_heading_deviation: f64,
+}
+
+/// Runs `model` (whose field source follows `schedule`) from `q0` through
+/// the whole schedule, calling `observe` after every step. The heading of
+/// segment `i` is the body +x axis along the mean field, at `pi/2 - Omega_z,i`
+/// from the lab x axis.
+pub fn run_schedule(
+    model: &TransientModel<'_>,
+    q0: DVector<f64>,
+    schedule: &crate::magnet::schedule::DriveSchedule,
+    ode: &crate::ode::OdeParams,
+    observe: &mut dyn FnMut(f64, &DVector<f64>),
+) -> Result<(Vec<SegmentResult>, DVector<f64>, crate::ode::OdeInfo)> {
+    let mut ode = ode.clone();
+    let length = 2.0 * model.swimmer.head.semi_major
+        + model.swimmer.tail_a.map_or(0.0, |t| t.length)
+        + model.swimmer.tail_b.map_or(0.0, |t| t.length);
+    if ode.abs_tol.is_empty() {
+        ode.abs_tol = (0..model.dim())
+            .map(|i| {
+                if i < 2 {
+                    ode.rel_tol * length
+                } else {
+                    ode.rel_tol
+                }
+            })
+            .collect();
+    }
+    let mut q = q0;
+    let mut info = crate::ode::OdeInfo::default();
+    let mut stepper = crate::ode::Stepper { next_step: 0.0 };
+    let mut out = Vec::new();
+    for (i, seg) in schedule.segments.iter().enumerate() {
+        let t0 = schedule.start(i);
+        let t1 = t0 + seg.duration;
+        let heading = std::f64::consts::FRAC_PI_2 - seg.heading;
+        let e = Vector2::new(heading.cos(), heading.sin());
+        let start = Vector2::new(q[0], q[1]);
+        let mut dev: f64 = 0.0;
+        let mut o = ode.clone();
+        // At least 64 steps a drive period, as in periodic runs.
+        let cap = 1.0 / seg.frequency / 64.0;
+        o.max_step = if o.max_step > 0.0 {
+            o.max_step.min(cap)
+        } else {
+            cap
+        };
+        crate::ode::integrate(
+            model,
+            (t0, t1),
+            &mut q,
+            &o,
+            &mut stepper,
+            &mut info,
+            |t, y| {
+                observe(t, y);
+                // Angle difference wrapped to (-pi, pi].
+                let d = (y[2] - heading + std::f64::consts::PI)
+                    .rem_euclid(2.0 * std::f64::consts::PI)
+                    - std::f64::consts::PI;
+                dev = dev.max(d.abs());
+            },
+        )?;
+        out.push(SegmentResult {
+            span: (t0, t1),
+            mean_velocity: (Vector2::new(q[0], q[1]) - start).dot(&e) / seg.duration,
+            max_heading_deviation: dev,
+        });
+    }
+    Ok((out, q, info))
+}
