@@ -945,3 +945,38 @@ fn simulate_a_schedule_forward_and_back() {
         &["--freq"],
     );
 }
+
+#[test]
+fn simulate_with_the_coil_drive_is_close_to_the_ideal_drive() {
+    let dir = tempdir();
+    let run = |drive: &str, name: &str| {
+        twotail(dir.path())
+            .args([
+                "simulate",
+                "--freq",
+                "3",
+                "--segments",
+                "8",
+                "--drive",
+                drive,
+                "--summary",
+                name,
+            ])
+            .assert()
+            .success();
+        let j: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(dir.path().join(name)).unwrap()).unwrap();
+        j["mean_velocity_um_s"].as_f64().unwrap()
+    };
+    let (ideal, coils) = (run("ideal", "i.json"), run("coils", "c.json"));
+    // The same centre field; the coils add their small non-uniformity and gradient force.
+    assert!(
+        ideal != coils && (coils / ideal - 1.0).abs() < 0.01,
+        "{ideal} vs {coils}"
+    );
+    rejected(
+        &["simulate", "--schedule", "s.csv", "--drive", "coils"],
+        &[("s.csv", "duration_s,frequency_hz,omega_z_rad\n1,2,0\n")],
+        &["--drive"],
+    );
+}

@@ -373,3 +373,40 @@ fn bad_coils_are_refused_with_the_field_named() {
         assert!(e.contains("coil A") && e.contains(field), "{e}");
     }
 }
+
+#[test]
+fn taylor_field_matches_the_coils_near_the_centre() {
+    use twotail::magnet::{CoilField, CoilTaylorField};
+    let driver = FourCoilDriver::new(DriverGeometry::default()).unwrap();
+    let signal = DriveSignal {
+        frequency: 3.0,
+        ..DriveSignal::default()
+    };
+    let taylor = CoilTaylorField::new(&driver, signal, 1.0, 1e-3).unwrap();
+    let exact = CoilField {
+        driver: driver.clone(),
+        signal,
+        i_max: 1.0,
+        rel_tol: 1e-12,
+    };
+    for (p, t) in [
+        (Vector3::new(0.0, 0.0, 0.0), 0.0),
+        (Vector3::new(0.2e-3, -0.1e-3, 0.05e-3), 0.07),
+        (Vector3::new(-0.25e-3, 0.15e-3, 0.0), 0.21),
+    ] {
+        let (a, b) = (taylor.sample(&p, t).unwrap(), exact.sample(&p, t).unwrap());
+        assert!(
+            (a.field - b.field).norm() < 1e-5 * b.field.norm(),
+            "{p:?}: field"
+        );
+        // The gradient is small and second order here: judge it against |B| / 12 mm.
+        let scale = b.field.norm() / 12e-3;
+        assert!(
+            (a.gradient - b.gradient).norm() < 1e-3 * scale,
+            "{p:?}: gradient {} vs {}",
+            a.gradient,
+            b.gradient
+        );
+    }
+    assert!(taylor.sample(&Vector3::new(2e-3, 0.0, 0.0), 0.0).is_err());
+}

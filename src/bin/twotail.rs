@@ -63,6 +63,10 @@ struct SimulateArgs {
         required_unless_present = "schedule"
     )]
     freq: Option<f64>,
+    /// The field: the ideal uniform one, or the paper's four coils (second-order expansion about the
+    /// workspace centre, valid within 2 mm), driven so that the centre field is the robot's field_mt.
+    #[arg(long, value_enum, default_value_t = DriveArg::Ideal)]
+    drive: DriveArg,
     /// A drive schedule instead: CSV with columns duration_s,frequency_hz,omega_z_rad, run segment after segment.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["freq", "periods", "shapes"])]
     schedule: Option<PathBuf>,
@@ -211,6 +215,14 @@ struct GridArgs {
     /// Segments per tail of the time-domain model, in [2, 400].
     #[arg(long, value_name = "N", default_value_t = 20)]
     segments: usize,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum DriveArg {
+    /// Uniform field of constant magnitude (MODEL.md section 3).
+    Ideal,
+    /// The four-coil electromagnet, with its gradient force.
+    Coils,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -777,6 +789,14 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
     }
     let sw = robot.swimmer()?;
     if let Some(path) = &args.schedule {
+        if args.drive == DriveArg::Coils {
+            return Err(twotail::Error::InvalidInput {
+                name: "--drive".into(),
+                message: "schedules drive the ideal field only for now: leave out --drive coils"
+                    .into(),
+            }
+            .into());
+        }
         return run_schedule_cli(&args, &robot, path);
     }
     let freq = args.freq.expect("clap requires --freq without --schedule");
@@ -785,16 +805,39 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
         swing: sw.swing,
         heading: 0.0,
     };
-    let source = twotail::magnet::IdealField {
+    let ideal = twotail::magnet::IdealField {
         magnitude: sw.field,
         signal,
+    };
+    let coils = match args.drive {
+        DriveArg::Ideal => None,
+        DriveArg::Coils => {
+            let driver = FourCoilDriver::new(DriverGeometry::default())?;
+            // The current that gives the robot's field at the centre.
+            let unit = driver
+                .field(
+                    &nalgebra::Vector3::zeros(),
+                    FourCoilDriver::currents(&signal, 1.0, 0.0),
+                )?
+                .norm();
+            Some(twotail::magnet::CoilTaylorField::new(
+                &driver,
+                signal,
+                sw.field / unit,
+                2e-3,
+            )?)
+        }
+    };
+    let source: &dyn twotail::magnet::FieldSource = match &coils {
+        Some(c) => c,
+        None => &ideal,
     };
     let model = TransientModel::new(
         &sw,
         TransientParams {
             segments: args.segments,
         },
-        &source,
+        source,
     )?;
     // The field's mean direction is +y (heading Omega_z = 0): the robot's axis lies along it.
     let heading = std::f64::consts::FRAC_PI_2;

@@ -72,3 +72,96 @@ pub fn magnetic_torque(moment: &Vector3<f64>, field: &Vector3<f64>) -> Vector3<f
 pub fn magnetic_force(moment: &Vector3<f64>, gradient: &Matrix3<f64>) -> Vector3<f64> {
     gradient * moment
 }
+
+/// One coil's expansion at unit current: field (T/A), gradient (T/m/A), and
+/// the gradient's derivatives along x, y, z (T/m^2/A).
+type TaylorTerms = (Vector3<f64>, Matrix3<f64>, [Matrix3<f64>; 3]);
+
+/// The four-coil electromagnet near the centre of its workspace, by a
+/// second-order Taylor expansion of each coil's field at unit current:
+///
+/// `B(p) = sum_c I_c(t) (B_c + G_c p + (1/2) H_c[p, p])`,
+/// `grad B(p) = sum_c I_c(t) (G_c + H_c[p])`,
+///
+/// with `B_c` from the closed form, `G_c` from the Biot-Savart gradient
+/// quadrature and `H_c` from central differences of `G_c` (step 0.1 mm).
+/// The exact field costs milliseconds per point (12,800 loops); this one a
+/// few hundred floating-point operations, which the time-domain model needs
+/// at every evaluation. The neglected third-order term is about
+/// `(|p| / d)^3` relative, `d` ~ 12 mm the distance to the windings: 1e-5
+/// at 0.25 mm. Points farther than `radius` from the centre are refused.
+#[derive(Debug, Clone)]
+pub struct CoilTaylorField {
+    /// Per coil A, B, C, D.
+    terms: [TaylorTerms; 4],
+    /// The drive signal.
+    pub signal: DriveSignal,
+    /// Peak current `I_max` (A).
+    pub i_max: f64,
+    /// Largest distance from the centre served (m).
+    pub radius: f64,
+}
+
+impl CoilTaylorField {
+    /// The expansion of `driver` about the origin; `radius` (m) bounds its use.
+    pub fn new(
+        driver: &FourCoilDriver,
+        signal: DriveSignal,
+        i_max: f64,
+        radius: f64,
+    ) -> Result<Self> {
+        crate::error::require_positive("radius", radius)?;
+        signal.validate()?;
+        if !i_max.is_finite() {
+            return Err(crate::Error::invalid("imax_a", i_max, "a finite value"));
+        }
+        let tol = 1e-12;
+        let h = 1e-4;
+        let mut terms = [(Vector3::zeros(), Matrix3::zeros(), [Matrix3::zeros(); 3]); 4];
+        for (c, term) in terms.iter_mut().enumerate() {
+            let mut currents = [0.0; 4];
+            currents[c] = 1.0;
+            let b = driver.field(&Vector3::zeros(), currents)?;
+            let (_, g) = driver.field_and_gradient(&Vector3::zeros(), currents, tol)?;
+            let mut hs = [Matrix3::zeros(); 3];
+            for (k, hk) in hs.iter_mut().enumerate() {
+                let mut e = Vector3::zeros();
+                e[k] = h;
+                let (_, gp) = driver.field_and_gradient(&e, currents, tol)?;
+                let (_, gm) = driver.field_and_gradient(&(-e), currents, tol)?;
+                *hk = (gp - gm) / (2.0 * h);
+            }
+            *term = (b, g, hs);
+        }
+        Ok(CoilTaylorField {
+            terms,
+            signal,
+            i_max,
+            radius,
+        })
+    }
+}
+
+impl FieldSource for CoilTaylorField {
+    fn sample(&self, p: &Vector3<f64>, t: f64) -> Result<FieldSample> {
+        let r = p.norm();
+        if r.is_nan() || r > self.radius {
+            return Err(crate::Error::invalid(
+                "distance from the workspace centre (m)",
+                r,
+                format!(
+                    "at most {:e} m, where the coil field's expansion holds",
+                    self.radius
+                ),
+            ));
+        }
+        let currents = FourCoilDriver::currents(&self.signal, self.i_max, t);
+        let (mut field, mut gradient) = (Vector3::zeros(), Matrix3::zeros());
+        for ((b, g, hs), i) in self.terms.iter().zip(currents) {
+            let hp = hs[0] * p.x + hs[1] * p.y + hs[2] * p.z;
+            field += (b + g * p + hp * p * 0.5) * i;
+            gradient += (g + hp) * i;
+        }
+        Ok(FieldSample { field, gradient })
+    }
+}
