@@ -980,3 +980,28 @@ fn simulate_with_the_coil_drive_is_close_to_the_ideal_drive() {
         &["--drive"],
     );
 }
+
+#[test]
+fn simulate_draws_the_strobe() {
+    let dir = tempdir();
+    twotail(dir.path())
+        .args([
+            "simulate",
+            "--freq",
+            "4",
+            "--segments",
+            "8",
+            "--plot",
+            "s.svg",
+        ])
+        .assert()
+        .success();
+    let svg = fs::read_to_string(dir.path().join("s.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("trajectory") && svg.contains("x (um)"));
+    assert_eq!(listing(dir.path()), names(&["s.svg"]));
+    rejected(
+        &["simulate", "--freq", "4", "--plot", "s.txt"],
+        &[],
+        &["--plot", ".svg or .png"],
+    );
+}

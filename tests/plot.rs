@@ -1,10 +1,10 @@
-//! The pictures: velocity map, field map and field period; SVG and PNG
-//! output, and refusal of non-finite or mismatched data.
+//! The pictures: velocity map, field map, field period and swim strobe; SVG
+//! and PNG output, and refusal of non-finite or mismatched data.
 #![cfg(feature = "plot")]
 
-use nalgebra::Vector3;
+use nalgebra::{Vector2, Vector3};
 use twotail::magnet::map::{FieldMap, Plane};
-use twotail::plot::{field_map, field_period, velocity_map};
+use twotail::plot::{field_map, field_period, swim_strobe, velocity_map};
 use twotail::sweep::{ReversalRow, Sweep, SweepPoint};
 
 fn point(ratio: f64, frequency: f64, velocity: f64) -> SweepPoint {
@@ -395,5 +395,157 @@ fn field_period_refuses_bad_input_and_writes_nothing() {
     nan[7] = f64::NAN;
     let err = field_period(&path, &nan, &fields, &commanded).unwrap_err();
     assert!(matches!(err, twotail::Error::NonFinite { .. }), "{err}");
+    assert!(files_in(dir.path()).is_empty());
+}
+
+/// Shapes of a synthetic strobe: 8 instants over a 0.5 s period of a head
+/// (semi-axes 40 x 15 um) drifting along +y at 20 um/s and rocking about
+/// it, with two tails of 10 nodes along its axis (150 um ahead, 225 um
+/// behind), bent by travelling sine waves; and a trajectory of 3 periods.
+#[allow(clippy::type_complexity)]
+fn strobe(
+    n: usize,
+) -> (
+    Vec<(f64, Vec<Vec<Vector2<f64>>>)>,
+    Vec<(f64, Vector2<f64>, f64)>,
+    Vec<(f64, Vector2<f64>)>,
+) {
+    use std::f64::consts::{FRAC_PI_2, TAU};
+    let (a_h, period) = (40e-6, 0.5);
+    let centre = |t: f64| Vector2::new(5e-6 * (TAU * t / period).sin(), 20e-6 * t);
+    let mut shapes = Vec::new();
+    let mut head = Vec::new();
+    for k in 0..n {
+        let t = 2.0 * period + period * k as f64 / n as f64;
+        let angle = FRAC_PI_2 + 0.3 * (TAU * t / period).cos();
+        let c = centre(t);
+        let axis = Vector2::new(angle.cos(), angle.sin());
+        let normal = Vector2::new(-axis.y, axis.x);
+        let tails = [(1.0, 150e-6), (-1.0, 225e-6)]
+            .iter()
+            .map(|&(sign, length): &(f64, f64)| {
+                (0..10)
+                    .map(|i| {
+                        let s = length * i as f64 / 9.0;
+                        let bend =
+                            20e-6 * (s / length).powi(2) * (TAU * (t / period - s / 300e-6)).sin();
+                        c + axis * (sign * (a_h + s)) + normal * bend
+                    })
+                    .collect()
+            })
+            .collect();
+        shapes.push((t, tails));
+        head.push((t, c, angle));
+    }
+    let trajectory = (0..=300)
+        .map(|k| {
+            let t = 3.0 * period * k as f64 / 300.0;
+            (t, centre(t))
+        })
+        .collect();
+    (shapes, head, trajectory)
+}
+
+#[test]
+fn swim_strobe_svg_and_png_are_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let (shapes, head, trajectory) = strobe(8);
+    let axes = (40e-6, 15e-6);
+
+    let svg = dir.path().join("strobe.svg");
+    swim_strobe(&svg, &shapes, &head, axes, &trajectory, "a strobe").unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg"));
+    assert!(text.contains("a strobe"));
+    assert!(text.contains("shapes over one period"));
+    assert!(text.contains("trajectory"));
+    assert!(
+        text.matches("x (um)").count() >= 2,
+        "x labels on both panels"
+    );
+    assert!(
+        text.matches("y (um)").count() >= 2,
+        "y labels on both panels"
+    );
+    assert!(text.contains("time (s)"));
+    assert!(text.contains("start") && text.contains("end"));
+    // 8 instants: 2 tails and a head outline each, the path; filled heads.
+    assert!(text.matches("<polyline").count() > 8 * 3);
+    assert!(text.contains("<polygon"));
+
+    let png = dir.path().join("strobe.PNG");
+    swim_strobe(&png, &shapes, &head, axes, &trajectory, "a strobe").unwrap();
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"));
+
+    let mut names = files_in(dir.path());
+    names.sort();
+    assert_eq!(names, ["strobe.PNG", "strobe.svg"]);
+}
+
+#[test]
+fn swim_strobe_of_a_still_robot_renders() {
+    // One instant, a robot that does not move: ranges padded to 1 um.
+    let dir = tempfile::tempdir().unwrap();
+    let (shapes, head, _) = strobe(1);
+    let still = vec![(0.0, head[0].1), (1.0, head[0].1)];
+    let path = dir.path().join("still.png");
+    swim_strobe(&path, &shapes, &head, (40e-6, 15e-6), &still, "still").unwrap();
+    assert!(std::fs::read(&path).unwrap().starts_with(b"\x89PNG"));
+    let path = dir.path().join("point.svg");
+    swim_strobe(&path, &shapes, &head, (0.0, 0.0), &still[..1], "point").unwrap();
+    assert!(std::fs::read_to_string(&path).unwrap().contains("<svg"));
+}
+
+#[test]
+fn swim_strobe_refuses_bad_input_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let axes = (40e-6, 15e-6);
+    let (shapes, head, trajectory) = strobe(8);
+    for name in ["nan.svg", "nan.png"] {
+        let path = dir.path().join(name);
+        let mut nan = shapes.clone();
+        nan[3].1[1][4].y = f64::NAN;
+        let err = swim_strobe(&path, &nan, &head, axes, &trajectory, "nan").unwrap_err();
+        assert!(
+            matches!(err, twotail::Error::NonFinite { .. }),
+            "{name}: {err}"
+        );
+        assert!(!path.exists());
+    }
+    let path = dir.path().join("bad.png");
+    let non_finite = |err: twotail::Error| {
+        assert!(matches!(err, twotail::Error::NonFinite { .. }), "{err}");
+    };
+    let mut nan = head.clone();
+    nan[2].2 = f64::NAN;
+    non_finite(swim_strobe(&path, &shapes, &nan, axes, &trajectory, "").unwrap_err());
+    let mut nan = head.clone();
+    nan[0].1.x = f64::INFINITY;
+    non_finite(swim_strobe(&path, &shapes, &nan, axes, &trajectory, "").unwrap_err());
+    let mut nan = trajectory.clone();
+    nan[100].1.y = f64::NAN;
+    non_finite(swim_strobe(&path, &shapes, &head, axes, &nan, "").unwrap_err());
+    let mut nan = trajectory.clone();
+    nan[7].0 = f64::NAN;
+    non_finite(swim_strobe(&path, &shapes, &head, axes, &nan, "").unwrap_err());
+    non_finite(swim_strobe(&path, &shapes, &head, (f64::NAN, 1e-6), &trajectory, "").unwrap_err());
+
+    let invalid = |err: twotail::Error| {
+        assert!(matches!(err, twotail::Error::InvalidInput { .. }), "{err}");
+    };
+    invalid(swim_strobe(&path, &shapes, &head[1..], axes, &trajectory, "").unwrap_err());
+    invalid(swim_strobe(&path, &[], &[], axes, &trajectory, "").unwrap_err());
+    invalid(swim_strobe(&path, &shapes, &head, axes, &[], "").unwrap_err());
+    let mut shifted = head.clone();
+    shifted[4].0 += 0.01;
+    invalid(swim_strobe(&path, &shapes, &shifted, axes, &trajectory, "").unwrap_err());
+    let mut empty_tail = shapes.clone();
+    empty_tail[0].1[0].clear();
+    invalid(swim_strobe(&path, &empty_tail, &head, axes, &trajectory, "").unwrap_err());
+    invalid(swim_strobe(&path, &shapes, &head, (-1e-6, 1e-6), &trajectory, "").unwrap_err());
+    let mut backwards = trajectory.clone();
+    backwards.swap(10, 11);
+    invalid(swim_strobe(&path, &shapes, &head, axes, &backwards, "").unwrap_err());
     assert!(files_in(dir.path()).is_empty());
 }

@@ -93,6 +93,9 @@ struct SimulateArgs {
     /// Summary JSON: mean_velocity_um_s, head_angle_amplitude_rad, periods, steps, ...
     #[arg(long, value_name = "FILE")]
     summary: Option<PathBuf>,
+    /// Picture: a strobe of the shapes over the last period and the trajectory, SVG or PNG.
+    #[arg(long, value_name = "FILE", conflicts_with = "schedule")]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -787,6 +790,9 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
             check_output(flag, p)?;
         }
     }
+    if let Some(p) = &args.plot {
+        check_picture("--plot", p)?;
+    }
     let sw = robot.swimmer()?;
     if let Some(path) = &args.schedule {
         if args.drive == DriveArg::Coils {
@@ -869,15 +875,26 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
     if let Some(out) = &args.out {
         write_trajectory(out, &trajectory)?;
     }
-    if let Some(path) = &args.shapes {
-        // Integrate one more period from the final state, sampling 16 instants.
+    // One more period from the final state, sampled at 16 instants, for the
+    // shapes file and the strobe picture.
+    let strobe = if args.shapes.is_some() || args.plot.is_some() {
         let mut q = result.state.clone();
         let t_end = result.periods as f64 * period;
-        let mut text = String::from("time_s,tail,node,x_um,y_um\n");
         let mut stepper = twotail::ode::Stepper { next_step: 0.0 };
         let mut info = twotail::ode::OdeInfo::default();
+        let length = robot.head.major_diameter_um / 1e6
+            + (robot.tails.short_length_um + robot.long_length_um()) / 1e6;
         let mut ode = params.ode.clone();
-        ode.abs_tol = vec![];
+        ode.abs_tol = (0..model.dim())
+            .map(|i| {
+                if i < 2 {
+                    ode.rel_tol * length
+                } else {
+                    ode.rel_tol
+                }
+            })
+            .collect();
+        let mut instants = Vec::new();
         for k in 0..16 {
             let t = t_end + period * k as f64 / 16.0;
             if k > 0 {
@@ -891,11 +908,20 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
                     |_, _| {},
                 )?;
             }
-            for (name, nodes) in model.centrelines(&q) {
+            instants.push((t, q.clone()));
+        }
+        instants
+    } else {
+        Vec::new()
+    };
+    if let Some(path) = &args.shapes {
+        let mut text = String::from("time_s,tail,node,x_um,y_um\n");
+        for (t, q) in &strobe {
+            for (name, nodes) in model.centrelines(q) {
                 for (i, p) in nodes.iter().enumerate() {
                     text.push_str(&format!(
                         "{},{name},{i},{},{}\n",
-                        ryu::Buffer::new().format_finite(t),
+                        ryu::Buffer::new().format_finite(*t),
                         ryu::Buffer::new().format_finite(p.x * 1e6),
                         ryu::Buffer::new().format_finite(p.y * 1e6)
                     ));
@@ -909,6 +935,43 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
                     source,
                 })
         })?;
+    }
+    if let Some(path) = &args.plot {
+        let shapes: Vec<(f64, Vec<Vec<nalgebra::Vector2<f64>>>)> = strobe
+            .iter()
+            .map(|(t, q)| {
+                (
+                    *t,
+                    model
+                        .centrelines(q)
+                        .into_iter()
+                        .map(|(_, nodes)| nodes)
+                        .collect(),
+                )
+            })
+            .collect();
+        let head: Vec<(f64, nalgebra::Vector2<f64>, f64)> = strobe
+            .iter()
+            .map(|(t, q)| (*t, nalgebra::Vector2::new(q[0], q[1]), q[2]))
+            .collect();
+        let path_xy: Vec<(f64, nalgebra::Vector2<f64>)> = trajectory
+            .iter()
+            .map(|[t, x, y, _]| (*t, nalgebra::Vector2::new(*x, *y)))
+            .collect();
+        let title = format!(
+            "time-domain model, {} Hz: {:.3} um/s, head angle amplitude {:.3} rad",
+            freq,
+            result.mean_velocity * 1e6,
+            result.head_angle_amplitude
+        );
+        twotail::plot::swim_strobe(
+            path,
+            &shapes,
+            &head,
+            (sw.head.semi_major, sw.head.semi_minor),
+            &path_xy,
+            &title,
+        )?;
     }
     let summary = serde_json::json!({
         "mean_velocity_um_s": result.mean_velocity * 1e6,

@@ -13,9 +13,11 @@
 //! picture.
 
 mod field;
+mod swim;
 mod velocity;
 
 pub use field::{field_map, field_period};
+pub use swim::swim_strobe;
 pub use velocity::{velocity_map, velocity_map_titled};
 
 use crate::error::{Error, Result};
