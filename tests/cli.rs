@@ -974,11 +974,31 @@ fn simulate_with_the_coil_drive_is_close_to_the_ideal_drive() {
         ideal != coils && (coils / ideal - 1.0).abs() < 0.01,
         "{ideal} vs {coils}"
     );
-    rejected(
-        &["simulate", "--schedule", "s.csv", "--drive", "coils"],
-        &[("s.csv", "duration_s,frequency_hz,omega_z_rad\n1,2,0\n")],
-        &["--drive"],
-    );
+    // A schedule in the coil field: forward, then back.
+    fs::write(
+        dir.path().join("s.csv"),
+        "duration_s,frequency_hz,omega_z_rad\n2,2,0\n1,10,0\n",
+    )
+    .unwrap();
+    twotail(dir.path())
+        .args([
+            "simulate",
+            "--schedule",
+            "s.csv",
+            "--segments",
+            "8",
+            "--drive",
+            "coils",
+            "--summary",
+            "k.json",
+        ])
+        .assert()
+        .success();
+    let j: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("k.json")).unwrap()).unwrap();
+    let segs = j["segments"].as_array().unwrap();
+    assert!(segs[0]["mean_velocity_um_s"].as_f64().unwrap() > 0.0);
+    assert!(segs[1]["mean_velocity_um_s"].as_f64().unwrap() < 0.0);
 }
 
 #[test]

@@ -74,7 +74,7 @@ struct SimulateArgs {
     #[arg(long, value_name = "N")]
     periods: Option<usize>,
     /// Segments per tail, in [2, 400].
-    #[arg(long, value_name = "N", default_value_t = 20)]
+    #[arg(long, value_name = "N", default_value_t = 32)]
     segments: usize,
     /// Relative tolerance of the time integration, in [1e-12, 1e-2].
     #[arg(
@@ -216,7 +216,7 @@ struct GridArgs {
     #[arg(long, value_enum, default_value_t = ModelArg::Steady)]
     model: ModelArg,
     /// Segments per tail of the time-domain model, in [2, 400].
-    #[arg(long, value_name = "N", default_value_t = 20)]
+    #[arg(long, value_name = "N", default_value_t = 32)]
     segments: usize,
 }
 
@@ -795,14 +795,6 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
     }
     let sw = robot.swimmer()?;
     if let Some(path) = &args.schedule {
-        if args.drive == DriveArg::Coils {
-            return Err(twotail::Error::InvalidInput {
-                name: "--drive".into(),
-                message: "schedules drive the ideal field only for now: leave out --drive coils"
-                    .into(),
-            }
-            .into());
-        }
         return run_schedule_cli(&args, &robot, path);
     }
     let freq = args.freq.expect("clap requires --freq without --schedule");
@@ -1044,17 +1036,41 @@ fn run_schedule_cli(args: &SimulateArgs, robot: &Robot, path: &Path) -> anyhow::
     };
     let schedule = DriveSchedule::from_csv(path)?;
     let sw = robot.swimmer()?;
-    let field = ScheduledField {
+    let ideal = ScheduledField {
         magnitude: sw.field,
         swing: sw.swing,
         schedule: schedule.clone(),
+    };
+    let coils = match args.drive {
+        DriveArg::Ideal => None,
+        DriveArg::Coils => {
+            let driver = FourCoilDriver::new(DriverGeometry::default())?;
+            // The current that gives the robot's field at the centre.
+            let unit = driver
+                .field(
+                    &nalgebra::Vector3::zeros(),
+                    FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.0),
+                )?
+                .norm();
+            let drive = twotail::magnet::DriveAngle::Schedule(schedule.clone(), sw.swing);
+            Some(twotail::magnet::CoilTaylorField::with_drive(
+                &driver,
+                drive,
+                sw.field / unit,
+                2e-3,
+            )?)
+        }
+    };
+    let field: &dyn twotail::magnet::FieldSource = match &coils {
+        Some(c) => c,
+        None => &ideal,
     };
     let model = TransientModel::new(
         &sw,
         TransientParams {
             segments: args.segments,
         },
-        &field,
+        field,
     )?;
     let first = schedule.segments[0];
     let heading = std::f64::consts::FRAC_PI_2 - first.heading;

@@ -25,6 +25,6 @@ pub use coil::{Coil, CoilSystem};
 pub use current_loop::{CurrentLoop, MU0};
 pub use driver::{DriveSignal, DriverGeometry, FourCoilDriver};
 pub use source::{
-    CoilField, CoilTaylorField, FieldSample, FieldSource, IdealField, magnetic_force,
+    CoilField, CoilTaylorField, DriveAngle, FieldSample, FieldSource, IdealField, magnetic_force,
     magnetic_torque,
 };

@@ -73,6 +73,26 @@ pub fn magnetic_force(moment: &Vector3<f64>, gradient: &Matrix3<f64>) -> Vector3
     gradient * moment
 }
 
+/// What sets the field direction `phi(t)` of a coil drive: a steady signal
+/// or a schedule.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DriveAngle {
+    /// `Omega_z + swing cos(2 pi f t)`.
+    Signal(DriveSignal),
+    /// A piecewise schedule with its swing.
+    Schedule(super::schedule::DriveSchedule, f64),
+}
+
+impl DriveAngle {
+    /// `phi(t)` (rad from +y).
+    pub fn angle(&self, t: f64) -> f64 {
+        match self {
+            DriveAngle::Signal(s) => s.angle(t),
+            DriveAngle::Schedule(s, swing) => s.angle(*swing, t),
+        }
+    }
+}
+
 /// One coil's expansion at unit current: field (T/A), gradient (T/m/A), and
 /// the gradient's derivatives along x, y, z (T/m^2/A).
 type TaylorTerms = (Vector3<f64>, Matrix3<f64>, [Matrix3<f64>; 3]);
@@ -94,8 +114,8 @@ type TaylorTerms = (Vector3<f64>, Matrix3<f64>, [Matrix3<f64>; 3]);
 pub struct CoilTaylorField {
     /// Per coil A, B, C, D.
     terms: [TaylorTerms; 4],
-    /// The drive signal.
-    pub signal: DriveSignal,
+    /// The field direction's angle over time.
+    drive: DriveAngle,
     /// Peak current `I_max` (A).
     pub i_max: f64,
     /// Largest distance from the centre served (m).
@@ -103,15 +123,26 @@ pub struct CoilTaylorField {
 }
 
 impl CoilTaylorField {
-    /// The expansion of `driver` about the origin; `radius` (m) bounds its use.
+    /// The expansion of `driver` about the origin, driven by `signal`;
+    /// `radius` (m) bounds its use.
     pub fn new(
         driver: &FourCoilDriver,
         signal: DriveSignal,
         i_max: f64,
         radius: f64,
     ) -> Result<Self> {
-        crate::error::require_positive("radius", radius)?;
         signal.validate()?;
+        Self::with_drive(driver, DriveAngle::Signal(signal), i_max, radius)
+    }
+
+    /// The expansion of `driver` about the origin, driven by `drive`.
+    pub fn with_drive(
+        driver: &FourCoilDriver,
+        drive: DriveAngle,
+        i_max: f64,
+        radius: f64,
+    ) -> Result<Self> {
+        crate::error::require_positive("radius", radius)?;
         if !i_max.is_finite() {
             return Err(crate::Error::invalid("imax_a", i_max, "a finite value"));
         }
@@ -135,7 +166,7 @@ impl CoilTaylorField {
         }
         Ok(CoilTaylorField {
             terms,
-            signal,
+            drive,
             i_max,
             radius,
         })
@@ -155,7 +186,13 @@ impl FieldSource for CoilTaylorField {
                 ),
             ));
         }
-        let currents = FourCoilDriver::currents(&self.signal, self.i_max, t);
+        let (s, c) = self.drive.angle(t).sin_cos();
+        let currents = [
+            self.i_max * s,
+            self.i_max * c,
+            self.i_max * s,
+            self.i_max * c,
+        ];
         let (mut field, mut gradient) = (Vector3::zeros(), Matrix3::zeros());
         for ((b, g, hs), i) in self.terms.iter().zip(currents) {
             let hp = hs[0] * p.x + hs[1] * p.y + hs[2] * p.z;

@@ -36,13 +36,15 @@ use nalgebra::{DMatrix, DVector, Matrix2, Vector2, Vector3};
 /// Parameters of the time-domain model.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TransientParams {
-    /// Segments per tail. Default 20.
+    /// Segments per tail. Default 32: the mean velocity to 0.1 % (the
+    /// discretisation error falls as 1/N^2; at 8 Hz it is 0.16 % for N = 20
+    /// and 0.06 % for N = 32).
     pub segments: usize,
 }
 
 impl Default for TransientParams {
     fn default() -> Self {
-        TransientParams { segments: 20 }
+        TransientParams { segments: 32 }
     }
 }
 
