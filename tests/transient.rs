@@ -362,3 +362,28 @@ fn a_schedule_swims_forward_then_back_without_a_u_turn() {
         assert!(s.max_heading_deviation < 0.5, "{s:?}");
     }
 }
+
+#[test]
+fn converges_as_the_integration_tolerance_shrinks() {
+    // Two periods at fixed N: the mean velocity's error against a tight run
+    // falls like tol^(2/3) (second-order steps under local error control).
+    let sw = swimmer(1.5, std::f64::consts::FRAC_PI_4);
+    let f = 3.0;
+    let src = source(&sw, f);
+    let model = TransientModel::new(&sw, TransientParams { segments: 10 }, &src).unwrap();
+    let u = |tol: f64| {
+        let mut p = params(f, tol);
+        p.fixed_periods = Some(2);
+        periodic_state(&model, model.straight(HEADING), HEADING, &p)
+            .unwrap()
+            .mean_velocity
+    };
+    let reference = u(1e-10);
+    let (e5, e7) = ((u(1e-5) - reference).abs(), (u(1e-7) - reference).abs());
+    let order = (e5 / e7).log10() / 2.0;
+    // Measured: 3.5e-10 and 1.3e-11 m/s, order 0.71.
+    assert!(
+        (order - 2.0 / 3.0).abs() < 0.15,
+        "errors {e5:e} {e7:e}, order {order}"
+    );
+}
