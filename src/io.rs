@@ -184,58 +184,11 @@ pub const MAX_POINTS: usize = 10_000_000;
 /// any other columns ignored), returning the points in metres. Errors name
 /// the file, the line and the problem.
 pub fn read_points(path: &Path) -> Result<Vec<nalgebra::Vector3<f64>>> {
-    let bad = |message: String| Error::InvalidInput {
-        name: path.display().to_string(),
-        message,
-    };
-    let file = std::fs::File::open(path).map_err(|source| Error::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(file);
-    let headers = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
-    let column = |name: &str| {
-        headers.iter().position(|h| h == name).ok_or_else(|| {
-            bad(format!(
-                "no column '{name}': expected the columns x_mm,y_mm,z_mm"
-            ))
-        })
-    };
-    let idx = [column("x_mm")?, column("y_mm")?, column("z_mm")?];
-    let mut points = Vec::new();
-    for (i, record) in reader.records().enumerate() {
-        let line = i + 2;
-        let record = record.map_err(|e| bad(format!("line {line}: {e}")))?;
-        let mut p = nalgebra::Vector3::zeros();
-        for (k, &c) in idx.iter().enumerate() {
-            let text = record.get(c).unwrap_or("");
-            let v: f64 = text.parse().map_err(|_| {
-                bad(format!(
-                    "line {line}: {} = '{text}' is not a number",
-                    &headers[c]
-                ))
-            })?;
-            if !v.is_finite() {
-                return Err(bad(format!(
-                    "line {line}: {} = {v} is not finite",
-                    &headers[c]
-                )));
-            }
-            p[k] = v / 1e3;
-        }
-        points.push(p);
-        if points.len() > MAX_POINTS {
-            return Err(bad(format!("more than {MAX_POINTS} points")));
-        }
-    }
-    if points.is_empty() {
-        return Err(bad(
-            "no points: expected rows under the header x_mm,y_mm,z_mm".into(),
-        ));
-    }
-    Ok(points)
+    let rows = crate::table::read_columns(path, ["x_mm", "y_mm", "z_mm"], MAX_POINTS)?;
+    Ok(rows
+        .iter()
+        .map(|r| nalgebra::Vector3::new(r[0], r[1], r[2]) / 1e3)
+        .collect())
 }
 
 /// Columns of the field CSV, in order: the point, the field, and the

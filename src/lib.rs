@@ -78,6 +78,7 @@ pub mod roots;
 pub mod sweep;
 pub mod swim;
 pub mod swimmer;
+pub mod table;
 
 /// The README's code blocks, compiled and run as doc tests so they stay true.
 #[cfg(doctest)]

@@ -809,22 +809,10 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
     };
     let coils = match args.drive {
         DriveArg::Ideal => None,
-        DriveArg::Coils => {
-            let driver = FourCoilDriver::new(DriverGeometry::default())?;
-            // The current that gives the robot's field at the centre.
-            let unit = driver
-                .field(
-                    &nalgebra::Vector3::zeros(),
-                    FourCoilDriver::currents(&signal, 1.0, 0.0),
-                )?
-                .norm();
-            Some(twotail::magnet::CoilTaylorField::new(
-                &driver,
-                signal,
-                sw.field / unit,
-                2e-3,
-            )?)
-        }
+        DriveArg::Coils => Some(coil_field(
+            twotail::magnet::DriveAngle::Signal(signal),
+            sw.field,
+        )?),
     };
     let source: &dyn twotail::magnet::FieldSource = match &coils {
         Some(c) => c,
@@ -874,18 +862,10 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
         let t_end = result.periods as f64 * period;
         let mut stepper = twotail::ode::Stepper { next_step: 0.0 };
         let mut info = twotail::ode::OdeInfo::default();
-        let length = robot.head.major_diameter_um / 1e6
-            + (robot.tails.short_length_um + robot.long_length_um()) / 1e6;
-        let mut ode = params.ode.clone();
-        ode.abs_tol = (0..model.dim())
-            .map(|i| {
-                if i < 2 {
-                    ode.rel_tol * length
-                } else {
-                    ode.rel_tol
-                }
-            })
-            .collect();
+        let ode = model.tolerances(&twotail::ode::OdeParams {
+            abs_tol: Vec::new(),
+            ..params.ode.clone()
+        });
         let mut instants = Vec::new();
         for k in 0..16 {
             let t = t_end + period * k as f64 / 16.0;
@@ -1002,6 +982,27 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The paper's four coils about the workspace centre (valid within 2 mm),
+/// driven by `drive` with the current that gives `field` (T) at the centre.
+fn coil_field(
+    drive: twotail::magnet::DriveAngle,
+    field: f64,
+) -> anyhow::Result<twotail::magnet::CoilTaylorField> {
+    let driver = FourCoilDriver::new(DriverGeometry::default())?;
+    let unit = driver
+        .field(
+            &nalgebra::Vector3::zeros(),
+            FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.0),
+        )?
+        .norm();
+    Ok(twotail::magnet::CoilTaylorField::with_drive(
+        &driver,
+        drive,
+        field / unit,
+        2e-3,
+    )?)
+}
+
 /// Writes a trajectory CSV `time_s,x_um,y_um,head_angle_rad`.
 fn write_trajectory(path: &Path, trajectory: &[[f64; 4]]) -> twotail::Result<()> {
     twotail::io::atomic_write(path, |w| {
@@ -1043,23 +1044,10 @@ fn run_schedule_cli(args: &SimulateArgs, robot: &Robot, path: &Path) -> anyhow::
     };
     let coils = match args.drive {
         DriveArg::Ideal => None,
-        DriveArg::Coils => {
-            let driver = FourCoilDriver::new(DriverGeometry::default())?;
-            // The current that gives the robot's field at the centre.
-            let unit = driver
-                .field(
-                    &nalgebra::Vector3::zeros(),
-                    FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.0),
-                )?
-                .norm();
-            let drive = twotail::magnet::DriveAngle::Schedule(schedule.clone(), sw.swing);
-            Some(twotail::magnet::CoilTaylorField::with_drive(
-                &driver,
-                drive,
-                sw.field / unit,
-                2e-3,
-            )?)
-        }
+        DriveArg::Coils => Some(coil_field(
+            twotail::magnet::DriveAngle::Schedule(schedule.clone(), sw.swing),
+            sw.field,
+        )?),
     };
     let field: &dyn twotail::magnet::FieldSource = match &coils {
         Some(c) => c,

@@ -74,51 +74,23 @@ impl DriveSchedule {
 
     /// Reads a schedule CSV with the columns `duration_s,frequency_hz,omega_z_rad`.
     pub fn from_csv(path: &Path) -> Result<Self> {
-        let bad = |message: String| Error::InvalidInput {
-            name: path.display().to_string(),
-            message,
-        };
-        let file = std::fs::File::open(path).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })?;
-        let mut reader = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .from_reader(file);
-        let headers = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
-        let col = |name: &str| {
-            headers.iter().position(|h| h == name).ok_or_else(|| {
-                bad(format!(
-                    "no column '{name}': expected the columns duration_s,frequency_hz,omega_z_rad"
-                ))
+        let rows = crate::table::read_columns(
+            path,
+            ["duration_s", "frequency_hz", "omega_z_rad"],
+            MAX_SEGMENTS,
+        )?;
+        let segments = rows
+            .iter()
+            .map(|r| ScheduleSegment {
+                duration: r[0],
+                frequency: r[1],
+                heading: r[2],
             })
-        };
-        let idx = [
-            col("duration_s")?,
-            col("frequency_hz")?,
-            col("omega_z_rad")?,
-        ];
-        let mut segments = Vec::new();
-        for (i, rec) in reader.records().enumerate() {
-            let line = i + 2;
-            let rec = rec.map_err(|e| bad(format!("line {line}: {e}")))?;
-            let mut v = [0.0; 3];
-            for (k, &c) in idx.iter().enumerate() {
-                let text = rec.get(c).unwrap_or("");
-                v[k] = text.parse().map_err(|_| {
-                    bad(format!(
-                        "line {line}: {} = '{text}' is not a number",
-                        &headers[c]
-                    ))
-                })?;
-            }
-            segments.push(ScheduleSegment {
-                duration: v[0],
-                frequency: v[1],
-                heading: v[2],
-            });
-        }
-        DriveSchedule::new(segments).map_err(|e| bad(e.to_string()))
+            .collect();
+        DriveSchedule::new(segments).map_err(|e| Error::InvalidInput {
+            name: path.display().to_string(),
+            message: e.to_string(),
+        })
     }
 
     /// Total duration (s).

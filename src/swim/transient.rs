@@ -264,6 +264,33 @@ impl<'a> TransientModel<'a> {
         self.dim
     }
 
+    /// Length of the straight robot, tip to tip (m).
+    pub fn length(&self) -> f64 {
+        2.0 * self.swimmer.head.semi_major
+            + self.swimmer.tail_a.map_or(0.0, |t| t.length)
+            + self.swimmer.tail_b.map_or(0.0, |t| t.length)
+    }
+
+    /// `ode` with its absolute tolerances filled in if empty: `rel_tol`
+    /// times the robot's length for the positions, `rel_tol` (rad) for the
+    /// angles.
+    pub fn tolerances(&self, ode: &crate::ode::OdeParams) -> crate::ode::OdeParams {
+        let mut ode = ode.clone();
+        if ode.abs_tol.is_empty() {
+            let length = self.length();
+            ode.abs_tol = (0..self.dim)
+                .map(|i| {
+                    if i < 2 {
+                        ode.rel_tol * length
+                    } else {
+                        ode.rel_tol
+                    }
+                })
+                .collect();
+        }
+        ode
+    }
+
     /// Mean loads over the samples `(t, q)` of one period (trapezoid rule
     /// in time) along the unit heading `e`: the mean force of the fluid on
     /// tail A, on tail B and on the head (N), each in the frame that moves
@@ -485,21 +512,8 @@ pub fn periodic_state_observed(
 ) -> Result<PeriodicResult> {
     crate::error::require_positive("frequency_hz", params.frequency)?;
     let period = 1.0 / params.frequency;
-    let mut ode = params.ode.clone();
-    let length = 2.0 * model.swimmer.head.semi_major
-        + model.swimmer.tail_a.map_or(0.0, |t| t.length)
-        + model.swimmer.tail_b.map_or(0.0, |t| t.length);
-    if ode.abs_tol.is_empty() {
-        ode.abs_tol = (0..model.dim())
-            .map(|i| {
-                if i < 2 {
-                    ode.rel_tol * length
-                } else {
-                    ode.rel_tol
-                }
-            })
-            .collect();
-    }
+    let mut ode = model.tolerances(&params.ode);
+    let length = model.length();
     let cap = period / params.min_steps_per_period.max(1) as f64;
     ode.max_step = if ode.max_step > 0.0 {
         ode.max_step.min(cap)
@@ -655,21 +669,7 @@ pub fn run_schedule(
     ode: &crate::ode::OdeParams,
     observe: &mut dyn FnMut(f64, &DVector<f64>),
 ) -> Result<(Vec<SegmentResult>, DVector<f64>, crate::ode::OdeInfo)> {
-    let mut ode = ode.clone();
-    let length = 2.0 * model.swimmer.head.semi_major
-        + model.swimmer.tail_a.map_or(0.0, |t| t.length)
-        + model.swimmer.tail_b.map_or(0.0, |t| t.length);
-    if ode.abs_tol.is_empty() {
-        ode.abs_tol = (0..model.dim())
-            .map(|i| {
-                if i < 2 {
-                    ode.rel_tol * length
-                } else {
-                    ode.rel_tol
-                }
-            })
-            .collect();
-    }
+    let ode = model.tolerances(ode);
     let mut q = q0;
     let mut info = crate::ode::OdeInfo::default();
     let mut stepper = crate::ode::Stepper { next_step: 0.0 };
