@@ -30,8 +30,12 @@
 //! | 6x6 resistance matrices | [`hydro::resistance`] | paper Eqs. 8-10 |
 //! | Timoshenko-Rayleigh tail, exact harmonic solution (bounded modes; Taylor series for small sperm numbers) | [`beam::harmonic`] | paper Eqs. 1, 6, 7 |
 //! | force-free steady-periodic swimmer | [`swim::steady`] | MODEL.md section 4 |
+//! | discrete elastica of the time-domain tails | [`beam::elastica`] | MODEL.md section 5 |
+//! | time-domain (nonlinear, overdamped) swimmer, periodic state, schedules | [`swim::transient`] | MODEL.md section 5 |
+//! | L-stable Rosenbrock integrator with error control | [`ode`] | Shampine & Reichelt 1997 |
 //! | grids, parallel sweeps, reversal frequencies | [`sweep`] | Figure 2a |
-//! | coil field: loops, coils, the four-coil driver, field sources | [`magnet`] | paper Eqs. 11-17, MODEL.md section 3 |
+//! | coil field: loops, coils, the four-coil driver, field sources, schedules | [`magnet`] | paper Eqs. 11-17, MODEL.md section 3 |
+//! | numeric CSV input by column name | [`table`] | |
 //! | Brent's root finder | [`roots`] | |
 //! | CSV output with units, atomic writes | [`io`] | |
 //! | reference problems with known answers | [`mod@reference`] | |
@@ -53,8 +57,11 @@
 //! The steady model, implemented as MODEL.md states it, gives reversal
 //! frequencies that *fall* as the length ratio grows (5.86, 4.38, 3.51 and
 //! 3.02 Hz for ratios 1.25, 1.5, 1.75 and 2 on the default robot), while the
-//! paper's Figure 2a has them rising (3.2, 4.2, 6.4 Hz and none). No
-//! parameter of the model is tuned to the figure; see the README.
+//! paper's Figure 2a has them rising (3.2, 4.2, 6.4 Hz and none). The
+//! time-domain model at the paper's +-45 degree swing agrees: even with
+//! moments 100 times the default, which rock the head by about 0.7 rad, the
+//! reversal frequencies still fall with the ratio and move by at most 5 %.
+//! No parameter of either model is tuned to the figure; see the README.
 //!
 //! ## Features
 //! `cli` (default) builds the `twotail` binary and pulls in clap, indicatif,

@@ -6,7 +6,7 @@
 //!   the closed form; its gradient.
 //! - [`coil`]: a multi-layer winding as a sum of loops; systems of coils.
 //! - [`driver`]: the paper's four coils and their currents (Eqs. 11-12).
-//! - [`file`]: the coils file (JSON, millimetres).
+//! - [`mod@file`]: the coils file (JSON, millimetres).
 //! - [`map`]: the field over a plane of the workspace, for pictures.
 //! - [`schedule`]: piecewise drives (duration, frequency, heading).
 //! - [`source`]: the field sources the swimmers use (ideal uniform field or
