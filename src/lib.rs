@@ -74,6 +74,7 @@
 pub mod beam;
 pub mod error;
 pub mod hydro;
+pub mod indent;
 pub mod io;
 pub mod magnet;
 pub mod ode;

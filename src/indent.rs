@@ -1,0 +1,360 @@
+//! Nanoindentation: the sample's modulus from a load-displacement curve by
+//! the Oliver-Pharr method (paper Eqs. 4-5; MODEL.md section 6).
+//!
+//! Oliver & Pharr, J. Mater. Res. 7 (1992) and 19 (2004):
+//! 1. the unloading segment runs from the deepest point (the end of the hold
+//!    at maximum load) to the end of the curve;
+//! 2. its upper part (loads above `1 - fit_fraction` of the maximum; default
+//!    the top 80 %) is fitted by `P = alpha (h - h_f)^m` (Levenberg-Marquardt
+//!    on the three parameters);
+//! 3. the unloading stiffness at maximum load is
+//!    `S = dP/dh = alpha m (h_max - h_f)^(m - 1)`;
+//! 4. the contact depth `h_c = h_max - epsilon P_max / S` (`epsilon = 0.75`
+//!    for a paraboloid of revolution, the usual choice for a sphere);
+//! 5. the projected contact area: sphere `pi (2 R h_c - h_c^2)`, paraboloid
+//!    `2 pi R h_c`, Berkovich `24.5 h_c^2`;
+//! 6. the reduced modulus `E_r = (sqrt(pi) / 2) S / sqrt(A)` (paper Eq. 5),
+//!    the sample modulus `E = (1 - nu_s^2) / (1 / E_r - (1 - nu_i^2) / E_i)`
+//!    (paper Eq. 4), and the hardness `H = P_max / A`.
+//!
+//! Paper defaults: spherical diamond tip of radius 25 um, `E_i = 1141 GPa`,
+//! `nu_i = 0.07`, sample `nu_s = 0.2`.
+
+use crate::error::{Error, Result};
+
+/// The indenter tip's shape, for the contact area.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tip {
+    /// A sphere of radius `R` (m): `A = pi (2 R h_c - h_c^2)`.
+    Sphere(f64),
+    /// Its small-depth approximation, a paraboloid: `A = 2 pi R h_c`.
+    Paraboloid(f64),
+    /// A Berkovich pyramid: `A = 24.5 h_c^2`.
+    Berkovich,
+}
+
+impl Tip {
+    /// Projected contact area (m^2) at contact depth `h_c` (m).
+    pub fn area(self, h_c: f64) -> f64 {
+        match self {
+            Tip::Sphere(r) => std::f64::consts::PI * (2.0 * r * h_c - h_c * h_c),
+            Tip::Paraboloid(r) => 2.0 * std::f64::consts::PI * r * h_c,
+            Tip::Berkovich => 24.5 * h_c * h_c,
+        }
+    }
+}
+
+/// Parameters of the analysis, with the paper's values as defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IndentParams {
+    /// The tip. Default: a sphere of radius 25 um.
+    pub tip: Tip,
+    /// Young's modulus of the tip `E_i` (Pa). Default 1141 GPa (diamond).
+    pub tip_modulus: f64,
+    /// Poisson ratio of the tip `nu_i`. Default 0.07.
+    pub tip_poisson: f64,
+    /// Poisson ratio of the sample `nu_s`. Default 0.2.
+    pub sample_poisson: f64,
+    /// Geometry factor `epsilon` of the contact depth. Default 0.75.
+    pub epsilon: f64,
+    /// Fraction of the unloading, from the top, that is fitted. Default 0.8.
+    pub fit_fraction: f64,
+}
+
+impl Default for IndentParams {
+    fn default() -> Self {
+        IndentParams {
+            tip: Tip::Sphere(25e-6),
+            tip_modulus: 1141e9,
+            tip_poisson: 0.07,
+            sample_poisson: 0.2,
+            epsilon: 0.75,
+            fit_fraction: 0.8,
+        }
+    }
+}
+
+/// The result of one curve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IndentResult {
+    /// Maximum load `P_max` (N) and the depth there `h_max` (m).
+    pub max_load: f64,
+    /// Depth at maximum load (m).
+    pub max_depth: f64,
+    /// Fitted unloading law `(alpha, h_f, m)`: `P = alpha (h - h_f)^m`.
+    pub fit: (f64, f64, f64),
+    /// Root-mean-square residual of the fit relative to `P_max`.
+    pub fit_rms: f64,
+    /// Points fitted.
+    pub fit_points: usize,
+    /// Unloading stiffness `S` (N/m).
+    pub stiffness: f64,
+    /// Contact depth `h_c` (m).
+    pub contact_depth: f64,
+    /// Projected contact area `A` (m^2).
+    pub contact_area: f64,
+    /// Reduced modulus `E_r` (Pa).
+    pub reduced_modulus: f64,
+    /// Sample modulus `E` (Pa).
+    pub youngs_modulus: f64,
+    /// Hardness `P_max / A` (Pa).
+    pub hardness: f64,
+}
+
+/// Reduced modulus from the unloading stiffness and the contact area
+/// (paper Eq. 5): `E_r = (sqrt(pi) / 2) S / sqrt(A)`.
+pub fn reduced_modulus(stiffness: f64, area: f64) -> f64 {
+    std::f64::consts::PI.sqrt() / 2.0 * stiffness / area.sqrt()
+}
+
+/// Sample modulus from the reduced one (paper Eq. 4):
+/// `E = (1 - nu_s^2) / (1 / E_r - (1 - nu_i^2) / E_i)`.
+pub fn sample_modulus(
+    reduced: f64,
+    sample_poisson: f64,
+    tip_modulus: f64,
+    tip_poisson: f64,
+) -> f64 {
+    (1.0 - sample_poisson * sample_poisson)
+        / (1.0 / reduced - (1.0 - tip_poisson * tip_poisson) / tip_modulus)
+}
+
+/// The inverse of [`sample_modulus`]: `1 / E_r = (1 - nu_s^2) / E + (1 - nu_i^2) / E_i`.
+pub fn reduced_from_sample(
+    sample: f64,
+    sample_poisson: f64,
+    tip_modulus: f64,
+    tip_poisson: f64,
+) -> f64 {
+    1.0 / ((1.0 - sample_poisson * sample_poisson) / sample
+        + (1.0 - tip_poisson * tip_poisson) / tip_modulus)
+}
+
+/// Fewest unloading points accepted for a fit.
+pub const MIN_FIT_POINTS: usize = 8;
+
+/// Analyses one load-displacement curve: depths `h` (m) and loads `p` (N),
+/// in time order (loading, hold, unloading). `name` labels errors.
+pub fn analyse(name: &str, h: &[f64], p: &[f64], params: &IndentParams) -> Result<IndentResult> {
+    let bad = |message: String| Error::InvalidInput {
+        name: name.to_string(),
+        message,
+    };
+    if h.len() != p.len() || h.len() < MIN_FIT_POINTS {
+        return Err(bad(format!(
+            "needs at least {MIN_FIT_POINTS} points with a depth and a load each (got {} depths, {} loads)",
+            h.len(),
+            p.len()
+        )));
+    }
+    for (i, (&hi, &pi)) in h.iter().zip(p).enumerate() {
+        if !(hi.is_finite() && pi.is_finite()) {
+            return Err(bad(format!(
+                "point {}: depth {hi} and load {pi} must be finite",
+                i + 1
+            )));
+        }
+        if pi < 0.0 {
+            return Err(bad(format!("point {}: negative load {pi:e} N", i + 1)));
+        }
+    }
+    // The unloading starts at the deepest point, the end of the hold (the
+    // tip creeps in while the load is held), and P_max is the load there.
+    let h_deepest = h.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let start = h
+        .iter()
+        .rposition(|&x| x == h_deepest)
+        .expect("the maximum is attained");
+    let (hu, pu) = (&h[start..], &p[start..]);
+    let p_max = pu[0];
+    if p_max.is_nan() || p_max <= 0.0 {
+        return Err(bad("no load at the deepest point".into()));
+    }
+    if hu.len() < MIN_FIT_POINTS {
+        return Err(bad(format!(
+            "no unloading segment: {} points after the maximum load, at least {MIN_FIT_POINTS} needed",
+            hu.len() - 1
+        )));
+    }
+    for (i, w) in hu.windows(2).enumerate() {
+        if w[1] > w[0] {
+            return Err(bad(format!(
+                "the depth rises during the unloading (point {} of the unloading: {:e} m after {:e} m)",
+                i + 2,
+                w[1],
+                w[0]
+            )));
+        }
+    }
+    let h_max = hu[0];
+    let floor = (1.0 - params.fit_fraction) * p_max;
+    let fit_idx: Vec<usize> = (0..hu.len()).filter(|&i| pu[i] >= floor).collect();
+    if fit_idx.len() < MIN_FIT_POINTS {
+        return Err(bad(format!(
+            "only {} unloading points above {:.0} % of the maximum load, at least {MIN_FIT_POINTS} needed",
+            fit_idx.len(),
+            100.0 * (1.0 - params.fit_fraction)
+        )));
+    }
+    let xs: Vec<f64> = fit_idx.iter().map(|&i| hu[i]).collect();
+    let ys: Vec<f64> = fit_idx.iter().map(|&i| pu[i]).collect();
+    let (alpha, h_f, m, rms) = fit_power_law(&xs, &ys).map_err(|e| bad(e.to_string()))?;
+    let stiffness = alpha * m * (h_max - h_f).powf(m - 1.0);
+    let contact_depth = h_max - params.epsilon * p_max / stiffness;
+    if contact_depth.is_nan() || contact_depth <= 0.0 {
+        return Err(bad(format!(
+            "contact depth {contact_depth:e} m is not positive: the unloading fit is unphysical"
+        )));
+    }
+    let contact_area = params.tip.area(contact_depth);
+    let reduced = reduced_modulus(stiffness, contact_area);
+    let youngs = sample_modulus(
+        reduced,
+        params.sample_poisson,
+        params.tip_modulus,
+        params.tip_poisson,
+    );
+    if !(youngs.is_finite() && youngs > 0.0) {
+        return Err(bad(format!(
+            "reduced modulus {reduced:e} Pa exceeds the tip's: no sample modulus"
+        )));
+    }
+    Ok(IndentResult {
+        max_load: p_max,
+        max_depth: h_max,
+        fit: (alpha, h_f, m),
+        fit_rms: rms / p_max,
+        fit_points: xs.len(),
+        stiffness,
+        contact_depth,
+        contact_area,
+        reduced_modulus: reduced,
+        youngs_modulus: youngs,
+        hardness: p_max / contact_area,
+    })
+}
+
+/// Least-squares fit of `y = alpha (x - x_f)^m` by Levenberg-Marquardt on
+/// `(ln alpha, x_f, m)`, with `x_f` kept below every `x`. Returns
+/// `(alpha, x_f, m, rms residual)`.
+fn fit_power_law(x: &[f64], y: &[f64]) -> Result<(f64, f64, f64, f64)> {
+    let x_min = x.iter().cloned().fold(f64::INFINITY, f64::min);
+    let x_max = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let span = x_max - x_min;
+    if span.is_nan() || span <= 0.0 {
+        return Err(Error::InvalidInput {
+            name: "unloading fit".into(),
+            message: "the fitted depths do not span an interval".into(),
+        });
+    }
+    // Start from m = 1.5 through the end points.
+    let y_max = y.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let y_min = y.iter().cloned().fold(f64::INFINITY, f64::min);
+    let m0 = 1.5f64;
+    let ratio = (y_min / y_max).max(1e-6).powf(1.0 / m0);
+    // (x_min - x_f) / (x_max - x_f) = ratio.
+    let mut xf = (x_min - ratio * x_max) / (1.0 - ratio);
+    if xf.is_nan() || xf >= x_min {
+        xf = x_min - span;
+    }
+    let mut theta = [(y_max / (x_max - xf).powf(m0)).ln(), xf, m0];
+    let residuals = |t: &[f64; 3]| -> Option<Vec<f64>> {
+        if t[1].is_nan() || t[1] >= x_min || t[2].is_nan() || t[2] <= 0.0 {
+            return None;
+        }
+        Some(
+            x.iter()
+                .zip(y)
+                .map(|(&xi, &yi)| t[0].exp() * (xi - t[1]).powf(t[2]) - yi)
+                .collect(),
+        )
+    };
+    let cost = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
+    let mut r = residuals(&theta).ok_or_else(|| Error::Numerical {
+        what: "unloading fit start".into(),
+        residual: f64::NAN,
+        tolerance: 0.0,
+    })?;
+    let mut c = cost(&r);
+    let mut lambda = 1e-3;
+    let scale = [1.0, span, 1.0];
+    for _ in 0..500 {
+        // Jacobian of the residuals.
+        let mut jtj = [[0.0; 3]; 3];
+        let mut jtr = [0.0; 3];
+        for (i, (&xi, _)) in x.iter().zip(y).enumerate() {
+            let d = xi - theta[1];
+            let f = theta[0].exp() * d.powf(theta[2]);
+            let g = [f, -f * theta[2] / d, f * d.ln()];
+            for a in 0..3 {
+                jtr[a] += g[a] * r[i];
+                for b in 0..3 {
+                    jtj[a][b] += g[a] * g[b];
+                }
+            }
+        }
+        let mut improved = false;
+        for _ in 0..30 {
+            let mut a = jtj;
+            for (k, row) in a.iter_mut().enumerate() {
+                row[k] += lambda * (jtj[k][k] + 1e-300 / (scale[k] * scale[k]));
+            }
+            let Some(step) = solve3(a, [-jtr[0], -jtr[1], -jtr[2]]) else {
+                lambda *= 10.0;
+                continue;
+            };
+            let trial = [theta[0] + step[0], theta[1] + step[1], theta[2] + step[2]];
+            if let Some(rt) = residuals(&trial) {
+                let ct = cost(&rt);
+                if ct < c {
+                    let rel = (c - ct) / c.max(1e-300);
+                    theta = trial;
+                    r = rt;
+                    c = ct;
+                    lambda = (lambda / 3.0).max(1e-12);
+                    improved = true;
+                    if rel < 1e-14 {
+                        let rms = (c / x.len() as f64).sqrt();
+                        return Ok((theta[0].exp(), theta[1], theta[2], rms));
+                    }
+                    break;
+                }
+            }
+            lambda *= 10.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    let rms = (c / x.len() as f64).sqrt();
+    if !rms.is_finite() {
+        return Err(Error::Numerical {
+            what: "unloading fit".into(),
+            residual: rms,
+            tolerance: 0.0,
+        });
+    }
+    Ok((theta[0].exp(), theta[1], theta[2], rms))
+}
+
+/// Solves a 3x3 system by Cramer's rule; `None` if singular.
+fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
+    let det = |m: &[[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(&a);
+    if !d.is_finite() || d == 0.0 {
+        return None;
+    }
+    let mut out = [0.0; 3];
+    for (k, o) in out.iter_mut().enumerate() {
+        let mut m = a;
+        for i in 0..3 {
+            m[i][k] = b[i];
+        }
+        *o = det(&m) / d;
+    }
+    Some(out)
+}

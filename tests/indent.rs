@@ -1,0 +1,147 @@
+//! Oliver-Pharr analysis against synthetic curves of known modulus.
+
+use twotail::indent::{
+    IndentParams, Tip, analyse, reduced_from_sample, reduced_modulus, sample_modulus,
+};
+
+/// A synthetic elastic-plastic curve for a spherical tip of radius `r`:
+/// loading `P = P_max (h / h_max)^1.5` (Hertz-like) up to `h_max`, a hold
+/// with 1 % creep, and an unloading `P = (4/3) E_r sqrt(R_u) (h - h_f)^1.5`
+/// from the residual depth `h_f`. The unloading radius
+/// `R_u = r (h_max + h_f) / (h_max - h_f)` makes the contact radius of the
+/// unloading Hertz contact `a^2 = 2 r h_c` with `h_c = (h_max + h_f) / 2`,
+/// the Oliver-Pharr contact depth for `epsilon = 0.75`: so the method is
+/// exact for the paraboloid area and off by `h_c / 2r` for the sphere's.
+/// Gaussian noise of relative size `noise` (of `P_max`) is added to the loads.
+fn curve(
+    e_sample: f64,
+    r: f64,
+    h_max: f64,
+    h_f: f64,
+    noise: f64,
+    seed: u64,
+) -> (Vec<f64>, Vec<f64>, f64) {
+    let p = IndentParams::default();
+    let e_r = reduced_from_sample(e_sample, p.sample_poisson, p.tip_modulus, p.tip_poisson);
+    let r_u = r * (h_max + h_f) / (h_max - h_f);
+    let unload = |h: f64| 4.0 / 3.0 * e_r * r_u.sqrt() * (h - h_f).max(0.0).powf(1.5);
+    let p_max = unload(h_max);
+    // xorshift64* and Box-Muller, seeded: reproducible noise.
+    let mut s = seed.max(1);
+    let mut uniform = move || {
+        s ^= s >> 12;
+        s ^= s << 25;
+        s ^= s >> 27;
+        (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut gauss = move || {
+        let (u1, u2) = (uniform().max(1e-300), uniform());
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    };
+    let (mut hs, mut ps) = (Vec::new(), Vec::new());
+    let creep_start = h_max / 1.01;
+    for i in 0..=100 {
+        let h = creep_start * i as f64 / 100.0;
+        hs.push(h);
+        ps.push(p_max * (h / creep_start).powf(1.5));
+    }
+    for i in 1..=20 {
+        hs.push(creep_start + (h_max - creep_start) * i as f64 / 20.0);
+        ps.push(p_max);
+    }
+    for i in 1..=100 {
+        let h = h_max - (h_max - h_f) * i as f64 / 100.0;
+        hs.push(h);
+        ps.push(unload(h));
+    }
+    for (k, v) in ps.iter_mut().enumerate() {
+        if k > 0 {
+            *v = (*v + noise * p_max * gauss()).max(0.0);
+        }
+    }
+    (hs, ps, e_r)
+}
+
+#[test]
+fn recovers_a_known_modulus_within_two_percent() {
+    let e = 0.58e9;
+    let r = 25e-6;
+    // Contact depths up to 1.2 um: the sphere's area is within h_c / 2R = 2.4 %
+    // of the paraboloid's, for which the curves are exact.
+    for (h_max, h_f, noise, seed) in [
+        (1.0e-6, 0.4e-6, 0.0, 1),
+        (1.2e-6, 0.5e-6, 2e-3, 7),
+        (1.5e-6, 0.9e-6, 5e-3, 11),
+    ] {
+        let (h, p, e_r) = curve(e, r, h_max, h_f, noise, seed);
+        // Paraboloid area: exact without noise.
+        let para = analyse(
+            "synthetic",
+            &h,
+            &p,
+            &IndentParams {
+                tip: Tip::Paraboloid(r),
+                ..IndentParams::default()
+            },
+        )
+        .unwrap();
+        if noise == 0.0 {
+            assert!(
+                (para.reduced_modulus / e_r - 1.0).abs() < 1e-6,
+                "{}",
+                para.reduced_modulus / e_r
+            );
+            assert!((para.fit.2 - 1.5).abs() < 1e-6 && (para.fit.1 - h_f).abs() < 1e-12);
+        }
+        let sphere = analyse("synthetic", &h, &p, &IndentParams::default()).unwrap();
+        assert!(
+            (sphere.youngs_modulus / e - 1.0).abs() < 0.02,
+            "E = {} vs {e} ({h_max}, {h_f}, {noise})",
+            sphere.youngs_modulus
+        );
+        assert!(sphere.fit_rms < 3.0 * noise + 1e-9);
+    }
+}
+
+#[test]
+fn modulus_formula_inverts_exactly_and_areas_by_hand() {
+    let (nu_s, e_i, nu_i) = (0.2, 1141e9, 0.07);
+    for e in [1e6, 0.58e9, 70e9] {
+        let er = reduced_from_sample(e, nu_s, e_i, nu_i);
+        assert!((sample_modulus(er, nu_s, e_i, nu_i) / e - 1.0).abs() < 1e-13);
+    }
+    // E_r = (sqrt(pi)/2) S / sqrt(A): S = 2 N/m, A = pi m^2 gives 1 Pa.
+    assert!((reduced_modulus(2.0, std::f64::consts::PI) - 1.0).abs() < 1e-15);
+    assert!((Tip::Berkovich.area(2.0) - 98.0).abs() < 1e-12);
+    assert!((Tip::Sphere(25.0).area(1.0) - std::f64::consts::PI * 49.0).abs() < 1e-12);
+    assert!((Tip::Paraboloid(25.0).area(1.0) - std::f64::consts::PI * 50.0).abs() < 1e-12);
+    // Hardness: P_max / A of the analysis.
+    let (h, p, _) = curve(0.58e9, 25e-6, 1e-6, 0.4e-6, 0.0, 3);
+    let res = analyse("c", &h, &p, &IndentParams::default()).unwrap();
+    assert!((res.hardness - res.max_load / res.contact_area).abs() < 1e-9 * res.hardness);
+}
+
+#[test]
+fn bad_curves_are_refused_with_the_reason() {
+    let (h, p, _) = curve(0.58e9, 25e-6, 1e-6, 0.4e-6, 0.0, 3);
+    let e = |h: &[f64], p: &[f64]| {
+        analyse("curve.csv", h, p, &IndentParams::default())
+            .unwrap_err()
+            .to_string()
+    };
+    // Loading only: no unloading segment.
+    let n = 121;
+    assert!(e(&h[..n], &p[..n]).contains("no unloading segment"));
+    assert!(e(&h[..5], &p[..5]).contains("at least"));
+    let mut neg = p.clone();
+    neg[10] = -1e-6;
+    assert!(e(&h, &neg).contains("negative load"));
+    let mut wiggle = h.clone();
+    wiggle[150] = wiggle[149] + 1e-9;
+    assert!(e(&wiggle, &p).contains("depth rises"));
+    let mut nan = h.clone();
+    nan[3] = f64::NAN;
+    assert!(e(&nan, &p).contains("finite"));
+    // Errors name the file.
+    assert!(e(&h[..5], &p[..5]).contains("curve.csv"));
+}
