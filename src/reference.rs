@@ -54,3 +54,63 @@ pub fn filament_thrust(sp: f64) -> Result<f64> {
         .solution(C::default(), C::from(theta0));
     Ok(sol.thrust_integral() / (omega * theta0 * theta0))
 }
+
+/// A synthetic nanoindentation curve of known modulus (depths in m, loads
+/// in N), for a spherical tip of radius `radius` with the paper's diamond
+/// constants (`E_i = 1141 GPa`, `nu_i = 0.07`) on a sample of modulus
+/// `e_sample` and Poisson ratio 0.2:
+///
+/// - loading `P = P_max (h / h_1)^1.5` to `h_1 = h_max / 1.01` (101 points),
+/// - a hold at `P_max` creeping from `h_1` to `h_max` (20 points),
+/// - unloading `P = (4/3) E_r sqrt(R_u) (h - h_f)^1.5` from `h_max` to the
+///   residual depth `h_f` (100 points), with `R_u = R (h_max + h_f) / (h_max - h_f)`:
+///   the Hertz contact whose radius `a^2 = 2 R h_c` at the Oliver-Pharr
+///   contact depth `h_c = (h_max + h_f) / 2` (`epsilon = 0.75`), so that the
+///   method is exact with the paraboloid area and off by about `h_c / 2R`
+///   with the sphere's;
+/// - Gaussian noise of standard deviation `noise x P_max` on every load but
+///   the first (seeded xorshift64* and Box-Muller: reproducible), loads
+///   clipped at zero.
+pub fn synthetic_indentation_curve(
+    e_sample: f64,
+    radius: f64,
+    (h_max, h_f): (f64, f64),
+    noise: f64,
+    seed: u64,
+) -> (Vec<f64>, Vec<f64>) {
+    let e_r = crate::indent::reduced_from_sample(e_sample, 0.2, 1141e9, 0.07);
+    let r_u = radius * (h_max + h_f) / (h_max - h_f);
+    let unload = |h: f64| 4.0 / 3.0 * e_r * r_u.sqrt() * (h - h_f).max(0.0).powf(1.5);
+    let p_max = unload(h_max);
+    let mut s = seed.max(1);
+    let mut uniform = move || {
+        s ^= s >> 12;
+        s ^= s << 25;
+        s ^= s >> 27;
+        (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut gauss = move || {
+        let (u1, u2) = (uniform().max(1e-300), uniform());
+        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    };
+    let (mut hs, mut ps) = (Vec::new(), Vec::new());
+    let h1 = h_max / 1.01;
+    for i in 0..=100 {
+        let h = h1 * i as f64 / 100.0;
+        hs.push(h);
+        ps.push(p_max * (h / h1).powf(1.5));
+    }
+    for i in 1..=20 {
+        hs.push(h1 + (h_max - h1) * i as f64 / 20.0);
+        ps.push(p_max);
+    }
+    for i in 1..=100 {
+        let h = h_max - (h_max - h_f) * i as f64 / 100.0;
+        hs.push(h);
+        ps.push(unload(h));
+    }
+    for v in ps.iter_mut().skip(1) {
+        *v = (*v + noise * p_max * gauss()).max(0.0);
+    }
+    (hs, ps)
+}

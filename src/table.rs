@@ -23,6 +23,7 @@ pub fn read_columns<const N: usize>(
     })?;
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
+        .comment(Some(b'#'))
         .from_reader(file);
     let headers = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
     let mut idx = [0usize; N];

@@ -1025,3 +1025,70 @@ fn simulate_draws_the_strobe() {
         &["--plot", ".svg or .png"],
     );
 }
+
+// ---------------------------------------------------------------- indent
+
+#[test]
+fn indent_recovers_the_synthetic_moduli() {
+    let dir = tempdir();
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/indentation");
+    let mut args: Vec<String> = vec!["indent".into(), "--curve".into()];
+    let mut files: Vec<PathBuf> = fs::read_dir(&data)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "csv"))
+        .collect();
+    files.sort();
+    assert_eq!(files.len(), 8);
+    args.extend(files.iter().map(|p| p.display().to_string()));
+    args.extend([
+        "--out".into(),
+        "e.csv".into(),
+        "--robot-out".into(),
+        "r.json".into(),
+    ]);
+    let out = stdout_of(twotail(dir.path()).args(&args));
+    assert!(out.contains("(mean +- sd, n = 8)"), "{out}");
+    let csv = fs::read_to_string(dir.path().join("e.csv")).unwrap();
+    assert!(csv.starts_with("file,stiffness_n_m,contact_depth_nm,contact_area_um2,reduced_modulus_pa,youngs_modulus_pa,hardness_pa"));
+    // Each file's first line carries its true modulus.
+    for (line, file) in csv.lines().skip(1).zip(&files) {
+        let got: f64 = line.split(',').nth(5).unwrap().parse().unwrap();
+        let head = fs::read_to_string(file).unwrap();
+        let truth: f64 = head
+            .lines()
+            .next()
+            .unwrap()
+            .split("sample modulus ")
+            .nth(1)
+            .unwrap()
+            .split(' ')
+            .next()
+            .unwrap()
+            .trim_end_matches(';')
+            .parse()
+            .unwrap();
+        assert!(
+            (got / truth - 1.0).abs() < 0.02,
+            "{}: {got} vs {truth}",
+            file.display()
+        );
+    }
+    let robot = Robot::from_file(&dir.path().join("r.json")).unwrap();
+    assert!((robot.tails.youngs_modulus_pa / 0.58e9 - 1.0).abs() < 0.03);
+    rejected(
+        &["indent", "--curve", "c.csv"],
+        &[("c.csv", "depth_nm,load_un\n0,0\n10,5\n20,9\n")],
+        &["c.csv", "at least"],
+    );
+    rejected(
+        &["indent", "--curve", "c.csv"],
+        &[("c.csv", "depth_nm,load\n0,0\n")],
+        &["c.csv", "load_un"],
+    );
+    rejected(
+        &["indent", "--curve", "c.csv", "--tip-radius-um", "-1"],
+        &[("c.csv", "depth_nm,load_un\n0,0\n")],
+        &["--tip-radius-um"],
+    );
+}

@@ -4,15 +4,7 @@ use twotail::indent::{
     IndentParams, Tip, analyse, reduced_from_sample, reduced_modulus, sample_modulus,
 };
 
-/// A synthetic elastic-plastic curve for a spherical tip of radius `r`:
-/// loading `P = P_max (h / h_max)^1.5` (Hertz-like) up to `h_max`, a hold
-/// with 1 % creep, and an unloading `P = (4/3) E_r sqrt(R_u) (h - h_f)^1.5`
-/// from the residual depth `h_f`. The unloading radius
-/// `R_u = r (h_max + h_f) / (h_max - h_f)` makes the contact radius of the
-/// unloading Hertz contact `a^2 = 2 r h_c` with `h_c = (h_max + h_f) / 2`,
-/// the Oliver-Pharr contact depth for `epsilon = 0.75`: so the method is
-/// exact for the paraboloid area and off by `h_c / 2r` for the sphere's.
-/// Gaussian noise of relative size `noise` (of `P_max`) is added to the loads.
+/// The reference curve and its reduced modulus.
 fn curve(
     e_sample: f64,
     r: f64,
@@ -21,45 +13,14 @@ fn curve(
     noise: f64,
     seed: u64,
 ) -> (Vec<f64>, Vec<f64>, f64) {
-    let p = IndentParams::default();
-    let e_r = reduced_from_sample(e_sample, p.sample_poisson, p.tip_modulus, p.tip_poisson);
-    let r_u = r * (h_max + h_f) / (h_max - h_f);
-    let unload = |h: f64| 4.0 / 3.0 * e_r * r_u.sqrt() * (h - h_f).max(0.0).powf(1.5);
-    let p_max = unload(h_max);
-    // xorshift64* and Box-Muller, seeded: reproducible noise.
-    let mut s = seed.max(1);
-    let mut uniform = move || {
-        s ^= s >> 12;
-        s ^= s << 25;
-        s ^= s >> 27;
-        (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    };
-    let mut gauss = move || {
-        let (u1, u2) = (uniform().max(1e-300), uniform());
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-    };
-    let (mut hs, mut ps) = (Vec::new(), Vec::new());
-    let creep_start = h_max / 1.01;
-    for i in 0..=100 {
-        let h = creep_start * i as f64 / 100.0;
-        hs.push(h);
-        ps.push(p_max * (h / creep_start).powf(1.5));
-    }
-    for i in 1..=20 {
-        hs.push(creep_start + (h_max - creep_start) * i as f64 / 20.0);
-        ps.push(p_max);
-    }
-    for i in 1..=100 {
-        let h = h_max - (h_max - h_f) * i as f64 / 100.0;
-        hs.push(h);
-        ps.push(unload(h));
-    }
-    for (k, v) in ps.iter_mut().enumerate() {
-        if k > 0 {
-            *v = (*v + noise * p_max * gauss()).max(0.0);
-        }
-    }
-    (hs, ps, e_r)
+    let (h, p) =
+        twotail::reference::synthetic_indentation_curve(e_sample, r, (h_max, h_f), noise, seed);
+    let d = IndentParams::default();
+    (
+        h,
+        p,
+        reduced_from_sample(e_sample, d.sample_poisson, d.tip_modulus, d.tip_poisson),
+    )
 }
 
 #[test]

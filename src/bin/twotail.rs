@@ -45,6 +45,85 @@ enum Command {
     FieldMap(FieldMapArgs),
     /// Swim one robot in the time domain (geometrically nonlinear) to its periodic state.
     Simulate(SimulateArgs),
+    /// The tail modulus from nanoindentation load-displacement curves (Oliver-Pharr, paper Eqs. 4-5).
+    Indent(IndentArgs),
+}
+
+#[derive(Args)]
+struct IndentArgs {
+    /// A curve: CSV with columns depth_nm,load_un (others, such as time_s, ignored). Repeat for several.
+    #[arg(long, value_name = "FILE", required = true, num_args = 1..)]
+    curve: Vec<PathBuf>,
+    /// Tip shape for the contact area.
+    #[arg(long, value_enum, default_value_t = TipArg::Sphere)]
+    tip: TipArg,
+    /// Tip radius (um) of a sphere or paraboloid, in (0, 1e4].
+    #[arg(
+        long,
+        value_name = "R",
+        default_value_t = 25.0,
+        allow_hyphen_values = true
+    )]
+    tip_radius_um: f64,
+    /// Tip Young's modulus (Pa), > 0.
+    #[arg(
+        long,
+        value_name = "PA",
+        default_value_t = 1141e9,
+        allow_hyphen_values = true
+    )]
+    tip_modulus_pa: f64,
+    /// Tip Poisson ratio, in (-1, 0.5].
+    #[arg(
+        long,
+        value_name = "NU",
+        default_value_t = 0.07,
+        allow_hyphen_values = true
+    )]
+    tip_poisson: f64,
+    /// Sample Poisson ratio, in (-1, 0.5].
+    #[arg(
+        long,
+        value_name = "NU",
+        default_value_t = 0.2,
+        allow_hyphen_values = true
+    )]
+    sample_poisson: f64,
+    /// Contact-depth geometry factor epsilon, in (0, 1].
+    #[arg(
+        long,
+        value_name = "EPS",
+        default_value_t = 0.75,
+        allow_hyphen_values = true
+    )]
+    epsilon: f64,
+    /// Fraction of the unloading fitted, from the top, in (0, 1].
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 0.8,
+        allow_hyphen_values = true
+    )]
+    fit_fraction: f64,
+    /// Output CSV, one row per curve.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Write a robot file (the default robot, or --config) with the mean modulus as tails.youngs_modulus_pa.
+    #[arg(long, value_name = "FILE")]
+    robot_out: Option<PathBuf>,
+    /// The robot to update for --robot-out.
+    #[arg(long, value_name = "FILE")]
+    config: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum TipArg {
+    /// A sphere: A = pi (2 R h_c - h_c^2).
+    Sphere,
+    /// Its small-depth approximation: A = 2 pi R h_c.
+    Paraboloid,
+    /// A Berkovich pyramid: A = 24.5 h_c^2.
+    Berkovich,
 }
 
 #[derive(Args)]
@@ -312,6 +391,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Field(args) => run_field(args),
         Command::FieldMap(args) => run_field_map(args),
         Command::Simulate(args) => run_simulate(args),
+        Command::Indent(args) => run_indent(args),
         Command::Coils(args) => {
             let (signal, i_max, t) = signal(&args)?;
             let currents = FourCoilDriver::currents(&signal, i_max, t);
@@ -1133,6 +1213,176 @@ fn run_schedule_cli(args: &SimulateArgs, robot: &Robot, path: &Path) -> anyhow::
         info.steps,
         start.elapsed().as_secs_f64()
     );
+    Ok(())
+}
+
+fn run_indent(args: IndentArgs) -> anyhow::Result<()> {
+    use twotail::indent::{IndentParams, Tip, analyse};
+    let in_range = |flag: &str, v: f64, ok: bool, range: &str| -> anyhow::Result<()> {
+        if v.is_finite() && ok {
+            Ok(())
+        } else {
+            Err(twotail::Error::invalid(flag, v, range).into())
+        }
+    };
+    let r = args.tip_radius_um;
+    in_range(
+        "--tip-radius-um",
+        r,
+        r > 0.0 && r <= 1e4,
+        "a value in (0, 1e4]",
+    )?;
+    in_range(
+        "--tip-modulus-pa",
+        args.tip_modulus_pa,
+        args.tip_modulus_pa > 0.0,
+        "a finite value > 0",
+    )?;
+    for (flag, nu) in [
+        ("--tip-poisson", args.tip_poisson),
+        ("--sample-poisson", args.sample_poisson),
+    ] {
+        in_range(flag, nu, nu > -1.0 && nu <= 0.5, "a value in (-1, 0.5]")?;
+    }
+    in_range(
+        "--epsilon",
+        args.epsilon,
+        args.epsilon > 0.0 && args.epsilon <= 1.0,
+        "a value in (0, 1]",
+    )?;
+    in_range(
+        "--fit-fraction",
+        args.fit_fraction,
+        args.fit_fraction > 0.0 && args.fit_fraction <= 1.0,
+        "a value in (0, 1]",
+    )?;
+    for (flag, p) in [("--out", &args.out), ("--robot-out", &args.robot_out)] {
+        if let Some(p) = p {
+            check_output(flag, p)?;
+        }
+    }
+    let mut robot = match &args.config {
+        Some(path) => Robot::from_file(path)?,
+        None => Robot::default(),
+    };
+    let params = IndentParams {
+        tip: match args.tip {
+            TipArg::Sphere => Tip::Sphere(r / 1e6),
+            TipArg::Paraboloid => Tip::Paraboloid(r / 1e6),
+            TipArg::Berkovich => Tip::Berkovich,
+        },
+        tip_modulus: args.tip_modulus_pa,
+        tip_poisson: args.tip_poisson,
+        sample_poisson: args.sample_poisson,
+        epsilon: args.epsilon,
+        fit_fraction: args.fit_fraction,
+    };
+    let mut results = Vec::new();
+    for path in &args.curve {
+        let rows = twotail::table::read_columns(path, ["depth_nm", "load_un"], 10_000_000)?;
+        let h: Vec<f64> = rows.iter().map(|r| r[0] / 1e9).collect();
+        let p: Vec<f64> = rows.iter().map(|r| r[1] / 1e6).collect();
+        results.push(analyse(&path.display().to_string(), &h, &p, &params)?);
+    }
+    println!(
+        "{:<28} {:>12} {:>10} {:>12} {:>10} {:>10} {:>10} {:>9} {:>9}",
+        "curve",
+        "S (N/m)",
+        "h_c (nm)",
+        "A (um^2)",
+        "E_r (GPa)",
+        "E (GPa)",
+        "H (MPa)",
+        "m",
+        "fit rms"
+    );
+    for (path, res) in args.curve.iter().zip(&results) {
+        println!(
+            "{:<28} {:>12.5e} {:>10.2} {:>12.4} {:>10.4} {:>10.4} {:>10.3} {:>9.4} {:>9.2e}",
+            path.display().to_string(),
+            res.stiffness,
+            res.contact_depth * 1e9,
+            res.contact_area * 1e12,
+            res.reduced_modulus / 1e9,
+            res.youngs_modulus / 1e9,
+            res.hardness / 1e6,
+            res.fit.2,
+            res.fit_rms
+        );
+    }
+    let n = results.len() as f64;
+    let mean = results.iter().map(|r| r.youngs_modulus).sum::<f64>() / n;
+    let sd = if results.len() > 1 {
+        (results
+            .iter()
+            .map(|r| (r.youngs_modulus - mean).powi(2))
+            .sum::<f64>()
+            / (n - 1.0))
+            .sqrt()
+    } else {
+        0.0
+    };
+    println!(
+        "E = {:.4} +- {:.4} GPa (mean +- sd, n = {})",
+        mean / 1e9,
+        sd / 1e9,
+        results.len()
+    );
+    if let Some(out) = &args.out {
+        let mut text = String::from(
+            "file,stiffness_n_m,contact_depth_nm,contact_area_um2,reduced_modulus_pa,youngs_modulus_pa,hardness_pa,fit_exponent,fit_rms_relative\n",
+        );
+        for (path, r) in args.curve.iter().zip(&results) {
+            let name = path.display().to_string().replace([',', '\n', '"'], "_");
+            text.push_str(&name);
+            for v in [
+                r.stiffness,
+                r.contact_depth * 1e9,
+                r.contact_area * 1e12,
+                r.reduced_modulus,
+                r.youngs_modulus,
+                r.hardness,
+                r.fit.2,
+                r.fit_rms,
+            ] {
+                text.push(',');
+                text.push_str(ryu::Buffer::new().format_finite(v));
+            }
+            text.push('\n');
+        }
+        twotail::io::atomic_write(out, |w| {
+            w.write_all(text.as_bytes())
+                .map_err(|source| twotail::Error::Io {
+                    path: out.clone(),
+                    source,
+                })
+        })?;
+        println!("wrote {}", out.display());
+    }
+    if let Some(path) = &args.robot_out {
+        robot.tails.youngs_modulus_pa = mean;
+        robot.provenance = format!(
+            "tails.youngs_modulus_pa from Oliver-Pharr nanoindentation: {:.4} +- {:.4} GPa (n = {}) over {}",
+            mean / 1e9,
+            sd / 1e9,
+            results.len(),
+            args.curve
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        robot.validate()?;
+        let text = robot.to_json();
+        twotail::io::atomic_write(path, |w| {
+            w.write_all(text.as_bytes())
+                .map_err(|source| twotail::Error::Io {
+                    path: path.clone(),
+                    source,
+                })
+        })?;
+        println!("wrote {}", path.display());
+    }
     Ok(())
 }
 
