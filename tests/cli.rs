@@ -1074,6 +1074,20 @@ fn indent_recovers_the_synthetic_moduli() {
             file.display()
         );
     }
+    // One picture per curve.
+    fs::create_dir(dir.path().join("pics")).unwrap();
+    twotail(dir.path())
+        .args([
+            "indent",
+            "--curve",
+            &files[0].display().to_string(),
+            "--plot",
+            "pics",
+        ])
+        .assert()
+        .success();
+    let svg = fs::read_to_string(dir.path().join("pics/synthetic_01.svg")).unwrap();
+    assert!(svg.contains("depth (nm)") && svg.contains("load (uN)"));
     let robot = Robot::from_file(&dir.path().join("r.json")).unwrap();
     assert!((robot.tails.youngs_modulus_pa / 0.58e9 - 1.0).abs() < 0.03);
     rejected(

@@ -549,3 +549,66 @@ fn swim_strobe_refuses_bad_input_and_writes_nothing() {
     invalid(swim_strobe(&path, &shapes, &head, axes, &backwards, "").unwrap_err());
     assert!(files_in(dir.path()).is_empty());
 }
+
+/// A synthetic indentation curve (sphere of 25 um on a 0.58 GPa sample,
+/// 1 um deep, 0.4 um residual) and its analysis.
+fn indentation() -> (Vec<f64>, Vec<f64>, twotail::indent::IndentResult) {
+    let (h, p) =
+        twotail::reference::synthetic_indentation_curve(0.58e9, 25e-6, (1e-6, 0.4e-6), 0.0, 1);
+    let result =
+        twotail::indent::analyse("c", &h, &p, &twotail::indent::IndentParams::default()).unwrap();
+    (h, p, result)
+}
+
+#[test]
+fn indentation_curve_svg_and_png_are_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let (h, p, result) = indentation();
+
+    let svg = dir.path().join("curve.svg");
+    twotail::plot::indentation_curve(&svg, &h, &p, &result, "sample c").unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("<svg"));
+    assert!(text.contains("depth (nm)"));
+    assert!(text.contains("load (uN)"));
+    assert!(text.contains("sample c"));
+    assert!(text.contains("measured"));
+    assert!(text.contains(&format!("m = {:.3}", result.fit.2)));
+    assert!(text.contains("unloading stiffness S"));
+    assert!(text.contains("contact depth h_c"));
+
+    let png = dir.path().join("curve.png");
+    twotail::plot::indentation_curve(&png, &h, &p, &result, "sample c").unwrap();
+    let bytes = std::fs::read(&png).unwrap();
+    assert!(bytes.starts_with(b"\x89PNG\r\n\x1a\n"));
+
+    let mut names = files_in(dir.path());
+    names.sort();
+    assert_eq!(names, ["curve.png", "curve.svg"]);
+}
+
+#[test]
+fn indentation_curve_refuses_bad_input_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let (h, mut p, result) = indentation();
+    let path = dir.path().join("bad.png");
+    let err = twotail::plot::indentation_curve(&path, &h, &p[1..], &result, "t").unwrap_err();
+    assert!(matches!(err, twotail::Error::InvalidInput { .. }), "{err}");
+    let err = twotail::plot::indentation_curve(&path, &h[..1], &p[..1], &result, "t").unwrap_err();
+    assert!(matches!(err, twotail::Error::InvalidInput { .. }), "{err}");
+    let mut bad = result;
+    bad.stiffness = f64::INFINITY;
+    let err = twotail::plot::indentation_curve(&path, &h, &p, &bad, "t").unwrap_err();
+    assert!(matches!(err, twotail::Error::NonFinite { .. }), "{err}");
+    p[50] = f64::NAN;
+    for name in ["nan.svg", "nan.png"] {
+        let path = dir.path().join(name);
+        let err = twotail::plot::indentation_curve(&path, &h, &p, &result, "t").unwrap_err();
+        assert!(
+            matches!(err, twotail::Error::NonFinite { .. }),
+            "{name}: {err}"
+        );
+        assert!(!path.exists());
+    }
+    assert!(files_in(dir.path()).is_empty());
+}

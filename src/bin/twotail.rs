@@ -114,6 +114,9 @@ struct IndentArgs {
     /// The robot to update for --robot-out.
     #[arg(long, value_name = "FILE")]
     config: Option<PathBuf>,
+    /// Draw each curve with its fitted unloading law into this directory, as <curve name>.svg.
+    #[arg(long, value_name = "DIR")]
+    plot: Option<PathBuf>,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -1277,12 +1280,36 @@ fn run_indent(args: IndentArgs) -> anyhow::Result<()> {
         epsilon: args.epsilon,
         fit_fraction: args.fit_fraction,
     };
+    if let Some(dir) = &args.plot {
+        if !dir.is_dir() {
+            return Err(twotail::Error::InvalidInput {
+                name: "--plot".into(),
+                message: format!("'{}' is not a directory", dir.display()),
+            }
+            .into());
+        }
+    }
     let mut results = Vec::new();
+    let mut curves = Vec::new();
     for path in &args.curve {
         let rows = twotail::table::read_columns(path, ["depth_nm", "load_un"], 10_000_000)?;
         let h: Vec<f64> = rows.iter().map(|r| r[0] / 1e9).collect();
         let p: Vec<f64> = rows.iter().map(|r| r[1] / 1e6).collect();
         results.push(analyse(&path.display().to_string(), &h, &p, &params)?);
+        curves.push((h, p));
+    }
+    if let Some(dir) = &args.plot {
+        for ((path, (h, p)), res) in args.curve.iter().zip(&curves).zip(&results) {
+            let stem = path
+                .file_stem()
+                .map_or("curve".into(), |s| s.to_string_lossy().into_owned());
+            let title = format!(
+                "{}: E = {:.4} GPa",
+                path.display(),
+                res.youngs_modulus / 1e9
+            );
+            twotail::plot::indentation_curve(&dir.join(format!("{stem}.svg")), h, p, res, &title)?;
+        }
     }
     println!(
         "{:<28} {:>12} {:>10} {:>12} {:>10} {:>10} {:>10} {:>9} {:>9}",

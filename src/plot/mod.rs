@@ -13,10 +13,12 @@
 //! picture.
 
 mod field;
+mod indent;
 mod swim;
 mod velocity;
 
 pub use field::{field_map, field_period};
+pub use indent::indentation_curve;
 pub use swim::swim_strobe;
 pub use velocity::{velocity_map, velocity_map_titled};
 
