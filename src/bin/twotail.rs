@@ -525,6 +525,17 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
+/// Warns on stderr before a long time-domain grid: about 0.4 s a point per core.
+fn warn_if_long(s: &Setup, points: usize) {
+    if s.nonlinear.is_some() && points > 200 {
+        let minutes = points as f64 * 0.4 / s.pool.current_num_threads() as f64 / 60.0;
+        eprintln!(
+            "twotail: {points} time-domain points take roughly {minutes:.0} min on {} threads (about 0.4 s a point each); a coarser --ratio/--freq grid is quicker",
+            s.pool.current_num_threads()
+        );
+    }
+}
+
 fn progress_bar(total: u64) -> ProgressBar {
     // Hidden automatically when stderr is not a terminal.
     let bar = ProgressBar::new(total);
@@ -564,6 +575,7 @@ fn run_sweep(args: SweepArgs) -> anyhow::Result<()> {
         }
     }
     let total = (s.ratios.len() * s.freqs.len()) as u64;
+    warn_if_long(&s, total as usize);
     let bar = progress_bar(total);
     let start = Instant::now();
     let (result, rows) = s.pool.install(|| -> twotail::Result<_> {
@@ -622,6 +634,7 @@ fn run_reversal(args: ReversalArgs) -> anyhow::Result<()> {
     if let Some(out) = &args.out {
         check_output("--out", out)?;
     }
+    warn_if_long(&s, s.ratios.len() * s.freqs.len());
     let bar = progress_bar((s.ratios.len() * s.freqs.len()) as u64);
     let rows = s.pool.install(|| match &s.nonlinear {
         None => sweep::reversals(&s.robot, &s.ratios, &s.freqs, &s.params, &|n| bar.inc(n)),
