@@ -903,23 +903,18 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
         magnitude: sw.field,
         signal,
     };
-    let coils = match args.drive {
-        DriveArg::Ideal => None,
-        DriveArg::Coils => Some(coil_field(
-            twotail::magnet::DriveAngle::Signal(signal),
-            sw.field,
-        )?),
-    };
-    let source: &dyn twotail::magnet::FieldSource = match &coils {
-        Some(c) => c,
-        None => &ideal,
-    };
+    let source = field_source(
+        args.drive,
+        Box::new(ideal),
+        twotail::magnet::DriveAngle::Signal(signal),
+        sw.field,
+    )?;
     let model = TransientModel::new(
         &sw,
         TransientParams {
             segments: args.segments,
         },
-        source,
+        source.as_ref(),
     )?;
     // The field's mean direction is +y (heading Omega_z = 0): the robot's axis lies along it.
     let heading = std::f64::consts::FRAC_PI_2;
@@ -1078,6 +1073,20 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The field the robot swims in: `ideal`, or the four coils following the
+/// same direction `angle` with the centre field `field` (T).
+fn field_source(
+    drive: DriveArg,
+    ideal: Box<dyn twotail::magnet::FieldSource>,
+    angle: twotail::magnet::DriveAngle,
+    field: f64,
+) -> anyhow::Result<Box<dyn twotail::magnet::FieldSource>> {
+    Ok(match drive {
+        DriveArg::Ideal => ideal,
+        DriveArg::Coils => Box::new(coil_field(angle, field)?),
+    })
+}
+
 /// The paper's four coils about the workspace centre (valid within 2 mm),
 /// driven by `drive` with the current that gives `field` (T) at the centre.
 fn coil_field(
@@ -1138,23 +1147,18 @@ fn run_schedule_cli(args: &SimulateArgs, robot: &Robot, path: &Path) -> anyhow::
         swing: sw.swing,
         schedule: schedule.clone(),
     };
-    let coils = match args.drive {
-        DriveArg::Ideal => None,
-        DriveArg::Coils => Some(coil_field(
-            twotail::magnet::DriveAngle::Schedule(schedule.clone(), sw.swing),
-            sw.field,
-        )?),
-    };
-    let field: &dyn twotail::magnet::FieldSource = match &coils {
-        Some(c) => c,
-        None => &ideal,
-    };
+    let source = field_source(
+        args.drive,
+        Box::new(ideal),
+        twotail::magnet::DriveAngle::Schedule(schedule.clone(), sw.swing),
+        sw.field,
+    )?;
     let model = TransientModel::new(
         &sw,
         TransientParams {
             segments: args.segments,
         },
-        field,
+        source.as_ref(),
     )?;
     let first = schedule.segments[0];
     let heading = std::f64::consts::FRAC_PI_2 - first.heading;
