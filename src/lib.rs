@@ -72,14 +72,22 @@
 #![warn(missing_docs)]
 
 pub mod beam;
+pub mod design;
 pub mod error;
+pub mod experiment;
+pub mod fit;
+pub mod geometry;
 pub mod hydro;
 pub mod indent;
 pub mod io;
+pub mod lm;
 pub mod magnet;
 pub mod ode;
+pub mod parameter;
 #[cfg(feature = "plot")]
 pub mod plot;
+pub mod predict;
+pub mod random;
 pub mod reference;
 pub mod robot;
 pub mod roots;
@@ -87,6 +95,7 @@ pub mod sweep;
 pub mod swim;
 pub mod swimmer;
 pub mod table;
+pub mod uncertainty;
 
 /// The README's code blocks, compiled and run as doc tests so they stay true.
 #[cfg(doctest)]

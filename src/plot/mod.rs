@@ -12,11 +12,13 @@
 //! ([`crate::io::atomic_write`]): a failed render never leaves a partial
 //! picture.
 
+mod chart;
 mod field;
 mod indent;
 mod swim;
 mod velocity;
 
+pub use chart::{Chart, Series, SeriesStyle, histogram, xy_chart};
 pub use field::{field_map, field_period};
 pub use indent::indentation_curve;
 pub use swim::swim_strobe;

@@ -5,6 +5,9 @@
 //! value and the valid range; no output file is written then (every file is
 //! written to a temporary file and renamed when complete).
 
+mod calibrate;
+mod pictures;
+
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -47,6 +50,9 @@ enum Command {
     Simulate(SimulateArgs),
     /// The tail modulus from nanoindentation load-displacement curves (Oliver-Pharr, paper Eqs. 4-5).
     Indent(IndentArgs),
+    /// Calibrate robot parameters to measured reversal frequencies and speeds (Levenberg-Marquardt),
+    /// with standard errors, residuals and a leave-one-out check; compare geometry hypotheses.
+    Fit(calibrate::FitArgs),
 }
 
 #[derive(Args)]
@@ -395,6 +401,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::FieldMap(args) => run_field_map(args),
         Command::Simulate(args) => run_simulate(args),
         Command::Indent(args) => run_indent(args),
+        Command::Fit(args) => calibrate::run_fit(args),
         Command::Coils(args) => {
             let (signal, i_max, t) = signal(&args)?;
             let currents = FourCoilDriver::currents(&signal, i_max, t);

@@ -1,0 +1,382 @@
+//! Inverse design within the drive's band.
+//!
+//! * [`ratio_for_reversal`]: given the reference robot's short tail (or
+//!   its long tail, or its total length: a [`Geometry`]) and a target
+//!   reversal frequency, the length ratios that give it. The lowest
+//!   reversal frequency is computed on a ratio grid from 1.02 to the
+//!   largest ratio, each sign change of `f_r(ratio) - target` is refined by
+//!   Brent's method, and the sensitivities `d f_r / d ratio` and the
+//!   logarithmic derivatives of `f_r` with respect to ratio, tail radius and
+//!   modulus are reported, so that a lab knows how precisely it must cut.
+//! * [`steering_pairs`]: two robots in the same field, to be steered
+//!   independently by frequency alone. Over a grid of ratios and
+//!   short-tail lengths, each robot's sign of `U` across the band follows
+//!   from its reversal frequencies in the band; for every pair the band
+//!   splits into windows where robot 1 swims forward (`U > 0`) and robot 2
+//!   backward ("window A") and the reverse ("window B"). Pairs are ranked by
+//!   the width of the narrower of their widest A and B windows, then by the
+//!   slower of the two robots' speeds at the centres of those windows.
+//!   Two robots with one reversal each give only one such window; a second
+//!   needs a robot whose speed changes sign twice in the band.
+//!
+//! The search uses the predictor's model for every candidate; with the
+//! time-domain model that is seconds per robot, so the steering search is
+//! meant for the steady model (a few milliseconds for hundreds of robots).
+
+use crate::error::{Error, Result};
+use crate::geometry::Geometry;
+use crate::parameter::Parameter;
+use crate::predict::Predictor;
+use crate::robot::Robot;
+use crate::roots::{BrentParams, brent};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// A ratio that gives the target reversal frequency.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RatioDesign {
+    /// The length ratio.
+    pub ratio: f64,
+    /// Short tail (um).
+    pub short_length_um: f64,
+    /// Long tail (um).
+    pub long_length_um: f64,
+    /// The model's lowest reversal frequency of that robot (Hz), the
+    /// target to the root tolerance.
+    pub reversal_hz: f64,
+    /// `d f_r / d ratio` (Hz per unit ratio) along the geometry.
+    pub dfr_dratio: f64,
+    /// `d ln f_r / d ln ratio`.
+    pub log_sensitivity_ratio: f64,
+    /// `d ln f_r / d ln radius`.
+    pub log_sensitivity_radius: f64,
+    /// `d ln f_r / d ln E`.
+    pub log_sensitivity_modulus: f64,
+    /// The ratio error that moves `f_r` by 10 % (`0.1 f_r / |d f_r / d ratio|`).
+    pub ratio_tolerance_10pct: f64,
+}
+
+/// The lowest reversal frequency of the robot of `ratio` (`None` without one).
+fn reversal_at(reference: &Robot, g: Geometry, p: &Predictor, ratio: f64) -> Result<Option<f64>> {
+    let r = g.robot(reference, ratio, None, "design")?;
+    p.first_reversal(&r)
+}
+
+/// Ratios in `[1.02, max_ratio]` whose robots reverse at `target_hz`.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a target outside `(0, 1e6]` Hz or
+/// `max_ratio` not in `(1.02, 100]`, [`Error::InvalidInput`] if the
+/// geometry gives an invalid robot somewhere on the way, model errors.
+pub fn ratio_for_reversal(
+    reference: &Robot,
+    geometry: Geometry,
+    predictor: &Predictor,
+    target_hz: f64,
+    max_ratio: f64,
+) -> Result<Vec<RatioDesign>> {
+    if !(target_hz.is_finite() && target_hz > 0.0 && target_hz <= 1e6) {
+        return Err(Error::invalid(
+            "target reversal_hz",
+            target_hz,
+            "a value in (0, 1e6]",
+        ));
+    }
+    if !(max_ratio.is_finite() && max_ratio > 1.02 && max_ratio <= 100.0) {
+        return Err(Error::invalid(
+            "max ratio",
+            max_ratio,
+            "a value in (1.02, 100]",
+        ));
+    }
+    if geometry == Geometry::Explicit {
+        return Err(Error::InvalidInput {
+            name: "--geometry".into(),
+            message: "design needs fixed-short, fixed-long or fixed-total".into(),
+        });
+    }
+    let n = 120;
+    let ratios: Vec<f64> = (0..=n)
+        .map(|i| 1.02 * (max_ratio / 1.02).powf(i as f64 / n as f64))
+        .collect();
+    let f: Vec<Option<f64>> = ratios
+        .par_iter()
+        .map(|&r| reversal_at(reference, geometry, predictor, r))
+        .collect::<Result<_>>()?;
+    let mut out = Vec::new();
+    let tol = BrentParams {
+        rel_tol: predictor.relative_accuracy().max(1e-10),
+        ..BrentParams::default()
+    };
+    for i in 0..n {
+        let (Some(a), Some(b)) = (f[i], f[i + 1]) else {
+            continue;
+        };
+        if (a - target_hz).signum() == (b - target_hz).signum() {
+            continue;
+        }
+        let g = |r: f64| -> Result<f64> {
+            reversal_at(reference, geometry, predictor, r)?
+                .map(|v| v - target_hz)
+                .ok_or_else(|| Error::RootFinding {
+                    lower: ratios[i],
+                    upper: ratios[i + 1],
+                    reason: format!("the robot of ratio {r} has no reversal"),
+                })
+        };
+        let root = brent(g, ratios[i], ratios[i + 1], &tol)?.root;
+        out.push(sensitivities(reference, geometry, predictor, root)?);
+    }
+    Ok(out)
+}
+
+fn sensitivities(reference: &Robot, g: Geometry, p: &Predictor, ratio: f64) -> Result<RatioDesign> {
+    let robot = g.robot(reference, ratio, None, "design")?;
+    let missing = || Error::Numerical {
+        what: format!("design sensitivities: a robot next to ratio {ratio} has no reversal"),
+        residual: f64::NAN,
+        tolerance: 0.0,
+    };
+    let f0 = p.first_reversal(&robot)?.ok_or_else(missing)?;
+    // Steps well above the root tolerance of the model.
+    let h = if p.kind == crate::predict::ModelKind::Steady {
+        1e-4
+    } else {
+        2e-2
+    };
+    let dr = ratio * h;
+    let (lo, hi) = ((ratio - dr).max(1.0 + 1e-9), ratio + dr);
+    let fl = reversal_at(reference, g, p, lo)?.ok_or_else(missing)?;
+    let fh = reversal_at(reference, g, p, hi)?.ok_or_else(missing)?;
+    let dfr_dratio = (fh - fl) / (hi - lo);
+    let log_d = |param: Parameter| -> Result<f64> {
+        let v = param.get(reference);
+        let up = g.robot(&param.with(reference, v * (1.0 + h)), ratio, None, "design")?;
+        let dn = g.robot(&param.with(reference, v * (1.0 - h)), ratio, None, "design")?;
+        let fu = p.first_reversal(&up)?.ok_or_else(missing)?;
+        let fd = p.first_reversal(&dn)?.ok_or_else(missing)?;
+        Ok((fu / fd).ln() / ((1.0 + h) / (1.0 - h)).ln())
+    };
+    Ok(RatioDesign {
+        ratio,
+        short_length_um: robot.tails.short_length_um,
+        long_length_um: robot.long_length_um(),
+        reversal_hz: f0,
+        dfr_dratio,
+        log_sensitivity_ratio: dfr_dratio * ratio / f0,
+        log_sensitivity_radius: log_d(Parameter::RadiusUm)?,
+        log_sensitivity_modulus: log_d(Parameter::YoungsModulusPa)?,
+        ratio_tolerance_10pct: 0.1 * f0 / dfr_dratio.abs(),
+    })
+}
+
+/// One candidate robot of the steering search.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Candidate {
+    /// Length ratio.
+    pub ratio: f64,
+    /// Short tail (um).
+    pub short_length_um: f64,
+    /// Long tail (um).
+    pub long_length_um: f64,
+    /// Its reversal frequencies in the band (Hz).
+    pub reversals_hz: Vec<f64>,
+    /// True if it swims forward (`U > 0`) at the bottom of the band.
+    pub forward_at_start: bool,
+}
+
+impl Candidate {
+    /// +1 or -1: the direction at frequency `f` inside the band.
+    fn sign(&self, f: f64) -> f64 {
+        let flips = self.reversals_hz.iter().filter(|&&r| r < f).count();
+        let s = if self.forward_at_start { 1.0 } else { -1.0 };
+        if flips % 2 == 0 { s } else { -s }
+    }
+}
+
+/// A frequency window (Hz) and the two robots' speeds at its centre (um/s).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Window {
+    /// Lower edge (Hz).
+    pub low_hz: f64,
+    /// Upper edge (Hz).
+    pub high_hz: f64,
+    /// Robot 1's mean velocity at the centre (um/s).
+    pub velocity_1_um_s: f64,
+    /// Robot 2's mean velocity at the centre (um/s).
+    pub velocity_2_um_s: f64,
+}
+
+impl Window {
+    /// Width (Hz).
+    pub fn width(&self) -> f64 {
+        self.high_hz - self.low_hz
+    }
+    /// Centre (Hz).
+    pub fn centre(&self) -> f64 {
+        0.5 * (self.low_hz + self.high_hz)
+    }
+}
+
+/// A pair of robots for independent steering.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SteeringPair {
+    /// Robot 1.
+    pub robot_1: Candidate,
+    /// Robot 2.
+    pub robot_2: Candidate,
+    /// The widest window with robot 1 forward and robot 2 backward.
+    pub window_a: Option<Window>,
+    /// The widest window with robot 1 backward and robot 2 forward.
+    pub window_b: Option<Window>,
+    /// Width of the narrower of the two windows (Hz; 0 without both).
+    pub score_hz: f64,
+    /// The slowest of the four speeds in the windows (um/s; 0 without both).
+    pub slowest_um_s: f64,
+}
+
+/// The widest interval of the band where `(s1, s2)` hold.
+fn widest(
+    c1: &Candidate,
+    c2: &Candidate,
+    band: (f64, f64),
+    s1: f64,
+    s2: f64,
+) -> Option<(f64, f64)> {
+    let mut edges: Vec<f64> = c1
+        .reversals_hz
+        .iter()
+        .chain(&c2.reversals_hz)
+        .copied()
+        .filter(|&f| f > band.0 && f < band.1)
+        .collect();
+    edges.push(band.0);
+    edges.push(band.1);
+    edges.sort_by(f64::total_cmp);
+    edges.dedup();
+    let mut best: Option<(f64, f64)> = None;
+    for w in edges.windows(2) {
+        let mid = 0.5 * (w[0] + w[1]);
+        if c1.sign(mid) == s1 && c2.sign(mid) == s2 && best.is_none_or(|b| w[1] - w[0] > b.1 - b.0)
+        {
+            best = Some((w[0], w[1]));
+        }
+    }
+    best
+}
+
+/// A pair's score, its indices and its widest A and B windows.
+type Scored = (f64, usize, usize, Option<(f64, f64)>, Option<(f64, f64)>);
+
+/// Searches pairs of robots over `ratios` x `short_lengths_um` (the rest of
+/// the robot is `reference`), within the reference's drive band, and
+/// returns the best `keep` pairs, best first.
+///
+/// # Errors
+/// [`Error::InvalidInput`] for an empty grid, a grid robot that is not
+/// valid, or `keep` 0; model errors.
+pub fn steering_pairs(
+    reference: &Robot,
+    predictor: &Predictor,
+    ratios: &[f64],
+    short_lengths_um: &[f64],
+    keep: usize,
+) -> Result<(Vec<Candidate>, Vec<SteeringPair>)> {
+    if ratios.is_empty() || short_lengths_um.is_empty() || keep == 0 {
+        return Err(Error::InvalidInput {
+            name: "steering search".into(),
+            message: "needs at least one ratio, one short-tail length and keep >= 1".into(),
+        });
+    }
+    let band = (reference.drive.band_hz[0], reference.drive.band_hz[1]);
+    let mut robots = Vec::new();
+    for &l in short_lengths_um {
+        for &r in ratios {
+            let mut rob = Parameter::ShortLengthUm.with(reference, l);
+            rob.tails.ratio = r;
+            rob.validate().map_err(|e| Error::InvalidInput {
+                name: "steering search".into(),
+                message: format!("short tail {l} um, ratio {r}: {e}"),
+            })?;
+            robots.push(rob);
+        }
+    }
+    let candidates: Vec<Candidate> = robots
+        .par_iter()
+        .map(|rob| {
+            Ok(Candidate {
+                ratio: rob.tails.ratio,
+                short_length_um: rob.tails.short_length_um,
+                long_length_um: rob.long_length_um(),
+                reversals_hz: predictor.reversals(rob, band.0, band.1)?,
+                forward_at_start: predictor.velocity(rob, band.0)? > 0.0,
+            })
+        })
+        .collect::<Result<_>>()?;
+    // Widths of every ordered pair first (cheap), speeds for the best only.
+    let n = candidates.len();
+    let mut scored: Vec<Scored> = (0..n * n)
+        .into_par_iter()
+        .filter(|k| k / n != k % n)
+        .map(|k| {
+            let (i, j) = (k / n, k % n);
+            let a = widest(&candidates[i], &candidates[j], band, 1.0, -1.0);
+            let b = widest(&candidates[i], &candidates[j], band, -1.0, 1.0);
+            let score = match (a, b) {
+                (Some(a), Some(b)) => (a.1 - a.0).min(b.1 - b.0),
+                _ => 0.0,
+            };
+            (score, i, j, a, b)
+        })
+        .collect();
+    // Robot order within a pair does not matter: keep i < j (window A and B swap).
+    scored.retain(|s| s.1 < s.2);
+    scored.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    let shortlist: Vec<_> = scored.into_iter().take((4 * keep).max(keep)).collect();
+    let window = |w: Option<(f64, f64)>, i: usize, j: usize| -> Result<Option<Window>> {
+        let Some((lo, hi)) = w else { return Ok(None) };
+        let c = 0.5 * (lo + hi);
+        Ok(Some(Window {
+            low_hz: lo,
+            high_hz: hi,
+            velocity_1_um_s: predictor.velocity(&robots[i], c)? * 1e6,
+            velocity_2_um_s: predictor.velocity(&robots[j], c)? * 1e6,
+        }))
+    };
+    let mut pairs: Vec<SteeringPair> = shortlist
+        .par_iter()
+        .map(|&(score, i, j, a, b)| {
+            let (wa, wb) = (window(a, i, j)?, window(b, i, j)?);
+            let slowest = match (&wa, &wb) {
+                (Some(a), Some(b)) => [
+                    a.velocity_1_um_s,
+                    a.velocity_2_um_s,
+                    b.velocity_1_um_s,
+                    b.velocity_2_um_s,
+                ]
+                .iter()
+                .fold(f64::INFINITY, |m, v| m.min(v.abs())),
+                _ => 0.0,
+            };
+            Ok(SteeringPair {
+                robot_1: candidates[i].clone(),
+                robot_2: candidates[j].clone(),
+                window_a: wa,
+                window_b: wb,
+                score_hz: score,
+                slowest_um_s: slowest,
+            })
+        })
+        .collect::<Result<_>>()?;
+    // Equal widths (to 1e-9 Hz) are ranked by speed.
+    pairs.sort_by(|x, y| {
+        let dw = y.score_hz - x.score_hz;
+        if dw.abs() > 1e-9 {
+            dw.total_cmp(&0.0)
+        } else {
+            y.slowest_um_s.total_cmp(&x.slowest_um_s)
+        }
+    });
+    pairs.truncate(keep);
+    Ok((candidates, pairs))
+}

@@ -1,0 +1,177 @@
+//! How a group's tail lengths follow its length ratio.
+//!
+//! The paper states absolute tail lengths only for its Figure 2a model
+//! (short tail 215 um) and for the Figure 5 robot (242 and 360 um); for the
+//! groups of Figure 6 only the ratios are known. A [`Geometry`] is a
+//! hypothesis for the missing lengths, relative to a *reference* robot (the
+//! robot file): the short tail, the long tail or the total tail length is
+//! the reference's, and the ratio sets the other tail. With
+//! [`Geometry::Explicit`] every data row states its own lengths.
+
+use crate::error::{Error, Result};
+use crate::robot::Robot;
+
+/// A hypothesis for the tail lengths of a robot of a given ratio.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Geometry {
+    /// `l_A` is the reference's short tail; `l_B = ratio l_A` (the paper's
+    /// Figure 2a: "increase the length of one tail and keep the other fixed").
+    FixedShort,
+    /// `l_B` is the reference's long tail; `l_A = l_B / ratio`.
+    FixedLong,
+    /// `l_A + l_B` is the reference's; `l_A = total / (1 + ratio)`.
+    FixedTotal,
+    /// Each data row gives `short_length_um` (and optionally
+    /// `long_length_um`, which must agree with its ratio).
+    Explicit,
+}
+
+impl Geometry {
+    /// Every hypothesis, in a fixed order.
+    pub const ALL: [Geometry; 4] = [
+        Geometry::FixedShort,
+        Geometry::FixedLong,
+        Geometry::FixedTotal,
+        Geometry::Explicit,
+    ];
+
+    /// The name on the command line and in outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Geometry::FixedShort => "fixed-short",
+            Geometry::FixedLong => "fixed-long",
+            Geometry::FixedTotal => "fixed-total",
+            Geometry::Explicit => "explicit",
+        }
+    }
+
+    /// Parses one name ([`Geometry::name`]).
+    pub fn parse(flag: &str, text: &str) -> Result<Geometry> {
+        Geometry::ALL
+            .into_iter()
+            .find(|g| g.name() == text.trim())
+            .ok_or_else(|| Error::InvalidInput {
+                name: flag.into(),
+                message: format!(
+                    "unknown geometry '{}': expected one of {}",
+                    text.trim(),
+                    Geometry::ALL.map(Geometry::name).join(", ")
+                ),
+            })
+    }
+
+    /// Parses a comma-separated list of names, refusing repeats.
+    pub fn parse_list(flag: &str, text: &str) -> Result<Vec<Geometry>> {
+        let mut out: Vec<Geometry> = Vec::new();
+        for part in text.split(',').filter(|s| !s.trim().is_empty()) {
+            let g = Geometry::parse(flag, part)?;
+            if out.contains(&g) {
+                return Err(Error::InvalidInput {
+                    name: flag.into(),
+                    message: format!("'{}' is listed twice", g.name()),
+                });
+            }
+            out.push(g);
+        }
+        if out.is_empty() {
+            return Err(Error::InvalidInput {
+                name: flag.into(),
+                message: "no geometry given".into(),
+            });
+        }
+        Ok(out)
+    }
+
+    /// The reference robot with ratio `ratio` and the lengths of this
+    /// hypothesis; `short_length_um` is the row's own short tail, required
+    /// by [`Geometry::Explicit`] and ignored by the others. `what` names
+    /// the data row in errors. The result is validated (the long tail must
+    /// stay slender, every length positive).
+    pub fn robot(
+        self,
+        reference: &Robot,
+        ratio: f64,
+        short_length_um: Option<f64>,
+        what: &str,
+    ) -> Result<Robot> {
+        if !(ratio.is_finite() && ratio >= 1.0) {
+            return Err(Error::invalid(
+                format!("{what}: ratio"),
+                ratio,
+                "a finite value >= 1",
+            ));
+        }
+        let t = &reference.tails;
+        let short = match self {
+            Geometry::FixedShort => t.short_length_um,
+            Geometry::FixedLong => t.short_length_um * t.ratio / ratio,
+            Geometry::FixedTotal => t.short_length_um * (1.0 + t.ratio) / (1.0 + ratio),
+            Geometry::Explicit => short_length_um.ok_or_else(|| Error::InvalidInput {
+                name: what.into(),
+                message: "geometry 'explicit' needs the column short_length_um on every row".into(),
+            })?,
+        };
+        let mut robot = reference.clone();
+        robot.tails.ratio = ratio;
+        robot.tails.short_length_um = short;
+        robot.validate().map_err(|e| Error::InvalidInput {
+            name: what.into(),
+            message: format!("geometry {} at ratio {ratio}: {e}", self.name()),
+        })?;
+        Ok(robot)
+    }
+}
+
+impl std::fmt::Display for Geometry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_hypothesis_keeps_its_length() {
+        let mut reference = Robot::default();
+        reference.tails.short_length_um = 242.0;
+        reference.tails.ratio = 360.0 / 242.0;
+        let at = |g: Geometry, r: f64| g.robot(&reference, r, Some(200.0), "row").unwrap();
+        let s = at(Geometry::FixedShort, 1.25);
+        assert_eq!(s.tails.short_length_um, 242.0);
+        let l = at(Geometry::FixedLong, 1.25);
+        assert!((l.long_length_um() - 360.0).abs() < 1e-12);
+        let t = at(Geometry::FixedTotal, 2.0);
+        assert!((t.tails.short_length_um + t.long_length_um() - 602.0).abs() < 1e-12);
+        assert_eq!(at(Geometry::Explicit, 1.5).tails.short_length_um, 200.0);
+        // At the reference's own ratio, every hypothesis is the reference.
+        for g in [
+            Geometry::FixedShort,
+            Geometry::FixedLong,
+            Geometry::FixedTotal,
+        ] {
+            let r = at(g, reference.tails.ratio);
+            assert!((r.tails.short_length_um - 242.0).abs() < 1e-12, "{g}");
+        }
+    }
+
+    #[test]
+    fn bad_rows_are_named() {
+        let reference = Robot::default();
+        let e = Geometry::Explicit
+            .robot(&reference, 1.5, None, "reversals.csv line 3")
+            .unwrap_err();
+        assert!(e.to_string().contains("line 3"), "{e}");
+        assert!(
+            Geometry::FixedShort
+                .robot(&reference, 0.5, None, "x")
+                .is_err()
+        );
+        assert!(Geometry::parse_list("--geometry", "fixed-short,fixed-short").is_err());
+        assert_eq!(
+            Geometry::parse_list("--geometry", "fixed-long, fixed-total").unwrap(),
+            vec![Geometry::FixedLong, Geometry::FixedTotal]
+        );
+    }
+}

@@ -1,0 +1,390 @@
+//! Monte Carlo propagation of measurement uncertainty to the reversal
+//! frequency and to the speeds.
+//!
+//! Every uncertain robot parameter ([`Uncertain`]) is drawn independently,
+//! normal or uniform with the given mean and standard deviation (a uniform
+//! of sd `s` spans `mean +- sqrt(3) s`). A draw outside the parameter's
+//! valid domain (a ratio below 1, a negative radius) is redrawn, so a
+//! normal near such a limit is truncated there; draws whose robot is not
+//! valid (for instance a long tail too thick for RFT) are redrawn as well,
+//! and [`McResult::redraws`] counts them. The ratio sets the tail lengths
+//! through a [`Geometry`] hypothesis relative to the (drawn) reference.
+//!
+//! Sample `k` draws from its own random stream ([`crate::random`]), so the
+//! result depends only on the seed, not on the number of threads.
+
+use crate::error::{Error, Result};
+use crate::geometry::Geometry;
+use crate::parameter::Parameter;
+use crate::predict::Predictor;
+use crate::random::Stream;
+use crate::robot::Robot;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// The shape of a parameter's distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Distribution {
+    /// Gaussian of the given mean and sd (truncated to the valid domain).
+    Normal,
+    /// Uniform on `mean +- sqrt(3) sd`.
+    Uniform,
+}
+
+/// One parameter known as mean +- sd.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Uncertain {
+    /// Which parameter.
+    pub parameter: Parameter,
+    /// Its mean, in the parameter's units.
+    pub mean: f64,
+    /// Its standard deviation (>= 0).
+    pub sd: f64,
+    /// Normal or uniform.
+    pub distribution: Distribution,
+}
+
+/// Largest number of Monte Carlo samples of one run.
+pub const MAX_SAMPLES: usize = 10_000_000;
+/// Draws tried for one sample before giving up.
+const MAX_REDRAWS: usize = 1000;
+
+impl Uncertain {
+    /// Parses `NAME=MEAN:SD` or `NAME=MEAN:SD:normal|uniform` (`flag` names
+    /// the option in errors).
+    pub fn parse(flag: &str, text: &str) -> Result<Uncertain> {
+        let bad = |message: String| Error::InvalidInput {
+            name: flag.into(),
+            message,
+        };
+        let form = "expected NAME=MEAN:SD or NAME=MEAN:SD:normal|uniform";
+        let (name, rest) = text
+            .split_once('=')
+            .ok_or_else(|| bad(format!("'{text}': {form}")))?;
+        let parameter = Parameter::parse(flag, name)?;
+        let parts: Vec<&str> = rest.split(':').map(str::trim).collect();
+        if !(2..=3).contains(&parts.len()) {
+            return Err(bad(format!("'{text}': {form}")));
+        }
+        let num = |s: &str| -> Result<f64> {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| bad(format!("'{text}': '{s}' is not a finite number")))
+        };
+        let distribution = match parts.get(2).copied() {
+            None | Some("normal") => Distribution::Normal,
+            Some("uniform") => Distribution::Uniform,
+            Some(other) => {
+                return Err(bad(format!(
+                    "'{text}': unknown distribution '{other}': {form}"
+                )));
+            }
+        };
+        let u = Uncertain {
+            parameter,
+            mean: num(parts[0])?,
+            sd: num(parts[1])?,
+            distribution,
+        };
+        u.check(flag)?;
+        Ok(u)
+    }
+
+    fn check(&self, flag: &str) -> Result<()> {
+        if !(self.sd.is_finite() && self.sd >= 0.0) {
+            return Err(Error::invalid(
+                format!("{flag} {} sd", self.parameter),
+                self.sd,
+                "a finite value >= 0",
+            ));
+        }
+        if !self.mean.is_finite() || !in_domain(self.parameter, self.mean) {
+            return Err(Error::invalid(
+                format!("{flag} {} mean", self.parameter),
+                self.mean,
+                domain_text(self.parameter),
+            ));
+        }
+        Ok(())
+    }
+
+    fn draw(&self, s: &mut Stream) -> f64 {
+        match self.distribution {
+            Distribution::Normal => self.mean + self.sd * s.normal(),
+            Distribution::Uniform => self.mean + self.sd * 3f64.sqrt() * (2.0 * s.uniform() - 1.0),
+        }
+    }
+}
+
+fn in_domain(p: Parameter, v: f64) -> bool {
+    match p {
+        Parameter::Ratio => v >= 1.0,
+        Parameter::PoissonRatio => v > -1.0 && v <= 0.5,
+        _ => v > 0.0,
+    }
+}
+
+fn domain_text(p: Parameter) -> &'static str {
+    match p {
+        Parameter::Ratio => "a value >= 1",
+        Parameter::PoissonRatio => "a value in (-1, 0.5]",
+        _ => "a value > 0",
+    }
+}
+
+/// A Monte Carlo run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct McSetup {
+    /// The robot whose other parameters are fixed.
+    pub reference: Robot,
+    /// How the tail lengths follow a drawn ratio.
+    pub geometry: Geometry,
+    /// The uncertain parameters (each at most once).
+    pub inputs: Vec<Uncertain>,
+    /// The model.
+    pub predictor: Predictor,
+    /// Number of samples, in [1, [`MAX_SAMPLES`]].
+    pub samples: usize,
+    /// Seed of the random streams.
+    pub seed: u64,
+    /// Frequencies (Hz) at which to report the speed.
+    pub frequencies: Vec<f64>,
+}
+
+/// One sample: the drawn values and what the model predicts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sample {
+    /// The drawn values, in the order of [`McSetup::inputs`].
+    pub values: Vec<f64>,
+    /// The lowest reversal frequency (Hz) in the predictor's search range.
+    pub reversal_hz: Option<f64>,
+    /// Mean velocity (um/s) at each of [`McSetup::frequencies`].
+    pub velocities_um_s: Vec<f64>,
+    /// Draws refused before this one was accepted.
+    pub redraws: usize,
+}
+
+/// Summary statistics of a set of values.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Summary {
+    /// Number of values.
+    pub n: usize,
+    /// Their mean.
+    pub mean: f64,
+    /// Their sample standard deviation (`n - 1`; 0 for one value).
+    pub sd: f64,
+    /// 5 % quantile (linear interpolation between order statistics).
+    pub q05: f64,
+    /// Median.
+    pub q50: f64,
+    /// 95 % quantile.
+    pub q95: f64,
+}
+
+/// The outcome of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct McResult {
+    /// Every sample, in index order.
+    pub samples: Vec<Sample>,
+    /// The reversal frequencies of the samples that have one.
+    pub reversal: Option<Summary>,
+    /// Samples without a reversal in the search range.
+    pub without_reversal: usize,
+    /// The speeds, one summary per frequency.
+    pub speeds: Vec<Summary>,
+    /// Total redraws.
+    pub redraws: usize,
+    /// The model at the means of every input (the deterministic answer).
+    pub at_means: Sample,
+}
+
+/// The quantile `q` of sorted `v` (type 7: linear between order statistics).
+fn quantile(v: &[f64], q: f64) -> f64 {
+    let h = (v.len() - 1) as f64 * q;
+    let (i, t) = (h.floor() as usize, h - h.floor());
+    if i + 1 < v.len() {
+        v[i] + t * (v[i + 1] - v[i])
+    } else {
+        v[i]
+    }
+}
+
+/// Mean, sd and 5/50/95 % quantiles of `values`; `None` if empty.
+pub fn summarize(values: &[f64]) -> Option<Summary> {
+    if values.is_empty() {
+        return None;
+    }
+    let n = values.len();
+    // Two passes: the correction makes the mean of equal values exact.
+    let rough = values.iter().sum::<f64>() / n as f64;
+    let mean = rough + values.iter().map(|v| v - rough).sum::<f64>() / n as f64;
+    let sd = if n > 1 {
+        (values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1) as f64).sqrt()
+    } else {
+        0.0
+    };
+    let mut s = values.to_vec();
+    s.sort_by(f64::total_cmp);
+    Some(Summary {
+        n,
+        mean,
+        sd,
+        q05: quantile(&s, 0.05),
+        q50: quantile(&s, 0.5),
+        q95: quantile(&s, 0.95),
+    })
+}
+
+impl McSetup {
+    fn check(&self) -> Result<()> {
+        if !(1..=MAX_SAMPLES).contains(&self.samples) {
+            return Err(Error::invalid(
+                "samples",
+                self.samples as f64,
+                format!("a whole number in [1, {MAX_SAMPLES}]"),
+            ));
+        }
+        for (i, u) in self.inputs.iter().enumerate() {
+            u.check("input")?;
+            if self.inputs[..i].iter().any(|v| v.parameter == u.parameter) {
+                return Err(Error::InvalidInput {
+                    name: "inputs".into(),
+                    message: format!("'{}' is given twice", u.parameter),
+                });
+            }
+        }
+        for &f in &self.frequencies {
+            crate::error::require_positive("frequency_hz", f)?;
+        }
+        Ok(())
+    }
+
+    /// The robot with `values` of the inputs: the ratio through the geometry.
+    fn robot(&self, values: &[f64]) -> Result<Robot> {
+        let mut r = self.reference.clone();
+        let mut ratio = r.tails.ratio;
+        for (u, &v) in self.inputs.iter().zip(values) {
+            if u.parameter == Parameter::Ratio {
+                ratio = v;
+            } else {
+                u.parameter.set(&mut r, v);
+            }
+        }
+        self.geometry.robot(&r, ratio, None, "sample")
+    }
+
+    fn evaluate(&self, values: Vec<f64>, robot: &Robot, redraws: usize) -> Result<Sample> {
+        let reversal_hz = self.predictor.first_reversal(robot)?;
+        let velocities_um_s = self
+            .frequencies
+            .iter()
+            .map(|&f| Ok(self.predictor.velocity(robot, f)? * 1e6))
+            .collect::<Result<_>>()?;
+        Ok(Sample {
+            values,
+            reversal_hz,
+            velocities_um_s,
+            redraws,
+        })
+    }
+
+    /// Sample `k`: drawn until valid, then evaluated.
+    fn sample(&self, k: usize) -> Result<Sample> {
+        let mut stream = Stream::new(self.seed, k as u64);
+        for redraws in 0..MAX_REDRAWS {
+            let values: Vec<f64> = self.inputs.iter().map(|u| u.draw(&mut stream)).collect();
+            let ok = self
+                .inputs
+                .iter()
+                .zip(&values)
+                .all(|(u, &v)| in_domain(u.parameter, v));
+            if !ok {
+                continue;
+            }
+            if let Ok(robot) = self.robot(&values) {
+                return self.evaluate(values, &robot, redraws);
+            }
+        }
+        Err(Error::InvalidInput {
+            name: "inputs".into(),
+            message: format!(
+                "sample {k}: no valid robot in {MAX_REDRAWS} draws; the spreads reach far outside the valid range"
+            ),
+        })
+    }
+}
+
+/// Runs the Monte Carlo of `setup` in parallel; `progress` is called with
+/// the number of samples just finished.
+///
+/// # Errors
+/// [`Error::InvalidInput`] for bad inputs, a robot at the means that is not
+/// valid, or a sample that finds no valid robot; errors of the model.
+pub fn run(setup: &McSetup, progress: &(dyn Fn(u64) + Sync)) -> Result<McResult> {
+    setup.check()?;
+    let means: Vec<f64> = setup.inputs.iter().map(|u| u.mean).collect();
+    let at_means = setup.evaluate(means.clone(), &setup.robot(&means)?, 0)?;
+    let samples: Vec<Sample> = (0..setup.samples)
+        .into_par_iter()
+        .map(|k| {
+            let s = setup.sample(k);
+            progress(1);
+            s
+        })
+        .collect::<Result<_>>()?;
+    let reversals: Vec<f64> = samples.iter().filter_map(|s| s.reversal_hz).collect();
+    let speeds = (0..setup.frequencies.len())
+        .map(|j| {
+            let v: Vec<f64> = samples.iter().map(|s| s.velocities_um_s[j]).collect();
+            summarize(&v).expect("at least one sample")
+        })
+        .collect();
+    Ok(McResult {
+        reversal: summarize(&reversals),
+        without_reversal: samples.len() - reversals.len(),
+        speeds,
+        redraws: samples.iter().map(|s| s.redraws).sum(),
+        samples,
+        at_means,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantiles_interpolate_between_order_statistics() {
+        let s = summarize(&[4.0, 1.0, 3.0, 2.0, 5.0]).unwrap();
+        assert_eq!((s.mean, s.q50, s.q05, s.q95), (3.0, 3.0, 1.2, 4.8));
+        assert!((s.sd - 2.5f64.sqrt()).abs() < 1e-15);
+        assert_eq!(summarize(&[]), None);
+    }
+
+    #[test]
+    fn specifications_parse_and_bad_ones_are_named() {
+        let u = Uncertain::parse("--vary", "ratio=1.48:0.08").unwrap();
+        assert_eq!(
+            (u.parameter, u.mean, u.sd, u.distribution),
+            (Parameter::Ratio, 1.48, 0.08, Distribution::Normal)
+        );
+        let u = Uncertain::parse("--vary", "radius_um=2.2:0.1:uniform").unwrap();
+        assert_eq!(u.distribution, Distribution::Uniform);
+        for bad in [
+            "ratio",
+            "ratio=1.4",
+            "ratio=1.4:-1",
+            "ratio=0.5:0.1",
+            "ratio=1.4:0.1:cauchy",
+            "size=1:1",
+        ] {
+            let e = Uncertain::parse("--vary", bad).unwrap_err();
+            assert!(
+                e.is_input_error() && e.to_string().contains("--vary"),
+                "{bad}: {e}"
+            );
+        }
+    }
+}
