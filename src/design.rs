@@ -13,9 +13,12 @@
 //!   short-tail lengths, each robot's sign of `U` across the band follows
 //!   from its reversal frequencies in the band; for every pair the band
 //!   splits into windows where robot 1 swims forward (`U > 0`) and robot 2
-//!   backward ("window A") and the reverse ("window B"). Pairs are ranked by
-//!   the width of the narrower of their widest A and B windows, then by the
-//!   slower of the two robots' speeds at the centres of those windows.
+//!   backward ("window A") and the reverse ("window B"). A pair is scored
+//!   by two numbers to maximise: the width of the narrower of its widest A
+//!   and B windows, and the slowest of the two robots' speeds at the
+//!   centres of those windows. The result is the Pareto front of all pairs
+//!   with both windows (no other pair is wider *and* faster), widest first:
+//!   from wide-but-slow to narrow-but-fast, for the user to choose.
 //!   Two robots with one reversal each give only one such window; a second
 //!   needs a robot whose speed changes sign twice in the band.
 //!
@@ -265,12 +268,43 @@ fn widest(
     best
 }
 
+/// Width of the wider of a pair's two windows.
+fn single(s: &Scored) -> f64 {
+    let w = |x: Option<(f64, f64)>| x.map_or(0.0, |(a, b)| b - a);
+    w(s.3).max(w(s.4))
+}
+
+/// The pairs no other pair beats in both the narrower window's width and
+/// the slowest speed, widest first (ties by speed, then by input order).
+fn pareto_front(pairs: Vec<SteeringPair>) -> Vec<SteeringPair> {
+    let mut front: Vec<SteeringPair> = pairs
+        .iter()
+        .filter(|p| {
+            !pairs.iter().any(|q| {
+                q.score_hz >= p.score_hz
+                    && q.slowest_um_s >= p.slowest_um_s
+                    && (q.score_hz > p.score_hz || q.slowest_um_s > p.slowest_um_s)
+            })
+        })
+        .cloned()
+        .collect();
+    front.sort_by(|x, y| {
+        y.score_hz
+            .total_cmp(&x.score_hz)
+            .then(y.slowest_um_s.total_cmp(&x.slowest_um_s))
+    });
+    front.dedup_by(|a, b| a.score_hz == b.score_hz && a.slowest_um_s == b.slowest_um_s);
+    front
+}
+
 /// A pair's score, its indices and its widest A and B windows.
 type Scored = (f64, usize, usize, Option<(f64, f64)>, Option<(f64, f64)>);
 
 /// Searches pairs of robots over `ratios` x `short_lengths_um` (the rest of
 /// the robot is `reference`), within the reference's drive band, and
-/// returns the best `keep` pairs, best first.
+/// returns the candidates and at most `keep` pairs of the Pareto front
+/// (see the module docs), widest first. Without any pair that has both
+/// windows, the `keep` pairs with the widest single window.
 ///
 /// # Errors
 /// [`Error::InvalidInput`] for an empty grid, a grid robot that is not
@@ -332,7 +366,20 @@ pub fn steering_pairs(
     // Robot order within a pair does not matter: keep i < j (window A and B swap).
     scored.retain(|s| s.1 < s.2);
     scored.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
-    let shortlist: Vec<_> = scored.into_iter().take((4 * keep).max(keep)).collect();
+    // Pairs with both windows are all evaluated (four speeds each); without
+    // any such pair, the widest single windows are shown.
+    let both = scored.iter().take_while(|s| s.0 > 0.0).count();
+    let shortlist: Vec<_> = if both > 0 {
+        scored.into_iter().take(both).collect()
+    } else {
+        scored.sort_by(|x, y| {
+            single(y)
+                .total_cmp(&single(x))
+                .then(x.1.cmp(&y.1))
+                .then(x.2.cmp(&y.2))
+        });
+        scored.into_iter().take(keep).collect()
+    };
     let window = |w: Option<(f64, f64)>, i: usize, j: usize| -> Result<Option<Window>> {
         let Some((lo, hi)) = w else { return Ok(None) };
         let c = 0.5 * (lo + hi);
@@ -368,15 +415,9 @@ pub fn steering_pairs(
             })
         })
         .collect::<Result<_>>()?;
-    // Equal widths (to 1e-9 Hz) are ranked by speed.
-    pairs.sort_by(|x, y| {
-        let dw = y.score_hz - x.score_hz;
-        if dw.abs() > 1e-9 {
-            dw.total_cmp(&0.0)
-        } else {
-            y.slowest_um_s.total_cmp(&x.slowest_um_s)
-        }
-    });
+    if both > 0 {
+        pairs = pareto_front(pairs);
+    }
     pairs.truncate(keep);
     Ok((candidates, pairs))
 }

@@ -121,7 +121,8 @@ pub struct Estimate {
     pub stderr: Option<f64>,
     /// `stderr * sqrt(chi2 / dof)`; `None` without degrees of freedom.
     pub stderr_scaled: Option<f64>,
-    /// False if the data do not determine the parameter (see the module docs).
+    /// False if the data do not determine the parameter (see the module
+    /// docs); its value is then the start, where the fit leaves it.
     pub identifiable: bool,
     /// True if the value ended on a bound (its stderr then describes the
     /// curvature, not a confidence interval).
@@ -501,9 +502,35 @@ fn fit_observations(data: &FitData, obs: &[Observation], setup: &FitSetup) -> Re
         });
     }
     let (lo, hi) = bounds_internal(&problem);
-    let run = minimise(&problem, &x0, &lo, &hi, &setup.lm)?;
-    let robot = problem.robot(&run.x);
+    let mut run = minimise(&problem, &x0, &lo, &hi, &setup.lm)?;
     let predicted = problem.predictions(&run.x)?;
+    let (cov, identifiable) = covariance(&run.jacobian, &problem, &predicted, obs);
+    // A parameter the data do not determine has only drifted on the noise
+    // of the finite differences: it goes back to its start.
+    if identifiable.iter().any(|&i| !i) {
+        for (j, &ok) in identifiable.iter().enumerate() {
+            if !ok {
+                run.x[j] = x0[j];
+            }
+        }
+        let r = problem.residuals(&run.x)?.ok_or_else(|| Error::Numerical {
+            what: "the fit: the model cannot be evaluated with the unidentifiable parameters at their start".into(),
+            residual: f64::NAN,
+            tolerance: 0.0,
+        })?;
+        run.chi_square = r.iter().map(|v| v * v).sum();
+    }
+    let predicted = problem.predictions(&run.x)?;
+    let mut robot = problem.robot(&run.x);
+    for (u, _) in setup
+        .unknowns
+        .iter()
+        .zip(&identifiable)
+        .filter(|(_, ok)| !**ok)
+    {
+        u.parameter
+            .set(&mut robot, u.parameter.get(&setup.reference));
+    }
     let residuals: Vec<Residual> = obs
         .iter()
         .zip(&predicted)
@@ -511,14 +538,13 @@ fn fit_observations(data: &FitData, obs: &[Observation], setup: &FitSetup) -> Re
         .collect();
     let n = setup.unknowns.len();
     let dof = obs.len().saturating_sub(n);
-    let (cov, identifiable) = covariance(&run.jacobian, &problem, &predicted, obs);
     let scale = (dof > 0).then(|| (run.chi_square / dof as f64).sqrt());
     let estimates: Vec<Estimate> = setup
         .unknowns
         .iter()
         .enumerate()
         .map(|(j, u)| {
-            let value = problem.to_value(j, run.x[j]);
+            let value = u.parameter.get(&robot);
             let sd_internal = identifiable[j].then(|| cov[(j, j)].max(0.0).sqrt());
             let stderr = sd_internal.map(|s| {
                 if u.parameter.is_positive() {

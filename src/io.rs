@@ -253,6 +253,38 @@ pub fn write_field_csv(
     .map_err(|e| relabel(e, path))
 }
 
+/// Writes a numeric table atomically: the header `columns`, then one line
+/// per row, each value in its shortest round-trip form and `None` as an
+/// empty cell (a quantity that does not exist, such as the reversal of a
+/// robot without one). A row of the wrong length or a NaN or infinite value
+/// is an error and nothing is written.
+pub fn write_table(path: &Path, columns: &[String], rows: &[Vec<Option<f64>>]) -> Result<()> {
+    let mut buf = columns.join(",").into_bytes();
+    buf.push(b'\n');
+    for (i, row) in rows.iter().enumerate() {
+        if row.len() != columns.len() {
+            return Err(Error::InvalidInput {
+                name: path.display().to_string(),
+                message: format!(
+                    "row {i} has {} values for {} columns",
+                    row.len(),
+                    columns.len()
+                ),
+            });
+        }
+        for (k, v) in row.iter().enumerate() {
+            if k > 0 {
+                buf.push(b',');
+            }
+            if let Some(v) = v {
+                push(&mut buf, &columns[k], i, *v)?;
+            }
+        }
+        buf.push(b'\n');
+    }
+    atomic_write(path, |w| w.write_all(&buf).map_err(write_err))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

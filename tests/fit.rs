@@ -154,6 +154,11 @@ fn the_steady_reversals_do_not_see_the_moment() {
     assert!((r.estimates[0].value / TRUE_RADIUS_UM - 1.0).abs() < 1e-7);
     assert!(!r.estimates[1].identifiable);
     assert_eq!(r.estimates[1].stderr, None);
+    // Left at its start, not wherever the noise took it.
+    assert_eq!(
+        r.estimates[1].value,
+        Robot::default().head.magnetic_moment_a_m2
+    );
 }
 
 #[test]

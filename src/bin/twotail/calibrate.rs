@@ -14,6 +14,25 @@ use twotail::lm::LmParams;
 use twotail::parameter::{self, Parameter};
 use twotail::predict::Predictor;
 
+/// Format of the pictures a command writes into its output folder.
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PictureFormat {
+    /// Scalable vector graphics.
+    Svg,
+    /// PNG bitmap.
+    Png,
+}
+
+impl PictureFormat {
+    /// The file extension.
+    pub fn ext(self) -> &'static str {
+        match self {
+            PictureFormat::Svg => "svg",
+            PictureFormat::Png => "png",
+        }
+    }
+}
+
 /// The model, its resolution and the threads, shared by the calibration commands.
 #[derive(Args, Clone)]
 pub struct ModelFlags {

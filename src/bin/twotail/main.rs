@@ -6,7 +6,10 @@
 //! written to a temporary file and renamed when complete).
 
 mod calibrate;
+mod compare;
+mod design;
 mod pictures;
+mod uncertainty;
 
 use anyhow::Context;
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -53,6 +56,15 @@ enum Command {
     /// Calibrate robot parameters to measured reversal frequencies and speeds (Levenberg-Marquardt),
     /// with standard errors, residuals and a leave-one-out check; compare geometry hypotheses.
     Fit(calibrate::FitArgs),
+    /// Monte Carlo propagation of measurement spreads (mean +- sd, normal or uniform) to the
+    /// reversal frequency and the speeds: mean, sd, 5/50/95 % quantiles, histograms.
+    Uncertainty(uncertainty::UncertaintyArgs),
+    /// Inverse design in the drive's band: the ratio for a target reversal frequency, or two
+    /// robots to steer independently by frequency.
+    Design(design::DesignArgs),
+    /// The paper's measurements, the paper's model and this project's models side by side:
+    /// reversal frequencies and speeds, residuals, pictures.
+    Compare(compare::CompareArgs),
 }
 
 #[derive(Args)]
@@ -402,6 +414,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Simulate(args) => run_simulate(args),
         Command::Indent(args) => run_indent(args),
         Command::Fit(args) => calibrate::run_fit(args),
+        Command::Uncertainty(args) => uncertainty::run_uncertainty(args),
+        Command::Design(args) => design::run_design(args),
+        Command::Compare(args) => compare::run_compare(args),
         Command::Coils(args) => {
             let (signal, i_max, t) = signal(&args)?;
             let currents = FourCoilDriver::currents(&signal, i_max, t);
