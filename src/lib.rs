@@ -35,6 +35,15 @@
 //! | L-stable Rosenbrock integrator with error control | [`ode`] | Shampine & Reichelt 1997 |
 //! | grids, parallel sweeps, reversal frequencies | [`sweep`] | Figure 2a |
 //! | coil field: loops, coils, the four-coil driver, field sources, schedules | [`magnet`] | paper Eqs. 11-17, MODEL.md section 3 |
+//! | the paper's measurements as files, typed readers | [`experiment`] | MODEL.md section 7 |
+//! | adjustable robot parameters by name | [`parameter`] | |
+//! | tail lengths of a group from its ratio (hypotheses) | [`geometry`] | |
+//! | speed and reversal frequency of one robot, either model | [`predict`] | |
+//! | bounded Levenberg-Marquardt | [`lm`] | Marquardt 1963, Moré 1978 |
+//! | calibration: stderrs, identifiability, leave-one-out | [`fit`] | |
+//! | seeded random streams | [`random`] | SplitMix64, Box-Muller |
+//! | Monte Carlo propagation of measurement spreads | [`uncertainty`] | |
+//! | inverse design: ratio for a reversal, steering pairs | [`design`] | |
 //! | numeric CSV input by column name | [`table`] | |
 //! | Brent's root finder | [`roots`] | |
 //! | CSV output with units, atomic writes | [`io`] | |

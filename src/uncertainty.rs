@@ -192,6 +192,10 @@ pub struct McResult {
     pub reversal: Option<Summary>,
     /// Samples without a reversal in the search range.
     pub without_reversal: usize,
+    /// Samples whose lowest reversal does not lie in the reference robot's
+    /// drive band (including those without any): the ones an experiment in
+    /// that band would see swim one way only.
+    pub outside_band: usize,
     /// The speeds, one summary per frequency.
     pub speeds: Vec<Summary>,
     /// Total redraws.
@@ -238,7 +242,9 @@ pub fn summarize(values: &[f64]) -> Option<Summary> {
 }
 
 impl McSetup {
-    fn check(&self) -> Result<()> {
+    /// Checks the sample count, the inputs (each at most once, sd >= 0,
+    /// mean in its domain) and the frequencies.
+    pub fn validate(&self) -> Result<()> {
         if !(1..=MAX_SAMPLES).contains(&self.samples) {
             return Err(Error::invalid(
                 "samples",
@@ -323,7 +329,7 @@ impl McSetup {
 /// [`Error::InvalidInput`] for bad inputs, a robot at the means that is not
 /// valid, or a sample that finds no valid robot; errors of the model.
 pub fn run(setup: &McSetup, progress: &(dyn Fn(u64) + Sync)) -> Result<McResult> {
-    setup.check()?;
+    setup.validate()?;
     let means: Vec<f64> = setup.inputs.iter().map(|u| u.mean).collect();
     let at_means = setup.evaluate(means.clone(), &setup.robot(&means)?, 0)?;
     let samples: Vec<Sample> = (0..setup.samples)
@@ -341,7 +347,13 @@ pub fn run(setup: &McSetup, progress: &(dyn Fn(u64) + Sync)) -> Result<McResult>
             summarize(&v).expect("at least one sample")
         })
         .collect();
+    let band = setup.reference.drive.band_hz;
+    let outside_band = samples
+        .iter()
+        .filter(|s| s.reversal_hz.is_none_or(|f| f < band[0] || f > band[1]))
+        .count();
     Ok(McResult {
+        outside_band,
         reversal: summarize(&reversals),
         without_reversal: samples.len() - reversals.len(),
         speeds,

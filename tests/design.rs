@@ -88,8 +88,12 @@ fn steering_windows_have_the_robots_swimming_opposite_ways() {
     let shorts: Vec<f64> = (0..6).map(|i| 120.0 + 40.0 * i as f64).collect();
     let (candidates, pairs) = steering_pairs(&Robot::default(), &p, &ratios, &shorts, 3).unwrap();
     assert_eq!(candidates.len(), 48);
-    assert_eq!(pairs.len(), 3);
-    assert!(pairs[0].score_hz >= pairs[1].score_hz && pairs[1].score_hz >= pairs[2].score_hz);
+    assert!((1..=3).contains(&pairs.len()));
+    // A Pareto front, widest first: each next pair is narrower but faster.
+    for w in pairs.windows(2) {
+        assert!(w[0].score_hz > w[1].score_hz && w[0].slowest_um_s < w[1].slowest_um_s);
+    }
+    assert!(pairs[0].score_hz > 1.0, "{}", pairs[0].score_hz);
     for pair in &pairs {
         let robot = |c: &twotail::design::Candidate| {
             let mut r = Robot::default();

@@ -387,3 +387,24 @@ fn converges_as_the_integration_tolerance_shrinks() {
         "errors {e5:e} {e7:e}, order {order}"
     );
 }
+
+/// The time-domain reversal of `predict`, at small amplitude, is the
+/// steady (Euler-Bernoulli) one: the root it refines is a root of the
+/// time-domain velocity, within the discretisation error of N = 20
+/// (0.2 % in U near 8 Hz, less in the root).
+#[test]
+fn the_time_domain_reversal_at_small_amplitude_is_the_steady_one() {
+    use twotail::predict::Predictor;
+    let mut robot = Robot::default();
+    robot.drive.swing_rad = 0.05;
+    let mut p = Predictor::nonlinear(twotail::sweep::NonlinearParams {
+        transient: twotail::swim::transient::TransientParams { segments: 20 },
+        ..twotail::sweep::NonlinearParams::default()
+    });
+    let f = p.first_reversal(&robot).unwrap().unwrap();
+    p.kind = twotail::predict::ModelKind::Steady;
+    p.steady.beam = twotail::BeamModel::EulerBernoulli;
+    let f0 = p.first_reversal(&robot).unwrap().unwrap();
+    assert!((f / f0 - 1.0).abs() < 5e-3, "{f} vs {f0}");
+    assert!(f != f0);
+}

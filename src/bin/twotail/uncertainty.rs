@@ -99,6 +99,17 @@ pub fn run_uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
         }
         None => Vec::new(),
     };
+    if !(1..=twotail::uncertainty::MAX_SAMPLES).contains(&args.samples) {
+        return Err(twotail::Error::invalid(
+            "--samples",
+            args.samples as f64,
+            format!(
+                "a whole number in [1, {}]",
+                twotail::uncertainty::MAX_SAMPLES
+            ),
+        )
+        .into());
+    }
     if !(1..=1000).contains(&args.bins) {
         return Err(twotail::Error::invalid(
             "--bins",
@@ -168,10 +179,11 @@ pub fn run_uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
             v
         }
     };
-    std::fs::create_dir_all(&args.out).map_err(|source| twotail::Error::Io {
-        path: args.out.clone(),
-        source,
-    })?;
+    for g in &runs {
+        g.setup.validate()?;
+        g.setup.reference.validate()?;
+    }
+    super::design::output_dir(&args.out)?;
     let total = (runs.len() * args.samples) as u64;
     let bar = super::progress_bar(total);
     let started = std::time::Instant::now();
@@ -192,13 +204,25 @@ pub fn run_uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// A run's name in picture titles.
+fn title(g: &GroupRun) -> String {
+    match &g.group {
+        Some(r) => format!(
+            "group of ratio {} +- {}",
+            r.ratio,
+            r.ratio_sd.unwrap_or(0.0)
+        ),
+        None => "all inputs".into(),
+    }
+}
+
 fn fmt(v: Option<f64>) -> String {
     v.map_or("-".into(), |v| format!("{v:.3}"))
 }
 
 fn table(runs: &[GroupRun], frequencies: &[f64]) -> String {
     let mut out = String::from(
-        "run        quantity            measured  model: mean      sd     q05     q50     q95   no reversal\n",
+        "run        quantity            measured  model: mean      sd     q05     q50     q95   none in band\n",
     );
     for g in runs {
         let r = g.result.as_ref().expect("ran");
@@ -224,7 +248,7 @@ fn table(runs: &[GroupRun], frequencies: &[f64]) -> String {
             fmt(s.map(|s| s.q05)),
             fmt(s.map(|s| s.q50)),
             fmt(s.map(|s| s.q95)),
-            r.without_reversal,
+            r.outside_band,
             r.samples.len()
         );
         for (j, f) in frequencies.iter().enumerate() {
@@ -290,6 +314,7 @@ fn write_outputs(
         "measured",
         "measured_sd",
         "without_reversal",
+        "outside_band",
     ]
     .map(String::from)
     .to_vec();
@@ -310,6 +335,7 @@ fn write_outputs(
             gr.and_then(|x| x.reversal_hz),
             gr.and_then(|x| x.sd_hz),
             Some(r.without_reversal as f64),
+            Some(r.outside_band as f64),
         ]);
         for (j, &f) in frequencies.iter().enumerate() {
             let s = r.speeds[j];
@@ -322,6 +348,7 @@ fn write_outputs(
                 Some(s.q05),
                 Some(s.q50),
                 Some(s.q95),
+                None,
                 None,
                 None,
                 None,
@@ -352,6 +379,7 @@ fn write_outputs(
                 "measured_sd_hz": g.group.as_ref().and_then(|x| x.sd_hz),
                 "reversal_hz": r.reversal,
                 "without_reversal": r.without_reversal,
+                "outside_band": r.outside_band,
                 "redraws": r.redraws,
                 "at_means": r.at_means,
                 "speeds": frequencies.iter().zip(&r.speeds).map(|(f, s)| json!({"frequency_hz": f, "velocity_um_s": s})).collect::<Vec<_>>(),
@@ -392,7 +420,11 @@ fn write_outputs(
                 &args
                     .out
                     .join(format!("reversal_{}.{}", g.label, args.format.ext())),
-                &format!("reversal frequency, {} ({} samples)", g.label, values.len()),
+                &format!(
+                    "reversal frequency, {} ({} samples)",
+                    title(g),
+                    values.len()
+                ),
                 "reversal frequency (Hz)",
                 &values,
                 args.bins,
@@ -408,7 +440,7 @@ fn write_outputs(
                     g.label,
                     args.format.ext()
                 )),
-                &format!("mean velocity at {f} Hz, {}", g.label),
+                &format!("mean velocity at {f} Hz, {}", title(g)),
                 "mean velocity (um/s)",
                 &v,
                 args.bins,

@@ -1,0 +1,278 @@
+//! End-to-end tests of `fit`, `uncertainty`, `design` and `compare`, each
+//! in its own temporary directory, on the shipped data.
+
+use assert_cmd::Command;
+use assert_cmd::cargo::cargo_bin_cmd;
+use predicates::prelude::*;
+use std::collections::BTreeSet;
+use std::fs;
+use std::path::Path;
+
+fn twotail(dir: &Path) -> Command {
+    let mut cmd = cargo_bin_cmd!("twotail");
+    cmd.current_dir(dir);
+    cmd
+}
+
+fn listing(dir: &Path) -> BTreeSet<String> {
+    fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect()
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn fit_on_the_shipped_figure6_data_writes_values_errors_and_a_picture() {
+    let d = tempfile::tempdir().unwrap();
+    twotail(d.path())
+        .args(["fit", "--geometry", "fixed-short,fixed-long"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("radius_um = "))
+        .stdout(predicate::str::contains("hypotheses side by side"))
+        .stdout(predicate::str::contains("leave-one-out"));
+    assert_eq!(
+        listing(d.path()),
+        ["fit.json", "fit.svg"].map(String::from).into()
+    );
+    let doc = json(&d.path().join("fit.json"));
+    let r = &doc["fitted"]["radius_um"];
+    assert!(r["value"].as_f64().unwrap() > 0.0 && r["stderr"].as_f64().unwrap() > 0.0);
+    assert_eq!(doc["hypotheses"].as_array().unwrap().len(), 2);
+    assert_eq!(doc["residuals"].as_array().unwrap().len(), 3);
+    assert_eq!(doc["leave_one_out"].as_array().unwrap().len(), 3);
+    // The best hypothesis is on top: the lower chi2 of the two.
+    let chi = |h: &serde_json::Value| h["objective_chi_square"].as_f64().unwrap();
+    let best = doc["hypotheses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(chi)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(chi(&doc), best);
+    assert_eq!(doc["no_reversal"][0]["ratio"].as_f64(), Some(2.14));
+}
+
+#[test]
+fn fit_input_errors_exit_2_and_write_nothing() {
+    let d = tempfile::tempdir().unwrap();
+    fs::write(d.path().join("r.csv"), "ratio,reversal_hz,sd_hz\n1.3,4,\n").unwrap();
+    let cases: [&[&str]; 6] = [
+        &["fit", "--fit", "radius"],
+        &["fit", "--fit", "radius_um", "--bound", "radius_um=3:1"],
+        &["fit", "--bound", "viscosity_pa_s=0.1:2"],
+        &["fit", "--geometry", "fixed-middle"],
+        &["fit", "--reversals", "r.csv"],
+        &["fit", "--segments", "1"],
+    ];
+    for args in cases {
+        twotail(d.path())
+            .args(args)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("error"));
+        assert_eq!(listing(d.path()), ["r.csv".to_string()].into(), "{args:?}");
+    }
+}
+
+#[test]
+fn uncertainty_is_reproducible_on_any_thread_count() {
+    let d = tempfile::tempdir().unwrap();
+    let run = |out: &str, threads: &str| {
+        twotail(d.path())
+            .args([
+                "uncertainty",
+                "--vary",
+                "ratio=1.48:0.08",
+                "--vary",
+                "radius_um=2.2:0.1:uniform",
+                "--samples",
+                "64",
+                "--seed",
+                "7",
+                "--speed-at",
+                "2,6",
+                "--out",
+                out,
+                "--threads",
+                threads,
+            ])
+            .assert()
+            .success()
+            .stdout(predicate::str::contains("reversal_hz"));
+    };
+    run("a", "1");
+    run("b", "2");
+    for f in ["samples.csv", "summary.csv", "summary.json"] {
+        assert_eq!(
+            fs::read(d.path().join("a").join(f)).unwrap(),
+            fs::read(d.path().join("b").join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let files = listing(&d.path().join("a"));
+    for f in [
+        "reversal_all.svg",
+        "velocity_all_at_2_hz.svg",
+        "velocity_all_at_6_hz.svg",
+    ] {
+        assert!(files.contains(f), "{files:?}");
+    }
+    let samples = fs::read_to_string(d.path().join("a/samples.csv")).unwrap();
+    assert!(samples.starts_with("group_ratio,sample,ratio,radius_um,reversal_hz,velocity_um_s_at_2_hz,velocity_um_s_at_6_hz\n"));
+    assert_eq!(samples.lines().count(), 65);
+}
+
+#[test]
+fn uncertainty_of_the_paper_groups_by_default() {
+    let d = tempfile::tempdir().unwrap();
+    twotail(d.path())
+        .args(["uncertainty", "--samples", "40", "--out", "u"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("r1.48"))
+        .stdout(predicate::str::contains("5.4 +- 0.700"));
+    let doc = json(&d.path().join("u/summary.json"));
+    assert_eq!(doc["runs"].as_array().unwrap().len(), 4);
+}
+
+#[test]
+fn uncertainty_input_errors_exit_2() {
+    let d = tempfile::tempdir().unwrap();
+    fs::write(d.path().join("file"), "x").unwrap();
+    let cases: [&[&str]; 5] = [
+        &["uncertainty", "--vary", "ratio=1.4"],
+        &["uncertainty", "--vary", "ratio=1.4:0.1:lognormal"],
+        &["uncertainty", "--vary", "radius_um=2:0.1", "--samples", "0"],
+        &["uncertainty", "--vary", "radius_um=2:0.1", "--out", "file"],
+        &[
+            "uncertainty",
+            "--groups",
+            "paper",
+            "--vary",
+            "ratio=1.4:0.1",
+        ],
+    ];
+    for args in cases {
+        twotail(d.path()).args(args).assert().code(2);
+        assert_eq!(listing(d.path()), ["file".to_string()].into(), "{args:?}");
+    }
+}
+
+#[test]
+fn design_reversal_gives_a_ratio_the_model_confirms() {
+    let d = tempfile::tempdir().unwrap();
+    twotail(d.path())
+        .args(["design", "reversal", "--target-hz", "5", "--out", "o"])
+        .assert()
+        .success();
+    let csv = fs::read_to_string(d.path().join("o/design_reversal.csv")).unwrap();
+    let row: Vec<f64> = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    // Feed the ratio back through `twotail reversal`.
+    let out = twotail(d.path())
+        .args([
+            "reversal",
+            "--ratio",
+            &row[0].to_string(),
+            "--freq",
+            "1:20:191",
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let f: f64 = text
+        .lines()
+        .last()
+        .unwrap()
+        .split_whitespace()
+        .nth(1)
+        .unwrap()
+        .trim_end_matches(',')
+        .parse()
+        .unwrap();
+    assert!((f - 5.0).abs() < 1e-6, "{text}");
+    assert!(listing(&d.path().join("o")).contains("design_reversal.svg"));
+    twotail(d.path())
+        .args(["design", "reversal", "--target-hz", "-1"])
+        .assert()
+        .code(2);
+    twotail(d.path())
+        .args(["design", "reversal", "--target-hz", "5", "--max-ratio", "1"])
+        .assert()
+        .code(2);
+}
+
+#[test]
+fn design_steer_reports_pairs_with_their_windows() {
+    let d = tempfile::tempdir().unwrap();
+    twotail(d.path())
+        .args([
+            "design",
+            "steer",
+            "--ratio",
+            "1.2:2:5",
+            "--short-um",
+            "150:300:4",
+            "--keep",
+            "3",
+            "--out",
+            "s",
+        ])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("20 candidate robots"));
+    let csv = fs::read_to_string(d.path().join("s/design_steering.csv")).unwrap();
+    assert!(csv.starts_with("rank,ratio_1,short_length_um_1"));
+    assert!(listing(&d.path().join("s")).contains("design_steering.svg"));
+    twotail(d.path())
+        .args(["design", "steer", "--keep", "0"])
+        .assert()
+        .code(2);
+}
+
+#[test]
+fn compare_writes_tables_with_residuals_and_pictures() {
+    let d = tempfile::tempdir().unwrap();
+    twotail(d.path())
+        .args([
+            "compare",
+            "--models",
+            "steady",
+            "--geometry",
+            "fixed-short,fixed-long",
+            "--out",
+            "c",
+            "--format",
+            "png",
+        ])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("steady_fixed_long"))
+        .stdout(predicate::str::contains("[-13.6]"));
+    let files = listing(&d.path().join("c"));
+    for f in [
+        "compare_reversals.csv",
+        "compare_speeds.csv",
+        "compare.json",
+        "compare_reversals.png",
+        "compare_speeds.png",
+    ] {
+        assert!(files.contains(f), "{files:?}");
+    }
+    let csv = fs::read_to_string(d.path().join("c/compare_reversals.csv")).unwrap();
+    assert!(csv.starts_with("ratio,measured_reversal_hz,measured_sd_hz,paper_model_reversal_hz,steady_fixed_short_reversal_hz"));
+    twotail(d.path())
+        .args(["compare", "--models", "exact"])
+        .assert()
+        .code(2);
+}
