@@ -48,7 +48,7 @@ pub struct RatioDesign {
     /// target to the root tolerance.
     pub reversal_hz: f64,
     /// `d f_r / d ratio` (Hz per unit ratio) along the geometry.
-    pub dfr_dratio: f64,
+    pub dfr_dratio_hz: f64,
     /// `d ln f_r / d ln ratio`.
     pub log_sensitivity_ratio: f64,
     /// `d ln f_r / d ln radius`.
@@ -128,7 +128,17 @@ pub fn ratio_for_reversal(
                 })
         };
         let root = brent(g, ratios[i], ratios[i + 1], &tol)?.root;
-        out.push(sensitivities(reference, geometry, predictor, root)?);
+        let d = sensitivities(reference, geometry, predictor, root)?;
+        // A jump of f_r (the lowest reversal leaving the search range, two
+        // roots merging) brackets a sign change that is no solution.
+        let accuracy = if predictor.kind == crate::predict::ModelKind::Steady {
+            1e-6
+        } else {
+            1e-2
+        };
+        if (d.reversal_hz / target_hz - 1.0).abs() <= accuracy {
+            out.push(d);
+        }
     }
     Ok(out)
 }
@@ -151,7 +161,7 @@ fn sensitivities(reference: &Robot, g: Geometry, p: &Predictor, ratio: f64) -> R
     let (lo, hi) = ((ratio - dr).max(1.0 + 1e-9), ratio + dr);
     let fl = reversal_at(reference, g, p, lo)?.ok_or_else(missing)?;
     let fh = reversal_at(reference, g, p, hi)?.ok_or_else(missing)?;
-    let dfr_dratio = (fh - fl) / (hi - lo);
+    let dfr_dratio_hz = (fh - fl) / (hi - lo);
     let log_d = |param: Parameter| -> Result<f64> {
         let v = param.get(reference);
         let up = g.robot(&param.with(reference, v * (1.0 + h)), ratio, None, "design")?;
@@ -165,11 +175,11 @@ fn sensitivities(reference: &Robot, g: Geometry, p: &Predictor, ratio: f64) -> R
         short_length_um: robot.tails.short_length_um,
         long_length_um: robot.long_length_um(),
         reversal_hz: f0,
-        dfr_dratio,
-        log_sensitivity_ratio: dfr_dratio * ratio / f0,
+        dfr_dratio_hz,
+        log_sensitivity_ratio: dfr_dratio_hz * ratio / f0,
         log_sensitivity_radius: log_d(Parameter::RadiusUm)?,
         log_sensitivity_modulus: log_d(Parameter::YoungsModulusPa)?,
-        ratio_tolerance_10pct: 0.1 * f0 / dfr_dratio.abs(),
+        ratio_tolerance_10pct: 0.1 * f0 / dfr_dratio_hz.abs(),
     })
 }
 
@@ -351,7 +361,7 @@ pub fn steering_pairs(
     let n = candidates.len();
     let mut scored: Vec<Scored> = (0..n * n)
         .into_par_iter()
-        .filter(|k| k / n != k % n)
+        .filter(|k| k / n < k % n)
         .map(|k| {
             let (i, j) = (k / n, k % n);
             let a = widest(&candidates[i], &candidates[j], band, 1.0, -1.0);
@@ -363,8 +373,7 @@ pub fn steering_pairs(
             (score, i, j, a, b)
         })
         .collect();
-    // Robot order within a pair does not matter: keep i < j (window A and B swap).
-    scored.retain(|s| s.1 < s.2);
+    // Robot order within a pair does not matter (windows A and B swap): i < j only.
     scored.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
     // Pairs with both windows are all evaluated (four speeds each); without
     // any such pair, the widest single windows are shown.

@@ -550,3 +550,19 @@ impl Row<'_> {
         Ok((short, long))
     }
 }
+
+impl ReversalRecord {
+    /// The row's short tail (um): `short_length_um`, or `long_length_um / ratio`.
+    pub fn short_um(&self) -> Option<f64> {
+        self.short_length_um
+            .or(self.long_length_um.map(|l| l / self.ratio))
+    }
+}
+
+impl SpeedRecord {
+    /// The row's short tail (um): `short_length_um`, or `long_length_um / ratio`.
+    pub fn short_um(&self) -> Option<f64> {
+        self.short_length_um
+            .or(self.long_length_um.map(|l| l / self.ratio))
+    }
+}

@@ -35,7 +35,7 @@
 use crate::error::{Error, Result};
 use crate::experiment::{ReversalRecord, SpeedRecord};
 use crate::geometry::Geometry;
-use crate::lm::{LeastSquares, LmParams, minimise};
+use crate::lm::{LeastSquares, LmParams, LmResult, minimise};
 use crate::parameter::Parameter;
 use crate::predict::Predictor;
 use crate::robot::Robot;
@@ -99,6 +99,16 @@ pub struct Observation {
 }
 
 impl Observation {
+    /// Where it comes from: `reversals line 3`, `speeds line 5`.
+    pub fn what(&self) -> String {
+        let file = if self.frequency_hz.is_none() {
+            "reversals"
+        } else {
+            "speeds"
+        };
+        format!("{file} line {}", self.line)
+    }
+
     /// A short label: `reversal r=1.48` or `speed r=1.49 f=3 Hz`.
     pub fn label(&self) -> String {
         match self.frequency_hz {
@@ -227,40 +237,42 @@ pub fn observations(data: &FitData) -> Result<Vec<Observation>> {
     let mut out = Vec::new();
     for r in &data.reversals {
         if let Some(f) = r.reversal_hz {
-            let sd = positive_sd(r.sd_hz, "sd_hz", r.line)?;
+            let sd = positive_sd(r.sd_hz, f, "reversals", "sd_hz", r.line)?;
             out.push(Observation {
                 kind: "reversal",
                 ratio: r.ratio,
                 frequency_hz: None,
                 observed: f,
                 sd,
-                short_length_um: r.short_length_um,
+                short_length_um: r.short_um(),
                 line: r.line,
             });
         }
     }
     for s in &data.speeds {
-        let sd = positive_sd(s.sd_um_s, "sd_um_s", s.line)?;
+        let sd = positive_sd(s.sd_um_s, s.velocity_um_s, "speeds", "sd_um_s", s.line)?;
         out.push(Observation {
             kind: "speed",
             ratio: s.ratio,
             frequency_hz: Some(s.frequency_hz),
             observed: s.velocity_um_s,
             sd,
-            short_length_um: s.short_length_um,
+            short_length_um: s.short_um(),
             line: s.line,
         });
     }
     Ok(out)
 }
 
-fn positive_sd(sd: Option<f64>, column: &str, line: usize) -> Result<f64> {
+/// The sd of a row, which must be positive and at least `1e-9` of the
+/// value (a smaller one would overflow the objective).
+fn positive_sd(sd: Option<f64>, value: f64, file: &str, column: &str, line: usize) -> Result<f64> {
     match sd {
-        Some(v) if v.is_finite() && v > 0.0 => Ok(v),
+        Some(v) if v.is_finite() && v > 0.0 && v >= 1e-9 * value.abs() => Ok(v),
         other => Err(Error::InvalidInput {
-            name: format!("line {line}: {column}"),
+            name: format!("{file} line {line}: {column}"),
             message: format!(
-                "{} cannot weight a fit: expected a standard deviation > 0",
+                "{} cannot weight a fit: expected a standard deviation > 0 and at least 1e-9 of the value {value}",
                 other.map_or("an empty cell".to_string(), |v| v.to_string())
             ),
         }),
@@ -301,7 +313,7 @@ impl Problem<'_> {
 
     /// The model's value for `o` (Hz or um/s), `None` without a reversal.
     fn predict(&self, robot: &Robot, o: &Observation) -> Result<Option<f64>> {
-        let what = format!("line {}", o.line);
+        let what = o.what();
         let r = self
             .setup
             .geometry
@@ -340,12 +352,11 @@ impl LeastSquares for Problem<'_> {
         if robot.validate().is_err() {
             return Ok(None);
         }
-        let p = match self.predictions(x) {
-            Ok(p) => p,
-            // A trial point where the model fails numerically is refused,
-            // like one without a reversal; input errors stay errors.
-            Err(e) if !e.is_input_error() => return Ok(None),
-            Err(e) => return Err(e),
+        // A trial point where a row's robot is not valid (a tail too short
+        // for its radius) or the model fails is refused, like one without a
+        // reversal; the start was checked to be evaluable.
+        let Ok(p) = self.predictions(x) else {
+            return Ok(None);
         };
         Ok(p.into_iter()
             .zip(self.observations)
@@ -360,7 +371,17 @@ impl LeastSquares for Problem<'_> {
         // Every perturbed point, evaluated in parallel.
         let mut points = Vec::new();
         for j in 0..n {
-            let up = if x[j] + h <= hi[j] { h } else { -h };
+            // One-sided: inside the box, on the roomier side if the box is
+            // narrower than the step.
+            let up = if x[j] + h <= hi[j] {
+                h
+            } else if x[j] - h >= lo[j] {
+                -h
+            } else if hi[j] - x[j] >= x[j] - lo[j] {
+                hi[j] - x[j]
+            } else {
+                lo[j] - x[j]
+            };
             if self.central() && x[j] - h >= lo[j] && x[j] + h <= hi[j] {
                 points.push((j, h, true));
                 points.push((j, -h, true));
@@ -388,17 +409,48 @@ impl LeastSquares for Problem<'_> {
                 residual: f64::NAN,
                 tolerance: 0.0,
             };
+            // A side that cannot be evaluated is replaced by the other one.
+            let other = |d: f64| -> Result<Option<Vec<f64>>> {
+                let mut xp = x.to_vec();
+                xp[j] -= d;
+                if xp[j] < lo[j] || xp[j] > hi[j] {
+                    return Ok(None);
+                }
+                self.residuals(&xp)
+            };
             if central {
-                let a = values[k].as_ref().ok_or_else(fail)?;
-                let b = values[k + 1].as_ref().ok_or_else(fail)?;
-                for i in 0..r.len() {
-                    jac[(i, j)] = (a[i] - b[i]) / (2.0 * d);
+                match (&values[k], &values[k + 1]) {
+                    (Some(a), Some(b)) => {
+                        for i in 0..r.len() {
+                            jac[(i, j)] = (a[i] - b[i]) / (2.0 * d);
+                        }
+                    }
+                    (Some(a), None) => {
+                        for i in 0..r.len() {
+                            jac[(i, j)] = (a[i] - r[i]) / d;
+                        }
+                    }
+                    (None, Some(b)) => {
+                        for i in 0..r.len() {
+                            jac[(i, j)] = (r[i] - b[i]) / d;
+                        }
+                    }
+                    (None, None) => return Err(fail()),
                 }
                 k += 2;
             } else {
-                let a = values[k].as_ref().ok_or_else(fail)?;
-                for i in 0..r.len() {
-                    jac[(i, j)] = (a[i] - r[i]) / d;
+                match &values[k] {
+                    Some(a) => {
+                        for i in 0..r.len() {
+                            jac[(i, j)] = (a[i] - r[i]) / d;
+                        }
+                    }
+                    None => {
+                        let b = other(d)?.ok_or_else(fail)?;
+                        for i in 0..r.len() {
+                            jac[(i, j)] = (r[i] - b[i]) / d;
+                        }
+                    }
                 }
                 k += 1;
             }
@@ -428,6 +480,16 @@ fn check_setup(setup: &FitSetup, observations: &[Observation]) -> Result<()> {
         let name = format!("bounds of {}", u.parameter);
         let start = u.parameter.get(&setup.reference);
         let positive = !u.parameter.is_positive() || u.lower > 0.0;
+        let (dlo, dhi) = u.parameter.domain();
+        if !(u.lower >= dlo && u.upper <= dhi) {
+            return Err(Error::InvalidInput {
+                name,
+                message: format!(
+                    "[{}, {}] leaves the valid range [{dlo}, {dhi}] of {}",
+                    u.lower, u.upper, u.parameter
+                ),
+            });
+        }
         if !(u.lower.is_finite() && u.upper.is_finite() && u.lower < u.upper && positive) {
             return Err(Error::InvalidInput {
                 name,
@@ -474,8 +536,12 @@ pub fn fit(data: &FitData, setup: &FitSetup) -> Result<FitResult> {
     fit_observations(data, &obs, setup)
 }
 
-fn fit_observations(data: &FitData, obs: &[Observation], setup: &FitSetup) -> Result<FitResult> {
-    check_setup(setup, obs)?;
+/// A run, its internal bounds (lower, upper) and its predictions.
+type Run = (LmResult, Vec<f64>, Vec<f64>, Vec<Option<f64>>);
+
+/// One Levenberg-Marquardt run of `setup` (its unknowns all free), from
+/// the reference's values.
+fn run_once(setup: &FitSetup, obs: &[Observation]) -> Result<Run> {
     let problem = Problem {
         setup,
         observations: obs,
@@ -486,82 +552,135 @@ fn fit_observations(data: &FitData, obs: &[Observation], setup: &FitSetup) -> Re
         .enumerate()
         .map(|(j, u)| problem.to_internal(j, u.parameter.get(&setup.reference)))
         .collect();
-    // The start must be evaluable: say which observation is not.
-    let start = problem.predictions(&x0)?;
-    if let Some(k) = start.iter().position(Option::is_none) {
+    let (lo, hi) = bounds_internal(&problem);
+    let run = minimise(&problem, &x0, &lo, &hi, &setup.lm)?;
+    if !run.chi_square.is_finite() {
         return Err(Error::Numerical {
-            what: format!(
-                "the fit's start: the model ({}, geometry {}) has no reversal for the group of ratio {} (line {}); start from other parameters",
-                setup.predictor.kind.name(),
-                setup.geometry,
-                obs[k].ratio,
-                obs[k].line
-            ),
-            residual: f64::NAN,
-            tolerance: 0.0,
+            what: "the fit: the objective chi2 is not finite (an sd far smaller than its value?)"
+                .into(),
+            residual: run.chi_square,
+            tolerance: f64::MAX,
         });
     }
-    let (lo, hi) = bounds_internal(&problem);
-    let mut run = minimise(&problem, &x0, &lo, &hi, &setup.lm)?;
     let predicted = problem.predictions(&run.x)?;
-    let (cov, identifiable) = covariance(&run.jacobian, &problem, &predicted, obs);
-    // A parameter the data do not determine has only drifted on the noise
-    // of the finite differences: it goes back to its start.
-    if identifiable.iter().any(|&i| !i) {
-        for (j, &ok) in identifiable.iter().enumerate() {
-            if !ok {
-                run.x[j] = x0[j];
-            }
-        }
-        let r = problem.residuals(&run.x)?.ok_or_else(|| Error::Numerical {
-            what: "the fit: the model cannot be evaluated with the unidentifiable parameters at their start".into(),
-            residual: f64::NAN,
-            tolerance: 0.0,
-        })?;
-        run.chi_square = r.iter().map(|v| v * v).sum();
-    }
-    let predicted = problem.predictions(&run.x)?;
-    let mut robot = problem.robot(&run.x);
-    for (u, _) in setup
-        .unknowns
-        .iter()
-        .zip(&identifiable)
-        .filter(|(_, ok)| !**ok)
+    Ok((run, lo, hi, predicted))
+}
+
+fn fit_observations(data: &FitData, obs: &[Observation], setup: &FitSetup) -> Result<FitResult> {
+    check_setup(setup, obs)?;
+    // The start must be evaluable: say which observation is not.
     {
-        u.parameter
-            .set(&mut robot, u.parameter.get(&setup.reference));
+        let problem = Problem {
+            setup,
+            observations: obs,
+        };
+        let x0: Vec<f64> = (0..setup.unknowns.len())
+            .map(|j| problem.to_internal(j, setup.unknowns[j].parameter.get(&setup.reference)))
+            .collect();
+        let start = problem.predictions(&x0)?;
+        if let Some(k) = start.iter().position(Option::is_none) {
+            return Err(Error::Numerical {
+                what: format!(
+                    "the fit's start: the model ({}, geometry {}) has no reversal for the group of ratio {} ({}); start from other parameters",
+                    setup.predictor.kind.name(),
+                    setup.geometry,
+                    obs[k].ratio,
+                    obs[k].what()
+                ),
+                residual: f64::NAN,
+                tolerance: 0.0,
+            });
+        }
     }
+    // Fit; if the data leave some parameters undetermined, fix those at
+    // their start and fit the others again, until every free one is
+    // determined.
+    let n = setup.unknowns.len();
+    let mut free: Vec<usize> = (0..n).collect();
+    let mut current = setup.reference.clone();
+    let (run, lo, hi, predicted, cov) = loop {
+        let sub = FitSetup {
+            reference: current.clone(),
+            unknowns: free.iter().map(|&j| setup.unknowns[j]).collect(),
+            ..setup.clone()
+        };
+        let (run, lo, hi, predicted) = run_once(&sub, obs)?;
+        let problem = Problem {
+            setup: &sub,
+            observations: obs,
+        };
+        let drop = undetermined(&run.jacobian, &problem, &predicted, obs);
+        // The fitted values become the next start.
+        current = problem.robot(&run.x);
+        if drop.is_empty() {
+            let cov = covariance(&run.jacobian);
+            break (run, lo, hi, predicted, cov);
+        }
+        for &k in drop.iter().rev() {
+            let j = free.remove(k);
+            let p = setup.unknowns[j].parameter;
+            p.set(&mut current, p.get(&setup.reference));
+        }
+        if free.is_empty() {
+            return Err(Error::Numerical {
+                what: format!(
+                    "the fit: the data determine none of {}",
+                    setup
+                        .unknowns
+                        .iter()
+                        .map(|u| u.parameter.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                residual: f64::NAN,
+                tolerance: 0.0,
+            });
+        }
+    };
+    let robot = current;
     let residuals: Vec<Residual> = obs
         .iter()
         .zip(&predicted)
         .map(|(o, p)| residual(o, *p))
         .collect();
-    let n = setup.unknowns.len();
-    let dof = obs.len().saturating_sub(n);
+    let dof = obs.len().saturating_sub(free.len());
     let scale = (dof > 0).then(|| (run.chi_square / dof as f64).sqrt());
+    // Position of unknown j among the free ones.
+    let slot = |j: usize| free.iter().position(|&f| f == j);
     let estimates: Vec<Estimate> = setup
         .unknowns
         .iter()
         .enumerate()
         .map(|(j, u)| {
             let value = u.parameter.get(&robot);
-            let sd_internal = identifiable[j].then(|| cov[(j, j)].max(0.0).sqrt());
-            let stderr = sd_internal.map(|s| {
-                if u.parameter.is_positive() {
-                    value * s
-                } else {
-                    s
-                }
-            });
-            let tol = 1e-9 * (1.0 + run.x[j].abs());
+            let start = u.parameter.get(&setup.reference);
+            let Some(k) = slot(j) else {
+                return Estimate {
+                    parameter: u.parameter,
+                    value,
+                    stderr: None,
+                    stderr_scaled: None,
+                    identifiable: false,
+                    at_bound: false,
+                    start,
+                    bounds: (u.lower, u.upper),
+                };
+            };
+            let s = cov[(k, k)].max(0.0).sqrt();
+            let stderr = if u.parameter.is_positive() {
+                value * s
+            } else {
+                s
+            };
+            let tol = 1e-9 * (1.0 + run.x[k].abs());
             Estimate {
                 parameter: u.parameter,
                 value,
-                stderr,
-                stderr_scaled: stderr.zip(scale).map(|(s, k)| s * k),
-                identifiable: identifiable[j],
-                at_bound: (run.x[j] - lo[j]).abs() < tol || (run.x[j] - hi[j]).abs() < tol,
-                start: u.parameter.get(&setup.reference),
+                stderr: Some(stderr),
+                stderr_scaled: scale.map(|c| stderr * c),
+                identifiable: true,
+                at_bound: (run.x[k] - lo[k]).abs() < tol || (run.x[k] - hi[k]).abs() < tol,
+                start,
                 bounds: (u.lower, u.upper),
             }
         })
@@ -570,8 +689,8 @@ fn fit_observations(data: &FitData, obs: &[Observation], setup: &FitSetup) -> Re
         .map(|a| {
             (0..n)
                 .map(|b| {
-                    (identifiable[a] && identifiable[b])
-                        .then(|| cov[(a, b)] / (cov[(a, a)] * cov[(b, b)]).sqrt())
+                    let (ka, kb) = (slot(a)?, slot(b)?);
+                    Some(cov[(ka, kb)] / (cov[(ka, ka)] * cov[(kb, kb)]).sqrt())
                         .filter(|v| v.is_finite())
                 })
                 .collect()
@@ -603,15 +722,18 @@ fn residual(o: &Observation, predicted: Option<f64>) -> Residual {
     }
 }
 
-/// `(J^T J)^+` over the singular values of `J` above the finite-difference
-/// noise floor, and which parameters lie in the resolved subspace.
-fn covariance(
+/// The parameters the data do not determine, in increasing order: while
+/// `J` has singular values below the noise floor of its finite
+/// differences, the parameter with the largest weight in their singular
+/// vectors is set aside and `J` is analysed without its column. (Of two
+/// parameters that only enter as a ratio, as `E` and `mu` in the reversal
+/// frequencies, the later one is set aside.)
+fn undetermined(
     jac: &DMatrix<f64>,
     problem: &Problem,
     predicted: &[Option<f64>],
     obs: &[Observation],
-) -> (DMatrix<f64>, Vec<bool>) {
-    let n = jac.ncols();
+) -> Vec<usize> {
     // Noise of one residual's value, in units of its sd, over the step.
     let acc = problem.setup.predictor.relative_accuracy();
     let noise: f64 = predicted
@@ -624,39 +746,54 @@ fn covariance(
         .sum::<f64>()
         .sqrt()
         / problem.step();
-    let svd = jac.clone().svd(false, true);
-    let v_t = svd.v_t.expect("asked for V^T");
-    let s_max = svd.singular_values.iter().copied().fold(0.0, f64::max);
-    let floor = (10.0 * noise).max(1e-9 * s_max);
-    let mut cov = DMatrix::zeros(n, n);
-    let mut unresolved = vec![0.0f64; n];
-    for (k, &s) in svd.singular_values.iter().enumerate() {
-        let row = v_t.row(k);
-        if s > floor {
-            for a in 0..n {
-                for b in 0..n {
-                    cov[(a, b)] += row[a] * row[b] / (s * s);
+    let mut kept: Vec<usize> = (0..jac.ncols()).collect();
+    let mut dropped = Vec::new();
+    while !kept.is_empty() {
+        let sub = DMatrix::from_fn(jac.nrows(), kept.len(), |i, k| jac[(i, kept[k])]);
+        let svd = sub.svd(false, true);
+        let v_t = svd.v_t.expect("asked for V^T");
+        let s_max = svd.singular_values.iter().copied().fold(0.0, f64::max);
+        let floor = (10.0 * noise).max(1e-9 * s_max);
+        // Weight of each column in the unresolved directions (with fewer
+        // residuals than columns, the missing directions are unresolved too).
+        let mut weight = vec![0.0f64; kept.len()];
+        let mut resolved = vec![0.0f64; kept.len()];
+        for (k, &s) in svd.singular_values.iter().enumerate() {
+            for (a, w) in weight.iter_mut().enumerate() {
+                if s > floor {
+                    resolved[a] += v_t[(k, a)] * v_t[(k, a)];
+                } else {
+                    *w += v_t[(k, a)] * v_t[(k, a)];
                 }
             }
-        } else {
-            for (a, w) in unresolved.iter_mut().enumerate() {
-                *w += row[a] * row[a];
+        }
+        let unresolved: Vec<f64> = (0..kept.len())
+            .map(|a| weight[a].max(1.0 - resolved[a]))
+            .collect();
+        let worst = (0..kept.len()).max_by(|&a, &b| unresolved[a].total_cmp(&unresolved[b]));
+        match worst {
+            Some(a) if unresolved[a] > 1e-6 => dropped.push(kept.remove(a)),
+            _ => break,
+        }
+    }
+    dropped.sort_unstable();
+    dropped
+}
+
+/// `(J^T J)^-1` of a Jacobian of full column rank, through its SVD.
+fn covariance(jac: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = jac.ncols();
+    let svd = jac.clone().svd(false, true);
+    let v_t = svd.v_t.expect("asked for V^T");
+    let mut cov = DMatrix::zeros(n, n);
+    for (k, &s) in svd.singular_values.iter().enumerate() {
+        for a in 0..n {
+            for b in 0..n {
+                cov[(a, b)] += v_t[(k, a)] * v_t[(k, b)] / (s * s);
             }
         }
     }
-    // Fewer singular values than unknowns (more unknowns than residuals).
-    let resolved_weight: Vec<f64> = (0..n)
-        .map(|a| {
-            (0..svd.singular_values.len())
-                .filter(|&k| svd.singular_values[k] > floor)
-                .map(|k| v_t[(k, a)] * v_t[(k, a)])
-                .sum()
-        })
-        .collect();
-    let identifiable = (0..n)
-        .map(|a| resolved_weight[a] > 0.5 && unresolved[a] < 0.5)
-        .collect();
-    (cov, identifiable)
+    cov
 }
 
 fn trend(residuals: &[Residual]) -> Option<bool> {
@@ -688,9 +825,7 @@ fn no_reversal_checks(
         .filter(|r| r.reversal_hz.is_none())
         .map(|r| {
             let what = format!("line {}", r.line);
-            let rr = setup
-                .geometry
-                .robot(robot, r.ratio, r.short_length_um, &what)?;
+            let rr = setup.geometry.robot(robot, r.ratio, r.short_um(), &what)?;
             let band = (rr.drive.band_hz[0], rr.drive.band_hz[1]);
             let roots = setup.predictor.reversals(&rr, band.0, band.1)?;
             Ok(NoReversalCheck {
@@ -712,7 +847,7 @@ pub fn leave_one_out(data: &FitData, setup: &FitSetup) -> Result<Vec<HeldOut>> {
     if obs.len() < 2 {
         return Err(Error::InvalidInput {
             name: "leave-one-out".into(),
-            message: "needs at least 2 observations".into(),
+            message: "needs at least 2 observations (with one, skip it: --no-loo)".into(),
         });
     }
     // Rounds run one after the other; each fit is parallel inside.

@@ -21,8 +21,9 @@ pub enum Geometry {
     FixedLong,
     /// `l_A + l_B` is the reference's; `l_A = total / (1 + ratio)`.
     FixedTotal,
-    /// Each data row gives `short_length_um` (and optionally
-    /// `long_length_um`, which must agree with its ratio).
+    /// Each data row gives `short_length_um` or `long_length_um` (both
+    /// must agree with its ratio). Under the other hypotheses too, a row
+    /// that gives its lengths keeps them.
     Explicit,
 }
 
@@ -83,8 +84,10 @@ impl Geometry {
     }
 
     /// The reference robot with ratio `ratio` and the lengths of this
-    /// hypothesis; `short_length_um` is the row's own short tail, required
-    /// by [`Geometry::Explicit`] and ignored by the others. `what` names
+    /// hypothesis. `short_length_um` is the row's own short tail: a row
+    /// that states its lengths keeps them under every hypothesis (the
+    /// hypotheses are for the rows that do not), and
+    /// [`Geometry::Explicit`] requires it. `what` names
     /// the data row in errors. The result is validated (the long tail must
     /// stay slender, every length positive).
     pub fn robot(
@@ -102,14 +105,19 @@ impl Geometry {
             ));
         }
         let t = &reference.tails;
-        let short = match self {
-            Geometry::FixedShort => t.short_length_um,
-            Geometry::FixedLong => t.short_length_um * t.ratio / ratio,
-            Geometry::FixedTotal => t.short_length_um * (1.0 + t.ratio) / (1.0 + ratio),
-            Geometry::Explicit => short_length_um.ok_or_else(|| Error::InvalidInput {
-                name: what.into(),
-                message: "geometry 'explicit' needs the column short_length_um on every row".into(),
-            })?,
+        let short = match (self, short_length_um) {
+            (_, Some(own)) => own,
+            (Geometry::FixedShort, None) => t.short_length_um,
+            (Geometry::FixedLong, None) => t.short_length_um * t.ratio / ratio,
+            (Geometry::FixedTotal, None) => t.short_length_um * (1.0 + t.ratio) / (1.0 + ratio),
+            (Geometry::Explicit, None) => {
+                return Err(Error::InvalidInput {
+                    name: what.into(),
+                    message:
+                        "geometry 'explicit' needs short_length_um or long_length_um on every row"
+                            .into(),
+                });
+            }
         };
         let mut robot = reference.clone();
         robot.tails.ratio = ratio;
@@ -137,7 +145,10 @@ mod tests {
         let mut reference = Robot::default();
         reference.tails.short_length_um = 242.0;
         reference.tails.ratio = 360.0 / 242.0;
-        let at = |g: Geometry, r: f64| g.robot(&reference, r, Some(200.0), "row").unwrap();
+        let at = |g: Geometry, r: f64| {
+            let own = (g == Geometry::Explicit).then_some(200.0);
+            g.robot(&reference, r, own, "row").unwrap()
+        };
         let s = at(Geometry::FixedShort, 1.25);
         assert_eq!(s.tails.short_length_um, 242.0);
         let l = at(Geometry::FixedLong, 1.25);
@@ -145,6 +156,11 @@ mod tests {
         let t = at(Geometry::FixedTotal, 2.0);
         assert!((t.tails.short_length_um + t.long_length_um() - 602.0).abs() < 1e-12);
         assert_eq!(at(Geometry::Explicit, 1.5).tails.short_length_um, 200.0);
+        // A row's own length wins over every hypothesis.
+        let own = Geometry::FixedLong
+            .robot(&reference, 2.0, Some(150.0), "row")
+            .unwrap();
+        assert_eq!(own.tails.short_length_um, 150.0);
         // At the reference's own ratio, every hypothesis is the reference.
         for g in [
             Geometry::FixedShort,

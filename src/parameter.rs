@@ -141,6 +141,18 @@ impl Parameter {
         self != Parameter::PoissonRatio
     }
 
+    /// The closed range a fit may search: `[1, 100]` for the ratio,
+    /// `[-0.99, 0.5]` for the Poisson ratio, `(0, inf)` (as `[tiny, MAX]`)
+    /// for the rest.
+    pub fn domain(self) -> (f64, f64) {
+        match self {
+            Parameter::Ratio => (1.0, 100.0),
+            Parameter::PoissonRatio => (-0.99, 0.5),
+            Parameter::SwingRad => (f64::MIN_POSITIVE, std::f64::consts::FRAC_PI_2),
+            _ => (f64::MIN_POSITIVE, f64::MAX),
+        }
+    }
+
     /// Default search bounds of a fit starting at `start`: a factor of 10
     /// either way for scale parameters, the valid range for the others.
     pub fn default_bounds(self, start: f64) -> (f64, f64) {

@@ -203,6 +203,15 @@ impl Robot {
                 name: path.display().to_string(),
                 message,
             },
+            Error::InvalidParameter {
+                name,
+                value,
+                expected,
+            } => Error::InvalidParameter {
+                name: format!("{}: {name}", path.display()),
+                value,
+                expected,
+            },
             other => other,
         })
     }

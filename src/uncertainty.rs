@@ -46,7 +46,7 @@ pub struct Uncertain {
 }
 
 /// Largest number of Monte Carlo samples of one run.
-pub const MAX_SAMPLES: usize = 10_000_000;
+pub const MAX_SAMPLES: usize = 1_000_000;
 /// Draws tried for one sample before giving up.
 const MAX_REDRAWS: usize = 1000;
 
@@ -264,6 +264,11 @@ impl McSetup {
         for &f in &self.frequencies {
             crate::error::require_positive("frequency_hz", f)?;
         }
+        let means: Vec<f64> = self.inputs.iter().map(|u| u.mean).collect();
+        self.robot(&means).map_err(|e| Error::InvalidInput {
+            name: "inputs".into(),
+            message: format!("the robot at the means of the inputs is not valid: {e}"),
+        })?;
         Ok(())
     }
 

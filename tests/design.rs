@@ -35,15 +35,15 @@ fn the_designed_ratio_reverses_at_the_target() {
                 .unwrap();
             let slope = (fp - fm) / (2.0 * h);
             assert!(
-                (d.dfr_dratio / slope - 1.0).abs() < 1e-3,
+                (d.dfr_dratio_hz / slope - 1.0).abs() < 1e-3,
                 "{g}: {} vs {slope}",
-                d.dfr_dratio
+                d.dfr_dratio_hz
             );
         }
     }
     // With the short tail fixed, the reversal falls as the ratio grows.
     let d = &ratio_for_reversal(&Robot::default(), Geometry::FixedShort, &p, 5.0, 3.0).unwrap()[0];
-    assert!(d.dfr_dratio < 0.0);
+    assert!(d.dfr_dratio_hz < 0.0);
 }
 
 #[test]
@@ -115,5 +115,22 @@ fn steering_windows_have_the_robots_swimming_opposite_ways() {
         if let (Some(a), Some(b)) = (&pair.window_a, &pair.window_b) {
             assert!((pair.score_hz - a.width().min(b.width())).abs() < 1e-12);
         }
+    }
+}
+
+/// The lowest reversal of thin tails leaves the search range at some ratio:
+/// the jump brackets a sign change of `f_r - target` that is no solution,
+/// and must not be reported as one.
+#[test]
+fn a_jump_of_the_reversal_is_not_a_design() {
+    let mut robot = Robot::default();
+    robot.tails.radius_um = 0.65;
+    let p = Predictor::steady();
+    for d in ratio_for_reversal(&robot, Geometry::FixedShort, &p, 0.2, 3.0).unwrap() {
+        assert!(
+            (d.reversal_hz / 0.2 - 1.0).abs() < 1e-6,
+            "{}",
+            d.reversal_hz
+        );
     }
 }

@@ -191,3 +191,68 @@ fn a_missing_sd_or_a_bad_bound_is_an_input_error() {
         "{e}"
     );
 }
+
+/// The reversal frequencies depend on `E` and the viscosity only through
+/// `E / mu`: fitting both must set one aside, fit the other, and end where
+/// fitting that one alone ends, with the same stderr.
+#[test]
+fn a_degenerate_pair_is_reduced_to_what_the_data_determine() {
+    let mut data = synthetic(1.0, 3);
+    data.speeds.clear();
+    let both = fit(
+        &data,
+        &setup(&[Parameter::YoungsModulusPa, Parameter::ViscosityPaS]),
+    )
+    .unwrap();
+    let kept: Vec<_> = both.estimates.iter().filter(|e| e.identifiable).collect();
+    assert_eq!(kept.len(), 1);
+    let alone = fit(&data, &setup(&[kept[0].parameter])).unwrap();
+    assert!(
+        (both.chi_square / alone.chi_square - 1.0).abs() < 1e-6,
+        "{} vs {}",
+        both.chi_square,
+        alone.chi_square
+    );
+    assert!((kept[0].value / alone.estimates[0].value - 1.0).abs() < 1e-6);
+    let (a, b) = (kept[0].stderr.unwrap(), alone.estimates[0].stderr.unwrap());
+    assert!((a / b - 1.0).abs() < 1e-3, "{a} vs {b}");
+    assert_eq!(both.dof, alone.dof);
+    let fixed = both.estimates.iter().find(|e| !e.identifiable).unwrap();
+    assert_eq!(fixed.value, fixed.start);
+}
+
+/// A trial step that makes some row's robot invalid (a tail shorter than
+/// ten radii) is refused, not an error: the fit stays inside.
+#[test]
+fn a_trial_point_with_an_invalid_robot_is_refused() {
+    let data = FitData {
+        reversals: vec![ReversalRecord {
+            ratio: 1.5,
+            ratio_sd: None,
+            reversal_hz: Some(150.0),
+            sd_hz: Some(0.1),
+            n: None,
+            short_length_um: None,
+            long_length_um: None,
+            line: 2,
+        }],
+        speeds: vec![SpeedRecord {
+            ratio: 9.0,
+            frequency_hz: 1.0,
+            velocity_um_s: 0.0,
+            sd_um_s: Some(1000.0),
+            short_length_um: None,
+            long_length_um: None,
+            line: 2,
+        }],
+    };
+    let mut s = setup(&[Parameter::RadiusUm]);
+    s.reference =
+        twotail::Robot::from_file(std::path::Path::new("data/robots/figure5.json")).unwrap();
+    s.geometry = Geometry::FixedLong;
+    let (lo, hi) = Parameter::RadiusUm.default_bounds(s.reference.tails.radius_um);
+    s.unknowns[0].lower = lo;
+    s.unknowns[0].upper = hi;
+    let r = fit(&data, &s).unwrap();
+    assert!(r.estimates[0].value > 0.0);
+}

@@ -242,7 +242,7 @@ pub fn run_fit(args: FitArgs) -> anyhow::Result<()> {
             g.robot(
                 &reference,
                 r.ratio,
-                r.short_length_um,
+                r.short_um(),
                 &format!("reversals line {}", r.line),
             )?;
         }
@@ -250,7 +250,7 @@ pub fn run_fit(args: FitArgs) -> anyhow::Result<()> {
             g.robot(
                 &reference,
                 s.ratio,
-                s.short_length_um,
+                s.short_um(),
                 &format!("speeds line {}", s.line),
             )?;
         }

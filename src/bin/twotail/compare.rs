@@ -65,6 +65,8 @@ struct Column {
 /// A ratio of the reversal table and everything known there.
 struct Row {
     ratio: f64,
+    /// The row's own short tail (um), if it states its lengths.
+    short: Option<f64>,
     measured: Option<ReversalRecord>,
     paper: Option<ReversalRecord>,
     /// Lowest reversal in the band of each column (None: none in the band).
@@ -159,23 +161,88 @@ pub fn run_compare(args: CompareArgs) -> anyhow::Result<()> {
         }
     }
     // Every ratio of the table, and the robots, checked before any work.
-    let mut ratios: Vec<(f64, Option<f64>)> = measured
+    // One row per measured group (duplicates kept apart), the paper's
+    // prediction beside the first group of the same ratio, or on its own row.
+    let mut rows: Vec<Row> = measured
         .iter()
-        .map(|r| (r.ratio, r.short_length_um))
+        .map(|m| Row {
+            ratio: m.ratio,
+            short: m.short_um(),
+            measured: Some(m.clone()),
+            paper: None,
+            models: Vec::new(),
+            counts: Vec::new(),
+        })
         .collect();
     for p in &paper {
-        if !ratios.iter().any(|r| r.0 == p.ratio) {
-            ratios.push((p.ratio, None));
+        match rows
+            .iter_mut()
+            .find(|r| r.ratio == p.ratio && r.paper.is_none())
+        {
+            Some(r) => r.paper = Some(p.clone()),
+            None => rows.push(Row {
+                ratio: p.ratio,
+                short: None,
+                measured: None,
+                paper: Some(p.clone()),
+                models: Vec::new(),
+                counts: Vec::new(),
+            }),
         }
     }
-    ratios.sort_by(|a, b| a.0.total_cmp(&b.0));
+    rows.sort_by(|a, b| a.ratio.total_cmp(&b.ratio));
+    // Measured sds must be able to weight a residual.
+    for m in &measured {
+        if let (Some(f), Some(sd)) = (m.reversal_hz, m.sd_hz) {
+            if !(sd > 0.0 && sd >= 1e-9 * f) {
+                return Err(twotail::Error::invalid(
+                    format!("reversals line {}: sd_hz", m.line),
+                    sd,
+                    format!("a value > 0 and at least 1e-9 of reversal_hz = {f}"),
+                )
+                .into());
+            }
+        }
+    }
+    for sp in &speeds {
+        if let Some(sd) = sp.sd_um_s {
+            if !(sd > 0.0 && sd >= 1e-9 * sp.velocity_um_s.abs()) {
+                return Err(twotail::Error::invalid(
+                    format!("speeds line {}: sd_um_s", sp.line),
+                    sd,
+                    format!(
+                        "a value > 0 and at least 1e-9 of velocity_um_s = {}",
+                        sp.velocity_um_s
+                    ),
+                )
+                .into());
+            }
+        }
+    }
+    // A row without lengths has no robot under `explicit`.
+    let evaluated = |c: &Column, r: &Row| c.geometry != Geometry::Explicit || r.short.is_some();
     for c in &columns {
-        for &(r, short) in &ratios {
-            c.geometry
-                .robot(&reference, r, short, &format!("ratio {r}"))?;
+        for r in &rows {
+            if evaluated(c, r) {
+                c.geometry
+                    .robot(&reference, r.ratio, r.short, &format!("ratio {}", r.ratio))?;
+            }
+        }
+        for sp in &speeds {
+            speed_robot_at(&speed_robot, sp)?;
         }
     }
-    output_dir(&args.out)?;
+    let pic = |name: &str| format!("{name}.{}", args.format.ext());
+    super::design::check_output_dir(
+        &args.out,
+        &[
+            "compare_reversals.csv".into(),
+            "compare_speeds.csv".into(),
+            "compare.json".into(),
+            pic("compare_reversals"),
+            pic("compare_speeds"),
+        ],
+    )?;
     let band = reference.drive.band_hz;
     if columns
         .iter()
@@ -184,31 +251,31 @@ pub fn run_compare(args: CompareArgs) -> anyhow::Result<()> {
         eprintln!("twotail: the time-domain model takes about a minute for these tables");
     }
     let started = std::time::Instant::now();
-    // Reversals: every (ratio, column) in parallel.
-    let cells: Vec<(f64, Vec<f64>)> = pool.install(|| {
-        (0..ratios.len() * columns.len())
+    // Reversals: every (row, column) in parallel.
+    let cells: Vec<Option<Vec<f64>>> = pool.install(|| {
+        (0..rows.len() * columns.len())
             .into_par_iter()
             .map(|k| {
-                let ((r, short), c) = (ratios[k / columns.len()], &columns[k % columns.len()]);
-                let robot = c.geometry.robot(&reference, r, short, "compare")?;
-                Ok((r, c.predictor.reversals(&robot, band[0], band[1])?))
+                let (r, c) = (&rows[k / columns.len()], &columns[k % columns.len()]);
+                if !evaluated(c, r) {
+                    return Ok(None);
+                }
+                let robot = c.geometry.robot(&reference, r.ratio, r.short, "compare")?;
+                Ok(Some(c.predictor.reversals(&robot, band[0], band[1])?))
             })
             .collect::<twotail::Result<_>>()
     })?;
-    let rows: Vec<Row> = ratios
-        .iter()
-        .enumerate()
-        .map(|(i, &(r, _))| {
-            let found = &cells[i * columns.len()..(i + 1) * columns.len()];
-            Row {
-                ratio: r,
-                measured: measured.iter().find(|m| m.ratio == r).cloned(),
-                paper: paper.iter().find(|m| m.ratio == r).cloned(),
-                models: found.iter().map(|(_, v)| v.first().copied()).collect(),
-                counts: found.iter().map(|(_, v)| v.len()).collect(),
-            }
-        })
-        .collect();
+    for (i, r) in rows.iter_mut().enumerate() {
+        let found = &cells[i * columns.len()..(i + 1) * columns.len()];
+        r.models = found
+            .iter()
+            .map(|v| v.as_ref().and_then(|v| v.first().copied()))
+            .collect();
+        r.counts = found
+            .iter()
+            .map(|v| v.as_ref().map_or(0, Vec::len))
+            .collect();
+    }
     // Speeds of the speed robot at the measured frequencies, per model.
     let speed_cells: Vec<f64> = pool.install(|| {
         (0..speeds.len() * predictors.len())
@@ -226,6 +293,7 @@ pub fn run_compare(args: CompareArgs) -> anyhow::Result<()> {
     let elapsed = started.elapsed().as_secs_f64();
     print!("{}", reversal_table(&rows, &columns, band));
     print!("{}", speed_table(&speeds, &predictors, &speed_cells));
+    output_dir(&args.out)?;
     write_tables(&args, &rows, &columns, &speeds, &predictors, &speed_cells)?;
     pictures(
         &args,
@@ -247,15 +315,10 @@ pub fn run_compare(args: CompareArgs) -> anyhow::Result<()> {
 
 /// The speed robot at a speed row's ratio (its lengths if the row gives them).
 fn speed_robot_at(robot: &Robot, s: &SpeedRecord) -> twotail::Result<Robot> {
-    let g = if s.short_length_um.is_some() {
-        Geometry::Explicit
-    } else {
-        Geometry::FixedShort
-    };
-    g.robot(
+    Geometry::FixedShort.robot(
         robot,
         s.ratio,
-        s.short_length_um,
+        s.short_um(),
         &format!("speeds line {}", s.line),
     )
 }

@@ -84,6 +84,9 @@ pub struct SteerArgs {
     pub format: PictureFormat,
 }
 
+/// Largest steering search: 1000 robots, about 500,000 pairs.
+const MAX_CANDIDATES: usize = 1000;
+
 pub fn run_design(args: DesignArgs) -> anyhow::Result<()> {
     match args.mode {
         DesignMode::Reversal(a) => run_reversal_design(a),
@@ -91,15 +94,48 @@ pub fn run_design(args: DesignArgs) -> anyhow::Result<()> {
     }
 }
 
-/// Creates the output folder, refusing a path that is a file.
-pub fn output_dir(out: &Path) -> anyhow::Result<()> {
-    if out.exists() && !out.is_dir() {
-        return Err(twotail::Error::InvalidInput {
+/// Checks, before any work, that the output folder `out` can be made (it
+/// is not a file; its parent exists) and that none of `files` in it is a
+/// directory, so that writing cannot fail half-way for those reasons.
+pub fn check_output_dir(out: &Path, files: &[String]) -> anyhow::Result<()> {
+    let bad = |message: String| -> anyhow::Error {
+        twotail::Error::InvalidInput {
             name: "--out".into(),
-            message: format!("'{}' exists and is not a folder", out.display()),
+            message,
         }
-        .into());
+        .into()
+    };
+    if out.exists() && !out.is_dir() {
+        return Err(bad(format!(
+            "'{}' exists and is not a folder",
+            out.display()
+        )));
     }
+    let parent = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !out.exists() && !parent.is_dir() {
+        return Err(bad(format!(
+            "the folder '{}' of '{}' does not exist",
+            parent.display(),
+            out.display()
+        )));
+    }
+    for f in files {
+        let p = out.join(f);
+        if p.is_dir() {
+            return Err(bad(format!(
+                "'{}' is a directory, where the output file {f} goes",
+                p.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Creates the output folder (after [`check_output_dir`] and the work).
+pub fn output_dir(out: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(out).map_err(|source| twotail::Error::Io {
         path: out.to_owned(),
         source,
@@ -140,7 +176,15 @@ fn run_reversal_design(args: ReversalDesignArgs) -> anyhow::Result<()> {
         )
         .into());
     }
-    output_dir(&args.out)?;
+    let pic = format!("design_reversal.{}", args.format.ext());
+    check_output_dir(
+        &args.out,
+        &[
+            "design_reversal.csv".into(),
+            "design_reversal.json".into(),
+            pic,
+        ],
+    )?;
     let designs = pool.install(|| {
         ratio_for_reversal(
             &reference,
@@ -169,7 +213,7 @@ fn run_reversal_design(args: ReversalDesignArgs) -> anyhow::Result<()> {
                 d.short_length_um,
                 d.long_length_um,
                 d.reversal_hz,
-                d.dfr_dratio,
+                d.dfr_dratio_hz,
                 d.log_sensitivity_ratio,
                 d.log_sensitivity_radius,
                 d.log_sensitivity_modulus,
@@ -204,7 +248,7 @@ fn run_reversal_design(args: ReversalDesignArgs) -> anyhow::Result<()> {
                 d.short_length_um,
                 d.long_length_um,
                 d.reversal_hz,
-                d.dfr_dratio,
+                d.dfr_dratio_hz,
                 d.log_sensitivity_ratio,
                 d.log_sensitivity_radius,
                 d.log_sensitivity_modulus,
@@ -214,6 +258,7 @@ fn run_reversal_design(args: ReversalDesignArgs) -> anyhow::Result<()> {
             .to_vec()
         })
         .collect();
+    output_dir(&args.out)?;
     twotail::io::write_table(&args.out.join("design_reversal.csv"), &columns, &rows)?;
     write_json(
         &args.out.join("design_reversal.json"),
@@ -279,7 +324,29 @@ fn run_steer(args: SteerArgs) -> anyhow::Result<()> {
     let predictor = args.model.predictor()?;
     let pool = args.model.pool()?;
     let ratios = Grid::parse("--ratio", &args.ratio, 1.0, 100.0)?;
+    if let Some(&r) = ratios.values().iter().find(|&&r| r <= 1.0) {
+        return Err(twotail::Error::invalid(
+            "--ratio",
+            r,
+            "values > 1 (identical tails do not swim)",
+        )
+        .into());
+    }
     let shorts = Grid::parse("--short-um", &args.short_um, 0.0, 1e4)?;
+    for &l in shorts.values() {
+        for &r in ratios.values() {
+            let mut rob = reference.clone();
+            rob.tails.short_length_um = l;
+            rob.tails.ratio = r;
+            if let Err(e) = rob.validate() {
+                return Err(twotail::Error::InvalidInput {
+                    name: "--short-um".into(),
+                    message: format!("short tail {l} um with ratio {r}: {e}"),
+                }
+                .into());
+            }
+        }
+    }
     if !(1..=1000).contains(&args.keep) {
         return Err(twotail::Error::invalid(
             "--keep",
@@ -289,15 +356,23 @@ fn run_steer(args: SteerArgs) -> anyhow::Result<()> {
         .into());
     }
     let n = ratios.len() * shorts.len();
-    if n > 20_000 {
+    if n > MAX_CANDIDATES {
         return Err(twotail::Error::invalid(
             "candidate robots (--ratio x --short-um)",
             n as f64,
-            "at most 20000",
+            format!("at most {MAX_CANDIDATES} (the pairs grow as its square)"),
         )
         .into());
     }
-    output_dir(&args.out)?;
+    let pic = format!("design_steering.{}", args.format.ext());
+    check_output_dir(
+        &args.out,
+        &[
+            "design_steering.csv".into(),
+            "design_steering.json".into(),
+            pic,
+        ],
+    )?;
     let started = std::time::Instant::now();
     let (candidates, pairs) = pool.install(|| {
         steering_pairs(
@@ -343,11 +418,18 @@ fn run_steer(args: SteerArgs) -> anyhow::Result<()> {
         );
     }
     write_steering(&args, &pairs, &predictor, &reference)?;
-    println!(
-        "wrote {}/design_steering.csv, .json and .{}",
-        args.out.display(),
-        args.format.ext()
-    );
+    if pairs.is_empty() {
+        println!(
+            "no pair found; wrote {}/design_steering.csv and .json",
+            args.out.display()
+        );
+    } else {
+        println!(
+            "wrote {}/design_steering.csv, .json and .{}",
+            args.out.display(),
+            args.format.ext()
+        );
+    }
     Ok(())
 }
 
@@ -407,6 +489,7 @@ fn write_steering(
             row
         })
         .collect();
+    output_dir(&args.out)?;
     twotail::io::write_table(&args.out.join("design_steering.csv"), &columns, &rows)?;
     write_json(
         &args.out.join("design_steering.json"),

@@ -118,13 +118,6 @@ pub fn run_uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
         )
         .into());
     }
-    if args.out.exists() && !args.out.is_dir() {
-        return Err(twotail::Error::InvalidInput {
-            name: "--out".into(),
-            message: format!("'{}' exists and is not a folder", args.out.display()),
-        }
-        .into());
-    }
     let base = McSetup {
         reference: reference.clone(),
         geometry,
@@ -169,8 +162,12 @@ pub fn run_uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
                         distribution: Distribution::Normal,
                     },
                 );
+                let mut label = format!("r{}", r.ratio);
+                if rows.iter().filter(|x| x.ratio == r.ratio).count() > 1 {
+                    label = format!("r{}_line{}", r.ratio, r.line);
+                }
                 v.push(GroupRun {
-                    label: format!("r{}", r.ratio),
+                    label,
                     group: Some(r.clone()),
                     setup: s,
                     result: None,
@@ -179,19 +176,49 @@ pub fn run_uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
             v
         }
     };
+    let vary = |e: twotail::Error| -> anyhow::Error {
+        match e {
+            twotail::Error::InvalidInput { name, message }
+                if name == "inputs" || name == "sample" =>
+            {
+                twotail::Error::InvalidInput {
+                    name: "--vary".into(),
+                    message,
+                }
+                .into()
+            }
+            other => other.into(),
+        }
+    };
     for g in &runs {
-        g.setup.validate()?;
-        g.setup.reference.validate()?;
+        g.setup.validate().map_err(vary)?;
     }
-    super::design::output_dir(&args.out)?;
+    let mut files: Vec<String> = ["samples.csv", "summary.csv", "summary.json"]
+        .map(String::from)
+        .to_vec();
+    for g in &runs {
+        files.push(format!("reversal_{}.{}", g.label, args.format.ext()));
+        for f in &frequencies {
+            files.push(format!(
+                "velocity_{}_at_{f}_hz.{}",
+                g.label,
+                args.format.ext()
+            ));
+        }
+    }
+    super::design::check_output_dir(&args.out, &files)?;
     let total = (runs.len() * args.samples) as u64;
     let bar = super::progress_bar(total);
     let started = std::time::Instant::now();
     for g in runs.iter_mut() {
-        g.result = Some(pool.install(|| run(&g.setup, &|n| bar.inc(n)))?);
+        g.result = Some(
+            pool.install(|| run(&g.setup, &|n| bar.inc(n)))
+                .map_err(vary)?,
+        );
     }
     bar.finish_and_clear();
     let elapsed = started.elapsed().as_secs_f64();
+    super::design::output_dir(&args.out)?;
     write_outputs(&args, &runs, &frequencies)?;
     print!("{}", table(&runs, &frequencies));
     println!(
