@@ -104,22 +104,24 @@ fn write_err(source: std::io::Error) -> Error {
 /// Rows formatted per parallel work unit.
 const ROWS_PER_CHUNK: usize = 2048;
 
-/// Writes a sweep as CSV to any writer. Rows are formatted in parallel,
-/// chunk by chunk, and written in order: the bytes do not depend on the
-/// thread count. No number is ever quoted, so no CSV quoting is needed.
-pub fn write_sweep(w: &mut dyn Write, sweep: &Sweep) -> Result<()> {
+/// The header line of a sweep CSV, with its newline.
+pub fn sweep_header() -> String {
+    format!("{}\n", SWEEP_COLUMNS.join(","))
+}
+
+/// The CSV rows of `points` (no header); `first` is the index of the first
+/// point in the whole sweep, for error messages. Rows are formatted in
+/// parallel, chunk by chunk, and joined in order: the bytes do not depend
+/// on the thread count.
+pub fn sweep_rows(points: &[crate::sweep::SweepPoint], first: usize) -> Result<Vec<u8>> {
     use rayon::prelude::*;
-    w.write_all(SWEEP_COLUMNS.join(",").as_bytes())
-        .map_err(write_err)?;
-    w.write_all(b"\n").map_err(write_err)?;
-    let chunks: Vec<Vec<u8>> = sweep
-        .points
+    let chunks: Vec<Vec<u8>> = points
         .par_chunks(ROWS_PER_CHUNK)
         .enumerate()
         .map(|(ci, chunk)| {
             let mut buf = Vec::with_capacity(chunk.len() * 256);
             for (j, p) in chunk.iter().enumerate() {
-                let i = ci * ROWS_PER_CHUNK + j;
+                let i = first + ci * ROWS_PER_CHUNK + j;
                 let values = [
                     p.ratio,
                     p.frequency,
@@ -145,10 +147,74 @@ pub fn write_sweep(w: &mut dyn Write, sweep: &Sweep) -> Result<()> {
             Ok(buf)
         })
         .collect::<Result<_>>()?;
-    for c in chunks {
-        w.write_all(&c).map_err(write_err)?;
+    Ok(chunks.concat())
+}
+
+/// Writes a sweep as CSV to any writer: [`sweep_header`], then
+/// [`sweep_rows`]. No number is ever quoted, so no CSV quoting is needed.
+pub fn write_sweep(w: &mut dyn Write, sweep: &Sweep) -> Result<()> {
+    w.write_all(sweep_header().as_bytes()).map_err(write_err)?;
+    w.write_all(&sweep_rows(&sweep.points, 0)?)
+        .map_err(write_err)
+}
+
+/// Reads back the CSV written by [`write_sweep`] for the grid `ratios` x
+/// `frequencies` (row-major): the inverse of the unit conversions, exact
+/// up to the last bit of the um/s columns. `name` labels errors.
+pub fn read_sweep(name: &str, text: &str, ratios: &[f64], frequencies: &[f64]) -> Result<Sweep> {
+    let bad = |message: String| Error::InvalidInput {
+        name: name.into(),
+        message,
+    };
+    let mut lines = text.lines();
+    if lines.next() != Some(sweep_header().trim_end()) {
+        return Err(bad(format!(
+            "expected the header {}",
+            SWEEP_COLUMNS.join(",")
+        )));
     }
-    Ok(())
+    let mut points = Vec::with_capacity(ratios.len() * frequencies.len());
+    for (i, line) in lines.enumerate() {
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|t| t.parse::<f64>().ok().filter(|x| x.is_finite()))
+            .collect::<Option<_>>()
+            .filter(|v: &Vec<f64>| v.len() == SWEEP_COLUMNS.len())
+            .ok_or_else(|| {
+                bad(format!(
+                    "line {}: expected {} finite numbers",
+                    i + 2,
+                    SWEEP_COLUMNS.len()
+                ))
+            })?;
+        points.push(crate::sweep::SweepPoint {
+            ratio: v[0],
+            frequency: v[1],
+            velocity: v[2] / 1e6,
+            head_angle_amplitude: v[3],
+            thrust_short: v[4],
+            thrust_long: v[5],
+            thrust_head: v[6],
+            head_lateral_amplitude: v[7] / 1e6,
+            sperm_short: v[8],
+            sperm_long: v[9],
+            velocity_scale: v[10] / 1e6,
+            balance_residual: v[11],
+        });
+    }
+    if points.len() != ratios.len() * frequencies.len() {
+        return Err(bad(format!(
+            "{} rows for a grid of {} x {}",
+            points.len(),
+            ratios.len(),
+            frequencies.len()
+        )));
+    }
+    Ok(Sweep {
+        ratios: ratios.to_vec(),
+        frequencies: frequencies.to_vec(),
+        points,
+    })
 }
 
 /// Writes reversal frequencies as CSV `ratio,reversal_hz`: one row per root;
@@ -161,7 +227,17 @@ pub fn write_reversal_csv(path: &Path, rows: &[ReversalRow]) -> Result<()> {
 
 /// Writes reversal frequencies as CSV to any writer.
 pub fn write_reversals(w: &mut dyn Write, rows: &[ReversalRow]) -> Result<()> {
-    let mut buf = b"ratio,reversal_hz\n".to_vec();
+    w.write_all(REVERSAL_HEADER.as_bytes()).map_err(write_err)?;
+    w.write_all(&reversal_rows(rows)?).map_err(write_err)
+}
+
+/// The header line of a reversal CSV, with its newline.
+pub const REVERSAL_HEADER: &str = "ratio,reversal_hz\n";
+
+/// The CSV rows of `rows` (no header): one per root; a ratio without a
+/// root has one row with an empty `reversal_hz`.
+pub fn reversal_rows(rows: &[ReversalRow]) -> Result<Vec<u8>> {
+    let mut buf = Vec::new();
     for (i, r) in rows.iter().enumerate() {
         if r.roots.is_empty() {
             push(&mut buf, "ratio", i, r.ratio)?;
@@ -174,7 +250,7 @@ pub fn write_reversals(w: &mut dyn Write, rows: &[ReversalRow]) -> Result<()> {
             buf.push(b'\n');
         }
     }
-    w.write_all(&buf).map_err(write_err)
+    Ok(buf)
 }
 
 /// Largest number of points read from a points file.

@@ -44,6 +44,7 @@
 //! | seeded random streams | [`random`] | SplitMix64, Box-Muller |
 //! | Monte Carlo propagation of measurement spreads | [`uncertainty`] | |
 //! | inverse design: ratio for a reversal, steering pairs | [`design`] | |
+//! | shards, resumable chunk files, merging | [`shard`] | |
 //! | numeric CSV input by column name | [`table`] | |
 //! | Brent's root finder | [`roots`] | |
 //! | CSV output with units, atomic writes | [`io`] | |
@@ -100,6 +101,7 @@ pub mod random;
 pub mod reference;
 pub mod robot;
 pub mod roots;
+pub mod shard;
 pub mod sweep;
 pub mod swim;
 pub mod swimmer;

@@ -340,6 +340,66 @@ pub fn sweep(
     })
 }
 
+/// The steady points with indices `range` of the row-major grid `ratios` x
+/// `frequencies` (point `i` is ratio `i / nf`, frequency `i % nf`),
+/// computed in parallel: one chunk of a sharded or resumable sweep, equal
+/// bit for bit to the same points of [`sweep`].
+pub fn sweep_points(
+    robot: &Robot,
+    ratios: &Grid,
+    frequencies: &Grid,
+    params: &SweepParams,
+    range: std::ops::Range<usize>,
+) -> Result<Vec<SweepPoint>> {
+    let nf = frequencies.len();
+    let total = ratios.len() * nf;
+    if range.start > range.end || range.end > total {
+        return Err(Error::InvalidInput {
+            name: "sweep points".into(),
+            message: format!("range {range:?} outside the {total} points of the grid"),
+        });
+    }
+    if range.is_empty() {
+        return Ok(Vec::new());
+    }
+    let (r0, r1) = (range.start / nf, (range.end - 1) / nf);
+    let models = models(robot, &ratios.values()[r0..=r1], params)?;
+    let freqs = frequencies.values();
+    range
+        .into_par_iter()
+        .map(|i| point(&models[i / nf - r0], ratios.values()[i / nf], freqs[i % nf]))
+        .collect()
+}
+
+/// [`sweep_points`] with the time-domain model (one point per task).
+pub fn nonlinear_points(
+    robot: &Robot,
+    ratios: &Grid,
+    frequencies: &Grid,
+    params: &NonlinearParams,
+    range: std::ops::Range<usize>,
+) -> Result<Vec<SweepPoint>> {
+    let nf = frequencies.len();
+    let total = ratios.len() * nf;
+    if range.start > range.end || range.end > total {
+        return Err(Error::InvalidInput {
+            name: "sweep points".into(),
+            message: format!("range {range:?} outside the {total} points of the grid"),
+        });
+    }
+    range
+        .into_par_iter()
+        .map(|i| {
+            nonlinear_point(
+                robot,
+                ratios.values()[i / nf],
+                frequencies.values()[i % nf],
+                params,
+            )
+        })
+        .collect()
+}
+
 /// Finds the reversal frequencies at every ratio of a finished sweep: each
 /// sign change of `U` along the frequency grid, refined by Brent's method.
 pub fn reversals_from_sweep(

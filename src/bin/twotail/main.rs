@@ -9,6 +9,7 @@ mod calibrate;
 mod compare;
 mod design;
 mod pictures;
+mod runs;
 mod uncertainty;
 
 use anyhow::Context;
@@ -65,6 +66,9 @@ enum Command {
     /// The paper's measurements, the paper's model and this project's models side by side:
     /// reversal frequencies and speeds, residuals, pictures.
     Compare(compare::CompareArgs),
+    /// Join the parts folders of a sharded `sweep` or `reversal` into its output, byte for byte
+    /// that of one unsharded run; refuses incomplete or mismatched sets.
+    Merge(runs::MergeArgs),
 }
 
 #[derive(Args)]
@@ -349,12 +353,16 @@ struct SweepArgs {
     /// Do not draw the picture.
     #[arg(long)]
     no_plot: bool,
+    #[command(flatten)]
+    shard: runs::ShardArgs,
 }
 
 #[derive(Args)]
 struct ReversalArgs {
     #[command(flatten)]
     grid: GridArgs,
+    #[command(flatten)]
+    shard: runs::ShardArgs,
     /// Output CSV `ratio,reversal_hz`; without it a table is printed.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
@@ -417,6 +425,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Uncertainty(args) => uncertainty::run_uncertainty(args),
         Command::Design(args) => design::run_design(args),
         Command::Compare(args) => compare::run_compare(args),
+        Command::Merge(args) => runs::run_merge(args),
         Command::Coils(args) => {
             let (signal, i_max, t) = signal(&args)?;
             let currents = FourCoilDriver::currents(&signal, i_max, t);
@@ -596,65 +605,23 @@ fn run_sweep(args: SweepArgs) -> anyhow::Result<()> {
             .into());
         }
     }
-    let total = (s.ratios.len() * s.freqs.len()) as u64;
-    warn_if_long(&s, total as usize);
-    let bar = progress_bar(total);
-    let start = Instant::now();
-    let (result, rows) = s.pool.install(|| -> twotail::Result<_> {
-        match &s.nonlinear {
-            None => {
-                let result =
-                    sweep::sweep(&s.robot, &s.ratios, &s.freqs, &s.params, &|n| bar.inc(n))?;
-                let rows = sweep::reversals_from_sweep(&s.robot, &result, &s.params)?;
-                Ok((result, rows))
-            }
-            Some(np) => {
-                let result =
-                    sweep::sweep_nonlinear(&s.robot, &s.ratios, &s.freqs, np, &|n| bar.inc(n))?;
-                let rows = sweep::reversals_from_sweep_nonlinear(&s.robot, &result, np)?;
-                Ok((result, rows))
-            }
-        }
-    })?;
-    let elapsed = start.elapsed().as_secs_f64();
-    bar.finish_and_clear();
-    twotail::io::write_sweep_csv(&args.out, &result)?;
-    if let Some(p) = &plot {
-        let title = if s.nonlinear.is_some() {
-            "mean velocity, time-domain model (+: long tail pushes)"
-        } else {
-            "mean velocity, steady model (+: long tail pushes)"
-        };
-        twotail::plot::velocity_map_titled(p, &result, &rows, title)?;
-    }
-    let with_root = rows.iter().filter(|r| !r.roots.is_empty()).count();
-    println!(
-        "{} points ({} ratios x {} frequencies) in {:.3} s, {:.0} points/s on {} threads",
-        total,
-        s.ratios.len(),
-        s.freqs.len(),
-        elapsed,
-        total as f64 / elapsed,
-        s.pool.current_num_threads()
-    );
-    println!(
-        "{} of {} ratios reverse in {}..{} Hz",
-        with_root,
-        rows.len(),
-        s.freqs.values()[0],
-        s.freqs.values()[s.freqs.len() - 1]
-    );
-    match &plot {
-        Some(p) => println!("wrote {} and {}", args.out.display(), p.display()),
-        None => println!("wrote {}", args.out.display()),
-    }
-    Ok(())
+    warn_if_long(&s, s.ratios.len() * s.freqs.len());
+    runs::sweep_in_chunks(&s, &args.shard, &args.out, plot.as_deref())
 }
 
 fn run_reversal(args: ReversalArgs) -> anyhow::Result<()> {
     let s = setup(&args.grid)?;
     if let Some(out) = &args.out {
         check_output("--out", out)?;
+        warn_if_long(&s, s.ratios.len() * s.freqs.len());
+        return runs::reversal_in_chunks(&s, &args.shard, out);
+    }
+    if args.shard.shard.is_some() || args.shard.parts.is_some() {
+        return Err(twotail::Error::InvalidInput {
+            name: "--shard".into(),
+            message: "a sharded or resumable reversal search needs --out FILE".into(),
+        }
+        .into());
     }
     warn_if_long(&s, s.ratios.len() * s.freqs.len());
     let bar = progress_bar((s.ratios.len() * s.freqs.len()) as u64);

@@ -1,0 +1,280 @@
+//! Sharded, merged and resumed runs give the bytes of one uninterrupted
+//! run: shards run as separate processes, a run killed with SIGKILL
+//! midway resumes, and mismatched or incomplete sets are refused.
+
+use assert_cmd::cargo::cargo_bin_cmd;
+use predicates::prelude::*;
+use std::fs;
+use std::path::Path;
+use std::process::Command as Process;
+use std::time::{Duration, Instant};
+
+fn twotail(dir: &Path) -> assert_cmd::Command {
+    let mut cmd = cargo_bin_cmd!("twotail");
+    cmd.current_dir(dir);
+    cmd
+}
+
+const GRID: [&str; 4] = ["--ratio", "1:2:41", "--freq", "1:20:96"];
+
+#[test]
+fn shards_merge_into_the_bytes_of_one_run() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    twotail(p)
+        .args(["sweep", "--out", "one.csv"])
+        .args(GRID)
+        .assert()
+        .success();
+    // Five shards of chunks of 500 points, each its own process and folder.
+    for k in 0..5 {
+        twotail(p)
+            .args([
+                "sweep",
+                "--out",
+                "m.csv",
+                "--chunk-size",
+                "500",
+                "--shard",
+                &format!("{k}/5"),
+                "--parts",
+                &format!("p{k}"),
+            ])
+            .args(GRID)
+            .assert()
+            .success()
+            .stdout(predicate::str::contains(format!("shard {k}/5")));
+    }
+    assert!(!p.join("m.csv").exists(), "a shard writes no output");
+    twotail(p)
+        .args([
+            "merge", "--parts", "p0", "p1", "p2", "p3", "p4", "--out", "m.csv",
+        ])
+        .assert()
+        .success();
+    assert_eq!(
+        fs::read(p.join("one.csv")).unwrap(),
+        fs::read(p.join("m.csv")).unwrap()
+    );
+    assert_eq!(
+        fs::read(p.join("one.svg")).unwrap(),
+        fs::read(p.join("m.svg")).unwrap()
+    );
+    // The same with a shared parts folder and reversal searches.
+    twotail(p)
+        .args(["reversal", "--out", "r1.csv"])
+        .args(GRID)
+        .assert()
+        .success();
+    for k in 0..3 {
+        twotail(p)
+            .args([
+                "reversal",
+                "--out",
+                "r.csv",
+                "--chunk-size",
+                "5",
+                "--shard",
+                &format!("{k}/3"),
+                "--parts",
+                "shared",
+            ])
+            .args(GRID)
+            .assert()
+            .success();
+    }
+    twotail(p)
+        .args(["merge", "--parts", "shared", "--out", "r.csv"])
+        .assert()
+        .success();
+    assert_eq!(
+        fs::read(p.join("r1.csv")).unwrap(),
+        fs::read(p.join("r.csv")).unwrap()
+    );
+}
+
+#[test]
+fn slurm_job_arrays_pick_their_shard() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    for id in 10..12 {
+        twotail(p)
+            .args([
+                "sweep",
+                "--out",
+                "s.csv",
+                "--chunk-size",
+                "1000",
+                "--shard",
+                "slurm",
+                "--parts",
+                "parts",
+            ])
+            .args(GRID)
+            .env("SLURM_ARRAY_TASK_ID", id.to_string())
+            .env("SLURM_ARRAY_TASK_MIN", "10")
+            .env("SLURM_ARRAY_TASK_COUNT", "2")
+            .assert()
+            .success()
+            .stdout(predicate::str::contains(format!("shard {}/2", id - 10)));
+    }
+    twotail(p)
+        .args(["merge", "--parts", "parts", "--out", "s.csv", "--no-plot"])
+        .assert()
+        .success();
+    twotail(p)
+        .args(["sweep", "--out", "one.csv", "--no-plot"])
+        .args(GRID)
+        .assert()
+        .success();
+    assert_eq!(
+        fs::read(p.join("one.csv")).unwrap(),
+        fs::read(p.join("s.csv")).unwrap()
+    );
+    twotail(p)
+        .args(["sweep", "--shard", "slurm"])
+        .args(GRID)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("SLURM_ARRAY_TASK_ID"));
+}
+
+#[test]
+fn mismatched_or_incomplete_sets_are_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    let shard = |k: usize, parts: &str, grid: &[&str]| {
+        twotail(p)
+            .args([
+                "sweep",
+                "--out",
+                "x.csv",
+                "--chunk-size",
+                "1000",
+                "--shard",
+                &format!("{k}/2"),
+                "--parts",
+                parts,
+            ])
+            .args(grid)
+            .assert()
+            .success();
+    };
+    shard(0, "a", &GRID);
+    twotail(p)
+        .args(["merge", "--parts", "a", "--out", "x.csv"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("incomplete"));
+    shard(1, "b", &["--ratio", "1:2:41", "--freq", "1:20:95"]);
+    twotail(p)
+        .args(["merge", "--parts", "a", "b", "--out", "x.csv"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("another run"));
+    // A different config into a folder of another run is refused too.
+    fs::write(p.join("r.json"), r#"{"tails": {"radius_um": 2.0}}"#).unwrap();
+    twotail(p)
+        .args([
+            "sweep",
+            "--out",
+            "x.csv",
+            "--chunk-size",
+            "1000",
+            "--shard",
+            "1/2",
+            "--parts",
+            "a",
+            "--config",
+            "r.json",
+        ])
+        .args(GRID)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("robot"));
+    assert!(!p.join("x.csv").exists() && !p.join("x.svg").exists());
+    for bad in ["2/2", "1/0", "x", "-1/3"] {
+        twotail(p)
+            .args(["sweep", "--shard", bad])
+            .args(GRID)
+            .assert()
+            .code(2);
+    }
+}
+
+/// Kills a time-domain sweep with SIGKILL once some chunks are done, runs
+/// the same command again, and checks that it resumed and that the output
+/// is that of an uninterrupted run.
+#[test]
+fn a_killed_sweep_resumes_to_the_same_bytes() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    let args = [
+        "sweep",
+        "--model",
+        "nonlinear",
+        "--segments",
+        "8",
+        "--ratio",
+        "1.3,1.6",
+        "--freq",
+        "1:10:40",
+        "--no-plot",
+        "--chunk-size",
+        "2",
+    ];
+    let bin = assert_cmd::cargo::cargo_bin!("twotail");
+    let mut child = Process::new(bin)
+        .args(args)
+        .args(["--out", "k.csv"])
+        .current_dir(p)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let parts = p.join("k.parts");
+    let chunks = || {
+        fs::read_dir(&parts).map_or(0, |r| {
+            r.filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .starts_with("chunk")
+            })
+            .count()
+        })
+    };
+    let t = Instant::now();
+    while chunks() < 3 && t.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL on unix
+    child.wait().unwrap();
+    let done = chunks();
+    assert!((3..40).contains(&done), "{done} chunks when killed");
+    assert!(
+        !p.join("k.csv").exists(),
+        "no output before the run is complete"
+    );
+    twotail(p)
+        .args(args)
+        .args(["--out", "k.csv"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains("resuming"));
+    assert!(
+        !parts.exists(),
+        "the parts folder is removed once the output is written"
+    );
+    twotail(p)
+        .args(args)
+        .args(["--out", "fresh.csv"])
+        .assert()
+        .success();
+    assert_eq!(
+        fs::read(p.join("k.csv")).unwrap(),
+        fs::read(p.join("fresh.csv")).unwrap()
+    );
+}
