@@ -51,5 +51,26 @@ fn sweeps(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, single_solve, sweeps);
+/// The 201 x 400 sweep on pools of 1 and 2 threads: the parallel scaling.
+fn thread_scaling(c: &mut Criterion) {
+    let robot = Robot::default();
+    let params = SweepParams::default();
+    let ratios = Grid::parse("--ratio", "1:2:201", 1.0, 100.0).unwrap();
+    let freqs = Grid::parse("--freq", "1:20:400", 0.0, 1e6).unwrap();
+    let mut group = c.benchmark_group("sweep_threads");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements((ratios.len() * freqs.len()) as u64));
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        group.bench_function(format!("large_201x400_{threads}_threads"), |b| {
+            b.iter(|| pool.install(|| sweep(&robot, &ratios, &freqs, &params, &|_| {}).unwrap()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, single_solve, sweeps, thread_scaling);
 criterion_main!(benches);

@@ -41,7 +41,7 @@ const LENGTH_RATIO_TOLERANCE: f64 = 1e-6;
 /// One row of a reversal-frequency table (`ratio,reversal_hz,sd_hz`
 /// required columns; `ratio_sd`, `n`, `short_length_um`, `long_length_um`
 /// optional).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ReversalRecord {
     /// Tail length ratio r = long / short (dimensionless, >= 1); the group
     /// mean for measured rows.

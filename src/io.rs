@@ -337,10 +337,17 @@ pub fn write_field_csv(
 pub fn write_table(path: &Path, columns: &[String], rows: &[Vec<Option<f64>>]) -> Result<()> {
     let mut buf = columns.join(",").into_bytes();
     buf.push(b'\n');
+    buf.extend(table_rows(&path.display().to_string(), columns, rows)?);
+    atomic_write(path, |w| w.write_all(&buf).map_err(write_err))
+}
+
+/// The lines of [`write_table`] without the header; `name` labels errors.
+pub fn table_rows(name: &str, columns: &[String], rows: &[Vec<Option<f64>>]) -> Result<Vec<u8>> {
+    let mut buf = Vec::new();
     for (i, row) in rows.iter().enumerate() {
         if row.len() != columns.len() {
             return Err(Error::InvalidInput {
-                name: path.display().to_string(),
+                name: name.into(),
                 message: format!(
                     "row {i} has {} values for {} columns",
                     row.len(),
@@ -358,7 +365,41 @@ pub fn write_table(path: &Path, columns: &[String], rows: &[Vec<Option<f64>>]) -
         }
         buf.push(b'\n');
     }
-    atomic_write(path, |w| w.write_all(&buf).map_err(write_err))
+    Ok(buf)
+}
+
+/// Parses lines written by [`table_rows`] back: each line `columns`
+/// numbers or empty cells. `name` labels errors.
+pub fn parse_table_rows(name: &str, text: &str, columns: usize) -> Result<Vec<Vec<Option<f64>>>> {
+    text.lines()
+        .enumerate()
+        .map(|(i, line)| {
+            let cells: Vec<Option<f64>> = line
+                .split(',')
+                .map(|c| {
+                    if c.is_empty() {
+                        Ok(None)
+                    } else {
+                        c.parse::<f64>().map(Some)
+                    }
+                })
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|_| Error::InvalidInput {
+                    name: name.into(),
+                    message: format!("line {}: not a number", i + 1),
+                })?;
+            if cells.len() != columns || cells.iter().flatten().any(|v| !v.is_finite()) {
+                return Err(Error::InvalidInput {
+                    name: name.into(),
+                    message: format!(
+                        "line {}: expected {columns} finite numbers or empty cells",
+                        i + 1
+                    ),
+                });
+            }
+            Ok(cells)
+        })
+        .collect()
 }
 
 #[cfg(test)]

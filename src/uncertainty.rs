@@ -301,8 +301,10 @@ impl McSetup {
         })
     }
 
-    /// Sample `k`: drawn until valid, then evaluated.
-    fn sample(&self, k: usize) -> Result<Sample> {
+    /// Sample `k`: drawn from its own stream until valid, then evaluated
+    /// (what [`run`] computes for index `k`, on its own: one piece of a
+    /// sharded or resumed run).
+    pub fn sample(&self, k: usize) -> Result<Sample> {
         let mut stream = Stream::new(self.seed, k as u64);
         for redraws in 0..MAX_REDRAWS {
             let values: Vec<f64> = self.inputs.iter().map(|u| u.draw(&mut stream)).collect();
@@ -335,8 +337,6 @@ impl McSetup {
 /// valid, or a sample that finds no valid robot; errors of the model.
 pub fn run(setup: &McSetup, progress: &(dyn Fn(u64) + Sync)) -> Result<McResult> {
     setup.validate()?;
-    let means: Vec<f64> = setup.inputs.iter().map(|u| u.mean).collect();
-    let at_means = setup.evaluate(means.clone(), &setup.robot(&means)?, 0)?;
     let samples: Vec<Sample> = (0..setup.samples)
         .into_par_iter()
         .map(|k| {
@@ -345,6 +345,22 @@ pub fn run(setup: &McSetup, progress: &(dyn Fn(u64) + Sync)) -> Result<McResult>
             s
         })
         .collect::<Result<_>>()?;
+    summarize_run(setup, samples)
+}
+
+/// The result of a run from its samples (all of them, in index order, as
+/// [`McSetup::sample`] gives them): summaries, counts and the model at the
+/// means of the inputs.
+pub fn summarize_run(setup: &McSetup, samples: Vec<Sample>) -> Result<McResult> {
+    setup.validate()?;
+    if samples.len() != setup.samples {
+        return Err(Error::InvalidInput {
+            name: "samples".into(),
+            message: format!("{} samples for a run of {}", samples.len(), setup.samples),
+        });
+    }
+    let means: Vec<f64> = setup.inputs.iter().map(|u| u.mean).collect();
+    let at_means = setup.evaluate(means.clone(), &setup.robot(&means)?, 0)?;
     let reversals: Vec<f64> = samples.iter().filter_map(|s| s.reversal_hz).collect();
     let speeds = (0..setup.frequencies.len())
         .map(|j| {

@@ -278,3 +278,79 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
         fs::read(p.join("fresh.csv")).unwrap()
     );
 }
+
+#[test]
+fn monte_carlo_shards_merge_into_the_files_of_one_run() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    let mc = [
+        "uncertainty",
+        "--vary",
+        "ratio=1.48:0.08",
+        "--vary",
+        "radius_um=2.2:0.1:uniform",
+        "--samples",
+        "300",
+        "--speed-at",
+        "3",
+    ];
+    twotail(p)
+        .args(mc)
+        .args(["--seed", "9"])
+        .args(["--out", "one"])
+        .assert()
+        .success();
+    for k in 0..4 {
+        twotail(p)
+            .args(mc)
+            .args([
+                "--seed",
+                "9",
+                "--out",
+                "m",
+                "--chunk-size",
+                "50",
+                "--shard",
+                &format!("{k}/4"),
+            ])
+            .args(["--parts", &format!("q{k}")])
+            .assert()
+            .success();
+    }
+    assert!(!p.join("m").exists());
+    twotail(p)
+        .args(["merge", "--parts", "q0", "q1", "q2", "q3", "--out", "m"])
+        .assert()
+        .success();
+    for f in [
+        "samples.csv",
+        "summary.csv",
+        "summary.json",
+        "reversal_all.svg",
+        "velocity_all_at_3_hz.svg",
+    ] {
+        assert_eq!(
+            fs::read(p.join("one").join(f)).unwrap(),
+            fs::read(p.join("m").join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    // Another seed is another run.
+    twotail(p)
+        .args(mc)
+        .args([
+            "--out",
+            "m",
+            "--chunk-size",
+            "50",
+            "--shard",
+            "0/4",
+            "--parts",
+            "q0",
+            "--seed",
+            "10",
+        ])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("'seed'"));
+}

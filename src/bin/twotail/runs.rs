@@ -139,7 +139,7 @@ fn reversal_chunk(s: &Setup, a: &ShardArgs) -> anyhow::Result<usize> {
     chunk_size(a, if s.nonlinear.is_some() { 1 } else { 64 })
 }
 
-fn chunk_size(a: &ShardArgs, default: usize) -> anyhow::Result<usize> {
+pub(super) fn chunk_size(a: &ShardArgs, default: usize) -> anyhow::Result<usize> {
     match a.chunk_size {
         None => Ok(default),
         Some(n) if (1..=1_000_000).contains(&n) => Ok(n),
@@ -152,14 +152,14 @@ fn chunk_size(a: &ShardArgs, default: usize) -> anyhow::Result<usize> {
     }
 }
 
-fn shard_of(a: &ShardArgs) -> anyhow::Result<Shard> {
+pub(super) fn shard_of(a: &ShardArgs) -> anyhow::Result<Shard> {
     match &a.shard {
         None => Ok(Shard::WHOLE),
         Some(t) => Ok(Shard::parse("--shard", t, &|k| std::env::var(k).ok())?),
     }
 }
 
-fn parts_dir(a: &ShardArgs, out: &Path) -> anyhow::Result<PathBuf> {
+pub(super) fn parts_dir(a: &ShardArgs, out: &Path) -> anyhow::Result<PathBuf> {
     let dir = a
         .parts
         .clone()
@@ -191,8 +191,8 @@ fn parts_dir(a: &ShardArgs, out: &Path) -> anyhow::Result<PathBuf> {
 
 /// Computes this shard's missing chunks of `parts`, `work(c)` giving the
 /// bytes of chunk `c` and `size(c)` its number of points (for progress).
-fn compute(
-    s: &Setup,
+pub(super) fn compute(
+    pool: &rayon::ThreadPool,
     parts: &Parts,
     shard: Shard,
     size: &(dyn Fn(usize) -> usize + Sync),
@@ -209,7 +209,7 @@ fn compute(
         );
     }
     let bar = progress_bar(todo.iter().map(|&c| size(c) as u64).sum());
-    s.pool.install(|| {
+    pool.install(|| {
         todo.par_iter().try_for_each(|&c| -> twotail::Result<()> {
             let bytes = work(c)?;
             parts.write(c, &bytes)?;
@@ -221,7 +221,7 @@ fn compute(
     Ok((todo.len(), owned.len()))
 }
 
-fn shard_done(shard: Shard, parts: &Parts, computed: usize, owned: usize, out: &Path) {
+pub(super) fn shard_done(shard: Shard, parts: &Parts, computed: usize, owned: usize, out: &Path) {
     println!(
         "shard {shard}: {computed} chunks computed, {} already there, {} of {} in {}",
         owned - computed,
@@ -252,7 +252,7 @@ pub fn sweep_in_chunks(
     let parts = Parts::open(&dir, &manifest.text())?;
     let start = Instant::now();
     let range = |c: usize| c * chunk..((c + 1) * chunk).min(total);
-    let (computed, owned) = compute(s, &parts, shard, &|c| range(c).len(), &|c| {
+    let (computed, owned) = compute(&s.pool, &parts, shard, &|c| range(c).len(), &|c| {
         let points = match &s.nonlinear {
             None => sweep::sweep_points(&s.robot, &s.ratios, &s.freqs, &s.params, range(c))?,
             Some(np) => sweep::nonlinear_points(&s.robot, &s.ratios, &s.freqs, np, range(c))?,
@@ -366,7 +366,7 @@ pub fn reversal_in_chunks(s: &Setup, a: &ShardArgs, out: &Path) -> anyhow::Resul
     let parts = Parts::open(&dir, &manifest.text())?;
     let range = |c: usize| c * chunk..((c + 1) * chunk).min(nr);
     let nf = s.freqs.len();
-    let (computed, owned) = compute(s, &parts, shard, &|c| range(c).len() * nf, &|c| {
+    let (computed, owned) = compute(&s.pool, &parts, shard, &|c| range(c).len() * nf, &|c| {
         let ratios = Grid::list("--ratio", s.ratios.values()[range(c)].to_vec())?;
         let rows: Vec<ReversalRow> = match &s.nonlinear {
             None => sweep::reversals(&s.robot, &ratios, &s.freqs, &s.params, &|_| {})?,
@@ -411,7 +411,8 @@ pub struct MergeArgs {
     /// The parts folders of the shards (one shared folder, or one per shard).
     #[arg(long, value_name = "DIR", required = true, num_args = 1..)]
     pub parts: Vec<PathBuf>,
-    /// The output: the sweep or reversal CSV, byte for byte that of one unsharded run.
+    /// The output: the sweep or reversal CSV, or the uncertainty folder, byte for byte that of
+    /// one unsharded run.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
     /// Picture of a merged sweep, SVG or PNG by extension [default: the output path with .svg].
@@ -423,8 +424,14 @@ pub struct MergeArgs {
 }
 
 pub fn run_merge(args: MergeArgs) -> anyhow::Result<()> {
-    check_output("--out", &args.out)?;
     let (text, chunks) = merge(&args.parts)?;
+    let command = serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .and_then(|v| v.get("command").and_then(|c| c.as_str()).map(String::from));
+    if command.as_deref() == Some("uncertainty") {
+        return super::uncertainty::merge_uncertainty(&text, chunks, &args.out);
+    }
+    check_output("--out", &args.out)?;
     let manifest: RunManifest =
         serde_json::from_str(&text).map_err(|e| twotail::Error::InvalidInput {
             name: args.parts[0].join("manifest.json").display().to_string(),

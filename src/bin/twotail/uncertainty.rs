@@ -1,14 +1,17 @@
 //! `twotail uncertainty`: Monte Carlo propagation of measurement spreads.
 
-use super::calibrate::ModelFlags;
+use super::calibrate::{ModelFlags, PictureFormat};
 use super::pictures::{MEASURED, PALETTE};
 use clap::Args;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::path::{Path, PathBuf};
+use twotail::Robot;
 use twotail::experiment::{self, ReversalRecord};
 use twotail::geometry::Geometry;
 use twotail::parameter::Parameter;
-use twotail::uncertainty::{Distribution, McResult, McSetup, Uncertain, run};
+use twotail::predict::ModelKind;
+use twotail::uncertainty::{Distribution, McResult, McSetup, Sample, Uncertain, summarize_run};
 
 #[derive(Args)]
 pub struct UncertaintyArgs {
@@ -46,6 +49,8 @@ pub struct UncertaintyArgs {
     /// Format of the pictures.
     #[arg(long, value_enum, default_value_t = super::calibrate::PictureFormat::Svg)]
     pub format: super::calibrate::PictureFormat,
+    #[command(flatten)]
+    pub shard: super::runs::ShardArgs,
 }
 
 /// One Monte Carlo run: its label, the group it stands for, and the result.
@@ -58,6 +63,99 @@ struct GroupRun {
 
 pub fn run_uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     let reference = args.model.robot()?;
+    run_with(args, reference, None, None)
+}
+
+/// What a sharded or resumed Monte Carlo records of itself: the command
+/// line as given, and what it read (the robot file and a groups file), so
+/// that `merge` can rebuild it on another machine.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct McManifest {
+    format: String,
+    version: String,
+    command: String,
+    chunks: usize,
+    chunk_size: usize,
+    robot_digest: String,
+    robot: Robot,
+    groups_read: Option<Vec<ReversalRecord>>,
+    config: Option<String>,
+    model: String,
+    segments: usize,
+    vary: Vec<String>,
+    groups: Option<String>,
+    geometry: String,
+    samples: usize,
+    seed: u64,
+    speed_at: Option<String>,
+    bins: usize,
+    picture_format: String,
+}
+
+/// `twotail merge` of uncertainty parts: the run rebuilt from its manifest,
+/// its samples from the chunks, and the outputs as one run writes them.
+pub fn merge_uncertainty(text: &str, chunks: Vec<Vec<u8>>, out: &Path) -> anyhow::Result<()> {
+    let m: McManifest = serde_json::from_str(text).map_err(|e| twotail::Error::InvalidInput {
+        name: "--parts".into(),
+        message: format!("not an uncertainty manifest of this version of twotail: {e}"),
+    })?;
+    if m.version != env!("CARGO_PKG_VERSION") {
+        anyhow::bail!(
+            "the parts were made by twotail {}, this is {}",
+            m.version,
+            env!("CARGO_PKG_VERSION")
+        );
+    }
+    let args = UncertaintyArgs {
+        model: ModelFlags {
+            config: m.config.map(PathBuf::from),
+            model: if m.model == "nonlinear" {
+                super::ModelArg::Nonlinear
+            } else {
+                super::ModelArg::Steady
+            },
+            segments: m.segments,
+            threads: None,
+        },
+        vary: m.vary,
+        groups: m.groups,
+        geometry: m.geometry,
+        samples: m.samples,
+        seed: m.seed,
+        speed_at: m.speed_at,
+        bins: m.bins,
+        out: out.to_owned(),
+        format: if m.picture_format == "png" {
+            PictureFormat::Png
+        } else {
+            PictureFormat::Svg
+        },
+        shard: super::runs::ShardArgs {
+            shard: None,
+            parts: None,
+            keep_parts: false,
+            chunk_size: Some(m.chunk_size),
+        },
+    };
+    run_with(args, m.robot, Some(m.groups_read), Some(chunks))
+}
+
+/// Columns of a chunk line: redraws, the drawn values, the reversal, the speeds.
+fn chunk_columns(inputs: usize, frequencies: usize) -> Vec<String> {
+    let mut c = vec!["redraws".to_string()];
+    c.extend((0..inputs).map(|i| format!("input_{i}")));
+    c.push("reversal_hz".into());
+    c.extend((0..frequencies).map(|j| format!("velocity_{j}_um_s")));
+    c
+}
+
+fn run_with(
+    args: UncertaintyArgs,
+    reference: Robot,
+    groups_read: Option<Option<Vec<ReversalRecord>>>,
+    merged: Option<Vec<Vec<u8>>>,
+) -> anyhow::Result<()> {
     let predictor = args.model.predictor()?;
     let pool = args.model.pool()?;
     let geometry = Geometry::parse("--geometry", &args.geometry)?;
@@ -73,9 +171,15 @@ pub fn run_uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
         .iter()
         .map(|s| Uncertain::parse("--vary", s))
         .collect::<twotail::Result<_>>()?;
+    let read_groups = |g: &str| -> anyhow::Result<Vec<ReversalRecord>> {
+        Ok(match &groups_read {
+            Some(Some(rows)) => rows.clone(),
+            _ if g == "paper" => experiment::paper::figure6_reversals().rows,
+            _ => experiment::read_reversals(Path::new(g))?.rows,
+        })
+    };
     let groups = match (&args.groups, inputs.is_empty()) {
-        (Some(g), _) if g == "paper" => Some(experiment::paper::figure6_reversals().rows),
-        (Some(g), _) => Some(experiment::read_reversals(Path::new(g))?.rows),
+        (Some(g), _) => Some(read_groups(g)?),
         (None, true) => {
             // data/experiments/indentation_modulus.csv (Figure 3f).
             inputs.push(Uncertain {
@@ -122,7 +226,7 @@ pub fn run_uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
         reference: reference.clone(),
         geometry,
         inputs: inputs.clone(),
-        predictor,
+        predictor: predictor.clone(),
         samples: args.samples,
         seed: args.seed,
         frequencies: frequencies.clone(),
@@ -207,19 +311,117 @@ pub fn run_uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
         }
     }
     super::design::check_output_dir(&args.out, &files)?;
-    let total = (runs.len() * args.samples) as u64;
-    let bar = super::progress_bar(total);
+    // The work in chunks of samples: resumable, shardable, mergeable.
+    let chunk = super::runs::chunk_size(
+        &args.shard,
+        if predictor.kind == ModelKind::Nonlinear {
+            2
+        } else {
+            256
+        },
+    )?;
+    let per_run = args.samples.div_ceil(chunk);
+    let n_inputs = runs[0].setup.inputs.len();
+    let columns = chunk_columns(n_inputs, frequencies.len());
+    let manifest = McManifest {
+        format: "twotail-parts/1".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        command: "uncertainty".into(),
+        chunks: runs.len() * per_run,
+        chunk_size: chunk,
+        robot_digest: twotail::shard::digest(reference.to_json().as_bytes()),
+        robot: reference.clone(),
+        groups_read: groups.clone(),
+        config: args.model.config.as_ref().map(|p| p.display().to_string()),
+        model: predictor.kind.name().into(),
+        segments: args.model.segments,
+        vary: args.vary.clone(),
+        groups: args.groups.clone(),
+        geometry: args.geometry.clone(),
+        samples: args.samples,
+        seed: args.seed,
+        speed_at: args.speed_at.clone(),
+        bins: args.bins,
+        picture_format: args.format.ext().into(),
+    };
     let started = std::time::Instant::now();
-    for g in runs.iter_mut() {
-        g.result = Some(
-            pool.install(|| run(&g.setup, &|n| bar.inc(n)))
-                .map_err(vary)?,
+    let range = |c: usize| (c % per_run) * chunk..((c % per_run + 1) * chunk).min(args.samples);
+    let mut parts_used = None;
+    let chunks: Vec<Vec<u8>> = match merged {
+        Some(chunks) => chunks,
+        None => {
+            let shard = super::runs::shard_of(&args.shard)?;
+            let dir = super::runs::parts_dir(&args.shard, &args.out)?;
+            let text =
+                serde_json::to_string_pretty(&manifest).expect("a manifest serialises") + "\n";
+            let parts = twotail::shard::Parts::open(&dir, &text)?;
+            let (computed, owned) =
+                super::runs::compute(&pool, &parts, shard, &|c| range(c).len(), &|c| {
+                    let setup = &runs[c / per_run].setup;
+                    let rows = range(c)
+                        .map(|k| {
+                            let s = setup.sample(k)?;
+                            let mut row = vec![Some(s.redraws as f64)];
+                            row.extend(s.values.iter().map(|&v| Some(v)));
+                            row.push(s.reversal_hz);
+                            row.extend(s.velocities_um_s.iter().map(|&v| Some(v)));
+                            Ok(row)
+                        })
+                        .collect::<twotail::Result<Vec<_>>>()?;
+                    twotail::io::table_rows("uncertainty chunk", &columns, &rows)
+                })
+                .map_err(|e| match e.downcast::<twotail::Error>() {
+                    Ok(e) => vary(e),
+                    Err(e) => e,
+                })?;
+            if !shard.is_whole() {
+                super::runs::shard_done(shard, &parts, computed, owned, &args.out);
+                return Ok(());
+            }
+            let chunks = (0..parts.chunks())
+                .map(|c| parts.read(c))
+                .collect::<twotail::Result<Vec<_>>>()?;
+            parts_used = Some(parts);
+            chunks
+        }
+    };
+    if chunks.len() != runs.len() * per_run {
+        anyhow::bail!(
+            "{} chunks for a run of {}",
+            chunks.len(),
+            runs.len() * per_run
         );
     }
-    bar.finish_and_clear();
+    for (i, g) in runs.iter_mut().enumerate() {
+        let mut samples = Vec::with_capacity(args.samples);
+        for chunk in &chunks[i * per_run..(i + 1) * per_run] {
+            let text = std::str::from_utf8(chunk)?;
+            for row in twotail::io::parse_table_rows("uncertainty chunk", text, columns.len())? {
+                samples.push(Sample {
+                    redraws: row[0].unwrap_or(0.0) as usize,
+                    values: row[1..=n_inputs]
+                        .iter()
+                        .map(|v| v.unwrap_or(f64::NAN))
+                        .collect(),
+                    reversal_hz: row[n_inputs + 1],
+                    velocities_um_s: row[n_inputs + 2..]
+                        .iter()
+                        .map(|v| v.unwrap_or(f64::NAN))
+                        .collect(),
+                });
+            }
+        }
+        g.result = Some(summarize_run(&g.setup, samples).map_err(vary)?);
+    }
+    let total = (runs.len() * args.samples) as u64;
     let elapsed = started.elapsed().as_secs_f64();
     super::design::output_dir(&args.out)?;
     write_outputs(&args, &runs, &frequencies)?;
+    if let Some(parts) = parts_used {
+        if !args.shard.keep_parts {
+            parts.remove()?;
+        }
+    }
     print!("{}", table(&runs, &frequencies));
     println!(
         "{} samples in {elapsed:.1} s ({:.0} samples/s on {} threads); wrote {}/samples.csv, summary.csv, summary.json and histograms",
