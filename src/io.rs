@@ -158,23 +158,18 @@ pub fn write_sweep(w: &mut dyn Write, sweep: &Sweep) -> Result<()> {
         .map_err(write_err)
 }
 
-/// Reads back the CSV written by [`write_sweep`] for the grid `ratios` x
-/// `frequencies` (row-major): the inverse of the unit conversions, exact
-/// up to the last bit of the um/s columns. `name` labels errors.
-pub fn read_sweep(name: &str, text: &str, ratios: &[f64], frequencies: &[f64]) -> Result<Sweep> {
+/// Reads back `count` rows written by [`sweep_rows`] (no header).
+pub fn read_sweep_rows(
+    name: &str,
+    text: &str,
+    count: usize,
+) -> Result<Vec<crate::sweep::SweepPoint>> {
     let bad = |message: String| Error::InvalidInput {
         name: name.into(),
         message,
     };
-    let mut lines = text.lines();
-    if lines.next() != Some(sweep_header().trim_end()) {
-        return Err(bad(format!(
-            "expected the header {}",
-            SWEEP_COLUMNS.join(",")
-        )));
-    }
-    let mut points = Vec::with_capacity(ratios.len() * frequencies.len());
-    for (i, line) in lines.enumerate() {
+    let mut points = Vec::with_capacity(count);
+    for (i, line) in text.lines().enumerate() {
         let v: Vec<f64> = line
             .split(',')
             .map(|t| t.parse::<f64>().ok().filter(|x| x.is_finite()))
@@ -182,8 +177,8 @@ pub fn read_sweep(name: &str, text: &str, ratios: &[f64], frequencies: &[f64]) -
             .filter(|v: &Vec<f64>| v.len() == SWEEP_COLUMNS.len())
             .ok_or_else(|| {
                 bad(format!(
-                    "line {}: expected {} finite numbers",
-                    i + 2,
+                    "row {}: expected {} finite numbers",
+                    i + 1,
                     SWEEP_COLUMNS.len()
                 ))
             })?;
@@ -202,14 +197,30 @@ pub fn read_sweep(name: &str, text: &str, ratios: &[f64], frequencies: &[f64]) -
             balance_residual: v[11],
         });
     }
-    if points.len() != ratios.len() * frequencies.len() {
+    if points.len() != count {
         return Err(bad(format!(
-            "{} rows for a grid of {} x {}",
-            points.len(),
-            ratios.len(),
-            frequencies.len()
+            "{} rows where {count} were expected",
+            points.len()
         )));
     }
+    Ok(points)
+}
+
+/// Reads back the CSV written by [`write_sweep`] for the grid `ratios` x
+/// `frequencies` (row-major): the inverse of the unit conversions, exact
+/// up to the last bit of the um/s columns. `name` labels errors.
+pub fn read_sweep(name: &str, text: &str, ratios: &[f64], frequencies: &[f64]) -> Result<Sweep> {
+    let bad = |message: String| Error::InvalidInput {
+        name: name.into(),
+        message,
+    };
+    let Some(body) = text.strip_prefix(sweep_header().as_str()) else {
+        return Err(bad(format!(
+            "expected the header {}",
+            SWEEP_COLUMNS.join(",")
+        )));
+    };
+    let points = read_sweep_rows(name, body, ratios.len() * frequencies.len())?;
     Ok(Sweep {
         ratios: ratios.to_vec(),
         frequencies: frequencies.to_vec(),

@@ -252,21 +252,50 @@ pub fn sweep_in_chunks(
     let parts = Parts::open(&dir, &manifest.text())?;
     let start = Instant::now();
     let range = |c: usize| c * chunk..((c + 1) * chunk).min(total);
+    // Chunks computed here are kept (points and bytes), so that a whole run
+    // need not read and parse back what it has just written.
+    let fresh: std::sync::Mutex<Fresh> = Default::default();
     let (computed, owned) = compute(&s.pool, &parts, shard, &|c| range(c).len(), &|c| {
         let points = match &s.nonlinear {
             None => sweep::sweep_points(&s.robot, &s.ratios, &s.freqs, &s.params, range(c))?,
             Some(np) => sweep::nonlinear_points(&s.robot, &s.ratios, &s.freqs, np, range(c))?,
         };
-        twotail::io::sweep_rows(&points, range(c).start)
+        let bytes = twotail::io::sweep_rows(&points, range(c).start)?;
+        if shard.is_whole() {
+            fresh
+                .lock()
+                .expect("no panics while holding it")
+                .insert(c, (points, bytes.clone()));
+        }
+        Ok(bytes)
     })?;
     if !shard.is_whole() {
         shard_done(shard, &parts, computed, owned, out);
         return Ok(());
     }
-    let chunks = (0..parts.chunks())
-        .map(|c| parts.read(c))
-        .collect::<twotail::Result<Vec<_>>>()?;
-    finish_sweep(s, &chunks, out, plot, Some(start))?;
+    let mut fresh = fresh.into_inner().expect("no panics while holding it");
+    let mut chunks = Vec::with_capacity(parts.chunks());
+    let mut points = Vec::with_capacity(total);
+    for c in 0..parts.chunks() {
+        match fresh.remove(&c) {
+            Some((p, b)) => {
+                points.extend(p.iter().map(as_read_back));
+                chunks.push(b);
+            }
+            None => {
+                let b = parts.read(c)?;
+                let text = std::str::from_utf8(&b)?;
+                let back = twotail::io::read_sweep_rows(
+                    &format!("{} chunk {c}", parts.dir().display()),
+                    text,
+                    range(c).len(),
+                )?;
+                points.extend(back);
+                chunks.push(b);
+            }
+        }
+    }
+    finish_sweep(s, &chunks, Some(points), out, plot, Some(start))?;
     if !a.keep_parts {
         parts.remove()?;
     }
@@ -274,9 +303,25 @@ pub fn sweep_in_chunks(
 }
 
 /// Writes the sweep CSV from its chunks, draws the picture, prints the summary.
+/// Chunks computed in this process: their points and their bytes.
+type Fresh = std::collections::HashMap<usize, (Vec<sweep::SweepPoint>, Vec<u8>)>;
+
+/// A point as reading its CSV row back gives it: the um/s and um columns
+/// are printed exactly (shortest round trip) and divided back, so the
+/// values are those of [`twotail::io::read_sweep`] bit for bit.
+fn as_read_back(p: &sweep::SweepPoint) -> sweep::SweepPoint {
+    sweep::SweepPoint {
+        velocity: (p.velocity * 1e6) / 1e6,
+        head_lateral_amplitude: (p.head_lateral_amplitude * 1e6) / 1e6,
+        velocity_scale: (p.velocity_scale * 1e6) / 1e6,
+        ..*p
+    }
+}
+
 fn finish_sweep(
     s: &Setup,
     chunks: &[Vec<u8>],
+    known: Option<Vec<sweep::SweepPoint>>,
     out: &Path,
     plot: Option<&Path>,
     start: Option<Instant>,
@@ -286,9 +331,19 @@ fn finish_sweep(
         bytes.extend_from_slice(c);
     }
     let elapsed = start.map(|t| t.elapsed().as_secs_f64());
-    let text = std::str::from_utf8(&bytes)?;
-    let result =
-        twotail::io::read_sweep("sweep chunks", text, s.ratios.values(), s.freqs.values())?;
+    let result = match known {
+        Some(points) => sweep::Sweep {
+            ratios: s.ratios.values().to_vec(),
+            frequencies: s.freqs.values().to_vec(),
+            points,
+        },
+        None => twotail::io::read_sweep(
+            "sweep chunks",
+            std::str::from_utf8(&bytes)?,
+            s.ratios.values(),
+            s.freqs.values(),
+        )?,
+    };
     // Refined reversals are drawn on the picture; without one, the ratios
     // with a sign change on the grid are counted (the time-domain
     // refinement costs many more runs than a small grid).
@@ -301,14 +356,22 @@ fn finish_sweep(
     };
     let with_root = match &rows {
         Some(rows) => rows.iter().filter(|r| !r.roots.is_empty()).count(),
-        None => (0..result.ratios.len())
-            .filter(|&r| {
-                result
-                    .row(r)
-                    .windows(2)
-                    .any(|w| w[0].velocity * w[1].velocity < 0.0)
-            })
-            .count(),
+        None => {
+            // Sign changes above the sweep's zero tolerance (identical
+            // tails give noise of either sign).
+            let zero = s.params.zero_tolerance;
+            (0..result.ratios.len())
+                .filter(|&r| {
+                    let signed: Vec<f64> = result
+                        .row(r)
+                        .iter()
+                        .filter(|p| p.velocity.abs() > zero * p.velocity_scale)
+                        .map(|p| p.velocity)
+                        .collect();
+                    signed.windows(2).any(|w| w[0] * w[1] < 0.0)
+                })
+                .count()
+        }
     };
     twotail::io::atomic_write(out, |w| {
         w.write_all(&bytes).map_err(|source| twotail::Error::Io {
@@ -459,7 +522,7 @@ pub fn run_merge(args: MergeArgs) -> anyhow::Result<()> {
             if let Some(p) = &plot {
                 super::check_picture("--plot", p)?;
             }
-            finish_sweep(&s, &chunks, &args.out, plot.as_deref(), None)
+            finish_sweep(&s, &chunks, None, &args.out, plot.as_deref(), None)
         }
         "reversal" => finish_reversal(&chunks, &args.out),
         other => anyhow::bail!("manifest: unknown command '{other}'"),
