@@ -184,7 +184,7 @@ fn sensitivities(reference: &Robot, g: Geometry, p: &Predictor, ratio: f64) -> R
 }
 
 /// One candidate robot of the steering search.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Candidate {
     /// Length ratio.
     pub ratio: f64,
@@ -326,13 +326,28 @@ pub fn steering_pairs(
     short_lengths_um: &[f64],
     keep: usize,
 ) -> Result<(Vec<Candidate>, Vec<SteeringPair>)> {
-    if ratios.is_empty() || short_lengths_um.is_empty() || keep == 0 {
+    let robots = steering_robots(reference, ratios, short_lengths_um)?;
+    let candidates = robots
+        .par_iter()
+        .map(|rob| candidate(reference, predictor, rob))
+        .collect::<Result<Vec<_>>>()?;
+    let pairs = pairs_of(reference, predictor, &candidates, keep)?;
+    Ok((candidates, pairs))
+}
+
+/// The candidate robots of a steering search, short tail by short tail,
+/// ratio by ratio (the order of [`steering_pairs`]'s candidates).
+pub fn steering_robots(
+    reference: &Robot,
+    ratios: &[f64],
+    short_lengths_um: &[f64],
+) -> Result<Vec<Robot>> {
+    if ratios.is_empty() || short_lengths_um.is_empty() {
         return Err(Error::InvalidInput {
             name: "steering search".into(),
-            message: "needs at least one ratio, one short-tail length and keep >= 1".into(),
+            message: "needs at least one ratio and one short-tail length".into(),
         });
     }
-    let band = (reference.drive.band_hz[0], reference.drive.band_hz[1]);
     let mut robots = Vec::new();
     for &l in short_lengths_um {
         for &r in ratios {
@@ -345,18 +360,45 @@ pub fn steering_pairs(
             robots.push(rob);
         }
     }
-    let candidates: Vec<Candidate> = robots
-        .par_iter()
-        .map(|rob| {
-            Ok(Candidate {
-                ratio: rob.tails.ratio,
-                short_length_um: rob.tails.short_length_um,
-                long_length_um: rob.long_length_um(),
-                reversals_hz: predictor.reversals(rob, band.0, band.1)?,
-                forward_at_start: predictor.velocity(rob, band.0)? > 0.0,
-            })
+    Ok(robots)
+}
+
+/// One candidate: its reversals in the reference's band and its direction
+/// at the bottom of the band (the costly part of a search, one robot at a
+/// time: a chunk of a sharded search).
+pub fn candidate(reference: &Robot, predictor: &Predictor, rob: &Robot) -> Result<Candidate> {
+    let band = (reference.drive.band_hz[0], reference.drive.band_hz[1]);
+    Ok(Candidate {
+        ratio: rob.tails.ratio,
+        short_length_um: rob.tails.short_length_um,
+        long_length_um: rob.long_length_um(),
+        reversals_hz: predictor.reversals(rob, band.0, band.1)?,
+        forward_at_start: predictor.velocity(rob, band.0)? > 0.0,
+    })
+}
+
+/// The pairs of [`steering_pairs`] from evaluated candidates.
+pub fn pairs_of(
+    reference: &Robot,
+    predictor: &Predictor,
+    candidates: &[Candidate],
+    keep: usize,
+) -> Result<Vec<SteeringPair>> {
+    if keep == 0 {
+        return Err(Error::InvalidInput {
+            name: "steering search".into(),
+            message: "keep must be >= 1".into(),
+        });
+    }
+    let band = (reference.drive.band_hz[0], reference.drive.band_hz[1]);
+    let robots: Vec<Robot> = candidates
+        .iter()
+        .map(|c| {
+            let mut r = Parameter::ShortLengthUm.with(reference, c.short_length_um);
+            r.tails.ratio = c.ratio;
+            r
         })
-        .collect::<Result<_>>()?;
+        .collect();
     // Widths of every ordered pair first (cheap), speeds for the best only.
     let n = candidates.len();
     let mut scored: Vec<Scored> = (0..n * n)
@@ -428,5 +470,5 @@ pub fn steering_pairs(
         pairs = pareto_front(pairs);
     }
     pairs.truncate(keep);
-    Ok((candidates, pairs))
+    Ok(pairs)
 }

@@ -354,3 +354,55 @@ fn monte_carlo_shards_merge_into_the_files_of_one_run() {
         .code(2)
         .stderr(predicate::str::contains("'seed'"));
 }
+
+#[test]
+fn steering_search_shards_merge_into_the_files_of_one_search() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    let steer = [
+        "design",
+        "steer",
+        "--ratio",
+        "1.2:2:5",
+        "--short-um",
+        "150:300:4",
+        "--keep",
+        "3",
+    ];
+    twotail(p)
+        .args(steer)
+        .args(["--out", "one"])
+        .assert()
+        .success();
+    for k in 0..3 {
+        twotail(p)
+            .args(steer)
+            .args([
+                "--out",
+                "m",
+                "--chunk-size",
+                "3",
+                "--shard",
+                &format!("{k}/3"),
+                "--parts",
+                "dp",
+            ])
+            .assert()
+            .success();
+    }
+    twotail(p)
+        .args(["merge", "--parts", "dp", "--out", "m"])
+        .assert()
+        .success();
+    for f in [
+        "design_steering.csv",
+        "design_steering.json",
+        "design_steering.svg",
+    ] {
+        assert_eq!(
+            fs::read(p.join("one").join(f)).unwrap(),
+            fs::read(p.join("m").join(f)).unwrap(),
+            "{f}"
+        );
+    }
+}

@@ -5,7 +5,7 @@ use super::pictures::{PALETTE, ratio_grid, steady_reversal_curve};
 use clap::{Args, Subcommand};
 use serde_json::json;
 use std::path::{Path, PathBuf};
-use twotail::design::{SteeringPair, ratio_for_reversal, steering_pairs};
+use twotail::design::{SteeringPair, ratio_for_reversal};
 use twotail::geometry::Geometry;
 use twotail::plot::{Chart, Series, SeriesStyle, xy_chart};
 use twotail::predict::Predictor;
@@ -82,6 +82,8 @@ pub struct SteerArgs {
     /// Format of the picture.
     #[arg(long, value_enum, default_value_t = PictureFormat::Svg)]
     pub format: PictureFormat,
+    #[command(flatten)]
+    pub shard: super::runs::ShardArgs,
 }
 
 /// Largest steering search: 1000 robots, about 500,000 pairs.
@@ -321,6 +323,78 @@ fn run_reversal_design(args: ReversalDesignArgs) -> anyhow::Result<()> {
 
 fn run_steer(args: SteerArgs) -> anyhow::Result<()> {
     let reference = args.model.robot()?;
+    run_steer_with(args, reference, None)
+}
+
+/// What a sharded or resumed steering search records of itself.
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SteerManifest {
+    format: String,
+    version: String,
+    command: String,
+    chunks: usize,
+    chunk_size: usize,
+    robot_digest: String,
+    robot: twotail::Robot,
+    config: Option<String>,
+    model: String,
+    segments: usize,
+    ratio: String,
+    short_um: String,
+    keep: usize,
+    picture_format: String,
+}
+
+/// `twotail merge` of steering-search parts.
+pub fn merge_steer(text: &str, chunks: Vec<Vec<u8>>, out: &Path) -> anyhow::Result<()> {
+    let m: SteerManifest =
+        serde_json::from_str(text).map_err(|e| twotail::Error::InvalidInput {
+            name: "--parts".into(),
+            message: format!("not a steering manifest of this version of twotail: {e}"),
+        })?;
+    if m.version != env!("CARGO_PKG_VERSION") {
+        anyhow::bail!(
+            "the parts were made by twotail {}, this is {}",
+            m.version,
+            env!("CARGO_PKG_VERSION")
+        );
+    }
+    let args = SteerArgs {
+        model: ModelFlags {
+            config: m.config.map(PathBuf::from),
+            model: if m.model == "nonlinear" {
+                super::ModelArg::Nonlinear
+            } else {
+                super::ModelArg::Steady
+            },
+            segments: m.segments,
+            threads: None,
+        },
+        ratio: m.ratio,
+        short_um: m.short_um,
+        keep: m.keep,
+        out: out.to_owned(),
+        format: if m.picture_format == "png" {
+            PictureFormat::Png
+        } else {
+            PictureFormat::Svg
+        },
+        shard: super::runs::ShardArgs {
+            shard: None,
+            parts: None,
+            keep_parts: false,
+            chunk_size: Some(m.chunk_size),
+        },
+    };
+    run_steer_with(args, m.robot, Some(chunks))
+}
+
+fn run_steer_with(
+    args: SteerArgs,
+    reference: twotail::Robot,
+    merged: Option<Vec<Vec<u8>>>,
+) -> anyhow::Result<()> {
     let predictor = args.model.predictor()?;
     let pool = args.model.pool()?;
     let ratios = Grid::parse("--ratio", &args.ratio, 1.0, 100.0)?;
@@ -374,15 +448,85 @@ fn run_steer(args: SteerArgs) -> anyhow::Result<()> {
         ],
     )?;
     let started = std::time::Instant::now();
-    let (candidates, pairs) = pool.install(|| {
-        steering_pairs(
-            &reference,
-            &predictor,
-            ratios.values(),
-            shorts.values(),
-            args.keep,
-        )
-    })?;
+    // The candidates in chunks (resumable, shardable), then the pairs.
+    let robots = twotail::design::steering_robots(&reference, ratios.values(), shorts.values())?;
+    let chunk = super::runs::chunk_size(
+        &args.shard,
+        if predictor.kind == twotail::predict::ModelKind::Nonlinear {
+            1
+        } else {
+            32
+        },
+    )?;
+    let range = |c: usize| c * chunk..((c + 1) * chunk).min(robots.len());
+    let manifest = SteerManifest {
+        format: "twotail-parts/1".into(),
+        version: env!("CARGO_PKG_VERSION").into(),
+        command: "design-steer".into(),
+        chunks: robots.len().div_ceil(chunk),
+        chunk_size: chunk,
+        robot_digest: twotail::shard::digest(reference.to_json().as_bytes()),
+        robot: reference.clone(),
+        config: args.model.config.as_ref().map(|p| p.display().to_string()),
+        model: predictor.kind.name().into(),
+        segments: args.model.segments,
+        ratio: args.ratio.clone(),
+        short_um: args.short_um.clone(),
+        keep: args.keep,
+        picture_format: args.format.ext().into(),
+    };
+    let mut parts_used = None;
+    let chunks = match merged {
+        Some(c) => c,
+        None => {
+            let shard = super::runs::shard_of(&args.shard)?;
+            let dir = super::runs::parts_dir(&args.shard, &args.out)?;
+            let text =
+                serde_json::to_string_pretty(&manifest).expect("a manifest serialises") + "\n";
+            let parts = twotail::shard::Parts::open(&dir, &text)?;
+            let (computed, owned) =
+                super::runs::compute(&pool, &parts, shard, &|c| range(c).len(), &|c| {
+                    let mut out = Vec::new();
+                    for rob in &robots[range(c)] {
+                        let cand = twotail::design::candidate(&reference, &predictor, rob)?;
+                        out.extend(serde_json::to_vec(&cand).expect("a candidate serialises"));
+                        out.push(b'\n');
+                    }
+                    Ok(out)
+                })?;
+            if !shard.is_whole() {
+                super::runs::shard_done(shard, &parts, computed, owned, &args.out);
+                return Ok(());
+            }
+            let chunks = (0..parts.chunks())
+                .map(|c| parts.read(c))
+                .collect::<twotail::Result<Vec<_>>>()?;
+            parts_used = Some(parts);
+            chunks
+        }
+    };
+    let mut candidates = Vec::with_capacity(robots.len());
+    for (c, bytes) in chunks.iter().enumerate() {
+        for line in std::str::from_utf8(bytes)?.lines() {
+            let cand: twotail::design::Candidate = serde_json::from_str(line)
+                .map_err(|e| anyhow::anyhow!("chunk {c} of the steering search: {e}"))?;
+            candidates.push(cand);
+        }
+    }
+    if candidates.len() != robots.len() {
+        anyhow::bail!(
+            "{} candidates in the chunks for a search of {}",
+            candidates.len(),
+            robots.len()
+        );
+    }
+    let pairs =
+        pool.install(|| twotail::design::pairs_of(&reference, &predictor, &candidates, args.keep))?;
+    if let Some(parts) = parts_used {
+        if !args.shard.keep_parts {
+            parts.remove()?;
+        }
+    }
     let band = reference.drive.band_hz;
     println!(
         "{} candidate robots, {} pairs, searched in {:.2} s ({} model, band {}-{} Hz)",

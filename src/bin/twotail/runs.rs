@@ -491,8 +491,12 @@ pub fn run_merge(args: MergeArgs) -> anyhow::Result<()> {
     let command = serde_json::from_str::<serde_json::Value>(&text)
         .ok()
         .and_then(|v| v.get("command").and_then(|c| c.as_str()).map(String::from));
-    if command.as_deref() == Some("uncertainty") {
-        return super::uncertainty::merge_uncertainty(&text, chunks, &args.out);
+    match command.as_deref() {
+        Some("uncertainty") => {
+            return super::uncertainty::merge_uncertainty(&text, chunks, &args.out);
+        }
+        Some("design-steer") => return super::design::merge_steer(&text, chunks, &args.out),
+        _ => {}
     }
     check_output("--out", &args.out)?;
     let manifest: RunManifest =
