@@ -352,13 +352,7 @@ pub fn sweep_points(
     range: std::ops::Range<usize>,
 ) -> Result<Vec<SweepPoint>> {
     let nf = frequencies.len();
-    let total = ratios.len() * nf;
-    if range.start > range.end || range.end > total {
-        return Err(Error::InvalidInput {
-            name: "sweep points".into(),
-            message: format!("range {range:?} outside the {total} points of the grid"),
-        });
-    }
+    check_range(ratios.len() * nf, &range)?;
     if range.is_empty() {
         return Ok(Vec::new());
     }
@@ -371,6 +365,17 @@ pub fn sweep_points(
         .collect()
 }
 
+/// Fails unless `range` lies within a grid of `total` points.
+fn check_range(total: usize, range: &std::ops::Range<usize>) -> Result<()> {
+    if range.start > range.end || range.end > total {
+        return Err(Error::InvalidInput {
+            name: "sweep points".into(),
+            message: format!("range {range:?} outside the {total} points of the grid"),
+        });
+    }
+    Ok(())
+}
+
 /// [`sweep_points`] with the time-domain model (one point per task).
 pub fn nonlinear_points(
     robot: &Robot,
@@ -380,13 +385,7 @@ pub fn nonlinear_points(
     range: std::ops::Range<usize>,
 ) -> Result<Vec<SweepPoint>> {
     let nf = frequencies.len();
-    let total = ratios.len() * nf;
-    if range.start > range.end || range.end > total {
-        return Err(Error::InvalidInput {
-            name: "sweep points".into(),
-            message: format!("range {range:?} outside the {total} points of the grid"),
-        });
-    }
+    check_range(ratios.len() * nf, &range)?;
     range
         .into_par_iter()
         .map(|i| {

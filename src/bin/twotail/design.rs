@@ -349,43 +349,22 @@ struct SteerManifest {
 /// `twotail merge` of steering-search parts.
 pub fn merge_steer(text: &str, chunks: Vec<Vec<u8>>, out: &Path) -> anyhow::Result<()> {
     let m: SteerManifest =
-        serde_json::from_str(text).map_err(|e| twotail::Error::InvalidInput {
-            name: "--parts".into(),
-            message: format!("not a steering manifest of this version of twotail: {e}"),
-        })?;
-    if m.version != env!("CARGO_PKG_VERSION") {
-        anyhow::bail!(
-            "the parts were made by twotail {}, this is {}",
-            m.version,
-            env!("CARGO_PKG_VERSION")
-        );
-    }
+        super::runs::read_manifest(text, "steering", |m: &SteerManifest| m.version.clone())?;
+    let (model, format, shard) = super::runs::rebuilt_flags(
+        m.config,
+        &m.model,
+        m.segments,
+        &m.picture_format,
+        m.chunk_size,
+    );
     let args = SteerArgs {
-        model: ModelFlags {
-            config: m.config.map(PathBuf::from),
-            model: if m.model == "nonlinear" {
-                super::ModelArg::Nonlinear
-            } else {
-                super::ModelArg::Steady
-            },
-            segments: m.segments,
-            threads: None,
-        },
+        model,
         ratio: m.ratio,
         short_um: m.short_um,
         keep: m.keep,
         out: out.to_owned(),
-        format: if m.picture_format == "png" {
-            PictureFormat::Png
-        } else {
-            PictureFormat::Svg
-        },
-        shard: super::runs::ShardArgs {
-            shard: None,
-            parts: None,
-            keep_parts: false,
-            chunk_size: Some(m.chunk_size),
-        },
+        format,
+        shard,
     };
     run_steer_with(args, m.robot, Some(chunks))
 }

@@ -532,3 +532,61 @@ pub fn run_merge(args: MergeArgs) -> anyhow::Result<()> {
         other => anyhow::bail!("manifest: unknown command '{other}'"),
     }
 }
+
+/// A manifest of `what` (`uncertainty`, `steering`) read back for a merge,
+/// refused unless this version of the program made it.
+pub(super) fn read_manifest<T: serde::de::DeserializeOwned>(
+    text: &str,
+    what: &str,
+    version: impl Fn(&T) -> String,
+) -> anyhow::Result<T> {
+    let m: T = serde_json::from_str(text).map_err(|e| twotail::Error::InvalidInput {
+        name: "--parts".into(),
+        message: format!("not a {what} manifest of this version of twotail: {e}"),
+    })?;
+    if version(&m) != env!("CARGO_PKG_VERSION") {
+        anyhow::bail!(
+            "the parts were made by twotail {}, this is {}: merge with the same version",
+            version(&m),
+            env!("CARGO_PKG_VERSION")
+        );
+    }
+    Ok(m)
+}
+
+/// The flags a merged command is rebuilt with, from its manifest.
+pub(super) fn rebuilt_flags(
+    config: Option<String>,
+    model: &str,
+    segments: usize,
+    picture_format: &str,
+    chunk_size: usize,
+) -> (
+    super::calibrate::ModelFlags,
+    super::calibrate::PictureFormat,
+    ShardArgs,
+) {
+    (
+        super::calibrate::ModelFlags {
+            config: config.map(PathBuf::from),
+            model: if model == "nonlinear" {
+                super::ModelArg::Nonlinear
+            } else {
+                super::ModelArg::Steady
+            },
+            segments,
+            threads: None,
+        },
+        if picture_format == "png" {
+            super::calibrate::PictureFormat::Png
+        } else {
+            super::calibrate::PictureFormat::Svg
+        },
+        ShardArgs {
+            shard: None,
+            parts: None,
+            keep_parts: false,
+            chunk_size: Some(chunk_size),
+        },
+    )
+}

@@ -1,6 +1,6 @@
 //! `twotail uncertainty`: Monte Carlo propagation of measurement spreads.
 
-use super::calibrate::{ModelFlags, PictureFormat};
+use super::calibrate::ModelFlags;
 use super::pictures::{MEASURED, PALETTE};
 use clap::Args;
 use serde::{Deserialize, Serialize};
@@ -96,28 +96,17 @@ struct McManifest {
 /// `twotail merge` of uncertainty parts: the run rebuilt from its manifest,
 /// its samples from the chunks, and the outputs as one run writes them.
 pub fn merge_uncertainty(text: &str, chunks: Vec<Vec<u8>>, out: &Path) -> anyhow::Result<()> {
-    let m: McManifest = serde_json::from_str(text).map_err(|e| twotail::Error::InvalidInput {
-        name: "--parts".into(),
-        message: format!("not an uncertainty manifest of this version of twotail: {e}"),
-    })?;
-    if m.version != env!("CARGO_PKG_VERSION") {
-        anyhow::bail!(
-            "the parts were made by twotail {}, this is {}",
-            m.version,
-            env!("CARGO_PKG_VERSION")
-        );
-    }
+    let m: McManifest =
+        super::runs::read_manifest(text, "uncertainty", |m: &McManifest| m.version.clone())?;
+    let (model, format, shard) = super::runs::rebuilt_flags(
+        m.config,
+        &m.model,
+        m.segments,
+        &m.picture_format,
+        m.chunk_size,
+    );
     let args = UncertaintyArgs {
-        model: ModelFlags {
-            config: m.config.map(PathBuf::from),
-            model: if m.model == "nonlinear" {
-                super::ModelArg::Nonlinear
-            } else {
-                super::ModelArg::Steady
-            },
-            segments: m.segments,
-            threads: None,
-        },
+        model,
         vary: m.vary,
         groups: m.groups,
         geometry: m.geometry,
@@ -126,17 +115,8 @@ pub fn merge_uncertainty(text: &str, chunks: Vec<Vec<u8>>, out: &Path) -> anyhow
         speed_at: m.speed_at,
         bins: m.bins,
         out: out.to_owned(),
-        format: if m.picture_format == "png" {
-            PictureFormat::Png
-        } else {
-            PictureFormat::Svg
-        },
-        shard: super::runs::ShardArgs {
-            shard: None,
-            parts: None,
-            keep_parts: false,
-            chunk_size: Some(m.chunk_size),
-        },
+        format,
+        shard,
     };
     run_with(args, m.robot, Some(m.groups_read), Some(chunks))
 }
