@@ -94,8 +94,12 @@ fn sweep_with_defaults_writes_the_figure_2a_map() {
         ));
     assert_eq!(
         listing(dir.path()),
-        names(&["figure2a.csv", "figure2a.svg"]),
-        "only the two outputs, no temporaries"
+        names(&[
+            "figure2a.csv",
+            "figure2a.csv.provenance.json",
+            "figure2a.svg"
+        ]),
+        "only the outputs and their provenance, no temporaries"
     );
     let csv = fs::read_to_string(dir.path().join("figure2a.csv")).unwrap();
     let mut lines = csv.lines();
@@ -127,7 +131,10 @@ fn sweep_out_and_png_plot() {
         .assert()
         .success()
         .stdout(predicate::str::contains("wrote x.csv and y.png"));
-    assert_eq!(listing(dir.path()), names(&["x.csv", "y.png"]));
+    assert_eq!(
+        listing(dir.path()),
+        names(&["x.csv", "x.csv.provenance.json", "y.png"])
+    );
     let png = fs::read(dir.path().join("y.png")).unwrap();
     assert!(
         png.starts_with(b"\x89PNG\r\n\x1a\n"),
@@ -148,8 +155,13 @@ fn sweep_no_plot_writes_only_the_csv() {
         .arg("--no-plot")
         .assert()
         .success()
-        .stdout(predicate::str::contains("wrote figure2a.csv\n"));
-    assert_eq!(listing(dir.path()), names(&["figure2a.csv"]));
+        .stdout(predicate::str::contains(
+            "wrote figure2a.csv (what produced it: figure2a.csv.provenance.json)\n",
+        ));
+    assert_eq!(
+        listing(dir.path()),
+        names(&["figure2a.csv", "figure2a.csv.provenance.json"])
+    );
 }
 
 #[test]
@@ -164,7 +176,10 @@ fn sweep_default_plot_sits_beside_the_csv() {
         .success()
         .stdout(predicate::str::contains("wrote run/a.csv and run/a.svg"));
     assert_eq!(listing(dir.path()), names(&["run"]));
-    assert_eq!(listing(&dir.path().join("run")), names(&["a.csv", "a.svg"]));
+    assert_eq!(
+        listing(&dir.path().join("run")),
+        names(&["a.csv", "a.csv.provenance.json", "a.svg"])
+    );
     let svg = fs::read_to_string(dir.path().join("run/a.svg")).unwrap();
     assert!(svg.trim_start().starts_with("<svg"));
 }
@@ -185,7 +200,14 @@ fn sweep_bytes_do_not_depend_on_the_thread_count() {
     }
     assert_eq!(
         listing(dir.path()),
-        names(&["t1.csv", "t1.svg", "t2.csv", "t2.svg"])
+        names(&[
+            "t1.csv",
+            "t1.csv.provenance.json",
+            "t1.svg",
+            "t2.csv",
+            "t2.csv.provenance.json",
+            "t2.svg"
+        ])
     );
     let read = |name: &str| fs::read(dir.path().join(name)).unwrap();
     let csv = read("t1.csv");
@@ -260,8 +282,11 @@ fn reversal_csv_has_an_empty_cell_for_identical_tails() {
         .args(["reversal", "--ratio", RATIOS, "--out", "r.csv"])
         .assert()
         .success()
-        .stdout("wrote r.csv\n");
-    assert_eq!(listing(dir.path()), names(&["r.csv"]));
+        .stdout("wrote r.csv (what produced it: r.csv.provenance.json)\n");
+    assert_eq!(
+        listing(dir.path()),
+        names(&["r.csv", "r.csv.provenance.json"])
+    );
     let csv = fs::read_to_string(dir.path().join("r.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines[0], "ratio,reversal_hz");
@@ -451,7 +476,10 @@ fn bad_freq_above_the_cap() {
         .args(["sweep", "--ratio", "1.5", "--freq", "1e6", "--no-plot"])
         .assert()
         .success();
-    assert_eq!(listing(dir.path()), names(&["figure2a.csv"]));
+    assert_eq!(
+        listing(dir.path()),
+        names(&["figure2a.csv", "figure2a.csv.provenance.json"])
+    );
 }
 
 #[test]

@@ -295,7 +295,15 @@ pub fn sweep_in_chunks(
             }
         }
     }
-    finish_sweep(s, &chunks, Some(points), out, plot, Some(start))?;
+    finish_sweep(
+        parts_manifest(&parts)?.as_str(),
+        s,
+        &chunks,
+        Some(points),
+        out,
+        plot,
+        Some(start),
+    )?;
     if !a.keep_parts {
         parts.remove()?;
     }
@@ -318,7 +326,29 @@ fn as_read_back(p: &sweep::SweepPoint) -> sweep::SweepPoint {
     }
 }
 
+/// The file next to an output that records what produced it: the run's
+/// manifest (`figure2a.csv` -> `figure2a.csv.provenance.json`).
+pub(super) fn provenance_path(out: &Path) -> PathBuf {
+    let mut name = out.file_name().unwrap_or_default().to_os_string();
+    name.push(".provenance.json");
+    out.with_file_name(name)
+}
+
+/// Writes [`provenance_path`] of `out`.
+fn write_provenance(out: &Path, manifest: &str) -> anyhow::Result<()> {
+    let path = provenance_path(out);
+    twotail::io::atomic_write(&path, |w| {
+        w.write_all(manifest.as_bytes())
+            .map_err(|source| twotail::Error::Io {
+                path: path.clone(),
+                source,
+            })
+    })?;
+    Ok(())
+}
+
 fn finish_sweep(
+    manifest: &str,
     s: &Setup,
     chunks: &[Vec<u8>],
     known: Option<Vec<sweep::SweepPoint>>,
@@ -379,6 +409,7 @@ fn finish_sweep(
             source,
         })
     })?;
+    write_provenance(out, manifest)?;
     if let (Some(p), Some(rows)) = (plot, &rows) {
         let title = if s.nonlinear.is_some() {
             "mean velocity, time-domain model (+: long tail pushes)"
@@ -413,8 +444,17 @@ fn finish_sweep(
         s.freqs.values()[s.freqs.len() - 1]
     );
     match plot {
-        Some(p) => println!("wrote {} and {}", out.display(), p.display()),
-        None => println!("wrote {}", out.display()),
+        Some(p) => println!(
+            "wrote {} and {} (what produced them: {})",
+            out.display(),
+            p.display(),
+            provenance_path(out).display()
+        ),
+        None => println!(
+            "wrote {} (what produced it: {})",
+            out.display(),
+            provenance_path(out).display()
+        ),
     }
     Ok(())
 }
@@ -447,14 +487,20 @@ pub fn reversal_in_chunks(s: &Setup, a: &ShardArgs, out: &Path) -> anyhow::Resul
     let chunks = (0..parts.chunks())
         .map(|c| parts.read(c))
         .collect::<twotail::Result<Vec<_>>>()?;
-    finish_reversal(&chunks, out)?;
+    finish_reversal(parts_manifest(&parts)?.as_str(), &chunks, out)?;
     if !a.keep_parts {
         parts.remove()?;
     }
     Ok(())
 }
 
-fn finish_reversal(chunks: &[Vec<u8>], out: &Path) -> anyhow::Result<()> {
+/// The manifest text of an open parts folder.
+fn parts_manifest(parts: &Parts) -> anyhow::Result<String> {
+    let p = parts.dir().join(twotail::shard::MANIFEST);
+    std::fs::read_to_string(&p).map_err(|source| twotail::Error::Io { path: p, source }.into())
+}
+
+fn finish_reversal(manifest: &str, chunks: &[Vec<u8>], out: &Path) -> anyhow::Result<()> {
     let mut bytes = twotail::io::REVERSAL_HEADER.as_bytes().to_vec();
     for c in chunks {
         bytes.extend_from_slice(c);
@@ -465,7 +511,12 @@ fn finish_reversal(chunks: &[Vec<u8>], out: &Path) -> anyhow::Result<()> {
             source,
         })
     })?;
-    println!("wrote {}", out.display());
+    write_provenance(out, manifest)?;
+    println!(
+        "wrote {} (what produced it: {})",
+        out.display(),
+        provenance_path(out).display()
+    );
     Ok(())
 }
 
@@ -526,9 +577,9 @@ pub fn run_merge(args: MergeArgs) -> anyhow::Result<()> {
             if let Some(p) = &plot {
                 super::check_picture("--plot", p)?;
             }
-            finish_sweep(&s, &chunks, None, &args.out, plot.as_deref(), None)
+            finish_sweep(&text, &s, &chunks, None, &args.out, plot.as_deref(), None)
         }
-        "reversal" => finish_reversal(&chunks, &args.out),
+        "reversal" => finish_reversal(&text, &chunks, &args.out),
         other => anyhow::bail!("manifest: unknown command '{other}'"),
     }
 }
