@@ -264,15 +264,22 @@ pub fn observations(data: &FitData) -> Result<Vec<Observation>> {
     Ok(out)
 }
 
-/// The sd of a row, which must be positive and at least `1e-9` of the
-/// value (a smaller one would overflow the objective).
-fn positive_sd(sd: Option<f64>, value: f64, file: &str, column: &str, line: usize) -> Result<f64> {
+/// The sd of a row of `file` (`reversals`, `speeds`), which must be
+/// positive and at least `1e-9` of the value (a smaller one would overflow
+/// the objective); the error names the file, line and column.
+pub fn positive_sd(
+    sd: Option<f64>,
+    value: f64,
+    file: &str,
+    column: &str,
+    line: usize,
+) -> Result<f64> {
     match sd {
         Some(v) if v.is_finite() && v > 0.0 && v >= 1e-9 * value.abs() => Ok(v),
         other => Err(Error::InvalidInput {
             name: format!("{file} line {line}: {column}"),
             message: format!(
-                "{} cannot weight a fit: expected a standard deviation > 0 and at least 1e-9 of the value {value}",
+                "{} cannot weight a residual: expected a standard deviation > 0 and at least 1e-9 of the value {value}",
                 other.map_or("an empty cell".to_string(), |v| v.to_string())
             ),
         }),

@@ -191,33 +191,14 @@ pub fn run_compare(args: CompareArgs) -> anyhow::Result<()> {
         }
     }
     rows.sort_by(|a, b| a.ratio.total_cmp(&b.ratio));
-    // Measured sds must be able to weight a residual.
+    // Measured sds must be able to weight a residual (empty ones give none).
     for m in &measured {
-        if let (Some(f), Some(sd)) = (m.reversal_hz, m.sd_hz) {
-            if !(sd > 0.0 && sd >= 1e-9 * f) {
-                return Err(twotail::Error::invalid(
-                    format!("reversals line {}: sd_hz", m.line),
-                    sd,
-                    format!("a value > 0 and at least 1e-9 of reversal_hz = {f}"),
-                )
-                .into());
-            }
+        if let (Some(f), Some(_)) = (m.reversal_hz, m.sd_hz) {
+            twotail::fit::positive_sd(m.sd_hz, f, "reversals", "sd_hz", m.line)?;
         }
     }
-    for sp in &speeds {
-        if let Some(sd) = sp.sd_um_s {
-            if !(sd > 0.0 && sd >= 1e-9 * sp.velocity_um_s.abs()) {
-                return Err(twotail::Error::invalid(
-                    format!("speeds line {}: sd_um_s", sp.line),
-                    sd,
-                    format!(
-                        "a value > 0 and at least 1e-9 of velocity_um_s = {}",
-                        sp.velocity_um_s
-                    ),
-                )
-                .into());
-            }
-        }
+    for sp in speeds.iter().filter(|sp| sp.sd_um_s.is_some()) {
+        twotail::fit::positive_sd(sp.sd_um_s, sp.velocity_um_s, "speeds", "sd_um_s", sp.line)?;
     }
     // A row without lengths has no robot under `explicit`.
     let evaluated = |c: &Column, r: &Row| c.geometry != Geometry::Explicit || r.short.is_some();
@@ -228,9 +209,9 @@ pub fn run_compare(args: CompareArgs) -> anyhow::Result<()> {
                     .robot(&reference, r.ratio, r.short, &format!("ratio {}", r.ratio))?;
             }
         }
-        for sp in &speeds {
-            speed_robot_at(&speed_robot, sp)?;
-        }
+    }
+    for sp in &speeds {
+        speed_robot_at(&speed_robot, sp)?;
     }
     let pic = |name: &str| format!("{name}.{}", args.format.ext());
     super::design::check_output_dir(
