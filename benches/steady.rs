@@ -5,7 +5,8 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use std::hint::black_box;
-use twotail::sweep::{Grid, SweepParams, reversals_from_sweep, sweep};
+use twotail::model::Model;
+use twotail::sweep::{Grid, reversals_from_sweep, sweep};
 use twotail::swim::{SteadyModel, SteadyParams};
 use twotail::{BeamModel, Robot};
 
@@ -31,7 +32,7 @@ fn single_solve(c: &mut Criterion) {
 
 fn sweeps(c: &mut Criterion) {
     let robot = Robot::default();
-    let params = SweepParams::default();
+    let params = Model::steady();
     let mut group = c.benchmark_group("sweep");
     group.sample_size(10);
     for (name, r, f) in [
@@ -54,7 +55,7 @@ fn sweeps(c: &mut Criterion) {
 /// The 201 x 400 sweep on pools of 1 and 2 threads: the parallel scaling.
 fn thread_scaling(c: &mut Criterion) {
     let robot = Robot::default();
-    let params = SweepParams::default();
+    let params = Model::steady();
     let ratios = Grid::parse("--ratio", "1:2:201", 1.0, 100.0).unwrap();
     let freqs = Grid::parse("--freq", "1:20:400", 0.0, 1e6).unwrap();
     let mut group = c.benchmark_group("sweep_threads");

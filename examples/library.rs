@@ -3,7 +3,8 @@
 //!
 //! `cargo run --release --example library`
 
-use twotail::sweep::{Grid, SweepParams, reversals};
+use twotail::model::{Model, Steady};
+use twotail::sweep::{Grid, reversals};
 use twotail::swim::{SteadyModel, SteadyParams};
 use twotail::{BeamModel, Robot, Swimmer};
 
@@ -33,13 +34,10 @@ fn main() -> twotail::Result<()> {
         &mine,
         &Grid::list("ratio", vec![1.25, 1.5, 1.75, 2.0])?,
         &Grid::range("frequency", 1.0, 40.0, 391)?,
-        &SweepParams {
-            steady: SteadyParams {
-                beam: BeamModel::EulerBernoulli,
-                ..SteadyParams::default()
-            },
-            ..SweepParams::default()
-        },
+        &Model::Steady(Steady {
+            beam: BeamModel::EulerBernoulli,
+            ..Steady::default()
+        }),
         &|_| {},
     )?;
     for r in &rows {

@@ -131,7 +131,7 @@ pub fn ratio_for_reversal(
         let d = sensitivities(reference, geometry, predictor, root)?;
         // A jump of f_r (the lowest reversal leaving the search range, two
         // roots merging) brackets a sign change that is no solution.
-        let accuracy = if predictor.kind == crate::predict::ModelKind::Steady {
+        let accuracy = if predictor.model.is_steady() {
             1e-6
         } else {
             1e-2
@@ -152,11 +152,7 @@ fn sensitivities(reference: &Robot, g: Geometry, p: &Predictor, ratio: f64) -> R
     };
     let f0 = p.first_reversal(&robot)?.ok_or_else(missing)?;
     // Steps well above the root tolerance of the model.
-    let h = if p.kind == crate::predict::ModelKind::Steady {
-        1e-4
-    } else {
-        2e-2
-    };
+    let h = if p.model.is_steady() { 1e-4 } else { 2e-2 };
     let dr = ratio * h;
     let (lo, hi) = ((ratio - dr).max(1.0 + 1e-9), ratio + dr);
     let fl = reversal_at(reference, g, p, lo)?.ok_or_else(missing)?;
@@ -471,4 +467,129 @@ pub fn pairs_of(
     }
     pairs.truncate(keep);
     Ok(pairs)
+}
+
+/// A design for a target reversal frequency, as a study: what to compute
+/// and where its files go.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReversalTarget {
+    /// The reference robot (its short tail, long tail or total length is kept).
+    pub reference: Robot,
+    /// What stays fixed as the ratio changes (not `explicit`).
+    pub geometry: Geometry,
+    /// The model.
+    pub predictor: Predictor,
+    /// The target reversal frequency (Hz), in `(0, 1e6]`.
+    pub target_hz: f64,
+    /// Largest ratio searched, in `(1.02, 100]`.
+    pub max_ratio: f64,
+    /// Format of the picture.
+    pub picture_format: crate::io::PictureFormat,
+    /// The robot file, as the user gave it (echoed in the JSON).
+    pub config: Option<String>,
+}
+
+impl ReversalTarget {
+    /// Checks the model, the target in `(0, 1e6]` Hz, the largest ratio in
+    /// `(1.02, 100]` and the geometry (not `explicit`).
+    pub fn validate(&self) -> Result<()> {
+        self.predictor.model.validate()?;
+        crate::error::require_within("target_hz", self.target_hz, 0.0, 1e6, "(0, 1e6]")?;
+        crate::error::require_within("max_ratio", self.max_ratio, 1.02, 100.0, "(1.02, 100]")?;
+        if self.geometry == Geometry::Explicit {
+            return Err(Error::InvalidInput {
+                name: "geometry".into(),
+                message: "design needs fixed-short, fixed-long or fixed-total".into(),
+            });
+        }
+        self.reference.validate()
+    }
+
+    /// The designs ([`ratio_for_reversal`]).
+    pub fn designs(&self) -> Result<Vec<RatioDesign>> {
+        ratio_for_reversal(
+            &self.reference,
+            self.geometry,
+            &self.predictor,
+            self.target_hz,
+            self.max_ratio,
+        )
+    }
+
+    /// The files of the output folder.
+    pub fn output_files(&self) -> Vec<String> {
+        vec![
+            "design_reversal.csv".into(),
+            "design_reversal.json".into(),
+            format!("design_reversal.{}", self.picture_format.ext()),
+        ]
+    }
+
+    /// Writes `designs` into the folder `dir` (created if missing):
+    /// `design_reversal.csv`, `.json` and, with the `plot` feature, the
+    /// picture of the steady reversal curve, the target and the designs.
+    pub fn write(&self, designs: &[RatioDesign], dir: &std::path::Path) -> Result<()> {
+        crate::io::create_dir(dir)?;
+        design_csv(designs, &dir.join("design_reversal.csv"))?;
+        let robots = designs
+            .iter()
+            .map(|d| {
+                self.geometry
+                    .robot(&self.reference, d.ratio, None, "design")
+            })
+            .collect::<Result<Vec<_>>>()?;
+        crate::io::write_json(
+            &dir.join("design_reversal.json"),
+            &serde_json::json!({
+                "produced_by": {"program": "twotail design reversal", "version": env!("CARGO_PKG_VERSION"),
+                    "config": self.config,
+                    "model": self.predictor.model.name(), "geometry": self.geometry.name()},
+                "target_hz": self.target_hz,
+                "designs": designs,
+                "robots": robots,
+            }),
+        )?;
+        #[cfg(feature = "plot")]
+        crate::study::pictures::design_reversal(
+            &dir.join(format!("design_reversal.{}", self.picture_format.ext())),
+            self,
+            designs,
+        )?;
+        Ok(())
+    }
+}
+
+fn design_csv(designs: &[RatioDesign], path: &std::path::Path) -> Result<()> {
+    let columns: Vec<String> = [
+        "ratio",
+        "short_length_um",
+        "long_length_um",
+        "reversal_hz",
+        "dfr_dratio_hz",
+        "log_sensitivity_ratio",
+        "log_sensitivity_radius",
+        "log_sensitivity_modulus",
+        "ratio_tolerance_10pct",
+    ]
+    .map(String::from)
+    .to_vec();
+    let rows: Vec<Vec<Option<f64>>> = designs
+        .iter()
+        .map(|d| {
+            [
+                d.ratio,
+                d.short_length_um,
+                d.long_length_um,
+                d.reversal_hz,
+                d.dfr_dratio_hz,
+                d.log_sensitivity_ratio,
+                d.log_sensitivity_radius,
+                d.log_sensitivity_modulus,
+                d.ratio_tolerance_10pct,
+            ]
+            .map(Some)
+            .to_vec()
+        })
+        .collect();
+    crate::io::write_table(path, &columns, &rows)
 }

@@ -108,3 +108,32 @@ pub(crate) fn require_positive(name: &str, value: f64) -> Result<()> {
         Err(Error::invalid(name, value, "a finite value > 0"))
     }
 }
+
+/// Checks that `value` is finite and inside `range`, written as the
+/// interval from `lo` to `hi` with its brackets (`"[1e-12, 1e-2]"`, or
+/// `"(0, 1e4]"` for an open lower end); the error quotes it.
+pub(crate) fn require_within(name: &str, value: f64, lo: f64, hi: f64, range: &str) -> Result<()> {
+    let above = if range.starts_with('(') {
+        value > lo
+    } else {
+        value >= lo
+    };
+    if value.is_finite() && above && value <= hi {
+        Ok(())
+    } else {
+        Err(Error::invalid(name, value, format!("a value in {range}")))
+    }
+}
+
+/// Checks that the count `n` lies in `[lo, hi]`.
+pub(crate) fn require_count(name: &str, n: usize, lo: usize, hi: usize) -> Result<()> {
+    if (lo..=hi).contains(&n) {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            name,
+            n as f64,
+            format!("a whole number in [{lo}, {hi}]"),
+        ))
+    }
+}

@@ -342,14 +342,15 @@ impl Problem<'_> {
     /// Finite-difference step in internal coordinates.
     fn step(&self) -> f64 {
         let acc = self.setup.predictor.relative_accuracy();
-        match self.setup.predictor.kind {
-            crate::predict::ModelKind::Steady => acc.cbrt().max(1e-6),
-            crate::predict::ModelKind::Nonlinear => acc.sqrt().max(1e-3),
+        if self.setup.predictor.model.is_steady() {
+            acc.cbrt().max(1e-6)
+        } else {
+            acc.sqrt().max(1e-3)
         }
     }
 
     fn central(&self) -> bool {
-        self.setup.predictor.kind == crate::predict::ModelKind::Steady
+        self.setup.predictor.model.is_steady()
     }
 }
 
@@ -589,7 +590,7 @@ fn fit_observations(data: &FitData, obs: &[Observation], setup: &FitSetup) -> Re
             return Err(Error::Numerical {
                 what: format!(
                     "the fit's start: the model ({}, geometry {}) has no reversal for the group of ratio {} ({}); start from other parameters",
-                    setup.predictor.kind.name(),
+                    setup.predictor.model.name(),
                     setup.geometry,
                     obs[k].ratio,
                     obs[k].what()
@@ -706,7 +707,7 @@ fn fit_observations(data: &FitData, obs: &[Observation], setup: &FitSetup) -> Re
     let no_reversal = no_reversal_checks(data, &robot, setup)?;
     Ok(FitResult {
         geometry: setup.geometry,
-        model: setup.predictor.kind.name(),
+        model: setup.predictor.model.name(),
         estimates,
         trend_matches: trend(&residuals),
         residuals,

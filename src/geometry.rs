@@ -12,7 +12,8 @@ use crate::error::{Error, Result};
 use crate::robot::Robot;
 
 /// A hypothesis for the tail lengths of a robot of a given ratio.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(into = "String", try_from = "String")]
 pub enum Geometry {
     /// `l_A` is the reference's short tail; `l_B = ratio l_A` (the paper's
     /// Figure 2a: "increase the length of one tail and keep the other fixed").
@@ -133,6 +134,19 @@ impl Geometry {
 impl std::fmt::Display for Geometry {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+impl From<Geometry> for String {
+    fn from(v: Geometry) -> String {
+        v.name().to_string()
+    }
+}
+
+impl TryFrom<String> for Geometry {
+    type Error = Error;
+    fn try_from(s: String) -> Result<Geometry> {
+        Geometry::parse("geometry", &s)
     }
 }
 

@@ -476,3 +476,53 @@ mod tests {
         );
     }
 }
+
+/// The format of a picture file: SVG or PNG.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PictureFormat {
+    /// Scalable vector graphics.
+    #[default]
+    Svg,
+    /// PNG bitmap.
+    Png,
+}
+
+impl PictureFormat {
+    /// The file extension.
+    pub fn ext(self) -> &'static str {
+        match self {
+            PictureFormat::Svg => "svg",
+            PictureFormat::Png => "png",
+        }
+    }
+}
+
+/// Writes `doc` as pretty JSON and a newline to `path`, atomically.
+pub fn write_json(path: &Path, doc: &serde_json::Value) -> Result<()> {
+    let text = serde_json::to_string_pretty(doc).expect("JSON values serialise");
+    atomic_write(path, |w| {
+        writeln!(w, "{text}").map_err(|source| Error::Io {
+            path: path.to_owned(),
+            source,
+        })
+    })
+}
+
+/// Creates the folder `dir` and its parents if missing.
+pub fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+        path: dir.to_owned(),
+        source,
+    })
+}
+
+/// Writes `text` to `path`, atomically.
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    atomic_write(path, |w| {
+        w.write_all(text.as_bytes()).map_err(|source| Error::Io {
+            path: path.to_owned(),
+            source,
+        })
+    })
+}

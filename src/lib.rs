@@ -92,21 +92,27 @@ pub mod indent;
 pub mod io;
 pub mod lm;
 pub mod magnet;
+pub mod model;
 pub mod ode;
 pub mod parameter;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod predict;
+pub mod progress;
 pub mod random;
 pub mod reference;
 pub mod robot;
 pub mod roots;
-pub mod shard;
+pub mod run;
+pub mod study;
 pub mod sweep;
 pub mod swim;
 pub mod swimmer;
 pub mod table;
 pub mod uncertainty;
+
+/// Shards, parts folders and chunk files: [`run::parts`] (the old path).
+pub use run::parts as shard;
 
 /// The README's code blocks, compiled and run as doc tests so they stay true.
 #[cfg(doctest)]
@@ -115,5 +121,9 @@ pub struct ReadmeDoctests;
 
 pub use beam::BeamModel;
 pub use error::{Error, Result};
+pub use model::{Model, Point, Prepared};
+pub use predict::Predictor;
+pub use progress::{Progress, Silent};
 pub use robot::Robot;
+pub use run::{JobSpec, Outcome, Output, RunOptions, merge, run};
 pub use swimmer::Swimmer;

@@ -10,7 +10,8 @@ use crate::error::{Error, Result};
 use crate::robot::Robot;
 
 /// One adjustable field of a robot file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(into = "String", try_from = "String")]
 pub enum Parameter {
     /// `tails.ratio`, the length ratio `l_B / l_A` (how the tail lengths
     /// follow it is the job of [`crate::geometry::Geometry`]).
@@ -195,6 +196,19 @@ pub fn parse_list(flag: &str, text: &str) -> Result<Vec<Parameter>> {
         });
     }
     Ok(out)
+}
+
+impl From<Parameter> for String {
+    fn from(v: Parameter) -> String {
+        v.name().to_string()
+    }
+}
+
+impl TryFrom<String> for Parameter {
+    type Error = Error;
+    fn try_from(s: String) -> Result<Parameter> {
+        Parameter::parse("parameter", &s)
+    }
 }
 
 #[cfg(test)]

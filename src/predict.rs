@@ -5,7 +5,7 @@
 //! and design ([`crate::design`]) tools ask these two questions of many
 //! robots; a [`Predictor`] answers them with the steady-periodic model
 //! ([`crate::swim::steady`], about a millisecond for all the reversals of a
-//! robot) or the time-domain model ([`crate::sweep::nonlinear_point`],
+//! robot) or the time-domain model ([`crate::model`],
 //! about half a second a point).
 //!
 //! **The reversal frequency** of a robot is the lowest frequency at which
@@ -21,40 +21,15 @@
 //! paper's range, see the README).
 
 use crate::error::{Error, Result};
+use crate::model::{Model, Prepared, reversal};
 use crate::robot::Robot;
-use crate::roots::{BrentParams, brent};
-use crate::sweep::{NonlinearParams, nonlinear_point};
-use crate::swim::{SteadyModel, SteadyParams};
-
-/// Which model answers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ModelKind {
-    /// Frequency domain, linear in the beat amplitude ([`crate::swim::steady`]).
-    Steady,
-    /// Time domain, geometrically nonlinear ([`crate::swim::transient`]).
-    Nonlinear,
-}
-
-impl ModelKind {
-    /// The name on the command line and in outputs.
-    pub fn name(self) -> &'static str {
-        match self {
-            ModelKind::Steady => "steady",
-            ModelKind::Nonlinear => "nonlinear",
-        }
-    }
-}
+use crate::roots::brent;
 
 /// Speeds and reversal frequencies of robots, from one model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Predictor {
-    /// The model.
-    pub kind: ModelKind,
-    /// Parameters of the steady model (also the time-domain model's seeds,
-    /// which always use Euler-Bernoulli tails like the time-domain model).
-    pub steady: SteadyParams,
-    /// Parameters of the time-domain model.
-    pub nonlinear: NonlinearParams,
+    /// The model and its settings.
+    pub model: Model,
     /// Frequency range (Hz) searched for reversals. Default `(0.05, 500)`.
     pub search_hz: (f64, f64),
     /// Scan points per decade of frequency. Default 48.
@@ -62,66 +37,32 @@ pub struct Predictor {
 }
 
 impl Predictor {
-    /// The steady model with default parameters.
-    pub fn steady() -> Predictor {
+    /// `model`, searching 0.05-500 Hz at 48 points a decade.
+    pub fn new(model: Model) -> Predictor {
         Predictor {
-            kind: ModelKind::Steady,
-            steady: SteadyParams::default(),
-            nonlinear: NonlinearParams::default(),
+            model,
             search_hz: (0.05, 500.0),
             points_per_decade: 48,
         }
     }
 
-    /// The time-domain model with `params`.
-    pub fn nonlinear(params: NonlinearParams) -> Predictor {
-        Predictor {
-            kind: ModelKind::Nonlinear,
-            nonlinear: params,
-            ..Predictor::steady()
-        }
+    /// The steady model with default parameters.
+    pub fn steady() -> Predictor {
+        Predictor::new(Model::steady())
     }
 
     /// Typical relative accuracy of this model's answers, which sets the
     /// finite-difference steps of a fit: `1e-10` (steady), `1e-4` (the
     /// time-domain model's periodic tolerance).
     pub fn relative_accuracy(&self) -> f64 {
-        match self.kind {
-            ModelKind::Steady => self.steady_brent().rel_tol,
-            ModelKind::Nonlinear => self
-                .nonlinear
-                .periodic
-                .tolerance
-                .max(self.nonlinear.brent.rel_tol),
-        }
-    }
-
-    fn steady_brent(&self) -> BrentParams {
-        BrentParams::default()
-    }
-
-    fn steady_model(&self, robot: &Robot, euler_bernoulli: bool) -> Result<SteadyModel> {
-        let params = if euler_bernoulli {
-            SteadyParams {
-                beam: crate::BeamModel::EulerBernoulli,
-                ..self.steady
-            }
-        } else {
-            self.steady
-        };
-        SteadyModel::new(&robot.swimmer()?, params)
+        self.model.relative_accuracy()
     }
 
     /// Mean swimming velocity (m/s, positive toward the short tail's side,
     /// i.e. long tail pushing) of `robot` at `frequency` (Hz).
     pub fn velocity(&self, robot: &Robot, frequency: f64) -> Result<f64> {
         crate::error::require_positive("frequency_hz", frequency)?;
-        let u = match self.kind {
-            ModelKind::Steady => self.steady_model(robot, false)?.solve(frequency)?.velocity,
-            ModelKind::Nonlinear => {
-                nonlinear_point(robot, robot.tails.ratio, frequency, &self.nonlinear)?.velocity
-            }
-        };
+        let u = self.model.prepare(robot)?.velocity(frequency)?;
         if !u.is_finite() {
             return Err(Error::NonFinite {
                 quantity: "velocity".into(),
@@ -141,92 +82,63 @@ impl Predictor {
                 message: format!("[{lower}, {upper}] Hz: expected 0 < lower < upper, finite"),
             });
         }
-        match self.kind {
-            ModelKind::Steady => self.steady_roots(robot, lower, upper, false),
-            ModelKind::Nonlinear => {
-                // Seeds a little beyond the range, so that a root the
-                // nonlinearity moves into it is not lost.
-                let seeds = self.steady_roots(robot, lower / 1.2, upper * 1.2, true)?;
-                let mut out = Vec::new();
-                for f0 in seeds {
-                    let f = self.refine_nonlinear(robot, f0)?;
-                    if (lower..=upper).contains(&f) {
-                        out.push(f);
-                    }
-                }
-                Ok(out)
+        if self.model.is_steady() {
+            return self.scan(&self.model, robot, lower, upper);
+        }
+        // Seeds a little beyond the range, so that a root the nonlinearity
+        // moves into it is not lost.
+        let seeds = self.scan(&self.model.linear_seed(), robot, lower / 1.2, upper * 1.2)?;
+        let model = self.model.prepare(robot)?;
+        let mut out = Vec::new();
+        for f0 in seeds {
+            let f = self.refine_near(&model, f0)?;
+            if (lower..=upper).contains(&f) {
+                out.push(f);
             }
         }
+        Ok(out)
     }
 
     /// The lowest reversal frequency (Hz) in [`Predictor::search_hz`], or
     /// `None` if there is none.
     pub fn first_reversal(&self, robot: &Robot) -> Result<Option<f64>> {
         let (lo, hi) = self.search_hz;
-        match self.kind {
-            ModelKind::Steady => Ok(self.steady_roots(robot, lo, hi, false)?.first().copied()),
-            ModelKind::Nonlinear => match self.steady_roots(robot, lo, hi, true)?.first() {
-                Some(&f0) => Ok(Some(self.refine_nonlinear(robot, f0)?)),
-                None => Ok(None),
-            },
+        let seed = self.model.linear_seed();
+        match self.scan(&seed, robot, lo, hi)?.first() {
+            None => Ok(None),
+            Some(&f) if self.model.is_steady() => Ok(Some(f)),
+            Some(&f0) => Ok(Some(self.refine_near(&self.model.prepare(robot)?, f0)?)),
         }
     }
 
-    /// Sign changes of the steady `U` on a log grid over `[lower, upper]`,
-    /// refined by Brent's method.
-    fn steady_roots(
-        &self,
-        robot: &Robot,
-        lower: f64,
-        upper: f64,
-        euler_bernoulli: bool,
-    ) -> Result<Vec<f64>> {
-        let model = self.steady_model(robot, euler_bernoulli)?;
+    /// The roots of the steady `model`'s `U` found on a log grid over
+    /// `[lower, upper]` ([`Predictor::points_per_decade`]) and refined.
+    fn scan(&self, model: &Model, robot: &Robot, lower: f64, upper: f64) -> Result<Vec<f64>> {
+        let prepared = model.prepare(robot)?;
         let decades = (upper / lower).log10();
         let n = ((decades * self.points_per_decade.max(4) as f64).ceil() as usize).max(2);
-        let zero = crate::sweep::SweepParams::default().zero_tolerance;
-        let mut signed: Vec<(f64, f64)> = Vec::with_capacity(n + 1);
-        for i in 0..=n {
-            let f = lower * (upper / lower).powf(i as f64 / n as f64);
-            let s = model.solve(f)?;
-            let scale = (s.thrust_a.abs() + s.thrust_b.abs() + s.thrust_head.abs()) / s.axial_drag;
-            if !s.velocity.is_finite() {
-                return Err(Error::NonFinite {
-                    quantity: "velocity".into(),
-                    context: format!("ratio {}, {f} Hz", robot.tails.ratio),
-                });
-            }
-            if s.velocity.abs() > zero * scale {
-                signed.push((f, s.velocity));
-            }
-        }
-        let mut roots = Vec::new();
-        for w in signed.windows(2) {
-            if w[0].1.signum() != w[1].1.signum() {
-                let info = brent(
-                    |f| Ok(model.solve(f)?.velocity),
-                    w[0].0,
-                    w[1].0,
-                    &self.steady_brent(),
-                )?;
-                roots.push(info.root);
-            }
-        }
+        let samples = reversal::log_grid(lower, upper, n)
+            .map(|f| prepared.point_unchecked(f))
+            .collect::<Result<Vec<_>>>()?;
+        let (roots, _) = reversal::roots(
+            &prepared,
+            samples,
+            model.zero_tolerance(),
+            &model.refinement(),
+        )?;
         Ok(roots)
     }
 
     /// The time-domain root near the steady seed `f0`: bracketed by
     /// widening `[f0 / q, f0 q]` (q = 1.05, 1.1, 1.2, 1.4, 1.7), then refined
     /// by Brent's method to the time-domain tolerance.
-    fn refine_nonlinear(&self, robot: &Robot, f0: f64) -> Result<f64> {
-        let u = |f: f64| -> Result<f64> {
-            Ok(nonlinear_point(robot, robot.tails.ratio, f, &self.nonlinear)?.velocity)
-        };
+    fn refine_near(&self, model: &Prepared, f0: f64) -> Result<f64> {
+        let u = |f: f64| model.velocity(f);
         for q in [1.05, 1.1, 1.2, 1.4, 1.7] {
             let (a, b) = (f0 / q, f0 * q);
             let (ua, ub) = (u(a)?, u(b)?);
             if ua.signum() != ub.signum() {
-                return Ok(brent(u, a, b, &self.nonlinear.brent)?.root);
+                return Ok(brent(u, a, b, &self.model.refinement())?.root);
             }
         }
         Err(Error::RootFinding {
@@ -234,7 +146,7 @@ impl Predictor {
             upper: f0 * 1.7,
             reason: format!(
                 "the time-domain velocity of the ratio-{} robot does not change sign within a factor 1.7 of the steady model's reversal at {f0} Hz",
-                robot.tails.ratio
+                model.ratio()
             ),
         })
     }

@@ -20,10 +20,10 @@ use crate::predict::Predictor;
 use crate::random::Stream;
 use crate::robot::Robot;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The shape of a parameter's distribution.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Distribution {
     /// Gaussian of the given mean and sd (truncated to the valid domain).
@@ -33,7 +33,8 @@ pub enum Distribution {
 }
 
 /// One parameter known as mean +- sd.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Uncertain {
     /// Which parameter.
     pub parameter: Parameter,
@@ -253,10 +254,10 @@ impl McSetup {
             ));
         }
         for (i, u) in self.inputs.iter().enumerate() {
-            u.check("input")?;
+            u.check("vary")?;
             if self.inputs[..i].iter().any(|v| v.parameter == u.parameter) {
                 return Err(Error::InvalidInput {
-                    name: "inputs".into(),
+                    name: "vary".into(),
                     message: format!("'{}' is given twice", u.parameter),
                 });
             }
@@ -266,7 +267,7 @@ impl McSetup {
         }
         let means: Vec<f64> = self.inputs.iter().map(|u| u.mean).collect();
         self.robot(&means).map_err(|e| Error::InvalidInput {
-            name: "inputs".into(),
+            name: "vary".into(),
             message: format!("the robot at the means of the inputs is not valid: {e}"),
         })?;
         Ok(())
@@ -283,7 +284,7 @@ impl McSetup {
                 u.parameter.set(&mut r, v);
             }
         }
-        self.geometry.robot(&r, ratio, None, "sample")
+        self.geometry.robot(&r, ratio, None, "vary")
     }
 
     fn evaluate(&self, values: Vec<f64>, robot: &Robot, redraws: usize) -> Result<Sample> {
@@ -321,7 +322,7 @@ impl McSetup {
             }
         }
         Err(Error::InvalidInput {
-            name: "inputs".into(),
+            name: "vary".into(),
             message: format!(
                 "sample {k}: no valid robot in {MAX_REDRAWS} draws; the spreads reach far outside the valid range"
             ),

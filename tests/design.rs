@@ -4,7 +4,6 @@
 use twotail::design::{ratio_for_reversal, steering_pairs};
 use twotail::geometry::Geometry;
 use twotail::predict::Predictor;
-use twotail::swim::SteadyParams;
 use twotail::{BeamModel, Robot};
 
 #[test]
@@ -49,10 +48,10 @@ fn the_designed_ratio_reverses_at_the_target() {
 #[test]
 fn with_massless_tails_the_reversal_is_proportional_to_the_modulus() {
     let mut p = Predictor::steady();
-    p.steady = SteadyParams {
+    p.model = twotail::Model::Steady(twotail::model::Steady {
         beam: BeamModel::EulerBernoulli,
-        ..SteadyParams::default()
-    };
+        ..twotail::model::Steady::default()
+    });
     let d = &ratio_for_reversal(&Robot::default(), Geometry::FixedShort, &p, 5.0, 3.0).unwrap()[0];
     assert!(
         (d.log_sensitivity_modulus - 1.0).abs() < 1e-5,

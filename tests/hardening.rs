@@ -44,11 +44,11 @@ proptest! {
     #[test]
     fn the_time_domain_model_stays_finite_and_balanced((r, f) in robot()) {
         prop_assert!(r.validate().is_ok());
-        let params = twotail::sweep::NonlinearParams {
-            transient: twotail::swim::transient::TransientParams { segments: 6 },
-            ..twotail::sweep::NonlinearParams::default()
-        };
-        let p = twotail::sweep::nonlinear_point(&r, r.tails.ratio, f, &params).unwrap();
+        let model = twotail::Model::TimeDomain(twotail::model::TimeDomain {
+            segments: 6,
+            ..twotail::model::TimeDomain::default()
+        });
+        let p = model.prepare(&r).unwrap().point(f).unwrap();
         for v in [p.velocity, p.head_angle_amplitude, p.head_lateral_amplitude, p.thrust_short, p.thrust_long, p.thrust_head] {
             prop_assert!(v.is_finite());
         }

@@ -3,10 +3,11 @@
 
 use twotail::beam::{BeamModel, End, HarmonicBeam, Section};
 use twotail::hydro::{RftCoefficients, robot_resistance};
+use twotail::model::{Model, Steady};
 use twotail::reference::{
     FILAMENT_THRUST_MAX, filament_thrust, filament_thrust_large_sp, filament_thrust_small_sp,
 };
-use twotail::sweep::{Grid, SweepParams, reversals};
+use twotail::sweep::{Grid, reversals};
 use twotail::swim::{SteadyModel, SteadyParams, SteadySolution};
 use twotail::{Robot, Swimmer};
 
@@ -247,7 +248,7 @@ fn reversal_frequencies_ignore_moment_field_and_swing() {
     let robot = Robot::default();
     let ratios = Grid::list("--ratio", vec![1.25, 1.5, 1.75]).unwrap();
     let freqs = Grid::range("--freq", 1.0, 20.0, 39).unwrap();
-    let p = SweepParams::default();
+    let p = Model::steady();
     let base = reversals(&robot, &ratios, &freqs, &p, &|_| {}).unwrap();
     let mut other = robot.clone();
     other.head.magnetic_moment_a_m2 *= 30.0;
@@ -282,10 +283,10 @@ fn reversal_frequencies_match_the_independent_solver_and_fall_with_ratio() {
     let ratios = Grid::list("--ratio", vec![1.0, 1.25, 1.5, 1.75, 2.0]).unwrap();
     let freqs = Grid::parse("--freq", "1:20:191", 0.0, 1e9).unwrap();
     for (beam, roots) in expected {
-        let p = SweepParams {
-            steady: params(beam),
-            ..SweepParams::default()
-        };
+        let p = Model::Steady(Steady {
+            beam,
+            ..Steady::default()
+        });
         let rows = reversals(&Robot::default(), &ratios, &freqs, &p, &|_| {}).unwrap();
         assert!(
             rows[0].balanced && rows[0].roots.is_empty(),
@@ -316,7 +317,7 @@ fn reversal_is_a_root_to_1e10() {
         &Robot::default(),
         &Grid::list("--ratio", vec![1.5]).unwrap(),
         &Grid::parse("--freq", "1:20:20", 0.0, 1e9).unwrap(),
-        &SweepParams::default(),
+        &Model::steady(),
         &|_| {},
     )
     .unwrap();

@@ -1,7 +1,8 @@
 //! Sweeps: grids, order, determinism across thread counts.
 
 use twotail::Robot;
-use twotail::sweep::{Grid, SweepParams, reversals_from_sweep, sweep};
+use twotail::model::Model;
+use twotail::sweep::{Grid, reversals_from_sweep, sweep};
 
 fn run(threads: usize, r: &str, f: &str) -> (Vec<u8>, Vec<u8>) {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -10,7 +11,7 @@ fn run(threads: usize, r: &str, f: &str) -> (Vec<u8>, Vec<u8>) {
         .unwrap();
     pool.install(|| {
         let robot = Robot::default();
-        let p = SweepParams::default();
+        let p = Model::steady();
         let ratios = Grid::parse("--ratio", r, 1.0, 100.0).unwrap();
         let freqs = Grid::parse("--freq", f, 0.0, 1e6).unwrap();
         let s = sweep(&robot, &ratios, &freqs, &p, &|_| {}).unwrap();
@@ -58,14 +59,14 @@ fn rows_come_in_input_order() {
 #[test]
 fn sweep_agrees_with_single_solves() {
     let robot = Robot::default();
-    let p = SweepParams::default();
+    let p = Model::steady();
     let ratios = Grid::list("--ratio", vec![1.3, 1.9]).unwrap();
     let freqs = Grid::list("--freq", vec![2.5, 11.0]).unwrap();
     let s = sweep(&robot, &ratios, &freqs, &p, &|_| {}).unwrap();
     for pt in &s.points {
         let m = twotail::swim::SteadyModel::new(
             &robot.with_ratio(pt.ratio).swimmer().unwrap(),
-            p.steady,
+            twotail::swim::SteadyParams::default(),
         )
         .unwrap();
         assert_eq!(m.solve(pt.frequency).unwrap().velocity, pt.velocity);
@@ -78,15 +79,9 @@ fn progress_counts_every_point() {
     let n = AtomicU64::new(0);
     let ratios = Grid::parse("--ratio", "1:2:7", 1.0, 100.0).unwrap();
     let freqs = Grid::parse("--freq", "1:20:301", 0.0, 1e6).unwrap();
-    sweep(
-        &Robot::default(),
-        &ratios,
-        &freqs,
-        &SweepParams::default(),
-        &|k| {
-            n.fetch_add(k, Ordering::Relaxed);
-        },
-    )
+    sweep(&Robot::default(), &ratios, &freqs, &Model::steady(), &|k| {
+        n.fetch_add(k, Ordering::Relaxed);
+    })
     .unwrap();
     assert_eq!(n.load(Ordering::Relaxed), 7 * 301);
 }
@@ -142,7 +137,7 @@ fn sweep_csv_carries_the_units_its_columns_name() {
         &Robot::default(),
         &ratios,
         &freqs,
-        &SweepParams::default(),
+        &Model::steady(),
         &|_| {},
     )
     .unwrap();

@@ -282,8 +282,12 @@ fn converges_at_second_order_in_the_segment_count() {
 fn time_domain_sweep_point_carries_the_steady_thrusts_at_small_amplitude() {
     let mut robot = Robot::default();
     robot.drive.swing_rad = 0.05;
-    let p = twotail::sweep::NonlinearParams::default();
-    let nl = twotail::sweep::nonlinear_point(&robot, 1.5, 2.0, &p).unwrap();
+    let model = twotail::Model::time_domain();
+    let nl = model
+        .prepare(&robot.with_ratio(1.5))
+        .unwrap()
+        .point(2.0)
+        .unwrap();
     let steady = SteadyModel::new(
         &robot.swimmer().unwrap(),
         SteadyParams {
@@ -397,13 +401,15 @@ fn the_time_domain_reversal_at_small_amplitude_is_the_steady_one() {
     use twotail::predict::Predictor;
     let mut robot = Robot::default();
     robot.drive.swing_rad = 0.05;
-    let mut p = Predictor::nonlinear(twotail::sweep::NonlinearParams {
-        transient: twotail::swim::transient::TransientParams { segments: 20 },
-        ..twotail::sweep::NonlinearParams::default()
-    });
+    let mut p = Predictor::new(twotail::Model::TimeDomain(twotail::model::TimeDomain {
+        segments: 20,
+        ..twotail::model::TimeDomain::default()
+    }));
     let f = p.first_reversal(&robot).unwrap().unwrap();
-    p.kind = twotail::predict::ModelKind::Steady;
-    p.steady.beam = twotail::BeamModel::EulerBernoulli;
+    p.model = twotail::Model::Steady(twotail::model::Steady {
+        beam: twotail::BeamModel::EulerBernoulli,
+        ..twotail::model::Steady::default()
+    });
     let f0 = p.first_reversal(&robot).unwrap().unwrap();
     assert!((f / f0 - 1.0).abs() < 5e-3, "{f} vs {f0}");
     assert!(f != f0);

@@ -3,7 +3,6 @@
 use twotail::geometry::Geometry;
 use twotail::parameter::Parameter;
 use twotail::predict::Predictor;
-use twotail::swim::SteadyParams;
 use twotail::uncertainty::{Distribution, McSetup, Uncertain, run};
 use twotail::{BeamModel, Robot};
 
@@ -78,10 +77,10 @@ fn a_linear_response_gives_the_analytic_sd() {
             4000,
             vec![],
         );
-        s.predictor.steady = SteadyParams {
+        s.predictor.model = twotail::Model::Steady(twotail::model::Steady {
             beam: BeamModel::EulerBernoulli,
-            ..SteadyParams::default()
-        };
+            ..twotail::model::Steady::default()
+        });
         let r = run(&s, &|_| {}).unwrap();
         let f0 = r.at_means.reversal_hz.unwrap();
         // Exact proportionality, sample by sample.

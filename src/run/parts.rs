@@ -5,7 +5,7 @@
 //! of consecutive output rows. Each finished chunk is written, atomically,
 //! as its own file in a *parts folder* next to the output, together with a
 //! *manifest* that records what produced it: the program version, the
-//! command, the model and its settings, the robot, its digest and the grid.
+//! job (see [`super::manifest`]).
 //! A run that finds the parts folder of the same run skips the chunks that
 //! are already there, so a killed run resumes and loses at most the chunks
 //! in flight; a parts folder of a *different* run is refused.
@@ -159,6 +159,7 @@ impl Parts {
         match std::fs::read_to_string(&path) {
             Ok(old) if old == manifest => {}
             Ok(old) => {
+                super::manifest::check_format(&dir.display().to_string(), &old)?;
                 return Err(Error::InvalidInput {
                     name: dir.display().to_string(),
                     message: format!(
@@ -223,36 +224,70 @@ impl Parts {
     }
 }
 
-/// The first top-level JSON field in which two manifests differ, as
-/// `field: A vs B` (values shortened), for error messages.
+/// The first JSON field in which two manifests differ, searched down
+/// through nested objects (the job's robot, its model), as
+/// `'field' (path): A vs B` (values shortened), for error messages.
 fn difference(a: &str, b: &str) -> String {
-    let (Ok(serde_json::Value::Object(x)), Ok(serde_json::Value::Object(y))) = (
-        serde_json::from_str::<serde_json::Value>(a),
-        serde_json::from_str::<serde_json::Value>(b),
+    use serde_json::Value;
+    let (Ok(x), Ok(y)) = (
+        serde_json::from_str::<Value>(a),
+        serde_json::from_str::<Value>(b),
     ) else {
         return "the manifests differ".into();
     };
-    let short = |v: Option<&serde_json::Value>| {
-        let t = v.map_or("(absent)".to_string(), |v| v.to_string());
-        if t.len() > 120 {
+    match first_difference(&x, &y, "") {
+        Some((path, va, vb)) => {
+            let leaf = path.rsplit('.').next().unwrap_or(&path).to_string();
             format!(
-                "{}...",
-                &t[..t.char_indices().nth(117).map_or(t.len(), |(i, _)| i)]
+                "they differ in '{leaf}' ({path}): {} vs {}",
+                short(va),
+                short(vb)
             )
-        } else {
-            t
         }
+        None => "the manifests differ in formatting".into(),
+    }
+}
+
+/// The dotted path and the two values of the first difference of `x` and
+/// `y`, descending into objects present in both.
+fn first_difference<'v>(
+    x: &'v serde_json::Value,
+    y: &'v serde_json::Value,
+    path: &str,
+) -> Option<(
+    String,
+    Option<&'v serde_json::Value>,
+    Option<&'v serde_json::Value>,
+)> {
+    let (serde_json::Value::Object(mx), serde_json::Value::Object(my)) = (x, y) else {
+        return (x != y).then(|| (path.to_string(), Some(x), Some(y)));
     };
-    for k in x.keys().chain(y.keys()) {
-        if x.get(k) != y.get(k) {
-            return format!(
-                "they differ in '{k}': {} vs {}",
-                short(x.get(k)),
-                short(y.get(k))
-            );
+    for k in mx.keys().chain(my.keys()) {
+        let here = if path.is_empty() {
+            k.clone()
+        } else {
+            format!("{path}.{k}")
+        };
+        match (mx.get(k), my.get(k)) {
+            (Some(a), Some(b)) if a != b => return first_difference(a, b, &here),
+            (a, b) if a != b => return Some((here, a, b)),
+            _ => {}
         }
     }
-    "the manifests differ in formatting".into()
+    None
+}
+
+/// A JSON value as text, shortened to about 120 characters.
+fn short(v: Option<&serde_json::Value>) -> String {
+    let t = v.map_or("(absent)".to_string(), |v| v.to_string());
+    if t.len() > 120 {
+        format!(
+            "{}...",
+            &t[..t.char_indices().nth(117).map_or(t.len(), |(i, _)| i)]
+        )
+    } else {
+        t
+    }
 }
 
 /// The parts folders of the shards of one run, joined: the manifest and
@@ -388,7 +423,7 @@ mod tests {
     #[test]
     fn parts_resume_refuse_other_runs_and_merge() {
         let d = tempfile::tempdir().unwrap();
-        let m = r#"{"chunks":3,"command":"sweep"}"#;
+        let m = r#"{"format":"twotail-parts/2","chunks":3,"command":"sweep"}"#;
         let (a, b) = (d.path().join("a"), d.path().join("b"));
         let pa = Parts::open(&a, m).unwrap();
         pa.write(0, b"x\n").unwrap();
@@ -396,7 +431,8 @@ mod tests {
         assert_eq!(pa.missing(), vec![1]);
         // Reopening finds the finished chunks.
         assert_eq!(Parts::open(&a, m).unwrap().missing(), vec![1]);
-        let e = Parts::open(&a, r#"{"chunks":3,"command":"reversal"}"#).unwrap_err();
+        let other = r#"{"format":"twotail-parts/2","chunks":3,"command":"reversal"}"#;
+        let e = Parts::open(&a, other).unwrap_err();
         assert!(e.to_string().contains("'command'"), "{e}");
         let e = merge(std::slice::from_ref(&a)).unwrap_err();
         assert!(e.to_string().contains("1 of 3 chunks missing (1)"), "{e}");

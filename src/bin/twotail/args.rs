@@ -1,0 +1,516 @@
+//! The flag groups several commands share, defined once, and the checks of
+//! output paths made before any work.
+
+use anyhow::Context;
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
+use twotail::model::{Model, Steady, TimeDomain};
+use twotail::run::{RunOptions, Shard};
+use twotail::{BeamModel, Robot};
+
+/// Largest accepted `--threads`.
+pub const MAX_THREADS: usize = 1024;
+
+/// The robot file.
+#[derive(Args, Clone)]
+pub struct RobotArgs {
+    /// Robot file (JSON, see `twotail params`); default: the paper's Figure 2a robot.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+}
+
+impl RobotArgs {
+    /// The robot of `--config`, or the default one.
+    pub fn robot(&self) -> anyhow::Result<Robot> {
+        Ok(match &self.config {
+            Some(path) => Robot::from_file(path)?,
+            None => Robot::default(),
+        })
+    }
+
+    /// `--config` as given, for the outputs' `produced_by`.
+    pub fn label(&self) -> Option<String> {
+        self.config.as_ref().map(|p| p.display().to_string())
+    }
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// Frequency domain, linear in the beat amplitude (the paper's model), about 2 us a point.
+    Steady,
+    /// Time domain, geometrically nonlinear (Euler-Bernoulli tails), about 0.5 s a point.
+    Nonlinear,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BeamArg {
+    /// Shear, rotary inertia and mass of the tails (the paper's model).
+    TimoshenkoRayleigh,
+    /// The classical limit without them.
+    EulerBernoulli,
+}
+
+impl From<BeamArg> for BeamModel {
+    fn from(b: BeamArg) -> Self {
+        match b {
+            BeamArg::TimoshenkoRayleigh => BeamModel::TimoshenkoRayleigh,
+            BeamArg::EulerBernoulli => BeamModel::EulerBernoulli,
+        }
+    }
+}
+
+/// The model and its own settings; each model supplies its defaults.
+#[derive(Args, Clone)]
+pub struct ModelArgs {
+    /// The model: steady-periodic (linear) or time-domain (geometrically nonlinear).
+    #[arg(long, value_enum, default_value_t = ModelArg::Steady)]
+    pub model: ModelArg,
+    /// Beam theory of the steady model's tails [default: timoshenko-rayleigh] (the time-domain
+    /// tails are euler-bernoulli).
+    #[arg(long, value_enum)]
+    pub beam: Option<BeamArg>,
+    /// Segments per tail of the time-domain model, in [2, 400] [default: 32].
+    #[arg(long, value_name = "N")]
+    pub segments: Option<usize>,
+}
+
+impl ModelArgs {
+    /// The model of the flags, validated; a flag the chosen model does not
+    /// use is refused.
+    pub fn model(&self) -> anyhow::Result<Model> {
+        let unused = |flag: &str, why: &str| -> anyhow::Error {
+            twotail::Error::InvalidInput {
+                name: flag.into(),
+                message: why.into(),
+            }
+            .into()
+        };
+        let m = match self.model {
+            ModelArg::Steady => {
+                if self.segments.is_some() {
+                    return Err(unused(
+                        "--segments",
+                        "applies to the time-domain model (--model nonlinear) only",
+                    ));
+                }
+                Model::Steady(Steady {
+                    beam: self.beam.map_or(BeamModel::TimoshenkoRayleigh, Into::into),
+                    ..Steady::default()
+                })
+            }
+            ModelArg::Nonlinear => {
+                if self.beam == Some(BeamArg::TimoshenkoRayleigh) {
+                    return Err(unused(
+                        "--beam",
+                        "the time-domain model's tails are euler-bernoulli; timoshenko-rayleigh needs --model steady",
+                    ));
+                }
+                let d = TimeDomain::default();
+                Model::TimeDomain(TimeDomain {
+                    segments: self.segments.unwrap_or(d.segments),
+                    ..d
+                })
+            }
+        };
+        m.validate().map_err(flagged)?;
+        Ok(m)
+    }
+}
+
+/// The worker threads.
+#[derive(Args, Clone)]
+pub struct ThreadArgs {
+    /// Worker threads (default: one per core). Results do not depend on it.
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+impl ThreadArgs {
+    /// The worker pool of `--threads`.
+    pub fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
+        let n = match self.threads {
+            Some(n) if (1..=MAX_THREADS).contains(&n) => n,
+            Some(n) => {
+                return Err(twotail::Error::invalid(
+                    "--threads",
+                    n as f64,
+                    format!("a whole number in [1, {MAX_THREADS}]"),
+                )
+                .into());
+            }
+            None => 0,
+        };
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .context("could not start the worker threads")
+    }
+}
+
+/// A ratio x frequency grid.
+#[derive(Args, Clone)]
+pub struct GridArgs {
+    /// Length ratios l_long / l_short, each in [1, 100]: a list `1.25,1.5,2` or a range `START:STOP:COUNT`.
+    /// Overrides the robot file's tails.ratio; the short tail keeps its length.
+    #[arg(
+        long,
+        value_name = "R",
+        default_value = "1:2:101",
+        allow_hyphen_values = true
+    )]
+    pub ratio: String,
+    /// Drive frequencies in Hz, each in (0, 1e6]: a list or a range `START:STOP:COUNT`.
+    #[arg(
+        long,
+        value_name = "F",
+        default_value = "1:20:191",
+        allow_hyphen_values = true
+    )]
+    pub freq: String,
+}
+
+impl GridArgs {
+    /// The two axes, parsed and range-checked.
+    pub fn grids(&self) -> anyhow::Result<(twotail::sweep::Grid, twotail::sweep::Grid)> {
+        use twotail::run::sweep::{MAX_FREQUENCY_HZ, MAX_RATIO};
+        let ratios = twotail::sweep::Grid::parse("--ratio", &self.ratio, 1.0, MAX_RATIO)?;
+        let freqs = twotail::sweep::Grid::parse("--freq", &self.freq, 0.0, MAX_FREQUENCY_HZ)?;
+        Ok((ratios, freqs))
+    }
+}
+
+/// Sharding and resuming.
+#[derive(Args, Clone)]
+pub struct ShardArgs {
+    /// Compute a share of the run: K/N (0 <= K < N) takes every N-th chunk from K on and only
+    /// writes its chunks into the parts folder; `slurm` takes K and N from the job array
+    /// (SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_COUNT). Join the shards with `twotail merge`.
+    #[arg(long, value_name = "K/N|slurm")]
+    pub shard: Option<String>,
+    /// Folder of the finished chunks and the run's manifest [default: the output path with
+    /// .parts]. Running the same command again skips the chunks already there (resume).
+    #[arg(long, value_name = "DIR")]
+    pub parts: Option<PathBuf>,
+    /// Keep the parts folder after the output is assembled.
+    #[arg(long)]
+    pub keep_parts: bool,
+    /// Units of work per chunk, in [1, 1000000]: points (sweep), ratios (reversal), samples
+    /// (uncertainty) or candidate robots (design steer); what a killed run can lose
+    /// [default: a fraction of a second of the model's work].
+    #[arg(long, value_name = "N")]
+    pub chunk_size: Option<usize>,
+}
+
+impl ShardArgs {
+    /// The run options for the output `out`, checked.
+    pub fn options<'a>(
+        &self,
+        out: &Path,
+        progress: &'a dyn twotail::progress::Progress,
+    ) -> anyhow::Result<RunOptions<'a>> {
+        let shard = match &self.shard {
+            None => Shard::WHOLE,
+            Some(t) => Shard::parse("--shard", t, &|k| std::env::var(k).ok())?,
+        };
+        Ok(RunOptions {
+            shard,
+            parts: self.parts_dir(out)?,
+            chunk_size: self.chunk_size,
+            keep_parts: self.keep_parts,
+            progress,
+        })
+    }
+
+    fn parts_dir(&self, out: &Path) -> anyhow::Result<PathBuf> {
+        let dir = self
+            .parts
+            .clone()
+            .unwrap_or_else(|| twotail::run::parts_beside(out));
+        if dir.exists() && !dir.is_dir() {
+            return Err(bad(
+                "--parts",
+                format!("'{}' exists and is not a folder", dir.display()),
+            ));
+        }
+        let parent = parent_of(&dir);
+        if !parent.is_dir() {
+            return Err(bad(
+                "--parts",
+                format!(
+                    "the folder '{}' of '{}' does not exist",
+                    parent.display(),
+                    dir.display()
+                ),
+            ));
+        }
+        Ok(dir)
+    }
+
+    /// True if the user asked for a sharded or resumable run.
+    pub fn given(&self) -> bool {
+        self.shard.is_some() || self.parts.is_some()
+    }
+}
+
+/// A picture next to a data output.
+#[derive(Args, Clone)]
+pub struct PlotArgs {
+    /// Picture, SVG or PNG by extension [default: the output path with .svg].
+    #[arg(long, value_name = "FILE", conflicts_with = "no_plot")]
+    pub plot: Option<PathBuf>,
+    /// Do not draw the picture.
+    #[arg(long)]
+    pub no_plot: bool,
+}
+
+impl PlotArgs {
+    /// The picture's path for the output `out` (checked), or `None`.
+    pub fn picture(&self, out: &Path) -> anyhow::Result<Option<PathBuf>> {
+        let p = match (&self.plot, self.no_plot) {
+            (_, true) => return Ok(None),
+            (Some(p), false) => p.clone(),
+            (None, false) => out.with_extension("svg"),
+        };
+        check_picture("--plot", &p)?;
+        if same_file(&p, out) {
+            return Err(bad(
+                "--plot",
+                "the picture and --out cannot be the same file".into(),
+            ));
+        }
+        Ok(Some(p))
+    }
+}
+
+/// Format of the pictures a command writes into its output folder.
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// Scalable vector graphics.
+    Svg,
+    /// PNG bitmap.
+    Png,
+}
+
+impl From<FormatArg> for twotail::io::PictureFormat {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Svg => twotail::io::PictureFormat::Svg,
+            FormatArg::Png => twotail::io::PictureFormat::Png,
+        }
+    }
+}
+
+/// An input error naming `flag`.
+pub fn bad(flag: &str, message: String) -> anyhow::Error {
+    twotail::Error::InvalidInput {
+        name: flag.into(),
+        message,
+    }
+    .into()
+}
+
+/// The library's names of settings, and the flags that set them.
+const FLAGS: [(&str, &str); 24] = [
+    ("target_hz", "--target-hz"),
+    ("max_ratio", "--max-ratio"),
+    ("tip_radius_um", "--tip-radius-um"),
+    ("tip_modulus_pa", "--tip-modulus-pa"),
+    ("tip_poisson", "--tip-poisson"),
+    ("sample_poisson", "--sample-poisson"),
+    ("epsilon", "--epsilon"),
+    ("fit_fraction", "--fit-fraction"),
+    ("extent_mm", "--extent-mm"),
+    ("resolution", "--resolution"),
+    ("segments", "--segments"),
+    ("rel_tol", "--rel-tol"),
+    ("ratio", "--ratio"),
+    ("frequency_hz", "--freq"),
+    ("chunk_size", "--chunk-size"),
+    ("vary", "--vary"),
+    ("groups", "--groups"),
+    ("samples", "--samples"),
+    ("bins", "--bins"),
+    ("geometry", "--geometry"),
+    ("keep", "--keep"),
+    ("short_um", "--short-um"),
+    ("periods", "--periods"),
+    ("max_periods", "--periods"),
+];
+
+/// A library error about a setting, with the setting named by its flag.
+pub fn flagged(e: twotail::Error) -> anyhow::Error {
+    use twotail::Error::{InvalidInput, InvalidParameter};
+    let flag = |name: &str| {
+        FLAGS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or(name.to_string(), |(_, f)| f.to_string())
+    };
+    match e {
+        InvalidParameter {
+            name,
+            value,
+            expected,
+        } => twotail::Error::invalid(flag(&name), value, expected).into(),
+        InvalidInput { name, message } => bad(&flag(&name), message),
+        other => other.into(),
+    }
+}
+
+/// The folder a path lies in (`.` for a bare name).
+fn parent_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+/// Fails unless `path`'s directory exists, so that no work is wasted.
+pub fn check_output(flag: &str, path: &Path) -> anyhow::Result<()> {
+    let dir = parent_of(path);
+    if !dir.is_dir() {
+        return Err(bad(
+            flag,
+            format!(
+                "directory '{}' of '{}' does not exist",
+                dir.display(),
+                path.display()
+            ),
+        ));
+    }
+    if path.is_dir() {
+        return Err(bad(
+            flag,
+            format!("'{}' is a directory, expected a file path", path.display()),
+        ));
+    }
+    Ok(())
+}
+
+/// Fails unless `path` is a picture path (.svg or .png) in an existing directory.
+pub fn check_picture(flag: &str, path: &Path) -> anyhow::Result<()> {
+    check_output(flag, path)?;
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    if !matches!(ext, "svg" | "png") {
+        return Err(bad(
+            flag,
+            format!("'{}' must end in .svg or .png", path.display()),
+        ));
+    }
+    Ok(())
+}
+
+/// True if two output paths name the same file (their directories exist).
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    let resolve = |p: &Path| {
+        parent_of(p)
+            .canonicalize()
+            .ok()
+            .map(|d| d.join(p.file_name().unwrap_or_default()))
+    };
+    match (resolve(a), resolve(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => a == b,
+    }
+}
+
+/// Checks, before any work, that the output folder `out` can be made (it
+/// is not a file; its parent exists) and that none of `files` in it is a
+/// directory, so that writing cannot fail half-way for those reasons.
+pub fn check_output_dir(out: &Path, files: &[String]) -> anyhow::Result<()> {
+    if out.exists() && !out.is_dir() {
+        return Err(bad(
+            "--out",
+            format!("'{}' exists and is not a folder", out.display()),
+        ));
+    }
+    let parent = parent_of(out);
+    if !out.exists() && !parent.is_dir() {
+        return Err(bad(
+            "--out",
+            format!(
+                "the folder '{}' of '{}' does not exist",
+                parent.display(),
+                out.display()
+            ),
+        ));
+    }
+    for f in files {
+        let p = out.join(f);
+        if p.is_dir() {
+            return Err(bad(
+                "--out",
+                format!(
+                    "'{}' is a directory, where the output file {f} goes",
+                    p.display()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A progress bar on stderr (hidden when stderr is not a terminal); notes
+/// go to stderr as `twotail: ...`.
+pub struct Bar(ProgressBar);
+
+impl Bar {
+    /// A bar counting `unit`s.
+    pub fn new(unit: &str) -> Bar {
+        let bar = ProgressBar::new(0);
+        bar.set_style(
+            ProgressStyle::with_template(&format!(
+                "{{spinner}} [{{elapsed_precise}}] {{wide_bar}} {{pos}}/{{len}} {unit} ({{eta}} left)"
+            ))
+            .expect("a valid template"),
+        );
+        Bar(bar)
+    }
+}
+
+impl twotail::progress::Progress for Bar {
+    fn start(&self, total: u64) {
+        self.0.set_length(total);
+        self.0.set_position(0);
+    }
+    fn advance(&self, n: u64) {
+        self.0.inc(n);
+    }
+    fn note(&self, message: &str) {
+        self.0.suspend(|| eprintln!("twotail: {message}"));
+    }
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+/// Prints what a finished share did and how to merge.
+pub fn share_done(r: &twotail::run::ShareReport, out: &Path) {
+    println!(
+        "shard {}: {} chunks computed, {} already there, {} of {} in {}",
+        r.shard,
+        r.computed,
+        r.owned - r.computed,
+        r.owned,
+        r.chunks,
+        r.dir.display()
+    );
+    println!(
+        "when all {} shards are done: twotail merge --parts {} --out {}",
+        r.shard.count,
+        r.dir.display(),
+        out.display()
+    );
+}
+
+/// Warns on stderr before a long run: `points` of `model` on `threads`.
+pub fn warn_if_long(model: &Model, points: usize, threads: usize) {
+    if !model.is_steady() && points > 200 {
+        let minutes = points as f64 * model.seconds_per_point() / threads as f64 / 60.0;
+        eprintln!(
+            "twotail: {points} time-domain points take roughly {minutes:.0} min on {threads} threads (about {} s a point each); a coarser --ratio/--freq grid is quicker",
+            model.seconds_per_point()
+        );
+    }
+}

@@ -1,0 +1,278 @@
+//! `twotail design`: inverse design within the drive's band
+//! ([`twotail::design`]); the steering search runs as a library job.
+
+use crate::args::{
+    Bar, FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_output_dir, flagged,
+    share_done,
+};
+use clap::{Args, Subcommand};
+use std::path::{Path, PathBuf};
+use twotail::design::{ReversalTarget, Window};
+use twotail::geometry::Geometry;
+use twotail::predict::Predictor;
+use twotail::run::steer::{SteerLabels, SteerOutput, SteerSpec};
+use twotail::run::{JobSpec, Outcome, Output};
+use twotail::sweep::Grid;
+
+#[derive(Args)]
+pub struct DesignArgs {
+    #[command(subcommand)]
+    mode: DesignMode,
+}
+
+#[derive(Subcommand)]
+enum DesignMode {
+    /// The length ratio that puts the reversal at a target frequency, with its sensitivities.
+    Reversal(ReversalDesignArgs),
+    /// Two robots steered independently by frequency alone: ratios and short tails that
+    /// maximise the windows where they swim opposite ways.
+    Steer(SteerArgs),
+}
+
+/// The reference robot, the model and the threads of both designs.
+#[derive(Args)]
+struct DesignModel {
+    /// The reference robot: its head, radius, material, fluid and drive band, and the tail
+    /// length the geometry keeps.
+    #[command(flatten)]
+    robot: RobotArgs,
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    threads: ThreadArgs,
+}
+
+#[derive(Args)]
+struct ReversalDesignArgs {
+    #[command(flatten)]
+    base: DesignModel,
+    /// The target reversal frequency (Hz), in (0, 1e6].
+    #[arg(long, value_name = "F", allow_hyphen_values = true)]
+    target_hz: f64,
+    /// What stays fixed as the ratio changes: fixed-short (the robot file's short tail),
+    /// fixed-long or fixed-total.
+    #[arg(long, value_name = "G", default_value = "fixed-short")]
+    geometry: String,
+    /// Largest ratio searched, in (1.02, 100].
+    #[arg(
+        long,
+        value_name = "R",
+        default_value_t = 3.0,
+        allow_hyphen_values = true
+    )]
+    max_ratio: f64,
+    /// Output folder (created if missing): design_reversal.csv, .json and a picture.
+    #[arg(long, value_name = "DIR", default_value = "design")]
+    out: PathBuf,
+    /// Format of the picture.
+    #[arg(long, value_enum, default_value_t = FormatArg::Svg)]
+    format: FormatArg,
+}
+
+#[derive(Args)]
+struct SteerArgs {
+    #[command(flatten)]
+    base: DesignModel,
+    /// Candidate ratios, each in (1, 100]: a list or START:STOP:COUNT.
+    #[arg(
+        long,
+        value_name = "R",
+        default_value = "1.1:3:20",
+        allow_hyphen_values = true
+    )]
+    ratio: String,
+    /// Candidate short-tail lengths (um), each in (0, 1e4]: a list or START:STOP:COUNT.
+    #[arg(
+        long,
+        value_name = "L",
+        default_value = "100:400:16",
+        allow_hyphen_values = true
+    )]
+    short_um: String,
+    /// How many of the best pairs to report, in [1, 1000].
+    #[arg(long, value_name = "N", default_value_t = 5)]
+    keep: usize,
+    /// Output folder (created if missing): design_steering.csv, .json and a picture.
+    #[arg(long, value_name = "DIR", default_value = "design")]
+    out: PathBuf,
+    /// Format of the picture.
+    #[arg(long, value_enum, default_value_t = FormatArg::Svg)]
+    format: FormatArg,
+    #[command(flatten)]
+    shard: ShardArgs,
+}
+
+pub fn design(args: DesignArgs) -> anyhow::Result<()> {
+    match args.mode {
+        DesignMode::Reversal(a) => reversal(a),
+        DesignMode::Steer(a) => steer(a),
+    }
+}
+
+fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
+    let target = ReversalTarget {
+        reference: args.base.robot.robot()?,
+        geometry: Geometry::parse("--geometry", &args.geometry)?,
+        predictor: Predictor::new(args.base.model.model()?),
+        target_hz: args.target_hz,
+        max_ratio: args.max_ratio,
+        picture_format: args.format.into(),
+        config: args.base.robot.label(),
+    };
+    target.validate().map_err(flagged)?;
+    let pool = args.base.threads.pool()?;
+    check_output_dir(&args.out, &target.output_files())?;
+    let designs = pool.install(|| target.designs())?;
+    print!("{}", designs_table(&target, &designs));
+    let band = target.reference.drive.band_hz;
+    if !(band[0]..=band[1]).contains(&args.target_hz) {
+        eprintln!(
+            "twotail: note: {} Hz lies outside the robot's drive band {}-{} Hz",
+            args.target_hz, band[0], band[1]
+        );
+    }
+    pool.install(|| target.write(&designs, &args.out))?;
+    println!(
+        "wrote {}/design_reversal.csv, .json and .{} (error bars: the ratio error that moves the reversal by 10 %)",
+        args.out.display(),
+        target.picture_format.ext()
+    );
+    Ok(())
+}
+
+fn designs_table(t: &ReversalTarget, designs: &[twotail::design::RatioDesign]) -> String {
+    if designs.is_empty() {
+        return format!(
+            "no ratio in [1.02, {}] reverses at {} Hz with the {} model and geometry {}\n",
+            t.max_ratio,
+            t.target_hz,
+            t.predictor.model.name(),
+            t.geometry
+        );
+    }
+    let mut out = String::from(
+        "ratio     short_um   long_um  reversal_hz  dfr/dratio_hz  dln f/dln r  dln f/dln a  dln f/dln E  ratio +-(10% f)\n",
+    );
+    for d in designs {
+        out += &format!(
+            "{:<9.5} {:>8.2} {:>9.2} {:>12.5} {:>14.4} {:>12.4} {:>12.4} {:>12.4} {:>15.4}\n",
+            d.ratio,
+            d.short_length_um,
+            d.long_length_um,
+            d.reversal_hz,
+            d.dfr_dratio_hz,
+            d.log_sensitivity_ratio,
+            d.log_sensitivity_radius,
+            d.log_sensitivity_modulus,
+            d.ratio_tolerance_10pct
+        );
+    }
+    out
+}
+
+impl SteerArgs {
+    fn spec(&self) -> anyhow::Result<SteerSpec> {
+        let ratios = Grid::parse("--ratio", &self.ratio, 1.0, twotail::run::sweep::MAX_RATIO)?;
+        let shorts = Grid::parse("--short-um", &self.short_um, 0.0, 1e4)?;
+        let spec = SteerSpec {
+            reference: self.base.robot.robot()?,
+            model: self.base.model.model()?,
+            ratios: ratios.values().to_vec(),
+            short_lengths_um: shorts.values().to_vec(),
+            keep: self.keep,
+            picture_format: self.format.into(),
+            labels: SteerLabels {
+                config: self.base.robot.label(),
+                ratio: self.ratio.clone(),
+                short_um: self.short_um.clone(),
+            },
+        };
+        spec.validate().map_err(flagged)?;
+        Ok(spec)
+    }
+}
+
+fn steer(args: SteerArgs) -> anyhow::Result<()> {
+    let spec = args.spec()?;
+    let pool = args.base.threads.pool()?;
+    check_output_dir(&args.out, &spec.output_files())?;
+    let started = std::time::Instant::now();
+    let bar = Bar::new("robots");
+    let options = args.shard.options(&args.out, &bar)?;
+    let job = JobSpec::Steer(spec.clone());
+    match pool
+        .install(|| twotail::run::run(&job, &options))
+        .map_err(flagged)?
+    {
+        Outcome::Share(r) => share_done(&r, &args.out),
+        Outcome::Done(Output::Steer(o), _) => {
+            finish_steer(&spec, &o, &args.out, started.elapsed().as_secs_f64())?;
+        }
+        Outcome::Done(..) => unreachable!("a steering job gives pairs"),
+    }
+    Ok(())
+}
+
+/// Prints the pairs of a finished (or merged) steering search and writes
+/// its folder.
+pub fn finish_steer(
+    spec: &SteerSpec,
+    o: &SteerOutput,
+    out: &Path,
+    elapsed: f64,
+) -> anyhow::Result<()> {
+    let band = spec.reference.drive.band_hz;
+    let n = o.candidates.len();
+    println!(
+        "{} candidate robots, {} pairs, searched in {:.2} s ({} model, band {}-{} Hz)",
+        n,
+        n * (n - 1) / 2,
+        elapsed,
+        spec.model.name(),
+        band[0],
+        band[1]
+    );
+    print!("{}", pairs_table(o));
+    twotail::run::steer::write_steering(spec, o, out)?;
+    if o.pairs.is_empty() {
+        println!(
+            "no pair found; wrote {}/design_steering.csv and .json",
+            out.display()
+        );
+    } else {
+        println!(
+            "wrote {}/design_steering.csv, .json and .{}",
+            out.display(),
+            spec.picture_format.ext()
+        );
+    }
+    Ok(())
+}
+
+fn pairs_table(o: &SteerOutput) -> String {
+    let mut out = String::from(
+        "rank  robot 1 (ratio, short/long um)   robot 2                      window A: 1 fwd, 2 back   window B: 1 back, 2 fwd   narrower (Hz)  slowest (um/s)\n",
+    );
+    let w = |w: &Option<Window>| {
+        w.as_ref().map_or("none".to_string(), |w| {
+            format!("{:.2}-{:.2} Hz", w.low_hz, w.high_hz)
+        })
+    };
+    for (k, p) in o.pairs.iter().enumerate() {
+        out += &format!(
+            "{:<5} {:<5.3} {:>6.1}/{:<6.1}             {:<5.3} {:>6.1}/{:<6.1}          {:<25} {:<25} {:>8.3} {:>14.4}\n",
+            k + 1,
+            p.robot_1.ratio,
+            p.robot_1.short_length_um,
+            p.robot_1.long_length_um,
+            p.robot_2.ratio,
+            p.robot_2.short_length_um,
+            p.robot_2.long_length_um,
+            w(&p.window_a),
+            w(&p.window_b),
+            p.score_hz,
+            p.slowest_um_s
+        );
+    }
+    out
+}

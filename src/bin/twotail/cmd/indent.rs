@@ -1,0 +1,195 @@
+//! `twotail indent`: the tail modulus from nanoindentation curves
+//! (Oliver-Pharr, [`twotail::indent`]).
+
+use crate::args::{RobotArgs, bad, check_output, flagged};
+use clap::{Args, ValueEnum};
+use std::path::PathBuf;
+use twotail::indent::{IndentParams, Tip, analyse};
+
+#[derive(Args)]
+pub struct IndentArgs {
+    /// A curve: CSV with columns depth_nm,load_un (others, such as time_s, ignored). Repeat for several.
+    #[arg(long, value_name = "FILE", required = true, num_args = 1..)]
+    curve: Vec<PathBuf>,
+    /// Tip shape for the contact area.
+    #[arg(long, value_enum, default_value_t = TipArg::Sphere)]
+    tip: TipArg,
+    /// Tip radius (um) of a sphere or paraboloid, in (0, 1e4].
+    #[arg(
+        long,
+        value_name = "R",
+        default_value_t = 25.0,
+        allow_hyphen_values = true
+    )]
+    tip_radius_um: f64,
+    /// Tip Young's modulus (Pa), > 0.
+    #[arg(
+        long,
+        value_name = "PA",
+        default_value_t = 1141e9,
+        allow_hyphen_values = true
+    )]
+    tip_modulus_pa: f64,
+    /// Tip Poisson ratio, in (-1, 0.5].
+    #[arg(
+        long,
+        value_name = "NU",
+        default_value_t = 0.07,
+        allow_hyphen_values = true
+    )]
+    tip_poisson: f64,
+    /// Sample Poisson ratio, in (-1, 0.5].
+    #[arg(
+        long,
+        value_name = "NU",
+        default_value_t = 0.2,
+        allow_hyphen_values = true
+    )]
+    sample_poisson: f64,
+    /// Contact-depth geometry factor epsilon, in (0, 1].
+    #[arg(
+        long,
+        value_name = "EPS",
+        default_value_t = 0.75,
+        allow_hyphen_values = true
+    )]
+    epsilon: f64,
+    /// Fraction of the unloading fitted, from the top, in (0, 1].
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 0.8,
+        allow_hyphen_values = true
+    )]
+    fit_fraction: f64,
+    /// Output CSV, one row per curve.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+    /// Write a robot file (the default robot, or --config) with the mean modulus as tails.youngs_modulus_pa.
+    #[arg(long, value_name = "FILE")]
+    robot_out: Option<PathBuf>,
+    /// The robot to update for --robot-out.
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// Draw each curve with its fitted unloading law into this directory, as <curve name>.svg.
+    #[arg(long, value_name = "DIR")]
+    plot: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum TipArg {
+    /// A sphere: A = pi (2 R h_c - h_c^2).
+    Sphere,
+    /// Its small-depth approximation: A = 2 pi R h_c.
+    Paraboloid,
+    /// A Berkovich pyramid: A = 24.5 h_c^2.
+    Berkovich,
+}
+
+impl IndentArgs {
+    /// The analysis parameters of the flags, validated.
+    fn params(&self) -> anyhow::Result<IndentParams> {
+        let r = self.tip_radius_um;
+        let params = IndentParams {
+            tip: match self.tip {
+                TipArg::Sphere => Tip::Sphere(r / 1e6),
+                TipArg::Paraboloid => Tip::Paraboloid(r / 1e6),
+                TipArg::Berkovich => Tip::Berkovich,
+            },
+            tip_modulus: self.tip_modulus_pa,
+            tip_poisson: self.tip_poisson,
+            sample_poisson: self.sample_poisson,
+            epsilon: self.epsilon,
+            fit_fraction: self.fit_fraction,
+        };
+        params.validate().map_err(flagged)?;
+        Ok(params)
+    }
+}
+
+pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
+    let params = args.params()?;
+    for (flag, p) in [("--out", &args.out), ("--robot-out", &args.robot_out)] {
+        if let Some(p) = p {
+            check_output(flag, p)?;
+        }
+    }
+    let robot = args.robot.robot()?;
+    if let Some(dir) = &args.plot {
+        if !dir.is_dir() {
+            return Err(bad(
+                "--plot",
+                format!("'{}' is not a directory", dir.display()),
+            ));
+        }
+    }
+    let mut results = Vec::new();
+    let mut curves = Vec::new();
+    for path in &args.curve {
+        let (h, p) = twotail::study::indentation::read_curve(path)?;
+        results.push(analyse(&path.display().to_string(), &h, &p, &params)?);
+        curves.push((h, p));
+    }
+    if let Some(dir) = &args.plot {
+        for ((path, (h, p)), res) in args.curve.iter().zip(&curves).zip(&results) {
+            let stem = path
+                .file_stem()
+                .map_or("curve".into(), |s| s.to_string_lossy().into_owned());
+            let title = format!(
+                "{}: E = {:.4} GPa",
+                path.display(),
+                res.youngs_modulus / 1e9
+            );
+            twotail::plot::indentation_curve(&dir.join(format!("{stem}.svg")), h, p, res, &title)?;
+        }
+    }
+    let names: Vec<String> = args.curve.iter().map(|p| p.display().to_string()).collect();
+    print!("{}", table(&names, &results));
+    let (mean, sd) = twotail::study::indentation::modulus_mean_sd(&results);
+    println!(
+        "E = {:.4} +- {:.4} GPa (mean +- sd, n = {})",
+        mean / 1e9,
+        sd / 1e9,
+        results.len()
+    );
+    if let Some(out) = &args.out {
+        twotail::study::indentation::write_results_csv(out, &names, &results)?;
+        println!("wrote {}", out.display());
+    }
+    if let Some(path) = &args.robot_out {
+        let robot = twotail::study::indentation::robot_with_modulus(robot, &names, &results)?;
+        twotail::io::write_text(path, &robot.to_json())?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn table(names: &[String], results: &[twotail::indent::IndentResult]) -> String {
+    let mut out = format!(
+        "{:<28} {:>12} {:>10} {:>12} {:>10} {:>10} {:>10} {:>9} {:>9}\n",
+        "curve",
+        "S (N/m)",
+        "h_c (nm)",
+        "A (um^2)",
+        "E_r (GPa)",
+        "E (GPa)",
+        "H (MPa)",
+        "m",
+        "fit rms"
+    );
+    for (name, res) in names.iter().zip(results) {
+        out += &format!(
+            "{:<28} {:>12.5e} {:>10.2} {:>12.4} {:>10.4} {:>10.4} {:>10.3} {:>9.4} {:>9.2e}\n",
+            name,
+            res.stiffness,
+            res.contact_depth * 1e9,
+            res.contact_area * 1e12,
+            res.reduced_modulus / 1e9,
+            res.youngs_modulus / 1e9,
+            res.hardness / 1e6,
+            res.fit.2,
+            res.fit_rms
+        );
+    }
+    out
+}

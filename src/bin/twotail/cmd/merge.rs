@@ -1,0 +1,56 @@
+//! `twotail merge`: the parts folders of a sharded run joined into its
+//! output, through the library's [`twotail::run::merge`].
+
+use crate::args::{PlotArgs, check_output, check_output_dir, flagged};
+use clap::Args;
+use std::path::PathBuf;
+use twotail::run::{JobSpec, Output};
+
+#[derive(Args)]
+pub struct MergeArgs {
+    /// The parts folders of the shards (one shared folder, or one per shard).
+    #[arg(long, value_name = "DIR", required = true, num_args = 1..)]
+    parts: Vec<PathBuf>,
+    /// The output: the sweep or reversal CSV, or the uncertainty or design folder, byte for
+    /// byte that of one unsharded run.
+    #[arg(long, value_name = "FILE")]
+    out: PathBuf,
+    /// Picture of a merged sweep (its --plot and --no-plot).
+    #[command(flatten)]
+    plot: PlotArgs,
+}
+
+pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
+    let started = std::time::Instant::now();
+    let (spec, output, manifest) = twotail::run::merge(&args.parts).map_err(flagged)?;
+    let out = &args.out;
+    match (&spec, &output) {
+        (JobSpec::Sweep(s), Output::Sweep(o)) => {
+            check_output("--out", out)?;
+            let picture = args.plot.picture(out)?;
+            let written =
+                twotail::run::sweep::write_sweep(s, o, &manifest, out, picture.as_deref())?;
+            super::sweep::report_sweep(s, o, written.reversing_ratios, None, 0);
+            super::sweep::report_written(out, picture.as_deref());
+        }
+        (JobSpec::Reversal(_), Output::Reversal(o)) => {
+            check_output("--out", out)?;
+            twotail::run::sweep::write_reversal(o, &manifest, out)?;
+            super::sweep::report_reversal(out);
+        }
+        (JobSpec::MonteCarlo(m), Output::MonteCarlo(o)) => {
+            check_output_dir(out, &m.output_files()?)?;
+            let timing = (
+                started.elapsed().as_secs_f64(),
+                rayon::current_num_threads(),
+            );
+            super::uncertainty::finish(m, o, out, timing)?;
+        }
+        (JobSpec::Steer(s), Output::Steer(o)) => {
+            check_output_dir(out, &s.output_files())?;
+            super::design::finish_steer(s, o, out, started.elapsed().as_secs_f64())?;
+        }
+        _ => unreachable!("a job gives its own output"),
+    }
+    Ok(())
+}

@@ -1,0 +1,12 @@
+//! One module per command: flags -> library configuration -> library call
+//! -> files written and tables printed.
+
+pub mod compare;
+pub mod design;
+pub mod field;
+pub mod fit;
+pub mod indent;
+pub mod merge;
+pub mod simulate;
+pub mod sweep;
+pub mod uncertainty;

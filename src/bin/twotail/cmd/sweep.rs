@@ -1,0 +1,213 @@
+//! `twotail sweep` and `twotail reversal`: a grid of the model, whole,
+//! sharded or resumed through the library's run layer.
+
+use crate::args::{
+    Bar, GridArgs, ModelArgs, PlotArgs, RobotArgs, ShardArgs, ThreadArgs, check_output, flagged,
+    share_done, warn_if_long,
+};
+use clap::Args;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use twotail::run::sweep::{SweepOutput, SweepSpec, write_reversal, write_sweep};
+use twotail::run::{JobSpec, Outcome, Output, provenance::provenance_path};
+use twotail::sweep::ReversalRow;
+
+/// The robot, the model and the grid, shared by `sweep` and `reversal`.
+#[derive(Args)]
+pub struct StudyArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    #[command(flatten)]
+    grid: GridArgs,
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    threads: ThreadArgs,
+}
+
+impl StudyArgs {
+    /// The specification, validated, and the worker pool.
+    fn spec(&self) -> anyhow::Result<(SweepSpec, rayon::ThreadPool)> {
+        let robot = self.robot.robot()?;
+        let (ratios, freqs) = self.grid.grids()?;
+        let model = self.model.model()?;
+        let spec = SweepSpec::new(robot, model, &ratios, &freqs).map_err(flagged)?;
+        Ok((spec, self.threads.pool()?))
+    }
+}
+
+#[derive(Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    study: StudyArgs,
+    /// Output CSV.
+    #[arg(long, value_name = "FILE", default_value = "figure2a.csv")]
+    out: PathBuf,
+    #[command(flatten)]
+    plot: PlotArgs,
+    #[command(flatten)]
+    shard: ShardArgs,
+}
+
+#[derive(Args)]
+pub struct ReversalArgs {
+    #[command(flatten)]
+    study: StudyArgs,
+    #[command(flatten)]
+    shard: ShardArgs,
+    /// Output CSV `ratio,reversal_hz`; without it a table is printed.
+    #[arg(long, value_name = "FILE")]
+    out: Option<PathBuf>,
+}
+
+pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
+    let (spec, pool) = args.study.spec()?;
+    check_output("--out", &args.out)?;
+    let picture = args.plot.picture(&args.out)?;
+    warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
+    let bar = Bar::new("points");
+    let options = args.shard.options(&args.out, &bar)?;
+    let start = Instant::now();
+    let job = JobSpec::Sweep(spec.clone());
+    match pool
+        .install(|| twotail::run::run(&job, &options))
+        .map_err(flagged)?
+    {
+        Outcome::Share(r) => share_done(&r, &args.out),
+        Outcome::Done(Output::Sweep(out), manifest) => {
+            let elapsed = Some(start.elapsed().as_secs_f64());
+            let threads = pool.current_num_threads();
+            let written = pool
+                .install(|| write_sweep(&spec, &out, &manifest, &args.out, picture.as_deref()))?;
+            report_sweep(&spec, &out, written.reversing_ratios, elapsed, threads);
+            report_written(&args.out, picture.as_deref());
+        }
+        Outcome::Done(..) => unreachable!("a sweep job gives a sweep"),
+    }
+    Ok(())
+}
+
+/// Prints the summary of a finished (or merged, `elapsed` None) sweep.
+pub fn report_sweep(
+    spec: &SweepSpec,
+    out: &SweepOutput,
+    reversing: usize,
+    elapsed: Option<f64>,
+    threads: usize,
+) {
+    let (nr, nf) = (spec.ratios.len(), spec.frequencies.len());
+    let total = nr * nf;
+    match elapsed {
+        Some(e) => println!(
+            "{total} points ({nr} ratios x {nf} frequencies) in {e:.3} s, {:.0} points/s on {threads} threads",
+            total as f64 / e,
+        ),
+        None => println!("{total} points ({nr} ratios x {nf} frequencies) merged"),
+    }
+    let f = &spec.frequencies;
+    println!(
+        "{} of {} ratios reverse in {}..{} Hz",
+        reversing,
+        out.sweep.ratios.len(),
+        f[0],
+        f[f.len() - 1]
+    );
+}
+
+/// Prints which files a sweep wrote.
+pub fn report_written(out: &Path, picture: Option<&Path>) {
+    match picture {
+        Some(p) => println!(
+            "wrote {} and {} (what produced them: {})",
+            out.display(),
+            p.display(),
+            provenance_path(out).display()
+        ),
+        None => println!(
+            "wrote {} (what produced it: {})",
+            out.display(),
+            provenance_path(out).display()
+        ),
+    }
+}
+
+pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
+    let (spec, pool) = args.study.spec()?;
+    let Some(out) = &args.out else {
+        if args.shard.given() {
+            return Err(crate::args::bad(
+                "--shard",
+                "a sharded or resumable reversal search needs --out FILE".into(),
+            ));
+        }
+        warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
+        let (ratios, freqs) = spec.grids()?;
+        let bar = Bar::new("points");
+        let progress = |n| twotail::progress::Progress::advance(&bar, n);
+        twotail::progress::Progress::start(&bar, spec.points() as u64);
+        let rows = pool.install(|| {
+            twotail::sweep::reversals(&spec.robot, &ratios, &freqs, &spec.model, &progress)
+        });
+        twotail::progress::Progress::finish(&bar);
+        print!("{}", table(&rows?, &spec));
+        return Ok(());
+    };
+    check_output("--out", out)?;
+    warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
+    let bar = Bar::new("points");
+    let options = args.shard.options(out, &bar)?;
+    let job = JobSpec::Reversal(spec);
+    match pool
+        .install(|| twotail::run::run(&job, &options))
+        .map_err(flagged)?
+    {
+        Outcome::Share(r) => share_done(&r, out),
+        Outcome::Done(Output::Reversal(o), manifest) => {
+            write_reversal(&o, &manifest, out)?;
+            report_reversal(out);
+        }
+        Outcome::Done(..) => unreachable!("a reversal job gives reversals"),
+    }
+    Ok(())
+}
+
+/// Prints which file a reversal search wrote.
+pub fn report_reversal(out: &Path) {
+    println!(
+        "wrote {} (what produced it: {})",
+        out.display(),
+        provenance_path(out).display()
+    );
+}
+
+/// A readable table of reversal frequencies.
+fn table(rows: &[ReversalRow], s: &SweepSpec) -> String {
+    use std::fmt::Write;
+    let f = &s.frequencies;
+    let mut t = String::new();
+    let _ = writeln!(
+        t,
+        "reversal frequencies, {}, short tail {} um, searched {}..{} Hz on {} frequencies",
+        s.model.describe(),
+        s.robot.tails.short_length_um,
+        f[0],
+        f[f.len() - 1],
+        f.len()
+    );
+    let _ = writeln!(t, "{:>10}  reversal_hz", "ratio");
+    for r in rows {
+        let cell = if r.balanced {
+            "none (identical tails: no net thrust at any frequency)".to_string()
+        } else if r.roots.is_empty() {
+            "none in range".to_string()
+        } else {
+            r.roots
+                .iter()
+                .map(|x| format!("{x:.6}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let _ = writeln!(t, "{:>10}  {}", r.ratio, cell);
+    }
+    t
+}

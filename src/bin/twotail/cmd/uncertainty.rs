@@ -1,0 +1,205 @@
+//! `twotail uncertainty`: Monte Carlo propagation of measurement spreads,
+//! as a library job ([`twotail::run::monte_carlo`]).
+
+use crate::args::{
+    Bar, FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_output_dir, flagged,
+    share_done,
+};
+use clap::Args;
+use std::path::{Path, PathBuf};
+use twotail::geometry::Geometry;
+use twotail::run::monte_carlo::{McLabels, McOutput, MonteCarloSpec, paper_spreads};
+use twotail::run::{JobSpec, Outcome, Output};
+use twotail::uncertainty::Uncertain;
+
+#[derive(Args)]
+pub struct UncertaintyArgs {
+    /// The reference robot: the means of the parameters not varied, and the lengths the
+    /// geometry keeps.
+    #[command(flatten)]
+    robot: RobotArgs,
+    #[command(flatten)]
+    model: ModelArgs,
+    #[command(flatten)]
+    threads: ThreadArgs,
+    /// An uncertain parameter NAME=MEAN:SD, or NAME=MEAN:SD:uniform (uniform on mean +- sqrt(3) sd);
+    /// normal by default, truncated to the valid range. Repeatable. NAME as in the robot file
+    /// (ratio, radius_um, youngs_modulus_pa, short_length_um, viscosity_pa_s, ...).
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
+    vary: Vec<String>,
+    /// Run once per group of a reversal CSV (ratio, ratio_sd, and optionally reversal_hz,
+    /// sd_hz to compare with), drawing each group's ratio from N(ratio, ratio_sd) on top of
+    /// --vary. `paper` = the Figure 6 groups. Default without --vary: the Figure 6 groups
+    /// with the modulus 0.58 +- 0.054 GPa (the paper's own spreads).
+    #[arg(long, value_name = "FILE|paper")]
+    groups: Option<String>,
+    /// How the tail lengths follow a drawn ratio: fixed-short, fixed-long or fixed-total.
+    #[arg(long, value_name = "G", default_value = "fixed-short")]
+    geometry: String,
+    /// Samples per run, in [1, 1000000].
+    #[arg(long, value_name = "N", default_value_t = 2000)]
+    samples: usize,
+    /// Seed of the random streams: the same seed gives the same bytes on any number of threads.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    seed: u64,
+    /// Frequencies (Hz) at which to report the speed, comma-separated.
+    #[arg(long, value_name = "LIST")]
+    speed_at: Option<String>,
+    /// Histogram bins, in [1, 1000].
+    #[arg(long, value_name = "N", default_value_t = 40)]
+    bins: usize,
+    /// Output folder (created if missing): samples.csv, summary.csv, summary.json and histograms.
+    #[arg(long, value_name = "DIR", default_value = "uncertainty")]
+    out: PathBuf,
+    /// Format of the pictures.
+    #[arg(long, value_enum, default_value_t = FormatArg::Svg)]
+    format: FormatArg,
+    #[command(flatten)]
+    shard: ShardArgs,
+}
+
+impl UncertaintyArgs {
+    /// The Monte Carlo's specification from the flags, validated.
+    fn spec(&self) -> anyhow::Result<MonteCarloSpec> {
+        let mut vary: Vec<Uncertain> = self
+            .vary
+            .iter()
+            .map(|s| Uncertain::parse("--vary", s))
+            .collect::<twotail::Result<_>>()?;
+        let groups = match (&self.groups, vary.is_empty()) {
+            (Some(g), _) if g == "paper" => {
+                Some(twotail::experiment::paper::figure6_reversals().rows)
+            }
+            (Some(g), _) => Some(twotail::experiment::read_reversals(Path::new(g))?.rows),
+            (None, true) => {
+                eprintln!(
+                    "twotail: no --vary: the Figure 6 groups with the paper's spreads (ratio sds of Figure 3, modulus 0.58 +- 0.054 GPa)"
+                );
+                let (inputs, groups) = paper_spreads();
+                vary = inputs;
+                Some(groups)
+            }
+            (None, false) => None,
+        };
+        let frequencies = match &self.speed_at {
+            Some(text) => twotail::sweep::Grid::parse(
+                "--speed-at",
+                text,
+                0.0,
+                twotail::run::sweep::MAX_FREQUENCY_HZ,
+            )?
+            .values()
+            .to_vec(),
+            None => Vec::new(),
+        };
+        let spec = MonteCarloSpec {
+            reference: self.robot.robot()?,
+            model: self.model.model()?,
+            geometry: Geometry::parse("--geometry", &self.geometry)?,
+            vary,
+            groups,
+            samples: self.samples,
+            seed: self.seed,
+            frequencies,
+            bins: self.bins,
+            picture_format: self.format.into(),
+            labels: McLabels {
+                config: self.robot.label(),
+                vary: self.vary.clone(),
+                groups: self.groups.clone(),
+            },
+        };
+        spec.plan().map_err(flagged)?;
+        Ok(spec)
+    }
+}
+
+pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
+    let spec = args.spec()?;
+    let pool = args.threads.pool()?;
+    check_output_dir(&args.out, &spec.output_files()?)?;
+    let bar = Bar::new("samples");
+    let options = args.shard.options(&args.out, &bar)?;
+    let started = std::time::Instant::now();
+    let job = JobSpec::MonteCarlo(spec.clone());
+    match pool
+        .install(|| twotail::run::run(&job, &options))
+        .map_err(flagged)?
+    {
+        Outcome::Share(r) => share_done(&r, &args.out),
+        Outcome::Done(Output::MonteCarlo(o), _) => {
+            let timing = (started.elapsed().as_secs_f64(), pool.current_num_threads());
+            finish(&spec, &o, &args.out, timing)?;
+        }
+        Outcome::Done(..) => unreachable!("a Monte Carlo job gives runs"),
+    }
+    Ok(())
+}
+
+/// Writes the folder and prints the table of a finished (or merged)
+/// Monte Carlo, with the time it took on `threads` threads.
+pub fn finish(
+    spec: &MonteCarloSpec,
+    o: &McOutput,
+    out: &Path,
+    (elapsed, threads): (f64, usize),
+) -> anyhow::Result<()> {
+    twotail::run::monte_carlo::write_monte_carlo(spec, o, out)?;
+    print!("{}", table(o, &spec.frequencies));
+    let total = (o.runs.len() * spec.samples) as u64;
+    println!(
+        "{} samples in {elapsed:.1} s ({:.0} samples/s on {} threads); wrote {}/samples.csv, summary.csv, summary.json and histograms",
+        total,
+        total as f64 / elapsed,
+        threads,
+        out.display()
+    );
+    Ok(())
+}
+
+fn fmt(v: Option<f64>) -> String {
+    v.map_or("-".into(), |v| format!("{v:.3}"))
+}
+
+fn table(o: &McOutput, frequencies: &[f64]) -> String {
+    let mut out = String::from(
+        "run        quantity            measured  model: mean      sd     q05     q50     q95   none in band\n",
+    );
+    for (g, r) in &o.runs {
+        let measured = match &g.group {
+            Some(x) => x
+                .reversal_hz
+                .map_or("none".into(), |f| format!("{f} +- {}", fmt(x.sd_hz))),
+            None => "-".into(),
+        };
+        let s = r.reversal;
+        out += &format!(
+            "{:<10} {:<18} {:>10} {:>13} {:>7} {:>7} {:>7} {:>7} {:>9}/{}\n",
+            g.label,
+            "reversal_hz",
+            measured,
+            fmt(s.map(|s| s.mean)),
+            fmt(s.map(|s| s.sd)),
+            fmt(s.map(|s| s.q05)),
+            fmt(s.map(|s| s.q50)),
+            fmt(s.map(|s| s.q95)),
+            r.outside_band,
+            r.samples.len()
+        );
+        for (j, f) in frequencies.iter().enumerate() {
+            let s = r.speeds[j];
+            out += &format!(
+                "{:<10} {:<18} {:>10} {:>13.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3}\n",
+                g.label,
+                format!("velocity_um_s@{f}Hz"),
+                "-",
+                s.mean,
+                s.sd,
+                s.q05,
+                s.q50,
+                s.q95
+            );
+        }
+    }
+    out
+}

@@ -1,0 +1,93 @@
+//! The manifest of a parts folder: the serialised job specification,
+//! versioned, with the chunking.
+
+use super::JobSpec;
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+
+/// The format of parts folders this version reads and writes. Folders of
+/// another format (`twotail-parts/1` of the binary's early runs) are
+/// refused.
+pub const FORMAT: &str = "twotail-parts/2";
+
+/// What produced a parts folder: the format, the program version, the job
+/// and its chunking. Two runs share a parts folder only if their manifests
+/// are identical.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// [`FORMAT`].
+    pub format: String,
+    /// The program version.
+    pub version: String,
+    /// FNV-1a digest of the job's canonical JSON (to tell runs apart at a
+    /// glance, not for security).
+    pub job_digest: String,
+    /// Units per chunk.
+    pub chunk_size: usize,
+    /// Number of chunks.
+    pub chunks: usize,
+    /// The job.
+    pub job: JobSpec,
+}
+
+impl Manifest {
+    /// The manifest of `job` in `chunks` chunks of `chunk_size` units.
+    pub fn new(job: JobSpec, chunk_size: usize, chunks: usize) -> Manifest {
+        let canonical = serde_json::to_string(&job).expect("a job serialises");
+        Manifest {
+            format: FORMAT.into(),
+            version: env!("CARGO_PKG_VERSION").into(),
+            job_digest: super::digest(canonical.as_bytes()),
+            chunk_size,
+            chunks,
+            job,
+        }
+    }
+
+    /// The manifest as written (pretty JSON and a newline).
+    pub fn text(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a manifest serialises") + "\n"
+    }
+
+    /// Reads a manifest (`name` labels errors), refusing another format or
+    /// another version with what to do about it.
+    pub fn parse(name: &str, text: &str) -> Result<Manifest> {
+        check_format(name, text)?;
+        let m: Manifest = serde_json::from_str(text).map_err(|e| Error::InvalidInput {
+            name: name.into(),
+            message: format!("not a manifest of this version of twotail: {e}"),
+        })?;
+        if m.version != env!("CARGO_PKG_VERSION") {
+            return Err(Error::InvalidInput {
+                name: name.into(),
+                message: format!(
+                    "the parts were made by twotail {}, this is {}: merge with the same version",
+                    m.version,
+                    env!("CARGO_PKG_VERSION")
+                ),
+            });
+        }
+        Ok(m)
+    }
+}
+
+/// Refuses a manifest whose `format` is not [`FORMAT`], saying which it is.
+pub fn check_format(name: &str, text: &str) -> Result<()> {
+    let format = serde_json::from_str::<serde_json::Value>(text)
+        .ok()
+        .and_then(|v| v.get("format").and_then(|f| f.as_str()).map(String::from));
+    match format.as_deref() {
+        Some(FORMAT) => Ok(()),
+        Some(other) => Err(Error::InvalidInput {
+            name: name.into(),
+            message: format!(
+                "this parts folder has the older format {other}; this twotail reads {FORMAT}: rerun the shards with this version (or remove the folder)"
+            ),
+        }),
+        None => Err(Error::InvalidInput {
+            name: name.into(),
+            message: "not a manifest of twotail (no \"format\" field)".into(),
+        }),
+    }
+}

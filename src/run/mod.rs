@@ -1,0 +1,331 @@
+//! Whole studies as library calls: run, shard, resume and merge.
+//!
+//! A study (a sweep, a reversal search, a Monte Carlo propagation, a
+//! steering search) is described by its [`JobSpec`]: typed, serialisable,
+//! holding everything its output depends on (the robot, the [`Model`], the
+//! grid, the seeds, the output settings). Its work is numbered in *units*
+//! (points, ratios, samples, candidate robots) grouped into *chunks* of
+//! consecutive units; each finished chunk is written atomically into a
+//! *parts folder* beside the output, with a [`Manifest`]: the serialised
+//! specification, versioned.
+//!
+//! [`run`] computes the chunks of a [`Shard`] (all of them for
+//! [`Shard::WHOLE`]) that are not in the parts folder yet, so that a killed
+//! run resumes where it stopped; a whole run then assembles the output.
+//! [`merge`] joins the parts folders of all shards into the same output,
+//! byte for byte that of one run. A parts folder of another run, or of an
+//! older format, is refused with a message that says why.
+//!
+//! [`Model`]: crate::model::Model
+
+pub mod manifest;
+mod mc_files;
+pub mod monte_carlo;
+pub mod parts;
+pub mod provenance;
+pub mod steer;
+pub mod sweep;
+
+pub use manifest::{FORMAT, Manifest};
+pub use parts::{MAX_SHARDS, Parts, Shard, digest};
+
+use crate::error::{Error, Result, require_count};
+use crate::progress::Progress;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// One study as the run layer sees it: units of work, chunk by chunk.
+pub trait Job: Sync {
+    /// What one chunk computes, in memory.
+    type Part: Send;
+    /// What the whole study gives.
+    type Output;
+    /// Number of units of work.
+    fn units(&self) -> usize;
+    /// Units per chunk when the caller does not choose: a fraction of a
+    /// second of work.
+    fn default_chunk_size(&self) -> usize;
+    /// Progress units (points) per unit of work.
+    fn unit_cost(&self) -> u64 {
+        1
+    }
+    /// Number of chunks of `chunk` units: by default the units in order.
+    fn chunk_count(&self, chunk: usize) -> usize {
+        self.units().div_ceil(chunk)
+    }
+    /// The units of chunk `c`: by default `c chunk .. (c + 1) chunk`.
+    fn chunk_units(&self, c: usize, chunk: usize) -> Range<usize> {
+        c * chunk..((c + 1) * chunk).min(self.units())
+    }
+    /// Computes the units `range`.
+    fn compute(&self, range: Range<usize>) -> Result<Self::Part>;
+    /// The bytes of a chunk file.
+    fn encode(&self, part: &Self::Part) -> Result<Vec<u8>>;
+    /// A chunk read back from its file (`name` labels errors).
+    fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<Self::Part>;
+    /// The study's output from all its parts, in order.
+    fn assemble(&self, parts: Vec<Self::Part>) -> Result<Self::Output>;
+}
+
+/// Which study, with everything its output depends on.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "job", rename_all = "kebab-case")]
+pub enum JobSpec {
+    /// The mean velocity over ratio x frequency ([`sweep::SweepSpec`]).
+    Sweep(sweep::SweepSpec),
+    /// The reversal frequencies at each ratio of a grid.
+    Reversal(sweep::SweepSpec),
+    /// Monte Carlo propagation of spreads ([`monte_carlo::MonteCarloSpec`]).
+    MonteCarlo(monte_carlo::MonteCarloSpec),
+    /// A steering search over candidate robots ([`steer::SteerSpec`]).
+    Steer(steer::SteerSpec),
+}
+
+impl JobSpec {
+    /// The name of the study: `sweep`, `reversal`, `monte-carlo`, `steer`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            JobSpec::Sweep(_) => "sweep",
+            JobSpec::Reversal(_) => "reversal",
+            JobSpec::MonteCarlo(_) => "monte-carlo",
+            JobSpec::Steer(_) => "steer",
+        }
+    }
+
+    /// Checks every field; the error names it.
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            JobSpec::Sweep(s) | JobSpec::Reversal(s) => s.validate(),
+            JobSpec::MonteCarlo(m) => m.plan().map(|_| ()),
+            JobSpec::Steer(s) => s.validate(),
+        }
+    }
+}
+
+/// What a whole study gives.
+#[derive(Debug, Clone)]
+pub enum Output {
+    /// A sweep: its points and its CSV.
+    Sweep(sweep::SweepOutput),
+    /// A reversal search: its rows and its CSV.
+    Reversal(sweep::ReversalOutput),
+    /// Monte Carlo runs, one per group.
+    MonteCarlo(monte_carlo::McOutput),
+    /// The candidates and the best pairs of a steering search.
+    Steer(steer::SteerOutput),
+}
+
+/// How to run a study.
+pub struct RunOptions<'a> {
+    /// The share of the chunks to compute. Default the whole run.
+    pub shard: Shard,
+    /// The parts folder.
+    pub parts: PathBuf,
+    /// Units per chunk, in `[1, 1000000]`; `None` for the job's default.
+    pub chunk_size: Option<usize>,
+    /// Keep the parts folder after a whole run has assembled its output.
+    pub keep_parts: bool,
+    /// Where progress goes.
+    pub progress: &'a dyn Progress,
+}
+
+impl<'a> RunOptions<'a> {
+    /// A whole run with its parts in `parts`, default chunks, no progress.
+    pub fn whole(parts: impl Into<PathBuf>) -> RunOptions<'a> {
+        RunOptions {
+            shard: Shard::WHOLE,
+            parts: parts.into(),
+            chunk_size: None,
+            keep_parts: false,
+            progress: &crate::progress::Silent,
+        }
+    }
+}
+
+/// The parts folder beside an output: `out` with the extension `.parts`.
+pub fn parts_beside(out: &Path) -> PathBuf {
+    out.with_extension("parts")
+}
+
+/// Largest number of units per chunk.
+pub const MAX_CHUNK_SIZE: usize = 1_000_000;
+
+/// What a sharded run did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShareReport {
+    /// The share.
+    pub shard: Shard,
+    /// Chunks computed by this call.
+    pub computed: usize,
+    /// Chunks of this share, done before or now.
+    pub owned: usize,
+    /// Chunks of the whole run.
+    pub chunks: usize,
+    /// The parts folder.
+    pub dir: PathBuf,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone)]
+pub enum Outcome {
+    /// A share is done; merge the parts folders when all are.
+    Share(ShareReport),
+    /// The whole run is done: its output, and the manifest text (what the
+    /// provenance files hold).
+    Done(Output, String),
+}
+
+/// Runs `spec` as `options` say: validates it, computes the missing chunks
+/// of the shard in parallel (on the current rayon pool), and for a whole
+/// run assembles the output and removes the parts folder (unless kept).
+pub fn run(spec: &JobSpec, options: &RunOptions) -> Result<Outcome> {
+    spec.validate()?;
+    match spec {
+        JobSpec::Sweep(s) => finish(run_job(&s.sweep_job()?, spec, options)?, Output::Sweep),
+        JobSpec::Reversal(s) => finish(
+            run_job(&s.reversal_job()?, spec, options)?,
+            Output::Reversal,
+        ),
+        JobSpec::MonteCarlo(m) => finish(run_job(&m.job()?, spec, options)?, Output::MonteCarlo),
+        JobSpec::Steer(s) => finish(run_job(&s.job()?, spec, options)?, Output::Steer),
+    }
+}
+
+fn finish<T>(r: RunResult<T>, wrap: impl FnOnce(T) -> Output) -> Result<Outcome> {
+    Ok(match r {
+        RunResult::Share(s) => Outcome::Share(s),
+        RunResult::Done(out, manifest) => Outcome::Done(wrap(out), manifest),
+    })
+}
+
+enum RunResult<T> {
+    Share(ShareReport),
+    Done(T, String),
+}
+
+/// The chunk size of a run: the caller's, or the job's default.
+fn chunk_size<J: Job>(job: &J, chosen: Option<usize>) -> Result<usize> {
+    match chosen {
+        None => Ok(job.default_chunk_size().max(1)),
+        Some(n) => {
+            require_count("chunk_size", n, 1, MAX_CHUNK_SIZE)?;
+            Ok(n)
+        }
+    }
+}
+
+fn run_job<J: Job>(job: &J, spec: &JobSpec, o: &RunOptions) -> Result<RunResult<J::Output>> {
+    let chunk = chunk_size(job, o.chunk_size)?;
+    let manifest = Manifest::new(spec.clone(), chunk, job.chunk_count(chunk));
+    let text = manifest.text();
+    let parts = Parts::open(&o.parts, &text)?;
+    let fresh = compute_share(job, &parts, o, chunk)?;
+    let owned = (0..parts.chunks()).filter(|&c| o.shard.owns(c)).count();
+    if !o.shard.is_whole() {
+        return Ok(RunResult::Share(ShareReport {
+            shard: o.shard,
+            computed: fresh.len(),
+            owned,
+            chunks: parts.chunks(),
+            dir: parts.dir().to_owned(),
+        }));
+    }
+    let mut fresh: std::collections::HashMap<usize, J::Part> = fresh.into_iter().collect();
+    let mut all = Vec::with_capacity(parts.chunks());
+    for c in 0..parts.chunks() {
+        match fresh.remove(&c) {
+            Some(p) => all.push(p),
+            None => all.push(read_part(job, &parts, c, chunk)?),
+        }
+    }
+    let output = job.assemble(all)?;
+    if !o.keep_parts {
+        parts.remove()?;
+    }
+    Ok(RunResult::Done(output, text))
+}
+
+/// Chunk `c` of `parts`, decoded.
+fn read_part<J: Job>(job: &J, parts: &Parts, c: usize, chunk: usize) -> Result<J::Part> {
+    let name = format!("{} chunk {c}", parts.dir().display());
+    job.decode(&name, job.chunk_units(c, chunk), &parts.read(c)?)
+}
+
+/// Computes and writes the shard's chunks that are missing; a whole run
+/// keeps them in memory (no read-back of what it has just written).
+fn compute_share<J: Job>(
+    job: &J,
+    parts: &Parts,
+    o: &RunOptions,
+    chunk: usize,
+) -> Result<Vec<(usize, J::Part)>> {
+    let owned: Vec<usize> = (0..parts.chunks()).filter(|&c| o.shard.owns(c)).collect();
+    let todo: Vec<usize> = owned.iter().copied().filter(|&c| !parts.done(c)).collect();
+    if todo.len() < owned.len() {
+        o.progress.note(&format!(
+            "resuming from {}: {} of {} chunks already done",
+            parts.dir().display(),
+            owned.len() - todo.len(),
+            owned.len()
+        ));
+    }
+    let cost = |c: usize| job.chunk_units(c, chunk).len() as u64 * job.unit_cost();
+    o.progress.start(todo.iter().map(|&c| cost(c)).sum());
+    let kept = Mutex::new(Vec::new());
+    let result = todo.par_iter().try_for_each(|&c| -> Result<()> {
+        let part = job.compute(job.chunk_units(c, chunk))?;
+        parts.write(c, &job.encode(&part)?)?;
+        if o.shard.is_whole() {
+            kept.lock().expect("no panic holds it").push((c, part));
+        }
+        o.progress.advance(cost(c));
+        Ok(())
+    });
+    o.progress.finish();
+    result?;
+    Ok(kept.into_inner().expect("no panic holds it"))
+}
+
+/// Joins the parts folders of the shards of one run (one shared folder, or
+/// one per shard) into the run's output: refuses folders of different runs
+/// or formats, missing chunks (naming them) and a chunk present twice with
+/// different bytes. Returns the output and the manifest text.
+pub fn merge(dirs: &[PathBuf]) -> Result<(JobSpec, Output, String)> {
+    let (text, chunks) = parts::merge(dirs)?;
+    let name = dirs[0].join(parts::MANIFEST).display().to_string();
+    let manifest = Manifest::parse(&name, &text)?;
+    let spec = manifest.job.clone();
+    spec.validate()?;
+    let output = match &spec {
+        JobSpec::Sweep(s) => Output::Sweep(assemble_read(&s.sweep_job()?, &manifest, chunks)?),
+        JobSpec::Reversal(s) => {
+            Output::Reversal(assemble_read(&s.reversal_job()?, &manifest, chunks)?)
+        }
+        JobSpec::MonteCarlo(m) => Output::MonteCarlo(assemble_read(&m.job()?, &manifest, chunks)?),
+        JobSpec::Steer(s) => Output::Steer(assemble_read(&s.job()?, &manifest, chunks)?),
+    };
+    Ok((spec, output, text))
+}
+
+/// The output of `job` from chunk bytes read back.
+fn assemble_read<J: Job>(job: &J, m: &Manifest, chunks: Vec<Vec<u8>>) -> Result<J::Output> {
+    let expected = job.chunk_count(m.chunk_size.max(1));
+    if m.chunks != expected || chunks.len() != m.chunks {
+        return Err(Error::InvalidInput {
+            name: "manifest".into(),
+            message: format!(
+                "{} chunks of {} units where the job has {expected}",
+                m.chunks, m.chunk_size
+            ),
+        });
+    }
+    let parts = chunks
+        .iter()
+        .enumerate()
+        .map(|(c, b)| job.decode(&format!("chunk {c}"), job.chunk_units(c, m.chunk_size), b))
+        .collect::<Result<Vec<_>>>()?;
+    job.assemble(parts)
+}

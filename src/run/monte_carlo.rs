@@ -1,0 +1,319 @@
+//! Monte Carlo propagation as a job: one run per measured group (or one for
+//! all inputs), its samples in chunks, and the folder of files it writes.
+
+use super::Job;
+use crate::error::{Error, Result};
+use crate::experiment::ReversalRecord;
+use crate::geometry::Geometry;
+use crate::io::PictureFormat;
+use crate::model::Model;
+use crate::parameter::Parameter;
+use crate::predict::Predictor;
+use crate::robot::Robot;
+use crate::uncertainty::{Distribution, McResult, McSetup, Sample, Uncertain, summarize_run};
+use serde::{Deserialize, Serialize};
+use std::ops::Range;
+use std::path::Path;
+
+/// How the user named a Monte Carlo's inputs, echoed in `summary.json`
+/// (`produced_by`); not used to compute anything.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct McLabels {
+    /// The robot file, as given.
+    pub config: Option<String>,
+    /// The varied parameters, as given (`NAME=MEAN:SD`).
+    pub vary: Vec<String>,
+    /// The groups, as given (a file or `paper`).
+    pub groups: Option<String>,
+}
+
+/// A Monte Carlo propagation of measurement spreads.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MonteCarloSpec {
+    /// The robot whose other parameters stay fixed.
+    pub reference: Robot,
+    /// The model.
+    pub model: Model,
+    /// How the tail lengths follow a drawn ratio (not `explicit`).
+    pub geometry: Geometry,
+    /// The uncertain parameters common to every run.
+    pub vary: Vec<Uncertain>,
+    /// One run per group, each drawing its ratio from
+    /// `N(ratio, ratio_sd)`; `None` for one run of `vary` alone.
+    pub groups: Option<Vec<ReversalRecord>>,
+    /// Samples per run.
+    pub samples: usize,
+    /// Seed of the random streams.
+    pub seed: u64,
+    /// Frequencies (Hz) at which the speeds are reported.
+    pub frequencies: Vec<f64>,
+    /// Histogram bins, in `[1, 1000]`.
+    pub bins: usize,
+    /// Format of the histograms.
+    pub picture_format: PictureFormat,
+    /// What the user typed, for the outputs.
+    pub labels: McLabels,
+}
+
+/// One run of a Monte Carlo: its label, the group it stands for, its setup.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GroupRun {
+    /// `all`, `r1.48`, or `r1.48_line3` when a ratio repeats.
+    pub label: String,
+    /// The measured group, if any.
+    pub group: Option<ReversalRecord>,
+    /// The run.
+    pub setup: McSetup,
+}
+
+/// The default inputs when none are given: the modulus 0.58 +- 0.054 GPa
+/// (the paper's indentation, Figure 3f) over the Figure 6 groups.
+pub fn paper_spreads() -> (Vec<Uncertain>, Vec<ReversalRecord>) {
+    let modulus = Uncertain {
+        parameter: Parameter::YoungsModulusPa,
+        mean: 0.58e9,
+        sd: 0.054e9,
+        distribution: Distribution::Normal,
+    };
+    (
+        vec![modulus],
+        crate::experiment::paper::figure6_reversals().rows,
+    )
+}
+
+impl MonteCarloSpec {
+    /// The runs, validated: one per group (its ratio drawn first) or one
+    /// of `vary` alone.
+    pub fn plan(&self) -> Result<Vec<GroupRun>> {
+        self.model.validate()?;
+        if self.geometry == Geometry::Explicit {
+            return Err(Error::InvalidInput {
+                name: "geometry".into(),
+                message: "uncertainty needs fixed-short, fixed-long or fixed-total".into(),
+            });
+        }
+        crate::error::require_count("bins", self.bins, 1, 1000)?;
+        let base = McSetup {
+            reference: self.reference.clone(),
+            geometry: self.geometry,
+            inputs: self.vary.clone(),
+            predictor: Predictor::new(self.model),
+            samples: self.samples,
+            seed: self.seed,
+            frequencies: self.frequencies.clone(),
+        };
+        let runs = match &self.groups {
+            None => vec![GroupRun {
+                label: "all".into(),
+                group: None,
+                setup: base,
+            }],
+            Some(rows) => rows
+                .iter()
+                .map(|r| self.group_run(&base, rows, r))
+                .collect::<Result<_>>()?,
+        };
+        for g in &runs {
+            g.setup.validate()?;
+        }
+        Ok(runs)
+    }
+
+    fn group_run(
+        &self,
+        base: &McSetup,
+        rows: &[ReversalRecord],
+        r: &ReversalRecord,
+    ) -> Result<GroupRun> {
+        let Some(sd) = r.ratio_sd else {
+            return Err(Error::InvalidInput {
+                name: "groups".into(),
+                message: format!("line {}: a group needs ratio_sd", r.line),
+            });
+        };
+        if self.vary.iter().any(|u| u.parameter == Parameter::Ratio) {
+            return Err(Error::InvalidInput {
+                name: "vary".into(),
+                message: "ratio is drawn from each group; do not --vary it with --groups".into(),
+            });
+        }
+        let mut setup = base.clone();
+        setup.inputs.insert(
+            0,
+            Uncertain {
+                parameter: Parameter::Ratio,
+                mean: r.ratio,
+                sd,
+                distribution: Distribution::Normal,
+            },
+        );
+        let mut label = format!("r{}", r.ratio);
+        if rows.iter().filter(|x| x.ratio == r.ratio).count() > 1 {
+            label = format!("r{}_line{}", r.ratio, r.line);
+        }
+        Ok(GroupRun {
+            label,
+            group: Some(r.clone()),
+            setup,
+        })
+    }
+
+    /// The job (validated).
+    pub fn job(&self) -> Result<McJob<'_>> {
+        Ok(McJob {
+            spec: self,
+            runs: self.plan()?,
+        })
+    }
+
+    /// The files the output folder receives.
+    pub fn output_files(&self) -> Result<Vec<String>> {
+        let ext = self.picture_format.ext();
+        let mut files: Vec<String> = ["samples.csv", "summary.csv", "summary.json"]
+            .map(String::from)
+            .to_vec();
+        for g in self.plan()? {
+            files.push(format!("reversal_{}.{ext}", g.label));
+            for f in &self.frequencies {
+                files.push(format!("velocity_{}_at_{f}_hz.{ext}", g.label));
+            }
+        }
+        Ok(files)
+    }
+}
+
+/// A Monte Carlo in chunks: chunk `c` holds samples of run `c / per_run`.
+pub struct McJob<'a> {
+    spec: &'a MonteCarloSpec,
+    runs: Vec<GroupRun>,
+}
+
+/// A finished Monte Carlo: each run with its result.
+#[derive(Debug, Clone)]
+pub struct McOutput {
+    /// The runs and their results, in order.
+    pub runs: Vec<(GroupRun, McResult)>,
+}
+
+/// Columns of a chunk line: redraws, the drawn values, the reversal, the speeds.
+fn chunk_columns(inputs: usize, frequencies: usize) -> Vec<String> {
+    let mut c = vec!["redraws".to_string()];
+    c.extend((0..inputs).map(|i| format!("input_{i}")));
+    c.push("reversal_hz".into());
+    c.extend((0..frequencies).map(|j| format!("velocity_{j}_um_s")));
+    c
+}
+
+impl McJob<'_> {
+    fn columns(&self) -> Vec<String> {
+        chunk_columns(self.runs[0].setup.inputs.len(), self.spec.frequencies.len())
+    }
+
+    /// The run and sample indices of units `range` (all in one run).
+    fn locate(&self, range: &Range<usize>) -> (usize, Range<usize>) {
+        let n = self.spec.samples;
+        let run = range.start / n;
+        (run, range.start - run * n..range.end - run * n)
+    }
+
+    fn row(s: &Sample) -> Vec<Option<f64>> {
+        let mut row = vec![Some(s.redraws as f64)];
+        row.extend(s.values.iter().map(|&v| Some(v)));
+        row.push(s.reversal_hz);
+        row.extend(s.velocities_um_s.iter().map(|&v| Some(v)));
+        row
+    }
+}
+
+impl Job for McJob<'_> {
+    type Part = Vec<Sample>;
+    type Output = McOutput;
+
+    fn units(&self) -> usize {
+        self.runs.len() * self.spec.samples
+    }
+
+    fn default_chunk_size(&self) -> usize {
+        if self.spec.model.is_steady() { 256 } else { 2 }
+    }
+
+    fn chunk_count(&self, chunk: usize) -> usize {
+        self.runs.len() * self.spec.samples.div_ceil(chunk)
+    }
+
+    fn chunk_units(&self, c: usize, chunk: usize) -> Range<usize> {
+        let per_run = self.spec.samples.div_ceil(chunk);
+        let (run, k) = (c / per_run, c % per_run);
+        let n = self.spec.samples;
+        run * n + k * chunk..run * n + ((k + 1) * chunk).min(n)
+    }
+
+    fn compute(&self, range: Range<usize>) -> Result<Vec<Sample>> {
+        let (run, samples) = self.locate(&range);
+        let setup = &self.runs[run].setup;
+        let samples = samples
+            .map(|k| setup.sample(k))
+            .collect::<Result<Vec<_>>>()?;
+        // What the chunk file gives back, so that every path agrees.
+        let bytes = self.encode(&samples)?;
+        self.decode("uncertainty chunk", range, &bytes)
+    }
+
+    fn encode(&self, samples: &Vec<Sample>) -> Result<Vec<u8>> {
+        let rows: Vec<_> = samples.iter().map(McJob::row).collect();
+        crate::io::table_rows("uncertainty chunk", &self.columns(), &rows)
+    }
+
+    fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<Vec<Sample>> {
+        let text = super::sweep::utf8(name, bytes)?;
+        let n_inputs = self.runs[0].setup.inputs.len();
+        let rows = crate::io::parse_table_rows(name, text, self.columns().len())?;
+        if rows.len() != range.len() {
+            return Err(Error::InvalidInput {
+                name: name.into(),
+                message: format!("{} samples where {} were expected", rows.len(), range.len()),
+            });
+        }
+        Ok(rows
+            .into_iter()
+            .map(|row| Sample {
+                redraws: row[0].unwrap_or(0.0) as usize,
+                values: row[1..=n_inputs]
+                    .iter()
+                    .map(|v| v.unwrap_or(f64::NAN))
+                    .collect(),
+                reversal_hz: row[n_inputs + 1],
+                velocities_um_s: row[n_inputs + 2..]
+                    .iter()
+                    .map(|v| v.unwrap_or(f64::NAN))
+                    .collect(),
+            })
+            .collect())
+    }
+
+    fn assemble(&self, parts: Vec<Vec<Sample>>) -> Result<McOutput> {
+        let mut samples = parts.into_iter().flatten();
+        let mut runs = Vec::with_capacity(self.runs.len());
+        for g in &self.runs {
+            let own: Vec<Sample> = samples.by_ref().take(self.spec.samples).collect();
+            let result = summarize_run(&g.setup, own)?;
+            runs.push((g.clone(), result));
+        }
+        Ok(McOutput { runs })
+    }
+}
+
+/// Writes a finished Monte Carlo into the folder `dir` (created if
+/// missing): `samples.csv`, `summary.csv`, `summary.json` and, with the
+/// `plot` feature, the histograms.
+pub fn write_monte_carlo(spec: &MonteCarloSpec, output: &McOutput, dir: &Path) -> Result<()> {
+    crate::io::create_dir(dir)?;
+    super::mc_files::samples_csv(spec, output, &dir.join("samples.csv"))?;
+    super::mc_files::summary_csv(spec, output, &dir.join("summary.csv"))?;
+    super::mc_files::summary_json(spec, output, &dir.join("summary.json"))?;
+    #[cfg(feature = "plot")]
+    super::mc_files::histograms(spec, output, dir)?;
+    Ok(())
+}

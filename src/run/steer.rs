@@ -1,0 +1,262 @@
+//! The steering search as a job: candidate robots in chunks, then the pairs
+//! from all of them, and the files it writes.
+
+use super::Job;
+use crate::design::{Candidate, SteeringPair, Window};
+use crate::error::{Error, Result};
+use crate::io::PictureFormat;
+use crate::model::Model;
+use crate::predict::Predictor;
+use crate::robot::Robot;
+use serde::{Deserialize, Serialize};
+use serde_json::json;
+use std::ops::Range;
+use std::path::Path;
+
+/// Largest steering search: 1000 robots, about 500,000 pairs.
+pub const MAX_CANDIDATES: usize = 1000;
+
+/// How the user named a steering search's grid, echoed in its JSON.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SteerLabels {
+    /// The robot file, as given.
+    pub config: Option<String>,
+    /// The ratios, as given.
+    pub ratio: String,
+    /// The short-tail lengths, as given.
+    pub short_um: String,
+}
+
+/// Two robots to steer independently by frequency: every pair of the
+/// candidates `ratios` x `short_lengths_um` (the rest is `reference`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteerSpec {
+    /// The robot the candidates share, and its drive band.
+    pub reference: Robot,
+    /// The model.
+    pub model: Model,
+    /// Candidate ratios, each > 1.
+    pub ratios: Vec<f64>,
+    /// Candidate short-tail lengths (um), each in `(0, 1e4]`.
+    pub short_lengths_um: Vec<f64>,
+    /// How many of the best pairs to report, in `[1, 1000]`.
+    pub keep: usize,
+    /// Format of the picture.
+    pub picture_format: PictureFormat,
+    /// What the user typed, for the outputs.
+    pub labels: SteerLabels,
+}
+
+impl SteerSpec {
+    /// Checks the model, the grid, every candidate robot and `keep`.
+    pub fn validate(&self) -> Result<()> {
+        self.model.validate()?;
+        crate::sweep::Grid::list("ratio", self.ratios.clone())?;
+        crate::sweep::Grid::list("short_um", self.short_lengths_um.clone())?;
+        if let Some(&r) = self.ratios.iter().find(|&&r| !(r > 1.0 && r <= 100.0)) {
+            return Err(Error::invalid(
+                "ratio",
+                r,
+                "values in (1, 100] (identical tails do not swim)",
+            ));
+        }
+        if let Some(&l) = self
+            .short_lengths_um
+            .iter()
+            .find(|&&l| !(l > 0.0 && l <= 1e4))
+        {
+            return Err(Error::invalid("short_um", l, "every value in (0, 1e4]"));
+        }
+        crate::error::require_count("keep", self.keep, 1, 1000)?;
+        let n = self.ratios.len() * self.short_lengths_um.len();
+        if n > MAX_CANDIDATES {
+            return Err(Error::invalid(
+                "candidate robots (--ratio x --short-um)",
+                n as f64,
+                format!("at most {MAX_CANDIDATES} (the pairs grow as its square)"),
+            ));
+        }
+        self.robots().map(|_| ())
+    }
+
+    /// The candidate robots, short tail by short tail, ratio by ratio.
+    pub fn robots(&self) -> Result<Vec<Robot>> {
+        crate::design::steering_robots(&self.reference, &self.ratios, &self.short_lengths_um)
+            .map_err(|e| match e {
+                Error::InvalidInput { message, .. } => Error::InvalidInput {
+                    name: "short_um".into(),
+                    message,
+                },
+                other => other,
+            })
+    }
+
+    /// The files of the output folder.
+    pub fn output_files(&self) -> Vec<String> {
+        vec![
+            "design_steering.csv".into(),
+            "design_steering.json".into(),
+            format!("design_steering.{}", self.picture_format.ext()),
+        ]
+    }
+
+    /// The job (validated).
+    pub fn job(&self) -> Result<SteerJob<'_>> {
+        self.validate()?;
+        Ok(SteerJob {
+            spec: self,
+            predictor: Predictor::new(self.model),
+            robots: self.robots()?,
+        })
+    }
+}
+
+/// A steering search in chunks of candidates.
+pub struct SteerJob<'a> {
+    spec: &'a SteerSpec,
+    predictor: Predictor,
+    robots: Vec<Robot>,
+}
+
+/// A finished steering search.
+#[derive(Debug, Clone)]
+pub struct SteerOutput {
+    /// Every candidate, in order.
+    pub candidates: Vec<Candidate>,
+    /// The best pairs.
+    pub pairs: Vec<SteeringPair>,
+}
+
+impl Job for SteerJob<'_> {
+    type Part = Vec<Candidate>;
+    type Output = SteerOutput;
+
+    fn units(&self) -> usize {
+        self.robots.len()
+    }
+
+    fn default_chunk_size(&self) -> usize {
+        if self.spec.model.is_steady() { 32 } else { 1 }
+    }
+
+    fn compute(&self, range: Range<usize>) -> Result<Vec<Candidate>> {
+        let cands = self.robots[range.clone()]
+            .iter()
+            .map(|rob| crate::design::candidate(&self.spec.reference, &self.predictor, rob))
+            .collect::<Result<Vec<_>>>()?;
+        // What the chunk file gives back, so that every path agrees.
+        self.decode("steering chunk", range, &self.encode(&cands)?)
+    }
+
+    fn encode(&self, cands: &Vec<Candidate>) -> Result<Vec<u8>> {
+        let mut out = Vec::new();
+        for c in cands {
+            out.extend(serde_json::to_vec(c).expect("a candidate serialises"));
+            out.push(b'\n');
+        }
+        Ok(out)
+    }
+
+    fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<Vec<Candidate>> {
+        let cands = super::sweep::utf8(name, bytes)?
+            .lines()
+            .map(|l| {
+                serde_json::from_str(l).map_err(|e| Error::InvalidInput {
+                    name: name.into(),
+                    message: format!("not a candidate: {e}"),
+                })
+            })
+            .collect::<Result<Vec<Candidate>>>()?;
+        if cands.len() != range.len() {
+            return Err(Error::InvalidInput {
+                name: name.into(),
+                message: format!(
+                    "{} candidates where {} were expected",
+                    cands.len(),
+                    range.len()
+                ),
+            });
+        }
+        Ok(cands)
+    }
+
+    fn assemble(&self, parts: Vec<Vec<Candidate>>) -> Result<SteerOutput> {
+        let candidates: Vec<Candidate> = parts.into_iter().flatten().collect();
+        let pairs = crate::design::pairs_of(
+            &self.spec.reference,
+            &self.predictor,
+            &candidates,
+            self.spec.keep,
+        )?;
+        Ok(SteerOutput { candidates, pairs })
+    }
+}
+
+/// Writes a finished steering search into the folder `dir` (created if
+/// missing): `design_steering.csv`, `.json` and, with the `plot` feature
+/// and at least one pair, a picture of the best pair.
+pub fn write_steering(spec: &SteerSpec, output: &SteerOutput, dir: &Path) -> Result<()> {
+    crate::io::create_dir(dir)?;
+    steering_csv(&output.pairs, &dir.join("design_steering.csv"))?;
+    crate::io::write_json(
+        &dir.join("design_steering.json"),
+        &json!({
+            "produced_by": {"program": "twotail design steer", "version": env!("CARGO_PKG_VERSION"),
+                "config": spec.labels.config,
+                "model": spec.model.name(), "ratio": spec.labels.ratio, "short_um": spec.labels.short_um},
+            "pairs": output.pairs,
+        }),
+    )?;
+    #[cfg(feature = "plot")]
+    if let Some(best) = output.pairs.first() {
+        let path = dir.join(format!("design_steering.{}", spec.picture_format.ext()));
+        crate::study::pictures::steering(&spec.reference, best, &path)?;
+    }
+    Ok(())
+}
+
+/// The CSV of the pairs, one row per pair.
+fn steering_csv(pairs: &[SteeringPair], path: &Path) -> Result<()> {
+    let columns: Vec<String> = [
+        "rank",
+        "ratio_1",
+        "short_length_um_1",
+        "long_length_um_1",
+        "ratio_2",
+        "short_length_um_2",
+        "long_length_um_2",
+        "window_a_low_hz",
+        "window_a_high_hz",
+        "window_a_velocity_1_um_s",
+        "window_a_velocity_2_um_s",
+        "window_b_low_hz",
+        "window_b_high_hz",
+        "window_b_velocity_1_um_s",
+        "window_b_velocity_2_um_s",
+        "narrower_window_hz",
+        "slowest_um_s",
+    ]
+    .map(String::from)
+    .to_vec();
+    let window = |w: &Option<Window>| match w {
+        Some(w) => [w.low_hz, w.high_hz, w.velocity_1_um_s, w.velocity_2_um_s].map(Some),
+        None => [None; 4],
+    };
+    let rows: Vec<Vec<Option<f64>>> = pairs
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let (a, b) = (&p.robot_1, &p.robot_2);
+            let mut row = vec![Some((k + 1) as f64)];
+            row.extend([a.ratio, a.short_length_um, a.long_length_um].map(Some));
+            row.extend([b.ratio, b.short_length_um, b.long_length_um].map(Some));
+            row.extend(window(&p.window_a));
+            row.extend(window(&p.window_b));
+            row.extend([p.score_hz, p.slowest_um_s].map(Some));
+            row
+        })
+        .collect();
+    crate::io::write_table(path, &columns, &rows)
+}

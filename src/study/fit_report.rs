@@ -1,0 +1,221 @@
+//! The report of a fit: the table printed for the user and the JSON
+//! document (`fit.json`), for every geometry hypothesis.
+
+use crate::fit::{Estimate, FitResult, HeldOut};
+use serde_json::{Value, json};
+
+/// One hypothesis's fit and its leave-one-out check (if run).
+pub type Fitted = (FitResult, Option<Vec<HeldOut>>);
+
+/// What the user typed, echoed in `fit.json` (`produced_by`).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FitLabels {
+    /// The robot file, as given.
+    pub config: Option<String>,
+    /// Where the data come from.
+    pub data: Vec<String>,
+    /// The fitted parameters, as given.
+    pub fit: String,
+    /// The geometry hypotheses, as given.
+    pub geometry: String,
+}
+
+/// Root mean square of the held-out normalized errors.
+pub fn loo_rms(loo: &[HeldOut]) -> Option<f64> {
+    let v: Vec<f64> = loo.iter().filter_map(|h| h.held_out.normalized).collect();
+    (!v.is_empty()).then(|| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt())
+}
+
+fn estimate_text(e: &Estimate) -> String {
+    let mut s = match e.stderr {
+        Some(se) => format!("{} = {:.6e} +- {:.2e}", e.parameter, e.value, se),
+        None => format!(
+            "{} = {:.6e} (not identifiable from these data)",
+            e.parameter, e.value
+        ),
+    };
+    if e.at_bound {
+        s.push_str(" [at a bound]");
+    }
+    s
+}
+
+/// The table of every hypothesis: estimates, residuals, checks, and the
+/// hypotheses side by side.
+pub fn fit_table(results: &[Fitted]) -> String {
+    let mut out = String::new();
+    for (r, loo) in results {
+        out += &hypothesis_table(r, loo.as_deref());
+    }
+    if results.len() > 1 {
+        out += "hypotheses side by side (same data, same fitted parameters):\n";
+        out += "  geometry        chi2/dof    trend      no-reversal rows    loo rms (sd)\n";
+        for (r, loo) in results {
+            out += &side_by_side(r, loo.as_deref());
+        }
+    }
+    out
+}
+
+/// One hypothesis: its estimates, its residuals (and held-out ones), the
+/// rows without a reversal, the trend and the leave-one-out rms.
+fn hypothesis_table(r: &FitResult, loo: Option<&[HeldOut]>) -> String {
+    let mut out = format!(
+        "geometry {} ({} model): chi2 = {:.4} with {} dof{}\n",
+        r.geometry,
+        r.model,
+        r.chi_square,
+        r.dof,
+        if r.converged { "" } else { " (NOT converged)" }
+    );
+    for e in &r.estimates {
+        out += &format!("  {}\n", estimate_text(e));
+    }
+    out += "  observation                  observed      sd   predicted  (pred-obs)/sd";
+    out += if loo.is_some() {
+        "   held-out (pred-obs)/sd\n"
+    } else {
+        "\n"
+    };
+    let predicted = |p: Option<f64>| p.map_or("none".into(), |p| format!("{p:.4}"));
+    let normalized = |v: Option<f64>| v.map_or("-".into(), |v| format!("{v:+.3}"));
+    for (k, res) in r.residuals.iter().enumerate() {
+        let o = &res.observation;
+        out += &format!(
+            "  {:<26} {:>10.4} {:>7.3} {:>11} {:>14}",
+            o.label(),
+            o.observed,
+            o.sd,
+            predicted(res.predicted),
+            normalized(res.normalized),
+        );
+        if let Some(loo) = loo {
+            let h = &loo[k].held_out;
+            out += &format!(
+                " {:>11} {:>13}",
+                predicted(h.predicted),
+                normalized(h.normalized)
+            );
+        }
+        out += "\n";
+    }
+    out + &checks(r, loo)
+}
+
+/// The rows without a reversal, the trend and the leave-one-out rms.
+fn checks(r: &FitResult, loo: Option<&[HeldOut]>) -> String {
+    let mut out = String::new();
+    for c in &r.no_reversal {
+        let model = if c.consistent {
+            "agrees (none)".to_string()
+        } else {
+            let list: Vec<String> = c.predicted_hz.iter().map(|f| format!("{f:.3}")).collect();
+            format!("reverses at {} Hz", list.join(", "))
+        };
+        out += &format!(
+            "  ratio {}: observed no reversal in {}-{} Hz; model {model}\n",
+            c.ratio, c.band_hz.0, c.band_hz.1,
+        );
+    }
+    if let Some(t) = r.trend_matches {
+        let trend = if t {
+            "as measured"
+        } else {
+            "OPPOSITE to the measurement"
+        };
+        out += &format!("  trend of reversal frequency with ratio: {trend}\n");
+    }
+    if let Some(rms) = loo.and_then(loo_rms) {
+        out += &format!("  leave-one-out: rms held-out error {rms:.3} sd\n");
+    }
+    out
+}
+
+/// One line of the side-by-side table.
+fn side_by_side(r: &FitResult, loo: Option<&[HeldOut]>) -> String {
+    let nr = &r.no_reversal;
+    format!(
+        "  {:<14} {:>9} {:>9} {:>18} {:>14}\n",
+        r.geometry.name(),
+        if r.dof > 0 {
+            format!("{:.3}", r.chi_square / r.dof as f64)
+        } else {
+            format!("{:.3}/0", r.chi_square)
+        },
+        r.trend_matches
+            .map_or("-", |t| if t { "matches" } else { "opposite" }),
+        if nr.is_empty() {
+            "-".to_string()
+        } else {
+            format!(
+                "{}/{} consistent",
+                nr.iter().filter(|c| c.consistent).count(),
+                nr.len()
+            )
+        },
+        loo.and_then(loo_rms)
+            .map_or("-".into(), |v| format!("{v:.3}")),
+    )
+}
+
+/// One hypothesis as JSON.
+pub fn hypothesis_json(r: &FitResult, loo: &Option<Vec<HeldOut>>) -> Value {
+    let fitted: serde_json::Map<String, Value> = r
+        .estimates
+        .iter()
+        .map(|e| {
+            (
+                e.parameter.name().to_string(),
+                json!({
+                    "value": e.value,
+                    "stderr": e.stderr,
+                    "stderr_scaled": e.stderr_scaled,
+                    "identifiable": e.identifiable,
+                    "at_bound": e.at_bound,
+                    "start": e.start,
+                    "bounds": [e.bounds.0, e.bounds.1],
+                }),
+            )
+        })
+        .collect();
+    json!({
+        "geometry": r.geometry.name(),
+        "model": r.model,
+        "fitted": fitted,
+        "objective_chi_square": r.chi_square,
+        "dof": r.dof,
+        "reduced_chi_square": (r.dof > 0).then(|| r.chi_square / r.dof as f64),
+        "converged": r.converged,
+        "iterations": r.iterations,
+        "correlation": r.correlation,
+        "trend_matches": r.trend_matches,
+        "residuals": r.residuals,
+        "no_reversal": r.no_reversal,
+        "leave_one_out": loo,
+        "leave_one_out_rms_sd": loo.as_deref().and_then(loo_rms),
+        "robot": r.robot,
+    })
+}
+
+/// The whole `fit.json`: the best hypothesis (`best`) at the top level,
+/// what produced it, and every hypothesis.
+pub fn fit_json(results: &[Fitted], best: usize, labels: &FitLabels) -> Value {
+    let mut doc = hypothesis_json(&results[best].0, &results[best].1);
+    let obj = doc.as_object_mut().expect("an object");
+    obj.insert(
+        "produced_by".into(),
+        json!({
+            "program": "twotail fit",
+            "version": env!("CARGO_PKG_VERSION"),
+            "config": labels.config,
+            "data": labels.data,
+            "fit": labels.fit,
+            "geometry": labels.geometry,
+        }),
+    );
+    obj.insert(
+        "hypotheses".into(),
+        Value::Array(results.iter().map(|(r, l)| hypothesis_json(r, l)).collect()),
+    );
+    doc
+}

@@ -1,0 +1,350 @@
+//! One robot in the time domain: to its periodic state at a fixed
+//! frequency, or along a drive schedule, with its trajectory and the shapes
+//! of its last period (docs/model.md section 5).
+
+use crate::error::{Error, Result, require_count, require_within};
+use crate::magnet::schedule::{DriveSchedule, ScheduledField};
+use crate::magnet::{
+    CoilTaylorField, DriveAngle, DriveSignal, DriverGeometry, FieldSource, FourCoilDriver,
+    IdealField,
+};
+use crate::model::TimeDomain;
+use crate::robot::Robot;
+use crate::swim::transient::{
+    PeriodicParams, PeriodicResult, SegmentResult, TransientModel, TransientParams,
+    periodic_state_observed, run_schedule, start_from_steady,
+};
+use crate::swim::{SteadyModel, SteadyParams, SteadySolution};
+use crate::swimmer::Swimmer;
+use nalgebra::{DVector, Vector2};
+use std::path::Path;
+
+/// Largest drive frequency of a simulation (Hz).
+pub const MAX_FREQUENCY_HZ: f64 = 1e4;
+/// Largest number of periods of a fixed-length run.
+pub const MAX_PERIODS: usize = 100_000;
+/// Instants of the last period sampled for the shapes and the strobe.
+pub const STROBE_INSTANTS: usize = 16;
+
+/// The field the robot swims in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Drive {
+    /// The uniform field of constant magnitude (docs/model.md section 3).
+    Ideal,
+    /// The four-coil electromagnet, expanded to second order about the
+    /// workspace centre (valid within 2 mm), with its gradient force.
+    Coils,
+}
+
+/// A time-domain run of one robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Simulation {
+    /// The robot.
+    pub robot: Robot,
+    /// Segments per tail and the integrator's tolerance (the periodic
+    /// settings of the model too).
+    pub settings: TimeDomain,
+    /// The field.
+    pub drive: Drive,
+}
+
+/// A run at one frequency, to its periodic state or for a fixed number of
+/// periods.
+#[derive(Debug, Clone)]
+pub struct PeriodicRun {
+    /// The periodic state and its statistics.
+    pub result: PeriodicResult,
+    /// `[t, x, y, theta]` at the start and after every accepted step (SI).
+    pub trajectory: Vec<[f64; 4]>,
+    /// The steady (Euler-Bernoulli) solution it started from.
+    pub steady: SteadySolution,
+    /// Wall-clock time of the integration (s).
+    pub elapsed_s: f64,
+    /// The tail centrelines at [`STROBE_INSTANTS`] instants of one more
+    /// period: `(t, [(tail name, nodes)])`, with the head's position and
+    /// angle `(x, y, theta)`; empty unless asked for.
+    pub strobe: Vec<StrobeFrame>,
+}
+
+/// One instant of the strobe.
+#[derive(Debug, Clone)]
+pub struct StrobeFrame {
+    /// Time (s).
+    pub time: f64,
+    /// Head centre (m) and angle (rad).
+    pub head: (Vector2<f64>, f64),
+    /// Each tail's name (`A`, `B`) and centreline nodes (m).
+    pub tails: Vec<(&'static str, Vec<Vector2<f64>>)>,
+}
+
+/// A run along a schedule.
+#[derive(Debug, Clone)]
+pub struct ScheduleRun {
+    /// One result per segment of the schedule.
+    pub segments: Vec<SegmentResult>,
+    /// `[t, x, y, theta]` at every accepted step.
+    pub trajectory: Vec<[f64; 4]>,
+    /// Accepted and rejected steps.
+    pub info: crate::ode::OdeInfo,
+    /// Wall-clock time (s).
+    pub elapsed_s: f64,
+}
+
+impl Simulation {
+    /// Checks the robot and the settings.
+    pub fn validate(&self) -> Result<()> {
+        self.robot.validate()?;
+        crate::model::Model::TimeDomain(self.settings).validate()
+    }
+
+    fn swimmer(&self) -> Result<Swimmer> {
+        self.validate()?;
+        self.robot.swimmer()
+    }
+
+    /// The periodic-state parameters at `frequency` (Hz, in `(0, 1e4]`),
+    /// or for exactly `periods` periods (in `[1, 100000]`).
+    pub fn periodic(&self, frequency: f64, periods: Option<usize>) -> Result<PeriodicParams> {
+        require_within("frequency_hz", frequency, 0.0, MAX_FREQUENCY_HZ, "(0, 1e4]")?;
+        if let Some(n) = periods {
+            require_count("periods", n, 1, MAX_PERIODS)?;
+        }
+        let mut p = self.settings.periodic(frequency);
+        p.fixed_periods = periods;
+        Ok(p)
+    }
+
+    /// Runs at `frequency` to the periodic state (or `periods` periods),
+    /// heading along the mean field (+y), from the steady shape; with
+    /// `strobe`, samples one more period.
+    pub fn run(&self, frequency: f64, periods: Option<usize>, strobe: bool) -> Result<PeriodicRun> {
+        let params = self.periodic(frequency, periods)?;
+        let sw = self.swimmer()?;
+        let signal = DriveSignal {
+            frequency,
+            swing: sw.swing,
+            heading: 0.0,
+        };
+        let ideal = IdealField {
+            magnitude: sw.field,
+            signal,
+        };
+        let source = self.source(Box::new(ideal), DriveAngle::Signal(signal), sw.field)?;
+        let model = TransientModel::new(&sw, self.transient(), source.as_ref())?;
+        let heading = std::f64::consts::FRAC_PI_2;
+        let steady = linear(&sw, frequency)?;
+        let q0 = start_from_steady(&model, &steady, heading);
+        let mut trajectory: Vec<[f64; 4]> = vec![[0.0, q0[0], q0[1], q0[2]]];
+        let start = std::time::Instant::now();
+        let result = periodic_state_observed(&model, q0, heading, &params, &mut |t, q| {
+            trajectory.push([t, q[0], q[1], q[2]])
+        })?;
+        let elapsed_s = start.elapsed().as_secs_f64();
+        let strobe = if strobe {
+            strobe_frames(&model, &result, frequency, &params)?
+        } else {
+            Vec::new()
+        };
+        Ok(PeriodicRun {
+            result,
+            trajectory,
+            steady,
+            elapsed_s,
+            strobe,
+        })
+    }
+
+    /// Runs along `schedule`, from the steady shape at its first segment.
+    pub fn run_schedule(&self, schedule: &DriveSchedule) -> Result<ScheduleRun> {
+        let sw = self.swimmer()?;
+        let ideal = ScheduledField {
+            magnitude: sw.field,
+            swing: sw.swing,
+            schedule: schedule.clone(),
+        };
+        let angle = DriveAngle::Schedule(schedule.clone(), sw.swing);
+        let source = self.source(Box::new(ideal), angle, sw.field)?;
+        let model = TransientModel::new(&sw, self.transient(), source.as_ref())?;
+        let first = schedule.segments[0];
+        let heading = std::f64::consts::FRAC_PI_2 - first.heading;
+        let q0 = start_from_steady(&model, &linear(&sw, first.frequency)?, heading);
+        let mut trajectory: Vec<[f64; 4]> = vec![[0.0, q0[0], q0[1], q0[2]]];
+        let ode = crate::ode::OdeParams {
+            rel_tol: self.settings.rel_tol,
+            ..crate::ode::OdeParams::default()
+        };
+        let start = std::time::Instant::now();
+        let (segments, _, info) = run_schedule(&model, q0, schedule, &ode, &mut |t, q| {
+            trajectory.push([t, q[0], q[1], q[2]])
+        })?;
+        Ok(ScheduleRun {
+            segments,
+            trajectory,
+            info,
+            elapsed_s: start.elapsed().as_secs_f64(),
+        })
+    }
+
+    fn transient(&self) -> TransientParams {
+        TransientParams {
+            segments: self.settings.segments,
+        }
+    }
+
+    /// The field: `ideal`, or the four coils following the same direction
+    /// `angle` with the centre field `field` (T).
+    fn source(
+        &self,
+        ideal: Box<dyn FieldSource>,
+        angle: DriveAngle,
+        field: f64,
+    ) -> Result<Box<dyn FieldSource>> {
+        Ok(match self.drive {
+            Drive::Ideal => ideal,
+            Drive::Coils => Box::new(coil_field(angle, field)?),
+        })
+    }
+}
+
+/// The steady (Euler-Bernoulli) solution a time-domain run starts from.
+fn linear(sw: &Swimmer, frequency: f64) -> Result<SteadySolution> {
+    let params = SteadyParams {
+        beam: crate::BeamModel::EulerBernoulli,
+        ..SteadyParams::default()
+    };
+    SteadyModel::new(sw, params)?.solve(frequency)
+}
+
+/// The paper's four coils about the workspace centre (valid within 2 mm),
+/// driven by `drive` with the current that gives `field` (T) at the centre.
+pub fn coil_field(drive: DriveAngle, field: f64) -> Result<CoilTaylorField> {
+    let driver = FourCoilDriver::new(DriverGeometry::default())?;
+    let unit = driver
+        .field(
+            &nalgebra::Vector3::zeros(),
+            FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.0),
+        )?
+        .norm();
+    CoilTaylorField::with_drive(&driver, drive, field / unit, 2e-3)
+}
+
+/// One more period from the final state, sampled at [`STROBE_INSTANTS`]
+/// instants.
+fn strobe_frames(
+    model: &TransientModel<'_>,
+    result: &PeriodicResult,
+    frequency: f64,
+    params: &PeriodicParams,
+) -> Result<Vec<StrobeFrame>> {
+    let period = 1.0 / frequency;
+    let mut q = result.state.clone();
+    let t_end = result.periods as f64 * period;
+    let mut stepper = crate::ode::Stepper { next_step: 0.0 };
+    let mut info = crate::ode::OdeInfo::default();
+    let ode = model.tolerances(&crate::ode::OdeParams {
+        abs_tol: Vec::new(),
+        ..params.ode.clone()
+    });
+    let n = STROBE_INSTANTS;
+    let mut frames = Vec::with_capacity(n);
+    for k in 0..n {
+        let t = t_end + period * k as f64 / n as f64;
+        if k > 0 {
+            crate::ode::integrate(
+                model,
+                (t - period / n as f64, t),
+                &mut q,
+                &ode,
+                &mut stepper,
+                &mut info,
+                |_, _| {},
+            )?;
+        }
+        frames.push(frame(model, t, &q));
+    }
+    Ok(frames)
+}
+
+fn frame(model: &TransientModel<'_>, time: f64, q: &DVector<f64>) -> StrobeFrame {
+    StrobeFrame {
+        time,
+        head: (Vector2::new(q[0], q[1]), q[2]),
+        tails: model.centrelines(q),
+    }
+}
+
+/// Writes a trajectory CSV `time_s,x_um,y_um,head_angle_rad`.
+pub fn write_trajectory(path: &Path, trajectory: &[[f64; 4]]) -> Result<()> {
+    let mut text = String::from("time_s,x_um,y_um,head_angle_rad\n");
+    for [t, x, y, th] in trajectory {
+        for (i, v) in [*t, x * 1e6, y * 1e6, *th].iter().enumerate() {
+            if !v.is_finite() {
+                return Err(Error::NonFinite {
+                    quantity: "trajectory".into(),
+                    context: format!("t = {t} s"),
+                });
+            }
+            if i > 0 {
+                text.push(',');
+            }
+            text.push_str(ryu::Buffer::new().format_finite(*v));
+        }
+        text.push('\n');
+    }
+    crate::run::sweep::write_bytes(path, text.as_bytes())
+}
+
+/// Writes the strobe's shapes as CSV `time_s,tail,node,x_um,y_um`.
+pub fn write_shapes(path: &Path, strobe: &[StrobeFrame]) -> Result<()> {
+    let mut text = String::from("time_s,tail,node,x_um,y_um\n");
+    let num = |v: f64| ryu::Buffer::new().format_finite(v).to_string();
+    for f in strobe {
+        for (name, nodes) in &f.tails {
+            for (i, p) in nodes.iter().enumerate() {
+                text.push_str(&format!(
+                    "{},{name},{i},{},{}\n",
+                    num(f.time),
+                    num(p.x * 1e6),
+                    num(p.y * 1e6)
+                ));
+            }
+        }
+    }
+    crate::run::sweep::write_bytes(path, text.as_bytes())
+}
+
+/// The strobe picture: the shapes of the last period, the head and the
+/// trajectory (`plot` feature).
+#[cfg(feature = "plot")]
+pub fn draw_strobe(path: &Path, run: &PeriodicRun, sw: &Robot, frequency: f64) -> Result<()> {
+    let sw = sw.swimmer()?;
+    let shapes: Vec<(f64, Vec<Vec<Vector2<f64>>>)> = run
+        .strobe
+        .iter()
+        .map(|f| (f.time, f.tails.iter().map(|(_, n)| n.clone()).collect()))
+        .collect();
+    let head: Vec<(f64, Vector2<f64>, f64)> = run
+        .strobe
+        .iter()
+        .map(|f| (f.time, f.head.0, f.head.1))
+        .collect();
+    let path_xy: Vec<(f64, Vector2<f64>)> = run
+        .trajectory
+        .iter()
+        .map(|[t, x, y, _]| (*t, Vector2::new(*x, *y)))
+        .collect();
+    let title = format!(
+        "time-domain model, {} Hz: {:.3} um/s, head angle amplitude {:.3} rad",
+        frequency,
+        run.result.mean_velocity * 1e6,
+        run.result.head_angle_amplitude
+    );
+    crate::plot::swim_strobe(
+        path,
+        &shapes,
+        &head,
+        (sw.head.semi_major, sw.head.semi_minor),
+        &path_xy,
+        &title,
+    )
+}
