@@ -141,6 +141,26 @@ struct PreparedCoil {
 }
 
 impl CoilSystem {
+    /// The field (closed form, round-off accurate) and its gradient (the
+    /// differentiated Biot-Savart quadrature to the relative accuracy
+    /// `tolerance`, in `(0, 1e-3]`) at every point, in parallel.
+    pub fn samples(
+        &self,
+        points: &[Vector3<f64>],
+        tolerance: f64,
+    ) -> Result<Vec<super::FieldSample>> {
+        use rayon::prelude::*;
+        crate::error::require_within("tolerance", tolerance, 0.0, 1e-3, "(0, 1e-3]")?;
+        points
+            .par_iter()
+            .map(|p| {
+                let field = self.field(p)?;
+                let (_, gradient) = self.field_and_gradient(p, tolerance)?;
+                Ok(super::FieldSample { field, gradient })
+            })
+            .collect()
+    }
+
     /// The system of `coils` with field multiplied by `core_gain` (> 0; 1
     /// for air cores; the paper's `mu0` is "the permeability of the iron
     /// core", and its 5 T/m gradient needs a gain of about 3).

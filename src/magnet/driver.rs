@@ -125,6 +125,34 @@ pub struct FourCoilDriver {
 }
 
 impl FourCoilDriver {
+    /// The field at the centre over one period of `signal` (one second for
+    /// a frequency of 0) at `n + 1` evenly spaced times from 0: the times
+    /// (s), the fields (T) and the commanded angles `phi(t)` (rad).
+    pub fn centre_over_period(
+        &self,
+        signal: &super::DriveSignal,
+        i_max: f64,
+        n: usize,
+    ) -> Result<(Vec<f64>, Vec<Vector3<f64>>, Vec<f64>)> {
+        let period = if signal.frequency > 0.0 {
+            1.0 / signal.frequency
+        } else {
+            1.0
+        };
+        let times: Vec<f64> = (0..=n).map(|k| period * k as f64 / n as f64).collect();
+        let fields = times
+            .iter()
+            .map(|&t| {
+                self.field(
+                    &Vector3::zeros(),
+                    FourCoilDriver::currents(signal, i_max, t),
+                )
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let commanded = times.iter().map(|&t| signal.angle(t)).collect();
+        Ok((times, fields, commanded))
+    }
+
     /// The driver of `geometry`.
     pub fn new(geometry: DriverGeometry) -> Result<Self> {
         crate::error::require_positive("face_distance", geometry.face_distance)?;

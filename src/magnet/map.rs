@@ -120,14 +120,8 @@ pub fn field_map(
     half_width: f64,
     n: usize,
 ) -> Result<FieldMap> {
-    crate::error::require_positive("--extent-mm", half_width)?;
-    if !(2..=2000).contains(&n) {
-        return Err(Error::invalid(
-            "--resolution",
-            n as f64,
-            "a whole number in [2, 2000]",
-        ));
-    }
+    crate::error::require_within("extent_mm", half_width * 1e3, 0.0, 1e4, "(0, 1e4]")?;
+    crate::error::require_count("resolution", n, 2, 2000)?;
     let system = CoilSystem::new(coils, core_gain)?;
     let windings: Vec<(String, Rect)> = coils
         .iter()

@@ -311,7 +311,8 @@ pub fn bad(flag: &str, message: String) -> anyhow::Error {
 }
 
 /// The library's names of settings, and the flags that set them.
-const FLAGS: [(&str, &str); 24] = [
+const FLAGS: [(&str, &str); 25] = [
+    ("tolerance", "--tolerance"),
     ("target_hz", "--target-hz"),
     ("max_ratio", "--max-ratio"),
     ("tip_radius_um", "--tip-radius-um"),

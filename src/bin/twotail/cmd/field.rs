@@ -1,11 +1,11 @@
 //! `twotail field`, `field-map` and `coils`: the four-coil electromagnet.
 
-use crate::args::{bad, check_output, check_picture, same_file};
+use crate::args::{bad, check_output, check_picture, flagged, same_file};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use twotail::magnet::file::CoilsFile;
 use twotail::magnet::map::Plane;
-use twotail::magnet::{DriveSignal, DriverGeometry, FieldSample, FourCoilDriver};
+use twotail::magnet::{DriveSignal, DriverGeometry, FourCoilDriver};
 
 /// `twotail coils`: the default driver at the signal's currents, as JSON.
 pub fn coils(args: SignalArgs) -> anyhow::Result<()> {
@@ -156,33 +156,13 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
     if let Some(p) = &args.period_plot {
         check_picture("--period-plot", p)?;
         if args.coils.is_some() {
-            return Err(twotail::Error::InvalidInput {
-                name: "--period-plot".into(),
-                message: "the period plot follows the default driver's signal: leave out --coils"
-                    .into(),
-            }
-            .into());
+            let why = "the period plot follows the default driver's signal: leave out --coils";
+            return Err(bad("--period-plot", why.into()));
         }
         if same_file(p, &args.out) {
-            return Err(twotail::Error::InvalidInput {
-                name: "--period-plot".into(),
-                message: "the two pictures cannot be the same file".into(),
-            }
-            .into());
+            let why = "the two pictures cannot be the same file";
+            return Err(bad("--period-plot", why.into()));
         }
-    }
-    if !(args.extent_mm.is_finite() && args.extent_mm > 0.0 && args.extent_mm <= 1e4) {
-        return Err(
-            twotail::Error::invalid("--extent-mm", args.extent_mm, "a value in (0, 1e4]").into(),
-        );
-    }
-    if !(2..=2000).contains(&args.resolution) {
-        return Err(twotail::Error::invalid(
-            "--resolution",
-            args.resolution as f64,
-            "a whole number in [2, 2000]",
-        )
-        .into());
     }
     let coils = coils_from(&args.coils, &args.signal)?;
     let plane = match args.plane {
@@ -190,13 +170,15 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
         PlaneArg::Xz => Plane::Xz,
         PlaneArg::Yz => Plane::Yz,
     };
+    let half_width = args.extent_mm / 1e3;
     let map = twotail::magnet::map::field_map(
         &coils.coils(),
         coils.core_gain,
         plane,
-        args.extent_mm / 1e3,
+        half_width,
         args.resolution,
-    )?;
+    )
+    .map_err(flagged)?;
     let (u, v) = plane.names();
     let title = match &args.coils {
         Some(p) => format!("|B| over the {u}{v} plane, {}", p.display()),
@@ -213,22 +195,7 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
     if let Some(p) = &args.period_plot {
         let (s, i_max, _) = signal(&args.signal)?;
         let driver = FourCoilDriver::new(DriverGeometry::default())?;
-        let period = if s.frequency > 0.0 {
-            1.0 / s.frequency
-        } else {
-            1.0
-        };
-        let times: Vec<f64> = (0..=64).map(|k| period * k as f64 / 64.0).collect();
-        let fields = times
-            .iter()
-            .map(|&t| {
-                driver.field(
-                    &nalgebra::Vector3::zeros(),
-                    FourCoilDriver::currents(&s, i_max, t),
-                )
-            })
-            .collect::<twotail::Result<Vec<_>>>()?;
-        let commanded: Vec<f64> = times.iter().map(|&t| s.angle(t)).collect();
+        let (times, fields, commanded) = driver.centre_over_period(&s, i_max, 64)?;
         twotail::plot::field_period(p, &times, &fields, &commanded)?;
         println!("wrote {}", p.display());
     }
@@ -237,25 +204,10 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
 
 pub fn field(args: FieldArgs) -> anyhow::Result<()> {
     check_output("--out", &args.out)?;
-    if !(args.tolerance.is_finite() && args.tolerance > 0.0 && args.tolerance <= 1e-3) {
-        return Err(
-            twotail::Error::invalid("--tolerance", args.tolerance, "a value in (0, 1e-3]").into(),
-        );
-    }
     let coils = coils_from(&args.coils, &args.signal)?;
     let system = coils.system()?;
     let points = twotail::io::read_points(&args.points)?;
-    use rayon::prelude::*;
-    let samples = points
-        .par_iter()
-        .map(|p| {
-            // The field from the closed form (round-off accurate), the
-            // gradient from the differentiated Biot-Savart quadrature.
-            let field = system.field(p)?;
-            let (_, gradient) = system.field_and_gradient(p, args.tolerance)?;
-            Ok(FieldSample { field, gradient })
-        })
-        .collect::<twotail::Result<Vec<_>>>()?;
+    let samples = system.samples(&points, args.tolerance).map_err(flagged)?;
     twotail::io::write_field_csv(&args.out, &points, &samples)?;
     println!(
         "wrote {} ({} points, {} loops)",
