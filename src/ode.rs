@@ -47,7 +47,7 @@ pub trait OdeSystem {
     }
 }
 
-/// Tolerances and limits of [`integrate`].
+/// Tolerances and limits of an [`Integrator`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct OdeParams {
     /// Relative tolerance. Default `1e-6`.
@@ -90,130 +90,263 @@ pub struct Stepper {
     pub next_step: f64,
 }
 
-/// Integrates `sys` from `t0` to `t1` (> `t0`), updating `y` in place and
-/// calling `observe(t, y)` after every accepted step.
-pub fn integrate<S: OdeSystem>(
-    sys: &S,
-    (t0, t1): (f64, f64),
-    y: &mut DVector<f64>,
-    params: &OdeParams,
-    stepper: &mut Stepper,
-    info: &mut OdeInfo,
-    mut observe: impl FnMut(f64, &DVector<f64>),
-) -> Result<()> {
-    let n = sys.dim();
-    if t1.is_nan() || t0.is_nan() || t1 <= t0 || y.len() != n {
-        return Err(Error::InvalidInput {
-            name: "integrate".into(),
-            message: format!(
-                "needs t1 > t0 and a state of dimension {n} (t0 = {t0}, t1 = {t1}, state {})",
-                y.len()
-            ),
-        });
+/// `d = 1 / (2 + sqrt 2)` of the Rosenbrock pair.
+const D: f64 = 1.0 / (2.0 + std::f64::consts::SQRT_2);
+/// `e32 = 6 + sqrt 2` of the Rosenbrock pair.
+const E32: f64 = 6.0 + std::f64::consts::SQRT_2;
+
+/// The Rosenbrock 2(3) integrator of the module docs (Shampine & Reichelt
+/// 1997) applied to one system: its tolerances, the step size carried from
+/// one span to the next, and the counters of everything it did.
+///
+/// Successive calls of [`Integrator::integrate`] over adjacent spans
+/// continue with the step size the previous one chose, and accumulate
+/// [`Integrator::info`].
+#[derive(Debug)]
+pub struct Integrator<'a, S: OdeSystem + ?Sized> {
+    /// The system `dy/dt = f(t, y)`.
+    pub system: &'a S,
+    /// Tolerances and limits; they may change between spans.
+    pub params: OdeParams,
+    /// The step size to try next.
+    pub stepper: Stepper,
+    /// Steps and evaluations so far, over every span.
+    pub info: OdeInfo,
+}
+
+/// One span of an integration in progress: where it is, the step to try,
+/// the span's bounds and the work vectors of the Rosenbrock stages.
+struct Pass {
+    /// Current time.
+    t: f64,
+    /// Step to try.
+    h: f64,
+    /// End of the span.
+    t1: f64,
+    /// `t1 - t0`.
+    span: f64,
+    /// Largest step.
+    h_max: f64,
+    /// True if the step to try ends the span.
+    last: bool,
+    /// `f(t, y)`.
+    f0: DVector<f64>,
+    /// `f` at the half step.
+    f1: DVector<f64>,
+    /// `f` at the end of the step.
+    f2: DVector<f64>,
+    /// Scratch for the differences.
+    tmp: DVector<f64>,
+    /// `T = df/dt`.
+    tdot: DVector<f64>,
+    /// `J = df/dy`.
+    jac: DMatrix<f64>,
+}
+
+impl<'a, S: OdeSystem + ?Sized> Integrator<'a, S> {
+    /// An integrator of `system` with `params`, letting the first span
+    /// choose its first step.
+    pub fn new(system: &'a S, params: OdeParams) -> Self {
+        Integrator {
+            system,
+            params,
+            stepper: Stepper { next_step: 0.0 },
+            info: OdeInfo::default(),
+        }
     }
-    let rel = params.rel_tol;
-    let abs = |i: usize| params.abs_tol.get(i).copied().unwrap_or(rel);
-    let d = 1.0 / (2.0 + std::f64::consts::SQRT_2);
-    let e32 = 6.0 + std::f64::consts::SQRT_2;
-    let span = t1 - t0;
-    let h_max = if params.max_step > 0.0 {
-        params.max_step.min(span)
-    } else {
-        span
-    };
-    let mut h = if stepper.next_step > 0.0 {
-        stepper.next_step.min(h_max)
-    } else {
-        (span * 1e-3).min(h_max)
-    };
-    let mut t = t0;
-    let mut f0 = DVector::zeros(n);
-    sys.rhs(t, y, &mut f0)?;
-    info.evaluations += 1;
-    let (mut f1, mut f2, mut tmp) = (DVector::zeros(n), DVector::zeros(n), DVector::zeros(n));
-    let mut jac = DMatrix::zeros(n, n);
-    let mut steps_here = 0usize;
-    while t < t1 {
-        if steps_here >= params.max_steps {
-            return Err(Error::Numerical {
-                what: format!("time integration stopped at t = {t:e} s of {t1:e} s (step {h:e} s)"),
-                residual: steps_here as f64,
-                tolerance: params.max_steps as f64,
+
+    /// Integrates from `t0` to `t1` (> `t0`), updating `y` in place and
+    /// calling `observe(t, y)` after every accepted step: the Rosenbrock
+    /// stages of the module docs, each step accepted when the weighted
+    /// maximum norm of `err` is at most 1 and the next one
+    /// `h (0.8 / err)^(1/3)`, within a factor 0.2 to 5.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] unless `t1 > t0` and `y` has the system's
+    /// dimension; [`Error::Numerical`] after `params.max_steps` steps, for
+    /// a singular iteration matrix or a step underflow; any error of the
+    /// system.
+    pub fn integrate(
+        &mut self,
+        (t0, t1): (f64, f64),
+        y: &mut DVector<f64>,
+        mut observe: impl FnMut(f64, &DVector<f64>),
+    ) -> Result<()> {
+        let mut pass = self.begin((t0, t1), y)?;
+        let mut steps_here = 0usize;
+        while pass.t < t1 {
+            if steps_here >= self.params.max_steps {
+                return Err(Error::Numerical {
+                    what: format!(
+                        "time integration stopped at t = {:e} s of {t1:e} s (step {:e} s)",
+                        pass.t, pass.h
+                    ),
+                    residual: steps_here as f64,
+                    tolerance: self.params.max_steps as f64,
+                });
+            }
+            steps_here += 1;
+            pass.last = pass.t + pass.h >= t1 * (1.0 - 1e-15) - 1e-300;
+            if pass.last {
+                pass.h = t1 - pass.t;
+            }
+            self.linearise(&mut pass, y)?;
+            self.step(&mut pass, y, &mut observe)?;
+        }
+        Ok(())
+    }
+
+    /// Absolute tolerance of component `i`.
+    fn abs_tol(&self, i: usize) -> f64 {
+        self.params
+            .abs_tol
+            .get(i)
+            .copied()
+            .unwrap_or(self.params.rel_tol)
+    }
+
+    /// Checks the span and the state, and starts a pass at `t0` with
+    /// `f(t0, y)` evaluated and the first step chosen.
+    fn begin(&mut self, (t0, t1): (f64, f64), y: &DVector<f64>) -> Result<Pass> {
+        let n = self.system.dim();
+        if t1.is_nan() || t0.is_nan() || t1 <= t0 || y.len() != n {
+            return Err(Error::InvalidInput {
+                name: "integrate".into(),
+                message: format!(
+                    "needs t1 > t0 and a state of dimension {n} (t0 = {t0}, t1 = {t1}, state {})",
+                    y.len()
+                ),
             });
         }
-        steps_here += 1;
-        let last = t + h >= t1 * (1.0 - 1e-15) - 1e-300;
-        if last {
-            h = t1 - t;
-        }
-        // Jacobian (the system's own, or forward differences) and time
-        // derivative by forward differences.
-        let own = sys.jacobian(t, y, &f0, &mut jac)?;
+        let span = t1 - t0;
+        let h_max = if self.params.max_step > 0.0 {
+            self.params.max_step.min(span)
+        } else {
+            span
+        };
+        let h = if self.stepper.next_step > 0.0 {
+            self.stepper.next_step.min(h_max)
+        } else {
+            (span * 1e-3).min(h_max)
+        };
+        let mut f0 = DVector::zeros(n);
+        self.system.rhs(t0, y, &mut f0)?;
+        self.info.evaluations += 1;
+        Ok(Pass {
+            t: t0,
+            h,
+            t1,
+            span,
+            h_max,
+            last: false,
+            f0,
+            f1: DVector::zeros(n),
+            f2: DVector::zeros(n),
+            tmp: DVector::zeros(n),
+            tdot: DVector::zeros(n),
+            jac: DMatrix::zeros(n, n),
+        })
+    }
+
+    /// The Jacobian `J` at `(t, y)` (the system's own, or forward
+    /// differences) and the time derivative `T` by a forward difference.
+    fn linearise(&mut self, pass: &mut Pass, y: &mut DVector<f64>) -> Result<()> {
+        let (n, t, rel) = (self.system.dim(), pass.t, self.params.rel_tol);
+        let own = self.system.jacobian(t, y, &pass.f0, &mut pass.jac)?;
         for j in (0..n).filter(|_| !own) {
-            let dj = f64::EPSILON.sqrt() * y[j].abs().max(abs(j) / rel.max(1e-300));
+            let dj = f64::EPSILON.sqrt() * y[j].abs().max(self.abs_tol(j) / rel.max(1e-300));
             let keep = y[j];
             y[j] = keep + dj;
-            sys.rhs(t, y, &mut tmp)?;
+            self.system.rhs(t, y, &mut pass.tmp)?;
             y[j] = keep;
             for i in 0..n {
-                jac[(i, j)] = (tmp[i] - f0[i]) / dj;
+                pass.jac[(i, j)] = (pass.tmp[i] - pass.f0[i]) / dj;
             }
         }
-        let dt = f64::EPSILON.sqrt() * t.abs().max(h);
-        sys.rhs(t + dt, y, &mut tmp)?;
-        let tdot = (&tmp - &f0) / dt;
-        info.evaluations += if own { 1 } else { n + 1 };
+        let dt = f64::EPSILON.sqrt() * t.abs().max(pass.h);
+        self.system.rhs(t + dt, y, &mut pass.tmp)?;
+        pass.tdot = (&pass.tmp - &pass.f0) / dt;
+        self.info.evaluations += if own { 1 } else { n + 1 };
+        Ok(())
+    }
+
+    /// Tries steps from `(t, y)`, shrinking a rejected one, until one is
+    /// accepted: then advances `t` and `y`, calls `observe` and chooses
+    /// the next step.
+    fn step(
+        &mut self,
+        pass: &mut Pass,
+        y: &mut DVector<f64>,
+        observe: &mut impl FnMut(f64, &DVector<f64>),
+    ) -> Result<()> {
         loop {
-            let w = DMatrix::<f64>::identity(n, n) - &jac * (h * d);
-            let lu = w.lu();
-            let solve = |b: &DVector<f64>| lu.solve(b);
-            let Some(k1) = solve(&(&f0 + &tdot * (h * d))) else {
-                return Err(singular(t, h));
-            };
-            let y_half = &*y + &k1 * (0.5 * h);
-            sys.rhs(t + 0.5 * h, &y_half, &mut f1)?;
-            let Some(k2) = solve(&(&f1 - &k1)).map(|v| v + &k1) else {
-                return Err(singular(t, h));
-            };
-            let y_new = &*y + &k2 * h;
-            sys.rhs(t + h, &y_new, &mut f2)?;
-            info.evaluations += 2;
-            let rhs3 = &f2 - (&k2 - &f1) * e32 - (&k1 - &f0) * 2.0 + &tdot * (h * d);
-            let Some(k3) = solve(&rhs3) else {
-                return Err(singular(t, h));
-            };
-            let err = (&k1 - &k2 * 2.0 + &k3) * (h / 6.0);
-            let mut norm: f64 = 0.0;
-            for i in 0..n {
-                let scale = abs(i) + rel * y[i].abs().max(y_new[i].abs());
-                norm = norm.max(err[i].abs() / scale);
-            }
-            if !norm.is_finite() {
-                norm = 1e10;
-            }
+            let (y_new, norm) = self.stages(pass, y)?;
             let factor = (0.8 * norm.powf(-1.0 / 3.0)).clamp(0.2, 5.0);
             if norm <= 1.0 {
-                t = if last { t1 } else { t + h };
+                pass.t = if pass.last { pass.t1 } else { pass.t + pass.h };
                 y.copy_from(&y_new);
-                std::mem::swap(&mut f0, &mut f2);
-                info.steps += 1;
-                observe(t, y);
-                stepper.next_step = (h * factor).min(h_max);
-                h = stepper.next_step;
-                break;
+                std::mem::swap(&mut pass.f0, &mut pass.f2);
+                self.info.steps += 1;
+                observe(pass.t, y);
+                self.stepper.next_step = (pass.h * factor).min(pass.h_max);
+                pass.h = self.stepper.next_step;
+                return Ok(());
             }
-            info.rejected += 1;
-            h *= factor;
-            if h <= 1e-14 * t.abs().max(span) {
+            self.info.rejected += 1;
+            pass.h *= factor;
+            if pass.h <= 1e-14 * pass.t.abs().max(pass.span) {
                 return Err(Error::Numerical {
-                    what: format!("time step underflow at t = {t:e} s"),
-                    residual: h,
-                    tolerance: 1e-14 * span,
+                    what: format!("time step underflow at t = {:e} s", pass.t),
+                    residual: pass.h,
+                    tolerance: 1e-14 * pass.span,
                 });
             }
         }
     }
-    Ok(())
+
+    /// The three stages of one step of size `h` from `(t, y)`: the new
+    /// state `y1` (with `f(t + h, y1)` left in `pass.f2`) and the weighted
+    /// maximum norm of the error estimate `(h / 6) (k1 - 2 k2 + k3)`.
+    fn stages(&mut self, pass: &mut Pass, y: &DVector<f64>) -> Result<(DVector<f64>, f64)> {
+        let (n, t, h) = (self.system.dim(), pass.t, pass.h);
+        let w = DMatrix::<f64>::identity(n, n) - &pass.jac * (h * D);
+        let lu = w.lu();
+        let solve = |b: &DVector<f64>| lu.solve(b);
+        let Some(k1) = solve(&(&pass.f0 + &pass.tdot * (h * D))) else {
+            return Err(singular(t, h));
+        };
+        let y_half = y + &k1 * (0.5 * h);
+        self.system.rhs(t + 0.5 * h, &y_half, &mut pass.f1)?;
+        let Some(k2) = solve(&(&pass.f1 - &k1)).map(|v| v + &k1) else {
+            return Err(singular(t, h));
+        };
+        let y_new = y + &k2 * h;
+        self.system.rhs(t + h, &y_new, &mut pass.f2)?;
+        self.info.evaluations += 2;
+        let rhs3 =
+            &pass.f2 - (&k2 - &pass.f1) * E32 - (&k1 - &pass.f0) * 2.0 + &pass.tdot * (h * D);
+        let Some(k3) = solve(&rhs3) else {
+            return Err(singular(t, h));
+        };
+        let err = (&k1 - &k2 * 2.0 + &k3) * (h / 6.0);
+        let norm = self.error_norm(&err, y, &y_new);
+        Ok((y_new, norm))
+    }
+
+    /// `max_i |err_i| / (abs_i + rel max(|y_i|, |y1_i|))`, `1e10` if not
+    /// finite.
+    fn error_norm(&self, err: &DVector<f64>, y: &DVector<f64>, y_new: &DVector<f64>) -> f64 {
+        let rel = self.params.rel_tol;
+        let mut norm: f64 = 0.0;
+        for i in 0..err.len() {
+            let scale = self.abs_tol(i) + rel * y[i].abs().max(y_new[i].abs());
+            norm = norm.max(err[i].abs() / scale);
+        }
+        if !norm.is_finite() {
+            norm = 1e10;
+        }
+        norm
+    }
 }
 
 fn singular(t: f64, h: f64) -> Error {
@@ -244,23 +377,14 @@ mod tests {
     #[test]
     fn stiff_problem_at_large_steps() {
         let mut y = DVector::from_vec(vec![1.0, 0.0]);
-        let mut info = OdeInfo::default();
-        let mut st = Stepper { next_step: 0.0 };
         let p = OdeParams {
             rel_tol: 1e-8,
             abs_tol: vec![1e-10, 1e-10],
             ..OdeParams::default()
         };
-        integrate(
-            &Stiff,
-            (0.0, 2.0),
-            &mut y,
-            &p,
-            &mut st,
-            &mut info,
-            |_, _| {},
-        )
-        .unwrap();
+        let mut integrator = Integrator::new(&Stiff, p);
+        integrator.integrate((0.0, 2.0), &mut y, |_, _| {}).unwrap();
+        let info = integrator.info;
         // Exact: y1 = (k^2 cos t + k sin t) / (k^2 + 1) + e^(-kt) / (k^2 + 1),
         // y2 its integral.
         let k = 1e6f64;
@@ -290,16 +414,9 @@ mod tests {
                 abs_tol: vec![tol * 1e-3],
                 ..OdeParams::default()
             };
-            integrate(
-                &Decay,
-                (0.0, 3.0),
-                &mut y,
-                &p,
-                &mut Stepper { next_step: 0.0 },
-                &mut OdeInfo::default(),
-                |_, _| {},
-            )
-            .unwrap();
+            Integrator::new(&Decay, p)
+                .integrate((0.0, 3.0), &mut y, |_, _| {})
+                .unwrap();
             (y[0] - (-3f64).exp()).abs() / (-3f64).exp()
         };
         // A second-order method under local error control: the global error

@@ -938,31 +938,17 @@ fn run_simulate(args: SimulateArgs) -> anyhow::Result<()> {
     // One more period from the final state, sampled at 16 instants, for the
     // shapes file and the strobe picture.
     let strobe = if args.shapes.is_some() || args.plot.is_some() {
-        let mut q = result.state.clone();
-        let t_end = result.periods as f64 * period;
-        let mut stepper = twotail::ode::Stepper { next_step: 0.0 };
-        let mut info = twotail::ode::OdeInfo::default();
-        let ode = model.tolerances(&twotail::ode::OdeParams {
-            abs_tol: Vec::new(),
-            ..params.ode.clone()
-        });
-        let mut instants = Vec::new();
-        for k in 0..16 {
-            let t = t_end + period * k as f64 / 16.0;
-            if k > 0 {
-                twotail::ode::integrate(
-                    &model,
-                    (t - period / 16.0, t),
-                    &mut q,
-                    &ode,
-                    &mut stepper,
-                    &mut info,
-                    |_, _| {},
-                )?;
-            }
-            instants.push((t, q.clone()));
-        }
-        instants
+        twotail::swim::transient::strobe(
+            &model,
+            &result.state,
+            result.periods as f64 * period,
+            period,
+            16,
+            &twotail::ode::OdeParams {
+                abs_tol: Vec::new(),
+                ..params.ode.clone()
+            },
+        )?
     } else {
         Vec::new()
     };
