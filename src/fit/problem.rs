@@ -1,0 +1,411 @@
+//! The setup of a fit, its observations and the least-squares problem they
+//! make: weighted residuals in internal coordinates (`ln p` for positive
+//! parameters) and their Jacobian by finite differences.
+
+use crate::error::{Error, Result};
+use crate::experiment::{ReversalRecord, SpeedRecord};
+use crate::geometry::Geometry;
+use crate::lm::{LeastSquares, LmParams};
+use crate::parameter::Parameter;
+use crate::predict::Predictor;
+use crate::robot::Robot;
+use nalgebra::{DMatrix, DVector};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// The measurements a fit uses.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct FitData {
+    /// Reversal frequencies (rows without a reversal are checks, not residuals).
+    pub reversals: Vec<ReversalRecord>,
+    /// Mean speeds at given frequencies.
+    pub speeds: Vec<SpeedRecord>,
+}
+
+/// One parameter to fit, with its start (the reference robot's value) and bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unknown {
+    /// Which parameter.
+    pub parameter: Parameter,
+    /// Lower bound, in the parameter's units.
+    pub lower: f64,
+    /// Upper bound.
+    pub upper: f64,
+}
+
+/// Everything a fit needs besides the data.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FitSetup {
+    /// The reference robot: starting values, and the lengths the geometry
+    /// hypothesis keeps.
+    pub reference: Robot,
+    /// How the tail lengths follow the ratio.
+    pub geometry: Geometry,
+    /// The parameters to fit, with bounds.
+    pub unknowns: Vec<Unknown>,
+    /// The model.
+    pub predictor: Predictor,
+    /// Stopping rules.
+    pub lm: LmParams,
+}
+
+/// One observation, as the fit sees it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Observation {
+    /// `reversal` or `speed`.
+    pub kind: &'static str,
+    /// Length ratio of the group.
+    pub ratio: f64,
+    /// Drive frequency of a speed (Hz); `None` for a reversal.
+    pub frequency_hz: Option<f64>,
+    /// The measured value: Hz for a reversal, um/s for a speed.
+    pub observed: f64,
+    /// Its standard deviation, same units.
+    pub sd: f64,
+    /// Short-tail length stated by the row (um), if any.
+    pub short_length_um: Option<f64>,
+    /// Where it comes from (file line).
+    pub line: usize,
+}
+
+impl Observation {
+    /// Where it comes from: `reversals line 3`, `speeds line 5`.
+    pub fn what(&self) -> String {
+        let file = if self.frequency_hz.is_none() {
+            "reversals"
+        } else {
+            "speeds"
+        };
+        format!("{file} line {}", self.line)
+    }
+
+    /// A short label: `reversal r=1.48` or `speed r=1.49 f=3 Hz`.
+    pub fn label(&self) -> String {
+        match self.frequency_hz {
+            None => format!("reversal r={}", self.ratio),
+            Some(f) => format!("speed r={} f={f} Hz", self.ratio),
+        }
+    }
+}
+
+/// The observations of `data` that enter the residuals, in order:
+/// reversals with a value, then speeds. Missing sds are an error naming
+/// the row.
+pub fn observations(data: &FitData) -> Result<Vec<Observation>> {
+    let mut out = Vec::new();
+    for r in &data.reversals {
+        if let Some(f) = r.reversal_hz {
+            let sd = positive_sd(r.sd_hz, f, "reversals", "sd_hz", r.line)?;
+            out.push(Observation {
+                kind: "reversal",
+                ratio: r.ratio,
+                frequency_hz: None,
+                observed: f,
+                sd,
+                short_length_um: r.short_um(),
+                line: r.line,
+            });
+        }
+    }
+    for s in &data.speeds {
+        let sd = positive_sd(s.sd_um_s, s.velocity_um_s, "speeds", "sd_um_s", s.line)?;
+        out.push(Observation {
+            kind: "speed",
+            ratio: s.ratio,
+            frequency_hz: Some(s.frequency_hz),
+            observed: s.velocity_um_s,
+            sd,
+            short_length_um: s.short_um(),
+            line: s.line,
+        });
+    }
+    Ok(out)
+}
+
+/// The sd of a row of `file` (`reversals`, `speeds`), which must be
+/// positive and at least `1e-9` of the value (a smaller one would overflow
+/// the objective); the error names the file, line and column.
+pub fn positive_sd(
+    sd: Option<f64>,
+    value: f64,
+    file: &str,
+    column: &str,
+    line: usize,
+) -> Result<f64> {
+    match sd {
+        Some(v) if v.is_finite() && v > 0.0 && v >= 1e-9 * value.abs() => Ok(v),
+        other => Err(Error::InvalidInput {
+            name: format!("{file} line {line}: {column}"),
+            message: format!(
+                "{} cannot weight a residual: expected a standard deviation > 0 and at least 1e-9 of the value {value}",
+                other.map_or("an empty cell".to_string(), |v| v.to_string())
+            ),
+        }),
+    }
+}
+
+/// The least-squares problem of one fit, in the internal coordinates
+/// (`ln p` for positive parameters).
+pub(super) struct Problem<'a> {
+    /// What is fitted.
+    pub(super) setup: &'a FitSetup,
+    /// The observations that give the residuals.
+    pub(super) observations: &'a [Observation],
+}
+
+impl Problem<'_> {
+    /// The internal coordinate of value `v` of unknown `j`.
+    pub(super) fn to_internal(&self, j: usize, v: f64) -> f64 {
+        if self.setup.unknowns[j].parameter.is_positive() {
+            v.ln()
+        } else {
+            v
+        }
+    }
+    /// The value of unknown `j` at internal coordinate `x`.
+    fn to_value(&self, j: usize, x: f64) -> f64 {
+        if self.setup.unknowns[j].parameter.is_positive() {
+            x.exp()
+        } else {
+            x
+        }
+    }
+
+    /// The reference robot with the internal coordinates `x`.
+    pub(super) fn robot(&self, x: &[f64]) -> Robot {
+        let mut r = self.setup.reference.clone();
+        for (j, u) in self.setup.unknowns.iter().enumerate() {
+            u.parameter.set(&mut r, self.to_value(j, x[j]));
+        }
+        r
+    }
+
+    /// The model's value for `o` (Hz or um/s), `None` without a reversal.
+    pub(super) fn predict(&self, robot: &Robot, o: &Observation) -> Result<Option<f64>> {
+        let what = o.what();
+        let r = self
+            .setup
+            .geometry
+            .robot(robot, o.ratio, o.short_length_um, &what)?;
+        match o.frequency_hz {
+            None => self.setup.predictor.first_reversal(&r),
+            Some(f) => Ok(Some(self.setup.predictor.velocity(&r, f)? * 1e6)),
+        }
+    }
+
+    /// The model's values for every observation at `x`, in parallel.
+    pub(super) fn predictions(&self, x: &[f64]) -> Result<Vec<Option<f64>>> {
+        let robot = self.robot(x);
+        self.observations
+            .par_iter()
+            .map(|o| self.predict(&robot, o))
+            .collect()
+    }
+
+    /// Finite-difference step in internal coordinates.
+    pub(super) fn step(&self) -> f64 {
+        let acc = self.setup.predictor.relative_accuracy();
+        match self.setup.predictor.kind {
+            crate::predict::ModelKind::Steady => acc.cbrt().max(1e-6),
+            crate::predict::ModelKind::Nonlinear => acc.sqrt().max(1e-3),
+        }
+    }
+
+    /// True if the Jacobian takes central differences (the steady model).
+    fn central(&self) -> bool {
+        self.setup.predictor.kind == crate::predict::ModelKind::Steady
+    }
+}
+
+impl LeastSquares for Problem<'_> {
+    fn residuals(&self, x: &[f64]) -> Result<Option<Vec<f64>>> {
+        let robot = self.robot(x);
+        if robot.validate().is_err() {
+            return Ok(None);
+        }
+        // A trial point where a row's robot is not valid (a tail too short
+        // for its radius) or the model fails is refused, like one without a
+        // reversal; the start was checked to be evaluable.
+        let Ok(p) = self.predictions(x) else {
+            return Ok(None);
+        };
+        Ok(p.into_iter()
+            .zip(self.observations)
+            .map(|(v, o)| v.map(|v| (v - o.observed) / o.sd))
+            .collect())
+    }
+
+    /// The Jacobian by finite differences in internal coordinates, every
+    /// perturbed point evaluated in parallel: central for the steady model
+    /// where the box allows, else one-sided inside the box, and a side that
+    /// cannot be evaluated replaced by the other one.
+    fn jacobian(&self, x: &[f64], r: &[f64]) -> Result<DMatrix<f64>> {
+        let (lo, hi) = bounds_internal(self);
+        let points = self.perturbations(x, &lo, &hi);
+        // Every perturbed point, evaluated in parallel.
+        let values: Vec<Option<Vec<f64>>> = points
+            .par_iter()
+            .map(|&(j, d, _)| {
+                let mut xp = x.to_vec();
+                xp[j] += d;
+                self.residuals(&xp)
+            })
+            .collect::<Result<_>>()?;
+        let mut jac = DMatrix::zeros(r.len(), x.len());
+        let mut k = 0;
+        while k < points.len() {
+            let (j, d, central) = points[k];
+            let plus = values[k].as_deref();
+            let opposite;
+            let minus = if central {
+                values[k + 1].as_deref()
+            } else if plus.is_none() {
+                opposite = self.opposite(x, j, d, (&lo, &hi))?;
+                opposite.as_deref()
+            } else {
+                None
+            };
+            let column = difference(r, d, plus, minus).ok_or_else(|| Error::Numerical {
+                what: format!(
+                    "the Jacobian of the fit: the model cannot be evaluated next to {}",
+                    self.setup.unknowns[j].parameter
+                ),
+                residual: f64::NAN,
+                tolerance: 0.0,
+            })?;
+            jac.set_column(j, &DVector::from_vec(column));
+            k += if central { 2 } else { 1 };
+        }
+        Ok(jac)
+    }
+}
+
+impl Problem<'_> {
+    /// The perturbed points of the Jacobian at `x` inside `[lo, hi]`:
+    /// `(unknown, step, central)`, a central difference as two points
+    /// (`+h` then `-h`). One-sided steps stay inside the box, on the
+    /// roomier side if the box is narrower than the step.
+    fn perturbations(&self, x: &[f64], lo: &[f64], hi: &[f64]) -> Vec<(usize, f64, bool)> {
+        let h = self.step();
+        let mut points = Vec::new();
+        for j in 0..x.len() {
+            // One-sided: inside the box, on the roomier side if the box is
+            // narrower than the step.
+            let up = if x[j] + h <= hi[j] {
+                h
+            } else if x[j] - h >= lo[j] {
+                -h
+            } else if hi[j] - x[j] >= x[j] - lo[j] {
+                hi[j] - x[j]
+            } else {
+                lo[j] - x[j]
+            };
+            if self.central() && x[j] - h >= lo[j] && x[j] + h <= hi[j] {
+                points.push((j, h, true));
+                points.push((j, -h, true));
+            } else {
+                points.push((j, up, false));
+            }
+        }
+        points
+    }
+
+    /// The residuals at `x - d e_j`, `None` outside the box `(lo, hi)` or
+    /// where they cannot be evaluated.
+    fn opposite(
+        &self,
+        x: &[f64],
+        j: usize,
+        d: f64,
+        (lo, hi): (&[f64], &[f64]),
+    ) -> Result<Option<Vec<f64>>> {
+        let mut xp = x.to_vec();
+        xp[j] -= d;
+        if xp[j] < lo[j] || xp[j] > hi[j] {
+            return Ok(None);
+        }
+        self.residuals(&xp)
+    }
+}
+
+/// A column of the Jacobian from the residuals `r` at `x` and those at
+/// `x + d e_j` (`plus`) and `x - d e_j` (`minus`): central with both,
+/// one-sided with one, `None` with neither.
+fn difference(r: &[f64], d: f64, plus: Option<&[f64]>, minus: Option<&[f64]>) -> Option<Vec<f64>> {
+    let rows = 0..r.len();
+    Some(match (plus, minus) {
+        (Some(a), Some(b)) => rows.map(|i| (a[i] - b[i]) / (2.0 * d)).collect(),
+        (Some(a), None) => rows.map(|i| (a[i] - r[i]) / d).collect(),
+        (None, Some(b)) => rows.map(|i| (r[i] - b[i]) / d).collect(),
+        (None, None) => return None,
+    })
+}
+
+/// The bounds of the unknowns in internal coordinates: (lower, upper).
+pub(super) fn bounds_internal(p: &Problem) -> (Vec<f64>, Vec<f64>) {
+    let lo = (0..p.setup.unknowns.len())
+        .map(|j| p.to_internal(j, p.setup.unknowns[j].lower))
+        .collect();
+    let hi = (0..p.setup.unknowns.len())
+        .map(|j| p.to_internal(j, p.setup.unknowns[j].upper))
+        .collect();
+    (lo, hi)
+}
+
+/// Checks the unknowns (some, each with finite bounds inside its domain,
+/// positive ones bounded away from 0, the start inside) and that there are
+/// observations.
+pub(super) fn check_setup(setup: &FitSetup, observations: &[Observation]) -> Result<()> {
+    if setup.unknowns.is_empty() {
+        return Err(Error::InvalidInput {
+            name: "--fit".into(),
+            message: "no parameters to fit".into(),
+        });
+    }
+    for u in &setup.unknowns {
+        let name = format!("bounds of {}", u.parameter);
+        let start = u.parameter.get(&setup.reference);
+        let positive = !u.parameter.is_positive() || u.lower > 0.0;
+        let (dlo, dhi) = u.parameter.domain();
+        if !(u.lower >= dlo && u.upper <= dhi) {
+            return Err(Error::InvalidInput {
+                name,
+                message: format!(
+                    "[{}, {}] leaves the valid range [{dlo}, {dhi}] of {}",
+                    u.lower, u.upper, u.parameter
+                ),
+            });
+        }
+        if !(u.lower.is_finite() && u.upper.is_finite() && u.lower < u.upper && positive) {
+            return Err(Error::InvalidInput {
+                name,
+                message: format!(
+                    "[{}, {}]: expected finite lower < upper{}",
+                    u.lower,
+                    u.upper,
+                    if u.parameter.is_positive() {
+                        ", lower > 0"
+                    } else {
+                        ""
+                    }
+                ),
+            });
+        }
+        if !(u.lower..=u.upper).contains(&start) {
+            return Err(Error::InvalidInput {
+                name,
+                message: format!(
+                    "the starting value {start} (from the robot file) lies outside [{}, {}]",
+                    u.lower, u.upper
+                ),
+            });
+        }
+    }
+    if observations.is_empty() {
+        return Err(Error::InvalidInput {
+            name: "fit data".into(),
+            message: "no observations with a value and an sd to fit".into(),
+        });
+    }
+    Ok(())
+}
