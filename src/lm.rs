@@ -81,7 +81,9 @@ fn chi2(r: &[f64]) -> f64 {
     r.iter().map(|v| v * v).sum()
 }
 
-/// Minimises `problem` from `x0` within `[lo, hi]` (componentwise).
+/// Minimises `problem` from `x0` within `[lo, hi]` (componentwise): the
+/// damped, scaled normal equations of the module docs (Marquardt 1963,
+/// Moré 1978), projected onto the box.
 ///
 /// # Errors
 /// [`Error::InvalidInput`] if the lengths disagree, a bound is not finite,
@@ -94,6 +96,52 @@ pub fn minimise(
     hi: &[f64],
     params: &LmParams,
 ) -> Result<LmResult> {
+    check_box(x0, lo, hi)?;
+    let r = problem.residuals(x0)?.ok_or_else(|| Error::Numerical {
+        what: "least squares: the residuals cannot be evaluated at the start".into(),
+        residual: f64::NAN,
+        tolerance: 0.0,
+    })?;
+    let jacobian = problem.jacobian(x0, &r)?;
+    let mut run = Run {
+        problem,
+        lo,
+        hi,
+        params,
+        x: x0.to_vec(),
+        f: chi2(&r),
+        r,
+        jacobian,
+        lambda: params.initial_lambda,
+        scale: vec![0.0f64; x0.len()],
+        iterations: 1,
+        evaluations: 1,
+    };
+    let mut converged = false;
+    while run.iterations <= params.max_iterations {
+        if run.f < 1e-30 {
+            converged = true;
+            break;
+        }
+        if let Some(stop) = run.iterate()? {
+            converged = stop;
+            break;
+        }
+    }
+    Ok(LmResult {
+        x: run.x,
+        chi_square: run.f,
+        residuals: run.r,
+        jacobian: run.jacobian,
+        iterations: run.iterations,
+        evaluations: run.evaluations,
+        converged,
+    })
+}
+
+/// Checks that `lo` and `hi` have the length of `x0` (not 0) and that
+/// `x0` lies in the finite box they span.
+fn check_box(x0: &[f64], lo: &[f64], hi: &[f64]) -> Result<()> {
     let n = x0.len();
     if lo.len() != n || hi.len() != n || n == 0 {
         return Err(Error::InvalidInput {
@@ -116,28 +164,49 @@ pub fn minimise(
             });
         }
     }
-    let mut x = x0.to_vec();
-    let mut r = problem.residuals(&x)?.ok_or_else(|| Error::Numerical {
-        what: "least squares: the residuals cannot be evaluated at the start".into(),
-        residual: f64::NAN,
-        tolerance: 0.0,
-    })?;
-    let mut f = chi2(&r);
-    let mut evaluations = 1;
-    let mut lambda = params.initial_lambda;
-    let mut scale = vec![0.0f64; n];
-    let mut jac = problem.jacobian(&x, &r)?;
-    let mut iterations = 1;
-    let mut converged = false;
-    'outer: while iterations <= params.max_iterations {
-        if f < 1e-30 {
-            converged = true;
-            break;
-        }
-        let jtj = jac.transpose() * &jac;
-        let g = jac.transpose() * DVector::from_column_slice(&r);
-        let max_diag = (0..n).map(|j| jtj[(j, j)]).fold(0.0, f64::max);
-        for (j, s) in scale.iter_mut().enumerate() {
+    Ok(())
+}
+
+/// A run of [`minimise`] in progress: the problem and its box, the current
+/// point with its residuals, `chi2` and Jacobian, the damping and scaling,
+/// and the counters.
+struct Run<'a> {
+    problem: &'a dyn LeastSquares,
+    lo: &'a [f64],
+    hi: &'a [f64],
+    params: &'a LmParams,
+    x: Vec<f64>,
+    r: Vec<f64>,
+    /// `chi2` at `x`.
+    f: f64,
+    jacobian: DMatrix<f64>,
+    lambda: f64,
+    /// Moré's `D`: the largest `(J^T J)_ii` so far.
+    scale: Vec<f64>,
+    iterations: usize,
+    evaluations: usize,
+}
+
+/// What one damped trial step led to.
+enum Trial {
+    /// It lowered `chi2` and was taken.
+    Taken,
+    /// It did not; try again with more damping.
+    Retry,
+    /// The run ends, converged or not.
+    Stop(bool),
+}
+
+impl Run<'_> {
+    /// One iteration: the normal equations at `x`, then trial steps with
+    /// growing damping until one lowers `chi2`. `Some(converged)` ends the
+    /// run.
+    fn iterate(&mut self) -> Result<Option<bool>> {
+        let jac = &self.jacobian;
+        let jtj = jac.transpose() * jac;
+        let g = jac.transpose() * DVector::from_column_slice(&self.r);
+        let max_diag = (0..self.x.len()).map(|j| jtj[(j, j)]).fold(0.0, f64::max);
+        for (j, s) in self.scale.iter_mut().enumerate() {
             *s = s
                 .max(jtj[(j, j)])
                 .max(1e-12 * max_diag)
@@ -145,70 +214,71 @@ pub fn minimise(
         }
         // Retry with growing damping until a step lowers chi2.
         loop {
-            let mut a = jtj.clone();
-            for (j, s) in scale.iter().enumerate() {
-                a[(j, j)] += lambda * s;
-            }
-            let step = match a.clone().cholesky() {
-                Some(c) => c.solve(&(-&g)),
-                None => {
-                    lambda *= 4.0;
-                    if lambda > 1e16 {
-                        break 'outer;
-                    }
-                    continue;
-                }
-            };
-            let trial: Vec<f64> = (0..n)
-                .map(|j| (x[j] + step[j]).clamp(lo[j], hi[j]))
-                .collect();
-            let moved = (0..n).map(|j| (trial[j] - x[j]).abs()).fold(0.0, f64::max);
-            if moved <= params.xtol {
-                converged = true;
-                break 'outer;
-            }
-            evaluations += 1;
-            let better = match problem.residuals(&trial)? {
-                Some(rt) if chi2(&rt) < f => Some(rt),
-                _ => None,
-            };
-            match better {
-                Some(rt) => {
-                    let ft = chi2(&rt);
-                    let small = f - ft <= params.ftol * f;
-                    x = trial;
-                    r = rt;
-                    f = ft;
-                    lambda = (lambda / 3.0).max(1e-12);
-                    jac = problem.jacobian(&x, &r)?;
-                    iterations += 1;
-                    if small {
-                        converged = true;
-                        break 'outer;
-                    }
-                    break;
-                }
-                None => {
-                    lambda *= 4.0;
-                    if lambda > 1e16 {
-                        // No direction lowers chi2 at any damping: a
-                        // minimum to the accuracy of the residuals.
-                        converged = true;
-                        break 'outer;
-                    }
-                }
+            match self.trial(&jtj, &g)? {
+                Trial::Taken => return Ok(None),
+                Trial::Retry => {}
+                Trial::Stop(converged) => return Ok(Some(converged)),
             }
         }
     }
-    Ok(LmResult {
-        x,
-        chi_square: f,
-        residuals: r,
-        jacobian: jac,
-        iterations,
-        evaluations,
-        converged,
-    })
+
+    /// Solves `(J^T J + lambda D) dx = -g`, projects `x + dx` onto the box
+    /// and takes it if it lowers `chi2`, dividing `lambda` by 3; otherwise
+    /// multiplies `lambda` by 4.
+    fn trial(&mut self, jtj: &DMatrix<f64>, g: &DVector<f64>) -> Result<Trial> {
+        let n = self.x.len();
+        let mut a = jtj.clone();
+        for (j, s) in self.scale.iter().enumerate() {
+            a[(j, j)] += self.lambda * s;
+        }
+        let Some(c) = a.cholesky() else {
+            self.lambda *= 4.0;
+            return Ok(if self.lambda > 1e16 {
+                Trial::Stop(false)
+            } else {
+                Trial::Retry
+            });
+        };
+        let step = c.solve(&(-g));
+        let (lo, hi) = (self.lo, self.hi);
+        let trial: Vec<f64> = (0..n)
+            .map(|j| (self.x[j] + step[j]).clamp(lo[j], hi[j]))
+            .collect();
+        let moved = (0..n)
+            .map(|j| (trial[j] - self.x[j]).abs())
+            .fold(0.0, f64::max);
+        if moved <= self.params.xtol {
+            return Ok(Trial::Stop(true));
+        }
+        self.evaluations += 1;
+        match self.problem.residuals(&trial)? {
+            Some(rt) if chi2(&rt) < self.f => {
+                let ft = chi2(&rt);
+                let small = self.f - ft <= self.params.ftol * self.f;
+                self.x = trial;
+                self.r = rt;
+                self.f = ft;
+                self.lambda = (self.lambda / 3.0).max(1e-12);
+                self.jacobian = self.problem.jacobian(&self.x, &self.r)?;
+                self.iterations += 1;
+                Ok(if small {
+                    Trial::Stop(true)
+                } else {
+                    Trial::Taken
+                })
+            }
+            _ => {
+                self.lambda *= 4.0;
+                // No direction lowers chi2 at any damping: a minimum to
+                // the accuracy of the residuals.
+                Ok(if self.lambda > 1e16 {
+                    Trial::Stop(true)
+                } else {
+                    Trial::Retry
+                })
+            }
+        }
+    }
 }
 
 #[cfg(test)]

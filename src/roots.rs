@@ -41,8 +41,8 @@ pub struct RootInfo {
 }
 
 /// Finds a root of `f` in `[lower, upper]`, where `f(lower)` and `f(upper)`
-/// have opposite signs (or one is zero). `f` may fail; its error is passed
-/// on.
+/// have opposite signs (or one is zero), by Brent's method (Brent 1973,
+/// chapter 4). `f` may fail; its error is passed on.
 pub fn brent<F>(mut f: F, lower: f64, upper: f64, params: &BrentParams) -> Result<RootInfo>
 where
     F: FnMut(f64) -> Result<f64>,
@@ -55,61 +55,118 @@ where
     if !(lower.is_finite() && upper.is_finite()) {
         return Err(fail("the bracket is not finite".into()));
     }
-    let (mut a, mut b) = (lower, upper);
-    let (mut fa, mut fb) = (f(a)?, f(b)?);
+    let (a, b) = (lower, upper);
+    let (fa, fb) = (f(a)?, f(b)?);
     let mut evaluations: usize = 2;
-    if !(fa.is_finite() && fb.is_finite()) {
-        return Err(fail(format!(
-            "f is not finite at an end: f(a) = {fa}, f(b) = {fb}"
-        )));
+    if let Some(root) = end_root(a, b, fa, fb).map_err(fail)? {
+        return Ok(root);
     }
-    if fa == 0.0 {
-        return Ok(RootInfo {
-            root: a,
-            value: 0.0,
-            evaluations,
-        });
-    }
-    if fb == 0.0 {
-        return Ok(RootInfo {
-            root: b,
-            value: 0.0,
-            evaluations,
-        });
-    }
-    if fa.signum() == fb.signum() {
-        return Err(fail(format!(
-            "no sign change: f(a) = {fa:e}, f(b) = {fb:e}"
-        )));
-    }
-    let (mut c, mut fc) = (a, fa);
-    let mut d = b - a;
-    let mut e = d;
+    let mut s = Bracket {
+        a,
+        b,
+        c: a,
+        fa,
+        fb,
+        fc: fa,
+        d: b - a,
+        e: b - a,
+    };
     while evaluations < params.max_iterations + 2 {
-        if fb.signum() == fc.signum() {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol = 2.0 * f64::EPSILON * b.abs() + params.rel_tol * b.abs() + params.abs_tol;
-        let m = 0.5 * (c - b);
-        if m.abs() <= tol || fb == 0.0 {
+        s.arrange();
+        let tol = 2.0 * f64::EPSILON * s.b.abs() + params.rel_tol * s.b.abs() + params.abs_tol;
+        let m = 0.5 * (s.c - s.b);
+        if m.abs() <= tol || s.fb == 0.0 {
             return Ok(RootInfo {
-                root: b,
-                value: fb,
+                root: s.b,
+                value: s.fb,
                 evaluations,
             });
         }
-        if e.abs() >= tol && fa.abs() > fb.abs() {
+        s.choose_step(m, tol);
+        s.a = s.b;
+        s.fa = s.fb;
+        s.b += if s.d.abs() > tol {
+            s.d
+        } else {
+            tol.copysign(m)
+        };
+        s.fb = f(s.b)?;
+        evaluations += 1;
+        if !s.fb.is_finite() {
+            return Err(fail(format!("f({}) = {} is not finite", s.b, s.fb)));
+        }
+    }
+    Err(fail(format!(
+        "no convergence in {} iterations",
+        params.max_iterations
+    )))
+}
+
+/// The end values `f(a)`, `f(b)`: a root if one is zero, `None` if they
+/// bracket one, the reason otherwise.
+fn end_root(a: f64, b: f64, fa: f64, fb: f64) -> std::result::Result<Option<RootInfo>, String> {
+    if !(fa.is_finite() && fb.is_finite()) {
+        return Err(format!(
+            "f is not finite at an end: f(a) = {fa}, f(b) = {fb}"
+        ));
+    }
+    let at = |root: f64| {
+        Some(RootInfo {
+            root,
+            value: 0.0,
+            evaluations: 2,
+        })
+    };
+    if fa == 0.0 {
+        return Ok(at(a));
+    }
+    if fb == 0.0 {
+        return Ok(at(b));
+    }
+    if fa.signum() == fb.signum() {
+        return Err(format!("no sign change: f(a) = {fa:e}, f(b) = {fb:e}"));
+    }
+    Ok(None)
+}
+
+/// Brent's state: the best estimate `b`, the previous one `a`, the
+/// contrapoint `c` (the root lies between `b` and `c`), their values, the
+/// last step `d` and the one before `e`.
+struct Bracket {
+    a: f64,
+    b: f64,
+    c: f64,
+    fa: f64,
+    fb: f64,
+    fc: f64,
+    d: f64,
+    e: f64,
+}
+
+impl Bracket {
+    /// Keeps the root between `b` and `c`, and `b` the better of the two.
+    fn arrange(&mut self) {
+        if self.fb.signum() == self.fc.signum() {
+            self.c = self.a;
+            self.fc = self.fa;
+            self.d = self.b - self.a;
+            self.e = self.d;
+        }
+        if self.fc.abs() < self.fb.abs() {
+            self.a = self.b;
+            self.b = self.c;
+            self.c = self.a;
+            self.fa = self.fb;
+            self.fb = self.fc;
+            self.fc = self.fa;
+        }
+    }
+
+    /// Sets the step `d` (and `e`): interpolation where it is safe and
+    /// shrinks fast enough, bisection `m = (c - b) / 2` otherwise.
+    fn choose_step(&mut self, m: f64, tol: f64) {
+        let (a, b, c, fa, fb, fc) = (self.a, self.b, self.c, self.fa, self.fb, self.fc);
+        if self.e.abs() >= tol && fa.abs() > fb.abs() {
             // Interpolate: secant if only two distinct points, else inverse
             // quadratic.
             let s = fb / fa;
@@ -128,30 +185,18 @@ where
             } else {
                 p = -p;
             }
-            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
+            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((self.e * q).abs()) {
+                self.e = self.d;
+                self.d = p / q;
             } else {
-                d = m;
-                e = m;
+                self.d = m;
+                self.e = m;
             }
         } else {
-            d = m;
-            e = m;
-        }
-        a = b;
-        fa = fb;
-        b += if d.abs() > tol { d } else { tol.copysign(m) };
-        fb = f(b)?;
-        evaluations += 1;
-        if !fb.is_finite() {
-            return Err(fail(format!("f({b}) = {fb} is not finite")));
+            self.d = m;
+            self.e = m;
         }
     }
-    Err(fail(format!(
-        "no convergence in {} iterations",
-        params.max_iterations
-    )))
 }
 
 #[cfg(test)]
