@@ -134,70 +134,17 @@ pub fn reduced_from_sample(
 pub const MIN_FIT_POINTS: usize = 8;
 
 /// Analyses one load-displacement curve: depths `h` (m) and loads `p` (N),
-/// in time order (loading, hold, unloading). `name` labels errors.
+/// in time order (loading, hold, unloading), by the Oliver-Pharr steps of
+/// the module docs (paper Eqs. 4-5). `name` labels errors.
 pub fn analyse(name: &str, h: &[f64], p: &[f64], params: &IndentParams) -> Result<IndentResult> {
     let bad = |message: String| Error::InvalidInput {
         name: name.to_string(),
         message,
     };
-    if h.len() != p.len() || h.len() < MIN_FIT_POINTS {
-        return Err(bad(format!(
-            "needs at least {MIN_FIT_POINTS} points with a depth and a load each (got {} depths, {} loads)",
-            h.len(),
-            p.len()
-        )));
-    }
-    for (i, (&hi, &pi)) in h.iter().zip(p).enumerate() {
-        if !(hi.is_finite() && pi.is_finite()) {
-            return Err(bad(format!(
-                "point {}: depth {hi} and load {pi} must be finite",
-                i + 1
-            )));
-        }
-        if pi < 0.0 {
-            return Err(bad(format!("point {}: negative load {pi:e} N", i + 1)));
-        }
-    }
-    // The unloading starts at the deepest point, the end of the hold (the
-    // tip creeps in while the load is held), and P_max is the load there.
-    let h_deepest = h.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let start = h
-        .iter()
-        .rposition(|&x| x == h_deepest)
-        .expect("the maximum is attained");
-    let (hu, pu) = (&h[start..], &p[start..]);
-    let p_max = pu[0];
-    if p_max.is_nan() || p_max <= 0.0 {
-        return Err(bad("no load at the deepest point".into()));
-    }
-    if hu.len() < MIN_FIT_POINTS {
-        return Err(bad(format!(
-            "no unloading segment: {} points after the maximum load, at least {MIN_FIT_POINTS} needed",
-            hu.len() - 1
-        )));
-    }
-    for (i, w) in hu.windows(2).enumerate() {
-        if w[1] > w[0] {
-            return Err(bad(format!(
-                "the depth rises during the unloading (point {} of the unloading: {:e} m after {:e} m)",
-                i + 2,
-                w[1],
-                w[0]
-            )));
-        }
-    }
-    let h_max = hu[0];
-    let floor = (1.0 - params.fit_fraction) * p_max;
-    let fit_idx: Vec<usize> = (0..hu.len()).filter(|&i| pu[i] >= floor).collect();
-    if fit_idx.len() < MIN_FIT_POINTS {
-        return Err(bad(format!(
-            "only {} unloading points above {:.0} % of the maximum load, at least {MIN_FIT_POINTS} needed",
-            fit_idx.len(),
-            100.0 * (1.0 - params.fit_fraction)
-        )));
-    }
-    let xs: Vec<f64> = fit_idx.iter().map(|&i| hu[i]).collect();
-    let ys: Vec<f64> = fit_idx.iter().map(|&i| pu[i]).collect();
+    check_curve(h, p).map_err(bad)?;
+    let (hu, pu) = unloading(h, p).map_err(bad)?;
+    let (h_max, p_max) = (hu[0], pu[0]);
+    let (xs, ys) = fitted_part(hu, pu, params.fit_fraction).map_err(bad)?;
     let (alpha, h_f, m, rms) = fit_power_law(&xs, &ys).map_err(|e| bad(e.to_string()))?;
     let stiffness = alpha * m * (h_max - h_f).powf(m - 1.0);
     let contact_depth = h_max - params.epsilon * p_max / stiffness;
@@ -234,9 +181,92 @@ pub fn analyse(name: &str, h: &[f64], p: &[f64], params: &IndentParams) -> Resul
     })
 }
 
+/// Checks that a curve has as many loads as depths, at least
+/// [`MIN_FIT_POINTS`] of them, every one finite and no load negative.
+fn check_curve(h: &[f64], p: &[f64]) -> std::result::Result<(), String> {
+    if h.len() != p.len() || h.len() < MIN_FIT_POINTS {
+        return Err(format!(
+            "needs at least {MIN_FIT_POINTS} points with a depth and a load each (got {} depths, {} loads)",
+            h.len(),
+            p.len()
+        ));
+    }
+    for (i, (&hi, &pi)) in h.iter().zip(p).enumerate() {
+        if !(hi.is_finite() && pi.is_finite()) {
+            return Err(format!(
+                "point {}: depth {hi} and load {pi} must be finite",
+                i + 1
+            ));
+        }
+        if pi < 0.0 {
+            return Err(format!("point {}: negative load {pi:e} N", i + 1));
+        }
+    }
+    Ok(())
+}
+
+/// The unloading segment (Oliver-Pharr step 1): from the deepest point,
+/// the end of the hold (the tip creeps in while the load is held), whose
+/// load is `P_max`, to the end; at least [`MIN_FIT_POINTS`] points, the
+/// depth never rising.
+fn unloading<'c>(
+    h: &'c [f64],
+    p: &'c [f64],
+) -> std::result::Result<(&'c [f64], &'c [f64]), String> {
+    let h_deepest = h.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let start = h
+        .iter()
+        .rposition(|&x| x == h_deepest)
+        .expect("the maximum is attained");
+    let (hu, pu) = (&h[start..], &p[start..]);
+    let p_max = pu[0];
+    if p_max.is_nan() || p_max <= 0.0 {
+        return Err("no load at the deepest point".into());
+    }
+    if hu.len() < MIN_FIT_POINTS {
+        return Err(format!(
+            "no unloading segment: {} points after the maximum load, at least {MIN_FIT_POINTS} needed",
+            hu.len() - 1
+        ));
+    }
+    for (i, w) in hu.windows(2).enumerate() {
+        if w[1] > w[0] {
+            return Err(format!(
+                "the depth rises during the unloading (point {} of the unloading: {:e} m after {:e} m)",
+                i + 2,
+                w[1],
+                w[0]
+            ));
+        }
+    }
+    Ok((hu, pu))
+}
+
+/// The points of the unloading `(hu, pu)` that are fitted (Oliver-Pharr
+/// step 2): loads at least `1 - fit_fraction` of `P_max = pu[0]`, at least
+/// [`MIN_FIT_POINTS`] of them.
+fn fitted_part(
+    hu: &[f64],
+    pu: &[f64],
+    fit_fraction: f64,
+) -> std::result::Result<(Vec<f64>, Vec<f64>), String> {
+    let floor = (1.0 - fit_fraction) * pu[0];
+    let fit_idx: Vec<usize> = (0..hu.len()).filter(|&i| pu[i] >= floor).collect();
+    if fit_idx.len() < MIN_FIT_POINTS {
+        return Err(format!(
+            "only {} unloading points above {:.0} % of the maximum load, at least {MIN_FIT_POINTS} needed",
+            fit_idx.len(),
+            100.0 * (1.0 - fit_fraction)
+        ));
+    }
+    let xs: Vec<f64> = fit_idx.iter().map(|&i| hu[i]).collect();
+    let ys: Vec<f64> = fit_idx.iter().map(|&i| pu[i]).collect();
+    Ok((xs, ys))
+}
+
 /// Least-squares fit of `y = alpha (x - x_f)^m` by Levenberg-Marquardt on
-/// `(ln alpha, x_f, m)`, with `x_f` kept below every `x`. Returns
-/// `(alpha, x_f, m, rms residual)`.
+/// `(ln alpha, x_f, m)`, with `x_f` kept below every `x` (Oliver-Pharr
+/// step 2). Returns `(alpha, x_f, m, rms residual)`.
 fn fit_power_law(x: &[f64], y: &[f64]) -> Result<(f64, f64, f64, f64)> {
     let x_min = x.iter().cloned().fold(f64::INFINITY, f64::min);
     let x_max = x.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
@@ -247,42 +277,91 @@ fn fit_power_law(x: &[f64], y: &[f64]) -> Result<(f64, f64, f64, f64)> {
             message: "the fitted depths do not span an interval".into(),
         });
     }
-    // Start from m = 1.5 through the end points.
-    let y_max = y.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-    let y_min = y.iter().cloned().fold(f64::INFINITY, f64::min);
-    let m0 = 1.5f64;
-    let ratio = (y_min / y_max).max(1e-6).powf(1.0 / m0);
-    // (x_min - x_f) / (x_max - x_f) = ratio.
-    let mut xf = (x_min - ratio * x_max) / (1.0 - ratio);
-    if xf.is_nan() || xf >= x_min {
-        xf = x_min - span;
-    }
-    let mut theta = [(y_max / (x_max - xf).powf(m0)).ln(), xf, m0];
-    let residuals = |t: &[f64; 3]| -> Option<Vec<f64>> {
-        if t[1].is_nan() || t[1] >= x_min || t[2].is_nan() || t[2] <= 0.0 {
-            return None;
-        }
-        Some(
-            x.iter()
-                .zip(y)
-                .map(|(&xi, &yi)| t[0].exp() * (xi - t[1]).powf(t[2]) - yi)
-                .collect(),
-        )
-    };
-    let cost = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
-    let mut r = residuals(&theta).ok_or_else(|| Error::Numerical {
+    let law = PowerLaw { x, y, x_min };
+    let theta = law.start(x_max, span);
+    let r = law.residuals(&theta).ok_or_else(|| Error::Numerical {
         what: "unloading fit start".into(),
         residual: f64::NAN,
         tolerance: 0.0,
     })?;
-    let mut c = cost(&r);
-    let mut lambda = 1e-3;
+    let mut fit = PowerLawFit {
+        c: cost(&r),
+        theta,
+        r,
+        lambda: 1e-3,
+    };
     let scale = [1.0, span, 1.0];
     for _ in 0..500 {
-        // Jacobian of the residuals.
+        let (jtj, jtr) = law.normal_equations(&fit.theta, &fit.r);
+        match fit.improve(&law, jtj, jtr, scale) {
+            Progress::Improved => {}
+            Progress::Converged => {
+                let rms = (fit.c / x.len() as f64).sqrt();
+                return Ok((fit.theta[0].exp(), fit.theta[1], fit.theta[2], rms));
+            }
+            Progress::Stalled => break,
+        }
+    }
+    let rms = (fit.c / x.len() as f64).sqrt();
+    if !rms.is_finite() {
+        return Err(Error::Numerical {
+            what: "unloading fit".into(),
+            residual: rms,
+            tolerance: 0.0,
+        });
+    }
+    Ok((fit.theta[0].exp(), fit.theta[1], fit.theta[2], rms))
+}
+
+/// `sum r_i^2`.
+fn cost(r: &[f64]) -> f64 {
+    r.iter().map(|v| v * v).sum::<f64>()
+}
+
+/// The power law `y = exp(t_0) (x - t_1)^t_2` against the points `(x, y)`.
+struct PowerLaw<'a> {
+    x: &'a [f64],
+    y: &'a [f64],
+    /// The smallest `x`, which `t_1 = x_f` must stay below.
+    x_min: f64,
+}
+
+impl PowerLaw<'_> {
+    /// The start: `m = 1.5` through the end points (of the `x` range up to
+    /// `x_max`, of width `span`).
+    fn start(&self, x_max: f64, span: f64) -> [f64; 3] {
+        let (x_min, y) = (self.x_min, self.y);
+        let y_max = y.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let y_min = y.iter().cloned().fold(f64::INFINITY, f64::min);
+        let m0 = 1.5f64;
+        let ratio = (y_min / y_max).max(1e-6).powf(1.0 / m0);
+        // (x_min - x_f) / (x_max - x_f) = ratio.
+        let mut xf = (x_min - ratio * x_max) / (1.0 - ratio);
+        if xf.is_nan() || xf >= x_min {
+            xf = x_min - span;
+        }
+        [(y_max / (x_max - xf).powf(m0)).ln(), xf, m0]
+    }
+
+    /// The residuals at `t`, `None` outside `x_f < x_min`, `m > 0`.
+    fn residuals(&self, t: &[f64; 3]) -> Option<Vec<f64>> {
+        if t[1].is_nan() || t[1] >= self.x_min || t[2].is_nan() || t[2] <= 0.0 {
+            return None;
+        }
+        Some(
+            self.x
+                .iter()
+                .zip(self.y)
+                .map(|(&xi, &yi)| t[0].exp() * (xi - t[1]).powf(t[2]) - yi)
+                .collect(),
+        )
+    }
+
+    /// `J^T J` and `J^T r` at `theta`, where the residuals are `r`.
+    fn normal_equations(&self, theta: &[f64; 3], r: &[f64]) -> ([[f64; 3]; 3], [f64; 3]) {
         let mut jtj = [[0.0; 3]; 3];
         let mut jtr = [0.0; 3];
-        for (i, (&xi, _)) in x.iter().zip(y).enumerate() {
+        for (i, (&xi, _)) in self.x.iter().zip(self.y).enumerate() {
             let d = xi - theta[1];
             let f = theta[0].exp() * d.powf(theta[2]);
             let g = [f, -f * theta[2] / d, f * d.ln()];
@@ -293,48 +372,69 @@ fn fit_power_law(x: &[f64], y: &[f64]) -> Result<(f64, f64, f64, f64)> {
                 }
             }
         }
-        let mut improved = false;
+        (jtj, jtr)
+    }
+}
+
+/// The unloading fit in progress: parameters, residuals, cost, damping.
+struct PowerLawFit {
+    theta: [f64; 3],
+    r: Vec<f64>,
+    c: f64,
+    lambda: f64,
+}
+
+/// What one iteration of the unloading fit did.
+enum Progress {
+    /// It took a step that lowered the cost.
+    Improved,
+    /// It took a step that lowered the cost by less than `1e-14` relative.
+    Converged,
+    /// No step within 30 dampings lowered the cost.
+    Stalled,
+}
+
+impl PowerLawFit {
+    /// Tries up to 30 steps of growing damping (`lambda` times 10 each)
+    /// from the normal equations `(jtj, jtr)`; takes the first that lowers
+    /// the cost and divides `lambda` by 3.
+    fn improve(
+        &mut self,
+        law: &PowerLaw,
+        jtj: [[f64; 3]; 3],
+        jtr: [f64; 3],
+        scale: [f64; 3],
+    ) -> Progress {
         for _ in 0..30 {
             let mut a = jtj;
             for (k, row) in a.iter_mut().enumerate() {
-                row[k] += lambda * (jtj[k][k] + 1e-300 / (scale[k] * scale[k]));
+                row[k] += self.lambda * (jtj[k][k] + 1e-300 / (scale[k] * scale[k]));
             }
             let Some(step) = solve3(a, [-jtr[0], -jtr[1], -jtr[2]]) else {
-                lambda *= 10.0;
+                self.lambda *= 10.0;
                 continue;
             };
+            let theta = self.theta;
             let trial = [theta[0] + step[0], theta[1] + step[1], theta[2] + step[2]];
-            if let Some(rt) = residuals(&trial) {
+            if let Some(rt) = law.residuals(&trial) {
                 let ct = cost(&rt);
-                if ct < c {
-                    let rel = (c - ct) / c.max(1e-300);
-                    theta = trial;
-                    r = rt;
-                    c = ct;
-                    lambda = (lambda / 3.0).max(1e-12);
-                    improved = true;
-                    if rel < 1e-14 {
-                        let rms = (c / x.len() as f64).sqrt();
-                        return Ok((theta[0].exp(), theta[1], theta[2], rms));
-                    }
-                    break;
+                if ct < self.c {
+                    let rel = (self.c - ct) / self.c.max(1e-300);
+                    self.theta = trial;
+                    self.r = rt;
+                    self.c = ct;
+                    self.lambda = (self.lambda / 3.0).max(1e-12);
+                    return if rel < 1e-14 {
+                        Progress::Converged
+                    } else {
+                        Progress::Improved
+                    };
                 }
             }
-            lambda *= 10.0;
+            self.lambda *= 10.0;
         }
-        if !improved {
-            break;
-        }
+        Progress::Stalled
     }
-    let rms = (c / x.len() as f64).sqrt();
-    if !rms.is_finite() {
-        return Err(Error::Numerical {
-            what: "unloading fit".into(),
-            residual: rms,
-            tolerance: 0.0,
-        });
-    }
-    Ok((theta[0].exp(), theta[1], theta[2], rms))
 }
 
 /// Solves a 3x3 system by Cramer's rule; `None` if singular.

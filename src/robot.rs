@@ -246,6 +246,16 @@ impl Robot {
     /// Checks every field; the error names the first field out of range, its
     /// value and the valid range.
     pub fn validate(&self) -> Result<()> {
+        self.validate_head()?;
+        self.validate_tails()?;
+        positive("fluid.viscosity_pa_s", self.fluid.viscosity_pa_s)?;
+        positive("fluid.density_kg_m3", self.fluid.density_kg_m3)?;
+        self.validate_drive()
+    }
+
+    /// The head's checks of [`Self::validate`]: positive sizes and moment,
+    /// a prolate head.
+    fn validate_head(&self) -> Result<()> {
         let h = &self.head;
         positive("head.major_diameter_um", h.major_diameter_um)?;
         positive("head.minor_diameter_um", h.minor_diameter_um)?;
@@ -259,7 +269,13 @@ impl Robot {
                 ),
             ));
         }
-        positive("head.magnetic_moment_a_m2", h.magnetic_moment_a_m2)?;
+        positive("head.magnetic_moment_a_m2", h.magnetic_moment_a_m2)
+    }
+
+    /// The tails' checks of [`Self::validate`]: positive sizes and
+    /// material, a Poisson ratio in (-1, 0.5], tails slender enough for
+    /// resistive-force theory.
+    fn validate_tails(&self) -> Result<()> {
         let t = &self.tails;
         positive("tails.short_length_um", t.short_length_um)?;
         within("tails.ratio", t.ratio, 1.0, 100.0, "a value in [1, 100]")?;
@@ -276,6 +292,13 @@ impl Robot {
             ));
         }
         positive("tails.density_kg_m3", t.density_kg_m3)?;
+        self.validate_slender()
+    }
+
+    /// Both tails at least [`crate::hydro::rft::MIN_ASPECT_RATIO`] radii
+    /// long.
+    fn validate_slender(&self) -> Result<()> {
+        let t = &self.tails;
         let min_aspect = crate::hydro::rft::MIN_ASPECT_RATIO;
         // The same round-off allowance as the swimmer's own check.
         let slack = 1.0 - 1e-12;
@@ -301,8 +324,12 @@ impl Robot {
                 ));
             }
         }
-        positive("fluid.viscosity_pa_s", self.fluid.viscosity_pa_s)?;
-        positive("fluid.density_kg_m3", self.fluid.density_kg_m3)?;
+        Ok(())
+    }
+
+    /// The drive's checks of [`Self::validate`]: a positive field, a swing
+    /// in (0, pi/2], a positive, increasing band.
+    fn validate_drive(&self) -> Result<()> {
         let d = &self.drive;
         positive("drive.field_mt", d.field_mt)?;
         if !(d.swing_rad.is_finite()
