@@ -218,46 +218,93 @@ impl HarmonicBeam {
                 "a finite value > 0",
             ));
         }
-        if method == Method::Series {
-            let tail = SeriesTail::new(self, x0, x1, joint);
-            let super::series::SeriesResponse {
-                moment,
-                shear,
+        match method {
+            Method::Series => self.series_response(x0, x1, joint),
+            Method::Modal => self.modal_response(x0, x1, joint),
+        }
+    }
+
+    /// [`Self::clamped_free`] by the Taylor-series fundamental solution of
+    /// `super::series`.
+    fn series_response(&self, x0: f64, x1: f64, joint: End) -> Result<JointResponse> {
+        let tail = SeriesTail::new(self, x0, x1, joint);
+        let super::series::SeriesResponse {
+            moment,
+            shear,
+            unit_y,
+            unit_psi,
+        } = tail.joint_response()?;
+        Ok(JointResponse {
+            beam: *self,
+            x0,
+            x1,
+            joint,
+            repr: Repr::Series {
+                tail,
                 unit_y,
                 unit_psi,
-            } = tail.joint_response()?;
-            return Ok(JointResponse {
-                beam: *self,
-                x0,
-                x1,
-                joint,
-                repr: Repr::Series {
-                    tail,
-                    unit_y,
-                    unit_psi,
-                },
-                moment,
-                shear,
-            });
-        }
-        // Basis values at both ends: 1 at a mode's anchor, e^(-|..|) at the
-        // other end.
-        let len = x1 - x0;
-        let ends: [[C; 2]; 4] = std::array::from_fn(|k| {
-            let l = self.lambda[k];
-            if l.re >= 0.0 {
-                [(-l * len).exp(), C::from(1.0)]
-            } else {
-                [C::from(1.0), (l * len).exp()]
-            }
-        });
+            },
+            moment,
+            shear,
+        })
+    }
+
+    /// [`Self::clamped_free`] in the bounded exponential basis: the 4x4
+    /// boundary-value problem (tip `M = Q = 0`, unit joint deflection or
+    /// rotation), rows equilibrated, solved for both unit solutions.
+    fn modal_response(&self, x0: f64, x1: f64, joint: End) -> Result<JointResponse> {
+        let ends = self.end_values(x1 - x0);
         let (ji, ti) = match joint {
             End::Lower => (0, 1),
             End::Upper => (1, 0),
         };
         let ej: [C; 4] = std::array::from_fn(|k| ends[k][ji]);
         let et: [C; 4] = std::array::from_fn(|k| ends[k][ti]);
-        // Rows: tip M = 0, tip Q = 0, joint Y = Y_j, joint psi = psi_j.
+        let (a, rhs) = self.boundary_system(&ej, &et)?;
+        let coef = solve4(a, rhs).ok_or_else(|| Error::Numerical {
+            what: "tail boundary-value problem (singular matrix)".into(),
+            residual: f64::INFINITY,
+            tolerance: 0.0,
+        })?;
+        let unit_y: [C; 4] = std::array::from_fn(|k| coef[k][0]);
+        let unit_psi: [C; 4] = std::array::from_fn(|k| coef[k][1]);
+        let joint_value = |c: &[C; 4], comp: usize| -> C {
+            (0..4).map(|k| c[k] * self.vector[k][comp] * ej[k]).sum()
+        };
+        Ok(JointResponse {
+            beam: *self,
+            x0,
+            x1,
+            joint,
+            moment: [joint_value(&unit_y, 2), joint_value(&unit_psi, 2)],
+            shear: [joint_value(&unit_y, 3), joint_value(&unit_psi, 3)],
+            repr: Repr::Modal {
+                ends,
+                unit_y,
+                unit_psi,
+            },
+        })
+    }
+
+    /// Basis values `E_k(x0)`, `E_k(x1)` on an interval of length `len`: 1
+    /// at a mode's anchor, `e^(-|..|)` at the other end.
+    fn end_values(&self, len: f64) -> [[C; 2]; 4] {
+        std::array::from_fn(|k| {
+            let l = self.lambda[k];
+            if l.re >= 0.0 {
+                [(-l * len).exp(), C::from(1.0)]
+            } else {
+                [C::from(1.0), (l * len).exp()]
+            }
+        })
+    }
+
+    /// The boundary conditions on the mode coefficients, from the basis
+    /// values at the joint `ej` and at the tip `et`: rows tip `M = 0`, tip
+    /// `Q = 0`, joint `Y = Y_j`, joint `psi = psi_j`, with the right-hand
+    /// sides of the unit deflection and the unit rotation; each row (one
+    /// physical quantity with its own unit) divided by its largest entry.
+    fn boundary_system(&self, ej: &[C; 4], et: &[C; 4]) -> Result<(Matrix4, Rhs4)> {
         let mut a = [[C::default(); 4]; 4];
         for k in 0..4 {
             let v = &self.vector[k];
@@ -284,29 +331,7 @@ impl HarmonicBeam {
             row.iter_mut().for_each(|v| *v *= inv);
             b.iter_mut().for_each(|v| *v *= inv);
         }
-        let coef = solve4(a, rhs).ok_or_else(|| Error::Numerical {
-            what: "tail boundary-value problem (singular matrix)".into(),
-            residual: f64::INFINITY,
-            tolerance: 0.0,
-        })?;
-        let unit_y: [C; 4] = std::array::from_fn(|k| coef[k][0]);
-        let unit_psi: [C; 4] = std::array::from_fn(|k| coef[k][1]);
-        let joint_value = |c: &[C; 4], comp: usize| -> C {
-            (0..4).map(|k| c[k] * self.vector[k][comp] * ej[k]).sum()
-        };
-        Ok(JointResponse {
-            beam: *self,
-            x0,
-            x1,
-            joint,
-            moment: [joint_value(&unit_y, 2), joint_value(&unit_psi, 2)],
-            shear: [joint_value(&unit_y, 3), joint_value(&unit_psi, 3)],
-            repr: Repr::Modal {
-                ends,
-                unit_y,
-                unit_psi,
-            },
-        })
+        Ok((a, rhs))
     }
 }
 
@@ -341,6 +366,11 @@ fn quadratic_roots(a: C, b: C, c: C) -> [C; 2] {
     };
     [q / a, c / q]
 }
+
+/// A 4x4 complex matrix, by rows.
+type Matrix4 = [[C; 4]; 4];
+/// Two right-hand sides of a 4x4 system, by rows.
+type Rhs4 = [[C; 2]; 4];
 
 /// Solves `a x = b` (4x4, two right-hand sides) by Gaussian elimination with
 /// partial pivoting on the 1-norm `|re| + |im|`. `None` if a pivot vanishes.

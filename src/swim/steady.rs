@@ -47,7 +47,7 @@
 //! relative residual of both balances; a solve whose residual exceeds
 //! [`SteadyParams::max_residual`] is an error.
 
-use crate::beam::{BeamModel, BeamSolution, End, HarmonicBeam, Section};
+use crate::beam::{BeamModel, BeamSolution, End, HarmonicBeam, JointResponse, Section};
 use crate::error::{Error, Result};
 use crate::hydro::{RftCoefficients, SpheroidResistance};
 use crate::swimmer::{Swimmer, Tail};
@@ -200,7 +200,9 @@ impl SteadyModel {
     }
 
     /// Solves the steady-periodic problem at drive frequency `frequency` (Hz,
-    /// finite and > 0).
+    /// finite and > 0): the 2x2 body balance of the module docs at first
+    /// order, then the mean thrusts and velocity at second order, with the
+    /// balance check from volume integrals (MODEL.md section 4).
     pub fn solve(&self, frequency: f64) -> Result<SteadySolution> {
         if !(frequency.is_finite() && frequency > 0.0) {
             return Err(Error::invalid(
@@ -211,9 +213,51 @@ impl SteadyModel {
         }
         let omega = 2.0 * PI * frequency;
         let iw = C::new(0.0, omega);
-        let mb = self.swimmer.head.magnetic_moment * self.swimmer.field;
+        let body = self.body_balance(omega)?;
+        let (head_lateral, theta) = body.solve(frequency)?;
+        let tails = self.tail_loads(omega, &body.responses, head_lateral, theta);
+        let residual = tails.residual;
+        if residual.is_nan() || residual > self.params.max_residual {
+            return Err(Error::Numerical {
+                what: format!("lateral force and torque balance at {frequency} Hz"),
+                residual,
+                tolerance: self.params.max_residual,
+            });
+        }
+        // F_h = (xi_perp - xi_par) <theta dY_h/dt>.
+        let thrust_head = (self.head.transverse - self.head.axial)
+            * (theta * (iw * head_lateral).conj()).re
+            / 2.0;
+        let axial_drag = self.axial_drag();
+        let velocity = (thrust_head + tails.thrust[0] + tails.thrust[1]) / axial_drag;
+        if !velocity.is_finite() {
+            return Err(Error::NonFinite {
+                quantity: "velocity".into(),
+                context: format!("{frequency} Hz"),
+            });
+        }
+        let [shape_a, shape_b] = tails.shapes;
+        Ok(SteadySolution {
+            frequency,
+            velocity,
+            head_angle: theta,
+            head_lateral,
+            thrust_head,
+            thrust_a: tails.thrust[0],
+            thrust_b: tails.thrust[1],
+            axial_drag,
+            balance_residual: residual,
+            sperm_numbers: tails.sperm,
+            shape_a,
+            shape_b,
+        })
+    }
 
-        // Assemble the 2x2 system for (Y_h, theta).
+    /// The first-order balances of the whole robot at `omega` (rad/s), a
+    /// 2x2 system for `(Y_h, theta)`, with each tail's dynamic stiffness.
+    fn body_balance(&self, omega: f64) -> Result<BodyBalance> {
+        let iw = C::new(0.0, omega);
+        let mb = self.swimmer.head.magnetic_moment * self.swimmer.field;
         let mut a11 = -iw * self.head.transverse;
         let mut a12 = C::default();
         let mut a21 = C::default();
@@ -233,6 +277,76 @@ impl SteadyModel {
             a22 += (q_t * tm.xj + m_t) * tm.sign;
             *slot = Some(r);
         }
+        Ok(BodyBalance {
+            a: [[a11, a12], [a21, a22]],
+            rhs2,
+            responses,
+        })
+    }
+
+    /// The tails' shapes for the head motion `(Y_h, theta)`, their mean
+    /// thrusts and sperm numbers, and the relative residual of the lateral
+    /// force and torque balances recomputed from volume integrals.
+    fn tail_loads(
+        &self,
+        omega: f64,
+        responses: &[Option<JointResponse>; 2],
+        head_lateral: C,
+        theta: C,
+    ) -> TailLoads {
+        let iw = C::new(0.0, omega);
+        let mb = self.swimmer.head.magnetic_moment * self.swimmer.field;
+        let mut force_sum = -iw * self.head.transverse * head_lateral;
+        let mut force_scale = force_sum.l1_norm();
+        let magnetic = (C::from(self.swimmer.swing) - theta) * mb;
+        let mut torque_sum = -iw * self.head.rotation * theta + magnetic;
+        let mut torque_scale = (iw * self.head.rotation * theta).l1_norm() + magnetic.l1_norm();
+        let mut out = TailLoads {
+            thrust: [0.0; 2],
+            shapes: [None, None],
+            sperm: [0.0; 2],
+            residual: 0.0,
+        };
+        for (i, pair) in self.tails.iter().zip(responses).enumerate() {
+            let (Some(tm), Some(r)) = pair else {
+                continue;
+            };
+            let sol = r.solution(head_lateral + theta * tm.xj, theta);
+            out.thrust[i] = (tm.rft.normal - tm.rft.tangential) * sol.thrust_integral();
+            let (f, t) = sol.load_integrals();
+            force_sum += f;
+            force_scale += f.l1_norm();
+            torque_sum += t;
+            torque_scale += t.l1_norm();
+            out.sperm[i] = tm.tail.sperm_number(tm.rft.normal, omega);
+            out.shapes[i] = Some(sol);
+        }
+        let rel = |sum: C, scale: f64| {
+            if scale > 0.0 {
+                sum.l1_norm() / scale
+            } else {
+                0.0
+            }
+        };
+        out.residual = rel(force_sum, force_scale).max(rel(torque_sum, torque_scale));
+        out
+    }
+}
+
+/// The first-order body balance `a (Y_h, theta) = (0, rhs2)` and the
+/// tails' joint responses behind it.
+struct BodyBalance {
+    a: [[C; 2]; 2],
+    /// The drive, `-m B0 swing`.
+    rhs2: C,
+    responses: [Option<JointResponse>; 2],
+}
+
+impl BodyBalance {
+    /// `(Y_h, theta)` by Cramer's rule; an error if the system is singular
+    /// at `frequency` (Hz).
+    fn solve(&self, frequency: f64) -> Result<(C, C)> {
+        let [[a11, a12], [a21, a22]] = self.a;
         let det = a11 * a22 - a12 * a21;
         let det_scale = (a11 * a22).l1_norm() + (a12 * a21).l1_norm();
         let det_size = det.l1_norm();
@@ -243,74 +357,18 @@ impl SteadyModel {
                 tolerance: 1e-14,
             });
         }
-        let head_lateral = -a12 * rhs2 / det;
-        let theta = a11 * rhs2 / det;
-
-        // Shapes, thrusts and the balance check from volume integrals.
-        let mut force_sum = -iw * self.head.transverse * head_lateral;
-        let mut force_scale = force_sum.l1_norm();
-        let magnetic = (C::from(self.swimmer.swing) - theta) * mb;
-        let mut torque_sum = -iw * self.head.rotation * theta + magnetic;
-        let mut torque_scale = (iw * self.head.rotation * theta).l1_norm() + magnetic.l1_norm();
-        let mut thrust = [0.0; 2];
-        let mut shapes = [None, None];
-        let mut sperm = [0.0; 2];
-        for i in 0..2 {
-            let (Some(tm), Some(r)) = (&self.tails[i], &responses[i]) else {
-                continue;
-            };
-            let sol = r.solution(head_lateral + theta * tm.xj, theta);
-            thrust[i] = (tm.rft.normal - tm.rft.tangential) * sol.thrust_integral();
-            let (f, t) = sol.load_integrals();
-            force_sum += f;
-            force_scale += f.l1_norm();
-            torque_sum += t;
-            torque_scale += t.l1_norm();
-            sperm[i] = tm.tail.sperm_number(tm.rft.normal, omega);
-            shapes[i] = Some(sol);
-        }
-        let rel = |sum: C, scale: f64| {
-            if scale > 0.0 {
-                sum.l1_norm() / scale
-            } else {
-                0.0
-            }
-        };
-        let residual = rel(force_sum, force_scale).max(rel(torque_sum, torque_scale));
-        if residual.is_nan() || residual > self.params.max_residual {
-            return Err(Error::Numerical {
-                what: format!("lateral force and torque balance at {frequency} Hz"),
-                residual,
-                tolerance: self.params.max_residual,
-            });
-        }
-        // F_h = (xi_perp - xi_par) <theta dY_h/dt>.
-        let thrust_head = (self.head.transverse - self.head.axial)
-            * (theta * (iw * head_lateral).conj()).re
-            / 2.0;
-        let axial_drag = self.axial_drag();
-        let velocity = (thrust_head + thrust[0] + thrust[1]) / axial_drag;
-        if !velocity.is_finite() {
-            return Err(Error::NonFinite {
-                quantity: "velocity".into(),
-                context: format!("{frequency} Hz"),
-            });
-        }
-        Ok(SteadySolution {
-            frequency,
-            velocity,
-            head_angle: theta,
-            head_lateral,
-            thrust_head,
-            thrust_a: thrust[0],
-            thrust_b: thrust[1],
-            axial_drag,
-            balance_residual: residual,
-            sperm_numbers: sperm,
-            shape_a: shapes[0],
-            shape_b: shapes[1],
-        })
+        Ok((-a12 * self.rhs2 / det, a11 * self.rhs2 / det))
     }
+}
+
+/// What the tails do at second order, and the balance check.
+struct TailLoads {
+    /// Mean x forces on tails A and B (N).
+    thrust: [f64; 2],
+    shapes: [Option<BeamSolution>; 2],
+    sperm: [f64; 2],
+    /// Largest relative residual of the lateral force and torque balances.
+    residual: f64,
 }
 
 /// One-shot steady solve: [`SteadyModel::new`] then [`SteadyModel::solve`].
