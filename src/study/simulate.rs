@@ -229,7 +229,7 @@ pub fn coil_field(drive: DriveAngle, field: f64) -> Result<CoilTaylorField> {
 }
 
 /// One more period from the final state, sampled at [`STROBE_INSTANTS`]
-/// instants.
+/// instants ([`crate::swim::transient::strobe`]).
 fn strobe_frames(
     model: &TransientModel<'_>,
     result: &PeriodicResult,
@@ -237,32 +237,14 @@ fn strobe_frames(
     params: &PeriodicParams,
 ) -> Result<Vec<StrobeFrame>> {
     let period = 1.0 / frequency;
-    let mut q = result.state.clone();
     let t_end = result.periods as f64 * period;
-    let mut stepper = crate::ode::Stepper { next_step: 0.0 };
-    let mut info = crate::ode::OdeInfo::default();
-    let ode = model.tolerances(&crate::ode::OdeParams {
+    let ode = crate::ode::OdeParams {
         abs_tol: Vec::new(),
         ..params.ode.clone()
-    });
-    let n = STROBE_INSTANTS;
-    let mut frames = Vec::with_capacity(n);
-    for k in 0..n {
-        let t = t_end + period * k as f64 / n as f64;
-        if k > 0 {
-            crate::ode::integrate(
-                model,
-                (t - period / n as f64, t),
-                &mut q,
-                &ode,
-                &mut stepper,
-                &mut info,
-                |_, _| {},
-            )?;
-        }
-        frames.push(frame(model, t, &q));
-    }
-    Ok(frames)
+    };
+    let states =
+        crate::swim::transient::strobe(model, &result.state, t_end, period, STROBE_INSTANTS, &ode)?;
+    Ok(states.iter().map(|(t, q)| frame(model, *t, q)).collect())
 }
 
 fn frame(model: &TransientModel<'_>, time: f64, q: &DVector<f64>) -> StrobeFrame {
