@@ -124,6 +124,9 @@ pub struct FourCoilDriver {
     unit: [CoilSystem; 4],
 }
 
+/// Times (s), centre fields (T) and commanded angles (rad) over a period.
+pub type CentrePeriod = (Vec<f64>, Vec<Vector3<f64>>, Vec<f64>);
+
 impl FourCoilDriver {
     /// The field at the centre over one period of `signal` (one second for
     /// a frequency of 0) at `n + 1` evenly spaced times from 0: the times
@@ -133,7 +136,7 @@ impl FourCoilDriver {
         signal: &super::DriveSignal,
         i_max: f64,
         n: usize,
-    ) -> Result<(Vec<f64>, Vec<Vector3<f64>>, Vec<f64>)> {
+    ) -> Result<CentrePeriod> {
         let period = if signal.frequency > 0.0 {
             1.0 / signal.frequency
         } else {
