@@ -61,6 +61,28 @@ pub struct IndentParams {
     pub fit_fraction: f64,
 }
 
+impl IndentParams {
+    /// Checks every parameter: tip radius in `(0, 1e4]` um, tip modulus
+    /// `> 0`, Poisson ratios in `(-1, 0.5]`, `epsilon` and the fitted
+    /// fraction in `(0, 1]`.
+    pub fn validate(&self) -> Result<()> {
+        if let Tip::Sphere(r) | Tip::Paraboloid(r) = self.tip {
+            crate::error::require_within("tip_radius_um", r * 1e6, 0.0, 1e4, "(0, 1e4]")?;
+        }
+        crate::error::require_positive("tip_modulus_pa", self.tip_modulus)?;
+        crate::error::require_within("tip_poisson", self.tip_poisson, -1.0, 0.5, "(-1, 0.5]")?;
+        crate::error::require_within(
+            "sample_poisson",
+            self.sample_poisson,
+            -1.0,
+            0.5,
+            "(-1, 0.5]",
+        )?;
+        crate::error::require_within("epsilon", self.epsilon, 0.0, 1.0, "(0, 1]")?;
+        crate::error::require_within("fit_fraction", self.fit_fraction, 0.0, 1.0, "(0, 1]")
+    }
+}
+
 impl Default for IndentParams {
     fn default() -> Self {
         IndentParams {

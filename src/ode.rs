@@ -61,6 +61,20 @@ pub struct OdeParams {
     pub max_steps: usize,
 }
 
+impl OdeParams {
+    /// Checks the tolerances: `rel_tol` in `[1e-12, 1e-2]`, every absolute
+    /// tolerance finite and `> 0`, `max_step` finite and `>= 0`, and
+    /// `max_steps >= 1`.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::require_within("rel_tol", self.rel_tol, 1e-12, 1e-2, "[1e-12, 1e-2]")?;
+        for &a in &self.abs_tol {
+            crate::error::require_positive("abs_tol", a)?;
+        }
+        crate::error::require_within("max_step", self.max_step, 0.0, f64::MAX, "[0, inf)")?;
+        crate::error::require_count("max_steps", self.max_steps, 1, usize::MAX)
+    }
+}
+
 impl Default for OdeParams {
     fn default() -> Self {
         OdeParams {

@@ -18,7 +18,7 @@
 pub mod reversal;
 
 use crate::beam::BeamModel;
-use crate::error::{Error, Result, require_count, require_within};
+use crate::error::{Error, Result, require_within};
 use crate::robot::Robot;
 use crate::roots::BrentParams;
 use crate::swim::{SteadyModel, SteadyParams, SteadySolution};
@@ -192,18 +192,11 @@ impl Model {
                 refinement_valid(s.refine_rel_tol, s.zero_tolerance)
             }
             Model::TimeDomain(t) => {
-                require_count("segments", t.segments, 2, 400)?;
-                require_within("rel_tol", t.rel_tol, 1e-12, 1e-2, "[1e-12, 1e-2]")?;
-                require_within(
-                    "periodic_tolerance",
-                    t.periodic_tolerance,
-                    1e-12,
-                    0.1,
-                    "[1e-12, 0.1]",
-                )?;
-                require_count("max_periods", t.max_periods, 1, 100_000)?;
-                require_count("min_periods", t.min_periods, 1, t.max_periods)?;
-                require_count("min_steps_per_period", t.min_steps_per_period, 1, 100_000)?;
+                let params = crate::swim::transient::TransientParams {
+                    segments: t.segments,
+                };
+                params.validate()?;
+                t.periodic(1.0).validate()?;
                 refinement_valid(t.refine_rel_tol, t.zero_tolerance)
             }
         }

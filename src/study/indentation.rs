@@ -2,35 +2,13 @@
 //! ([`crate::indent`], paper Eqs. 4-5), their mean modulus, the results
 //! table and the robot file that carries the modulus.
 
-use crate::error::{Result, require_positive, require_within};
-use crate::indent::{IndentParams, IndentResult, Tip};
+use crate::error::Result;
+use crate::indent::IndentResult;
 use crate::robot::Robot;
 use std::path::Path;
 
 /// Largest number of rows read from a curve file.
 pub const MAX_CURVE_ROWS: usize = 10_000_000;
-
-impl IndentParams {
-    /// Checks every parameter: tip radius in `(0, 1e4]` um, tip modulus
-    /// `> 0`, Poisson ratios in `(-1, 0.5]`, `epsilon` and the fitted
-    /// fraction in `(0, 1]`.
-    pub fn validate(&self) -> Result<()> {
-        if let Tip::Sphere(r) | Tip::Paraboloid(r) = self.tip {
-            require_within("tip_radius_um", r * 1e6, 0.0, 1e4, "(0, 1e4]")?;
-        }
-        require_positive("tip_modulus_pa", self.tip_modulus)?;
-        require_within("tip_poisson", self.tip_poisson, -1.0, 0.5, "(-1, 0.5]")?;
-        require_within(
-            "sample_poisson",
-            self.sample_poisson,
-            -1.0,
-            0.5,
-            "(-1, 0.5]",
-        )?;
-        require_within("epsilon", self.epsilon, 0.0, 1.0, "(0, 1]")?;
-        require_within("fit_fraction", self.fit_fraction, 0.0, 1.0, "(0, 1]")
-    }
-}
 
 /// A curve file: CSV with columns `depth_nm,load_un` (others ignored), as
 /// depths (m) and loads (N).

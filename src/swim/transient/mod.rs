@@ -57,6 +57,13 @@ pub struct TransientParams {
     pub segments: usize,
 }
 
+impl TransientParams {
+    /// Checks the segments per tail, in `[2, 400]`.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::require_count("segments", self.segments, 2, 400)
+    }
+}
+
 impl Default for TransientParams {
     fn default() -> Self {
         TransientParams { segments: 32 }
@@ -97,13 +104,7 @@ impl<'a> TransientModel<'a> {
         source: &'a dyn FieldSource,
     ) -> Result<Self> {
         swimmer.check()?;
-        if !(1..=2000).contains(&params.segments) {
-            return Err(Error::invalid(
-                "segments",
-                params.segments as f64,
-                "a whole number in [1, 2000]",
-            ));
-        }
+        params.validate()?;
         let head = SpheroidResistance::new(
             swimmer.head.semi_major,
             swimmer.head.semi_minor,

@@ -30,6 +30,37 @@ pub struct PeriodicParams {
     pub fixed_periods: Option<usize>,
 }
 
+impl PeriodicParams {
+    /// Checks the frequency (in `(0, 1e6]` Hz), the integrator's
+    /// tolerances, the periodic tolerance (in `[1e-12, 0.1]`), the period
+    /// counts (`1 <= min_periods <= max_periods <= 100000`, a fixed count
+    /// in `[1, 100000]`) and the steps per period (in `[1, 100000]`).
+    pub fn validate(&self) -> Result<()> {
+        use crate::error::{require_count, require_within};
+        require_within("frequency_hz", self.frequency, 0.0, 1e6, "(0, 1e6]")?;
+        self.ode.validate()?;
+        require_within(
+            "periodic_tolerance",
+            self.tolerance,
+            1e-12,
+            0.1,
+            "[1e-12, 0.1]",
+        )?;
+        require_count("max_periods", self.max_periods, 1, 100_000)?;
+        require_count("min_periods", self.min_periods, 1, self.max_periods)?;
+        require_count(
+            "min_steps_per_period",
+            self.min_steps_per_period,
+            1,
+            100_000,
+        )?;
+        if let Some(n) = self.fixed_periods {
+            require_count("periods", n, 1, 100_000)?;
+        }
+        Ok(())
+    }
+}
+
 impl Default for PeriodicParams {
     fn default() -> Self {
         PeriodicParams {
@@ -88,7 +119,7 @@ pub fn periodic_state_observed(
     params: &PeriodicParams,
     observe: &mut dyn FnMut(f64, &DVector<f64>),
 ) -> Result<PeriodicResult> {
-    crate::error::require_positive("frequency_hz", params.frequency)?;
+    params.validate()?;
     let period = 1.0 / params.frequency;
     let cap = period / params.min_steps_per_period.max(1) as f64;
     let ode = super::schedule::capped(&model.tolerances(&params.ode), cap);
