@@ -8,7 +8,8 @@
 //! nothing under the legend is covered by it. With fixed ranges the data
 //! are clipped to the plot area.
 
-use super::{AXIS_TICKS, DrawResult, FONT, Picture, decimals, msg, tick_label, write_picture};
+use super::axes::{AXIS_TICKS, decimals, tick_label};
+use super::render::{DrawResult, FONT, Picture, msg, write_picture};
 use crate::error::{Error, Result};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::Ranged;

@@ -2,10 +2,10 @@
 //! ([`field_map`]) and the field at the centre over one period of the drive
 //! ([`field_period`]).
 
-use super::{
-    AXIS_TICKS, DrawResult, FONT, Picture, decimals, draw_axes, draw_cells, draw_colour_bar, edges,
-    msg, pixel_edges, ramp, tick_label, write_picture,
-};
+use super::axes::{AXIS_TICKS, decimals, draw_axes, tick_label};
+use super::colour::{draw_colour_bar, ramp};
+use super::grid::{draw_cells, edges, pixel_edges};
+use super::render::{DrawResult, FONT, Picture, msg, write_picture};
 use crate::error::{Error, Result};
 use crate::magnet::map::{FieldMap, Rect};
 use nalgebra::Vector3;

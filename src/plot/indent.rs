@@ -1,7 +1,8 @@
 //! The load-displacement curve of a nanoindentation with its fitted
 //! unloading law, the unloading tangent and the contact depth.
 
-use super::{DrawResult, FONT, Picture, draw_axes, msg, write_picture};
+use super::axes::draw_axes;
+use super::render::{DrawResult, FONT, Picture, msg, write_picture};
 use crate::error::{Error, Result};
 use crate::indent::IndentResult;
 use plotters::coord::Shift;

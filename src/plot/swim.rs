@@ -1,9 +1,9 @@
 //! A picture of a swimming robot: a strobe of its shapes over one period
 //! beside the path of its head over the whole run ([`swim_strobe`]).
 
-use super::{
-    DrawResult, FONT, Picture, decimals, draw_axes, draw_colour_bar, msg, ramp, write_picture,
-};
+use super::axes::{decimals, draw_axes};
+use super::colour::{draw_colour_bar, ramp};
+use super::render::{DrawResult, FONT, Picture, msg, write_picture};
 use crate::error::{Error, Result};
 use nalgebra::Vector2;
 use plotters::coord::Shift;

@@ -1,10 +1,10 @@
 //! The velocity map of a sweep over (ratio, frequency), with the reversal
 //! curve on top.
 
-use super::{
-    DrawResult, FONT, Picture, draw_axes, draw_cells, draw_colour_bar, edges, msg, pixel_edges,
-    ramp, tick_label, write_picture,
-};
+use super::axes::{draw_axes, tick_label};
+use super::colour::{draw_colour_bar, ramp};
+use super::grid::{draw_cells, edges, pixel_edges};
+use super::render::{DrawResult, FONT, Picture, msg, write_picture};
 use crate::error::{Error, Result};
 use crate::sweep::{ReversalRow, Sweep};
 use plotters::coord::Shift;

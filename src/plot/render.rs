@@ -1,0 +1,106 @@
+//! Rendering a picture to a file: the embedded font, the [`Picture`]
+//! trait every picture implements, and the SVG and PNG encoders behind
+//! [`write_picture`], which picks the format from the extension and writes
+//! the file atomically.
+
+use crate::error::{Error, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// Font family used for all text; registered from the embedded font.
+pub(super) const FONT: &str = "sans-serif";
+/// DejaVu Sans, embedded so that no system font is needed.
+const FONT_BYTES: &[u8] = include_bytes!("../../data/fonts/DejaVuSans.ttf");
+/// A rendering failure inside plotters, as a message.
+pub(super) type DrawResult = std::result::Result<(), String>;
+
+/// A picture that can be drawn on any plotters backend.
+pub(super) trait Picture {
+    /// Size in pixels (width, height).
+    fn size(&self) -> (u32, u32);
+    /// Draws the whole picture on `root` (which starts at pixel (0, 0)).
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
+}
+
+/// Renders `picture` to `path`, as PNG if the extension is `png` (any case)
+/// and as SVG otherwise, and writes the file atomically.
+pub(super) fn write_picture(path: &Path, picture: &impl Picture) -> Result<()> {
+    register_font().map_err(|m| plot_error(path, m))?;
+    let png = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let bytes = if png {
+        render_png(path, picture)?
+    } else {
+        render_svg(path, picture)?.into_bytes()
+    };
+    crate::io::atomic_write(path, |out| {
+        out.write_all(&bytes).map_err(|source| Error::Io {
+            path: path.to_owned(),
+            source,
+        })
+    })
+}
+
+/// Registers the embedded font with plotters, once per process.
+fn register_font() -> std::result::Result<(), String> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err("the embedded font DejaVuSans.ttf could not be loaded".to_string())
+    }
+}
+
+/// A rendering failure, reported against the output file.
+fn plot_error(path: &Path, message: String) -> Error {
+    Error::Io {
+        path: path.to_owned(),
+        source: std::io::Error::other(message),
+    }
+}
+
+/// Turns any displayable error (plotters' errors) into a message.
+pub(super) fn msg<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+/// Renders an SVG document in memory.
+fn render_svg(path: &Path, picture: &impl Picture) -> Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, picture.size()).into_drawing_area();
+        picture.draw(&root).map_err(|m| plot_error(path, m))?;
+        root.present().map_err(|e| plot_error(path, msg(e)))?;
+    }
+    Ok(svg)
+}
+
+/// Renders into an RGB buffer in memory and encodes it as PNG.
+fn render_png(path: &Path, picture: &impl Picture) -> Result<Vec<u8>> {
+    let (w, h) = picture.size();
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        picture.draw(&root).map_err(|m| plot_error(path, m))?;
+        root.present().map_err(|e| plot_error(path, msg(e)))?;
+    }
+    let mut bytes = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut bytes, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut writer = enc.write_header().map_err(|e| plot_error(path, msg(e)))?;
+        writer
+            .write_image_data(&rgb)
+            .map_err(|e| plot_error(path, msg(e)))?;
+    }
+    Ok(bytes)
+}
