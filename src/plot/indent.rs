@@ -6,7 +6,9 @@ use super::render::{DrawResult, FONT, Picture, msg, write_picture};
 use crate::error::{Error, Result};
 use crate::indent::IndentResult;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
+use std::ops::Range;
 use std::path::Path;
 
 /// Size of the picture in pixels (width, height).
@@ -76,55 +78,8 @@ struct Curve {
 
 impl Curve {
     fn new(depth_m: &[f64], load_n: &[f64], r: &IndentResult, title: &str) -> Result<Curve> {
-        let bad = |message: String| Error::InvalidInput {
-            name: "indentation curve".to_string(),
-            message,
-        };
-        if depth_m.len() != load_n.len() {
-            return Err(bad(format!(
-                "{} depths but {} loads",
-                depth_m.len(),
-                load_n.len()
-            )));
-        }
-        if depth_m.len() < 2 {
-            return Err(bad(format!(
-                "needs at least 2 points, got {}",
-                depth_m.len()
-            )));
-        }
-        for (i, (&h, &p)) in depth_m.iter().zip(load_n).enumerate() {
-            if !(h.is_finite() && p.is_finite()) {
-                return Err(Error::NonFinite {
-                    quantity: "depth or load".to_string(),
-                    context: format!("point {} (depth {h}, load {p})", i + 1),
-                });
-            }
-        }
-        let (alpha, h_f, m) = r.fit;
-        let values = [
-            ("maximum load", r.max_load),
-            ("maximum depth", r.max_depth),
-            ("fit alpha", alpha),
-            ("fit h_f", h_f),
-            ("fit m", m),
-            ("stiffness", r.stiffness),
-            ("contact depth", r.contact_depth),
-        ];
-        for (name, v) in values {
-            if !v.is_finite() {
-                return Err(Error::NonFinite {
-                    quantity: name.to_string(),
-                    context: "indentation result".to_string(),
-                });
-            }
-        }
-        if r.max_load <= 0.0 || r.stiffness <= 0.0 {
-            return Err(bad(format!(
-                "maximum load {:e} N and stiffness {:e} N/m must be positive",
-                r.max_load, r.stiffness
-            )));
-        }
+        check_points(depth_m, load_n)?;
+        check_result(r)?;
         let points: Vec<(f64, f64)> = depth_m
             .iter()
             .zip(load_n)
@@ -134,59 +89,15 @@ impl Curve {
         let h_top = depth_m.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let p_min = load_n.iter().copied().fold(f64::INFINITY, f64::min);
         let p_top = load_n.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-
-        // The fitted range: from 20 % of the maximum load (where the law
-        // reaches it, if it does) up to the maximum depth.
-        let law = |h: f64| alpha * (h - h_f).max(0.0).powf(m);
-        let floor_depth = if alpha > 0.0 && m > 0.0 {
-            h_f + (FIT_FLOOR * r.max_load / alpha).powf(1.0 / m)
-        } else {
-            h_f
-        };
-        let h_start = if floor_depth.is_finite() {
-            floor_depth
-        } else {
-            h_f
-        }
-        .max(h_f)
-        .max(h_min)
-        .min(r.max_depth);
-        let fit: Vec<(f64, f64)> = (0..=FIT_SAMPLES)
-            .map(|i| {
-                let h = h_start + (r.max_depth - h_start) * i as f64 / FIT_SAMPLES as f64;
-                (h * NM, law(h) * UN)
-            })
-            .filter(|&(_, p)| p.is_finite())
-            .collect();
+        let fit = fitted_law(r, h_min);
 
         let h_zero = r.max_depth - r.max_load / r.stiffness;
         let tangent = [(r.max_depth * NM, r.max_load * UN), (h_zero * NM, 0.0)];
-
-        let x_lo = h_min.min(h_zero).min(r.contact_depth).min(0.0) * NM;
-        let x_hi = h_top.max(r.max_depth).max(r.contact_depth) * NM;
-        let y_lo = p_min.min(0.0) * UN;
-        let y_hi = p_top.max(r.max_load) * UN;
-        let pad = |lo: f64, hi: f64, below: f64, above: f64| {
-            let span = if hi > lo { hi - lo } else { hi.abs().max(1.0) };
-            (lo - below * span)..(hi + above * span)
-        };
-        let x = pad(x_lo, x_hi, 0.0, 0.05);
-        // Room above the curve for the legend.
-        let y = pad(y_lo, y_hi, 0.0, 0.08);
-        let x = if x_lo < 0.0 {
-            pad(x_lo, x_hi, 0.03, 0.05)
-        } else {
-            x
-        };
-        let y = if y_lo < 0.0 {
-            pad(y_lo, y_hi, 0.03, 0.08)
-        } else {
-            y
-        };
+        let (x, y) = plotted_ranges((h_min, h_top), (p_min, p_top), h_zero, r);
         Ok(Curve {
             points,
             fit,
-            m,
+            m: r.fit.2,
             tangent,
             stiffness: r.stiffness * UN / NM,
             contact_depth: r.contact_depth * NM,
@@ -195,6 +106,135 @@ impl Curve {
             title: title.to_string(),
         })
     }
+}
+
+/// `Error::InvalidInput` for the indentation curve.
+fn invalid(message: String) -> Error {
+    Error::InvalidInput {
+        name: "indentation curve".to_string(),
+        message,
+    }
+}
+
+/// Checks that there are as many depths as loads, at least 2, all finite.
+fn check_points(depth_m: &[f64], load_n: &[f64]) -> Result<()> {
+    if depth_m.len() != load_n.len() {
+        return Err(invalid(format!(
+            "{} depths but {} loads",
+            depth_m.len(),
+            load_n.len()
+        )));
+    }
+    if depth_m.len() < 2 {
+        return Err(invalid(format!(
+            "needs at least 2 points, got {}",
+            depth_m.len()
+        )));
+    }
+    for (i, (&h, &p)) in depth_m.iter().zip(load_n).enumerate() {
+        if !(h.is_finite() && p.is_finite()) {
+            return Err(Error::NonFinite {
+                quantity: "depth or load".to_string(),
+                context: format!("point {} (depth {h}, load {p})", i + 1),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Checks that every value of the analysis `r` is finite and its maximum
+/// load and stiffness positive.
+fn check_result(r: &IndentResult) -> Result<()> {
+    let (alpha, h_f, m) = r.fit;
+    let values = [
+        ("maximum load", r.max_load),
+        ("maximum depth", r.max_depth),
+        ("fit alpha", alpha),
+        ("fit h_f", h_f),
+        ("fit m", m),
+        ("stiffness", r.stiffness),
+        ("contact depth", r.contact_depth),
+    ];
+    for (name, v) in values {
+        if !v.is_finite() {
+            return Err(Error::NonFinite {
+                quantity: name.to_string(),
+                context: "indentation result".to_string(),
+            });
+        }
+    }
+    if r.max_load <= 0.0 || r.stiffness <= 0.0 {
+        return Err(invalid(format!(
+            "maximum load {:e} N and stiffness {:e} N/m must be positive",
+            r.max_load, r.stiffness
+        )));
+    }
+    Ok(())
+}
+
+/// The fitted law of `r` sampled over its fitted range (nm, uN): from the
+/// depth where it reaches 20 % of the maximum load (if it does; not below
+/// `h_f` or the shallowest depth `h_min`, m) up to the maximum depth.
+fn fitted_law(r: &IndentResult, h_min: f64) -> Vec<(f64, f64)> {
+    let (alpha, h_f, m) = r.fit;
+    // The fitted range: from 20 % of the maximum load (where the law
+    // reaches it, if it does) up to the maximum depth.
+    let law = |h: f64| alpha * (h - h_f).max(0.0).powf(m);
+    let floor_depth = if alpha > 0.0 && m > 0.0 {
+        h_f + (FIT_FLOOR * r.max_load / alpha).powf(1.0 / m)
+    } else {
+        h_f
+    };
+    let h_start = if floor_depth.is_finite() {
+        floor_depth
+    } else {
+        h_f
+    }
+    .max(h_f)
+    .max(h_min)
+    .min(r.max_depth);
+    (0..=FIT_SAMPLES)
+        .map(|i| {
+            let h = h_start + (r.max_depth - h_start) * i as f64 / FIT_SAMPLES as f64;
+            (h * NM, law(h) * UN)
+        })
+        .filter(|&(_, p)| p.is_finite())
+        .collect()
+}
+
+/// The plotted ranges (nm, uN) for depths `(h_min, h_top)` and loads
+/// `(p_min, p_top)` (m, N), the tangent's zero-load depth `h_zero` (m) and
+/// the analysis `r`: from zero, or a little below the data if they go
+/// below zero, to a little above everything, with room above the curve
+/// for the legend.
+fn plotted_ranges(
+    (h_min, h_top): (f64, f64),
+    (p_min, p_top): (f64, f64),
+    h_zero: f64,
+    r: &IndentResult,
+) -> (Range<f64>, Range<f64>) {
+    let x_lo = h_min.min(h_zero).min(r.contact_depth).min(0.0) * NM;
+    let x_hi = h_top.max(r.max_depth).max(r.contact_depth) * NM;
+    let y_lo = p_min.min(0.0) * UN;
+    let y_hi = p_top.max(r.max_load) * UN;
+    let pad = |lo: f64, hi: f64, below: f64, above: f64| {
+        let span = if hi > lo { hi - lo } else { hi.abs().max(1.0) };
+        (lo - below * span)..(hi + above * span)
+    };
+    let x = pad(x_lo, x_hi, 0.0, 0.05);
+    // Room above the curve for the legend.
+    let y = pad(y_lo, y_hi, 0.0, 0.08);
+    let x = if x_lo < 0.0 {
+        pad(x_lo, x_hi, 0.03, 0.05)
+    } else {
+        x
+    };
+    let y = if y_lo < 0.0 {
+        pad(y_lo, y_hi, 0.03, 0.08)
+    } else {
+        y
+    };
+    (x, y)
 }
 
 impl Picture for Curve {
@@ -206,6 +246,9 @@ impl Picture for Curve {
         draw(root, self)
     }
 }
+
+/// A chart over linear f64 axes: depth (nm) and load (uN).
+type Plot<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Draws the whole picture on `root` (which must start at pixel (0, 0)).
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Curve) -> DrawResult {
@@ -225,8 +268,23 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Curve) -> DrawRes
         (c.x.clone(), c.y.clone()),
         ("depth (nm)", "load (uN)"),
     )?;
+    draw_measured(&mut chart, c)?;
+    draw_fit(&mut chart, c)?;
+    draw_tangent(&mut chart, c)?;
+    draw_contact_depth(&mut chart, c)?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font((FONT, 15))
+        .draw()
+        .map_err(msg)?;
+    Ok(())
+}
 
-    // The measured curve.
+/// The measured curve: a thin line through the points, dots on them.
+fn draw_measured<'a, DB: DrawingBackend + 'a>(chart: &mut Plot<'a, DB>, c: &Curve) -> DrawResult {
     chart
         .draw_series(LineSeries::new(
             c.points.iter().copied(),
@@ -246,8 +304,11 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Curve) -> DrawRes
                 .map(|&p| Circle::new(p, 2, MEASURED.filled())),
         )
         .map_err(msg)?;
+    Ok(())
+}
 
-    // The fitted law.
+/// The fitted law, thick red.
+fn draw_fit<'a, DB: DrawingBackend + 'a>(chart: &mut Plot<'a, DB>, c: &Curve) -> DrawResult {
     chart
         .draw_series(LineSeries::new(
             c.fit.iter().copied(),
@@ -256,8 +317,11 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Curve) -> DrawRes
         .map_err(msg)?
         .label(format!("fit P = a (h - h_f)^m, m = {:.3}", c.m))
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], FIT_RED.stroke_width(4)));
+    Ok(())
+}
 
-    // The unloading tangent.
+/// The unloading tangent, dashed.
+fn draw_tangent<'a, DB: DrawingBackend + 'a>(chart: &mut Plot<'a, DB>, c: &Curve) -> DrawResult {
     chart
         .draw_series(DashedLineSeries::new(
             c.tangent,
@@ -272,8 +336,14 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Curve) -> DrawRes
                 + PathElement::new(vec![(0, 0), (9, 0)], BLACK.stroke_width(2))
                 + PathElement::new(vec![(15, 0), (24, 0)], BLACK.stroke_width(2))
         });
+    Ok(())
+}
 
-    // The contact depth.
+/// The contact depth, a vertical dotted line over the full height.
+fn draw_contact_depth<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Plot<'a, DB>,
+    c: &Curve,
+) -> DrawResult {
     let h_c = c.contact_depth;
     chart
         .draw_series(DashedLineSeries::new(
@@ -288,14 +358,5 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Curve) -> DrawRes
             let dot = |dx: i32| Rectangle::new([(dx, -1), (dx + 2, 1)], BLACK.filled());
             EmptyElement::at((x, y)) + dot(1) + dot(6) + dot(11) + dot(16) + dot(21)
         });
-
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .label_font((FONT, 15))
-        .draw()
-        .map_err(msg)?;
     Ok(())
 }

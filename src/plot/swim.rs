@@ -146,6 +146,7 @@ fn grow(b: &mut (f64, f64, f64, f64), (x, y): (f64, f64)) {
     b.3 = b.3.max(y);
 }
 
+/// The empty bounding box, which [`grow`] grows to hold its first point.
 const EMPTY_BOX: (f64, f64, f64, f64) = (
     f64::INFINITY,
     f64::NEG_INFINITY,
@@ -161,117 +162,13 @@ impl Strobe {
         trajectory: &[(f64, Vector2<f64>)],
         title: &str,
     ) -> Result<Strobe> {
-        if shapes.is_empty() || head.is_empty() || trajectory.is_empty() {
-            return Err(bad(format!(
-                "nothing to plot: {} shapes, {} head states, {} trajectory points",
-                shapes.len(),
-                head.len(),
-                trajectory.len()
-            )));
-        }
-        if shapes.len() != head.len() {
-            return Err(bad(format!(
-                "{} shapes and {} head states: one head state per shape is needed",
-                shapes.len(),
-                head.len()
-            )));
-        }
-        let (a, b) = (a_h * 1e6, b_h * 1e6);
-        if !(a.is_finite() && b.is_finite()) {
-            return Err(non_finite(
-                "head semi-axis",
-                format!("(a_h, b_h) = ({a_h} m, {b_h} m)"),
-            ));
-        }
-        if a < 0.0 || b < 0.0 {
-            return Err(bad(format!(
-                "head semi-axes (a_h, b_h) = ({a_h} m, {b_h} m) must not be negative"
-            )));
-        }
-
-        // Check every instant; the mean head centre.
-        let mut mean = (0.0, 0.0);
-        let mut centres = Vec::with_capacity(head.len());
-        for (k, ((ts, tails), (th, c, angle))) in shapes.iter().zip(head).enumerate() {
-            let at = || format!("instant {k} of the strobe (t = {ts} s)");
-            if !ts.is_finite() || !th.is_finite() {
-                return Err(non_finite("time", at()));
-            }
-            let tol = 1e-9 * ts.abs().max(th.abs()).max(1e-3);
-            if (ts - th).abs() > tol {
-                return Err(bad(format!(
-                    "instant {k}: the shape is at t = {ts} s but the head at t = {th} s"
-                )));
-            }
-            if !angle.is_finite() {
-                return Err(non_finite("head angle", at()));
-            }
-            let c = um(c, "head centre", at)?;
-            for (i, tail) in tails.iter().enumerate() {
-                if tail.is_empty() {
-                    return Err(bad(format!("instant {k}: centreline {i} has no nodes")));
-                }
-                for p in tail {
-                    um(p, "centreline node", at)?;
-                }
-            }
-            mean.0 += c.0 / head.len() as f64;
-            mean.1 += c.1 / head.len() as f64;
-            centres.push(c);
-        }
-        if !(mean.0.is_finite() && mean.1.is_finite()) {
-            return Err(non_finite(
-                "mean head centre",
-                "the instants of the strobe".to_string(),
-            ));
-        }
-
-        let mut instants = Vec::with_capacity(shapes.len());
-        let mut strobe_box = EMPTY_BOX;
-        for (((t, tails), (_, _, angle)), c) in shapes.iter().zip(head).zip(&centres) {
-            let rel = |(x, y): (f64, f64)| (x - mean.0, y - mean.1);
-            let tails: Vec<Vec<(f64, f64)>> = tails
-                .iter()
-                .map(|tail| tail.iter().map(|p| rel((p.x * 1e6, p.y * 1e6))).collect())
-                .collect();
-            let (cx, cy) = rel(*c);
-            let (ux, uy) = (angle.cos(), angle.sin());
-            let head: Vec<(f64, f64)> = (0..=ELLIPSE_POINTS)
-                .map(|i| {
-                    let s = std::f64::consts::TAU * i as f64 / ELLIPSE_POINTS as f64;
-                    let (p, q) = (a * s.cos(), b * s.sin());
-                    (cx + p * ux - q * uy, cy + p * uy + q * ux)
-                })
-                .collect();
-            for &p in tails.iter().flatten().chain(&head) {
-                grow(&mut strobe_box, p);
-            }
-            instants.push(Instant {
-                time: *t,
-                tails,
-                head,
-            });
-        }
+        check_counts(shapes, head, trajectory)?;
+        let semi_axes = semi_axes_um(a_h, b_h)?;
+        let (centres, mean) = head_centres(shapes, head)?;
+        let (mut instants, strobe_box) = relative_instants(shapes, head, &centres, mean, semi_axes);
         instants.sort_by(|p, q| p.time.total_cmp(&q.time));
         let time_range = (instants[0].time, instants[instants.len() - 1].time);
-
-        let mut path = Vec::with_capacity(trajectory.len());
-        let mut path_box = EMPTY_BOX;
-        for (k, (t, c)) in trajectory.iter().enumerate() {
-            let at = || format!("point {k} of the trajectory (t = {t} s)");
-            if !t.is_finite() {
-                return Err(non_finite("time", at()));
-            }
-            if k > 0 && *t < trajectory[k - 1].0 {
-                return Err(bad(format!(
-                    "trajectory times must not decrease ({t} s follows {} s)",
-                    trajectory[k - 1].0
-                )));
-            }
-            let (x, y) = um(c, "head centre", at)?;
-            grow(&mut path_box, (x, y));
-            path.push((*t, x, y));
-        }
+        let (path, path_box) = head_path(trajectory)?;
         for (b, what) in [(strobe_box, "strobe"), (path_box, "trajectory")] {
             if !((b.1 - b.0).is_finite() && (b.3 - b.2).is_finite()) {
                 return Err(non_finite(
@@ -294,6 +191,156 @@ impl Strobe {
     fn colour(&self, t: f64) -> RGBColor {
         ramp(&TIME_STOPS, time_fraction(self.time_range, t))
     }
+}
+
+/// Checks that there is something to draw and one head state per shape.
+fn check_counts(
+    shapes: &[(f64, Vec<Vec<Vector2<f64>>>)],
+    head: &[(f64, Vector2<f64>, f64)],
+    trajectory: &[(f64, Vector2<f64>)],
+) -> Result<()> {
+    if shapes.is_empty() || head.is_empty() || trajectory.is_empty() {
+        return Err(bad(format!(
+            "nothing to plot: {} shapes, {} head states, {} trajectory points",
+            shapes.len(),
+            head.len(),
+            trajectory.len()
+        )));
+    }
+    if shapes.len() != head.len() {
+        return Err(bad(format!(
+            "{} shapes and {} head states: one head state per shape is needed",
+            shapes.len(),
+            head.len()
+        )));
+    }
+    Ok(())
+}
+
+/// The head's semi-axes `(a_h, b_h)` (m) in um, checked finite and not
+/// negative.
+fn semi_axes_um(a_h: f64, b_h: f64) -> Result<(f64, f64)> {
+    let (a, b) = (a_h * 1e6, b_h * 1e6);
+    if !(a.is_finite() && b.is_finite()) {
+        return Err(non_finite(
+            "head semi-axis",
+            format!("(a_h, b_h) = ({a_h} m, {b_h} m)"),
+        ));
+    }
+    if a < 0.0 || b < 0.0 {
+        return Err(bad(format!(
+            "head semi-axes (a_h, b_h) = ({a_h} m, {b_h} m) must not be negative"
+        )));
+    }
+    Ok((a, b))
+}
+
+/// Checks every instant (times, angles, positions, centrelines with
+/// nodes) and returns the head centres (um) and their mean.
+fn head_centres(
+    shapes: &[(f64, Vec<Vec<Vector2<f64>>>)],
+    head: &[(f64, Vector2<f64>, f64)],
+) -> Result<(Vec<(f64, f64)>, (f64, f64))> {
+    let mut mean = (0.0, 0.0);
+    let mut centres = Vec::with_capacity(head.len());
+    for (k, ((ts, tails), (th, c, angle))) in shapes.iter().zip(head).enumerate() {
+        let at = || format!("instant {k} of the strobe (t = {ts} s)");
+        if !ts.is_finite() || !th.is_finite() {
+            return Err(non_finite("time", at()));
+        }
+        let tol = 1e-9 * ts.abs().max(th.abs()).max(1e-3);
+        if (ts - th).abs() > tol {
+            return Err(bad(format!(
+                "instant {k}: the shape is at t = {ts} s but the head at t = {th} s"
+            )));
+        }
+        if !angle.is_finite() {
+            return Err(non_finite("head angle", at()));
+        }
+        let c = um(c, "head centre", at)?;
+        for (i, tail) in tails.iter().enumerate() {
+            if tail.is_empty() {
+                return Err(bad(format!("instant {k}: centreline {i} has no nodes")));
+            }
+            for p in tail {
+                um(p, "centreline node", at)?;
+            }
+        }
+        mean.0 += c.0 / head.len() as f64;
+        mean.1 += c.1 / head.len() as f64;
+        centres.push(c);
+    }
+    if !(mean.0.is_finite() && mean.1.is_finite()) {
+        return Err(non_finite(
+            "mean head centre",
+            "the instants of the strobe".to_string(),
+        ));
+    }
+    Ok((centres, mean))
+}
+
+/// The (checked) instants in um relative to `mean`, the head an ellipse of
+/// semi-axes `(a, b)` (um) about its centre in `centres`, in the order
+/// given, and their bounding box.
+fn relative_instants(
+    shapes: &[(f64, Vec<Vec<Vector2<f64>>>)],
+    head: &[(f64, Vector2<f64>, f64)],
+    centres: &[(f64, f64)],
+    mean: (f64, f64),
+    (a, b): (f64, f64),
+) -> (Vec<Instant>, (f64, f64, f64, f64)) {
+    let mut instants = Vec::with_capacity(shapes.len());
+    let mut strobe_box = EMPTY_BOX;
+    for (((t, tails), (_, _, angle)), c) in shapes.iter().zip(head).zip(centres) {
+        let rel = |(x, y): (f64, f64)| (x - mean.0, y - mean.1);
+        let tails: Vec<Vec<(f64, f64)>> = tails
+            .iter()
+            .map(|tail| tail.iter().map(|p| rel((p.x * 1e6, p.y * 1e6))).collect())
+            .collect();
+        let (cx, cy) = rel(*c);
+        let (ux, uy) = (angle.cos(), angle.sin());
+        let head: Vec<(f64, f64)> = (0..=ELLIPSE_POINTS)
+            .map(|i| {
+                let s = std::f64::consts::TAU * i as f64 / ELLIPSE_POINTS as f64;
+                let (p, q) = (a * s.cos(), b * s.sin());
+                (cx + p * ux - q * uy, cy + p * uy + q * ux)
+            })
+            .collect();
+        for &p in tails.iter().flatten().chain(&head) {
+            grow(&mut strobe_box, p);
+        }
+        instants.push(Instant {
+            time: *t,
+            tails,
+            head,
+        });
+    }
+    (instants, strobe_box)
+}
+
+/// The head centre over the run (um) with its times, checked finite and
+/// not decreasing in time, and its bounding box.
+fn head_path(
+    trajectory: &[(f64, Vector2<f64>)],
+) -> Result<(Vec<(f64, f64, f64)>, (f64, f64, f64, f64))> {
+    let mut path = Vec::with_capacity(trajectory.len());
+    let mut path_box = EMPTY_BOX;
+    for (k, (t, c)) in trajectory.iter().enumerate() {
+        let at = || format!("point {k} of the trajectory (t = {t} s)");
+        if !t.is_finite() {
+            return Err(non_finite("time", at()));
+        }
+        if k > 0 && *t < trajectory[k - 1].0 {
+            return Err(bad(format!(
+                "trajectory times must not decrease ({t} s follows {} s)",
+                trajectory[k - 1].0
+            )));
+        }
+        let (x, y) = um(c, "head centre", at)?;
+        grow(&mut path_box, (x, y));
+        path.push((*t, x, y));
+    }
+    Ok((path, path_box))
 }
 
 /// Where `t` lies in `(t0, t1)`, from 0 to 1; 1 (the darkest colour) for a
@@ -401,20 +448,30 @@ impl Strobe {
                 .map_err(msg)?;
         }
         draw_axes(root, &mut chart, (x, y.clone()), ("x (um)", "y (um)"))?;
-
         // The colour bar, as tall as the plot area.
         let (_, py0) = chart.backend_coord(&(0.0, y.end));
         let (_, py1) = chart.backend_coord(&(0.0, y.start));
+        self.draw_time_bar(root, &bar_area, (py0, py1))
+    }
+
+    /// The colour bar of the times on `area`, from the pixel row `py0` at
+    /// the top to `py1`, labelled in seconds.
+    fn draw_time_bar<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
+        (py0, py1): (i32, i32),
+    ) -> DrawResult {
         let (t0, t1) = if self.time_range.1 > self.time_range.0 {
             self.time_range
         } else {
             let w = 0.01 * self.time_range.0.abs().max(1.0);
             (self.time_range.0 - w, self.time_range.0 + w)
         };
-        let (_, by0) = bar_area.get_base_pixel();
+        let (_, by0) = area.get_base_pixel();
         let top = py0 - by0;
-        let bottom = bar_area.dim_in_pixel().1 as i32 - (py1 - by0);
-        let mut bar = ChartBuilder::on(&bar_area)
+        let bottom = area.dim_in_pixel().1 as i32 - (py1 - by0);
+        let mut bar = ChartBuilder::on(area)
             .margin_top(top.max(0))
             .margin_bottom(bottom.max(0))
             .margin_left(10)
