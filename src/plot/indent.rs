@@ -77,6 +77,8 @@ struct Curve {
 }
 
 impl Curve {
+    /// Checks the curve and its analysis (see [`indentation_curve`]) and
+    /// works out the drawn lines and the plotted ranges in nm and uN.
     fn new(depth_m: &[f64], load_n: &[f64], r: &IndentResult, title: &str) -> Result<Curve> {
         check_points(depth_m, load_n)?;
         check_result(r)?;

@@ -85,6 +85,13 @@ pub fn swim_strobe(
     write_picture(path, &strobe)
 }
 
+/// A point `(x, y)` (um).
+type Point = (f64, f64);
+/// A bounding box `(x0, x1, y0, y1)` (um).
+type Bounds = (f64, f64, f64, f64);
+/// A point of the head's path: time (s) and position `(x, y)` (um).
+type PathPoint = (f64, f64, f64);
+
 /// One instant of the strobe, in um relative to the mean head centre.
 struct Instant {
     /// Time (s).
@@ -102,13 +109,13 @@ struct Strobe {
     /// The instants, in time order.
     instants: Vec<Instant>,
     /// Bounding box of the strobe `(x0, x1, y0, y1)`.
-    strobe_box: (f64, f64, f64, f64),
+    strobe_box: Bounds,
     /// Times of the first and last instant (s).
     time_range: (f64, f64),
     /// The head centre over the run, with times (s).
-    path: Vec<(f64, f64, f64)>,
+    path: Vec<PathPoint>,
     /// Bounding box of the path `(x0, x1, y0, y1)`.
-    path_box: (f64, f64, f64, f64),
+    path_box: Bounds,
 }
 
 /// `Error::InvalidInput` for the strobe.
@@ -139,7 +146,7 @@ fn um(p: &Vector2<f64>, quantity: &str, context: impl Fn() -> String) -> Result<
 }
 
 /// A bounding box `(x0, x1, y0, y1)` grown to hold `(x, y)`.
-fn grow(b: &mut (f64, f64, f64, f64), (x, y): (f64, f64)) {
+fn grow(b: &mut Bounds, (x, y): (f64, f64)) {
     b.0 = b.0.min(x);
     b.1 = b.1.max(x);
     b.2 = b.2.min(y);
@@ -147,7 +154,7 @@ fn grow(b: &mut (f64, f64, f64, f64), (x, y): (f64, f64)) {
 }
 
 /// The empty bounding box, which [`grow`] grows to hold its first point.
-const EMPTY_BOX: (f64, f64, f64, f64) = (
+const EMPTY_BOX: Bounds = (
     f64::INFINITY,
     f64::NEG_INFINITY,
     f64::INFINITY,
@@ -155,6 +162,9 @@ const EMPTY_BOX: (f64, f64, f64, f64) = (
 );
 
 impl Strobe {
+    /// Checks the input (see [`swim_strobe`]) and reduces it to instants
+    /// relative to the mean head centre and the head's path, in um, with
+    /// their bounding boxes.
     fn new(
         shapes: &[(f64, Vec<Vec<Vector2<f64>>>)],
         head: &[(f64, Vector2<f64>, f64)],
@@ -240,7 +250,7 @@ fn semi_axes_um(a_h: f64, b_h: f64) -> Result<(f64, f64)> {
 fn head_centres(
     shapes: &[(f64, Vec<Vec<Vector2<f64>>>)],
     head: &[(f64, Vector2<f64>, f64)],
-) -> Result<(Vec<(f64, f64)>, (f64, f64))> {
+) -> Result<(Vec<Point>, Point)> {
     let mut mean = (0.0, 0.0);
     let mut centres = Vec::with_capacity(head.len());
     for (k, ((ts, tails), (th, c, angle))) in shapes.iter().zip(head).enumerate() {
@@ -288,7 +298,7 @@ fn relative_instants(
     centres: &[(f64, f64)],
     mean: (f64, f64),
     (a, b): (f64, f64),
-) -> (Vec<Instant>, (f64, f64, f64, f64)) {
+) -> (Vec<Instant>, Bounds) {
     let mut instants = Vec::with_capacity(shapes.len());
     let mut strobe_box = EMPTY_BOX;
     for (((t, tails), (_, _, angle)), c) in shapes.iter().zip(head).zip(centres) {
@@ -320,9 +330,7 @@ fn relative_instants(
 
 /// The head centre over the run (um) with its times, checked finite and
 /// not decreasing in time, and its bounding box.
-fn head_path(
-    trajectory: &[(f64, Vector2<f64>)],
-) -> Result<(Vec<(f64, f64, f64)>, (f64, f64, f64, f64))> {
+fn head_path(trajectory: &[(f64, Vector2<f64>)]) -> Result<(Vec<PathPoint>, Bounds)> {
     let mut path = Vec::with_capacity(trajectory.len());
     let mut path_box = EMPTY_BOX;
     for (k, (t, c)) in trajectory.iter().enumerate() {
@@ -358,7 +366,7 @@ fn time_fraction((t0, t1): (f64, f64), t: f64) -> f64 {
 /// box's extents are padded to at least [`MIN_EXTENT_UM`] and by
 /// [`MARGIN`] of the larger one on each side, and the range of the axis
 /// with room to spare is widened to fill the plot area.
-fn equal_ranges((x0, x1, y0, y1): (f64, f64, f64, f64), (w, h): (u32, u32)) -> [Range<f64>; 2] {
+fn equal_ranges((x0, x1, y0, y1): Bounds, (w, h): (u32, u32)) -> [Range<f64>; 2] {
     let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
     let pad = MARGIN * (x1 - x0).max(y1 - y0);
     let dx = (x1 - x0 + 2.0 * pad).max(MIN_EXTENT_UM);
@@ -377,7 +385,7 @@ type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoor
 /// [`equal_ranges`]), with room for the axis labels of [`draw_axes`].
 fn equal_chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
-    b: (f64, f64, f64, f64),
+    b: Bounds,
 ) -> std::result::Result<(Chart<'a, DB>, [Range<f64>; 2]), String> {
     let build = |x: Range<f64>, y: Range<f64>| {
         ChartBuilder::on(area)

@@ -96,6 +96,8 @@ struct Map {
 }
 
 impl Map {
+    /// Checks the sweep and the reversals (see [`velocity_map`]) and reduces
+    /// them to cell edges, colour levels and the roots inside the map.
     fn new(sweep: &Sweep, reversals: &[ReversalRow]) -> Result<Map> {
         let bad = |message: String| Error::InvalidInput {
             name: "sweep".to_string(),
@@ -202,6 +204,7 @@ struct SqrtAxis {
 }
 
 impl SqrtAxis {
+    /// The axis over `[-u_max, u_max]` (um/s).
     fn new(u_max: f64) -> SqrtAxis {
         SqrtAxis {
             u_max,

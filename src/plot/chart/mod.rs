@@ -1,7 +1,7 @@
 //! General pictures of measured or computed numbers: x-y charts
 //! ([`xy_chart`]) with lines, dashed lines or markers with error bars,
 //! shaded x-bands and horizontal reference lines; and histograms
-//! ([`histogram`]) with vertical marker lines (mean, quantiles, a measured
+//! ([`histogram()`]) with vertical marker lines (mean, quantiles, a measured
 //! value). Both are 900 x 600 px with the legend in the upper right corner.
 //!
 //! When the y range comes from the data, its top is raised just enough that

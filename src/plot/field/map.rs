@@ -85,6 +85,8 @@ pub(super) struct MapPicture {
 }
 
 impl MapPicture {
+    /// Checks `map` (see [`field_map`]) and reduces it to mm, colour levels,
+    /// in-plane directions and windings clipped to the map.
     fn new(map: &FieldMap, title: &str) -> Result<MapPicture> {
         let (nu, nv) = (map.u.len(), map.v.len());
         let u_edges = edges("field map", "u", &map.u)?;

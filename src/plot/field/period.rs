@@ -65,6 +65,8 @@ struct PeriodPicture {
 }
 
 impl PeriodPicture {
+    /// Checks the samples (see [`field_period`]) and works out the angles
+    /// in degrees, the measured one unwrapped, and `|B|` in mT.
     fn new(times: &[f64], fields: &[Vector3<f64>], commanded: &[f64]) -> Result<PeriodPicture> {
         check_samples(times, fields, commanded)?;
         let commanded: Vec<f64> = commanded.iter().map(|a| a.to_degrees()).collect();
