@@ -1,10 +1,10 @@
 //! The velocity map of a sweep over (ratio, frequency), with the reversal
 //! curve on top.
 
-use super::{
-    DrawResult, FONT, Picture, draw_axes, draw_cells, draw_colour_bar, edges, msg, pixel_edges,
-    ramp, tick_label, write_picture,
-};
+use super::axes::{draw_axes, tick_label};
+use super::colour::{draw_colour_bar, ramp};
+use super::grid::{draw_cells, edges, pixel_edges};
+use super::render::{DrawResult, FONT, Picture, msg, write_picture};
 use crate::error::{Error, Result};
 use crate::sweep::{ReversalRow, Sweep};
 use plotters::coord::Shift;
@@ -96,6 +96,8 @@ struct Map {
 }
 
 impl Map {
+    /// Checks the sweep and the reversals (see [`velocity_map`]) and reduces
+    /// them to cell edges, colour levels and the roots inside the map.
     fn new(sweep: &Sweep, reversals: &[ReversalRow]) -> Result<Map> {
         let bad = |message: String| Error::InvalidInput {
             name: "sweep".to_string(),
@@ -202,6 +204,7 @@ struct SqrtAxis {
 }
 
 impl SqrtAxis {
+    /// The axis over `[-u_max, u_max]` (um/s).
     fn new(u_max: f64) -> SqrtAxis {
         SqrtAxis {
             u_max,
