@@ -222,12 +222,12 @@ fn run_job<J: Job>(job: &J, spec: &JobSpec, o: &RunOptions) -> Result<RunResult<
     let manifest = Manifest::new(spec.clone(), chunk, job.chunk_count(chunk));
     let text = manifest.text();
     let parts = Parts::open(&o.parts, &text)?;
-    let fresh = compute_share(job, &parts, o, chunk)?;
+    let (computed, fresh) = compute_share(job, &parts, o, chunk)?;
     let owned = (0..parts.chunks()).filter(|&c| o.shard.owns(c)).count();
     if !o.shard.is_whole() {
         return Ok(RunResult::Share(ShareReport {
             shard: o.shard,
-            computed: fresh.len(),
+            computed,
             owned,
             chunks: parts.chunks(),
             dir: parts.dir().to_owned(),
@@ -254,14 +254,15 @@ fn read_part<J: Job>(job: &J, parts: &Parts, c: usize, chunk: usize) -> Result<J
     job.decode(&name, job.chunk_units(c, chunk), &parts.read(c)?)
 }
 
-/// Computes and writes the shard's chunks that are missing; a whole run
-/// keeps them in memory (no read-back of what it has just written).
+/// Computes and writes the shard's chunks that are missing: how many, and
+/// for a whole run the parts themselves (no read-back of what it has just
+/// written).
 fn compute_share<J: Job>(
     job: &J,
     parts: &Parts,
     o: &RunOptions,
     chunk: usize,
-) -> Result<Vec<(usize, J::Part)>> {
+) -> Result<(usize, Vec<(usize, J::Part)>)> {
     let owned: Vec<usize> = (0..parts.chunks()).filter(|&c| o.shard.owns(c)).collect();
     let todo: Vec<usize> = owned.iter().copied().filter(|&c| !parts.done(c)).collect();
     if todo.len() < owned.len() {
@@ -286,7 +287,7 @@ fn compute_share<J: Job>(
     });
     o.progress.finish();
     result?;
-    Ok(kept.into_inner().expect("no panic holds it"))
+    Ok((todo.len(), kept.into_inner().expect("no panic holds it")))
 }
 
 /// Joins the parts folders of the shards of one run (one shared folder, or

@@ -307,6 +307,7 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(String, Vec<Vec<u8>>)> {
         })
     };
     let manifest = read_manifest(first)?;
+    super::manifest::check_format(&first.join(MANIFEST).display().to_string(), &manifest)?;
     let head: ManifestHead = serde_json::from_str(&manifest).map_err(|e| Error::InvalidInput {
         name: first.join(MANIFEST).display().to_string(),
         message: e.to_string(),
