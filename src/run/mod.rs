@@ -254,6 +254,9 @@ fn read_part<J: Job>(job: &J, parts: &Parts, c: usize, chunk: usize) -> Result<J
     job.decode(&name, job.chunk_units(c, chunk), &parts.read(c)?)
 }
 
+/// Chunks computed in this process: `(index, part)`.
+type Fresh<P> = Vec<(usize, P)>;
+
 /// Computes and writes the shard's chunks that are missing: how many, and
 /// for a whole run the parts themselves (no read-back of what it has just
 /// written).
@@ -262,7 +265,7 @@ fn compute_share<J: Job>(
     parts: &Parts,
     o: &RunOptions,
     chunk: usize,
-) -> Result<(usize, Vec<(usize, J::Part)>)> {
+) -> Result<(usize, Fresh<J::Part>)> {
     let owned: Vec<usize> = (0..parts.chunks()).filter(|&c| o.shard.owns(c)).collect();
     let todo: Vec<usize> = owned.iter().copied().filter(|&c| !parts.done(c)).collect();
     if todo.len() < owned.len() {
