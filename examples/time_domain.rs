@@ -27,7 +27,7 @@ fn main() -> twotail::Result<()> {
     )?
     .solve(f)?;
 
-    // The ideal field of MODEL.md section 3, mean direction +y: the robot's
+    // The ideal field of docs/model.md section 3, mean direction +y: the robot's
     // axis lies along it (heading pi/2 from the lab x axis).
     let field = IdealField {
         magnitude: swimmer.field,

@@ -1,5 +1,5 @@
 //! Nanoindentation: the sample's modulus from a load-displacement curve by
-//! the Oliver-Pharr method (paper Eqs. 4-5; MODEL.md section 6).
+//! the Oliver-Pharr method (paper Eqs. 4-5; [docs/model.md section 6](crate::model_doc#6-nanoindentation)).
 //!
 //! Oliver & Pharr, J. Mater. Res. 7 (1992) and 19 (2004):
 //! 1. the unloading segment runs from the deepest point (the end of the hold

@@ -24,18 +24,18 @@
 //! | piece | where | equations |
 //! |---|---|---|
 //! | robot file, defaults, validation | [`robot`] | the paper's Figure 2a robot |
-//! | the robot in SI | [`swimmer`] | MODEL.md section 1 |
+//! | the robot in SI | [`swimmer`] | [docs/model.md section 1](crate::model_doc#1-frames-and-signs) |
 //! | RFT drag of a tail | [`hydro::rft`] | paper Eq. 3 |
 //! | spheroid head resistances | [`hydro::spheroid`] | Chwang & Wu 1975 |
 //! | 6x6 resistance matrices | [`hydro::resistance`] | paper Eqs. 8-10 |
 //! | Timoshenko-Rayleigh tail, exact harmonic solution (bounded modes; Taylor series for small sperm numbers) | [`beam::harmonic`] | paper Eqs. 1, 6, 7 |
-//! | force-free steady-periodic swimmer | [`swim::steady`] | MODEL.md section 4 |
-//! | discrete elastica of the time-domain tails | [`beam::elastica`] | MODEL.md section 5 |
-//! | time-domain (nonlinear, overdamped) swimmer, periodic state, schedules | [`swim::transient`] | MODEL.md section 5 |
+//! | force-free steady-periodic swimmer | [`swim::steady`] | [docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model) |
+//! | discrete elastica of the time-domain tails | [`beam::elastica`] | [docs/model.md section 5](crate::model_doc#5-the-time-domain-model) |
+//! | time-domain (nonlinear, overdamped) swimmer, periodic state, schedules | [`swim::transient`] | [docs/model.md section 5](crate::model_doc#5-the-time-domain-model) |
 //! | L-stable Rosenbrock integrator with error control | [`ode`] | Shampine & Reichelt 1997 |
 //! | grids, parallel sweeps, reversal frequencies | [`sweep`] | Figure 2a |
-//! | coil field: loops, coils, the four-coil driver, field sources, schedules | [`magnet`] | paper Eqs. 11-17, MODEL.md section 3 |
-//! | the paper's measurements as files, typed readers | [`experiment`] | MODEL.md section 7 |
+//! | coil field: loops, coils, the four-coil driver, field sources, schedules | [`magnet`] | paper Eqs. 11-17, [docs/model.md section 3](crate::model_doc#3-magnetic-actuation) |
+//! | the paper's measurements as files, typed readers | [`experiment`] | [docs/model.md section 7](crate::model_doc#7-measurements-in-the-paper) |
 //! | adjustable robot parameters by name | [`parameter`] | |
 //! | tail lengths of a group from its ratio (hypotheses) | [`geometry`] | |
 //! | speed and reversal frequency of one robot, either model | [`predict`] | |
@@ -64,7 +64,7 @@
 //! ```
 //!
 //! ## What the model says, and what the paper says
-//! The steady model, implemented as MODEL.md states it, gives reversal
+//! The steady model, implemented as docs/model.md states it, gives reversal
 //! frequencies that *fall* as the length ratio grows (5.86, 4.38, 3.51 and
 //! 3.02 Hz for ratios 1.25, 1.5, 1.75 and 2 on the default robot), while the
 //! paper's Figure 2a has them rising (3.2, 4.2, 6.4 Hz and none). The
@@ -113,6 +113,13 @@ pub mod uncertainty;
 
 /// Shards, parts folders and chunk files: [`run::parts`] (the old path).
 pub use run::parts as shard;
+
+/// The model document (`docs/model.md`): frames and signs, every equation
+/// the crate implements with the paper's equation numbers, the paper's
+/// misprints and the choices made where it is silent, and the known
+/// disagreements with its figures.
+#[doc = include_str!("../docs/model.md")]
+pub mod model_doc {}
 
 /// The README's code blocks, compiled and run as doc tests so they stay true.
 #[cfg(doctest)]

@@ -11,7 +11,7 @@
 //! by Brent's method to the model's tolerance (`1e-10` relative for the
 //! steady model, `1e-4` for the time-domain one), skipping values within the
 //! model's zero tolerance of the velocity scale: the one search of
-//! [`crate::model::reversal`] (docs/model.md section 10). Two roots closer
+//! [`crate::model::reversal`] ([docs/model.md section 10](crate::model_doc#10-studies-reversal-search-calibration-uncertainty-design)). Two roots closer
 //! together than the grid spacing can be missed; refine the grid to find
 //! them.
 

@@ -5,7 +5,7 @@
 //! tails of any lengths and radii on either side, or only one tail, which the
 //! tests use for the single-tail and swapped-tail checks.
 //!
-//! Frames (MODEL.md section 1): body x along the axis, y in the beat plane,
+//! Frames ([docs/model.md section 1](crate::model_doc#1-frames-and-signs)): body x along the axis, y in the beat plane,
 //! origin at the head centre. Tail A is clamped at `x = +a_h` and points
 //! along +x; tail B is clamped at `x = -a_h` and points along -x.
 
@@ -43,7 +43,7 @@ pub struct Tail {
 impl Tail {
     /// An isotropic tail with Poisson ratio `nu`: `G = E / (2 (1 + nu))` and
     /// the circular-section shear coefficient `kappa = 6 (1 + nu) / (7 + 6 nu)`
-    /// (Cowper 1966; MODEL.md section 1).
+    /// (Cowper 1966; [docs/model.md section 1](crate::model_doc#1-frames-and-signs)).
     pub fn isotropic(length: f64, radius: f64, youngs_modulus: f64, nu: f64, density: f64) -> Tail {
         Tail {
             length,

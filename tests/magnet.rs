@@ -259,7 +259,7 @@ fn face_distance_for_18_mt_is_the_default() {
 
 #[test]
 fn workspace_uniformity_and_gradient() {
-    // MODEL.md: about 1.5e-3 relative over a 1 mm cube at the centre.
+    // docs/model.md: about 1.5e-3 relative over a 1 mm cube at the centre.
     let driver = FourCoilDriver::new(DriverGeometry::default()).unwrap();
     let currents = FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.0);
     let b0 = driver.field(&Vector3::zeros(), currents).unwrap().norm();

@@ -1,5 +1,5 @@
 //! Physics of the steady-periodic model: independent reference values,
-//! symmetries, limits and scalings (MODEL.md section 4).
+//! symmetries, limits and scalings (docs/model.md section 4).
 
 use twotail::beam::{BeamModel, End, HarmonicBeam, Section};
 use twotail::hydro::{RftCoefficients, robot_resistance};
@@ -302,7 +302,7 @@ fn reversal_frequencies_match_the_independent_solver_and_fall_with_ratio() {
                 row.roots[0]
             );
         }
-        // MODEL.md: the reversal frequency falls as the ratio grows.
+        // docs/model.md: the reversal frequency falls as the ratio grows.
         for w in rows[1..].windows(2) {
             assert!(w[1].roots[0] < w[0].roots[0]);
         }

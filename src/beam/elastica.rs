@@ -1,4 +1,4 @@
-//! The discrete planar elastica of the time-domain model (MODEL.md section 5).
+//! The discrete planar elastica of the time-domain model ([docs/model.md section 5](crate::model_doc#5-the-time-domain-model)).
 //!
 //! A tail of length `l` is `N` straight, inextensible segments of length
 //! `ds = l / N`; its shape is the list of the segments' absolute tangent

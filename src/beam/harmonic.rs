@@ -1,4 +1,4 @@
-//! First-harmonic response of a Timoshenko-Rayleigh tail (MODEL.md section 4).
+//! First-harmonic response of a Timoshenko-Rayleigh tail ([docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model)).
 //!
 //! With every field `X(x, t) = Re(X^(x) e^(i w t))`, the state
 //! `s = (Y, psi, M, Q)` (lateral deflection, cross-section rotation, bending
@@ -559,7 +559,7 @@ impl BeamSolution {
     /// The mean-thrust integral `int <dY/dt dY/dx> dx` over the tail
     /// (m^2/s), where `<a b> = Re(a conj(b)) / 2`. Multiplied by
     /// `zeta_n - zeta_t` it is the mean x force of the fluid on the tail
-    /// (MODEL.md section 4; paper Eq. 3 in the small-amplitude limit).
+    /// ([docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model); paper Eq. 3 in the small-amplitude limit).
     ///
     /// With `Y = sum_k c_k E_k` and `Y' = sum_k c_k lambda_k E_k`:
     /// `int Y conj(Y') = sum_kl c_k conj(c_l lambda_l) int E_k conj(E_l)`,

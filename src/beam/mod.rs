@@ -2,7 +2,7 @@
 //!
 //! - [`harmonic`]: the frequency-domain (first-harmonic) Timoshenko-Rayleigh
 //!   beam of the steady-periodic model, solved exactly with a bounded
-//!   exponential basis (MODEL.md section 4; paper Eqs. 1, 6, 7), and, for
+//!   exponential basis ([docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model); paper Eqs. 1, 6, 7), and, for
 //!   short or stiff tails (sperm numbers below about 1), with a
 //!   Taylor-series fundamental solution (`series`).
 

@@ -1,4 +1,4 @@
-//! The 6x6 resistance matrices of paper Eqs. 8-10 (MODEL.md section 2).
+//! The 6x6 resistance matrices of paper Eqs. 8-10 ([docs/model.md section 2](crate::model_doc#2-hydrodynamics)).
 //!
 //! A generalised velocity is `(V, Omega)` (m/s, rad/s) of the body frame
 //! about its origin; the fluid's force and torque about the origin are

@@ -19,7 +19,7 @@ pub struct RftCoefficients {
 
 impl RftCoefficients {
     /// The coefficients of paper Eq. 3, with the parentheses the paper dropped
-    /// restored (MODEL.md section 2), for a tail of length `length` and radius
+    /// restored ([docs/model.md section 2](crate::model_doc#2-hydrodynamics)), for a tail of length `length` and radius
     /// `radius` in a fluid of viscosity `viscosity` (SI):
     ///
     /// `zeta_t = 2 pi mu / (ln(l / a_t) - 0.807)`,

@@ -1,7 +1,7 @@
 //! Stokes resistance of a prolate spheroid (the head).
 //!
 //! Chwang & Wu, J. Fluid Mech. 67 (1975); Kim & Karrila, *Microhydrodynamics*
-//! (1991), section 3.3; MODEL.md section 2. With semi-axes `a >= b`,
+//! (1991), section 3.3; [docs/model.md section 2](crate::model_doc#2-hydrodynamics). With semi-axes `a >= b`,
 //! eccentricity `e = sqrt(1 - b^2 / a^2)` and `L_e = ln((1 + e) / (1 - e))`:
 //!
 //! - along the axis: `xi_par = 6 pi mu a (8/3) e^3 / (-2 e + (1 + e^2) L_e)`

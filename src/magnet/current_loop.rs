@@ -1,4 +1,4 @@
-//! The field of one circular current loop (MODEL.md section 3).
+//! The field of one circular current loop ([docs/model.md section 3](crate::model_doc#3-magnetic-actuation)).
 //!
 //! Two independent routes to the same field:
 //!
@@ -27,7 +27,7 @@
 //!   from its series for small `m`. `K` comes from the complementary
 //!   parameter `m1`, accurate next to the wire.
 //!
-//! The paper's Eqs. 13-17 are the same field with misprints (MODEL.md): the
+//! The paper's Eqs. 13-17 are the same field with misprints (docs/model.md): the
 //! exponent of `F0` in Eqs. 16-17 belongs in the numerator, and the Helmholtz
 //! factors of Eqs. 13-14 cancel to `mu0 N I / (4 pi r)`.
 //!

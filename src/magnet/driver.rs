@@ -10,9 +10,9 @@
 //!
 //! so the field at the centre is `B0 (sin phi, cos phi, 0)`: constant
 //! magnitude, its direction swinging about the heading `Omega_z` (an angle
-//! from +y; MODEL.md section 3).
+//! from +y; [docs/model.md section 3](crate::model_doc#3-magnetic-actuation)).
 //!
-//! Defaults (MODEL.md): inner radius 10 mm, outer 20 mm, length 80 mm,
+//! Defaults (docs/model.md): inner radius 10 mm, outer 20 mm, length 80 mm,
 //! 20 layers of 160 turns (the paper's 3200 turns of 0.7 mm wire do not fit
 //! that winding space, so the layer counts are configurable), faces
 //! 11.94 mm from the centre, which gives 18 mT at 1 A with air cores, core

@@ -1,5 +1,5 @@
 //! Magnetic actuation: the field of the four-coil electromagnet and what the
-//! robot feels (MODEL.md section 3; paper Eqs. 11-17).
+//! robot feels ([docs/model.md section 3](crate::model_doc#3-magnetic-actuation); paper Eqs. 11-17).
 //!
 //! - [`elliptic`]: complete elliptic integrals `K`, `E` (and `(K - E) / m`).
 //! - [`current_loop`]: one circular loop, by Biot-Savart quadrature and by

@@ -1,5 +1,5 @@
 //! What the swimmers see: the field and its gradient at a point and time,
-//! and the magnetic torque and force on the head (MODEL.md section 3).
+//! and the magnetic torque and force on the head ([docs/model.md section 3](crate::model_doc#3-magnetic-actuation)).
 
 use super::driver::{DriveSignal, FourCoilDriver};
 use crate::error::Result;
@@ -20,7 +20,7 @@ pub trait FieldSource: Send + Sync {
     fn sample(&self, p: &Vector3<f64>, t: f64) -> Result<FieldSample>;
 }
 
-/// The ideal drive (MODEL.md section 3, the default): a uniform field of
+/// The ideal drive ([docs/model.md section 3](crate::model_doc#3-magnetic-actuation), the default): a uniform field of
 /// constant magnitude `B0 (sin phi, cos phi, 0)`, no gradient.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IdealField {

@@ -343,7 +343,7 @@ pub struct Point {
 
 /// `(|F_A| + |F_B| + |F_h|) / xi` (m/s): the mean thrusts over the axial
 /// drag of the whole robot, `xi = xi_par + zeta_t,A l_A + zeta_t,B l_B`
-/// (the denominator of the mean speed, docs/model.md section 4). A velocity
+/// (the denominator of the mean speed, [docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model)). A velocity
 /// below a small fraction of it is round-off, not a direction.
 pub fn velocity_scale(thrusts: [f64; 3], axial_drag: f64) -> f64 {
     (thrusts[0].abs() + thrusts[1].abs() + thrusts[2].abs()) / axial_drag
@@ -458,7 +458,7 @@ mod time_domain {
 
     /// The time-domain model at one point, with the ideal drive: heading
     /// along the mean field (+y), started from the steady (Euler-Bernoulli)
-    /// shape `linear`, run to its periodic state (docs/model.md section 5).
+    /// shape `linear`, run to its periodic state ([docs/model.md section 5](crate::model_doc#5-the-time-domain-model)).
     pub(super) fn point(
         sw: &Swimmer,
         linear: &SteadyModel,

@@ -8,7 +8,7 @@
 //! has `U = 0` up to round-off at every frequency, and its round-off signs
 //! are no reversals. Each sign change is then refined by Brent's method
 //! ([`crate::roots`]) to the model's tolerance. Two roots closer together
-//! than the sample spacing can be missed (docs/model.md section 10).
+//! than the sample spacing can be missed ([docs/model.md section 10](crate::model_doc#10-studies-reversal-search-calibration-uncertainty-design)).
 
 use super::{Point, Prepared};
 use crate::error::{Error, Result};

@@ -1,6 +1,6 @@
 //! One robot in the time domain: to its periodic state at a fixed
 //! frequency, or along a drive schedule, with its trajectory and the shapes
-//! of its last period (docs/model.md section 5).
+//! of its last period ([docs/model.md section 5](crate::model_doc#5-the-time-domain-model)).
 
 use crate::error::{Error, Result, require_count, require_within};
 use crate::magnet::schedule::{DriveSchedule, ScheduledField};
@@ -29,7 +29,7 @@ pub const STROBE_INSTANTS: usize = 16;
 /// The field the robot swims in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Drive {
-    /// The uniform field of constant magnitude (docs/model.md section 3).
+    /// The uniform field of constant magnitude ([docs/model.md section 3](crate::model_doc#3-magnetic-actuation)).
     Ideal,
     /// The four-coil electromagnet, expanded to second order about the
     /// workspace centre (valid within 2 mm), with its gradient force.

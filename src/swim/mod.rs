@@ -1,9 +1,9 @@
 //! Swimming models: the whole robot, force- and torque-free.
 //!
 //! - [`steady`]: the steady-periodic (frequency-domain) model, linear in the
-//!   beat amplitude, mean velocity at second order (MODEL.md section 4).
+//!   beat amplitude, mean velocity at second order ([docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model)).
 //! - [`transient`]: the time-domain model, geometrically nonlinear and
-//!   overdamped (MODEL.md section 5).
+//!   overdamped ([docs/model.md section 5](crate::model_doc#5-the-time-domain-model)).
 
 pub mod steady;
 pub mod transient;

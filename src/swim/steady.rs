@@ -1,5 +1,5 @@
 //! The steady-periodic model: first-harmonic beating, second-order mean
-//! swimming (MODEL.md section 4; the paper's model behind its Figure 2a).
+//! swimming ([docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model); the paper's model behind its Figure 2a).
 //!
 //! # First order
 //! Complex amplitudes of the head's lateral displacement `Y_h` and angle
@@ -9,7 +9,7 @@
 //! head the lateral force `sigma Q_j` and the moment about the head centre
 //! `sigma (x_j Q_j + M_j)`, `sigma = +1` for tail A (joint at its lower end)
 //! and `-1` for tail B; these are the boundary forms of the volume integrals
-//! of MODEL.md section 4, so the balances of the whole robot read
+//! of [docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model), so the balances of the whole robot read
 //!
 //! ```text
 //! -i w xi_perp Y_h                  + sum sigma Q_j               = 0
@@ -202,7 +202,7 @@ impl SteadyModel {
     /// Solves the steady-periodic problem at drive frequency `frequency` (Hz,
     /// finite and > 0): the 2x2 body balance of the module docs at first
     /// order, then the mean thrusts and velocity at second order, with the
-    /// balance check from volume integrals (MODEL.md section 4).
+    /// balance check from volume integrals ([docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model)).
     pub fn solve(&self, frequency: f64) -> Result<SteadySolution> {
         if !(frequency.is_finite() && frequency > 0.0) {
             return Err(Error::invalid(

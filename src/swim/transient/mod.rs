@@ -1,5 +1,5 @@
 //! The time-domain model: geometrically nonlinear, inertia-free planar
-//! swimming (MODEL.md section 5).
+//! swimming ([docs/model.md section 5](crate::model_doc#5-the-time-domain-model)).
 //!
 //! # State
 //! `q = (X, Y, theta, phi_A1..phi_AN, phi_B1..phi_BN)`: the head centre (m),

@@ -266,7 +266,7 @@ impl PeriodicRun<'_, '_> {
 /// first-harmonic shape at `t = 0`, laid along `heading`.
 ///
 /// The ideal field's angle from the body axis is `-swing cos(2 pi f t)`
-/// (the field's direction is measured from +y, MODEL.md section 3), the
+/// (the field's direction is measured from +y, [docs/model.md section 3](crate::model_doc#3-magnetic-actuation)), the
 /// steady model's `+swing cos(2 pi f t)`: the linear response is the
 /// steady one negated. Starting there rather than straight removes most of
 /// the slow rotational transient (its time scale, the rotational drag over
