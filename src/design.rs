@@ -593,3 +593,37 @@ fn design_csv(designs: &[RatioDesign], path: &std::path::Path) -> Result<()> {
         .collect();
     crate::io::write_table(path, &columns, &rows)
 }
+
+impl ReversalTarget {
+    /// The designs as a readable table (or why there is none).
+    pub fn table(&self, designs: &[RatioDesign]) -> String {
+        let t = self;
+        if designs.is_empty() {
+            return format!(
+                "no ratio in [1.02, {}] reverses at {} Hz with the {} model and geometry {}\n",
+                t.max_ratio,
+                t.target_hz,
+                t.predictor.model.name(),
+                t.geometry
+            );
+        }
+        let mut out = String::from(
+            "ratio     short_um   long_um  reversal_hz  dfr/dratio_hz  dln f/dln r  dln f/dln a  dln f/dln E  ratio +-(10% f)\n",
+        );
+        for d in designs {
+            out += &format!(
+                "{:<9.5} {:>8.2} {:>9.2} {:>12.5} {:>14.4} {:>12.4} {:>12.4} {:>12.4} {:>15.4}\n",
+                d.ratio,
+                d.short_length_um,
+                d.long_length_um,
+                d.reversal_hz,
+                d.dfr_dratio_hz,
+                d.log_sensitivity_ratio,
+                d.log_sensitivity_radius,
+                d.log_sensitivity_modulus,
+                d.ratio_tolerance_10pct
+            );
+        }
+        out
+    }
+}

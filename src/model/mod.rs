@@ -242,6 +242,19 @@ impl Model {
         }
     }
 
+    /// A warning before `points` time-domain points on `threads` threads
+    /// (more than 200 of them), with a rough time estimate.
+    pub fn warning(&self, points: usize, threads: usize) -> Option<String> {
+        if self.is_steady() || points <= 200 {
+            return None;
+        }
+        let s = self.seconds_per_point();
+        let minutes = points as f64 * s / threads.max(1) as f64 / 60.0;
+        Some(format!(
+            "{points} time-domain points take roughly {minutes:.0} min on {threads} threads (about {s} s a point each); a coarser --ratio/--freq grid is quicker"
+        ))
+    }
+
     /// The steady model that seeds the time-domain one (Euler-Bernoulli
     /// tails, default tolerances); the steady model itself otherwise.
     pub fn linear_seed(&self) -> Model {

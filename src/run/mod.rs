@@ -168,6 +168,25 @@ pub struct ShareReport {
     pub dir: PathBuf,
 }
 
+impl ShareReport {
+    /// What the share did, and the command that merges the shares into
+    /// `out`, as printed lines.
+    pub fn summary(&self, out: &Path) -> String {
+        format!(
+            "shard {}: {} chunks computed, {} already there, {} of {} in {}\nwhen all {} shards are done: twotail merge --parts {} --out {}\n",
+            self.shard,
+            self.computed,
+            self.owned - self.computed,
+            self.owned,
+            self.chunks,
+            self.dir.display(),
+            self.shard.count,
+            self.dir.display(),
+            out.display()
+        )
+    }
+}
+
 /// How a run ended.
 #[derive(Debug, Clone)]
 pub enum Outcome {

@@ -317,3 +317,54 @@ pub fn write_monte_carlo(spec: &MonteCarloSpec, output: &McOutput, dir: &Path) -
     super::mc_files::histograms(spec, output, dir)?;
     Ok(())
 }
+
+fn fmt(v: Option<f64>) -> String {
+    v.map_or("-".into(), |v| format!("{v:.3}"))
+}
+
+impl McOutput {
+    /// The runs as a readable table: the reversal and each speed.
+    pub fn table(&self, frequencies: &[f64]) -> String {
+        let o = self;
+        let mut out = String::from(
+            "run        quantity            measured  model: mean      sd     q05     q50     q95   none in band\n",
+        );
+        for (g, r) in &o.runs {
+            let measured = match &g.group {
+                Some(x) => x
+                    .reversal_hz
+                    .map_or("none".into(), |f| format!("{f} +- {}", fmt(x.sd_hz))),
+                None => "-".into(),
+            };
+            let s = r.reversal;
+            out += &format!(
+                "{:<10} {:<18} {:>10} {:>13} {:>7} {:>7} {:>7} {:>7} {:>9}/{}\n",
+                g.label,
+                "reversal_hz",
+                measured,
+                fmt(s.map(|s| s.mean)),
+                fmt(s.map(|s| s.sd)),
+                fmt(s.map(|s| s.q05)),
+                fmt(s.map(|s| s.q50)),
+                fmt(s.map(|s| s.q95)),
+                r.outside_band,
+                r.samples.len()
+            );
+            for (j, f) in frequencies.iter().enumerate() {
+                let s = r.speeds[j];
+                out += &format!(
+                    "{:<10} {:<18} {:>10} {:>13.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3}\n",
+                    g.label,
+                    format!("velocity_um_s@{f}Hz"),
+                    "-",
+                    s.mean,
+                    s.sd,
+                    s.q05,
+                    s.q50,
+                    s.q95
+                );
+            }
+        }
+        out
+    }
+}

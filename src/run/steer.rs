@@ -260,3 +260,35 @@ fn steering_csv(pairs: &[SteeringPair], path: &Path) -> Result<()> {
         .collect();
     crate::io::write_table(path, &columns, &rows)
 }
+
+impl SteerOutput {
+    /// The best pairs as a readable table.
+    pub fn table(&self) -> String {
+        let o = self;
+        let mut out = String::from(
+            "rank  robot 1 (ratio, short/long um)   robot 2                      window A: 1 fwd, 2 back   window B: 1 back, 2 fwd   narrower (Hz)  slowest (um/s)\n",
+        );
+        let w = |w: &Option<Window>| {
+            w.as_ref().map_or("none".to_string(), |w| {
+                format!("{:.2}-{:.2} Hz", w.low_hz, w.high_hz)
+            })
+        };
+        for (k, p) in o.pairs.iter().enumerate() {
+            out += &format!(
+                "{:<5} {:<5.3} {:>6.1}/{:<6.1}             {:<5.3} {:>6.1}/{:<6.1}          {:<25} {:<25} {:>8.3} {:>14.4}\n",
+                k + 1,
+                p.robot_1.ratio,
+                p.robot_1.short_length_um,
+                p.robot_1.long_length_um,
+                p.robot_2.ratio,
+                p.robot_2.short_length_um,
+                p.robot_2.long_length_um,
+                w(&p.window_a),
+                w(&p.window_b),
+                p.score_hz,
+                p.slowest_um_s
+            );
+        }
+        out
+    }
+}

@@ -104,6 +104,41 @@ impl SweepSpec {
     }
 }
 
+impl SweepSpec {
+    /// The reversal frequencies of `rows` as a readable table.
+    pub fn reversal_table(&self, rows: &[ReversalRow]) -> String {
+        let s = self;
+        use std::fmt::Write;
+        let f = &s.frequencies;
+        let mut t = String::new();
+        let _ = writeln!(
+            t,
+            "reversal frequencies, {}, short tail {} um, searched {}..{} Hz on {} frequencies",
+            s.model.describe(),
+            s.robot.tails.short_length_um,
+            f[0],
+            f[f.len() - 1],
+            f.len()
+        );
+        let _ = writeln!(t, "{:>10}  reversal_hz", "ratio");
+        for r in rows {
+            let cell = if r.balanced {
+                "none (identical tails: no net thrust at any frequency)".to_string()
+            } else if r.roots.is_empty() {
+                "none in range".to_string()
+            } else {
+                r.roots
+                    .iter()
+                    .map(|x| format!("{x:.6}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            };
+            let _ = writeln!(t, "{:>10}  {}", r.ratio, cell);
+        }
+        t
+    }
+}
+
 /// A sweep in chunks of points.
 pub struct SweepJob<'a> {
     spec: &'a SweepSpec,
@@ -281,6 +316,10 @@ impl Job for ReversalJob<'_> {
 /// What [`write_sweep`] found and wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepWritten {
+    /// The CSV.
+    pub out: std::path::PathBuf,
+    /// The picture, if any.
+    pub picture: Option<std::path::PathBuf>,
     /// Ratios with a reversal: refined ones with a picture, sign changes on
     /// the grid without.
     pub reversing_ratios: usize,
@@ -319,6 +358,8 @@ pub fn write_sweep(
         draw_sweep(spec, output, rows, p)?;
     }
     Ok(SweepWritten {
+        out: out.to_owned(),
+        picture: picture.map(Path::to_owned),
         reversing_ratios,
         reversals,
     })
@@ -345,6 +386,46 @@ fn draw_sweep(_: &SweepSpec, _: &SweepOutput, _: &[ReversalRow], p: &Path) -> Re
         name: p.display().to_string(),
         message: "pictures need the crate's `plot` feature".into(),
     })
+}
+
+impl SweepWritten {
+    /// What a finished sweep prints: its size and speed (`timing`: seconds
+    /// and threads of a run; `None` for a merge), how many ratios reverse,
+    /// and the files written.
+    pub fn report(&self, spec: &SweepSpec, timing: Option<(f64, usize)>) -> String {
+        let (nr, nf) = (spec.ratios.len(), spec.frequencies.len());
+        let total = nr * nf;
+        let mut out = match timing {
+            Some((e, threads)) => format!(
+                "{total} points ({nr} ratios x {nf} frequencies) in {e:.3} s, {:.0} points/s on {threads} threads\n",
+                total as f64 / e,
+            ),
+            None => format!("{total} points ({nr} ratios x {nf} frequencies) merged\n"),
+        };
+        let f = &spec.frequencies;
+        out += &format!(
+            "{} of {nr} ratios reverse in {}..{} Hz\n",
+            self.reversing_ratios,
+            f[0],
+            f[f.len() - 1]
+        );
+        let prov = super::provenance::provenance_path(&self.out);
+        out + &match &self.picture {
+            Some(p) => format!(
+                "wrote {} and {} (what produced them: {})\n",
+                self.out.display(),
+                p.display(),
+                prov.display()
+            ),
+            None => format!("wrote {}\n", written_with_provenance(&self.out)),
+        }
+    }
+}
+
+/// `out (what produced it: out.provenance.json)`.
+pub fn written_with_provenance(out: &Path) -> String {
+    let prov = super::provenance::provenance_path(out);
+    format!("{} (what produced it: {})", out.display(), prov.display())
 }
 
 /// Writes a finished reversal search: the CSV at `out` and its provenance.

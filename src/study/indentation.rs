@@ -80,3 +80,34 @@ pub fn robot_with_modulus(
     robot.validate()?;
     Ok(robot)
 }
+
+/// The results as a readable table, one row per curve.
+pub fn results_table(names: &[String], results: &[IndentResult]) -> String {
+    let mut out = format!(
+        "{:<28} {:>12} {:>10} {:>12} {:>10} {:>10} {:>10} {:>9} {:>9}\n",
+        "curve",
+        "S (N/m)",
+        "h_c (nm)",
+        "A (um^2)",
+        "E_r (GPa)",
+        "E (GPa)",
+        "H (MPa)",
+        "m",
+        "fit rms"
+    );
+    for (name, res) in names.iter().zip(results) {
+        out += &format!(
+            "{:<28} {:>12.5e} {:>10.2} {:>12.4} {:>10.4} {:>10.4} {:>10.3} {:>9.4} {:>9.2e}\n",
+            name,
+            res.stiffness,
+            res.contact_depth * 1e9,
+            res.contact_area * 1e12,
+            res.reduced_modulus / 1e9,
+            res.youngs_modulus / 1e9,
+            res.hardness / 1e6,
+            res.fit.2,
+            res.fit_rms
+        );
+    }
+    out
+}

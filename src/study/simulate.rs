@@ -90,6 +90,76 @@ pub struct ScheduleRun {
     pub elapsed_s: f64,
 }
 
+impl PeriodicRun {
+    /// The summary (`simulate --summary`): the periodic state, the work
+    /// done and the steady model's answer beside it.
+    pub fn summary_json(&self, sim: &Simulation, frequency: f64) -> serde_json::Value {
+        let r = &self.result;
+        serde_json::json!({
+            "mean_velocity_um_s": r.mean_velocity * 1e6,
+            "head_angle_amplitude_rad": r.head_angle_amplitude,
+            "periods": r.periods,
+            "steps": r.info.steps,
+            "rejected_steps": r.info.rejected,
+            "rhs_evaluations": r.info.evaluations,
+            "frequency_hz": frequency,
+            "ratio": sim.robot.tails.ratio,
+            "segments": sim.settings.segments,
+            "rel_tol": sim.settings.rel_tol,
+            "period_velocities_um_s": r.period_velocities.iter().map(|v| v * 1e6).collect::<Vec<_>>(),
+            "steady_velocity_um_s": self.steady.velocity * 1e6,
+            "steady_head_angle_amplitude_rad": self.steady.head_angle.norm(),
+        })
+    }
+}
+
+impl ScheduleRun {
+    /// The summary of each segment of `schedule` and the steps.
+    pub fn summary_json(&self, schedule: &DriveSchedule) -> serde_json::Value {
+        let rows: Vec<serde_json::Value> = self
+            .segments
+            .iter()
+            .zip(&schedule.segments)
+            .map(|(r, s)| {
+                serde_json::json!({
+                    "start_s": r.span.0,
+                    "end_s": r.span.1,
+                    "frequency_hz": s.frequency,
+                    "omega_z_rad": s.heading,
+                    "mean_velocity_um_s": r.mean_velocity * 1e6,
+                    "max_heading_deviation_rad": r.max_heading_deviation,
+                })
+            })
+            .collect();
+        serde_json::json!({ "segments": rows, "steps": self.info.steps, "rejected_steps": self.info.rejected })
+    }
+
+    /// The segments as a readable table.
+    pub fn table(&self, schedule: &DriveSchedule) -> String {
+        let mut out = format!(
+            "{:>10} {:>10} {:>12} {:>12} {:>18} {:>22}\n",
+            "start_s",
+            "end_s",
+            "frequency_hz",
+            "omega_z_rad",
+            "mean_velocity_um_s",
+            "max_heading_dev_rad"
+        );
+        for (r, s) in self.segments.iter().zip(&schedule.segments) {
+            out += &format!(
+                "{:>10.3} {:>10.3} {:>12} {:>12} {:>18.4} {:>22.4}\n",
+                r.span.0,
+                r.span.1,
+                s.frequency,
+                s.heading,
+                r.mean_velocity * 1e6,
+                r.max_heading_deviation
+            );
+        }
+        out
+    }
+}
+
 impl Simulation {
     /// Checks the robot and the settings.
     pub fn validate(&self) -> Result<()> {

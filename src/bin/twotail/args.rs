@@ -233,7 +233,7 @@ impl ShardArgs {
                 format!("'{}' exists and is not a folder", dir.display()),
             ));
         }
-        let parent = parent_of(&dir);
+        let parent = twotail::io::parent_of(&dir);
         if !parent.is_dir() {
             return Err(bad(
                 "--parts",
@@ -359,98 +359,22 @@ pub fn flagged(e: twotail::Error) -> anyhow::Error {
     }
 }
 
-/// The folder a path lies in (`.` for a bare name).
-fn parent_of(path: &Path) -> &Path {
-    match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    }
-}
-
-/// Fails unless `path`'s directory exists, so that no work is wasted.
+/// Fails unless `path` can take an output: see [`twotail::io::check_output`].
 pub fn check_output(flag: &str, path: &Path) -> anyhow::Result<()> {
-    let dir = parent_of(path);
-    if !dir.is_dir() {
-        return Err(bad(
-            flag,
-            format!(
-                "directory '{}' of '{}' does not exist",
-                dir.display(),
-                path.display()
-            ),
-        ));
-    }
-    if path.is_dir() {
-        return Err(bad(
-            flag,
-            format!("'{}' is a directory, expected a file path", path.display()),
-        ));
-    }
-    Ok(())
+    Ok(twotail::io::check_output(flag, path)?)
 }
 
-/// Fails unless `path` is a picture path (.svg or .png) in an existing directory.
+/// Fails unless `path` can take a picture: see [`twotail::io::check_picture`].
 pub fn check_picture(flag: &str, path: &Path) -> anyhow::Result<()> {
-    check_output(flag, path)?;
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if !matches!(ext, "svg" | "png") {
-        return Err(bad(
-            flag,
-            format!("'{}' must end in .svg or .png", path.display()),
-        ));
-    }
-    Ok(())
+    Ok(twotail::io::check_picture(flag, path)?)
 }
 
-/// True if two output paths name the same file (their directories exist).
-pub fn same_file(a: &Path, b: &Path) -> bool {
-    let resolve = |p: &Path| {
-        parent_of(p)
-            .canonicalize()
-            .ok()
-            .map(|d| d.join(p.file_name().unwrap_or_default()))
-    };
-    match (resolve(a), resolve(b)) {
-        (Some(x), Some(y)) => x == y,
-        _ => a == b,
-    }
-}
-
-/// Checks, before any work, that the output folder `out` can be made (it
-/// is not a file; its parent exists) and that none of `files` in it is a
-/// directory, so that writing cannot fail half-way for those reasons.
+/// Fails unless the folder `out` can take `files`: see [`twotail::io::check_output_dir`].
 pub fn check_output_dir(out: &Path, files: &[String]) -> anyhow::Result<()> {
-    if out.exists() && !out.is_dir() {
-        return Err(bad(
-            "--out",
-            format!("'{}' exists and is not a folder", out.display()),
-        ));
-    }
-    let parent = parent_of(out);
-    if !out.exists() && !parent.is_dir() {
-        return Err(bad(
-            "--out",
-            format!(
-                "the folder '{}' of '{}' does not exist",
-                parent.display(),
-                out.display()
-            ),
-        ));
-    }
-    for f in files {
-        let p = out.join(f);
-        if p.is_dir() {
-            return Err(bad(
-                "--out",
-                format!(
-                    "'{}' is a directory, where the output file {f} goes",
-                    p.display()
-                ),
-            ));
-        }
-    }
-    Ok(())
+    Ok(twotail::io::check_output_dir("--out", out, files)?)
 }
+
+pub use twotail::io::same_file;
 
 /// A progress bar on stderr (hidden when stderr is not a terminal); notes
 /// go to stderr as `twotail: ...`.
@@ -488,30 +412,12 @@ impl twotail::progress::Progress for Bar {
 
 /// Prints what a finished share did and how to merge.
 pub fn share_done(r: &twotail::run::ShareReport, out: &Path) {
-    println!(
-        "shard {}: {} chunks computed, {} already there, {} of {} in {}",
-        r.shard,
-        r.computed,
-        r.owned - r.computed,
-        r.owned,
-        r.chunks,
-        r.dir.display()
-    );
-    println!(
-        "when all {} shards are done: twotail merge --parts {} --out {}",
-        r.shard.count,
-        r.dir.display(),
-        out.display()
-    );
+    print!("{}", r.summary(out));
 }
 
 /// Warns on stderr before a long run: `points` of `model` on `threads`.
 pub fn warn_if_long(model: &Model, points: usize, threads: usize) {
-    if !model.is_steady() && points > 200 {
-        let minutes = points as f64 * model.seconds_per_point() / threads as f64 / 60.0;
-        eprintln!(
-            "twotail: {points} time-domain points take roughly {minutes:.0} min on {threads} threads (about {} s a point each); a coarser --ratio/--freq grid is quicker",
-            model.seconds_per_point()
-        );
+    if let Some(w) = model.warning(points, threads) {
+        eprintln!("twotail: {w}");
     }
 }

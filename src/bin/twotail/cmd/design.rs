@@ -7,7 +7,7 @@ use crate::args::{
 };
 use clap::{Args, Subcommand};
 use std::path::{Path, PathBuf};
-use twotail::design::{ReversalTarget, Window};
+use twotail::design::ReversalTarget;
 use twotail::geometry::Geometry;
 use twotail::predict::Predictor;
 use twotail::run::steer::{SteerLabels, SteerOutput, SteerSpec};
@@ -123,7 +123,7 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
     let pool = args.base.threads.pool()?;
     check_output_dir(&args.out, &target.output_files())?;
     let designs = pool.install(|| target.designs())?;
-    print!("{}", designs_table(&target, &designs));
+    print!("{}", target.table(&designs));
     let band = target.reference.drive.band_hz;
     if !(band[0]..=band[1]).contains(&args.target_hz) {
         eprintln!(
@@ -138,36 +138,6 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
         target.picture_format.ext()
     );
     Ok(())
-}
-
-fn designs_table(t: &ReversalTarget, designs: &[twotail::design::RatioDesign]) -> String {
-    if designs.is_empty() {
-        return format!(
-            "no ratio in [1.02, {}] reverses at {} Hz with the {} model and geometry {}\n",
-            t.max_ratio,
-            t.target_hz,
-            t.predictor.model.name(),
-            t.geometry
-        );
-    }
-    let mut out = String::from(
-        "ratio     short_um   long_um  reversal_hz  dfr/dratio_hz  dln f/dln r  dln f/dln a  dln f/dln E  ratio +-(10% f)\n",
-    );
-    for d in designs {
-        out += &format!(
-            "{:<9.5} {:>8.2} {:>9.2} {:>12.5} {:>14.4} {:>12.4} {:>12.4} {:>12.4} {:>15.4}\n",
-            d.ratio,
-            d.short_length_um,
-            d.long_length_um,
-            d.reversal_hz,
-            d.dfr_dratio_hz,
-            d.log_sensitivity_ratio,
-            d.log_sensitivity_radius,
-            d.log_sensitivity_modulus,
-            d.ratio_tolerance_10pct
-        );
-    }
-    out
 }
 
 impl SteerArgs {
@@ -232,7 +202,7 @@ pub fn finish_steer(
         band[0],
         band[1]
     );
-    print!("{}", pairs_table(o));
+    print!("{}", o.table());
     twotail::run::steer::write_steering(spec, o, out)?;
     if o.pairs.is_empty() {
         println!(
@@ -247,32 +217,4 @@ pub fn finish_steer(
         );
     }
     Ok(())
-}
-
-fn pairs_table(o: &SteerOutput) -> String {
-    let mut out = String::from(
-        "rank  robot 1 (ratio, short/long um)   robot 2                      window A: 1 fwd, 2 back   window B: 1 back, 2 fwd   narrower (Hz)  slowest (um/s)\n",
-    );
-    let w = |w: &Option<Window>| {
-        w.as_ref().map_or("none".to_string(), |w| {
-            format!("{:.2}-{:.2} Hz", w.low_hz, w.high_hz)
-        })
-    };
-    for (k, p) in o.pairs.iter().enumerate() {
-        out += &format!(
-            "{:<5} {:<5.3} {:>6.1}/{:<6.1}             {:<5.3} {:>6.1}/{:<6.1}          {:<25} {:<25} {:>8.3} {:>14.4}\n",
-            k + 1,
-            p.robot_1.ratio,
-            p.robot_1.short_length_um,
-            p.robot_1.long_length_um,
-            p.robot_2.ratio,
-            p.robot_2.short_length_um,
-            p.robot_2.long_length_um,
-            w(&p.window_a),
-            w(&p.window_b),
-            p.score_hz,
-            p.slowest_um_s
-        );
-    }
-    out
 }

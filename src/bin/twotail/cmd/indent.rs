@@ -144,7 +144,10 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
         }
     }
     let names: Vec<String> = args.curve.iter().map(|p| p.display().to_string()).collect();
-    print!("{}", table(&names, &results));
+    print!(
+        "{}",
+        twotail::study::indentation::results_table(&names, &results)
+    );
     let (mean, sd) = twotail::study::indentation::modulus_mean_sd(&results);
     println!(
         "E = {:.4} +- {:.4} GPa (mean +- sd, n = {})",
@@ -162,34 +165,4 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
         println!("wrote {}", path.display());
     }
     Ok(())
-}
-
-fn table(names: &[String], results: &[twotail::indent::IndentResult]) -> String {
-    let mut out = format!(
-        "{:<28} {:>12} {:>10} {:>12} {:>10} {:>10} {:>10} {:>9} {:>9}\n",
-        "curve",
-        "S (N/m)",
-        "h_c (nm)",
-        "A (um^2)",
-        "E_r (GPa)",
-        "E (GPa)",
-        "H (MPa)",
-        "m",
-        "fit rms"
-    );
-    for (name, res) in names.iter().zip(results) {
-        out += &format!(
-            "{:<28} {:>12.5e} {:>10.2} {:>12.4} {:>10.4} {:>10.4} {:>10.3} {:>9.4} {:>9.2e}\n",
-            name,
-            res.stiffness,
-            res.contact_depth * 1e9,
-            res.contact_area * 1e12,
-            res.reduced_modulus / 1e9,
-            res.youngs_modulus / 1e9,
-            res.hardness / 1e6,
-            res.fit.2,
-            res.fit_rms
-        );
-    }
-    out
 }

@@ -30,13 +30,15 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
             let picture = args.plot.picture(out)?;
             let written =
                 twotail::run::sweep::write_sweep(s, o, &manifest, out, picture.as_deref())?;
-            super::sweep::report_sweep(s, o, written.reversing_ratios, None, 0);
-            super::sweep::report_written(out, picture.as_deref());
+            print!("{}", written.report(s, None));
         }
         (JobSpec::Reversal(_), Output::Reversal(o)) => {
             check_output("--out", out)?;
             twotail::run::sweep::write_reversal(o, &manifest, out)?;
-            super::sweep::report_reversal(out);
+            println!(
+                "wrote {}",
+                twotail::run::sweep::written_with_provenance(out)
+            );
         }
         (JobSpec::MonteCarlo(m), Output::MonteCarlo(o)) => {
             check_output_dir(out, &m.output_files()?)?;

@@ -3,10 +3,9 @@
 
 use crate::args::{RobotArgs, check_output, check_picture, flagged};
 use clap::{Args, ValueEnum};
-use serde_json::json;
 use std::path::PathBuf;
 use twotail::model::TimeDomain;
-use twotail::study::simulate::{Drive, PeriodicRun, Simulation, write_shapes, write_trajectory};
+use twotail::study::simulate::{Drive, Simulation, write_shapes, write_trajectory};
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum DriveArg {
@@ -128,7 +127,7 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
         twotail::study::simulate::draw_strobe(path, &run, &sim.robot, freq)?;
     }
     if let Some(path) = &args.summary {
-        let doc = summary(&args, &sim, &run, freq);
+        let doc = run.summary_json(&sim, freq);
         twotail::io::write_text(path, &serde_json::to_string_pretty(&doc)?)?;
     }
     let r = &run.result;
@@ -144,75 +143,17 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn summary(
-    args: &SimulateArgs,
-    sim: &Simulation,
-    run: &PeriodicRun,
-    freq: f64,
-) -> serde_json::Value {
-    let r = &run.result;
-    json!({
-        "mean_velocity_um_s": r.mean_velocity * 1e6,
-        "head_angle_amplitude_rad": r.head_angle_amplitude,
-        "periods": r.periods,
-        "steps": r.info.steps,
-        "rejected_steps": r.info.rejected,
-        "rhs_evaluations": r.info.evaluations,
-        "frequency_hz": freq,
-        "ratio": sim.robot.tails.ratio,
-        "segments": args.segments,
-        "rel_tol": args.rel_tol,
-        "period_velocities_um_s": r.period_velocities.iter().map(|v| v * 1e6).collect::<Vec<_>>(),
-        "steady_velocity_um_s": run.steady.velocity * 1e6,
-        "steady_head_angle_amplitude_rad": run.steady.head_angle.norm(),
-    })
-}
-
 fn schedule(args: &SimulateArgs, sim: &Simulation, path: &std::path::Path) -> anyhow::Result<()> {
     let schedule = twotail::magnet::schedule::DriveSchedule::from_csv(path)?;
     let run = sim.run_schedule(&schedule).map_err(flagged)?;
     if let Some(out) = &args.out {
         write_trajectory(out, &run.trajectory)?;
     }
-    let rows: Vec<serde_json::Value> = run
-        .segments
-        .iter()
-        .zip(&schedule.segments)
-        .map(|(r, s)| {
-            json!({
-                "start_s": r.span.0,
-                "end_s": r.span.1,
-                "frequency_hz": s.frequency,
-                "omega_z_rad": s.heading,
-                "mean_velocity_um_s": r.mean_velocity * 1e6,
-                "max_heading_deviation_rad": r.max_heading_deviation,
-            })
-        })
-        .collect();
     if let Some(path) = &args.summary {
-        let summary = json!({ "segments": rows, "steps": run.info.steps, "rejected_steps": run.info.rejected });
-        twotail::io::write_text(path, &serde_json::to_string_pretty(&summary)?)?;
+        let doc = run.summary_json(&schedule);
+        twotail::io::write_text(path, &serde_json::to_string_pretty(&doc)?)?;
     }
-    println!(
-        "{:>10} {:>10} {:>12} {:>12} {:>18} {:>22}",
-        "start_s",
-        "end_s",
-        "frequency_hz",
-        "omega_z_rad",
-        "mean_velocity_um_s",
-        "max_heading_dev_rad"
-    );
-    for (r, s) in run.segments.iter().zip(&schedule.segments) {
-        println!(
-            "{:>10.3} {:>10.3} {:>12} {:>12} {:>18.4} {:>22.4}",
-            r.span.0,
-            r.span.1,
-            s.frequency,
-            s.heading,
-            r.mean_velocity * 1e6,
-            r.max_heading_deviation
-        );
-    }
+    print!("{}", run.table(&schedule));
     println!("{} steps in {:.2} s", run.info.steps, run.elapsed_s);
     Ok(())
 }

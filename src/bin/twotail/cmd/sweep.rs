@@ -6,11 +6,10 @@ use crate::args::{
     share_done, warn_if_long,
 };
 use clap::Args;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
-use twotail::run::sweep::{SweepOutput, SweepSpec, write_reversal, write_sweep};
-use twotail::run::{JobSpec, Outcome, Output, provenance::provenance_path};
-use twotail::sweep::ReversalRow;
+use twotail::run::sweep::{SweepSpec, write_reversal, write_sweep, written_with_provenance};
+use twotail::run::{JobSpec, Outcome, Output};
 
 /// The robot, the model and the grid, shared by `sweep` and `reversal`.
 #[derive(Args)]
@@ -79,56 +78,11 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
             let threads = pool.current_num_threads();
             let written = pool
                 .install(|| write_sweep(&spec, &out, &manifest, &args.out, picture.as_deref()))?;
-            report_sweep(&spec, &out, written.reversing_ratios, elapsed, threads);
-            report_written(&args.out, picture.as_deref());
+            print!("{}", written.report(&spec, elapsed.map(|e| (e, threads))));
         }
         Outcome::Done(..) => unreachable!("a sweep job gives a sweep"),
     }
     Ok(())
-}
-
-/// Prints the summary of a finished (or merged, `elapsed` None) sweep.
-pub fn report_sweep(
-    spec: &SweepSpec,
-    out: &SweepOutput,
-    reversing: usize,
-    elapsed: Option<f64>,
-    threads: usize,
-) {
-    let (nr, nf) = (spec.ratios.len(), spec.frequencies.len());
-    let total = nr * nf;
-    match elapsed {
-        Some(e) => println!(
-            "{total} points ({nr} ratios x {nf} frequencies) in {e:.3} s, {:.0} points/s on {threads} threads",
-            total as f64 / e,
-        ),
-        None => println!("{total} points ({nr} ratios x {nf} frequencies) merged"),
-    }
-    let f = &spec.frequencies;
-    println!(
-        "{} of {} ratios reverse in {}..{} Hz",
-        reversing,
-        out.sweep.ratios.len(),
-        f[0],
-        f[f.len() - 1]
-    );
-}
-
-/// Prints which files a sweep wrote.
-pub fn report_written(out: &Path, picture: Option<&Path>) {
-    match picture {
-        Some(p) => println!(
-            "wrote {} and {} (what produced them: {})",
-            out.display(),
-            p.display(),
-            provenance_path(out).display()
-        ),
-        None => println!(
-            "wrote {} (what produced it: {})",
-            out.display(),
-            provenance_path(out).display()
-        ),
-    }
 }
 
 pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
@@ -149,7 +103,7 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
             twotail::sweep::reversals(&spec.robot, &ratios, &freqs, &spec.model, &progress)
         });
         twotail::progress::Progress::finish(&bar);
-        print!("{}", table(&rows?, &spec));
+        print!("{}", spec.reversal_table(&rows?));
         return Ok(());
     };
     check_output("--out", out)?;
@@ -164,50 +118,9 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
         Outcome::Share(r) => share_done(&r, out),
         Outcome::Done(Output::Reversal(o), manifest) => {
             write_reversal(&o, &manifest, out)?;
-            report_reversal(out);
+            println!("wrote {}", written_with_provenance(out));
         }
         Outcome::Done(..) => unreachable!("a reversal job gives reversals"),
     }
     Ok(())
-}
-
-/// Prints which file a reversal search wrote.
-pub fn report_reversal(out: &Path) {
-    println!(
-        "wrote {} (what produced it: {})",
-        out.display(),
-        provenance_path(out).display()
-    );
-}
-
-/// A readable table of reversal frequencies.
-fn table(rows: &[ReversalRow], s: &SweepSpec) -> String {
-    use std::fmt::Write;
-    let f = &s.frequencies;
-    let mut t = String::new();
-    let _ = writeln!(
-        t,
-        "reversal frequencies, {}, short tail {} um, searched {}..{} Hz on {} frequencies",
-        s.model.describe(),
-        s.robot.tails.short_length_um,
-        f[0],
-        f[f.len() - 1],
-        f.len()
-    );
-    let _ = writeln!(t, "{:>10}  reversal_hz", "ratio");
-    for r in rows {
-        let cell = if r.balanced {
-            "none (identical tails: no net thrust at any frequency)".to_string()
-        } else if r.roots.is_empty() {
-            "none in range".to_string()
-        } else {
-            r.roots
-                .iter()
-                .map(|x| format!("{x:.6}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        let _ = writeln!(t, "{:>10}  {}", r.ratio, cell);
-    }
-    t
 }

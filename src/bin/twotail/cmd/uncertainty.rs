@@ -145,7 +145,7 @@ pub fn finish(
     (elapsed, threads): (f64, usize),
 ) -> anyhow::Result<()> {
     twotail::run::monte_carlo::write_monte_carlo(spec, o, out)?;
-    print!("{}", table(o, &spec.frequencies));
+    print!("{}", o.table(&spec.frequencies));
     let total = (o.runs.len() * spec.samples) as u64;
     println!(
         "{} samples in {elapsed:.1} s ({:.0} samples/s on {} threads); wrote {}/samples.csv, summary.csv, summary.json and histograms",
@@ -155,51 +155,4 @@ pub fn finish(
         out.display()
     );
     Ok(())
-}
-
-fn fmt(v: Option<f64>) -> String {
-    v.map_or("-".into(), |v| format!("{v:.3}"))
-}
-
-fn table(o: &McOutput, frequencies: &[f64]) -> String {
-    let mut out = String::from(
-        "run        quantity            measured  model: mean      sd     q05     q50     q95   none in band\n",
-    );
-    for (g, r) in &o.runs {
-        let measured = match &g.group {
-            Some(x) => x
-                .reversal_hz
-                .map_or("none".into(), |f| format!("{f} +- {}", fmt(x.sd_hz))),
-            None => "-".into(),
-        };
-        let s = r.reversal;
-        out += &format!(
-            "{:<10} {:<18} {:>10} {:>13} {:>7} {:>7} {:>7} {:>7} {:>9}/{}\n",
-            g.label,
-            "reversal_hz",
-            measured,
-            fmt(s.map(|s| s.mean)),
-            fmt(s.map(|s| s.sd)),
-            fmt(s.map(|s| s.q05)),
-            fmt(s.map(|s| s.q50)),
-            fmt(s.map(|s| s.q95)),
-            r.outside_band,
-            r.samples.len()
-        );
-        for (j, f) in frequencies.iter().enumerate() {
-            let s = r.speeds[j];
-            out += &format!(
-                "{:<10} {:<18} {:>10} {:>13.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3}\n",
-                g.label,
-                format!("velocity_um_s@{f}Hz"),
-                "-",
-                s.mean,
-                s.sd,
-                s.q05,
-                s.q50,
-                s.q95
-            );
-        }
-    }
-    out
 }
