@@ -395,7 +395,20 @@ pub fn pairs_of(
             r
         })
         .collect();
-    // Widths of every ordered pair first (cheap), speeds for the best only.
+    let (shortlist, both) = shortlist(scored_pairs(candidates, band), keep);
+    let mut pairs: Vec<SteeringPair> = shortlist
+        .par_iter()
+        .map(|s| evaluate(s, candidates, &robots, predictor))
+        .collect::<Result<_>>()?;
+    if both {
+        pairs = pareto_front(pairs);
+    }
+    pairs.truncate(keep);
+    Ok(pairs)
+}
+
+/// The widths of every pair `i < j` (cheap), best first.
+fn scored_pairs(candidates: &[Candidate], band: (f64, f64)) -> Vec<Scored> {
     let n = candidates.len();
     let mut scored: Vec<Scored> = (0..n * n)
         .into_par_iter()
@@ -413,21 +426,34 @@ pub fn pairs_of(
         .collect();
     // Robot order within a pair does not matter (windows A and B swap): i < j only.
     scored.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
-    // Pairs with both windows are all evaluated (four speeds each); without
-    // any such pair, the widest single windows are shown.
+    scored
+}
+
+/// The pairs to evaluate: all with both windows (four speeds each), or,
+/// without any such pair, the `keep` widest single windows; and whether
+/// they have both windows.
+fn shortlist(mut scored: Vec<Scored>, keep: usize) -> (Vec<Scored>, bool) {
     let both = scored.iter().take_while(|s| s.0 > 0.0).count();
-    let shortlist: Vec<_> = if both > 0 {
-        scored.into_iter().take(both).collect()
-    } else {
-        scored.sort_by(|x, y| {
-            single(y)
-                .total_cmp(&single(x))
-                .then(x.1.cmp(&y.1))
-                .then(x.2.cmp(&y.2))
-        });
-        scored.into_iter().take(keep).collect()
-    };
-    let window = |w: Option<(f64, f64)>, i: usize, j: usize| -> Result<Option<Window>> {
+    if both > 0 {
+        return (scored.into_iter().take(both).collect(), true);
+    }
+    scored.sort_by(|x, y| {
+        single(y)
+            .total_cmp(&single(x))
+            .then(x.1.cmp(&y.1))
+            .then(x.2.cmp(&y.2))
+    });
+    (scored.into_iter().take(keep).collect(), false)
+}
+
+/// A scored pair with its windows' speeds and the slowest of them.
+fn evaluate(
+    &(score, i, j, a, b): &Scored,
+    candidates: &[Candidate],
+    robots: &[Robot],
+    predictor: &Predictor,
+) -> Result<SteeringPair> {
+    let window = |w: Option<(f64, f64)>| -> Result<Option<Window>> {
         let Some((lo, hi)) = w else { return Ok(None) };
         let c = 0.5 * (lo + hi);
         Ok(Some(Window {
@@ -437,36 +463,26 @@ pub fn pairs_of(
             velocity_2_um_s: predictor.velocity(&robots[j], c)? * 1e6,
         }))
     };
-    let mut pairs: Vec<SteeringPair> = shortlist
-        .par_iter()
-        .map(|&(score, i, j, a, b)| {
-            let (wa, wb) = (window(a, i, j)?, window(b, i, j)?);
-            let slowest = match (&wa, &wb) {
-                (Some(a), Some(b)) => [
-                    a.velocity_1_um_s,
-                    a.velocity_2_um_s,
-                    b.velocity_1_um_s,
-                    b.velocity_2_um_s,
-                ]
-                .iter()
-                .fold(f64::INFINITY, |m, v| m.min(v.abs())),
-                _ => 0.0,
-            };
-            Ok(SteeringPair {
-                robot_1: candidates[i].clone(),
-                robot_2: candidates[j].clone(),
-                window_a: wa,
-                window_b: wb,
-                score_hz: score,
-                slowest_um_s: slowest,
-            })
-        })
-        .collect::<Result<_>>()?;
-    if both > 0 {
-        pairs = pareto_front(pairs);
-    }
-    pairs.truncate(keep);
-    Ok(pairs)
+    let (wa, wb) = (window(a)?, window(b)?);
+    let slowest = match (&wa, &wb) {
+        (Some(a), Some(b)) => [
+            a.velocity_1_um_s,
+            a.velocity_2_um_s,
+            b.velocity_1_um_s,
+            b.velocity_2_um_s,
+        ]
+        .iter()
+        .fold(f64::INFINITY, |m, v| m.min(v.abs())),
+        _ => 0.0,
+    };
+    Ok(SteeringPair {
+        robot_1: candidates[i].clone(),
+        robot_2: candidates[j].clone(),
+        window_a: wa,
+        window_b: wb,
+        score_hz: score,
+        slowest_um_s: slowest,
+    })
 }
 
 /// A design for a target reversal frequency, as a study: what to compute
