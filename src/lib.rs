@@ -21,34 +21,55 @@
 //! long tail trailing and pushing, as at low frequency.
 //!
 //! ## A tour, in the order the data flows
-//! | piece | where | equations |
-//! |---|---|---|
-//! | robot file, defaults, validation | [`robot`] | the paper's Figure 2a robot |
-//! | the robot in SI | [`swimmer`] | [docs/model.md section 1](crate::model_doc#1-frames-and-signs) |
-//! | RFT drag of a tail | [`hydro::rft`] | paper Eq. 3 |
-//! | spheroid head resistances | [`hydro::spheroid`] | Chwang & Wu 1975 |
-//! | 6x6 resistance matrices | [`hydro::resistance`] | paper Eqs. 8-10 |
-//! | Timoshenko-Rayleigh tail, exact harmonic solution (bounded modes; Taylor series for small sperm numbers) | [`beam::harmonic`] | paper Eqs. 1, 6, 7 |
-//! | force-free steady-periodic swimmer | [`swim::steady`] | [docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model) |
-//! | discrete elastica of the time-domain tails | [`beam::elastica`] | [docs/model.md section 5](crate::model_doc#5-the-time-domain-model) |
-//! | time-domain (nonlinear, overdamped) swimmer, periodic state, schedules | [`swim::transient`] | [docs/model.md section 5](crate::model_doc#5-the-time-domain-model) |
-//! | L-stable Rosenbrock integrator with error control | [`ode`] | Shampine & Reichelt 1997 |
-//! | grids, parallel sweeps, reversal frequencies | [`sweep`] | Figure 2a |
-//! | coil field: loops, coils, the four-coil driver, field sources, schedules | [`magnet`] | paper Eqs. 11-17, [docs/model.md section 3](crate::model_doc#3-magnetic-actuation) |
-//! | the paper's measurements as files, typed readers | [`experiment`] | [docs/model.md section 7](crate::model_doc#7-measurements-in-the-paper) |
-//! | adjustable robot parameters by name | [`parameter`] | |
-//! | tail lengths of a group from its ratio (hypotheses) | [`geometry`] | |
-//! | speed and reversal frequency of one robot, either model | [`predict`] | |
-//! | bounded Levenberg-Marquardt | [`lm`] | Marquardt 1963, Moré 1978 |
-//! | calibration: stderrs, identifiability, leave-one-out | [`fit`] | |
-//! | seeded random streams | [`random`] | SplitMix64, Box-Muller |
-//! | Monte Carlo propagation of measurement spreads | [`uncertainty`] | |
-//! | inverse design: ratio for a reversal, steering pairs | [`design`] | |
-//! | shards, resumable chunk files, merging | [`shard`] | |
-//! | numeric CSV input by column name | [`table`] | |
-//! | Brent's root finder | [`roots`] | |
-//! | CSV output with units, atomic writes | [`io`] | |
-//! | reference problems with known answers | [`mod@reference`] | |
+//! robot -> physics -> model -> study -> run -> files and pictures; the
+//! physics of every row is written out in the model document,
+//! [`model_doc`].
+//!
+//! | layer | piece | where | equations |
+//! |---|---|---|---|
+//! | robot | robot file, defaults, validation | [`robot`] | the paper's Figure 2a robot |
+//! | | the robot in SI | [`swimmer`] | [docs/model.md section 1](crate::model_doc#1-frames-and-signs) |
+//! | physics | RFT drag of a tail | [`hydro::rft`] | paper Eq. 3 |
+//! | | spheroid head resistances | [`hydro::spheroid`] | Chwang & Wu 1975 |
+//! | | 6x6 resistance matrices | [`hydro::resistance`] | paper Eqs. 8-10 |
+//! | | Timoshenko-Rayleigh tail, exact harmonic solution (bounded modes; Taylor series for small sperm numbers) | [`beam::harmonic`] | paper Eqs. 1, 6, 7 |
+//! | | discrete elastica of the time-domain tails | [`beam::elastica`] | [docs/model.md section 5](crate::model_doc#5-the-time-domain-model) |
+//! | | coil field: loops, coils, the four-coil driver, field sources, schedules | [`magnet`] | paper Eqs. 11-17, [docs/model.md section 3](crate::model_doc#3-magnetic-actuation) |
+//! | | force-free steady-periodic swimmer | [`swim::steady`] | [docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model) |
+//! | | time-domain (nonlinear, overdamped) swimmer, periodic state, strobe, schedules | [`swim::transient`] | [docs/model.md section 5](crate::model_doc#5-the-time-domain-model) |
+//! | model | [`Model`]: the steady or time-domain model with its settings; prepared for a robot, one [`Point`] a frequency | [`model`] | |
+//! | | the one reversal search: sign-change scan and refinement | [`model::reversal`] | [docs/model.md section 10](crate::model_doc#10-studies-reversal-search-calibration-uncertainty-design) |
+//! | study | grids, parallel sweeps, reversal frequencies | [`study::sweep`] | Figure 2a |
+//! | | speed and reversal frequency of one robot | [`study::predict`] | |
+//! | | calibration: stderrs, identifiability, leave-one-out; its report | [`study::fit`], [`study::fit_report`] | |
+//! | | Monte Carlo propagation of measurement spreads | [`study::uncertainty`] | |
+//! | | inverse design: ratio for a reversal, steering pairs | [`study::design`] | |
+//! | | measurements, the paper's model and ours side by side | [`study::compare`] | |
+//! | | one robot in the time domain; indentation sets | [`study::simulate`], [`study::indentation`] | paper Eqs. 4-5 |
+//! | run | whole, sharded, resumed and merged studies: [`JobSpec`], [`run()`], [`merge()`] | [`mod@run`] | |
+//! | data | the paper's measurements as files, typed readers | [`data::experiment`] | [docs/model.md section 7](crate::model_doc#7-measurements-in-the-paper) |
+//! | | parameters by name, tail-length hypotheses, tables, Oliver-Pharr | [`data`] | |
+//! | numerics | Rosenbrock integrator, Brent, Levenberg-Marquardt, random streams | [`numerics`] | Shampine & Reichelt 1997, Brent 1973, Moré 1978 |
+//! | files | CSV with units, atomic writes, output checks | [`io`] | |
+//! | | pictures (feature `plot`) | `plot` | |
+//! | | progress reports | [`progress`] | |
+//! | | reference problems with known answers | [`mod@reference`] | |
+//!
+//! ## A whole study from Rust
+//! ```
+//! use twotail::run::sweep::SweepSpec;
+//! use twotail::{JobSpec, Model, Outcome, Output, Robot, RunOptions, sweep::Grid};
+//!
+//! let ratios = Grid::list("ratio", vec![1.25, 1.5])?;
+//! let freqs = Grid::range("frequency_hz", 1.0, 20.0, 20)?;
+//! let spec = SweepSpec::new(Robot::default(), Model::steady(), &ratios, &freqs)?;
+//! let parts = std::env::temp_dir().join(format!("twotail-doc-{}", std::process::id()));
+//! // Sharded: RunOptions { shard: Shard::parse(..)?, .. }, then twotail::merge.
+//! if let Outcome::Done(Output::Sweep(out), _manifest) = twotail::run(&JobSpec::Sweep(spec), &RunOptions::whole(parts))? {
+//!     assert_eq!(out.sweep.points.len(), 40);
+//! }
+//! # Ok::<(), twotail::Error>(())
+//! ```
 //!
 //! ## Example
 //! ```
@@ -82,34 +103,28 @@
 #![warn(missing_docs)]
 
 pub mod beam;
-pub mod design;
+pub mod data;
 pub mod error;
-pub mod experiment;
-pub mod fit;
-pub mod geometry;
 pub mod hydro;
-pub mod indent;
 pub mod io;
-pub mod lm;
 pub mod magnet;
 pub mod model;
-pub mod ode;
-pub mod parameter;
+pub mod numerics;
 #[cfg(feature = "plot")]
 pub mod plot;
-pub mod predict;
 pub mod progress;
-pub mod random;
 pub mod reference;
 pub mod robot;
-pub mod roots;
 pub mod run;
 pub mod study;
-pub mod sweep;
 pub mod swim;
 pub mod swimmer;
-pub mod table;
-pub mod uncertainty;
+
+// The paths of the modules before they were grouped into `numerics`,
+// `data` and `study`, kept so that code written against them still builds.
+pub use data::{experiment, geometry, indent, parameter, table};
+pub use numerics::{lm, ode, random, roots};
+pub use study::{design, fit, predict, sweep, uncertainty};
 
 /// Shards, parts folders and chunk files: [`run::parts`] (the old path).
 pub use run::parts as shard;

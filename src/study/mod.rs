@@ -1,12 +1,16 @@
-//! Studies built on the models: comparisons with the measurements, fit
-//! reports, indentation sets, single time-domain runs, and their pictures.
-//! (Sweeps, predictions, fits, Monte Carlo and designs live in their own
-//! top-level modules for now: [`crate::sweep`], [`crate::predict`],
-//! [`crate::fit`], [`crate::uncertainty`], [`crate::design`].)
+//! Studies built on the models: sweeps and reversal searches, predictions
+//! for one robot, calibration, Monte Carlo uncertainty, inverse design,
+//! comparisons with the measurements, indentation sets, single time-domain
+//! runs, and their reports and pictures.
 
 pub mod compare;
+pub mod design;
+pub mod fit;
 pub mod fit_report;
 pub mod indentation;
 #[cfg(feature = "plot")]
 pub mod pictures;
+pub mod predict;
 pub mod simulate;
+pub mod sweep;
+pub mod uncertainty;

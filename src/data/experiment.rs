@@ -221,28 +221,29 @@ pub mod paper {
     use super::{Group, ReversalRecord, SpeedRecord, Table};
 
     /// `figure3_groups.csv`: the five fabricated groups of Figure 3a-e.
-    pub const FIGURE3_GROUPS: &str = include_str!("../data/experiments/figure3_groups.csv");
+    pub const FIGURE3_GROUPS: &str = include_str!("../../data/experiments/figure3_groups.csv");
     /// `figure6_reversals.csv`: measured reversal frequencies (Figure 6)
     /// and the ratio ~2 group without reversal (Figure 7).
-    pub const FIGURE6_REVERSALS: &str = include_str!("../data/experiments/figure6_reversals.csv");
+    pub const FIGURE6_REVERSALS: &str =
+        include_str!("../../data/experiments/figure6_reversals.csv");
     /// `figure2a_model.csv`: the paper's model predictions of the reversal
     /// frequency (Figure 2a).
-    pub const FIGURE2A_MODEL: &str = include_str!("../data/experiments/figure2a_model.csv");
+    pub const FIGURE2A_MODEL: &str = include_str!("../../data/experiments/figure2a_model.csv");
     /// `figure5_speeds.csv`: speeds of the Figure 5 robot at 1-6 Hz, with
     /// an assumed sd.
-    pub const FIGURE5_SPEEDS: &str = include_str!("../data/experiments/figure5_speeds.csv");
+    pub const FIGURE5_SPEEDS: &str = include_str!("../../data/experiments/figure5_speeds.csv");
     /// `figure4_robot.csv`: the ratio 1.06 robot of Figure 4 (columns
     /// `ratio,short_radius_um,long_radius_um,frequency_hz,velocity_um_s,body_lengths_per_s`).
-    pub const FIGURE4_ROBOT: &str = include_str!("../data/experiments/figure4_robot.csv");
+    pub const FIGURE4_ROBOT: &str = include_str!("../../data/experiments/figure4_robot.csv");
     /// `discussion_body_lengths.csv`: speeds in body lengths per second from
     /// the Discussion (columns
     /// `robot,ratio,frequency_hz,body_lengths_per_s,note`).
     pub const DISCUSSION_BODY_LENGTHS: &str =
-        include_str!("../data/experiments/discussion_body_lengths.csv");
+        include_str!("../../data/experiments/discussion_body_lengths.csv");
     /// `indentation_modulus.csv`: Young's modulus by nanoindentation,
     /// Figure 3f (columns `youngs_modulus_pa,sd_pa,n`).
     pub const INDENTATION_MODULUS: &str =
-        include_str!("../data/experiments/indentation_modulus.csv");
+        include_str!("../../data/experiments/indentation_modulus.csv");
 
     /// The measured reversal frequencies of [`FIGURE6_REVERSALS`].
     ///
