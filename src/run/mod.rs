@@ -352,3 +352,39 @@ fn assemble_read<J: Job>(job: &J, m: &Manifest, chunks: Vec<Vec<u8>>) -> Result<
         .collect::<Result<Vec<_>>>()?;
     job.assemble(parts)
 }
+
+/// Items as JSON lines: the bytes of a chunk file.
+pub(crate) fn json_lines<T: Serialize>(items: &[T]) -> Vec<u8> {
+    let mut out = Vec::new();
+    for item in items {
+        out.extend(serde_json::to_vec(item).expect("an item serialises"));
+        out.push(b'\n');
+    }
+    out
+}
+
+/// The `expected` items of a chunk of JSON lines (`name` and `what` label
+/// errors).
+pub(crate) fn from_json_lines<T: serde::de::DeserializeOwned>(
+    name: &str,
+    what: &str,
+    bytes: &[u8],
+    expected: usize,
+) -> Result<Vec<T>> {
+    let items = sweep::utf8(name, bytes)?
+        .lines()
+        .map(|l| {
+            serde_json::from_str(l).map_err(|e| Error::InvalidInput {
+                name: name.into(),
+                message: format!("not a {what}: {e}"),
+            })
+        })
+        .collect::<Result<Vec<T>>>()?;
+    if items.len() != expected {
+        return Err(Error::InvalidInput {
+            name: name.into(),
+            message: format!("{} {what}s where {expected} were expected", items.len()),
+        });
+    }
+    Ok(items)
+}

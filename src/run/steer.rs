@@ -151,35 +151,11 @@ impl Job for SteerJob<'_> {
     }
 
     fn encode(&self, cands: &Vec<Candidate>) -> Result<Vec<u8>> {
-        let mut out = Vec::new();
-        for c in cands {
-            out.extend(serde_json::to_vec(c).expect("a candidate serialises"));
-            out.push(b'\n');
-        }
-        Ok(out)
+        Ok(super::json_lines(cands))
     }
 
     fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<Vec<Candidate>> {
-        let cands = super::sweep::utf8(name, bytes)?
-            .lines()
-            .map(|l| {
-                serde_json::from_str(l).map_err(|e| Error::InvalidInput {
-                    name: name.into(),
-                    message: format!("not a candidate: {e}"),
-                })
-            })
-            .collect::<Result<Vec<Candidate>>>()?;
-        if cands.len() != range.len() {
-            return Err(Error::InvalidInput {
-                name: name.into(),
-                message: format!(
-                    "{} candidates where {} were expected",
-                    cands.len(),
-                    range.len()
-                ),
-            });
-        }
-        Ok(cands)
+        super::from_json_lines(name, "candidate", bytes, range.len())
     }
 
     fn assemble(&self, parts: Vec<Vec<Candidate>>) -> Result<SteerOutput> {

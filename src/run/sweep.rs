@@ -278,31 +278,11 @@ impl Job for ReversalJob<'_> {
     }
 
     fn encode(&self, rows: &Vec<ReversalRow>) -> Result<Vec<u8>> {
-        let mut out = Vec::new();
-        for r in rows {
-            out.extend(serde_json::to_vec(r).expect("a row serialises"));
-            out.push(b'\n');
-        }
-        Ok(out)
+        Ok(super::json_lines(rows))
     }
 
     fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<Vec<ReversalRow>> {
-        let rows = utf8(name, bytes)?
-            .lines()
-            .map(|l| {
-                serde_json::from_str(l).map_err(|e| Error::InvalidInput {
-                    name: name.into(),
-                    message: format!("not a reversal row: {e}"),
-                })
-            })
-            .collect::<Result<Vec<ReversalRow>>>()?;
-        if rows.len() != range.len() {
-            return Err(Error::InvalidInput {
-                name: name.into(),
-                message: format!("{} rows where {} were expected", rows.len(), range.len()),
-            });
-        }
-        Ok(rows)
+        super::from_json_lines(name, "reversal row", bytes, range.len())
     }
 
     fn assemble(&self, parts: Vec<Vec<ReversalRow>>) -> Result<ReversalOutput> {

@@ -59,6 +59,25 @@ pub struct RatioDesign {
     pub ratio_tolerance_10pct: f64,
 }
 
+impl RatioDesign {
+    /// The values in the order of the CSV's columns: ratio, short and long
+    /// tail, reversal, `d f_r / d ratio`, the three log sensitivities and
+    /// the 10 % ratio tolerance.
+    pub fn values(&self) -> [f64; 9] {
+        [
+            self.ratio,
+            self.short_length_um,
+            self.long_length_um,
+            self.reversal_hz,
+            self.dfr_dratio_hz,
+            self.log_sensitivity_ratio,
+            self.log_sensitivity_radius,
+            self.log_sensitivity_modulus,
+            self.ratio_tolerance_10pct,
+        ]
+    }
+}
+
 /// The lowest reversal frequency of the robot of `ratio` (`None` without one).
 fn reversal_at(reference: &Robot, g: Geometry, p: &Predictor, ratio: f64) -> Result<Option<f64>> {
     let r = g.robot(reference, ratio, None, "design")?;
@@ -591,21 +610,7 @@ fn design_csv(designs: &[RatioDesign], path: &std::path::Path) -> Result<()> {
     .to_vec();
     let rows: Vec<Vec<Option<f64>>> = designs
         .iter()
-        .map(|d| {
-            [
-                d.ratio,
-                d.short_length_um,
-                d.long_length_um,
-                d.reversal_hz,
-                d.dfr_dratio_hz,
-                d.log_sensitivity_ratio,
-                d.log_sensitivity_radius,
-                d.log_sensitivity_modulus,
-                d.ratio_tolerance_10pct,
-            ]
-            .map(Some)
-            .to_vec()
-        })
+        .map(|d| d.values().map(Some).to_vec())
         .collect();
     crate::io::write_table(path, &columns, &rows)
 }
@@ -627,17 +632,9 @@ impl ReversalTarget {
             "ratio     short_um   long_um  reversal_hz  dfr/dratio_hz  dln f/dln r  dln f/dln a  dln f/dln E  ratio +-(10% f)\n",
         );
         for d in designs {
+            let [r, ls, ll, f, dfr, lr, la, le, tol] = d.values();
             out += &format!(
-                "{:<9.5} {:>8.2} {:>9.2} {:>12.5} {:>14.4} {:>12.4} {:>12.4} {:>12.4} {:>15.4}\n",
-                d.ratio,
-                d.short_length_um,
-                d.long_length_um,
-                d.reversal_hz,
-                d.dfr_dratio_hz,
-                d.log_sensitivity_ratio,
-                d.log_sensitivity_radius,
-                d.log_sensitivity_modulus,
-                d.ratio_tolerance_10pct
+                "{r:<9.5} {ls:>8.2} {ll:>9.2} {f:>12.5} {dfr:>14.4} {lr:>12.4} {la:>12.4} {le:>12.4} {tol:>15.4}\n"
             );
         }
         out

@@ -410,9 +410,28 @@ impl twotail::progress::Progress for Bar {
     }
 }
 
-/// Prints what a finished share did and how to merge.
-pub fn share_done(r: &twotail::run::ShareReport, out: &Path) {
-    print!("{}", r.summary(out));
+/// Runs `job` on `pool` as the shard flags say, with a progress bar
+/// counting `unit`s: a share prints what it did and gives `None`; a whole
+/// run gives its output and manifest text.
+pub fn run_job(
+    pool: &rayon::ThreadPool,
+    job: &twotail::run::JobSpec,
+    shard: &ShardArgs,
+    out: &Path,
+    unit: &str,
+) -> anyhow::Result<Option<(twotail::run::Output, String)>> {
+    let bar = Bar::new(unit);
+    let options = shard.options(out, &bar)?;
+    match pool
+        .install(|| twotail::run::run(job, &options))
+        .map_err(flagged)?
+    {
+        twotail::run::Outcome::Share(r) => {
+            print!("{}", r.summary(out));
+            Ok(None)
+        }
+        twotail::run::Outcome::Done(output, manifest) => Ok(Some((output, manifest))),
+    }
 }
 
 /// Warns on stderr before a long run: `points` of `model` on `threads`.

@@ -2,8 +2,7 @@
 //! ([`twotail::design`]); the steering search runs as a library job.
 
 use crate::args::{
-    Bar, FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_output_dir, flagged,
-    share_done,
+    FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_output_dir, flagged, run_job,
 };
 use clap::{Args, Subcommand};
 use std::path::{Path, PathBuf};
@@ -11,7 +10,7 @@ use twotail::design::ReversalTarget;
 use twotail::geometry::Geometry;
 use twotail::predict::Predictor;
 use twotail::run::steer::{SteerLabels, SteerOutput, SteerSpec};
-use twotail::run::{JobSpec, Outcome, Output};
+use twotail::run::{JobSpec, Output};
 use twotail::sweep::Grid;
 
 #[derive(Args)]
@@ -167,19 +166,14 @@ fn steer(args: SteerArgs) -> anyhow::Result<()> {
     let pool = args.base.threads.pool()?;
     check_output_dir(&args.out, &spec.output_files())?;
     let started = std::time::Instant::now();
-    let bar = Bar::new("robots");
-    let options = args.shard.options(&args.out, &bar)?;
     let job = JobSpec::Steer(spec.clone());
-    match pool
-        .install(|| twotail::run::run(&job, &options))
-        .map_err(flagged)?
-    {
-        Outcome::Share(r) => share_done(&r, &args.out),
-        Outcome::Done(Output::Steer(o), _) => {
-            finish_steer(&spec, &o, &args.out, started.elapsed().as_secs_f64())?;
-        }
-        Outcome::Done(..) => unreachable!("a steering job gives pairs"),
-    }
+    let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, "robots")? else {
+        return Ok(());
+    };
+    let Output::Steer(o) = output else {
+        unreachable!("a steering job gives pairs")
+    };
+    finish_steer(&spec, &o, &args.out, started.elapsed().as_secs_f64())?;
     Ok(())
 }
 

@@ -3,13 +3,13 @@
 
 use crate::args::{
     Bar, GridArgs, ModelArgs, PlotArgs, RobotArgs, ShardArgs, ThreadArgs, check_output, flagged,
-    share_done, warn_if_long,
+    run_job, warn_if_long,
 };
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
 use twotail::run::sweep::{SweepSpec, write_reversal, write_sweep, written_with_provenance};
-use twotail::run::{JobSpec, Outcome, Output};
+use twotail::run::{JobSpec, Output};
 
 /// The robot, the model and the grid, shared by `sweep` and `reversal`.
 #[derive(Args)]
@@ -64,24 +64,18 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     check_output("--out", &args.out)?;
     let picture = args.plot.picture(&args.out)?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
-    let bar = Bar::new("points");
-    let options = args.shard.options(&args.out, &bar)?;
     let start = Instant::now();
     let job = JobSpec::Sweep(spec.clone());
-    match pool
-        .install(|| twotail::run::run(&job, &options))
-        .map_err(flagged)?
-    {
-        Outcome::Share(r) => share_done(&r, &args.out),
-        Outcome::Done(Output::Sweep(out), manifest) => {
-            let elapsed = Some(start.elapsed().as_secs_f64());
-            let threads = pool.current_num_threads();
-            let written = pool
-                .install(|| write_sweep(&spec, &out, &manifest, &args.out, picture.as_deref()))?;
-            print!("{}", written.report(&spec, elapsed.map(|e| (e, threads))));
-        }
-        Outcome::Done(..) => unreachable!("a sweep job gives a sweep"),
-    }
+    let Some((output, manifest)) = run_job(&pool, &job, &args.shard, &args.out, "points")? else {
+        return Ok(());
+    };
+    let Output::Sweep(out) = output else {
+        unreachable!("a sweep job gives a sweep")
+    };
+    let timing = (start.elapsed().as_secs_f64(), pool.current_num_threads());
+    let written =
+        pool.install(|| write_sweep(&spec, &out, &manifest, &args.out, picture.as_deref()))?;
+    print!("{}", written.report(&spec, Some(timing)));
     Ok(())
 }
 
@@ -108,19 +102,14 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
     };
     check_output("--out", out)?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
-    let bar = Bar::new("points");
-    let options = args.shard.options(out, &bar)?;
     let job = JobSpec::Reversal(spec);
-    match pool
-        .install(|| twotail::run::run(&job, &options))
-        .map_err(flagged)?
-    {
-        Outcome::Share(r) => share_done(&r, out),
-        Outcome::Done(Output::Reversal(o), manifest) => {
-            write_reversal(&o, &manifest, out)?;
-            println!("wrote {}", written_with_provenance(out));
-        }
-        Outcome::Done(..) => unreachable!("a reversal job gives reversals"),
-    }
+    let Some((output, manifest)) = run_job(&pool, &job, &args.shard, out, "points")? else {
+        return Ok(());
+    };
+    let Output::Reversal(o) = output else {
+        unreachable!("a reversal job gives reversals")
+    };
+    write_reversal(&o, &manifest, out)?;
+    println!("wrote {}", written_with_provenance(out));
     Ok(())
 }

@@ -2,14 +2,13 @@
 //! as a library job ([`twotail::run::monte_carlo`]).
 
 use crate::args::{
-    Bar, FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_output_dir, flagged,
-    share_done,
+    FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_output_dir, flagged, run_job,
 };
 use clap::Args;
 use std::path::{Path, PathBuf};
 use twotail::geometry::Geometry;
 use twotail::run::monte_carlo::{McLabels, McOutput, MonteCarloSpec, paper_spreads};
-use twotail::run::{JobSpec, Outcome, Output};
+use twotail::run::{JobSpec, Output};
 use twotail::uncertainty::Uncertain;
 
 #[derive(Args)]
@@ -118,21 +117,16 @@ pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     let pool = args.threads.pool()?;
     check_output_dir(&args.out, &spec.output_files()?)?;
-    let bar = Bar::new("samples");
-    let options = args.shard.options(&args.out, &bar)?;
     let started = std::time::Instant::now();
     let job = JobSpec::MonteCarlo(spec.clone());
-    match pool
-        .install(|| twotail::run::run(&job, &options))
-        .map_err(flagged)?
-    {
-        Outcome::Share(r) => share_done(&r, &args.out),
-        Outcome::Done(Output::MonteCarlo(o), _) => {
-            let timing = (started.elapsed().as_secs_f64(), pool.current_num_threads());
-            finish(&spec, &o, &args.out, timing)?;
-        }
-        Outcome::Done(..) => unreachable!("a Monte Carlo job gives runs"),
-    }
+    let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, "samples")? else {
+        return Ok(());
+    };
+    let Output::MonteCarlo(o) = output else {
+        unreachable!("a Monte Carlo job gives runs")
+    };
+    let timing = (started.elapsed().as_secs_f64(), pool.current_num_threads());
+    finish(&spec, &o, &args.out, timing)?;
     Ok(())
 }
 
