@@ -3,21 +3,15 @@
 //!
 //! Set `TWOTAIL_CHART_DEMO_DIR` to a folder to get copies of the PNG
 //! pictures there (`chart_demo.png`, `hist_demo.png`) for a look by eye.
+
 #![cfg(feature = "plot")]
+
+mod common;
+use common::files_in;
 
 use std::path::{Path, PathBuf};
 use twotail::Error;
 use twotail::plot::{Chart, Series, SeriesStyle, histogram, xy_chart};
-
-/// The names of the files in `dir`.
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
-}
 
 /// Checks that `path` is a PNG of 900 x 600 px that decodes completely.
 fn assert_png_900_by_600(path: &Path) {

@@ -4,10 +4,10 @@
 //! the repository and every test can check exactly which files a command
 //! left behind.
 
-use assert_cmd::Command;
-use assert_cmd::cargo::cargo_bin_cmd;
+mod common;
+use common::{listing, names, robots_dir, stdout_of, tempdir, twotail};
+
 use predicates::prelude::*;
-use std::collections::BTreeSet;
 use std::fs;
 use std::path::{Path, PathBuf};
 use twotail::Robot;
@@ -21,38 +21,6 @@ const SWEEP_HEADER_PREFIX: &str =
 
 /// The five ratios of the reversal tests.
 const RATIOS: &str = "1,1.25,1.5,1.75,2";
-
-/// `twotail`, run in `dir`.
-fn twotail(dir: &Path) -> Command {
-    let mut cmd = cargo_bin_cmd!("twotail");
-    cmd.current_dir(dir);
-    cmd
-}
-
-fn tempdir() -> tempfile::TempDir {
-    tempfile::tempdir().expect("a temporary directory")
-}
-
-/// Names of the entries of `dir`, hidden ones included.
-fn listing(dir: &Path) -> BTreeSet<String> {
-    fs::read_dir(dir)
-        .expect("a readable directory")
-        .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .collect()
-}
-
-fn names(list: &[&str]) -> BTreeSet<String> {
-    list.iter().map(|s| s.to_string()).collect()
-}
-
-fn stdout_of(cmd: &mut Command) -> String {
-    let out = cmd.assert().success().get_output().stdout.clone();
-    String::from_utf8(out).expect("UTF-8 output")
-}
-
-fn robots_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/robots")
-}
 
 // ---------------------------------------------------------------- params
 

@@ -1,25 +1,12 @@
 //! End-to-end tests of `fit`, `uncertainty`, `design` and `compare`, each
 //! in its own temporary directory, on the shipped data.
 
-use assert_cmd::Command;
-use assert_cmd::cargo::cargo_bin_cmd;
+mod common;
+use common::{listing, twotail};
+
 use predicates::prelude::*;
-use std::collections::BTreeSet;
 use std::fs;
 use std::path::Path;
-
-fn twotail(dir: &Path) -> Command {
-    let mut cmd = cargo_bin_cmd!("twotail");
-    cmd.current_dir(dir);
-    cmd
-}
-
-fn listing(dir: &Path) -> BTreeSet<String> {
-    fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .collect()
-}
 
 fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&fs::read_to_string(path).unwrap()).unwrap()

@@ -1,6 +1,10 @@
 //! The pictures: velocity map, field map, field period and swim strobe; SVG
 //! and PNG output, and refusal of non-finite or mismatched data.
+
 #![cfg(feature = "plot")]
+
+mod common;
+use common::files_in;
 
 use nalgebra::{Vector2, Vector3};
 use twotail::magnet::map::{FieldMap, Plane};
@@ -62,13 +66,6 @@ fn synthetic(nr: usize, nf: usize) -> (Sweep, Vec<ReversalRow>) {
         },
         reversals,
     )
-}
-
-fn files_in(dir: &std::path::Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect()
 }
 
 #[test]

@@ -2,18 +2,13 @@
 //! run: shards run as separate processes, a run killed with SIGKILL
 //! midway resumes, and mismatched or incomplete sets are refused.
 
-use assert_cmd::cargo::cargo_bin_cmd;
+mod common;
+use common::twotail;
+
 use predicates::prelude::*;
 use std::fs;
-use std::path::Path;
 use std::process::Command as Process;
 use std::time::{Duration, Instant};
-
-fn twotail(dir: &Path) -> assert_cmd::Command {
-    let mut cmd = cargo_bin_cmd!("twotail");
-    cmd.current_dir(dir);
-    cmd
-}
 
 const GRID: [&str; 4] = ["--ratio", "1:2:41", "--freq", "1:20:96"];
 

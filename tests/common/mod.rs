@@ -1,0 +1,48 @@
+//! Helpers shared by the integration tests (each test crate uses some).
+#![allow(dead_code)]
+
+use assert_cmd::Command;
+use assert_cmd::cargo::cargo_bin_cmd;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+/// `twotail`, run in `dir`.
+pub fn twotail(dir: &Path) -> Command {
+    let mut cmd = cargo_bin_cmd!("twotail");
+    cmd.current_dir(dir);
+    cmd
+}
+
+/// A fresh temporary directory.
+pub fn tempdir() -> tempfile::TempDir {
+    tempfile::tempdir().expect("a temporary directory")
+}
+
+/// Names of the entries of `dir`, hidden ones included.
+pub fn listing(dir: &Path) -> BTreeSet<String> {
+    std::fs::read_dir(dir)
+        .expect("a readable directory")
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect()
+}
+
+/// The names of the files in `dir`, sorted.
+pub fn files_in(dir: &Path) -> Vec<String> {
+    listing(dir).into_iter().collect()
+}
+
+/// A set of names.
+pub fn names(list: &[&str]) -> BTreeSet<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+/// The standard output of a command that must succeed.
+pub fn stdout_of(cmd: &mut Command) -> String {
+    let out = cmd.assert().success().get_output().stdout.clone();
+    String::from_utf8(out).expect("UTF-8 output")
+}
+
+/// The shipped robot files.
+pub fn robots_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("data/robots")
+}
