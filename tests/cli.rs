@@ -1102,3 +1102,36 @@ fn indent_recovers_the_synthetic_moduli() {
         &["--tip-radius-um"],
     );
 }
+
+#[test]
+fn a_model_flag_the_chosen_model_does_not_use_is_refused() {
+    // The time-domain tails are Euler-Bernoulli: Timoshenko-Rayleigh is
+    // refused, not silently ignored; segments mean nothing to the steady model.
+    rejected(
+        &[
+            "sweep",
+            "--model",
+            "nonlinear",
+            "--beam",
+            "timoshenko-rayleigh",
+        ],
+        &[],
+        &["--beam", "euler-bernoulli", "--model steady"],
+    );
+    rejected(
+        &["reversal", "--segments", "20", "--ratio", "1.5"],
+        &[],
+        &["--segments", "--model nonlinear"],
+    );
+    rejected(
+        &[
+            "fit",
+            "--model",
+            "nonlinear",
+            "--beam",
+            "timoshenko-rayleigh",
+        ],
+        &[],
+        &["--beam"],
+    );
+}
