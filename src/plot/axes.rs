@@ -1,10 +1,10 @@
 //! Axis labelling shared by the heatmaps and the strobe: tick labels of
 //! one form along an axis, and the labelled, framed axes of a chart.
 
-use super::render::{FONT, msg};
-use plotters::coord::Shift;
+use super::render::{DrawResult, FONT, msg};
 use plotters::coord::ranged1d::Ranged;
 use plotters::coord::types::RangedCoordf64;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 
 /// Largest number of tick labels on each axis of a chart.
@@ -37,17 +37,34 @@ pub(super) fn draw_axes<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
-    (x_desc, y_desc): (&str, &str),
-) -> std::result::Result<(), String> {
+    descs: (&str, &str),
+) -> DrawResult {
     let x_dec = decimals(&RangedCoordf64::from(x.clone()).key_points(AXIS_TICKS));
     let y_dec = decimals(&RangedCoordf64::from(y.clone()).key_points(AXIS_TICKS));
     let x_fmt = |v: &f64| format!("{v:.x_dec$}");
     let y_fmt = |v: &f64| format!("{v:.y_dec$}");
+    framed_axes(root, chart, (x, y), descs, AXIS_TICKS, (&x_fmt, &y_fmt))
+}
+
+/// A tick label formatter.
+pub(super) type TickFormat<'f> = dyn Fn(&f64) -> String + 'f;
+
+/// Draws the axes of `chart` over `x` x `y` (`AXIS_TICKS` ticks on x,
+/// `y_ticks` on y, labels from `formats`), named by `descs`, and frames
+/// the plot area: the axes of every chart of the crate.
+pub(super) fn framed_axes<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+    (x_desc, y_desc): (&str, &str),
+    y_ticks: usize,
+    (x_fmt, y_fmt): (&TickFormat<'_>, &TickFormat<'_>),
+) -> DrawResult {
     chart
         .configure_mesh()
         .disable_mesh()
         .x_labels(AXIS_TICKS)
-        .y_labels(AXIS_TICKS)
+        .y_labels(y_ticks)
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)
         .set_all_tick_mark_size(5)
@@ -60,5 +77,22 @@ pub(super) fn draw_axes<DB: DrawingBackend>(
     let (px0, py0) = chart.backend_coord(&(x.start, y.end));
     let (px1, py1) = chart.backend_coord(&(x.end, y.start));
     root.draw(&Rectangle::new([(px0, py0), (px1, py1)], BLACK))
+        .map_err(msg)
+}
+
+/// Draws the series labels of `chart` at `position`, in a white box with a
+/// black frame (the legend of the heatmaps, the strobe, the indentation
+/// curve and the field period).
+pub(super) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font((FONT, 15))
+        .draw()
         .map_err(msg)
 }

@@ -1,7 +1,7 @@
 //! The load-displacement curve of a nanoindentation with its fitted
 //! unloading law, the unloading tangent and the contact depth.
 
-use super::axes::draw_axes;
+use super::axes::{draw_axes, draw_legend};
 use super::render::{DrawResult, FONT, Picture, msg, write_picture};
 use crate::error::{Error, Result};
 use crate::indent::IndentResult;
@@ -274,14 +274,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Curve) -> DrawRes
     draw_fit(&mut chart, c)?;
     draw_tangent(&mut chart, c)?;
     draw_contact_depth(&mut chart, c)?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .label_font((FONT, 15))
-        .draw()
-        .map_err(msg)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 

@@ -1,7 +1,7 @@
 //! A picture of a swimming robot: a strobe of its shapes over one period
 //! beside the path of its head over the whole run ([`swim_strobe`]).
 
-use super::axes::{decimals, draw_axes};
+use super::axes::{decimals, draw_axes, draw_legend};
 use super::colour::{draw_colour_bar, ramp};
 use super::render::{DrawResult, FONT, Picture, msg, write_picture};
 use crate::error::{Error, Result};
@@ -549,14 +549,7 @@ impl Strobe {
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 8, BLACK.filled()));
         let corner = self.legend_corner(&x, &y);
         draw_axes(root, &mut chart, (x, y), ("x (um)", "y (um)"))?;
-        chart
-            .configure_series_labels()
-            .position(corner)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 15))
-            .draw()
-            .map_err(msg)?;
+        draw_legend(&mut chart, corner)?;
         Ok(())
     }
 }

@@ -1,7 +1,7 @@
 //! The velocity map of a sweep over (ratio, frequency), with the reversal
 //! curve on top.
 
-use super::axes::{draw_axes, tick_label};
+use super::axes::{draw_axes, draw_legend, tick_label};
 use super::colour::{draw_colour_bar, ramp};
 use super::grid::{draw_cells, edges, pixel_edges};
 use super::render::{DrawResult, FONT, Picture, msg, write_picture};
@@ -401,13 +401,6 @@ where
                 )
                 + Circle::new((10, 0), 3, BLACK.filled())
         });
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .label_font((FONT, 15))
-        .draw()
-        .map_err(msg)?;
+    draw_legend(chart, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }

@@ -3,8 +3,8 @@
 //! plot area.
 
 use super::figure::Plane;
-use crate::plot::axes::{AXIS_TICKS, decimals, tick_label};
-use crate::plot::render::{DrawResult, FONT, msg};
+use crate::plot::axes::{AXIS_TICKS, decimals, framed_axes, tick_label};
+use crate::plot::render::DrawResult;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::Ranged;
 use plotters::coord::types::RangedCoordf64;
@@ -19,29 +19,12 @@ pub(super) fn axes<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     chart: &mut Plane<'_, DB>,
     (x, y): (Range<f64>, Range<f64>),
-    (x_desc, y_desc): (&str, &str),
+    descs: (&str, &str),
     y_ticks: usize,
 ) -> DrawResult {
     let x_fmt = tick_format(&RangedCoordf64::from(x.clone()).key_points(AXIS_TICKS));
     let y_fmt = tick_format(&RangedCoordf64::from(y.clone()).key_points(y_ticks));
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_labels(AXIS_TICKS)
-        .y_labels(y_ticks)
-        .x_label_formatter(&x_fmt)
-        .y_label_formatter(&y_fmt)
-        .set_all_tick_mark_size(5)
-        .label_style((FONT, 15))
-        .axis_desc_style((FONT, 18))
-        .x_desc(x_desc)
-        .y_desc(y_desc)
-        .draw()
-        .map_err(msg)?;
-    let (px0, py0) = chart.backend_coord(&(x.start, y.end));
-    let (px1, py1) = chart.backend_coord(&(x.end, y.start));
-    root.draw(&Rectangle::new([(px0, py0), (px1, py1)], BLACK))
-        .map_err(msg)
+    framed_axes(root, chart, (x, y), descs, y_ticks, (&x_fmt, &y_fmt))
 }
 
 /// The tick label format of an axis with the ticks `ticks`: the same

@@ -2,7 +2,7 @@
 //! against the commanded one, and its magnitude, in two panels over time.
 
 use crate::error::{Error, Result};
-use crate::plot::axes::{AXIS_TICKS, decimals};
+use crate::plot::axes::{AXIS_TICKS, decimals, draw_legend};
 use crate::plot::render::{DrawResult, FONT, Picture, msg, write_picture};
 use nalgebra::Vector3;
 use plotters::coord::Shift;
@@ -230,13 +230,7 @@ impl PeriodPicture {
             .draw()
             .map_err(msg)?;
         self.draw_angles(&mut top)?;
-        top.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font((FONT, 15))
-            .draw()
-            .map_err(msg)?;
+        draw_legend(&mut top, SeriesLabelPosition::UpperRight)?;
         Ok(())
     }
 
