@@ -87,6 +87,9 @@ pub struct PeriodicResult {
     pub periods: usize,
     /// Mean velocity of every period run (m/s).
     pub period_velocities: Vec<f64>,
+    /// Estimated error of `mean_velocity` against the exactly periodic
+    /// state (m/s, >= 0).
+    pub periodic_error: f64,
     /// Integrator statistics over the whole run.
     pub info: OdeInfo,
     /// The state at the end.
@@ -249,8 +252,14 @@ impl PeriodicRun<'_, '_> {
 
     /// The result, the last period being `trace`.
     fn finish(self, trace: PeriodTrace) -> PeriodicResult {
+        let n = self.velocities.len();
         PeriodicResult {
-            mean_velocity: self.velocities[self.velocities.len() - 1],
+            mean_velocity: self.velocities[n - 1],
+            periodic_error: if n >= 2 {
+                (self.velocities[n - 1] - self.velocities[n - 2]).abs()
+            } else {
+                0.0
+            },
             head_angle_amplitude: trace.angle_amplitude(),
             periods: self.velocities.len(),
             head_lateral_amplitude: trace.lateral_amplitude(),
