@@ -210,32 +210,100 @@ fn resistance_matches_the_kinematics_of_the_segments() {
     );
 }
 
-#[test]
-fn jacobian_matches_differences_of_the_velocity() {
-    use twotail::ode::OdeSystem;
-    let sw = swimmer(1.5, 0.7);
-    let src = source(&sw, 4.0);
-    let model = TransientModel::new(&sw, TransientParams { segments: 7 }, &src).unwrap();
-    let mut q = model.straight(1.0);
+/// A bent, moving state of `model`: every coordinate perturbed by a
+/// pseudo-random amount (a linear congruential sequence from `seed`).
+fn random_state(model: &TransientModel<'_>, seed: u64, size: f64) -> DVector<f64> {
+    let mut x = seed;
+    let mut next = move || {
+        x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let mut q = model.straight(6.0 * next());
+    q[0] = 1e-4 * next();
+    q[1] = 1e-4 * next();
     for i in 2..q.len() {
-        q[i] += 0.2 * ((i as f64) * 0.9).sin();
+        q[i] += size * next();
     }
+    q
+}
+
+#[test]
+fn the_chain_solve_is_the_dense_one() {
+    // The O(N) recursion against R assembled and Cholesky-factorised, on
+    // strongly bent states (every angle within +-0.75 rad of the axis).
+    for (n, seed) in [(2, 1), (7, 2), (32, 3), (60, 4)] {
+        let sw = swimmer(1.3 + 0.1 * seed as f64, 0.7);
+        let src = source(&sw, 4.0);
+        let model = TransientModel::new(&sw, TransientParams { segments: n }, &src).unwrap();
+        let q = random_state(&model, seed, 1.5);
+        let (fast, dense) = (
+            model.velocity(0.02, &q).unwrap(),
+            model.velocity_dense(0.02, &q).unwrap(),
+        );
+        let err = (&fast - &dense).norm() / dense.norm();
+        assert!(err < 1e-10, "N = {n}: relative difference {err:e}");
+    }
+}
+
+/// Checks the analytic Jacobian of `model` at `q` against central
+/// differences of the dense velocity, column by column: the norm of the
+/// difference at most 1e-6 of the column's norm (or of the Jacobian's
+/// largest column, for a column that is zero).
+fn check_jacobian(model: &TransientModel<'_>, t: f64, q: &DVector<f64>) {
+    use twotail::ode::OdeSystem;
     let n = model.dim();
-    let f = model.velocity(0.03, &q).unwrap();
+    let f = model.velocity(t, q).unwrap();
     let mut jac = nalgebra::DMatrix::zeros(n, n);
-    assert!(model.jacobian(0.03, &q, &f, &mut jac).unwrap());
+    assert!(model.jacobian(t, q, &f, &mut jac).unwrap());
+    let mut cols = Vec::new();
     for j in 0..n {
-        let h = 1e-6;
+        let h = if j < 2 { 1e-6 } else { 1e-5 };
         let (mut p, mut m) = (q.clone(), q.clone());
         p[j] += h;
         m[j] -= h;
-        let col =
-            (model.velocity(0.03, &p).unwrap() - model.velocity(0.03, &m).unwrap()) / (2.0 * h);
-        let scale = col.amax().max(1e-3 * f.amax());
-        assert!(
-            (jac.column(j) - &col).amax() < 1e-5 * scale.max(1e-30),
-            "column {j}"
-        );
+        let col = (model.velocity_dense(t, &p).unwrap() - model.velocity_dense(t, &m).unwrap())
+            / (2.0 * h);
+        cols.push(col);
+    }
+    let largest = cols.iter().map(|c| c.norm()).fold(0.0, f64::max);
+    for (j, col) in cols.iter().enumerate() {
+        let err = (jac.column(j) - col).norm();
+        let scale = if col.norm() > 1e-8 * largest { col.norm() } else { largest };
+        assert!(err <= 1e-6 * scale, "column {j}: relative error {:e}", err / scale);
+    }
+}
+
+#[test]
+fn jacobian_matches_central_differences_of_the_velocity() {
+    for (n, seed) in [(3, 11), (7, 12), (20, 13)] {
+        let sw = swimmer(1.5, 0.7);
+        let src = source(&sw, 4.0);
+        let model = TransientModel::new(&sw, TransientParams { segments: n }, &src).unwrap();
+        for k in 0..3 {
+            let q = random_state(&model, seed * 10 + k, 1.0);
+            check_jacobian(&model, 0.03 + 0.01 * k as f64, &q);
+        }
+    }
+}
+
+#[test]
+fn jacobian_in_the_coils_field_matches_central_differences() {
+    // The coils' field has a gradient: a force on the head, a torque that
+    // depends on where the head is.
+    use twotail::magnet::DriveAngle;
+    let sw = swimmer(1.5, 0.7);
+    let signal = DriveSignal {
+        frequency: 4.0,
+        swing: sw.swing,
+        heading: 0.0,
+    };
+    let src = twotail::study::simulate::coil_field(DriveAngle::Signal(signal), sw.field).unwrap();
+    let model = TransientModel::new(&sw, TransientParams { segments: 6 }, &src).unwrap();
+    for k in 0..3 {
+        let mut q = random_state(&model, 40 + k, 1.0);
+        q[0] = 3e-4 * (k as f64 - 1.0);
+        q[1] = -2e-4;
+        check_jacobian(&model, 0.01 + 0.02 * k as f64, &q);
     }
 }
 
@@ -414,3 +482,4 @@ fn the_time_domain_reversal_at_small_amplitude_is_the_steady_one() {
     assert!((f / f0 - 1.0).abs() < 5e-3, "{f} vs {f0}");
     assert!(f != f0);
 }
+

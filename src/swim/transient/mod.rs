@@ -31,6 +31,7 @@
 //! ([`periodic_state`], from [`start_from_steady`]), the strobe of one more
 //! period ([`strobe`]) and runs through a drive schedule ([`run_schedule`]).
 
+mod chain;
 mod periodic;
 mod schedule;
 
@@ -47,6 +48,7 @@ use crate::magnet::FieldSource;
 use crate::ode::OdeSystem;
 use crate::swimmer::Swimmer;
 use nalgebra::{DMatrix, DVector, Matrix2, Vector2, Vector3};
+use std::cell::RefCell;
 
 /// Parameters of the time-domain model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,6 +88,9 @@ pub struct TransientModel<'a> {
     tails: Vec<TailGeom>,
     dim: usize,
     source: &'a dyn FieldSource,
+    /// The factorised resistance and the solves' scratch, reused by every
+    /// call.
+    work: RefCell<chain::Chain>,
 }
 
 fn u(a: f64) -> Vector2<f64> {
@@ -123,12 +128,14 @@ impl<'a> TransientModel<'a> {
                 offset += params.segments;
             }
         }
+        let work = RefCell::new(chain::Chain::new(offset, tails.len()));
         Ok(TransientModel {
             swimmer: *swimmer,
             head,
             tails,
             dim: offset,
             source,
+            work,
         })
     }
 
@@ -221,36 +228,63 @@ impl<'a> TransientModel<'a> {
     /// torque on `theta` and the gradient force on the head centre.
     pub fn forces(&self, t: f64, q: &DVector<f64>) -> Result<DVector<f64>> {
         let mut f = DVector::zeros(self.dim);
-        let theta = q[2];
+        self.forces_into(t, q.as_slice(), f.as_mut_slice())?;
+        Ok(f)
+    }
+
+    /// [`Self::forces`] written into `f`, without allocating.
+    fn forces_into(&self, t: f64, q: &[f64], f: &mut [f64]) -> Result<()> {
+        f.fill(0.0);
+        let (head, phis) = f.split_at_mut(3);
         for tg in &self.tails {
-            let n = tg.elastica.segments;
-            let phi: Vec<f64> = (0..n).map(|k| q[tg.offset + k]).collect();
-            let mut fp = vec![0.0; n];
-            tg.elastica.add_forces(theta, &phi, &mut f[2], &mut fp);
-            for k in 0..n {
-                f[tg.offset + k] += fp[k];
-            }
+            let (o, n) = (tg.offset, tg.elastica.segments);
+            let phi = &q[o..o + n];
+            tg.elastica
+                .add_forces(q[2], phi, &mut head[2], &mut phis[o - 3..o - 3 + n]);
         }
-        let sample = self.source.sample(&Vector3::new(q[0], q[1], 0.0), t)?;
-        let m = Vector3::new(theta.cos(), theta.sin(), 0.0) * self.swimmer.head.magnetic_moment;
-        let torque = crate::magnet::magnetic_torque(&m, &sample.field);
-        let force = crate::magnet::magnetic_force(&m, &sample.gradient);
+        let (force, torque) = self.magnetic(t, q)?;
         f[0] += force.x;
         f[1] += force.y;
-        f[2] += torque.z;
-        Ok(f)
+        f[2] += torque;
+        Ok(())
+    }
+
+    /// The magnetic force on the head centre (N) and torque (N m) at `q`.
+    fn magnetic(&self, t: f64, q: &[f64]) -> Result<(Vector2<f64>, f64)> {
+        let sample = self.source.sample(&Vector3::new(q[0], q[1], 0.0), t)?;
+        let (s, c) = q[2].sin_cos();
+        let m = Vector3::new(c, s, 0.0) * self.swimmer.head.magnetic_moment;
+        let torque = crate::magnet::magnetic_torque(&m, &sample.field);
+        let force = crate::magnet::magnetic_force(&m, &sample.gradient);
+        Ok((Vector2::new(force.x, force.y), torque.z))
     }
 
     /// `dq/dt = R(q)^-1 Q(t, q)`.
     pub fn velocity(&self, t: f64, q: &DVector<f64>) -> Result<DVector<f64>> {
-        let r = self.resistance(q);
-        let f = self.forces(t, q)?;
-        let chol = r.cholesky().ok_or_else(|| Error::Numerical {
-            what: format!("generalised resistance not positive definite at t = {t:e} s"),
-            residual: f64::NAN,
-            tolerance: 0.0,
-        })?;
-        Ok(chol.solve(&f))
+        let mut dq = DVector::zeros(self.dim);
+        self.velocity_into(t, q.as_slice(), dq.as_mut_slice())?;
+        Ok(dq)
+    }
+
+    /// [`Self::velocity`] written into `dq`: the forces, then `R` factorised
+    /// and solved along the chain in `O(N)` ([`chain`]), without allocating.
+    fn velocity_into(&self, t: f64, q: &[f64], dq: &mut [f64]) -> Result<()> {
+        let mut work = self.work.borrow_mut();
+        self.forces_into(t, q, &mut work.column)?;
+        if !self.factorise(q, &mut work) {
+            return Err(not_definite(t));
+        }
+        let rhs = std::mem::take(&mut work.column);
+        self.solve_factorised(&mut work, &rhs, dq);
+        work.column = rhs;
+        Ok(())
+    }
+
+    /// `dq/dt` by the dense route: `R(q)` assembled and Cholesky-factorised
+    /// (`O(N^3)`); the check of the chain solve.
+    pub fn velocity_dense(&self, t: f64, q: &DVector<f64>) -> Result<DVector<f64>> {
+        let chol = self.resistance(q).cholesky().ok_or_else(|| not_definite(t))?;
+        Ok(chol.solve(&self.forces(t, q)?))
     }
 
     /// The net force (N) and torque about the head centre (N m) of the
@@ -403,14 +437,16 @@ impl OdeSystem for TransientModel<'_> {
     }
 
     fn rhs(&self, t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) -> Result<()> {
-        dy.copy_from(&self.velocity(t, y)?);
-        Ok(())
+        self.velocity_into(t, y.as_slice(), dy.as_mut_slice())
     }
 
-    /// `d(R^-1 Q)/dq_j = R^-1 (dQ/dq_j - (dR/dq_j) f)`, with `dR/dq_j` and
-    /// `dQ/dq_j` by forward differences: one Cholesky factorisation serves
-    /// every column, where differencing `f` itself would need one per column.
-    /// The positions `X, Y` enter neither `R` nor, in a uniform field, `Q`.
+    /// The analytic Jacobian `d(R^-1 Q)/dq = R^-1 (dQ/dq - (dR/dq) f)`:
+    /// the elastic part of `dQ/dq` is a constant band, the magnetic part
+    /// is exact in `theta` and centrally differenced in the head position
+    /// `X, Y` (exact zeros for a uniform field; for the coils, to about
+    /// 1e-8); `(dR/dq) f` comes from
+    /// [`TransientModel::sub_drag_derivative`] in `O(N^2)`; every column is
+    /// then solved along the chain, `O(N)` each.
     fn jacobian(
         &self,
         t: f64,
@@ -418,29 +454,74 @@ impl OdeSystem for TransientModel<'_> {
         f: &DVector<f64>,
         jac: &mut DMatrix<f64>,
     ) -> Result<bool> {
-        let r = self.resistance(y);
-        let q = self.forces(t, y)?;
-        let chol = r.clone().cholesky().ok_or_else(|| Error::Numerical {
-            what: format!("generalised resistance not positive definite at t = {t:e} s"),
-            residual: f64::NAN,
-            tolerance: 0.0,
-        })?;
-        let rf = &r * f;
-        let mut yp = y.clone();
-        for j in 0..self.dim {
-            let h = f64::EPSILON.sqrt() * y[j].abs().max(if j < 2 { 1e-6 } else { 1.0 });
-            let keep = yp[j];
-            yp[j] = keep + h;
-            let dq = self.forces(t, &yp)? - &q;
-            let drf = if j < 2 {
-                DVector::zeros(self.dim)
-            } else {
-                self.resistance(&yp) * f - &rf
-            };
-            yp[j] = keep;
-            let col = chol.solve(&((dq - drf) / h));
-            jac.set_column(j, &col);
+        let q = y.as_slice();
+        jac.fill(0.0);
+        self.add_force_jacobian(t, q, jac)?;
+        let mut work = self.work.borrow_mut();
+        if !self.factorise(q, &mut work) {
+            return Err(not_definite(t));
         }
+        self.sub_drag_derivative(q, f.as_slice(), &mut work, jac);
+        let mut column = std::mem::take(&mut work.column);
+        for j in 0..self.dim {
+            column.copy_from_slice(jac.column(j).as_slice());
+            self.solve_factorised(&mut work, &column, jac.column_mut(j).as_mut_slice());
+        }
+        work.column = column;
         Ok(true)
+    }
+}
+
+impl TransientModel<'_> {
+    /// Adds `dQ/dq` to `jac`: the elastic band of [`Elastica::add_forces`],
+    /// the magnetic torque's and force's `theta` derivatives (the moment
+    /// turned by a right angle) and, by forward differences, their head
+    /// position derivatives (the field's second derivatives are not at hand).
+    fn add_force_jacobian(&self, t: f64, q: &[f64], jac: &mut DMatrix<f64>) -> Result<()> {
+        for tg in &self.tails {
+            let c = tg.elastica.bending_stiffness / tg.elastica.segment;
+            let o = tg.offset;
+            jac[(2, 2)] -= 2.0 * c;
+            jac[(2, o)] += 2.0 * c;
+            jac[(o, 2)] += 2.0 * c;
+            jac[(o, o)] -= 2.0 * c;
+            for k in o..o + tg.elastica.segments - 1 {
+                jac[(k, k)] -= c;
+                jac[(k, k + 1)] += c;
+                jac[(k + 1, k)] += c;
+                jac[(k + 1, k + 1)] -= c;
+            }
+        }
+        let sample = self.source.sample(&Vector3::new(q[0], q[1], 0.0), t)?;
+        let (s, c) = q[2].sin_cos();
+        let dm = Vector3::new(-s, c, 0.0) * self.swimmer.head.magnetic_moment;
+        let torque = crate::magnet::magnetic_torque(&dm, &sample.field);
+        let force = crate::magnet::magnetic_force(&dm, &sample.gradient);
+        jac[(0, 2)] += force.x;
+        jac[(1, 2)] += force.y;
+        jac[(2, 2)] += torque.z;
+        // Central differences over 0.1 um (the coils' field varies over
+        // millimetres): their error is about 1e-8 of the column.
+        let mut p = [q[0], q[1], q[2]];
+        for j in 0..2 {
+            let h = 1e-7_f64.max(1e-4 * q[j].abs());
+            p[j] = q[j] + h;
+            let (fp, tp) = self.magnetic(t, &p)?;
+            p[j] = q[j] - h;
+            let (fm, tm) = self.magnetic(t, &p)?;
+            p[j] = q[j];
+            jac[(0, j)] += (fp.x - fm.x) / (2.0 * h);
+            jac[(1, j)] += (fp.y - fm.y) / (2.0 * h);
+            jac[(2, j)] += (tp - tm) / (2.0 * h);
+        }
+        Ok(())
+    }
+}
+
+fn not_definite(t: f64) -> Error {
+    Error::Numerical {
+        what: format!("generalised resistance not positive definite at t = {t:e} s"),
+        residual: f64::NAN,
+        tolerance: 0.0,
     }
 }
