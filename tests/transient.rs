@@ -2,7 +2,7 @@
 
 use nalgebra::DVector;
 use twotail::magnet::{DriveSignal, IdealField};
-use twotail::ode::OdeParams;
+use twotail::ode::{Method, OdeParams};
 use twotail::swim::transient::{
     PeriodicParams, TransientModel, TransientParams, periodic_state, start_from_steady,
 };
@@ -215,7 +215,9 @@ fn resistance_matches_the_kinematics_of_the_segments() {
 fn random_state(model: &TransientModel<'_>, seed: u64, size: f64) -> DVector<f64> {
     let mut x = seed;
     let mut next = move || {
-        x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
     let mut q = model.straight(6.0 * next());
@@ -268,8 +270,16 @@ fn check_jacobian(model: &TransientModel<'_>, t: f64, q: &DVector<f64>) {
     let largest = cols.iter().map(|c| c.norm()).fold(0.0, f64::max);
     for (j, col) in cols.iter().enumerate() {
         let err = (jac.column(j) - col).norm();
-        let scale = if col.norm() > 1e-8 * largest { col.norm() } else { largest };
-        assert!(err <= 1e-6 * scale, "column {j}: relative error {:e}", err / scale);
+        let scale = if col.norm() > 1e-8 * largest {
+            col.norm()
+        } else {
+            largest
+        };
+        assert!(
+            err <= 1e-6 * scale,
+            "column {j}: relative error {:e}",
+            err / scale
+        );
     }
 }
 
@@ -438,26 +448,32 @@ fn a_schedule_swims_forward_then_back_without_a_u_turn() {
 #[test]
 fn converges_as_the_integration_tolerance_shrinks() {
     // Two periods at fixed N: the mean velocity's error against a tight run
-    // falls like tol^(2/3) (second-order steps under local error control).
+    // falls like tol^(p / (q + 1)) for steps of order p under local error
+    // control with an estimate of order q + 1: tol^(2/3) for ode23s (2(3)),
+    // tol for the default ROS34PW2 (3(2)).
     let sw = swimmer(1.5, std::f64::consts::FRAC_PI_4);
     let f = 3.0;
     let src = source(&sw, f);
     let model = TransientModel::new(&sw, TransientParams { segments: 10 }, &src).unwrap();
-    let u = |tol: f64| {
-        let mut p = params(f, tol);
-        p.fixed_periods = Some(2);
-        periodic_state(&model, model.straight(HEADING), HEADING, &p)
-            .unwrap()
-            .mean_velocity
-    };
-    let reference = u(1e-10);
-    let (e5, e7) = ((u(1e-5) - reference).abs(), (u(1e-7) - reference).abs());
-    let order = (e5 / e7).log10() / 2.0;
-    // Measured: 3.5e-10 and 1.3e-11 m/s, order 0.71.
-    assert!(
-        (order - 2.0 / 3.0).abs() < 0.15,
-        "errors {e5:e} {e7:e}, order {order}"
-    );
+    // Measured: 3.5e-10 and 1.3e-11 m/s, order 0.71 (ode23s); 1.0e-10 and
+    // 1.7e-12 m/s, order 0.90 (ROS34PW2).
+    for (method, exponent) in [(Method::Ode23s, 2.0 / 3.0), (Method::Ros34pw2, 1.0)] {
+        let u = |tol: f64| {
+            let mut p = params(f, tol);
+            p.ode.method = method;
+            p.fixed_periods = Some(2);
+            periodic_state(&model, model.straight(HEADING), HEADING, &p)
+                .unwrap()
+                .mean_velocity
+        };
+        let reference = u(1e-10);
+        let (e5, e7) = ((u(1e-5) - reference).abs(), (u(1e-7) - reference).abs());
+        let order = (e5 / e7).log10() / 2.0;
+        assert!(
+            (order - exponent).abs() < 0.15,
+            "{method:?}: errors {e5:e} {e7:e}, order {order}"
+        );
+    }
 }
 
 /// The time-domain reversal of `predict`, at small amplitude, is the
@@ -483,3 +499,34 @@ fn the_time_domain_reversal_at_small_amplitude_is_the_steady_one() {
     assert!(f != f0);
 }
 
+#[test]
+fn the_w_iteration_solves_the_elastic_and_magnetic_linearisation() {
+    // (alpha R - dQ/dq) x = R b along the chain against the dense solve; in
+    // the uniform field dQ/dq is the elastic band and the magnetic
+    // torque's theta derivative, differenced here from the forces.
+    use twotail::ode::OdeSystem;
+    for (n, seed, alpha) in [(2, 5, 1e3), (9, 6, 50.0), (32, 7, 1e5)] {
+        let sw = swimmer(1.4, 0.7);
+        let src = source(&sw, 4.0);
+        let model = TransientModel::new(&sw, TransientParams { segments: n }, &src).unwrap();
+        let q = random_state(&model, seed, 1.0);
+        let dim = model.dim();
+        let t = 0.013;
+        let mut dq = nalgebra::DMatrix::zeros(dim, dim);
+        for j in 0..dim {
+            let (mut p, mut m) = (q.clone(), q.clone());
+            p[j] += 1e-6;
+            m[j] -= 1e-6;
+            let col = (model.forces(t, &p).unwrap() - model.forces(t, &m).unwrap()) / 2e-6;
+            dq.set_column(j, &col);
+        }
+        let r = model.resistance(&q);
+        let b = random_state(&model, seed + 100, 1.0);
+        let want = (&r * alpha - &dq).lu().solve(&(&r * &b)).unwrap();
+        model.prepare_iteration(t, &q, alpha).unwrap();
+        let mut got = b.clone();
+        model.solve_iteration(&mut got).unwrap();
+        let err = (&got - &want).norm() / want.norm();
+        assert!(err < 1e-8, "N = {n}: relative difference {err:e}");
+    }
+}

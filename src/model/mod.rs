@@ -67,11 +67,12 @@ pub struct TimeDomain {
     /// Relative tolerance of the time integration, in `[1e-12, 1e-2]`.
     /// Default `1e-6`.
     pub rel_tol: f64,
-    /// Relative change of the period mean between consecutive periods at
-    /// which the motion counts as periodic, in `[1e-12, 0.1]`. Default
-    /// `1e-4`.
+    /// Relative error of the extrapolated period mean
+    /// ([`crate::swim::transient::extrapolate`]) at which the motion counts
+    /// as periodic, in `[1e-12, 0.1]`. Default `1e-4`.
     pub periodic_tolerance: f64,
-    /// Fewest periods run, in `[1, max_periods]`. Default 3.
+    /// Fewest periods run, in `[1, max_periods]`. Default 5 (the
+    /// extrapolation of the period means judges its error from five).
     pub min_periods: usize,
     /// Most periods run before giving up, in `[1, 100000]`. Default 400.
     pub max_periods: usize,

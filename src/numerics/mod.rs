@@ -2,6 +2,8 @@
 //! squares and random streams.
 
 pub mod lm;
+pub mod lu;
 pub mod ode;
 pub mod random;
 pub mod roots;
+pub mod rosenbrock;

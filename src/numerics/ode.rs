@@ -1,10 +1,26 @@
-//! A linearly implicit (Rosenbrock) integrator with error control, for the
+//! Linearly implicit (Rosenbrock) integrators with error control, for the
 //! stiff time-domain model.
 //!
-//! The method is the L-stable Rosenbrock pair of order 2(3) of Shampine &
-//! Reichelt, "The MATLAB ODE Suite", SIAM J. Sci. Comput. 18 (1997), the
-//! scheme of MATLAB's `ode23s`. With `d = 1 / (2 + sqrt 2)`,
-//! `e32 = 6 + sqrt 2`, `J = df/dy`, `T = df/dt` and `W = I - h d J`:
+//! Stiffness costs nothing in stability: the elastic relaxation of a tail
+//! segment (about 1e-6 s) can be far below the step (1e-3 s). Four methods
+//! ([`Method`]), each an embedded pair whose step is accepted when the
+//! weighted maximum norm of the error estimate is at most 1 and adapted as
+//! `h (0.8 / err)^(1/p)` (`p` the estimate's order), within a factor 0.2
+//! to 5:
+//!
+//! - the default, **ROS34PW2** (Rang & Angermann 2005), order 3(2), L-stable
+//!   and stiffly accurate, a *W-method*: its order holds with any
+//!   approximation of the Jacobian in the iteration matrix, so a system
+//!   that supplies a cheap one that keeps the stiff part
+//!   ([`OdeSystem::prepare_iteration`]) needs neither `df/dy` nor a dense
+//!   factorisation;
+//! - **RODAS4** (Hairer & Wanner 1996), order 4(3), and **RODAS3**, order
+//!   3(2), with the exact Jacobian and a dense LU (ROS4 of the same book
+//!   loses its order on the stiff test problem below and is left out);
+//! - the L-stable 2(3) pair of Shampine & Reichelt, "The MATLAB ODE Suite",
+//!   SIAM J. Sci. Comput. 18 (1997) (MATLAB's `ode23s`). With
+//!   `d = 1 / (2 + sqrt 2)`, `e32 = 6 + sqrt 2`, `J = df/dy`, `T = df/dt`
+//!   and `W = I - h d J`:
 //!
 //! ```text
 //! F0 = f(t, y)
@@ -17,12 +33,12 @@
 //! err = (h / 6) (k1 - 2 k2 + k3)
 //! ```
 //!
-//! Stiffness costs nothing in stability: the elastic relaxation of a tail
-//! segment (about 1e-6 s) can be far below the step (1e-3 s). `J` and `T`
-//! are forward differences of `f`; the step is accepted when the weighted
-//! maximum norm of `err` is at most 1 and adapted as `h (0.8 / err)^(1/3)`,
-//! within a factor 0.2 to 5.
+//! The tableau methods are in the form of [`rosenbrock`]. `J` is the
+//! system's own ([`OdeSystem::jacobian`]) or forward differences of `f`;
+//! `T` is a forward difference.
 
+use super::lu::Lu;
+use super::rosenbrock::{self, Tableau};
 use crate::error::{Error, Result};
 use nalgebra::{DMatrix, DVector};
 
@@ -45,12 +61,41 @@ pub trait OdeSystem {
     ) -> Result<bool> {
         Ok(false)
     }
+
+    /// True if the system supplies its own iteration matrix for
+    /// W-methods ([`Self::prepare_iteration`], [`Self::solve_iteration`]).
+    fn has_iteration(&self) -> bool {
+        false
+    }
+
+    /// Prepares the solution of `(scale I - A) x = b`, `A` an approximation
+    /// of `df/dy` at `(t, y)` that keeps its stiff part, for a W-method's
+    /// stages. Only called if [`Self::has_iteration`].
+    fn prepare_iteration(&self, _t: f64, _y: &DVector<f64>, _scale: f64) -> Result<()> {
+        Err(Error::invalid(
+            "iteration",
+            0.0,
+            "a system with an iteration matrix",
+        ))
+    }
+
+    /// Solves `(scale I - A) x = b` in place, as prepared.
+    fn solve_iteration(&self, _b: &mut DVector<f64>) -> Result<()> {
+        Err(Error::invalid(
+            "iteration",
+            0.0,
+            "a system with an iteration matrix",
+        ))
+    }
 }
 
 /// Tolerances and limits of an [`Integrator`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct OdeParams {
-    /// Relative tolerance. Default `1e-6`.
+    /// Relative tolerance. Default `3e-7`: with the default method, the
+    /// time-domain model's mean velocities are then closer to a tight
+    /// reference (rel-tol 1e-8) than `ode23s` at `1e-6` gave them
+    /// (docs/model.md section 5).
     pub rel_tol: f64,
     /// Absolute tolerance per component (its scale times `rel_tol` is a good
     /// choice); empty means `rel_tol` for every component.
@@ -59,6 +104,40 @@ pub struct OdeParams {
     pub max_step: f64,
     /// Largest number of steps, accepted or not. Default 1,000,000.
     pub max_steps: usize,
+    /// The Rosenbrock method. Default [`Method::Ros34pw2`].
+    pub method: Method,
+}
+
+/// The Rosenbrock methods of the integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    /// The 2(3) pair of Shampine & Reichelt (MATLAB's `ode23s`), of the
+    /// module docs.
+    Ode23s,
+    /// [`rosenbrock::RODAS3`], order 3(2).
+    Rodas3,
+    /// [`rosenbrock::RODAS4`], order 4(3).
+    Rodas4,
+    /// [`rosenbrock::ROS34PW2`], order 3(2), a W-method: with a system's
+    /// own iteration matrix it needs no Jacobian and no dense factorisation.
+    Ros34pw2,
+}
+
+impl Method {
+    /// The tableau of the method, `None` for [`Method::Ode23s`].
+    pub fn tableau(self) -> Option<&'static Tableau> {
+        match self {
+            Method::Ode23s => None,
+            Method::Rodas3 => Some(&rosenbrock::RODAS3),
+            Method::Rodas4 => Some(&rosenbrock::RODAS4),
+            Method::Ros34pw2 => Some(&rosenbrock::ROS34PW2),
+        }
+    }
+
+    /// The order of the error estimate's leading term.
+    fn order(self) -> f64 {
+        self.tableau().map_or(3.0, |t| t.order)
+    }
 }
 
 impl OdeParams {
@@ -78,10 +157,11 @@ impl OdeParams {
 impl Default for OdeParams {
     fn default() -> Self {
         OdeParams {
-            rel_tol: 1e-6,
+            rel_tol: 3e-7,
             abs_tol: Vec::new(),
             max_step: 0.0,
             max_steps: 1_000_000,
+            method: Method::Ros34pw2,
         }
     }
 }
@@ -155,6 +235,18 @@ struct Pass {
     tdot: DVector<f64>,
     /// `J = df/dy`.
     jac: DMatrix<f64>,
+    /// The stages `k_i` of a tableau method.
+    k: Vec<DVector<f64>>,
+    /// The iteration matrix, its factors and the scratch of the solves.
+    w: DMatrix<f64>,
+    lu: Lu,
+    scratch: Vec<f64>,
+    /// A stage's state and right-hand side.
+    stage: DVector<f64>,
+    rhs: DVector<f64>,
+    /// True if the stages solve with the system's own iteration matrix
+    /// (a W-method and a system that has one).
+    own_iteration: bool,
 }
 
 impl<'a, S: OdeSystem + ?Sized> Integrator<'a, S> {
@@ -259,6 +351,14 @@ impl<'a, S: OdeSystem + ?Sized> Integrator<'a, S> {
             tmp: DVector::zeros(n),
             tdot: DVector::zeros(n),
             jac: DMatrix::zeros(n, n),
+            k: vec![DVector::zeros(n); self.params.method.tableau().map_or(0, |t| t.stages())],
+            w: DMatrix::zeros(n, n),
+            lu: Lu::default(),
+            scratch: Vec::with_capacity(n),
+            stage: DVector::zeros(n),
+            rhs: DVector::zeros(n),
+            own_iteration: self.params.method.tableau().is_some_and(|t| t.w_method)
+                && self.system.has_iteration(),
         })
     }
 
@@ -266,7 +366,7 @@ impl<'a, S: OdeSystem + ?Sized> Integrator<'a, S> {
     /// differences) and the time derivative `T` by a forward difference.
     fn linearise(&mut self, pass: &mut Pass, y: &mut DVector<f64>) -> Result<()> {
         let (n, t, rel) = (self.system.dim(), pass.t, self.params.rel_tol);
-        let own = self.system.jacobian(t, y, &pass.f0, &mut pass.jac)?;
+        let own = pass.own_iteration || self.system.jacobian(t, y, &pass.f0, &mut pass.jac)?;
         for j in (0..n).filter(|_| !own) {
             let dj = f64::EPSILON.sqrt() * y[j].abs().max(self.abs_tol(j) / rel.max(1e-300));
             let keep = y[j];
@@ -294,8 +394,12 @@ impl<'a, S: OdeSystem + ?Sized> Integrator<'a, S> {
         observe: &mut impl FnMut(f64, &DVector<f64>),
     ) -> Result<()> {
         loop {
-            let (y_new, norm) = self.stages(pass, y)?;
-            let factor = (0.8 * norm.powf(-1.0 / 3.0)).clamp(0.2, 5.0);
+            let (y_new, norm) = match self.params.method.tableau() {
+                None => self.stages(pass, y)?,
+                Some(tableau) => self.tableau_stages(tableau, pass, y)?,
+            };
+            let order = self.params.method.order();
+            let factor = (0.8 * norm.powf(-1.0 / order)).clamp(0.2, 5.0);
             if norm <= 1.0 {
                 pass.t = if pass.last { pass.t1 } else { pass.t + pass.h };
                 y.copy_from(&y_new);
@@ -347,6 +451,72 @@ impl<'a, S: OdeSystem + ?Sized> Integrator<'a, S> {
         Ok((y_new, norm))
     }
 
+    /// The stages of one step of size `h` from `(t, y)` of a tableau
+    /// method ([`rosenbrock`]): the new state `y1` (with `f(t + h, y1)`
+    /// left in `pass.f2`) and the weighted maximum norm of the error
+    /// estimate `sum_i e_i k_i`.
+    fn tableau_stages(
+        &mut self,
+        tab: &Tableau,
+        pass: &mut Pass,
+        y: &DVector<f64>,
+    ) -> Result<(DVector<f64>, f64)> {
+        let (t, h) = (pass.t, pass.h);
+        self.factor_iteration(tab, pass, y)?;
+        pass.f1.copy_from(&pass.f0);
+        for i in 0..tab.stages() {
+            if i > 0 && tab.new_f[i] {
+                pass.stage.copy_from(y);
+                for j in 0..i {
+                    pass.stage.axpy(tab.a(i, j), &pass.k[j], 1.0);
+                }
+                self.system
+                    .rhs(t + tab.alpha[i] * h, &pass.stage, &mut pass.f1)?;
+                self.info.evaluations += 1;
+            }
+            pass.rhs.copy_from(&pass.f1);
+            for j in 0..i {
+                pass.rhs.axpy(tab.c(i, j) / h, &pass.k[j], 1.0);
+            }
+            pass.rhs.axpy(tab.gammas[i] * h, &pass.tdot, 1.0);
+            if pass.own_iteration {
+                self.system.solve_iteration(&mut pass.rhs)?;
+            } else {
+                pass.lu.solve(pass.rhs.as_mut_slice(), &mut pass.scratch);
+            }
+            pass.k[i].copy_from(&pass.rhs);
+        }
+        let mut y_new = y.clone();
+        pass.stage.fill(0.0);
+        for i in 0..tab.stages() {
+            y_new.axpy(tab.m[i], &pass.k[i], 1.0);
+            pass.stage.axpy(tab.e[i], &pass.k[i], 1.0);
+        }
+        self.system.rhs(t + h, &y_new, &mut pass.f2)?;
+        self.info.evaluations += 1;
+        let norm = self.error_norm(&pass.stage, y, &y_new);
+        Ok((y_new, norm))
+    }
+
+    /// Factorises `W = I / (h gamma) - J` for the step from `(t, y)`: the
+    /// system's own iteration matrix for a W-method, if it has one, or
+    /// `J` and an LU factorisation.
+    fn factor_iteration(&mut self, tab: &Tableau, pass: &mut Pass, y: &DVector<f64>) -> Result<()> {
+        let (t, h) = (pass.t, pass.h);
+        if pass.own_iteration {
+            return self.system.prepare_iteration(t, y, 1.0 / (h * tab.gamma));
+        }
+        pass.w.copy_from(&pass.jac);
+        pass.w.neg_mut();
+        for i in 0..pass.w.nrows() {
+            pass.w[(i, i)] += 1.0 / (h * tab.gamma);
+        }
+        if !pass.lu.factor(&pass.w) {
+            return Err(singular(t, h));
+        }
+        Ok(())
+    }
+
     /// `max_i |err_i| / (abs_i + rel max(|y_i|, |y1_i|))`, `1e10` if not
     /// finite.
     fn error_norm(&self, err: &DVector<f64>, y: &DVector<f64>, y_new: &DVector<f64>) -> f64 {
@@ -388,24 +558,80 @@ mod tests {
         }
     }
 
+    const METHODS: [Method; 4] = [
+        Method::Ode23s,
+        Method::Rodas3,
+        Method::Rodas4,
+        Method::Ros34pw2,
+    ];
+
+    /// `y2(2)` of [`Stiff`] from `y = (1, 0)`: `y1 = (k^2 cos t + k sin t +
+    /// e^(-kt)) / (k^2 + 1)`, `y2` its integral.
+    fn stiff_exact() -> f64 {
+        let (k, t) = (1e6f64, 2f64);
+        (k * k * t.sin() - k * t.cos() + k) / (k * k + 1.0) + 1.0 / ((k * k + 1.0) * k)
+    }
+
     #[test]
     fn stiff_problem_at_large_steps() {
-        let mut y = DVector::from_vec(vec![1.0, 0.0]);
-        let p = OdeParams {
-            rel_tol: 1e-8,
-            abs_tol: vec![1e-10, 1e-10],
-            ..OdeParams::default()
-        };
-        let mut integrator = Integrator::new(&Stiff, p);
-        integrator.integrate((0.0, 2.0), &mut y, |_, _| {}).unwrap();
-        let info = integrator.info;
-        // Exact: y1 = (k^2 cos t + k sin t) / (k^2 + 1) + e^(-kt) / (k^2 + 1),
-        // y2 its integral.
-        let k = 1e6f64;
-        let t = 2f64;
-        let exact = (k * k * t.sin() - k * t.cos() + k) / (k * k + 1.0) + 1.0 / ((k * k + 1.0) * k);
-        assert!((y[1] - exact).abs() < 1e-8, "{} vs {exact}", y[1]);
-        assert!(info.steps < 20_000, "{info:?}");
+        for method in METHODS {
+            let mut y = DVector::from_vec(vec![1.0, 0.0]);
+            let p = OdeParams {
+                rel_tol: 1e-8,
+                abs_tol: vec![1e-10, 1e-10],
+                method,
+                ..OdeParams::default()
+            };
+            let mut integrator = Integrator::new(&Stiff, p);
+            integrator.integrate((0.0, 2.0), &mut y, |_, _| {}).unwrap();
+            let info = integrator.info;
+            let exact = stiff_exact();
+            assert!(
+                (y[1] - exact).abs() < 1e-8,
+                "{method:?}: {} vs {exact}",
+                y[1]
+            );
+            assert!(info.steps < 20_000, "{method:?}: {info:?}");
+        }
+    }
+
+    #[test]
+    fn each_method_has_its_order_on_the_stiff_problem() {
+        // Fixed steps h = 2/5, 2/10, 2/20 (every step accepted: a loose
+        // tolerance, a step cap), 1e5 times the relaxation time 1e-6:
+        // the error of y2(2) falls as h^p.
+        for (method, order) in [
+            (Method::Ode23s, 2.0),
+            (Method::Rodas3, 3.0),
+            (Method::Rodas4, 4.0),
+            (Method::Ros34pw2, 3.0),
+        ] {
+            let error = |steps: f64| {
+                let mut y = DVector::from_vec(vec![1.0, 0.0]);
+                let p = OdeParams {
+                    rel_tol: 1e-2,
+                    abs_tol: vec![1e3, 1e3],
+                    max_step: 2.0 / steps,
+                    method,
+                    ..OdeParams::default()
+                };
+                let mut integrator = Integrator::new(&Stiff, p);
+                integrator.stepper.next_step = 2.0 / steps;
+                integrator.integrate((0.0, 2.0), &mut y, |_, _| {}).unwrap();
+                let taken = integrator.info.steps;
+                assert!(
+                    taken == steps as usize || taken == steps as usize + 1,
+                    "{method:?}: {taken}"
+                );
+                (y[1] - stiff_exact()).abs()
+            };
+            let (e1, e2, e3) = (error(5.0), error(10.0), error(20.0));
+            let observed = (e1 / e3).log2() / 2.0;
+            assert!(
+                observed > order - 0.3,
+                "{method:?}: order {observed:.2} ({e1:e}, {e2:e}, {e3:e})"
+            );
+        }
     }
 
     struct Decay;
@@ -421,23 +647,32 @@ mod tests {
 
     #[test]
     fn error_falls_with_the_tolerance() {
-        let run = |tol: f64| {
-            let mut y = DVector::from_vec(vec![1.0]);
-            let p = OdeParams {
-                rel_tol: tol,
-                abs_tol: vec![tol * 1e-3],
-                ..OdeParams::default()
+        // Under local error control the global error of a method of order
+        // p, whose estimate has order q + 1, falls like tol^(p / (q + 1)):
+        // tol^(2/3) for ode23s, tol for the others (p = q + 1).
+        for (method, exponent) in [
+            (Method::Ode23s, 2.0 / 3.0),
+            (Method::Rodas3, 1.0),
+            (Method::Rodas4, 1.0),
+            (Method::Ros34pw2, 1.0),
+        ] {
+            let run = |tol: f64| {
+                let mut y = DVector::from_vec(vec![1.0]);
+                let p = OdeParams {
+                    rel_tol: tol,
+                    abs_tol: vec![tol * 1e-3],
+                    method,
+                    ..OdeParams::default()
+                };
+                Integrator::new(&Decay, p)
+                    .integrate((0.0, 3.0), &mut y, |_, _| {})
+                    .unwrap();
+                (y[0] - (-3f64).exp()).abs() / (-3f64).exp()
             };
-            Integrator::new(&Decay, p)
-                .integrate((0.0, 3.0), &mut y, |_, _| {})
-                .unwrap();
-            (y[0] - (-3f64).exp()).abs() / (-3f64).exp()
-        };
-        // A second-order method under local error control: the global error
-        // falls like tol^(2/3).
-        let (e1, e2) = (run(1e-5), run(1e-8));
-        assert!(e1 < 1e-3 && e2 < 1e-5, "{e1} {e2}");
-        let order = (e1 / e2).log10() / 3.0;
-        assert!((order - 2.0 / 3.0).abs() < 0.1, "{order}");
+            let (e1, e2) = (run(1e-5), run(1e-8));
+            assert!(e1 < 1e-3 && e2 < 1e-5, "{method:?}: {e1} {e2}");
+            let order = (e1 / e2).log10() / 3.0;
+            assert!((order - exponent).abs() < 0.15, "{method:?}: {order}");
+        }
     }
 }

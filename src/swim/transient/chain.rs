@@ -36,13 +36,13 @@ use nalgebra::{DMatrix, Matrix2, Matrix3, Vector2, Vector3};
 /// One segment at a state: its tangent, its direction of motion, its drag
 /// and the coefficients of the recursion.
 #[derive(Debug, Clone, Copy, Default)]
-struct Seg {
+pub(super) struct Seg {
     /// `u(phi)`.
     t: Vector2<f64>,
     /// `e = sigma u'(phi)`.
-    e: Vector2<f64>,
+    pub(super) e: Vector2<f64>,
     /// `K = ds (zeta_t t t^T + zeta_n (1 - t t^T))`.
-    k: Matrix2<f64>,
+    pub(super) k: Matrix2<f64>,
     /// `g_k`.
     g: Vector2<f64>,
     /// `d_k`.
@@ -54,9 +54,11 @@ struct Seg {
 #[derive(Debug, Clone)]
 pub(super) struct Chain {
     /// Every tail's segments, in the order of `q` (index `q - 3`).
-    segs: Vec<Seg>,
+    pub(super) segs: Vec<Seg>,
     /// Per tail: `c = sigma a u'(theta)` and the joint's `A`.
-    joints: Vec<(Vector2<f64>, Matrix2<f64>)>,
+    pub(super) joints: Vec<(Vector2<f64>, Matrix2<f64>)>,
+    /// The head's translational drag `D(theta)`.
+    pub(super) head_drag: Matrix2<f64>,
     /// The Cholesky factor of the head's 3 x 3 system.
     head: Option<nalgebra::Cholesky<f64, nalgebra::U3>>,
     /// `(Q_k - ds e_k^T b_k) / d_k` of the last solve, indexed as `q`.
@@ -68,6 +70,12 @@ pub(super) struct Chain {
     suffix_k: Vec<Matrix2<f64>>,
     suffix_f: Vec<Vector2<f64>>,
     h: Vec<Vector2<f64>>,
+    /// The transpose of a block of right-hand sides being solved, and the
+    /// per-column `b` (backward) or node velocity (forward) of the
+    /// multi-column solve.
+    pub(super) rows: DMatrix<f64>,
+    bx: Vec<f64>,
+    by: Vec<f64>,
 }
 
 impl Chain {
@@ -76,12 +84,16 @@ impl Chain {
         Chain {
             segs: vec![Seg::default(); dim - 3],
             joints: vec![(Vector2::zeros(), Matrix2::zeros()); tails],
+            head_drag: Matrix2::zeros(),
             head: None,
             r: vec![0.0; dim],
             column: vec![0.0; dim],
             suffix_k: Vec::new(),
             suffix_f: Vec::new(),
             h: Vec::new(),
+            rows: DMatrix::zeros(dim, dim),
+            bx: vec![0.0; dim],
+            by: vec![0.0; dim],
         }
     }
 }
@@ -98,6 +110,7 @@ impl TransientModel<'_> {
         let aa = axis * axis.transpose();
         let d = aa * self.head.axial + (Matrix2::identity() - aa) * self.head.transverse;
         head.fixed_view_mut::<2, 2>(0, 0).copy_from(&d);
+        chain.head_drag = d;
         head[(2, 2)] = self.head.rotation;
         for (i, tg) in self.tails.iter().enumerate() {
             let a = self.tail_backward(tg, q, &mut chain.segs);
@@ -134,7 +147,13 @@ impl TransientModel<'_> {
             let d = ds * ds * e.dot(&ae) + 0.25 * ds * ds * e.dot(&ke) + cr;
             let g = ae * ds + ke * (0.5 * ds);
             a += kmat - g * g.transpose() / d;
-            segs[base + k] = Seg { t, e, k: kmat, g, d };
+            segs[base + k] = Seg {
+                t,
+                e,
+                k: kmat,
+                g,
+                d,
+            };
         }
         a
     }
@@ -173,6 +192,89 @@ impl TransientModel<'_> {
                 let w = chain.r[j] - seg.g.dot(&p) / seg.d;
                 out[j] = w;
                 p += seg.e * (ds * w);
+            }
+        }
+    }
+
+    /// Solves `R X = B` for every column of `B` at once, with `B^T` in
+    /// `chain.rows` (row `i` of `B` is its column `i`, contiguous across the
+    /// right-hand sides) and `X^T` left there: the recursion of
+    /// [`Self::solve_factorised`] with the inner loops running over the
+    /// right-hand sides.
+    pub(super) fn solve_rows(&self, chain: &mut Chain) {
+        let m = chain.rows.nrows();
+        let (mut head0, mut head1, mut head2) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+        head0.copy_from_slice(chain.rows.column(0).as_slice());
+        head1.copy_from_slice(chain.rows.column(1).as_slice());
+        head2.copy_from_slice(chain.rows.column(2).as_slice());
+        for (i, tg) in self.tails.iter().enumerate() {
+            let cj = chain.joints[i].0;
+            self.rows_backward(tg, chain);
+            for c in 0..m {
+                head0[c] -= chain.bx[c];
+                head1[c] -= chain.by[c];
+                head2[c] -= cj.x * chain.bx[c] + cj.y * chain.by[c];
+            }
+        }
+        let inverse = match &chain.head {
+            Some(f) => f.inverse(),
+            None => Matrix3::repeat(f64::NAN),
+        };
+        for c in 0..m {
+            let x = inverse * Vector3::new(head0[c], head1[c], head2[c]);
+            (head0[c], head1[c], head2[c]) = (x.x, x.y, x.z);
+        }
+        chain.rows.column_mut(0).copy_from_slice(&head0);
+        chain.rows.column_mut(1).copy_from_slice(&head1);
+        chain.rows.column_mut(2).copy_from_slice(&head2);
+        for (i, tg) in self.tails.iter().enumerate() {
+            let cj = chain.joints[i].0;
+            for c in 0..m {
+                chain.bx[c] = head0[c] + cj.x * head2[c];
+                chain.by[c] = head1[c] + cj.y * head2[c];
+            }
+            self.rows_forward(tg, chain);
+        }
+    }
+
+    /// The backward `b` recursion of one tail for every right-hand side in
+    /// `chain.rows`, leaving `(Q_k - ds e_k^T b_k) / d_k` in its rows and
+    /// the joint's `b` in `chain.bx, chain.by`.
+    fn rows_backward(&self, tg: &super::TailGeom, chain: &mut Chain) {
+        let ds = tg.elastica.segment;
+        chain.bx.fill(0.0);
+        chain.by.fill(0.0);
+        for k in (0..tg.elastica.segments).rev() {
+            let j = tg.offset + k;
+            let seg = chain.segs[j - 3];
+            let (ex, ey, inv) = (ds * seg.e.x, ds * seg.e.y, 1.0 / seg.d);
+            let m = chain.rows.nrows();
+            let row = &mut chain.rows.as_mut_slice()[j * m..(j + 1) * m];
+            for ((r, bx), by) in row.iter_mut().zip(&mut chain.bx).zip(&mut chain.by) {
+                let v = (*r - ex * *bx - ey * *by) * inv;
+                *r = v;
+                *bx += seg.g.x * v;
+                *by += seg.g.y * v;
+            }
+        }
+    }
+
+    /// The forward pass of one tail for every right-hand side, from the
+    /// joint velocities in `chain.bx, chain.by`.
+    fn rows_forward(&self, tg: &super::TailGeom, chain: &mut Chain) {
+        let ds = tg.elastica.segment;
+        for k in 0..tg.elastica.segments {
+            let j = tg.offset + k;
+            let seg = chain.segs[j - 3];
+            let (gx, gy) = (seg.g.x / seg.d, seg.g.y / seg.d);
+            let (ex, ey) = (ds * seg.e.x, ds * seg.e.y);
+            let m = chain.rows.nrows();
+            let row = &mut chain.rows.as_mut_slice()[j * m..(j + 1) * m];
+            for ((r, px), py) in row.iter_mut().zip(&mut chain.bx).zip(&mut chain.by) {
+                let w = *r - gx * *px - gy * *py;
+                *r = w;
+                *px += ex * w;
+                *py += ey * w;
             }
         }
     }

@@ -32,12 +32,13 @@
 //! period ([`strobe`]) and runs through a drive schedule ([`run_schedule`]).
 
 mod chain;
+mod iteration;
 mod periodic;
 mod schedule;
 
 pub use periodic::{
-    PeriodicParams, PeriodicResult, periodic_state, periodic_state_observed, start_from_steady,
-    strobe,
+    PeriodicParams, PeriodicResult, extrapolate, periodic_state, periodic_state_observed,
+    start_from_steady, strobe,
 };
 pub use schedule::{SegmentResult, run_schedule};
 
@@ -91,6 +92,8 @@ pub struct TransientModel<'a> {
     /// The factorised resistance and the solves' scratch, reused by every
     /// call.
     work: RefCell<chain::Chain>,
+    /// The W-method's iteration matrix ([`iteration`]).
+    iteration: RefCell<iteration::Iteration>,
 }
 
 fn u(a: f64) -> Vector2<f64> {
@@ -129,6 +132,7 @@ impl<'a> TransientModel<'a> {
             }
         }
         let work = RefCell::new(chain::Chain::new(offset, tails.len()));
+        let iteration = RefCell::new(iteration::Iteration::new(offset, tails.len()));
         Ok(TransientModel {
             swimmer: *swimmer,
             head,
@@ -136,6 +140,7 @@ impl<'a> TransientModel<'a> {
             dim: offset,
             source,
             work,
+            iteration,
         })
     }
 
@@ -283,7 +288,10 @@ impl<'a> TransientModel<'a> {
     /// `dq/dt` by the dense route: `R(q)` assembled and Cholesky-factorised
     /// (`O(N^3)`); the check of the chain solve.
     pub fn velocity_dense(&self, t: f64, q: &DVector<f64>) -> Result<DVector<f64>> {
-        let chol = self.resistance(q).cholesky().ok_or_else(|| not_definite(t))?;
+        let chol = self
+            .resistance(q)
+            .cholesky()
+            .ok_or_else(|| not_definite(t))?;
         Ok(chol.solve(&self.forces(t, q)?))
     }
 
@@ -440,13 +448,28 @@ impl OdeSystem for TransientModel<'_> {
         self.velocity_into(t, y.as_slice(), dy.as_mut_slice())
     }
 
+    fn has_iteration(&self) -> bool {
+        true
+    }
+
+    /// `alpha I - R^-1 (E + H)`, factorised along the chain ([`iteration`]).
+    fn prepare_iteration(&self, t: f64, y: &DVector<f64>, scale: f64) -> Result<()> {
+        self.prepare_w(t, y.as_slice(), scale, &mut self.iteration.borrow_mut())
+    }
+
+    fn solve_iteration(&self, b: &mut DVector<f64>) -> Result<()> {
+        self.solve_w(b, &mut self.iteration.borrow_mut());
+        Ok(())
+    }
+
     /// The analytic Jacobian `d(R^-1 Q)/dq = R^-1 (dQ/dq - (dR/dq) f)`:
     /// the elastic part of `dQ/dq` is a constant band, the magnetic part
     /// is exact in `theta` and centrally differenced in the head position
     /// `X, Y` (exact zeros for a uniform field; for the coils, to about
     /// 1e-8); `(dR/dq) f` comes from
     /// [`TransientModel::sub_drag_derivative`] in `O(N^2)`; every column is
-    /// then solved along the chain, `O(N)` each.
+    /// then solved along the chain, `O(N)` each, all at once
+    /// ([`TransientModel::solve_rows`]).
     fn jacobian(
         &self,
         t: f64,
@@ -462,12 +485,11 @@ impl OdeSystem for TransientModel<'_> {
             return Err(not_definite(t));
         }
         self.sub_drag_derivative(q, f.as_slice(), &mut work, jac);
-        let mut column = std::mem::take(&mut work.column);
-        for j in 0..self.dim {
-            column.copy_from_slice(jac.column(j).as_slice());
-            self.solve_factorised(&mut work, &column, jac.column_mut(j).as_mut_slice());
-        }
-        work.column = column;
+        let mut rows = std::mem::replace(&mut work.rows, DMatrix::zeros(0, 0));
+        jac.transpose_to(&mut rows);
+        work.rows = rows;
+        self.solve_rows(&mut work);
+        work.rows.transpose_to(jac);
         Ok(true)
     }
 }

@@ -15,10 +15,10 @@ pub struct PeriodicParams {
     /// The integrator's tolerances; the absolute tolerances default to
     /// `rel_tol` times the robot's length (positions) and 1 rad (angles).
     pub ode: OdeParams,
-    /// Relative change of the mean velocity between consecutive periods at
-    /// which the motion counts as periodic. Default `1e-4`.
+    /// Relative error of the extrapolated mean velocity ([`extrapolate`])
+    /// at which the motion counts as periodic. Default `1e-4`.
     pub tolerance: f64,
-    /// Fewest periods run. Default 3.
+    /// Fewest periods run. Default 5, the fewest [`extrapolate`] judges.
     pub min_periods: usize,
     /// Most periods run before giving up. Default 400.
     pub max_periods: usize,
@@ -67,7 +67,7 @@ impl Default for PeriodicParams {
             frequency: 1.0,
             ode: OdeParams::default(),
             tolerance: 1e-4,
-            min_periods: 3,
+            min_periods: 5,
             max_periods: 400,
             min_steps_per_period: 64,
             fixed_periods: None,
@@ -78,8 +78,10 @@ impl Default for PeriodicParams {
 /// The periodic steady state of the time-domain model.
 #[derive(Debug, Clone)]
 pub struct PeriodicResult {
-    /// Mean velocity over the last period along the mean heading (m/s),
-    /// positive toward the body's +x (the long tail pushing).
+    /// Mean velocity of the periodic state along the mean heading (m/s),
+    /// positive toward the body's +x (the long tail pushing): the period
+    /// means extrapolated to infinitely many periods ([`extrapolate`]), or
+    /// the last period's mean for a fixed number of periods.
     pub mean_velocity: f64,
     /// Half the peak-to-peak head angle over the last period (rad).
     pub head_angle_amplitude: f64,
@@ -88,7 +90,7 @@ pub struct PeriodicResult {
     /// Mean velocity of every period run (m/s).
     pub period_velocities: Vec<f64>,
     /// Estimated error of `mean_velocity` against the exactly periodic
-    /// state (m/s, >= 0).
+    /// state (m/s, >= 0; infinite if fewer than five periods were run).
     pub periodic_error: f64,
     /// Integrator statistics over the whole run.
     pub info: OdeInfo,
@@ -144,10 +146,10 @@ pub fn periodic_state_observed(
         let n = run.velocities.len();
         if params.fixed_periods == Some(n)
             || (params.fixed_periods.is_none()
-                && n >= params.min_periods.max(2)
+                && n >= params.min_periods
                 && run.settled(&trace, params))
         {
-            return Ok(run.finish(trace));
+            return Ok(run.finish(trace, params.fixed_periods.is_some()));
         }
     }
     let velocities = &run.velocities;
@@ -159,7 +161,7 @@ pub fn periodic_state_observed(
             velocities[n.saturating_sub(2)],
             velocities[n - 1]
         ),
-        residual: (velocities[n - 1] - velocities[n.saturating_sub(2)]).abs(),
+        residual: extrapolate(velocities).1,
         tolerance: params.tolerance,
     })
 }
@@ -234,34 +236,32 @@ impl PeriodicRun<'_, '_> {
         Ok(trace)
     }
 
-    /// True if the last two periods' mean velocities differ by at most
+    /// True if the extrapolated mean velocity's error estimate is at most
     /// `params.tolerance` of the velocity scale.
     fn settled(&self, trace: &PeriodTrace, params: &PeriodicParams) -> bool {
-        let velocities = &self.velocities;
-        let n = velocities.len();
-        let change = (velocities[n - 1] - velocities[n - 2]).abs();
+        let (mean, error) = extrapolate(&self.velocities);
         // Near a reversal, or for identical tails, U itself is ~0: judge
         // it against the speed of the beat, the head's lateral speed
         // and the rocking of a half-length arm.
         let w = 2.0 * std::f64::consts::PI * params.frequency;
         let length = self.integrator.system.length();
         let beat = w * (trace.lateral_amplitude() + trace.angle_amplitude() * 0.5 * length);
-        let scale = velocities[n - 1].abs().max(1e-3 * beat);
-        change <= params.tolerance * scale
+        let scale = mean.abs().max(1e-3 * beat);
+        error <= params.tolerance * scale
     }
 
-    /// The result, the last period being `trace`.
-    fn finish(self, trace: PeriodTrace) -> PeriodicResult {
+    /// The result, the last period being `trace`: the extrapolated mean if
+    /// the run was to the periodic state, the last period's for a fixed
+    /// number of periods.
+    fn finish(self, trace: PeriodTrace, fixed: bool) -> PeriodicResult {
         let n = self.velocities.len();
+        let (mean, error) = extrapolate(&self.velocities);
+        let mean = if fixed { self.velocities[n - 1] } else { mean };
         PeriodicResult {
-            mean_velocity: self.velocities[n - 1],
-            periodic_error: if n >= 2 {
-                (self.velocities[n - 1] - self.velocities[n - 2]).abs()
-            } else {
-                0.0
-            },
+            mean_velocity: mean,
+            periodic_error: error,
             head_angle_amplitude: trace.angle_amplitude(),
-            periods: self.velocities.len(),
+            periods: n,
             head_lateral_amplitude: trace.lateral_amplitude(),
             period_velocities: self.velocities,
             info: self.integrator.info,
@@ -269,6 +269,50 @@ impl PeriodicRun<'_, '_> {
             last_period: trace.samples,
         }
     }
+}
+
+/// Largest contraction per period extrapolated by [`extrapolate`]: a
+/// larger ratio of successive changes is taken as this one (a transient
+/// that decays by 5 % a period has 19 of its changes still to come).
+const MAX_CONTRACTION: f64 = 0.95;
+
+/// The mean velocity of the exactly periodic state from the period means
+/// `u_1..u_n`, and an estimate of its error.
+///
+/// A transient that decays by a factor `rho` a period leaves
+/// `u_m = u* + C rho^m`; with the changes `d_m = u_m - u_(m-1)`,
+/// `rho_m = d_m / d_(m-1)` (within `[-MAX_CONTRACTION, MAX_CONTRACTION]`)
+/// and Aitken's extrapolation (Aitken, Proc. R. Soc. Edinb. 46 (1926) 289)
+///
+/// `A_m = u_m + d_m rho_m / (1 - rho_m)`
+///
+/// is `u*` exactly. The estimate is `A_n`; its error estimate the larger of
+/// `|A_n - A_(n-1)|` and `|A_(n-1) - A_(n-2)|`, so that two successive
+/// extrapolations must agree (a second, slower mode hidden under a fast
+/// one shows in the second). A steady drift, the last two ratios equal to
+/// 5 % and at least 1 (a robot moving through the coils' non-uniform
+/// field), has no periodic state: the estimate is then the last period's
+/// mean and its error the last change. Fewer than five means give
+/// `(u_n, infinity)`.
+pub fn extrapolate(u: &[f64]) -> (f64, f64) {
+    let n = u.len();
+    if n < 5 {
+        return (u.last().copied().unwrap_or(f64::NAN), f64::INFINITY);
+    }
+    let ratio = |m: usize| {
+        let (d, before) = (u[m] - u[m - 1], u[m - 1] - u[m - 2]);
+        if before == 0.0 { 0.0 } else { d / before }
+    };
+    let (r1, r2) = (ratio(n - 1), ratio(n - 2));
+    if r1 >= 1.0 && r2 >= 1.0 && (r1 - r2).abs() <= 0.05 * r2 {
+        return (u[n - 1], (u[n - 1] - u[n - 2]).abs());
+    }
+    let aitken = |m: usize| {
+        let rho = ratio(m).clamp(-MAX_CONTRACTION, MAX_CONTRACTION);
+        u[m] + (u[m] - u[m - 1]) * rho / (1.0 - rho)
+    };
+    let (a, b, c) = (aitken(n - 1), aitken(n - 2), aitken(n - 3));
+    (a, (a - b).abs().max((b - c).abs()))
 }
 
 /// A starting state close to the periodic one: the steady model's
@@ -340,4 +384,78 @@ pub fn strobe(
         out.push((t, q.clone()));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::extrapolate;
+
+    #[test]
+    fn a_geometric_transient_extrapolates_to_its_limit() {
+        for rho in [0.3f64, 0.66, 0.95, -0.4] {
+            let u: Vec<f64> = (0..7).map(|m| 2.0 + 0.5 * rho.powi(m)).collect();
+            let (mean, error) = extrapolate(&u);
+            assert!((mean - 2.0).abs() < 1e-12, "rho {rho}: {mean}");
+            assert!(error < 1e-12, "rho {rho}: {error}");
+        }
+    }
+
+    #[test]
+    fn the_error_estimate_covers_a_slow_mode_under_a_fast_one() {
+        // The period means (um/s) of the default robot at 5 Hz, 32 segments,
+        // rel-tol 1e-8: a fast mode dies in three periods while a slow one
+        // (rho 0.85) of the opposite sign carries on. Its limit, from 33
+        // periods extrapolated, is -0.13493022 um/s.
+        let u = [
+            -0.1081673146789,
+            -0.1345712524080,
+            -0.1349795591198,
+            -0.1349784907004,
+            -0.1349712646277,
+            -0.1349650185113,
+            -0.1349597180843,
+            -0.1349552226294,
+            -0.1349514106720,
+        ];
+        let limit = -0.13493022;
+        for n in 5..=u.len() {
+            let (mean, error) = extrapolate(&u[..n]);
+            let actual = (mean - limit).abs();
+            assert!(
+                error >= actual,
+                "n = {n}: estimate {error:e} below the error {actual:e}"
+            );
+        }
+        // Settled at the default tolerance (1e-4) after eight periods, to
+        // 1e-6 of the limit; the change between the last two periods
+        // (3.8e-6) would have passed after four, 3e-4 away from it.
+        let (mean, error) = extrapolate(&u[..8]);
+        assert!(error < 1e-4 * mean.abs() && (mean - limit).abs() < 1e-6 * limit.abs());
+        let (mean, error) = extrapolate(&u[..7]);
+        assert!(error > 1e-4 * mean.abs());
+        assert!(
+            (u[3] - u[2]).abs() < 1e-4 * u[3].abs() && (u[3] - limit).abs() > 3e-4 * limit.abs()
+        );
+    }
+
+    #[test]
+    fn too_few_periods_have_no_error_estimate() {
+        let (mean, error) = extrapolate(&[1.0, 1.1, 1.2, 1.25]);
+        assert_eq!(mean, 1.25);
+        assert!(error.is_infinite());
+        let (mean, error) = extrapolate(&[0.0; 6]);
+        assert_eq!((mean, error), (0.0, 0.0));
+    }
+
+    #[test]
+    fn a_steady_drift_is_reported_as_its_last_period() {
+        // The coils' field: the mean grows by about 1e-4 a period, faster
+        // and faster; nothing to extrapolate to.
+        let u: Vec<f64> = (0..8)
+            .map(|m| 0.45 + 1e-4 * m as f64 * (1.0 + 0.01 * m as f64))
+            .collect();
+        let (mean, error) = extrapolate(&u);
+        assert_eq!(mean, u[7]);
+        assert!((error - (u[7] - u[6])).abs() < 1e-15);
+    }
 }
