@@ -58,7 +58,7 @@ fn push(buf: &mut Vec<u8>, column: &str, row: usize, value: f64) -> Result<()> {
 }
 
 /// Columns of the sweep CSV, in order.
-pub const SWEEP_COLUMNS: [&str; 12] = [
+pub const SWEEP_COLUMNS: [&str; 13] = [
     "ratio",
     "frequency_hz",
     "velocity_um_s",
@@ -71,6 +71,7 @@ pub const SWEEP_COLUMNS: [&str; 12] = [
     "sperm_number_long",
     "velocity_scale_um_s",
     "balance_residual",
+    "periodic_error_um_s",
 ];
 
 /// Writes a sweep as CSV with the columns [`SWEEP_COLUMNS`].
@@ -135,6 +136,7 @@ pub fn sweep_rows(points: &[crate::sweep::SweepPoint], first: usize) -> Result<V
                     p.sperm_long,
                     p.velocity_scale * 1e6,
                     p.balance_residual,
+                    p.periodic_error * 1e6,
                 ];
                 for (c, v) in values.into_iter().enumerate() {
                     if c > 0 {
@@ -195,6 +197,7 @@ pub fn read_sweep_rows(
             sperm_long: v[9],
             velocity_scale: v[10] / 1e6,
             balance_residual: v[11],
+            periodic_error: v[12] / 1e6,
         });
     }
     if points.len() != count {

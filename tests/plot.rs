@@ -25,6 +25,7 @@ fn point(ratio: f64, frequency: f64, velocity: f64) -> SweepPoint {
         sperm_long: 2.0,
         balance_residual: 1e-14,
         velocity_scale: 1e-5,
+        periodic_error: 0.0,
     }
 }
 

@@ -156,17 +156,20 @@ fn other_runs_and_older_formats_are_refused() {
     other.robot.tails.radius_um = 2.3;
     let e = run(&JobSpec::Sweep(other), &o).unwrap_err();
     assert!(e.to_string().contains("'radius_um'"), "{e}");
-    // A manifest of the first format: refused with what to do.
+    // A manifest of an older format (the first one; the one before the
+    // periodic_error_um_s column): refused, naming both formats.
+    assert_eq!(twotail::run::FORMAT, "twotail-parts/3");
     let m = parts.join("manifest.json");
     let text = std::fs::read_to_string(&m).unwrap();
-    std::fs::write(&m, text.replace("twotail-parts/2", "twotail-parts/1")).unwrap();
-    let e = run(&spec, &o).unwrap_err();
-    assert!(
-        e.to_string().contains("older format twotail-parts/1"),
-        "{e}"
-    );
-    let e = merge(&[parts]).unwrap_err();
-    assert!(e.to_string().contains("older format"), "{e}");
+    for older in ["twotail-parts/1", "twotail-parts/2"] {
+        std::fs::write(&m, text.replace(twotail::run::FORMAT, older)).unwrap();
+        let e = run(&spec, &o).unwrap_err().to_string();
+        assert!(e.contains(&format!("older format {older}")), "{e}");
+        assert!(e.contains("this twotail reads twotail-parts/3"), "{e}");
+        let e = merge(std::slice::from_ref(&parts)).unwrap_err().to_string();
+        assert!(e.contains(&format!("older format {older}")), "{e}");
+        assert!(e.contains("twotail-parts/3"), "{e}");
+    }
 }
 
 #[test]

@@ -163,4 +163,40 @@ fn sweep_csv_carries_the_units_its_columns_name() {
     let p = &s.points[0];
     assert!(rel(col("velocity_scale_um_s"), p.velocity_scale * 1e6) < 1e-15);
     assert!(col("balance_residual") < 1e-13);
+    // The steady model solves for the periodic state itself.
+    assert_eq!(header.last(), Some(&"periodic_error_um_s"));
+    assert_eq!(col("periodic_error_um_s"), 0.0);
+}
+
+#[test]
+fn time_domain_points_carry_their_periodic_error_to_the_csv() {
+    let model = Model::TimeDomain(twotail::model::TimeDomain {
+        segments: 6,
+        ..Default::default()
+    });
+    let ratios = Grid::list("--ratio", vec![1.5]).unwrap();
+    let freqs = Grid::list("--freq", vec![2.0]).unwrap();
+    let s = sweep(&Robot::default(), &ratios, &freqs, &model, &|_| {}).unwrap();
+    let p = &s.points[0];
+    assert!(
+        p.periodic_error > 0.0 && p.periodic_error < 1e-2 * p.velocity.abs(),
+        "{} against {}",
+        p.periodic_error,
+        p.velocity
+    );
+    let mut buf = Vec::new();
+    twotail::io::write_sweep(&mut buf, &s).unwrap();
+    let text = String::from_utf8(buf).unwrap();
+    let last: f64 = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .rsplit(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(last, p.periodic_error * 1e6);
+    let back = twotail::io::read_sweep("csv", &text, &[1.5], &[2.0]).unwrap();
+    assert_eq!(back.points[0].periodic_error, last / 1e6);
 }

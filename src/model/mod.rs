@@ -352,6 +352,11 @@ pub struct Point {
     /// The velocity one tail alone would give, against which `velocity` is
     /// judged zero: [`velocity_scale`].
     pub velocity_scale: f64,
+    /// Estimated error of `velocity` against the exactly periodic state
+    /// (m/s, >= 0): 0 for the steady model, which solves for the periodic
+    /// state itself; the time-domain run's own estimate
+    /// ([`crate::swim::transient::PeriodicResult::periodic_error`]).
+    pub periodic_error: f64,
 }
 
 /// `(|F_A| + |F_B| + |F_h|) / xi` (m/s): the mean thrusts over the axial
@@ -420,6 +425,7 @@ fn steady_point(ratio: f64, s: &SteadySolution) -> Point {
         sperm_long: s.sperm_numbers[1],
         balance_residual: s.balance_residual,
         velocity_scale: velocity_scale([s.thrust_a, s.thrust_b, s.thrust_head], s.axial_drag),
+        periodic_error: 0.0,
     }
 }
 
@@ -440,6 +446,7 @@ fn check_finite(p: &Point, steady: bool) -> Result<()> {
             ("velocity", p.velocity),
             ("thrust", thrust),
             ("balance residual", p.balance_residual),
+            ("periodic error", p.periodic_error),
         ]
     };
     for &(name, v) in fields {
@@ -510,6 +517,7 @@ mod time_domain {
             sperm_long: lin.sperm_numbers[1],
             balance_residual: residual,
             velocity_scale: velocity_scale([fa, fb, fh], linear.axial_drag()),
+            periodic_error: r.periodic_error,
         })
     }
 }

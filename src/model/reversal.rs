@@ -104,6 +104,7 @@ mod tests {
             sperm_long: 0.0,
             balance_residual: 0.0,
             velocity_scale: 1.0,
+            periodic_error: 0.0,
         }
     }
 

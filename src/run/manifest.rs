@@ -6,9 +6,10 @@ use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
 
 /// The format of parts folders this version reads and writes. Folders of
-/// another format (`twotail-parts/1` of the binary's early runs) are
-/// refused.
-pub const FORMAT: &str = "twotail-parts/2";
+/// another format are refused: `twotail-parts/1` of the binary's early
+/// runs, `twotail-parts/2` of sweeps without the `periodic_error_um_s`
+/// column.
+pub const FORMAT: &str = "twotail-parts/3";
 
 /// What produced a parts folder: the format, the program version, the job
 /// and its chunking. Two runs share a parts folder only if their manifests

@@ -424,7 +424,10 @@ mod tests {
     #[test]
     fn parts_resume_refuse_other_runs_and_merge() {
         let d = tempfile::tempdir().unwrap();
-        let m = r#"{"format":"twotail-parts/2","chunks":3,"command":"sweep"}"#;
+        let m = &format!(
+            r#"{{"format":"{}","chunks":3,"command":"sweep"}}"#,
+            super::super::FORMAT
+        );
         let (a, b) = (d.path().join("a"), d.path().join("b"));
         let pa = Parts::open(&a, m).unwrap();
         pa.write(0, b"x\n").unwrap();
@@ -432,7 +435,10 @@ mod tests {
         assert_eq!(pa.missing(), vec![1]);
         // Reopening finds the finished chunks.
         assert_eq!(Parts::open(&a, m).unwrap().missing(), vec![1]);
-        let other = r#"{"format":"twotail-parts/2","chunks":3,"command":"reversal"}"#;
+        let other = &format!(
+            r#"{{"format":"{}","chunks":3,"command":"reversal"}}"#,
+            super::super::FORMAT
+        );
         let e = Parts::open(&a, other).unwrap_err();
         assert!(e.to_string().contains("'command'"), "{e}");
         let e = merge(std::slice::from_ref(&a)).unwrap_err();
@@ -440,7 +446,7 @@ mod tests {
         let pb = Parts::open(&b, m).unwrap();
         pb.write(1, b"y\n").unwrap();
         let (manifest, chunks) = merge(&[a.clone(), b.clone()]).unwrap();
-        assert_eq!(manifest, m);
+        assert_eq!(&manifest, m);
         assert_eq!(chunks.concat(), b"x\ny\nz\n");
         // A chunk twice with different bytes is refused.
         pb.write(0, b"other\n").unwrap();

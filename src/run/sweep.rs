@@ -170,6 +170,7 @@ fn as_read_back(p: &SweepPoint) -> SweepPoint {
         velocity: (p.velocity * 1e6) / 1e6,
         head_lateral_amplitude: (p.head_lateral_amplitude * 1e6) / 1e6,
         velocity_scale: (p.velocity_scale * 1e6) / 1e6,
+        periodic_error: (p.periodic_error * 1e6) / 1e6,
         ..*p
     }
 }

@@ -97,6 +97,7 @@ impl PeriodicRun {
         let r = &self.result;
         serde_json::json!({
             "mean_velocity_um_s": r.mean_velocity * 1e6,
+            "periodic_error_um_s": r.periodic_error * 1e6,
             "head_angle_amplitude_rad": r.head_angle_amplitude,
             "periods": r.periods,
             "steps": r.info.steps,
@@ -110,6 +111,23 @@ impl PeriodicRun {
             "steady_velocity_um_s": self.steady.velocity * 1e6,
             "steady_head_angle_amplitude_rad": self.steady.head_angle.norm(),
         })
+    }
+
+    /// The line `simulate` prints: the mean velocity with its periodic
+    /// error, the steady model's beside it, the head's rocking and the work
+    /// done.
+    pub fn report(&self) -> String {
+        let r = &self.result;
+        format!(
+            "mean velocity {:.6} um/s (periodic error {:.1e} um/s; steady model {:.6} um/s), head angle amplitude {:.5} rad, {} periods, {} steps, {:.2} s\n",
+            r.mean_velocity * 1e6,
+            r.periodic_error * 1e6,
+            self.steady.velocity * 1e6,
+            r.head_angle_amplitude,
+            r.periods,
+            r.info.steps,
+            self.elapsed_s
+        )
     }
 }
 

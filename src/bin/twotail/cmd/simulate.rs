@@ -57,7 +57,7 @@ pub struct SimulateArgs {
     /// Tail shapes over the last period, 16 instants: time_s,tail,node,x_um,y_um.
     #[arg(long, value_name = "FILE")]
     shapes: Option<PathBuf>,
-    /// Summary JSON: mean_velocity_um_s, head_angle_amplitude_rad, periods, steps, ...
+    /// Summary JSON: mean_velocity_um_s, periodic_error_um_s, head_angle_amplitude_rad, periods, steps, ...
     #[arg(long, value_name = "FILE")]
     summary: Option<PathBuf>,
     /// Picture: a strobe of the shapes over the last period and the trajectory, SVG or PNG.
@@ -130,16 +130,7 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
         let doc = run.summary_json(&sim, freq);
         twotail::io::write_text(path, &serde_json::to_string_pretty(&doc)?)?;
     }
-    let r = &run.result;
-    println!(
-        "mean velocity {:.6} um/s (steady model {:.6} um/s), head angle amplitude {:.5} rad, {} periods, {} steps, {:.2} s",
-        r.mean_velocity * 1e6,
-        run.steady.velocity * 1e6,
-        r.head_angle_amplitude,
-        r.periods,
-        r.info.steps,
-        run.elapsed_s
-    );
+    print!("{}", run.report());
     Ok(())
 }
 
