@@ -65,6 +65,7 @@
 //! let spec = SweepSpec::new(Robot::default(), Model::steady(), &ratios, &freqs)?;
 //! let parts = std::env::temp_dir().join(format!("twotail-doc-{}", std::process::id()));
 //! // Sharded: RunOptions { shard: Shard::parse(..)?, .. }, then twotail::merge.
+//! // refine_reversals: true also refines the reversals (out.reversals).
 //! if let Outcome::Done(Output::Sweep(out), _manifest) = twotail::run(&JobSpec::Sweep(spec), &RunOptions::whole(parts))? {
 //!     assert_eq!(out.sweep.points.len(), 40);
 //! }
@@ -147,5 +148,5 @@ pub use model::{Model, Point, Prepared};
 pub use predict::Predictor;
 pub use progress::{Progress, Silent};
 pub use robot::Robot;
-pub use run::{JobSpec, Outcome, Output, RunOptions, merge, run};
+pub use run::{JobSpec, MergeOptions, Outcome, Output, RunOptions, merge, run};
 pub use swimmer::Swimmer;

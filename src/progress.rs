@@ -4,6 +4,10 @@
 /// Receives progress reports from any thread. Every method does nothing by
 /// default, so an implementation overrides only what it shows.
 pub trait Progress: Sync {
+    /// A new stage of the work begins, counting `unit`s (a sweep refines
+    /// its `reversals` after its points); the next [`Progress::start`]
+    /// gives its total.
+    fn stage(&self, _unit: &str) {}
     /// The work about to be done: `total` units (points, samples, robots).
     fn start(&self, _total: u64) {}
     /// `n` more units are finished.

@@ -6,9 +6,9 @@ use std::sync::Mutex;
 use twotail::io::PictureFormat;
 use twotail::run::monte_carlo::{McLabels, MonteCarloSpec};
 use twotail::run::steer::{SteerLabels, SteerSpec};
-use twotail::run::sweep::SweepSpec;
-use twotail::run::{JobSpec, Outcome, Output, RunOptions, Shard, merge, run};
-use twotail::sweep::Grid;
+use twotail::run::sweep::{SweepOutput, SweepSpec};
+use twotail::run::{JobSpec, MergeOptions, Outcome, Output, RunOptions, Shard, merge, run};
+use twotail::sweep::{Grid, reversals_from_sweep};
 use twotail::uncertainty::{Distribution, Uncertain};
 use twotail::{Model, Progress, Robot};
 
@@ -103,7 +103,8 @@ fn shards_merged_in_process_equal_one_run_for_every_job() {
             "the parts folder is removed"
         );
         let dirs = shards(spec, d.path(), 3, 5);
-        let (merged_spec, merged, merged_manifest) = merge(&dirs).unwrap();
+        let (merged_spec, merged, merged_manifest) =
+            merge(&dirs, &MergeOptions::default()).unwrap();
         assert_eq!(&merged_spec, spec);
         assert_eq!(merged_manifest, manifest);
         assert_eq!(csv(&merged), csv(&one), "{}", spec.name());
@@ -166,7 +167,9 @@ fn other_runs_and_older_formats_are_refused() {
         let e = run(&spec, &o).unwrap_err().to_string();
         assert!(e.contains(&format!("older format {older}")), "{e}");
         assert!(e.contains("this twotail reads twotail-parts/3"), "{e}");
-        let e = merge(std::slice::from_ref(&parts)).unwrap_err().to_string();
+        let e = merge(std::slice::from_ref(&parts), &MergeOptions::default())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(&format!("older format {older}")), "{e}");
         assert!(e.contains("twotail-parts/3"), "{e}");
     }
@@ -190,4 +193,190 @@ fn job_specifications_round_trip_through_json() {
     });
     let e = JobSpec::Sweep(bad).validate().unwrap_err();
     assert!(e.to_string().contains("segments"), "{e}");
+}
+
+/// Everything a run reports: stages, the totals started, units advanced
+/// per stage, notes.
+#[derive(Default)]
+struct Recorder(Mutex<Record>);
+
+#[derive(Default, Debug, Clone)]
+struct Record {
+    stages: Vec<String>,
+    totals: Vec<u64>,
+    advanced: Vec<u64>,
+    notes: Vec<String>,
+}
+
+impl Progress for Recorder {
+    fn stage(&self, unit: &str) {
+        self.0.lock().unwrap().stages.push(unit.to_string());
+    }
+    fn start(&self, total: u64) {
+        let mut r = self.0.lock().unwrap();
+        r.totals.push(total);
+        r.advanced.push(0);
+    }
+    fn advance(&self, n: u64) {
+        *self.0.lock().unwrap().advanced.last_mut().unwrap() += n;
+    }
+    fn note(&self, message: &str) {
+        self.0.lock().unwrap().notes.push(message.to_string());
+    }
+}
+
+impl Recorder {
+    fn record(&self) -> Record {
+        self.0.lock().unwrap().clone()
+    }
+}
+
+/// A whole sweep with its reversals refined, on `threads` threads: the
+/// output and what the run reported.
+fn refined(parts: &Path, chunk: usize, threads: usize, keep: bool) -> (SweepOutput, Record) {
+    let rec = Recorder::default();
+    let mut o = RunOptions::whole(parts);
+    o.chunk_size = Some(chunk);
+    o.keep_parts = keep;
+    o.refine_reversals = true;
+    o.progress = &rec;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    match pool
+        .install(|| run(&JobSpec::Sweep(sweep_spec()), &o))
+        .unwrap()
+    {
+        Outcome::Done(Output::Sweep(out), _) => (out, rec.record()),
+        _ => panic!("a whole sweep gives a sweep"),
+    }
+}
+
+/// The refinement chunk files of a parts folder.
+fn refinement_chunks(parts: &Path) -> Vec<std::path::PathBuf> {
+    let mut files: Vec<_> = std::fs::read_dir(parts.join("reversals"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "part"))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn a_sweep_refines_its_reversals_as_a_counted_stage_of_the_run() {
+    let d = tempfile::tempdir().unwrap();
+    let spec = sweep_spec();
+    let (out, rec) = refined(&d.path().join("p"), 5, 2, false);
+    let rows = out.reversals.clone().expect("refined reversals");
+    // The same rows as refining the finished sweep in memory.
+    let direct = reversals_from_sweep(&spec.robot, &out.sweep, &spec.model).unwrap();
+    assert_eq!(rows, direct);
+    let roots: usize = rows.iter().map(|r| r.roots.len()).sum();
+    assert!(roots >= 5, "{rows:?}");
+    // Two stages: the points, then one unit per refined reversal.
+    assert_eq!(rec.stages, vec!["reversals".to_string()]);
+    assert_eq!(rec.totals, vec![spec.points() as u64, roots as u64]);
+    assert_eq!(rec.advanced, rec.totals);
+    assert!(!d.path().join("p").exists(), "the parts folder is removed");
+    // Whatever the chunking and the thread count, the same rows.
+    for (chunk, threads) in [(1, 1), (40, 2), (1000, 1)] {
+        let (other, _) = refined(&d.path().join(format!("c{chunk}")), chunk, threads, false);
+        assert_eq!(other.reversals.as_ref(), Some(&rows), "chunk {chunk}");
+        assert_eq!(other.csv, out.csv);
+    }
+    // Without the option, no refinement and no second stage.
+    let mut o = RunOptions::whole(d.path().join("q"));
+    let plain = Recorder::default();
+    o.progress = &plain;
+    let Outcome::Done(Output::Sweep(unrefined), _) = run(&JobSpec::Sweep(spec), &o).unwrap() else {
+        panic!("a whole sweep gives a sweep");
+    };
+    assert!(unrefined.reversals.is_none());
+    assert!(plain.record().stages.is_empty());
+}
+
+#[test]
+fn a_run_resumes_a_partial_refinement_to_the_same_rows() {
+    let d = tempfile::tempdir().unwrap();
+    let parts = d.path().join("p");
+    // Sweep chunks of 8 points: a ratio row per refinement chunk.
+    let (out, _) = refined(&parts, 8, 2, true);
+    let rows = out.reversals.clone().unwrap();
+    let chunks = refinement_chunks(&parts);
+    let reversing = rows
+        .iter()
+        .filter(|r| !r.roots.is_empty())
+        .collect::<Vec<_>>();
+    assert_eq!(chunks.len(), reversing.len());
+    // A run killed during the refinement: one row's chunk never written.
+    std::fs::remove_file(&chunks[1]).unwrap();
+    let (resumed, rec) = refined(&parts, 8, 1, true);
+    assert_eq!(resumed.reversals.as_ref(), Some(&rows));
+    assert_eq!(resumed.csv, out.csv);
+    // Only that row was refined again; nothing of the sweep.
+    assert_eq!(rec.totals, vec![0, reversing[1].roots.len() as u64]);
+    assert_eq!(rec.advanced, rec.totals);
+    let note = format!(
+        "resuming from {}: {} of {} chunks already done",
+        parts.join("reversals").display(),
+        chunks.len() - 1,
+        chunks.len()
+    );
+    assert!(rec.notes.contains(&note), "{:?}", rec.notes);
+    // A chunk that is not the refinement of its row is refused.
+    let text = std::fs::read_to_string(&chunks[2]).unwrap();
+    let ratio = format!("{}", reversing[2].ratio);
+    std::fs::write(&chunks[2], text.replacen(&ratio, "1.0", 1)).unwrap();
+    let mut o = RunOptions::whole(&parts);
+    o.chunk_size = Some(8);
+    o.refine_reversals = true;
+    let e = run(&JobSpec::Sweep(sweep_spec()), &o).unwrap_err();
+    assert!(e.to_string().contains("does not refine"), "{e}");
+}
+
+#[test]
+fn a_merge_refines_the_reversals_of_the_shards_resumably() {
+    let d = tempfile::tempdir().unwrap();
+    let spec = JobSpec::Sweep(sweep_spec());
+    let (one, _) = refined(&d.path().join("one"), 8, 2, false);
+    let dirs = shards(&spec, d.path(), 3, 8);
+    // Shares compute points only.
+    assert!(dirs.iter().all(|p| !p.join("reversals").exists()));
+    let rec = Recorder::default();
+    let options = MergeOptions {
+        refine_reversals: true,
+        progress: &rec,
+    };
+    let merged = |options: &MergeOptions| match merge(&dirs, options).unwrap().1 {
+        Output::Sweep(s) => s,
+        _ => panic!("a sweep merges into a sweep"),
+    };
+    let m = merged(&options);
+    assert_eq!(m.csv, one.csv);
+    assert_eq!(m.reversals, one.reversals);
+    let roots: usize = one
+        .reversals
+        .as_ref()
+        .unwrap()
+        .iter()
+        .map(|r| r.roots.len())
+        .sum();
+    assert_eq!(rec.record().totals, vec![roots as u64]);
+    // The refinement is kept in the first folder: a merge killed midway
+    // resumes there.
+    let chunks = refinement_chunks(&dirs[0]);
+    std::fs::remove_file(&chunks[0]).unwrap();
+    let rec = Recorder::default();
+    let again = merged(&MergeOptions {
+        refine_reversals: true,
+        progress: &rec,
+    });
+    assert_eq!(again.reversals, one.reversals);
+    assert!(rec.record().notes.iter().any(|n| n.contains("resuming")));
+    // Without the option, no refinement; the stage folder is no parts folder.
+    assert!(merged(&MergeOptions::default()).reversals.is_none());
+    let e = merge(&[dirs[0].join("reversals")], &MergeOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("'reversals' stage"), "{e}");
 }

@@ -401,3 +401,96 @@ fn steering_search_shards_merge_into_the_files_of_one_search() {
         );
     }
 }
+
+/// The reversal refinement of a time-domain sweep with a picture is part of
+/// the run: counted in its reported time, and resumable. A run killed with
+/// SIGKILL once one ratio row is refined resumes without redoing it, to the
+/// bytes of an uninterrupted run.
+#[test]
+fn a_sweep_killed_while_refining_its_reversals_resumes_to_the_same_bytes() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    let args = [
+        "sweep",
+        "--model",
+        "nonlinear",
+        "--segments",
+        "4",
+        "--ratio",
+        "1.3,1.6",
+        "--freq",
+        "2,8",
+    ];
+    // Uninterrupted; the refinement (two rows of several time-domain runs
+    // each) takes most of the run, and the stated time covers it.
+    let t = Instant::now();
+    let out = common::stdout_of(twotail(p).args(args).args([
+        "--out",
+        "fresh.csv",
+        "--plot",
+        "fresh.svg",
+    ]));
+    let wall = t.elapsed().as_secs_f64();
+    let stated: f64 = out
+        .split(" in ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no time in {out}"));
+    assert!(
+        stated <= wall && stated > 0.8 * wall,
+        "stated {stated} s of {wall} s: {out}"
+    );
+    assert!(out.contains("2 of 2 ratios reverse"), "{out}");
+    // Killed after the first row's refinement, on one thread.
+    let bin = assert_cmd::cargo::cargo_bin!("twotail");
+    let mut child = Process::new(bin)
+        .args(args)
+        .args(["--threads", "1", "--out", "k.csv", "--plot", "k.svg"])
+        .current_dir(p)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let stage = p.join("k.parts/reversals");
+    let refined = || {
+        fs::read_dir(&stage).map_or(0, |r| {
+            r.filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .ends_with(".part")
+            })
+            .count()
+        })
+    };
+    let t = Instant::now();
+    while refined() < 1 && t.elapsed() < Duration::from_secs(60) {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "finished before killed"
+        );
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    child.kill().unwrap(); // SIGKILL on unix
+    child.wait().unwrap();
+    assert_eq!(refined(), 1, "one of the two rows refined when killed");
+    assert!(!p.join("k.svg").exists() && !p.join("k.csv").exists());
+    twotail(p)
+        .args(args)
+        .args(["--out", "k.csv", "--plot", "k.svg"])
+        .assert()
+        .success()
+        .stderr(predicate::str::contains(
+            "reversals: 1 of 2 chunks already done",
+        ));
+    assert!(!p.join("k.parts").exists(), "the parts folder is removed");
+    for (a, b) in [("k.csv", "fresh.csv"), ("k.svg", "fresh.svg")] {
+        assert_eq!(
+            fs::read(p.join(a)).unwrap(),
+            fs::read(p.join(b)).unwrap(),
+            "{a}"
+        );
+    }
+}

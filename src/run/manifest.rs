@@ -24,6 +24,12 @@ pub struct Manifest {
     /// FNV-1a digest of the job's canonical JSON (to tell runs apart at a
     /// glance, not for security).
     pub job_digest: String,
+    /// The later stage of the job that these chunks are of, in the
+    /// subfolder of that name of the job's parts folder: `reversals`, a
+    /// sweep's reversal refinement ([`super::refine`]). Absent for the
+    /// job's own chunks.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stage: Option<String>,
     /// Units per chunk.
     pub chunk_size: usize,
     /// Number of chunks.
@@ -40,9 +46,19 @@ impl Manifest {
             format: FORMAT.into(),
             version: env!("CARGO_PKG_VERSION").into(),
             job_digest: super::digest(canonical.as_bytes()),
+            stage: None,
             chunk_size,
             chunks,
             job,
+        }
+    }
+
+    /// The manifest of the stage `stage` of `job`, in `chunks` chunks of
+    /// `chunk_size` units.
+    pub fn stage(job: JobSpec, stage: &str, chunk_size: usize, chunks: usize) -> Manifest {
+        Manifest {
+            stage: Some(stage.into()),
+            ..Manifest::new(job, chunk_size, chunks)
         }
     }
 
@@ -59,6 +75,14 @@ impl Manifest {
             name: name.into(),
             message: format!("not a manifest of this version of twotail: {e}"),
         })?;
+        if let Some(stage) = &m.stage {
+            return Err(Error::InvalidInput {
+                name: name.into(),
+                message: format!(
+                    "this is the '{stage}' stage inside a parts folder, not a parts folder: give the folder that holds it"
+                ),
+            });
+        }
         if m.version != env!("CARGO_PKG_VERSION") {
             return Err(Error::InvalidInput {
                 name: name.into(),

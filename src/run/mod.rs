@@ -16,6 +16,11 @@
 //! byte for byte that of one run. A parts folder of another run, or of an
 //! older format, is refused with a message that says why.
 //!
+//! A sweep whose reversal frequencies are wanted (its picture draws them)
+//! refines them in a second stage, a job of its own in a subfolder of the
+//! same parts folder ([`refine`]): after the points in a whole run, at
+//! [`merge`] for a sharded one.
+//!
 //! [`Model`]: crate::model::Model
 
 pub mod manifest;
@@ -23,6 +28,7 @@ mod mc_files;
 pub mod monte_carlo;
 pub mod parts;
 pub mod provenance;
+pub mod refine;
 pub mod steer;
 pub mod sweep;
 
@@ -51,6 +57,11 @@ pub trait Job: Sync {
     /// Progress units (points) per unit of work.
     fn unit_cost(&self) -> u64 {
         1
+    }
+    /// Progress units of the units `units`: by default [`Job::unit_cost`]
+    /// each.
+    fn cost(&self, units: Range<usize>) -> u64 {
+        units.len() as u64 * self.unit_cost()
     }
     /// Number of chunks of `chunk` units: by default the units in order.
     fn chunk_count(&self, chunk: usize) -> usize {
@@ -95,6 +106,16 @@ impl JobSpec {
         }
     }
 
+    /// What its progress counts: `points` (sweeps and reversal searches),
+    /// `samples` (Monte Carlo) or `robots` (steering searches).
+    pub fn progress_unit(&self) -> &'static str {
+        match self {
+            JobSpec::Sweep(_) | JobSpec::Reversal(_) => "points",
+            JobSpec::MonteCarlo(_) => "samples",
+            JobSpec::Steer(_) => "robots",
+        }
+    }
+
     /// Checks every field; the error names it.
     pub fn validate(&self) -> Result<()> {
         match self {
@@ -128,6 +149,11 @@ pub struct RunOptions<'a> {
     pub chunk_size: Option<usize>,
     /// Keep the parts folder after a whole run has assembled its output.
     pub keep_parts: bool,
+    /// Sweeps: after the points of a whole run, also refine the reversal
+    /// frequencies ([`sweep::SweepOutput::reversals`], the curve of the
+    /// sweep's picture), resumably, in the same parts folder. Shares never
+    /// refine; other jobs ignore it. Default false.
+    pub refine_reversals: bool,
     /// Where progress goes.
     pub progress: &'a dyn Progress,
 }
@@ -140,6 +166,26 @@ impl<'a> RunOptions<'a> {
             parts: parts.into(),
             chunk_size: None,
             keep_parts: false,
+            refine_reversals: false,
+            progress: &crate::progress::Silent,
+        }
+    }
+}
+
+/// How to merge.
+pub struct MergeOptions<'a> {
+    /// Sweeps: also refine the reversal frequencies
+    /// ([`sweep::SweepOutput::reversals`]), resumably, in the first parts
+    /// folder given. Other jobs ignore it. Default false.
+    pub refine_reversals: bool,
+    /// Where the refinement's progress goes.
+    pub progress: &'a dyn Progress,
+}
+
+impl Default for MergeOptions<'_> {
+    fn default() -> Self {
+        MergeOptions {
+            refine_reversals: false,
             progress: &crate::progress::Silent,
         }
     }
@@ -199,30 +245,61 @@ pub enum Outcome {
 
 /// Runs `spec` as `options` say: validates it, computes the missing chunks
 /// of the shard in parallel (on the current rayon pool), and for a whole
-/// run assembles the output and removes the parts folder (unless kept).
+/// run assembles the output (a sweep's reversals refined if asked) and
+/// removes the parts folder (unless kept).
 pub fn run(spec: &JobSpec, options: &RunOptions) -> Result<Outcome> {
     spec.validate()?;
+    let keep = options.keep_parts;
     match spec {
-        JobSpec::Sweep(s) => finish(run_job(&s.sweep_job()?, spec, options)?, Output::Sweep),
+        JobSpec::Sweep(s) => run_sweep(s, spec, options),
         JobSpec::Reversal(s) => finish(
             run_job(&s.reversal_job()?, spec, options)?,
             Output::Reversal,
+            keep,
         ),
-        JobSpec::MonteCarlo(m) => finish(run_job(&m.job()?, spec, options)?, Output::MonteCarlo),
-        JobSpec::Steer(s) => finish(run_job(&s.job()?, spec, options)?, Output::Steer),
+        JobSpec::MonteCarlo(m) => {
+            finish(run_job(&m.job()?, spec, options)?, Output::MonteCarlo, keep)
+        }
+        JobSpec::Steer(s) => finish(run_job(&s.job()?, spec, options)?, Output::Steer, keep),
     }
 }
 
-fn finish<T>(r: RunResult<T>, wrap: impl FnOnce(T) -> Output) -> Result<Outcome> {
+/// A sweep: its points, then for a whole run its reversals if asked, in
+/// the same parts folder.
+fn run_sweep(s: &sweep::SweepSpec, spec: &JobSpec, o: &RunOptions) -> Result<Outcome> {
+    let job = s.sweep_job()?;
+    let mut r = run_job(&job, spec, o)?;
+    if let (RunResult::Done(out, _, parts), true) = (&mut r, o.refine_reversals) {
+        let chunk = chunk_size(&job, o.chunk_size)?;
+        out.reversals = Some(refine::refine(
+            s,
+            &out.sweep,
+            parts.dir(),
+            chunk,
+            o.progress,
+        )?);
+    }
+    finish(r, Output::Sweep, o.keep_parts)
+}
+
+/// The outcome of a run: a share's report, or the whole output, its parts
+/// folder removed unless `keep`.
+fn finish<T>(r: RunResult<T>, wrap: impl FnOnce(T) -> Output, keep: bool) -> Result<Outcome> {
     Ok(match r {
         RunResult::Share(s) => Outcome::Share(s),
-        RunResult::Done(out, manifest) => Outcome::Done(wrap(out), manifest),
+        RunResult::Done(out, manifest, parts) => {
+            if !keep {
+                parts.remove()?;
+            }
+            Outcome::Done(wrap(out), manifest)
+        }
     })
 }
 
 enum RunResult<T> {
     Share(ShareReport),
-    Done(T, String),
+    /// The output, the manifest text and the parts folder.
+    Done(T, String, Parts),
 }
 
 /// The chunk size of a run: the caller's, or the job's default.
@@ -239,18 +316,35 @@ fn chunk_size<J: Job>(job: &J, chosen: Option<usize>) -> Result<usize> {
 fn run_job<J: Job>(job: &J, spec: &JobSpec, o: &RunOptions) -> Result<RunResult<J::Output>> {
     let chunk = chunk_size(job, o.chunk_size)?;
     let manifest = Manifest::new(spec.clone(), chunk, job.chunk_count(chunk));
-    let text = manifest.text();
-    let parts = Parts::open(&o.parts, &text)?;
-    let (computed, fresh) = compute_share(job, &parts, o, chunk)?;
-    let owned = (0..parts.chunks()).filter(|&c| o.shard.owns(c)).count();
-    if !o.shard.is_whole() {
-        return Ok(RunResult::Share(ShareReport {
+    let (parts, computed, output) = run_stage(job, &o.parts, &manifest, o.shard, o.progress)?;
+    Ok(match output {
+        Some(output) => RunResult::Done(output, manifest.text(), parts),
+        None => RunResult::Share(ShareReport {
             shard: o.shard,
             computed,
-            owned,
+            owned: (0..parts.chunks()).filter(|&c| o.shard.owns(c)).count(),
             chunks: parts.chunks(),
             dir: parts.dir().to_owned(),
-        }));
+        }),
+    })
+}
+
+/// One stage of a run in the parts folder `dir` of `manifest` (whose
+/// chunking it follows): computes the chunks of `shard` missing there and,
+/// for the whole run, assembles the output from all chunks. Returns the
+/// folder, the chunks computed and the output (`None` for a share).
+fn run_stage<J: Job>(
+    job: &J,
+    dir: &Path,
+    manifest: &Manifest,
+    shard: Shard,
+    progress: &dyn Progress,
+) -> Result<(Parts, usize, Option<J::Output>)> {
+    let chunk = manifest.chunk_size;
+    let parts = Parts::open(dir, &manifest.text())?;
+    let (computed, fresh) = compute_share(job, &parts, shard, progress, chunk)?;
+    if !shard.is_whole() {
+        return Ok((parts, computed, None));
     }
     let mut fresh: std::collections::HashMap<usize, J::Part> = fresh.into_iter().collect();
     let mut all = Vec::with_capacity(parts.chunks());
@@ -261,10 +355,7 @@ fn run_job<J: Job>(job: &J, spec: &JobSpec, o: &RunOptions) -> Result<RunResult<
         }
     }
     let output = job.assemble(all)?;
-    if !o.keep_parts {
-        parts.remove()?;
-    }
-    Ok(RunResult::Done(output, text))
+    Ok((parts, computed, Some(output)))
 }
 
 /// Chunk `c` of `parts`, decoded.
@@ -282,32 +373,33 @@ type Fresh<P> = Vec<(usize, P)>;
 fn compute_share<J: Job>(
     job: &J,
     parts: &Parts,
-    o: &RunOptions,
+    shard: Shard,
+    progress: &dyn Progress,
     chunk: usize,
 ) -> Result<(usize, Fresh<J::Part>)> {
-    let owned: Vec<usize> = (0..parts.chunks()).filter(|&c| o.shard.owns(c)).collect();
+    let owned: Vec<usize> = (0..parts.chunks()).filter(|&c| shard.owns(c)).collect();
     let todo: Vec<usize> = owned.iter().copied().filter(|&c| !parts.done(c)).collect();
     if todo.len() < owned.len() {
-        o.progress.note(&format!(
+        progress.note(&format!(
             "resuming from {}: {} of {} chunks already done",
             parts.dir().display(),
             owned.len() - todo.len(),
             owned.len()
         ));
     }
-    let cost = |c: usize| job.chunk_units(c, chunk).len() as u64 * job.unit_cost();
-    o.progress.start(todo.iter().map(|&c| cost(c)).sum());
+    let cost = |c: usize| job.cost(job.chunk_units(c, chunk));
+    progress.start(todo.iter().map(|&c| cost(c)).sum());
     let kept = Mutex::new(Vec::new());
     let result = todo.par_iter().try_for_each(|&c| -> Result<()> {
         let part = job.compute(job.chunk_units(c, chunk))?;
         parts.write(c, &job.encode(&part)?)?;
-        if o.shard.is_whole() {
+        if shard.is_whole() {
             kept.lock().expect("no panic holds it").push((c, part));
         }
-        o.progress.advance(cost(c));
+        progress.advance(cost(c));
         Ok(())
     });
-    o.progress.finish();
+    progress.finish();
     result?;
     Ok((todo.len(), kept.into_inner().expect("no panic holds it")))
 }
@@ -315,15 +407,30 @@ fn compute_share<J: Job>(
 /// Joins the parts folders of the shards of one run (one shared folder, or
 /// one per shard) into the run's output: refuses folders of different runs
 /// or formats, missing chunks (naming them) and a chunk present twice with
-/// different bytes. Returns the output and the manifest text.
-pub fn merge(dirs: &[PathBuf]) -> Result<(JobSpec, Output, String)> {
+/// different bytes. A sweep's reversals are refined if `options` asks, as
+/// in a whole run but in the first folder of `dirs` (a killed merge
+/// resumes there). Returns the job, the output and the manifest text.
+pub fn merge(dirs: &[PathBuf], options: &MergeOptions) -> Result<(JobSpec, Output, String)> {
     let (text, chunks) = parts::merge(dirs)?;
     let name = dirs[0].join(parts::MANIFEST).display().to_string();
     let manifest = Manifest::parse(&name, &text)?;
     let spec = manifest.job.clone();
     spec.validate()?;
     let output = match &spec {
-        JobSpec::Sweep(s) => Output::Sweep(assemble_read(&s.sweep_job()?, &manifest, chunks)?),
+        JobSpec::Sweep(s) => {
+            let mut out = assemble_read(&s.sweep_job()?, &manifest, chunks)?;
+            if options.refine_reversals {
+                let rows = refine::refine(
+                    s,
+                    &out.sweep,
+                    &dirs[0],
+                    manifest.chunk_size,
+                    options.progress,
+                )?;
+                out.reversals = Some(rows);
+            }
+            Output::Sweep(out)
+        }
         JobSpec::Reversal(s) => {
             Output::Reversal(assemble_read(&s.reversal_job()?, &manifest, chunks)?)
         }
@@ -331,6 +438,14 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(JobSpec, Output, String)> {
         JobSpec::Steer(s) => Output::Steer(assemble_read(&s.job()?, &manifest, chunks)?),
     };
     Ok((spec, output, text))
+}
+
+/// The job whose chunks the parts folder `dir` holds, from its manifest
+/// (refused as [`merge`] refuses it: another format or version).
+pub fn job_of(dir: &Path) -> Result<JobSpec> {
+    let text = parts::read_manifest(dir)?;
+    let name = dir.join(parts::MANIFEST).display().to_string();
+    Ok(Manifest::parse(&name, &text)?.job)
 }
 
 /// The output of `job` from chunk bytes read back.

@@ -290,6 +290,15 @@ fn short(v: Option<&serde_json::Value>) -> String {
     }
 }
 
+/// The manifest text of the parts folder `dir`.
+pub fn read_manifest(dir: &Path) -> Result<String> {
+    let p = dir.join(MANIFEST);
+    std::fs::read_to_string(&p).map_err(|e| Error::InvalidInput {
+        name: dir.display().to_string(),
+        message: format!("not a parts folder of twotail ({}: {e})", p.display()),
+    })
+}
+
 /// The parts folders of the shards of one run, joined: the manifest and
 /// every chunk in order. Refuses folders of different runs (naming the
 /// field in which they differ), missing chunks (naming them), and a chunk
@@ -299,13 +308,6 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(String, Vec<Vec<u8>>)> {
         name: "merge".into(),
         message: "no parts folders given".into(),
     })?;
-    let read_manifest = |d: &Path| -> Result<String> {
-        let p = d.join(MANIFEST);
-        std::fs::read_to_string(&p).map_err(|e| Error::InvalidInput {
-            name: d.display().to_string(),
-            message: format!("not a parts folder of twotail ({}: {e})", p.display()),
-        })
-    };
     let manifest = read_manifest(first)?;
     super::manifest::check_format(&first.join(MANIFEST).display().to_string(), &manifest)?;
     let head: ManifestHead = serde_json::from_str(&manifest).map_err(|e| Error::InvalidInput {

@@ -153,13 +153,17 @@ pub struct SweepPart {
     bytes: Vec<u8>,
 }
 
-/// A whole sweep: the points (as the CSV gives them back) and the CSV.
+/// A whole sweep: the points (as the CSV gives them back), the CSV and,
+/// if the run refined them, the reversal frequencies.
 #[derive(Debug, Clone)]
 pub struct SweepOutput {
     /// The grid and its points.
     pub sweep: Sweep,
     /// The CSV file's bytes.
     pub csv: Vec<u8>,
+    /// The refined reversals, one row per ratio, if the run or merge was
+    /// asked for them ([`super::RunOptions::refine_reversals`]).
+    pub reversals: Option<Vec<ReversalRow>>,
 }
 
 /// A point as reading its CSV row back gives it: the um/s and um columns
@@ -230,6 +234,7 @@ impl Job for SweepJob<'_> {
                 points,
             },
             csv,
+            reversals: None,
         })
     }
 }
@@ -301,16 +306,18 @@ pub struct SweepWritten {
     pub out: std::path::PathBuf,
     /// The picture, if any.
     pub picture: Option<std::path::PathBuf>,
-    /// Ratios with a reversal: refined ones with a picture, sign changes on
-    /// the grid without.
+    /// Ratios with a reversal: refined ones if refined, sign changes on the
+    /// grid otherwise (the same count).
     pub reversing_ratios: usize,
-    /// The refined reversals (with a picture only).
+    /// The refined reversals (with a picture, or refined by the run).
     pub reversals: Option<Vec<ReversalRow>>,
 }
 
 /// Writes a finished sweep: the CSV at `out`, its provenance (the
 /// `manifest` text) beside it, and with `picture` the velocity map with the
-/// refined reversal curve (SVG or PNG by extension; `plot` feature).
+/// refined reversal curve (SVG or PNG by extension; `plot` feature). The
+/// reversals are the output's if the run refined them, else refined here
+/// (neither resumable nor with progress: ask the run for them).
 pub fn write_sweep(
     spec: &SweepSpec,
     output: &SweepOutput,
@@ -321,13 +328,14 @@ pub fn write_sweep(
     // Refined reversals are drawn on the picture; without one, the ratios
     // with a sign change on the grid are counted (the time-domain
     // refinement costs many more runs than a small grid).
-    let reversals = match picture {
-        Some(_) => Some(crate::sweep::reversals_from_sweep(
+    let reversals = match (picture, &output.reversals) {
+        (_, Some(rows)) => Some(rows.clone()),
+        (Some(_), None) => Some(crate::sweep::reversals_from_sweep(
             &spec.robot,
             &output.sweep,
             &spec.model,
         )?),
-        None => None,
+        (None, None) => None,
     };
     let reversing_ratios = match &reversals {
         Some(rows) => rows.iter().filter(|r| !r.roots.is_empty()).count(),

@@ -310,18 +310,35 @@ pub fn reversals_from_sweep(
     sweep: &Sweep,
     model: &Model,
 ) -> Result<Vec<ReversalRow>> {
-    let models = prepared(robot, &sweep.ratios, model)?;
-    (0..sweep.ratios.len())
-        .into_par_iter()
-        .map(|r| {
+    let all: Vec<usize> = (0..sweep.ratios.len()).collect();
+    refine_rows(robot, sweep, model, &all)
+}
+
+/// The reversal rows of the ratio indices `rows` of a finished sweep, in
+/// parallel: each row refined on its own from its points, so that a row is
+/// the same bit for bit whichever rows are refined with it (a resumable
+/// run refines its rows chunk by chunk) and on however many threads.
+pub fn refine_rows(
+    robot: &Robot,
+    sweep: &Sweep,
+    model: &Model,
+    rows: &[usize],
+) -> Result<Vec<ReversalRow>> {
+    rows.par_iter()
+        .map(|&r| {
+            let ratio = *sweep.ratios.get(r).ok_or_else(|| Error::InvalidInput {
+                name: "sweep rows".into(),
+                message: format!("row {r} outside the {} ratios", sweep.ratios.len()),
+            })?;
+            let prepared = model.prepare(&robot.with_ratio(ratio))?;
             let (roots, balanced) = reversal::roots(
-                &models[r],
+                &prepared,
                 sweep.row(r).iter().copied(),
                 model.zero_tolerance(),
                 &model.refinement(),
             )?;
             Ok(ReversalRow {
-                ratio: sweep.ratios[r],
+                ratio,
                 roots,
                 balanced,
             })
@@ -341,13 +358,17 @@ pub fn reversals(
     reversals_from_sweep(robot, &s, model)
 }
 
+/// The sign changes of `U` along the frequency grid at every ratio of
+/// `sweep` (without refining them).
+pub fn sign_changes_by_row(sweep: &Sweep, model: &Model) -> Result<Vec<reversal::SignChanges>> {
+    (0..sweep.ratios.len())
+        .map(|r| reversal::sign_changes(sweep.row(r).iter().copied(), model.zero_tolerance()))
+        .collect()
+}
+
 /// How many ratios of `sweep` have a sign change of `U` on the grid
 /// (without refining it).
 pub fn ratios_with_sign_change(sweep: &Sweep, model: &Model) -> Result<usize> {
-    let mut n = 0;
-    for r in 0..sweep.ratios.len() {
-        let scan = reversal::sign_changes(sweep.row(r).iter().copied(), model.zero_tolerance())?;
-        n += usize::from(!scan.brackets.is_empty());
-    }
-    Ok(n)
+    let scans = sign_changes_by_row(sweep, model)?;
+    Ok(scans.iter().filter(|s| !s.brackets.is_empty()).count())
 }

@@ -218,6 +218,7 @@ impl ShardArgs {
             parts: self.parts_dir(out)?,
             chunk_size: self.chunk_size,
             keep_parts: self.keep_parts,
+            refine_reversals: false,
             progress,
         })
     }
@@ -377,7 +378,8 @@ pub fn check_output_dir(out: &Path, files: &[String]) -> anyhow::Result<()> {
 pub use twotail::io::same_file;
 
 /// A progress bar on stderr (hidden when stderr is not a terminal); notes
-/// go to stderr as `twotail: ...`.
+/// go to stderr as `twotail: ...`. Each stage of the work (a sweep's points,
+/// then its reversals) runs the bar afresh with its own unit.
 pub struct Bar(ProgressBar);
 
 impl Bar {
@@ -385,19 +387,24 @@ impl Bar {
     pub fn new(unit: &str) -> Bar {
         let bar = ProgressBar::new(0);
         bar.set_style(
-            ProgressStyle::with_template(&format!(
-                "{{spinner}} [{{elapsed_precise}}] {{wide_bar}} {{pos}}/{{len}} {unit} ({{eta}} left)"
-            ))
+            ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {wide_bar} {pos}/{len} {msg} ({eta} left)",
+            )
             .expect("a valid template"),
         );
+        bar.set_message(unit.to_string());
         Bar(bar)
     }
 }
 
 impl twotail::progress::Progress for Bar {
+    fn stage(&self, unit: &str) {
+        self.0.set_message(unit.to_string());
+    }
     fn start(&self, total: u64) {
+        // After a stage has finished (and cleared) the bar, run it again.
+        self.0.reset();
         self.0.set_length(total);
-        self.0.set_position(0);
     }
     fn advance(&self, n: u64) {
         self.0.inc(n);
@@ -410,18 +417,20 @@ impl twotail::progress::Progress for Bar {
     }
 }
 
-/// Runs `job` on `pool` as the shard flags say, with a progress bar
-/// counting `unit`s: a share prints what it did and gives `None`; a whole
-/// run gives its output and manifest text.
+/// Runs `job` on `pool` as the shard flags say, with a progress bar (a
+/// sweep's reversals refined after its points if `refine_reversals`): a
+/// share prints what it did and gives `None`; a whole run gives its output
+/// and manifest text.
 pub fn run_job(
     pool: &rayon::ThreadPool,
     job: &twotail::run::JobSpec,
     shard: &ShardArgs,
     out: &Path,
-    unit: &str,
+    refine_reversals: bool,
 ) -> anyhow::Result<Option<(twotail::run::Output, String)>> {
-    let bar = Bar::new(unit);
-    let options = shard.options(out, &bar)?;
+    let bar = Bar::new(job.progress_unit());
+    let mut options = shard.options(out, &bar)?;
+    options.refine_reversals = refine_reversals;
     match pool
         .install(|| twotail::run::run(job, &options))
         .map_err(flagged)?

@@ -167,7 +167,7 @@ fn steer(args: SteerArgs) -> anyhow::Result<()> {
     check_output_dir(&args.out, &spec.output_files())?;
     let started = std::time::Instant::now();
     let job = JobSpec::Steer(spec.clone());
-    let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, "robots")? else {
+    let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, false)? else {
         return Ok(());
     };
     let Output::Steer(o) = output else {

@@ -1,10 +1,10 @@
 //! `twotail merge`: the parts folders of a sharded run joined into its
 //! output, through the library's [`twotail::run::merge`].
 
-use crate::args::{PlotArgs, check_output, check_output_dir, flagged};
+use crate::args::{Bar, PlotArgs, check_output, check_output_dir, flagged};
 use clap::Args;
 use std::path::PathBuf;
-use twotail::run::{JobSpec, Output};
+use twotail::run::{JobSpec, MergeOptions, Output};
 
 #[derive(Args)]
 pub struct MergeArgs {
@@ -22,12 +22,25 @@ pub struct MergeArgs {
 
 pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
-    let (spec, output, manifest) = twotail::run::merge(&args.parts).map_err(flagged)?;
+    // A sweep's picture draws its reversals: the merge refines them, with
+    // progress and resumably, in the first parts folder.
+    let first = args.parts.first().expect("clap requires --parts");
+    let picture = match twotail::run::job_of(first).map_err(flagged)? {
+        JobSpec::Sweep(_) => {
+            check_output("--out", &args.out)?;
+            args.plot.picture(&args.out)?
+        }
+        _ => None,
+    };
+    let bar = Bar::new(twotail::run::refine::STAGE);
+    let options = MergeOptions {
+        refine_reversals: picture.is_some(),
+        progress: &bar,
+    };
+    let (spec, output, manifest) = twotail::run::merge(&args.parts, &options).map_err(flagged)?;
     let out = &args.out;
     match (&spec, &output) {
         (JobSpec::Sweep(s), Output::Sweep(o)) => {
-            check_output("--out", out)?;
-            let picture = args.plot.picture(out)?;
             let written =
                 twotail::run::sweep::write_sweep(s, o, &manifest, out, picture.as_deref())?;
             print!("{}", written.report(s, None));

@@ -66,15 +66,19 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
     let start = Instant::now();
     let job = JobSpec::Sweep(spec.clone());
-    let Some((output, manifest)) = run_job(&pool, &job, &args.shard, &args.out, "points")? else {
+    // The picture draws the refined reversals: the run refines them, with
+    // progress and resumably, after the points.
+    let refine = picture.is_some();
+    let Some((output, manifest)) = run_job(&pool, &job, &args.shard, &args.out, refine)? else {
         return Ok(());
     };
     let Output::Sweep(out) = output else {
         unreachable!("a sweep job gives a sweep")
     };
-    let timing = (start.elapsed().as_secs_f64(), pool.current_num_threads());
     let written =
         pool.install(|| write_sweep(&spec, &out, &manifest, &args.out, picture.as_deref()))?;
+    // The whole run: points, reversals and files.
+    let timing = (start.elapsed().as_secs_f64(), pool.current_num_threads());
     print!("{}", written.report(&spec, Some(timing)));
     Ok(())
 }
@@ -103,7 +107,7 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
     check_output("--out", out)?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
     let job = JobSpec::Reversal(spec);
-    let Some((output, manifest)) = run_job(&pool, &job, &args.shard, out, "points")? else {
+    let Some((output, manifest)) = run_job(&pool, &job, &args.shard, out, false)? else {
         return Ok(());
     };
     let Output::Reversal(o) = output else {

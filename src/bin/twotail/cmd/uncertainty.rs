@@ -119,7 +119,7 @@ pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     check_output_dir(&args.out, &spec.output_files()?)?;
     let started = std::time::Instant::now();
     let job = JobSpec::MonteCarlo(spec.clone());
-    let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, "samples")? else {
+    let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, false)? else {
         return Ok(());
     };
     let Output::MonteCarlo(o) = output else {
