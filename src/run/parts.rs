@@ -290,6 +290,15 @@ fn short(v: Option<&serde_json::Value>) -> String {
     }
 }
 
+/// The manifest text of the parts folder `dir`.
+pub fn read_manifest(dir: &Path) -> Result<String> {
+    let p = dir.join(MANIFEST);
+    std::fs::read_to_string(&p).map_err(|e| Error::InvalidInput {
+        name: dir.display().to_string(),
+        message: format!("not a parts folder of twotail ({}: {e})", p.display()),
+    })
+}
+
 /// The parts folders of the shards of one run, joined: the manifest and
 /// every chunk in order. Refuses folders of different runs (naming the
 /// field in which they differ), missing chunks (naming them), and a chunk
@@ -299,13 +308,6 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(String, Vec<Vec<u8>>)> {
         name: "merge".into(),
         message: "no parts folders given".into(),
     })?;
-    let read_manifest = |d: &Path| -> Result<String> {
-        let p = d.join(MANIFEST);
-        std::fs::read_to_string(&p).map_err(|e| Error::InvalidInput {
-            name: d.display().to_string(),
-            message: format!("not a parts folder of twotail ({}: {e})", p.display()),
-        })
-    };
     let manifest = read_manifest(first)?;
     super::manifest::check_format(&first.join(MANIFEST).display().to_string(), &manifest)?;
     let head: ManifestHead = serde_json::from_str(&manifest).map_err(|e| Error::InvalidInput {
@@ -424,7 +426,10 @@ mod tests {
     #[test]
     fn parts_resume_refuse_other_runs_and_merge() {
         let d = tempfile::tempdir().unwrap();
-        let m = r#"{"format":"twotail-parts/2","chunks":3,"command":"sweep"}"#;
+        let m = &format!(
+            r#"{{"format":"{}","chunks":3,"command":"sweep"}}"#,
+            super::super::FORMAT
+        );
         let (a, b) = (d.path().join("a"), d.path().join("b"));
         let pa = Parts::open(&a, m).unwrap();
         pa.write(0, b"x\n").unwrap();
@@ -432,7 +437,10 @@ mod tests {
         assert_eq!(pa.missing(), vec![1]);
         // Reopening finds the finished chunks.
         assert_eq!(Parts::open(&a, m).unwrap().missing(), vec![1]);
-        let other = r#"{"format":"twotail-parts/2","chunks":3,"command":"reversal"}"#;
+        let other = &format!(
+            r#"{{"format":"{}","chunks":3,"command":"reversal"}}"#,
+            super::super::FORMAT
+        );
         let e = Parts::open(&a, other).unwrap_err();
         assert!(e.to_string().contains("'command'"), "{e}");
         let e = merge(std::slice::from_ref(&a)).unwrap_err();
@@ -440,7 +448,7 @@ mod tests {
         let pb = Parts::open(&b, m).unwrap();
         pb.write(1, b"y\n").unwrap();
         let (manifest, chunks) = merge(&[a.clone(), b.clone()]).unwrap();
-        assert_eq!(manifest, m);
+        assert_eq!(&manifest, m);
         assert_eq!(chunks.concat(), b"x\ny\nz\n");
         // A chunk twice with different bytes is refused.
         pb.write(0, b"other\n").unwrap();
