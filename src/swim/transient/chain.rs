@@ -45,8 +45,8 @@ pub(super) struct Seg {
     pub(super) k: Matrix2<f64>,
     /// `g_k`.
     g: Vector2<f64>,
-    /// `d_k`.
-    d: f64,
+    /// `1 / d_k`.
+    inv_d: f64,
 }
 
 /// The factorised resistance at one state and the scratch of the solves,
@@ -133,29 +133,37 @@ impl TransientModel<'_> {
     /// the joint's `A`.
     fn tail_backward(&self, tg: &super::TailGeom, q: &[f64], segs: &mut [Seg]) -> Matrix2<f64> {
         let ds = tg.elastica.segment;
-        let (zt, zn) = (tg.rft.tangential, tg.rft.normal);
+        let (zn, dz) = (tg.rft.normal, tg.rft.tangential - tg.rft.normal);
         let cr = zn * ds.powi(3) / 12.0;
-        let mut a = Matrix2::zeros();
+        // The symmetric A and K by their entries: the 2 x 2 algebra written
+        // out runs about twice as fast as through matrices.
+        let (mut a11, mut a12, mut a22) = (0.0, 0.0, 0.0);
         let base = tg.offset - 3;
         for k in (0..tg.elastica.segments).rev() {
             let (s, c) = q[tg.offset + k].sin_cos();
-            let t = Vector2::new(c, s);
-            let e = Vector2::new(-s, c) * tg.sigma;
-            let kmat = (Matrix2::identity() * zn + t * t.transpose() * (zt - zn)) * ds;
-            let ae = a * e;
-            let ke = kmat * e;
-            let d = ds * ds * e.dot(&ae) + 0.25 * ds * ds * e.dot(&ke) + cr;
-            let g = ae * ds + ke * (0.5 * ds);
-            a += kmat - g * g.transpose() / d;
+            let (ex, ey) = (-s * tg.sigma, c * tg.sigma);
+            let (k11, k12, k22) = (
+                ds * (zn + dz * c * c),
+                ds * dz * c * s,
+                ds * (zn + dz * s * s),
+            );
+            let (aex, aey) = (a11 * ex + a12 * ey, a12 * ex + a22 * ey);
+            let (kex, key) = (k11 * ex + k12 * ey, k12 * ex + k22 * ey);
+            let d = ds * ds * (ex * aex + ey * aey) + 0.25 * ds * ds * (ex * kex + ey * key) + cr;
+            let (gx, gy) = (ds * aex + 0.5 * ds * kex, ds * aey + 0.5 * ds * key);
+            let inv = 1.0 / d;
+            a11 += k11 - gx * gx * inv;
+            a12 += k12 - gx * gy * inv;
+            a22 += k22 - gy * gy * inv;
             segs[base + k] = Seg {
-                t,
-                e,
-                k: kmat,
-                g,
-                d,
+                t: Vector2::new(c, s),
+                e: Vector2::new(ex, ey),
+                k: Matrix2::new(k11, k12, k12, k22),
+                g: Vector2::new(gx, gy),
+                inv_d: inv,
             };
         }
-        a
+        Matrix2::new(a11, a12, a12, a22)
     }
 
     /// Solves `R x = rhs` with the factorisation in `chain` (see
@@ -169,7 +177,7 @@ impl TransientModel<'_> {
             for k in (0..tg.elastica.segments).rev() {
                 let j = tg.offset + k;
                 let seg = &chain.segs[j - 3];
-                let r = (rhs[j] - ds * seg.e.dot(&b)) / seg.d;
+                let r = (rhs[j] - ds * seg.e.dot(&b)) * seg.inv_d;
                 chain.r[j] = r;
                 b += seg.g * r;
             }
@@ -189,7 +197,7 @@ impl TransientModel<'_> {
             for k in 0..tg.elastica.segments {
                 let j = tg.offset + k;
                 let seg = &chain.segs[j - 3];
-                let w = chain.r[j] - seg.g.dot(&p) / seg.d;
+                let w = chain.r[j] - seg.g.dot(&p) * seg.inv_d;
                 out[j] = w;
                 p += seg.e * (ds * w);
             }
@@ -247,7 +255,7 @@ impl TransientModel<'_> {
         for k in (0..tg.elastica.segments).rev() {
             let j = tg.offset + k;
             let seg = chain.segs[j - 3];
-            let (ex, ey, inv) = (ds * seg.e.x, ds * seg.e.y, 1.0 / seg.d);
+            let (ex, ey, inv) = (ds * seg.e.x, ds * seg.e.y, seg.inv_d);
             let m = chain.rows.nrows();
             let row = &mut chain.rows.as_mut_slice()[j * m..(j + 1) * m];
             for ((r, bx), by) in row.iter_mut().zip(&mut chain.bx).zip(&mut chain.by) {
@@ -266,7 +274,7 @@ impl TransientModel<'_> {
         for k in 0..tg.elastica.segments {
             let j = tg.offset + k;
             let seg = chain.segs[j - 3];
-            let (gx, gy) = (seg.g.x / seg.d, seg.g.y / seg.d);
+            let (gx, gy) = (seg.g.x * seg.inv_d, seg.g.y * seg.inv_d);
             let (ex, ey) = (ds * seg.e.x, ds * seg.e.y);
             let m = chain.rows.nrows();
             let row = &mut chain.rows.as_mut_slice()[j * m..(j + 1) * m];

@@ -46,7 +46,8 @@ use nalgebra::{DVector, Matrix3, Vector2, Vector3};
 #[derive(Debug, Clone, Copy, Default)]
 struct WSeg {
     g: Vector2<f64>,
-    d: f64,
+    /// `1 / d`.
+    inv_d: f64,
     s: Vector2<f64>,
     /// The spring `c_p` to the segment (or head) before it.
     c_prev: f64,
@@ -164,7 +165,12 @@ impl TransientModel<'_> {
                 -c_prev * g.y / d,
                 c_prev * (c_prev / d - 1.0),
             );
-            it.segs[j] = WSeg { g, d, s, c_prev };
+            it.segs[j] = WSeg {
+                g,
+                inv_d: 1.0 / d,
+                s,
+                c_prev,
+            };
         }
         z
     }
@@ -193,7 +199,7 @@ impl TransientModel<'_> {
             for k in 0..tg.elastica.segments {
                 let j = tg.offset + k;
                 let ws = &it.segs[j - 3];
-                let rate = y[j] - (ws.g.dot(&p) - ws.c_prev * prev) / ws.d;
+                let rate = y[j] - (ws.g.dot(&p) - ws.c_prev * prev) * ws.inv_d;
                 b[j] = rate;
                 p += chain.segs[j - 3].e * (ds * rate);
                 prev = rate;
@@ -219,7 +225,7 @@ impl TransientModel<'_> {
             let j = tg.offset + k;
             let ws = &it.segs[j - 3];
             let e = chain.segs[j - 3].e;
-            let r = (y[j] - alpha * ds * e.dot(&bg) + bm) / ws.d;
+            let r = (y[j] - alpha * ds * e.dot(&bg) + bm) * ws.inv_d;
             y[j] = r;
             bg += ws.s * r;
             bm = ws.c_prev * r;
