@@ -234,12 +234,13 @@ impl Model {
         }
     }
 
-    /// Rough cost of one point on one core (s): about 2 us steady, 0.4 s
-    /// time-domain. For warnings and default chunk sizes.
+    /// Rough cost of one point on one core (s): about 2 us steady, 2 ms
+    /// per tail segment time-domain (60 ms at the default 32). For
+    /// warnings and default chunk sizes.
     pub fn seconds_per_point(&self) -> f64 {
         match self {
             Model::Steady(_) => 2e-6,
-            Model::TimeDomain(_) => 0.4,
+            Model::TimeDomain(t) => 2e-3 * t.segments as f64,
         }
     }
 
@@ -252,7 +253,7 @@ impl Model {
         let s = self.seconds_per_point();
         let minutes = points as f64 * s / threads.max(1) as f64 / 60.0;
         Some(format!(
-            "{points} time-domain points take roughly {minutes:.0} min on {threads} threads (about {s} s a point each); a coarser --ratio/--freq grid is quicker"
+            "{points} time-domain points take roughly {minutes:.0} min on {threads} threads (about {s:.2} s a point each); a coarser --ratio/--freq grid is quicker"
         ))
     }
 
