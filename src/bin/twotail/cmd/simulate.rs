@@ -43,11 +43,11 @@ pub struct SimulateArgs {
     /// Segments per tail, in [2, 400].
     #[arg(long, value_name = "N", default_value_t = 32)]
     segments: usize,
-    /// Relative tolerance of the time integration, in [1e-12, 1e-2].
+    /// Relative tolerance of the time integration, in [1e-12, 1e-2]; the library's default.
     #[arg(
         long,
         value_name = "TOL",
-        default_value_t = 1e-6,
+        default_value_t = twotail::ode::OdeParams::default().rel_tol,
         allow_hyphen_values = true
     )]
     rel_tol: f64,
