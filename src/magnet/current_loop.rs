@@ -66,8 +66,14 @@ pub struct CurrentLoop {
     pub current: f64,
 }
 
-/// The loop-frame coordinates of a point.
+/// The loop-frame coordinates of a point, in units of `scale` (the larger
+/// of the radius and the point's distance from the centre, so that no
+/// square overflows whatever the finite inputs).
 struct Local {
+    /// The unit of `a`, `rho`, `z` (m).
+    scale: f64,
+    /// The loop's radius.
+    a: f64,
     rho: f64,
     z: f64,
     /// Unit vector from the axis toward the point (any normal on the axis).
@@ -114,7 +120,18 @@ impl CurrentLoop {
                 message: format!("must be finite, got {p:?}"),
             });
         }
-        let d = p - self.center;
+        // Halves first: p - center itself may overflow.
+        let half = p * 0.5 - self.center * 0.5;
+        // |half| without squaring a huge component.
+        let big = half.amax();
+        let length = if big > 0.0 {
+            big * (half / big).norm()
+        } else {
+            0.0
+        };
+        let unit = length.max(0.5 * self.radius);
+        let d = half / unit;
+        let scale = 2.0 * unit;
         let z = d.dot(&self.axis);
         let radial = d - self.axis * z;
         let rho = radial.norm();
@@ -123,22 +140,25 @@ impl CurrentLoop {
         } else {
             any_normal(&self.axis)
         };
-        let a = self.radius;
+        let a = 0.5 * self.radius / unit;
         let alpha2 = (a - rho).powi(2) + z * z;
         let beta2 = (a + rho).powi(2) + z * z;
         if alpha2.sqrt() <= WIRE_TOLERANCE * a {
             return Err(Error::InvalidInput {
                 name: "field point".into(),
                 message: format!(
-                    "({:e}, {:e}, {:e}) m lies on the wire of a loop of radius {a:e} m (distance {:e} m): the field of a filament diverges there",
+                    "({:e}, {:e}, {:e}) m lies on the wire of a loop of radius {:e} m (distance {:e} m): the field of a filament diverges there",
                     p.x,
                     p.y,
                     p.z,
-                    alpha2.sqrt()
+                    self.radius,
+                    alpha2.sqrt() * scale
                 ),
             });
         }
         Ok(Local {
+            scale,
+            a,
             rho,
             z,
             e_rho,
@@ -147,17 +167,35 @@ impl CurrentLoop {
         })
     }
 
-    /// The field `B` (T) at `p` (m), closed form.
+    /// The field `B` (T) at `p` (m), closed form, computed in units of the
+    /// larger of the radius and the distance (the field of lengths scaled
+    /// by `s` is scaled by `1 / s`), so that it is finite, or decays to
+    /// zero far away, for any finite input.
+    ///
+    /// # Errors
+    /// [`Error::InvalidInput`] for a point that is not finite or lies on the
+    /// wire; [`Error::NonFinite`] if the field itself exceeds the range of
+    /// `f64` (a huge current next to the wire).
     pub fn field(&self, p: &Vector3<f64>) -> Result<Vector3<f64>> {
         let l = self.local(p)?;
-        let (bz, brho) = axial_radial(self.radius, l.rho, l.z, l.alpha2, l.beta2);
-        let c = MU0 * self.current / PI;
-        Ok((self.axis * bz + l.e_rho * brho) * c)
+        let (bz, brho) = axial_radial(l.a, l.rho, l.z, l.alpha2, l.beta2);
+        let c = MU0 * self.current / PI / l.scale;
+        let b = (self.axis * bz + l.e_rho * brho) * c;
+        if !b.iter().all(|v| v.is_finite()) {
+            return Err(Error::NonFinite {
+                quantity: "loop field".into(),
+                context: format!(
+                    "current {:e} A, radius {:e} m, at ({:e}, {:e}, {:e}) m",
+                    self.current, self.radius, p.x, p.y, p.z
+                ),
+            });
+        }
+        Ok(b)
     }
 
     /// Quadrature nodes needed at `p` for relative accuracy `rel_tol`.
     fn nodes(&self, l: &Local, rel_tol: f64) -> Result<usize> {
-        let m = 4.0 * self.radius * l.rho / l.beta2;
+        let m = 4.0 * l.a * l.rho / l.beta2;
         // Half-width of the strip of analyticity: cosh s = 2/m - 1 (infinite on the axis).
         let s = if m > 0.0 {
             (2.0 / m - 1.0).acosh()
@@ -175,7 +213,7 @@ impl CurrentLoop {
             return Err(Error::Numerical {
                 what: format!(
                     "Biot-Savart quadrature {:e} m from the wire",
-                    l.alpha2.sqrt()
+                    l.alpha2.sqrt() * l.scale
                 ),
                 residual: n as f64,
                 tolerance: MAX_NODES as f64,
@@ -317,5 +355,50 @@ mod tests {
             assert!((g_series(m) / closed - 1.0).abs() < 1e-13, "m = {m}");
         }
         assert!((g_series(1e-8) / (3.0 * PI / 16.0 * 1e-8) - 1.0).abs() < 1e-7);
+    }
+
+    #[test]
+    fn extreme_finite_inputs_give_a_finite_field_or_an_error() {
+        let huge = 1e308;
+        let unit = CurrentLoop::new(Vector3::zeros(), Vector3::z(), 1.0, 1.0).unwrap();
+        // Far away the field decays to zero: finite, and at 1e6 radii the
+        // dipole's mu0 m / (2 pi r^3) on the axis.
+        let far = unit.field(&Vector3::new(0.0, 0.0, 1e6)).unwrap();
+        let dipole = MU0 * PI / (2.0 * PI * 1e18);
+        assert!((far.z / dipole - 1.0).abs() < 1e-10, "{far}");
+        for p in [
+            Vector3::new(huge, 0.0, 0.0),
+            Vector3::new(huge, -huge, huge),
+            Vector3::new(0.0, 0.0, -huge),
+        ] {
+            let b = unit.field(&p).unwrap();
+            assert!(
+                b.iter().all(|v| v.is_finite() && v.abs() < 1e-300),
+                "{p}: {b}"
+            );
+        }
+        // Loops of radius 1e300 and 1e308 m: at the centre mu0 I / (2 a),
+        // tiny but right (subnormal, so only roughly, for 1e308); far from
+        // the centre of a loop centred at -1e308.
+        let big = CurrentLoop::new(Vector3::zeros(), Vector3::z(), 1e300, 1.0).unwrap();
+        let b = big.field(&Vector3::zeros()).unwrap();
+        assert!((b.z / (MU0 / 2e300) - 1.0).abs() < 1e-12, "{b}");
+        let big = CurrentLoop::new(Vector3::zeros(), Vector3::z(), huge, 1.0).unwrap();
+        let b = big.field(&Vector3::zeros()).unwrap();
+        assert!((b.z / (MU0 / 2.0 / huge) - 1.0).abs() < 1e-6, "{b}");
+        let shifted =
+            CurrentLoop::new(Vector3::new(-huge, 0.0, 0.0), Vector3::z(), huge, 1.0).unwrap();
+        let b = shifted.field(&Vector3::new(huge, 0.0, 0.0)).unwrap();
+        assert!(b.iter().all(|v| v.is_finite()), "{b}");
+        // A huge current next to the wire overflows: an error, not inf.
+        let strong = CurrentLoop::new(Vector3::zeros(), Vector3::z(), 1e-300, huge).unwrap();
+        assert!(
+            strong
+                .field(&Vector3::new(1.000_001e-300, 0.0, 0.0))
+                .is_err()
+        );
+        // Scaling leaves ordinary fields unchanged: the centre of a 1 m loop.
+        let b = unit.field(&Vector3::zeros()).unwrap();
+        assert!((b.z / (MU0 / 2.0) - 1.0).abs() < 1e-14, "{b}");
     }
 }
