@@ -219,28 +219,9 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
         "--chunk-size",
         "2",
     ];
-    let bin = assert_cmd::cargo::cargo_bin!("twotail");
-    let mut child = Process::new(bin)
-        .args(args)
-        .args(["--out", "k.csv"])
-        .current_dir(p)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
+    let mut child = spawn_quiet(p, &args, &["--out", "k.csv"]);
     let parts = p.join("k.parts");
-    let chunks = || {
-        fs::read_dir(&parts).map_or(0, |r| {
-            r.filter(|e| {
-                e.as_ref()
-                    .unwrap()
-                    .file_name()
-                    .to_string_lossy()
-                    .starts_with("chunk")
-            })
-            .count()
-        })
-    };
+    let chunks = || count_files(&parts, |name| name.starts_with("chunk"));
     let t = Instant::now();
     while chunks() < 3 && t.elapsed() < Duration::from_secs(60) {
         std::thread::sleep(Duration::from_millis(20));
@@ -443,28 +424,10 @@ fn a_sweep_killed_while_refining_its_reversals_resumes_to_the_same_bytes() {
     );
     assert!(out.contains("2 of 2 ratios reverse"), "{out}");
     // Killed after the first row's refinement, on one thread.
-    let bin = assert_cmd::cargo::cargo_bin!("twotail");
-    let mut child = Process::new(bin)
-        .args(args)
-        .args(["--threads", "1", "--out", "k.csv", "--plot", "k.svg"])
-        .current_dir(p)
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
+    let extra = ["--threads", "1", "--out", "k.csv", "--plot", "k.svg"];
+    let mut child = spawn_quiet(p, &args, &extra);
     let stage = p.join("k.parts/reversals");
-    let refined = || {
-        fs::read_dir(&stage).map_or(0, |r| {
-            r.filter(|e| {
-                e.as_ref()
-                    .unwrap()
-                    .file_name()
-                    .to_string_lossy()
-                    .ends_with(".part")
-            })
-            .count()
-        })
-    };
+    let refined = || count_files(&stage, |name| name.ends_with(".part"));
     let t = Instant::now();
     while refined() < 1 && t.elapsed() < Duration::from_secs(60) {
         assert!(
@@ -493,4 +456,24 @@ fn a_sweep_killed_while_refining_its_reversals_resumes_to_the_same_bytes() {
             "{a}"
         );
     }
+}
+
+/// `twotail args extra` started in `dir` with its output thrown away.
+fn spawn_quiet(dir: &std::path::Path, args: &[&str], extra: &[&str]) -> std::process::Child {
+    Process::new(assert_cmd::cargo::cargo_bin!("twotail"))
+        .args(args)
+        .args(extra)
+        .current_dir(dir)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
+/// The files in `dir` whose names pass `keep` (0 if `dir` is missing).
+fn count_files(dir: &std::path::Path, keep: impl Fn(&str) -> bool) -> usize {
+    fs::read_dir(dir).map_or(0, |r| {
+        r.filter(|e| keep(&e.as_ref().unwrap().file_name().to_string_lossy()))
+            .count()
+    })
 }
