@@ -56,9 +56,6 @@ struct WSeg {
 /// The factorised iteration matrix and the scratch of its solves.
 #[derive(Debug, Clone)]
 pub(super) struct Iteration {
-    /// `R` at the state of the step (its own: the stages' evaluations of
-    /// `f` refactorise the model's).
-    chain: Chain,
     alpha: f64,
     segs: Vec<WSeg>,
     /// Per tail, the joint's `Z`.
@@ -75,7 +72,6 @@ impl Iteration {
     /// Scratch for a model of dimension `dim` with `tails` tails.
     pub(super) fn new(dim: usize, tails: usize) -> Iteration {
         Iteration {
-            chain: Chain::new(dim, tails),
             alpha: 0.0,
             segs: vec![WSeg::default(); dim - 3],
             joints: vec![Matrix3::zeros(); tails],
@@ -88,37 +84,20 @@ impl Iteration {
 
 impl TransientModel<'_> {
     /// Factorises `alpha R - E - H` at `(t, q)` by the recursion of the
-    /// module docs.
+    /// module docs, with `R`'s segments factorised into `chain` (its own:
+    /// the stages' evaluations of `f` refactorise the model's).
     pub(super) fn prepare_w(
         &self,
         t: f64,
         q: &[f64],
         alpha: f64,
-        it: &mut Iteration,
-    ) -> Result<()> {
-        let mut chain = std::mem::replace(&mut it.chain, Chain::new(3, 0));
-        let done = self.prepare_with(t, q, alpha, &mut chain, it);
-        it.chain = chain;
-        done
-    }
-
-    /// [`Self::prepare_w`] with `R`'s segments factorised into `chain`.
-    fn prepare_with(
-        &self,
-        t: f64,
-        q: &[f64],
-        alpha: f64,
-        chain: &mut Chain,
-        it: &mut Iteration,
+        (chain, it): (&mut Chain, &mut Iteration),
     ) -> Result<()> {
         if !self.factorise(q, chain) {
             return Err(super::not_definite(t));
         }
         it.alpha = alpha;
-        let sample = self.source.sample(&Vector3::new(q[0], q[1], 0.0), t)?;
-        let (s, c) = q[2].sin_cos();
-        let dm = Vector3::new(-s, c, 0.0) * self.swimmer.head.magnetic_moment;
-        let h_theta = crate::magnet::magnetic_torque(&dm, &sample.field).z;
+        let (_, h_theta) = self.magnetic_on(t, q, true)?;
         let mut head = Matrix3::zeros();
         head.fixed_view_mut::<2, 2>(0, 0)
             .copy_from(&(chain.head_drag * alpha));
@@ -176,15 +155,14 @@ impl TransientModel<'_> {
     }
 
     /// Solves `(alpha R - E - H) x = R b` in place of `b`, as prepared by
-    /// [`Self::prepare_w`].
-    pub(super) fn solve_w(&self, b: &mut DVector<f64>, it: &mut Iteration) {
+    /// [`Self::prepare_w`] into `chain` and `it`.
+    pub(super) fn solve_w(&self, b: &mut DVector<f64>, (chain, it): (&Chain, &mut Iteration)) {
         let mut y = std::mem::take(&mut it.y);
-        let chain = std::mem::replace(&mut it.chain, Chain::new(3, 0));
-        self.resist(b.as_slice(), &chain, &mut it.forces, &mut y);
+        self.resist(b.as_slice(), chain, &mut it.forces, &mut y);
         let mut head = Vector3::new(y[0], y[1], y[2]);
         let alpha = it.alpha;
         for (i, tg) in self.tails.iter().enumerate() {
-            let beta = self.w_rates(tg, &chain, it, &mut y);
+            let beta = self.w_rates(tg, chain, it, &mut y);
             head -= joint_rows(alpha, chain.joints[i].0) * beta;
         }
         let x = match &it.head {
@@ -206,7 +184,6 @@ impl TransientModel<'_> {
             }
         }
         it.y = y;
-        it.chain = chain;
     }
 
     /// The backward `beta` recursion of one tail for the right-hand side

@@ -92,8 +92,9 @@ pub struct TransientModel<'a> {
     /// The factorised resistance and the solves' scratch, reused by every
     /// call.
     work: RefCell<chain::Chain>,
-    /// The W-method's iteration matrix ([`iteration`]).
-    iteration: RefCell<iteration::Iteration>,
+    /// The W-method's iteration matrix ([`iteration`]) and `R` at the
+    /// state it was prepared at.
+    iteration: RefCell<(chain::Chain, iteration::Iteration)>,
 }
 
 fn u(a: f64) -> Vector2<f64> {
@@ -132,7 +133,10 @@ impl<'a> TransientModel<'a> {
             }
         }
         let work = RefCell::new(chain::Chain::new(offset, tails.len()));
-        let iteration = RefCell::new(iteration::Iteration::new(offset, tails.len()));
+        let iteration = RefCell::new((
+            chain::Chain::new(offset, tails.len()),
+            iteration::Iteration::new(offset, tails.len()),
+        ));
         Ok(TransientModel {
             swimmer: *swimmer,
             head,
@@ -256,9 +260,21 @@ impl<'a> TransientModel<'a> {
 
     /// The magnetic force on the head centre (N) and torque (N m) at `q`.
     fn magnetic(&self, t: f64, q: &[f64]) -> Result<(Vector2<f64>, f64)> {
+        self.magnetic_on(t, q, false)
+    }
+
+    /// The magnetic force and torque of [`Self::magnetic`] on the moment
+    /// as it is or, if `turned`, turned by a right angle: their `theta`
+    /// derivatives, since both are linear in the moment.
+    fn magnetic_on(&self, t: f64, q: &[f64], turned: bool) -> Result<(Vector2<f64>, f64)> {
         let sample = self.source.sample(&Vector3::new(q[0], q[1], 0.0), t)?;
         let (s, c) = q[2].sin_cos();
-        let m = Vector3::new(c, s, 0.0) * self.swimmer.head.magnetic_moment;
+        let direction = if turned {
+            Vector3::new(-s, c, 0.0)
+        } else {
+            Vector3::new(c, s, 0.0)
+        };
+        let m = direction * self.swimmer.head.magnetic_moment;
         let torque = crate::magnet::magnetic_torque(&m, &sample.field);
         let force = crate::magnet::magnetic_force(&m, &sample.gradient);
         Ok((Vector2::new(force.x, force.y), torque.z))
@@ -454,11 +470,13 @@ impl OdeSystem for TransientModel<'_> {
 
     /// `alpha I - R^-1 (E + H)`, factorised along the chain ([`iteration`]).
     fn prepare_iteration(&self, t: f64, y: &DVector<f64>, scale: f64) -> Result<()> {
-        self.prepare_w(t, y.as_slice(), scale, &mut self.iteration.borrow_mut())
+        let (chain, it) = &mut *self.iteration.borrow_mut();
+        self.prepare_w(t, y.as_slice(), scale, (chain, it))
     }
 
     fn solve_iteration(&self, b: &mut DVector<f64>) -> Result<()> {
-        self.solve_w(b, &mut self.iteration.borrow_mut());
+        let (chain, it) = &mut *self.iteration.borrow_mut();
+        self.solve_w(b, (chain, it));
         Ok(())
     }
 
@@ -485,9 +503,7 @@ impl OdeSystem for TransientModel<'_> {
             return Err(not_definite(t));
         }
         self.sub_drag_derivative(q, f.as_slice(), &mut work, jac);
-        let mut rows = std::mem::replace(&mut work.rows, DMatrix::zeros(0, 0));
-        jac.transpose_to(&mut rows);
-        work.rows = rows;
+        jac.transpose_to(&mut work.rows);
         self.solve_rows(&mut work);
         work.rows.transpose_to(jac);
         Ok(true)
@@ -514,14 +530,10 @@ impl TransientModel<'_> {
                 jac[(k + 1, k + 1)] -= c;
             }
         }
-        let sample = self.source.sample(&Vector3::new(q[0], q[1], 0.0), t)?;
-        let (s, c) = q[2].sin_cos();
-        let dm = Vector3::new(-s, c, 0.0) * self.swimmer.head.magnetic_moment;
-        let torque = crate::magnet::magnetic_torque(&dm, &sample.field);
-        let force = crate::magnet::magnetic_force(&dm, &sample.gradient);
+        let (force, torque) = self.magnetic_on(t, q, true)?;
         jac[(0, 2)] += force.x;
         jac[(1, 2)] += force.y;
-        jac[(2, 2)] += torque.z;
+        jac[(2, 2)] += torque;
         // Central differences over 0.1 um (the coils' field varies over
         // millimetres): their error is about 1e-8 of the column.
         let mut p = [q[0], q[1], q[2]];
