@@ -654,7 +654,9 @@ fn coils_file_round_trips_through_field() {
     fs::write(dir.path().join("p.csv"), POINTS).unwrap();
     let json = stdout_of(twotail(dir.path()).args(["coils", "--time-s", "0.1", "--freq", "2"]));
     assert!(
-        json.contains("\"center_mm\"") && json.contains("51.94"),
+        json.contains("\"center_mm\"")
+            && json.contains("60.0")
+            && json.contains("1.9025104324172932"),
         "{json}"
     );
     fs::write(dir.path().join("c.json"), &json).unwrap();
@@ -673,6 +675,84 @@ fn coils_file_round_trips_through_field() {
     assert_eq!(
         fs::read(dir.path().join("a.csv")).unwrap(),
         fs::read(dir.path().join("b.csv")).unwrap()
+    );
+}
+
+#[test]
+fn layouts_warn_of_intersecting_windings_and_winding_models_agree() {
+    let dir = tempdir();
+    fs::write(dir.path().join("p.csv"), POINTS).unwrap();
+    let out = twotail(dir.path())
+        .args(["coils", "--layout", "air-core-compact"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let (json, stderr) = (
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    );
+    assert!(
+        json.contains("51.94") && json.contains("\"core_gain\": 1.0"),
+        "{json}"
+    );
+    for pair in ["A and B", "A and D", "B and C", "C and D"] {
+        assert!(
+            stderr.contains(&format!("coils {pair} intersect")),
+            "{stderr}"
+        );
+    }
+    let out = twotail(dir.path())
+        .arg("coils")
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let centre = |winding: &str| -> f64 {
+        let out = format!("{winding}.csv");
+        twotail(dir.path())
+            .args([
+                "field",
+                "--points",
+                "p.csv",
+                "--out",
+                &out,
+                "--winding",
+                winding,
+            ])
+            .assert()
+            .success();
+        let text = fs::read_to_string(dir.path().join(&out)).unwrap();
+        let row: Vec<f64> = text
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .map(|c| c.parse().unwrap())
+            .collect();
+        row[3].hypot(row[4]).hypot(row[5])
+    };
+    let (turns, pack) = (centre("turns"), centre("pack"));
+    assert!((turns / 18.0 - 1.0).abs() < 1e-14, "{turns}");
+    assert!((pack / turns - 1.0 - 6.7e-5).abs() < 0.3e-5, "{pack}");
+    rejected(
+        &["simulate", "--freq", "2", "--layout", "iron-core"],
+        &[],
+        &["--layout", "--drive coils"],
+    );
+    let three = r#"{"coils": [{"name": "A", "center_mm": [50, 0, 0], "axis": [1, 0, 0], "inner_radius_mm": 10,
+        "outer_radius_mm": 20, "length_mm": 80, "layers": 2, "turns_per_layer": 10, "current_a": 1}]}"#;
+    rejected(
+        &[
+            "simulate", "--freq", "2", "--drive", "coils", "--coils", "c.json",
+        ],
+        &[("c.json", three)],
+        &["c.json", "number of coils", "A, B, C and D"],
     );
 }
 
@@ -739,20 +819,43 @@ fn bad_field_input_exits_2_and_writes_nothing() {
             "field", "--coils", "c.json", "--points", "p.csv", "--out", "f.csv", "--time-s", "1",
         ],
         &[("c.json", &coil("10", "20", "2")), ("p.csv", POINTS)],
-        &["default driver only"],
+        &["a --layout only"],
+    );
+    let field = ["field", "--points", "p.csv", "--out", "f.csv"];
+    let with = |extra: &[&'static str]| [&field[..], extra].concat();
+    rejected(
+        &with(&["--winding", "pack", "--tolerance", "0"]),
+        &[("p.csv", POINTS)],
+        &["--tolerance", "[1e-14, 1e-3]"],
     );
     rejected(
-        &[
-            "field",
-            "--points",
-            "p.csv",
-            "--out",
-            "f.csv",
-            "--tolerance",
-            "0",
-        ],
+        &with(&["--tolerance", "1e-8"]),
         &[("p.csv", POINTS)],
-        &["--tolerance"],
+        &["--tolerance", "--winding pack"],
+    );
+    rejected(
+        &with(&["--coils", "c.json", "--layout", "iron-core"]),
+        &[("c.json", &coil("10", "20", "2")), ("p.csv", POINTS)],
+        &["--layout", "cannot be used with"],
+    );
+    rejected(
+        &with(&["--layout", "round"]),
+        &[("p.csv", POINTS)],
+        &["--layout", "iron-core"],
+    );
+    rejected(
+        &with(&["--winding", "wire"]),
+        &[("p.csv", POINTS)],
+        &["--winding", "pack"],
+    );
+    // The winding pack has no field inside a winding: coil A's spans 50 +- 40 mm, 10-20 mm off its axis.
+    rejected(
+        &with(&["--coils", "c.json", "--winding", "pack"]),
+        &[
+            ("c.json", &coil("10", "20", "2")),
+            ("p.csv", "x_mm,y_mm,z_mm\n50,15,0\n"),
+        ],
+        &["coil A", "winding"],
     );
     rejected(&["coils", "--freq", "-1"], &[], &["--freq"]);
 }

@@ -446,6 +446,27 @@ fn params_and_coils() {
         "0.5",
     ]);
     case.check();
+
+    // The compact air-core layout: the coils file of the layout that was
+    // the default, byte for byte.
+    let mut case = Case::new("coils_compact");
+    case.run_recording_stdout(&["coils", "--layout", "air-core-compact"]);
+    case.run_recording_stdout(&[
+        "coils",
+        "--layout",
+        "air-core-compact",
+        "--omega-z-rad",
+        "0.3",
+        "--freq",
+        "2",
+        "--time-s",
+        "0.1",
+        "--imax-a",
+        "2",
+        "--swing-rad",
+        "0.5",
+    ]);
+    case.check();
 }
 
 // ------------------------------------------------------ field, field-map
@@ -490,8 +511,34 @@ fn field_and_field_map() {
         "points.csv",
         "--out",
         "field_loop.csv",
+    ]);
+    case.run(&[
+        "field",
+        "--points",
+        "points.csv",
+        "--out",
+        "field_pack.csv",
+        "--winding",
+        "pack",
         "--tolerance",
         "1e-8",
+    ]);
+    case.check();
+
+    // The compact air-core layout: the field columns of the layout that
+    // was the default, byte for byte (the gradient is now the closed form).
+    let mut case = Case::new("field_compact");
+    case.input("points.csv", POINTS);
+    case.run(&[
+        "field",
+        "--points",
+        "points.csv",
+        "--out",
+        "field.csv",
+        "--layout",
+        "air-core-compact",
+        "--winding",
+        "turns",
     ]);
     case.check();
 
@@ -507,6 +554,46 @@ fn field_and_field_map() {
     ]);
     case.run(&[
         "field-map",
+        "--plane",
+        "xz",
+        "--extent-mm",
+        "30",
+        "--resolution",
+        "8",
+        "--time-s",
+        "0.2",
+        "--out",
+        "map_xz.svg",
+    ]);
+    case.run(&[
+        "field-map",
+        "--resolution",
+        "12",
+        "--winding",
+        "pack",
+        "--out",
+        "map_pack.svg",
+    ]);
+    case.check();
+
+    // The compact air-core layout: the pictures of the layout that was the
+    // default, byte for byte.
+    let case = Case::new("field_map_compact");
+    case.run(&[
+        "field-map",
+        "--layout",
+        "air-core-compact",
+        "--resolution",
+        "12",
+        "--out",
+        "map.svg",
+        "--period-plot",
+        "period.svg",
+    ]);
+    case.run(&[
+        "field-map",
+        "--layout",
+        "air-core-compact",
         "--plane",
         "xz",
         "--extent-mm",
@@ -546,7 +633,8 @@ fn simulate() {
     ]);
     case.check();
 
-    // Run to convergence, in the four coils' field.
+    // Run to convergence, in the four coils' field: the exact field of the
+    // winding pack, and the expansion of the compact layout's turns.
     let mut case = Case::new("simulate_coils_converged");
     case.run_recording_stdout(&[
         "simulate",
@@ -556,6 +644,23 @@ fn simulate() {
         "6",
         "--drive",
         "coils",
+        "--winding",
+        "pack",
+        "--summary",
+        "summary.json",
+    ]);
+    case.check();
+    let mut case = Case::new("simulate_coils_taylor");
+    case.run_recording_stdout(&[
+        "simulate",
+        "--freq",
+        "4",
+        "--segments",
+        "6",
+        "--drive",
+        "coils-taylor",
+        "--layout",
+        "air-core-compact",
         "--summary",
         "summary.json",
     ]);

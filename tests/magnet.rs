@@ -5,7 +5,7 @@ use nalgebra::Vector3;
 use std::f64::consts::PI;
 use twotail::magnet::{
     Coil, CoilSystem, CurrentLoop, DriveSignal, DriverGeometry, FieldSource, FourCoilDriver,
-    IdealField, MU0, magnetic_force, magnetic_torque,
+    IdealField, Layout, MU0, magnetic_force, magnetic_torque,
 };
 
 fn tilted_loop() -> CurrentLoop {
@@ -111,7 +111,7 @@ fn on_axis_and_centre_fields() {
 fn maxwell_off_the_wires_and_gradient_against_differences() {
     let l = tilted_loop();
     for p in sample_points(&l) {
-        let (b, g) = l.field_and_gradient(&p, 1e-13).unwrap();
+        let (b, g) = l.field_and_gradient_quadrature(&p, 1e-13).unwrap();
         assert!(rel(&b, &l.field(&p).unwrap()) < 1e-12);
         // The gradient vanishes at the loop's centre: judge it against |B| / a.
         let scale = g.norm().max(b.norm() / l.radius);
@@ -227,60 +227,85 @@ fn thick_solenoid_on_axis_converges_to_the_analytic_formula() {
 
 #[test]
 fn default_driver_gives_18_mt_constant_magnitude_and_follows_phi() {
-    let driver = FourCoilDriver::new(DriverGeometry::default()).unwrap();
-    let signal = DriveSignal {
-        frequency: 5.0,
-        ..DriveSignal::default()
-    };
-    let mut b0 = None;
-    for k in 0..16 {
-        let t = k as f64 / 16.0 / signal.frequency;
-        let b = driver
-            .field(&Vector3::zeros(), FourCoilDriver::currents(&signal, 1.0, t))
-            .unwrap();
-        let mag = b.norm();
-        assert!((mag / 18e-3 - 1.0).abs() < 1e-3, "|B| = {mag}");
-        let b0 = *b0.get_or_insert(mag);
-        assert!(
-            (mag / b0 - 1.0).abs() < 1e-12,
-            "magnitude changes over the period"
-        );
-        let angle = b.x.atan2(b.y);
-        assert!((angle - signal.angle(t)).abs() < 1e-12);
-        assert!(b.z.abs() < 1e-15 * mag);
+    // The iron-core default: 18 mT at 1 A by its core gain; the compact
+    // air-core layout: 17.994 mT.
+    for (layout, want, tol) in [
+        (Layout::IronCore, 18e-3, 1e-14),
+        (Layout::AirCoreCompact, 17.994e-3, 1e-5),
+    ] {
+        let driver = FourCoilDriver::new(layout.geometry()).unwrap();
+        let signal = DriveSignal {
+            frequency: 5.0,
+            ..DriveSignal::default()
+        };
+        let mut b0 = None;
+        for k in 0..16 {
+            let t = k as f64 / 16.0 / signal.frequency;
+            let b = driver
+                .field(&Vector3::zeros(), FourCoilDriver::currents(&signal, 1.0, t))
+                .unwrap();
+            let mag = b.norm();
+            assert!((mag / want - 1.0).abs() < tol, "{layout:?}: |B| = {mag}");
+            let b0 = *b0.get_or_insert(mag);
+            assert!(
+                (mag / b0 - 1.0).abs() < 1e-12,
+                "magnitude changes over the period"
+            );
+            let angle = b.x.atan2(b.y);
+            assert!((angle - signal.angle(t)).abs() < 1e-12);
+            assert!(b.z.abs() < 1e-15 * mag);
+        }
     }
+    assert_eq!(DriverGeometry::default(), Layout::IronCore.geometry());
 }
 
 #[test]
-fn face_distance_for_18_mt_is_the_default() {
-    let d = FourCoilDriver::face_distance_for(&DriverGeometry::default(), 18e-3, 1.0).unwrap();
-    assert!((d - 11.94e-3).abs() < 0.02e-3, "{d}");
+fn face_distance_for_18_mt_in_the_compact_layout() {
+    let d =
+        FourCoilDriver::face_distance_for(&Layout::AirCoreCompact.geometry(), 18e-3, 1.0).unwrap();
+    assert!((d - 11.936e-3).abs() < 0.001e-3, "{d}");
+    // With the iron-core gain the faces for 18 mT sit at 20 mm.
+    let d = FourCoilDriver::face_distance_for(&Layout::IronCore.geometry(), 18e-3, 1.0).unwrap();
+    assert!((d - 20e-3).abs() < 1e-9, "{d}");
+}
+
+/// Over the 1 mm cube at the centre: the largest relative change of `|B|`
+/// and the largest Frobenius norm of the gradient (T/m), at 1 A.
+fn cube_uniformity(layout: Layout) -> (f64, f64) {
+    let driver = FourCoilDriver::new(layout.geometry()).unwrap();
+    let currents = FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.0);
+    let b0 = driver.field(&Vector3::zeros(), currents).unwrap().norm();
+    let (mut worst, mut gradient): (f64, f64) = (0.0, 0.0);
+    for x in [-0.5e-3, 0.0, 0.5e-3] {
+        for y in [-0.5e-3, 0.0, 0.5e-3] {
+            for z in [-0.5e-3, 0.0, 0.5e-3] {
+                let (b, g) = driver
+                    .field_and_gradient(&Vector3::new(x, y, z), currents)
+                    .unwrap();
+                worst = worst.max((b.norm() / b0 - 1.0).abs());
+                gradient = gradient.max(g.norm());
+            }
+        }
+    }
+    // At the centre the gradient vanishes by symmetry.
+    let (_, g) = driver
+        .field_and_gradient(&Vector3::zeros(), currents)
+        .unwrap();
+    assert!(g.norm() < 1e-12, "{layout:?}: {g}");
+    (worst, gradient)
 }
 
 #[test]
 fn workspace_uniformity_and_gradient() {
-    // docs/model.md: about 1.5e-3 relative over a 1 mm cube at the centre.
-    let driver = FourCoilDriver::new(DriverGeometry::default()).unwrap();
-    let currents = FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.0);
-    let b0 = driver.field(&Vector3::zeros(), currents).unwrap().norm();
-    let mut worst: f64 = 0.0;
-    for x in [-0.5e-3, 0.0, 0.5e-3] {
-        for y in [-0.5e-3, 0.0, 0.5e-3] {
-            for z in [-0.5e-3, 0.0, 0.5e-3] {
-                let b = driver
-                    .field(&Vector3::new(x, y, z), currents)
-                    .unwrap()
-                    .norm();
-                worst = worst.max((b / b0 - 1.0).abs());
-            }
-        }
-    }
-    assert!(worst > 1e-3 && worst < 2e-3, "uniformity {worst}");
-    // At the centre the gradient vanishes by symmetry.
-    let (_, g) = driver
-        .field_and_gradient(&Vector3::zeros(), currents, 1e-10)
-        .unwrap();
-    assert!(g.norm() < 1e-9, "{g}");
+    // docs/model.md: 1.6e-3 relative and at most 0.13 T/m over a 1 mm
+    // cube at the centre of the compact layout; 1.3e-3 and 0.10 T/m for
+    // the iron-core default, whose faces are farther away.
+    let (worst, gradient) = cube_uniformity(Layout::AirCoreCompact);
+    assert!(worst > 1.5e-3 && worst < 1.7e-3, "uniformity {worst}");
+    assert!(gradient > 0.12 && gradient < 0.14, "gradient {gradient}");
+    let (worst, gradient) = cube_uniformity(Layout::IronCore);
+    assert!(worst > 1e-3 && worst < 1.5e-3, "uniformity {worst}");
+    assert!(gradient > 0.09 && gradient < 0.12, "gradient {gradient}");
 }
 
 #[test]
@@ -376,19 +401,14 @@ fn bad_coils_are_refused_with_the_field_named() {
 
 #[test]
 fn taylor_field_matches_the_coils_near_the_centre() {
-    use twotail::magnet::{CoilField, CoilTaylorField};
-    let driver = FourCoilDriver::new(DriverGeometry::default()).unwrap();
+    use twotail::magnet::{CoilField, CoilTaylorField, DriveAngle};
+    let driver = FourCoilDriver::new(Layout::AirCoreCompact.geometry()).unwrap();
     let signal = DriveSignal {
         frequency: 3.0,
         ..DriveSignal::default()
     };
     let taylor = CoilTaylorField::new(&driver, signal, 1.0, 1e-3).unwrap();
-    let exact = CoilField {
-        driver: driver.clone(),
-        signal,
-        i_max: 1.0,
-        rel_tol: 1e-12,
-    };
+    let exact = CoilField::new(driver.clone(), DriveAngle::Signal(signal), 1.0).unwrap();
     for (p, t) in [
         (Vector3::new(0.0, 0.0, 0.0), 0.0),
         (Vector3::new(0.2e-3, -0.1e-3, 0.05e-3), 0.07),

@@ -307,8 +307,15 @@ fn jacobian_in_the_coils_field_matches_central_differences() {
         swing: sw.swing,
         heading: 0.0,
     };
-    let src = twotail::study::simulate::coil_field(DriveAngle::Signal(signal), sw.field).unwrap();
-    let model = TransientModel::new(&sw, TransientParams { segments: 6 }, &src).unwrap();
+    // The exact field of the default coils, winding pack.
+    let coils = twotail::study::simulate::CoilDrive {
+        winding: twotail::magnet::Winding::Pack,
+        ..twotail::study::simulate::CoilDrive::layout(twotail::magnet::Layout::IronCore)
+    };
+    let src = coils
+        .source(DriveAngle::Signal(signal), sw.field, false)
+        .unwrap();
+    let model = TransientModel::new(&sw, TransientParams { segments: 6 }, src.as_ref()).unwrap();
     for k in 0..3 {
         let mut q = random_state(&model, 40 + k, 1.0);
         q[0] = 3e-4 * (k as f64 - 1.0);

@@ -8,10 +8,56 @@
 //! `z_j = -length/2 + (j + 1/2) length / turns_per_layer` from the coil's
 //! centre. A single loop is a coil with equal radii, length 0 and one turn
 //! in one layer. A positive current gives a moment along `axis`.
+//!
+//! Two models of a winding ([`Winding`]): the exact sum over those turns,
+//! and the winding pack, the same `N I` spread evenly over the
+//! cross-section and integrated by Gauss-Legendre rules ([`super::pack`]).
+//! The turn grid is a midpoint rule for the pack's integral, so the two
+//! differ by its discretisation error, `O((dr^2 + dz^2) / d^2)` at a
+//! distance `d`: about 5e-5 relative for the default coils at the centre.
 
-use super::current_loop::{CurrentLoop, MU0, WIRE_TOLERANCE, axial_radial};
+use super::current_loop::{CurrentLoop, LoopTerms, MU0, WIRE_TOLERANCE, axial_radial, loop_terms};
 use crate::error::{Error, Result};
 use nalgebra::{Matrix3, Vector3};
+use std::f64::consts::PI;
+
+/// How a coil's winding is modelled.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Winding {
+    /// The exact sum over the `layers x turns_per_layer` loops (the model as
+    /// specified).
+    #[default]
+    Turns,
+    /// The winding pack as a continuous current density, by Gauss-Legendre
+    /// rules chosen for a stated accuracy: tens to hundreds of loops per
+    /// coil instead of thousands.
+    Pack,
+}
+
+impl Winding {
+    /// `"turns"` or `"pack"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Winding::Turns => "turns",
+            Winding::Pack => "pack",
+        }
+    }
+}
+
+impl std::str::FromStr for Winding {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Winding> {
+        match s {
+            "turns" => Ok(Winding::Turns),
+            "pack" => Ok(Winding::Pack),
+            _ => Err(Error::InvalidInput {
+                name: "winding".into(),
+                message: format!("unknown winding model '{s}': expected turns or pack"),
+            }),
+        }
+    }
+}
 
 /// A coil, in SI units.
 #[derive(Debug, Clone, PartialEq)]
@@ -120,42 +166,51 @@ impl Coil {
 }
 
 /// A set of coils with a common core gain, ready to evaluate: the field is
-/// the sum over every loop, times `core_gain`. The loops of one coil share
-/// its axis, so a point's distance from the axis and position along it are
-/// computed once per coil.
+/// the sum over every coil, times `core_gain`, each coil by its turns or
+/// by its winding pack ([`Winding`]). The loops of one coil share its axis,
+/// so a point's distance from the axis and position along it are computed
+/// once per coil, and the loops' field and derivatives are summed in the
+/// coil's frame.
 #[derive(Debug, Clone)]
 pub struct CoilSystem {
     coils: Vec<PreparedCoil>,
     core_gain: f64,
+    winding: Winding,
+    pack_tolerance: f64,
 }
 
-/// One coil's loops: shared centre and axis, (radius, offset along the
-/// axis) per turn, and the current.
+/// One coil: shared centre and axis, (radius, offset along the axis) per
+/// turn, the pack's extent, and the current of one turn.
 #[derive(Debug, Clone)]
 struct PreparedCoil {
+    name: String,
     center: Vector3<f64>,
     axis: Vector3<f64>,
     turns: Vec<(f64, f64)>,
+    inner_radius: f64,
+    outer_radius: f64,
+    length: f64,
     current: f64,
     loops: Vec<CurrentLoop>,
 }
 
+/// A point in a coil's frame: distance from the axis, position along it,
+/// and the unit vector toward it from the axis (zero on the axis).
+struct CoilPoint {
+    rho: f64,
+    z: f64,
+    radial: Vector3<f64>,
+}
+
 impl CoilSystem {
-    /// The field (closed form, round-off accurate) and its gradient (the
-    /// differentiated Biot-Savart quadrature to the relative accuracy
-    /// `tolerance`, in `(0, 1e-3]`) at every point, in parallel.
-    pub fn samples(
-        &self,
-        points: &[Vector3<f64>],
-        tolerance: f64,
-    ) -> Result<Vec<super::FieldSample>> {
+    /// The field and its gradient (closed form, in the system's winding
+    /// model) at every point, in parallel.
+    pub fn samples(&self, points: &[Vector3<f64>]) -> Result<Vec<super::FieldSample>> {
         use rayon::prelude::*;
-        crate::error::require_within("tolerance", tolerance, 0.0, 1e-3, "(0, 1e-3]")?;
         points
             .par_iter()
             .map(|p| {
-                let field = self.field(p)?;
-                let (_, gradient) = self.field_and_gradient(p, tolerance)?;
+                let (field, gradient) = self.field_and_gradient(p)?;
                 Ok(super::FieldSample { field, gradient })
             })
             .collect()
@@ -163,7 +218,7 @@ impl CoilSystem {
 
     /// The system of `coils` with field multiplied by `core_gain` (> 0; 1
     /// for air cores; the paper's `mu0` is "the permeability of the iron
-    /// core", and its 5 T/m gradient needs a gain of about 3).
+    /// core"), each coil the exact sum of its turns.
     pub fn new(coils: &[Coil], core_gain: f64) -> Result<Self> {
         crate::error::require_positive("core_gain", core_gain)?;
         let mut prepared = Vec::new();
@@ -175,9 +230,13 @@ impl CoilSystem {
                 .map(|l| (l.radius, (l.center - c.center).dot(&axis)))
                 .collect();
             prepared.push(PreparedCoil {
+                name: c.name.clone(),
                 center: c.center,
                 axis,
                 turns,
+                inner_radius: c.inner_radius,
+                outer_radius: c.outer_radius,
+                length: c.length,
                 current: c.current,
                 loops,
             });
@@ -185,57 +244,94 @@ impl CoilSystem {
         Ok(CoilSystem {
             coils: prepared,
             core_gain,
+            winding: Winding::Turns,
+            pack_tolerance: super::pack::DEFAULT_TOLERANCE,
         })
     }
 
-    /// Every loop of the system.
+    /// The same coils in winding model `winding`; `pack_tolerance`, in
+    /// `[1e-14, 1e-3]`, is the relative accuracy the pack's Gauss-Legendre
+    /// rules are chosen for (unused by [`Winding::Turns`]).
+    pub fn with_winding(mut self, winding: Winding, pack_tolerance: f64) -> Result<Self> {
+        crate::error::require_within("tolerance", pack_tolerance, 1e-14, 1e-3, "[1e-14, 1e-3]")?;
+        self.winding = winding;
+        self.pack_tolerance = pack_tolerance;
+        Ok(self)
+    }
+
+    /// The winding model.
+    pub fn winding(&self) -> Winding {
+        self.winding
+    }
+
+    /// The name of a coil whose winding (boundary included) holds `p`.
+    pub fn winding_at(&self, p: &Vector3<f64>) -> Option<&str> {
+        self.coils.iter().find_map(|c| {
+            let at = c.point(p);
+            let inside = at.rho >= c.inner_radius
+                && at.rho <= c.outer_radius
+                && at.z.abs() <= 0.5 * c.length;
+            inside.then_some(c.name.as_str())
+        })
+    }
+
+    /// Every loop of the system (its turns).
     pub fn loops(&self) -> impl Iterator<Item = &CurrentLoop> {
         self.coils.iter().flat_map(|c| c.loops.iter())
     }
 
-    /// Number of loops.
+    /// Number of loops (turns).
     pub fn loop_count(&self) -> usize {
         self.coils.iter().map(|c| c.loops.len()).sum()
     }
 
-    /// The field (T) at `p` (m), closed form, summed over the loops.
+    /// The field (T) at `p` (m), closed form, in the system's winding model.
     pub fn field(&self, p: &Vector3<f64>) -> Result<Vector3<f64>> {
-        if !p.iter().all(|c| c.is_finite()) {
-            return Err(Error::InvalidInput {
-                name: "field point".into(),
-                message: format!("must be finite, got {p:?}"),
-            });
-        }
+        check_point(p)?;
         let mut b = Vector3::zeros();
         for c in &self.coils {
-            let d = p - c.center;
-            let z0 = d.dot(&c.axis);
-            let radial = d - c.axis * z0;
-            let rho = radial.norm();
-            let (mut bz, mut brho) = (0.0, 0.0);
-            for (&(a, offset), l) in c.turns.iter().zip(&c.loops) {
-                let z = z0 - offset;
-                let alpha2 = (a - rho).powi(2) + z * z;
-                if alpha2.sqrt() <= WIRE_TOLERANCE * a {
-                    // Let the loop itself say where and why.
-                    l.field(p)?;
-                }
-                let beta2 = (a + rho).powi(2) + z * z;
-                let (z_part, r_part) = axial_radial(a, rho, z, alpha2, beta2);
-                bz += z_part;
-                brho += r_part;
-            }
-            let e_rho = if rho > 0.0 {
-                radial / rho
-            } else {
-                Vector3::zeros()
-            };
-            b += (c.axis * bz + e_rho * brho) * (MU0 * c.current / std::f64::consts::PI);
+            let at = c.point(p);
+            let t = self.terms(c, &at, p, false)?;
+            b += (c.axis * t.bz + at.radial * t.brho) * (MU0 * c.current / PI);
         }
         Ok(b * self.core_gain)
     }
 
-    /// The field (T) at `p` by Biot-Savart quadrature of every loop to
+    /// The field (T) and its gradient `dB_i/dx_j` (T/m) at `p` (m), closed
+    /// form ([`super::current_loop`]), in the system's winding model.
+    pub fn field_and_gradient(&self, p: &Vector3<f64>) -> Result<(Vector3<f64>, Matrix3<f64>)> {
+        check_point(p)?;
+        let (mut b, mut g) = (Vector3::zeros(), Matrix3::zeros());
+        for c in &self.coils {
+            let at = c.point(p);
+            let t = self.terms(c, &at, p, true)?;
+            let scale = MU0 * c.current / PI;
+            b += (c.axis * t.bz + at.radial * t.brho) * scale;
+            let e_rho = if at.rho > 0.0 {
+                at.radial
+            } else {
+                super::current_loop::any_normal(&c.axis)
+            };
+            g += t.gradient(&c.axis, &e_rho) * scale;
+        }
+        Ok((b * self.core_gain, g * self.core_gain))
+    }
+
+    /// One coil's summed loop terms at `at`, per unit of one turn's current.
+    fn terms(
+        &self,
+        c: &PreparedCoil,
+        at: &CoilPoint,
+        p: &Vector3<f64>,
+        gradient: bool,
+    ) -> Result<LoopTerms> {
+        match self.winding {
+            Winding::Turns => c.turn_terms(at, p, gradient),
+            Winding::Pack => c.pack_terms(at, p, gradient, self.pack_tolerance),
+        }
+    }
+
+    /// The field (T) at `p` by Biot-Savart quadrature of every turn to
     /// relative accuracy `rel_tol`.
     pub fn field_quadrature(&self, p: &Vector3<f64>, rel_tol: f64) -> Result<Vector3<f64>> {
         let mut b = Vector3::zeros();
@@ -245,18 +341,140 @@ impl CoilSystem {
         Ok(b * self.core_gain)
     }
 
-    /// The field (T) and its gradient `dB_i/dx_j` (T/m) at `p`, by quadrature.
-    pub fn field_and_gradient(
+    /// The field (T) and its gradient (T/m) at `p`, by quadrature of every
+    /// turn: the independent check of the closed form.
+    pub fn field_and_gradient_quadrature(
         &self,
         p: &Vector3<f64>,
         rel_tol: f64,
     ) -> Result<(Vector3<f64>, Matrix3<f64>)> {
         let (mut b, mut g) = (Vector3::zeros(), Matrix3::zeros());
         for l in self.loops() {
-            let (bl, gl) = l.field_and_gradient(p, rel_tol)?;
+            let (bl, gl) = l.field_and_gradient_quadrature(p, rel_tol)?;
             b += bl;
             g += gl;
         }
         Ok((b * self.core_gain, g * self.core_gain))
     }
+}
+
+fn check_point(p: &Vector3<f64>) -> Result<()> {
+    if !p.iter().all(|c| c.is_finite()) {
+        return Err(Error::InvalidInput {
+            name: "field point".into(),
+            message: format!("must be finite, got {p:?}"),
+        });
+    }
+    Ok(())
+}
+
+/// One loop's terms at `(rho, z)`: the field only, or with its derivatives.
+fn one_loop(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64, gradient: bool) -> LoopTerms {
+    if gradient {
+        loop_terms(a, rho, z, alpha2, beta2)
+    } else {
+        let (bz, brho) = axial_radial(a, rho, z, alpha2, beta2);
+        LoopTerms {
+            bz,
+            brho,
+            ..LoopTerms::default()
+        }
+    }
+}
+
+impl PreparedCoil {
+    fn point(&self, p: &Vector3<f64>) -> CoilPoint {
+        let d = p - self.center;
+        let z = d.dot(&self.axis);
+        let radial = d - self.axis * z;
+        // Once more: near the axis `radial` is rounding, not normal to it
+        // (exact, so a no-op, for an axis along a coordinate).
+        let radial = radial - self.axis * self.axis.dot(&radial);
+        let rho = radial.norm();
+        let radial = if rho > 0.0 {
+            radial / rho
+        } else {
+            Vector3::zeros()
+        };
+        CoilPoint { rho, z, radial }
+    }
+
+    /// The sum over the turns.
+    fn turn_terms(&self, at: &CoilPoint, p: &Vector3<f64>, gradient: bool) -> Result<LoopTerms> {
+        let mut sum = LoopTerms::default();
+        for (&(a, offset), l) in self.turns.iter().zip(&self.loops) {
+            let z = at.z - offset;
+            let alpha2 = (a - at.rho).powi(2) + z * z;
+            if alpha2.sqrt() <= WIRE_TOLERANCE * a {
+                // Let the loop itself say where and why.
+                l.field(p)?;
+            }
+            let beta2 = (a + at.rho).powi(2) + z * z;
+            sum.add_scaled(&one_loop(a, at.rho, z, alpha2, beta2, gradient), 1.0);
+        }
+        Ok(sum)
+    }
+
+    /// The winding pack's integral ([`super::pack`]): the turn count times
+    /// the mean of the loop terms over the cross-section, by a product of
+    /// graded Gauss-Legendre rules in the radius and along the axis.
+    fn pack_terms(
+        &self,
+        at: &CoilPoint,
+        p: &Vector3<f64>,
+        gradient: bool,
+        tol: f64,
+    ) -> Result<LoopTerms> {
+        let (r_in, r_out, half) = (self.inner_radius, self.outer_radius, 0.5 * self.length);
+        let delta_rho = (r_in - at.rho).max(at.rho - r_out).max(0.0);
+        let delta_z = (at.z.abs() - half).max(0.0);
+        if delta_rho == 0.0 && delta_z == 0.0 {
+            return Err(Error::InvalidInput {
+                name: "field point".into(),
+                message: format!(
+                    "({:e}, {:e}, {:e}) m lies in the winding of coil {}: the winding pack's current density is not integrated there (--winding turns sums the turns)",
+                    p.x, p.y, p.z, self.name
+                ),
+            });
+        }
+        let (mut radial, mut axial) = (Vec::new(), Vec::new());
+        rule(r_in, r_out, (at.rho, delta_z), tol, &mut radial)?;
+        rule(-half, half, (at.z, delta_rho), tol, &mut axial)?;
+        let mut sum = LoopTerms::default();
+        let turns = self.loops.len() as f64;
+        for &(a, wa) in &radial {
+            for &(offset, wz) in &axial {
+                let z = at.z - offset;
+                let alpha2 = (a - at.rho).powi(2) + z * z;
+                let beta2 = (a + at.rho).powi(2) + z * z;
+                sum.add_scaled(
+                    &one_loop(a, at.rho, z, alpha2, beta2, gradient),
+                    turns * wa * wz,
+                );
+            }
+        }
+        Ok(sum)
+    }
+}
+
+/// A graded rule on `[lo, hi]` with weights summing to 1 (the mean), or
+/// the single node `lo` if the interval is empty (a winding of one layer
+/// or of length 0).
+fn rule(
+    lo: f64,
+    hi: f64,
+    singularity: (f64, f64),
+    tol: f64,
+    out: &mut Vec<(f64, f64)>,
+) -> Result<()> {
+    if hi <= lo {
+        out.push((lo, 1.0));
+        return Ok(());
+    }
+    super::pack::graded_rule(lo, hi, singularity, tol, out)?;
+    let width = hi - lo;
+    for node in out.iter_mut() {
+        node.1 /= width;
+    }
+    Ok(())
 }

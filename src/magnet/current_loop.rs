@@ -31,9 +31,29 @@
 //! exponent of `F0` in Eqs. 16-17 belongs in the numerator, and the Helmholtz
 //! factors of Eqs. 13-14 cancel to `mu0 N I / (4 pi r)`.
 //!
-//! The gradient `dB_i / dx_j` is the same trapezoid rule applied to the
-//! analytic derivative of the Biot-Savart integrand,
-//! `d/dp_j [t x r / |r|^3] = (t x e_j) / |r|^3 - 3 (t x r) r_j / |r|^5`,
+//! **The gradient** `dB_i / dx_j`, closed form. Off the wire the field is
+//! curl- and divergence-free, so in the loop's frame only three of its
+//! derivatives are independent: `B_rho / rho`, `dB_rho/dz = dB_z/drho` and
+//! `dB_rho/drho`; then `dB_z/dz = -dB_rho/drho - B_rho/rho` and
+//!
+//! `G = dB_z/dz e_z e_z^T + dB_z/drho (e_z e_rho^T + e_rho e_z^T)
+//!    + dB_rho/drho e_rho e_rho^T + (B_rho / rho) e_phi e_phi^T`.
+//!
+//! All three come from differentiating `B_rho = C z a G(m) / (alpha^2 beta)`,
+//! with `dm/dz = -2 z m / beta^2`, `dm/drho = 4 a (a^2 - rho^2 + z^2) / beta^4`
+//! and `G'(m) = 3 D / 2 - G / m` (from `dK/dm = (E - m1 K) / (2 m m1)` and
+//! `dE/dm = (E - K) / (2 m)`), so they cost the one AGM pass of the field:
+//!
+//! `B_rho / rho = C 4 z a^2 (G / m) / (alpha^2 beta^3)`,
+//! `dB_rho/dz = C a / (alpha^2 beta) [G (1 - 2 z^2 / alpha^2 - z^2 / beta^2) - 2 z^2 m G' / beta^2]`,
+//! `dB_rho/drho = C z a / (alpha^2 beta) [G' dm/drho + G (2 (a - rho) / alpha^2 - (a + rho) / beta^2)]`.
+//!
+//! `G / m` is summed from its series near the axis, where it tends to
+//! `3 pi / 16`; no term divides by `rho`.
+//!
+//! The gradient by quadrature, the independent check, is the same
+//! trapezoid rule applied to the analytic derivative of the Biot-Savart
+//! integrand, `d/dp_j [t x r / |r|^3] = (t x e_j) / |r|^3 - 3 (t x r) r_j / |r|^5`,
 //! which converges at the same rate.
 
 use super::elliptic::complete_k_e_d;
@@ -134,6 +154,8 @@ impl CurrentLoop {
         let scale = 2.0 * unit;
         let z = d.dot(&self.axis);
         let radial = d - self.axis * z;
+        // Once more: near the axis `radial` is rounding, not normal to it.
+        let radial = radial - self.axis * self.axis.dot(&radial);
         let rho = radial.norm();
         let e_rho = if rho > 0.0 {
             radial / rho
@@ -234,9 +256,36 @@ impl CurrentLoop {
         Ok((b, n))
     }
 
+    /// The field `B` (T) and its gradient `G[(i, j)] = dB_i / dx_j` (T/m) at
+    /// `p` (m), closed form (module docs), in units of the larger of the
+    /// radius and the distance like [`CurrentLoop::field`].
+    ///
+    /// # Errors
+    /// As [`CurrentLoop::field`]; [`Error::NonFinite`] if the gradient
+    /// overflows.
+    pub fn field_and_gradient(&self, p: &Vector3<f64>) -> Result<(Vector3<f64>, Matrix3<f64>)> {
+        let l = self.local(p)?;
+        let t = loop_terms(l.a, l.rho, l.z, l.alpha2, l.beta2);
+        let c = MU0 * self.current / PI / l.scale;
+        let b = (self.axis * t.bz + l.e_rho * t.brho) * c;
+        let g = t.gradient(&self.axis, &l.e_rho) * (c / l.scale);
+        if !(b.iter().all(|v| v.is_finite()) && g.iter().all(|v| v.is_finite())) {
+            return Err(Error::NonFinite {
+                quantity: "loop field or gradient".into(),
+                context: format!(
+                    "current {:e} A, radius {:e} m, at ({:e}, {:e}, {:e}) m",
+                    self.current, self.radius, p.x, p.y, p.z
+                ),
+            });
+        }
+        Ok((b, g))
+    }
+
     /// The gradient `G[(i, j)] = dB_i / dx_j` (T/m) at `p`, by quadrature of
-    /// the differentiated Biot-Savart integrand, and the field with it.
-    pub fn field_and_gradient(
+    /// the differentiated Biot-Savart integrand to relative accuracy about
+    /// `rel_tol`, and the field with it: the independent check of
+    /// [`CurrentLoop::field_and_gradient`].
+    pub fn field_and_gradient_quadrature(
         &self,
         p: &Vector3<f64>,
         rel_tol: f64,
@@ -299,21 +348,98 @@ impl CurrentLoop {
 /// `(B_z, B_rho) / C` of a loop of radius `a` at `(rho, z)` in its frame,
 /// given `alpha^2` and `beta^2` (the closed form of the module docs).
 pub(crate) fn axial_radial(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) -> (f64, f64) {
-    let m = 4.0 * a * rho / beta2;
-    let m1 = alpha2 / beta2;
-    let (k, _, d) = complete_k_e_d(m, m1);
-    let beta = beta2.sqrt();
-    let inv = 1.0 / (alpha2 * beta);
-    // (a^2 - rho^2 - z^2) E + alpha^2 K, rewritten with E = K - m D as
-    // 2 a (a - rho) K - m D (a^2 - rho^2 - z^2): exact on the axis, and it
-    // cancels like rho / a rather than (rho^2 + z^2) / a^2 far away.
-    let bz = 0.5 * inv * (2.0 * a * (a - rho) * k - m * d * (a * a - rho * rho - z * z));
-    let g = if m < 0.05 {
-        g_series(m)
-    } else {
-        k - (2.0 - m) * d
-    };
-    (bz, z * a * inv * g)
+    let p = Parts::new(a, rho, z, alpha2, beta2);
+    (p.bz, z * a * p.inv * p.g)
+}
+
+/// What the field and its gradient share: `m`, `D`, `1 / (alpha^2 beta)`,
+/// `B_z / C` and `G(m)`.
+struct Parts {
+    m: f64,
+    d: f64,
+    inv: f64,
+    bz: f64,
+    g: f64,
+}
+
+impl Parts {
+    fn new(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) -> Parts {
+        let m = 4.0 * a * rho / beta2;
+        let m1 = alpha2 / beta2;
+        let (k, _, d) = complete_k_e_d(m, m1);
+        let beta = beta2.sqrt();
+        let inv = 1.0 / (alpha2 * beta);
+        // (a^2 - rho^2 - z^2) E + alpha^2 K, rewritten with E = K - m D as
+        // 2 a (a - rho) K - m D (a^2 - rho^2 - z^2): exact on the axis, and it
+        // cancels like rho / a rather than (rho^2 + z^2) / a^2 far away.
+        let bz = 0.5 * inv * (2.0 * a * (a - rho) * k - m * d * (a * a - rho * rho - z * z));
+        let g = if m < 0.05 {
+            g_series(m)
+        } else {
+            k - (2.0 - m) * d
+        };
+        Parts { m, d, inv, bz, g }
+    }
+}
+
+/// A loop's field and the independent derivatives of it in the loop's
+/// frame, in units of `C = mu0 I / pi` and of the lengths passed in
+/// (module docs). Sums of them over coaxial loops are the sums' terms.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct LoopTerms {
+    pub bz: f64,
+    pub brho: f64,
+    /// `B_rho / rho` (finite on the axis).
+    pub brho_over_rho: f64,
+    /// `dB_z/drho = dB_rho/dz`.
+    pub dbz_drho: f64,
+    pub dbrho_drho: f64,
+}
+
+impl LoopTerms {
+    /// `self += w other`.
+    pub fn add_scaled(&mut self, other: &LoopTerms, w: f64) {
+        self.bz += w * other.bz;
+        self.brho += w * other.brho;
+        self.brho_over_rho += w * other.brho_over_rho;
+        self.dbz_drho += w * other.dbz_drho;
+        self.dbrho_drho += w * other.dbrho_drho;
+    }
+
+    /// The gradient in the lab frame (module docs), for the loop's `axis`
+    /// and the unit vector `e_rho` from the axis toward the point (any
+    /// normal of the axis on it).
+    pub fn gradient(&self, axis: &Vector3<f64>, e_rho: &Vector3<f64>) -> Matrix3<f64> {
+        let e_phi = axis.cross(e_rho);
+        let dbz_dz = -self.dbrho_drho - self.brho_over_rho;
+        axis * axis.transpose() * dbz_dz
+            + (axis * e_rho.transpose() + e_rho * axis.transpose()) * self.dbz_drho
+            + e_rho * e_rho.transpose() * self.dbrho_drho
+            + e_phi * e_phi.transpose() * self.brho_over_rho
+    }
+}
+
+/// [`LoopTerms`] of a loop of radius `a` at `(rho, z)` in its frame, given
+/// `alpha^2` and `beta^2`; `B_z` and `B_rho` are those of [`axial_radial`],
+/// bit for bit.
+pub(crate) fn loop_terms(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) -> LoopTerms {
+    let Parts { m, d, inv, bz, g } = Parts::new(a, rho, z, alpha2, beta2);
+    let g_over_m = if m < 0.05 { g_over_m_series(m) } else { g / m };
+    let g_prime = 1.5 * d - g_over_m;
+    let z2 = z * z;
+    let m_rho = 4.0 * a * (a * a - rho * rho + z2) / (beta2 * beta2);
+    LoopTerms {
+        bz,
+        brho: z * a * inv * g,
+        brho_over_rho: z * a * inv * (4.0 * a / beta2) * g_over_m,
+        dbz_drho: a
+            * inv
+            * (g * (1.0 - 2.0 * z2 / alpha2 - z2 / beta2) - 2.0 * z2 * m * g_prime / beta2),
+        dbrho_drho: z
+            * a
+            * inv
+            * (g_prime * m_rho + g * (2.0 * (a - rho) / alpha2 - (a + rho) / beta2)),
+    }
 }
 
 /// `G(m) = K - (2 - m) D = (pi/2) sum_(n>=1) g_n m^n`, with
@@ -333,8 +459,22 @@ fn g_series(m: f64) -> f64 {
     std::f64::consts::FRAC_PI_2 * sum
 }
 
+/// `G(m) / m = (pi/2) sum_(n>=1) g_n m^(n-1)` (see [`g_series`]), for `m < 0.05`.
+fn g_over_m_series(m: f64) -> f64 {
+    let (mut c_prev, mut c) = (1.0, 0.5);
+    let (mut sum, mut power) = (0.0, 1.0);
+    for n in 1..15 {
+        let c_next = c * (2 * n + 1) as f64 / (2 * n + 2) as f64;
+        sum += (c * c - 2.0 * c * c_next + c_prev * c) * power;
+        power *= m;
+        c_prev = c;
+        c = c_next;
+    }
+    std::f64::consts::FRAC_PI_2 * sum
+}
+
 /// A unit vector normal to the unit vector `n`.
-fn any_normal(n: &Vector3<f64>) -> Vector3<f64> {
+pub(crate) fn any_normal(n: &Vector3<f64>) -> Vector3<f64> {
     let helper = if n.x.abs() < 0.9 {
         Vector3::x()
     } else {
@@ -355,6 +495,30 @@ mod tests {
             assert!((g_series(m) / closed - 1.0).abs() < 1e-13, "m = {m}");
         }
         assert!((g_series(1e-8) / (3.0 * PI / 16.0 * 1e-8) - 1.0).abs() < 1e-7);
+        for m in [1e-6f64, 0.03, 0.049] {
+            assert!((g_over_m_series(m) * m / g_series(m) - 1.0).abs() < 1e-15);
+        }
+        assert!((g_over_m_series(0.0) / (3.0 * PI / 16.0) - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn g_prime_is_the_derivative_of_g() {
+        // G' = 3 D / 2 - G / m against a fourth-order difference of G.
+        let g = |m: f64| {
+            let (k, _, d) = complete_k_e_d(m, 1.0 - m);
+            k - (2.0 - m) * d
+        };
+        for m in [0.1f64, 0.5, 0.9, 0.99] {
+            let h = 1e-3 * (1.0 - m);
+            let diff =
+                (g(m - 2.0 * h) - 8.0 * g(m - h) + 8.0 * g(m + h) - g(m + 2.0 * h)) / (12.0 * h);
+            let (_, _, d) = complete_k_e_d(m, 1.0 - m);
+            let closed = 1.5 * d - g(m) / m;
+            assert!(
+                (diff / closed - 1.0).abs() < 1e-9,
+                "m = {m}: {diff} vs {closed}"
+            );
+        }
     }
 
     #[test]

@@ -12,13 +12,21 @@
 //! magnitude, its direction swinging about the heading `Omega_z` (an angle
 //! from +y; [docs/model.md section 3](crate::model_doc#3-magnetic-actuation)).
 //!
-//! Defaults (docs/model.md): inner radius 10 mm, outer 20 mm, length 80 mm,
-//! 20 layers of 160 turns (the paper's 3200 turns of 0.7 mm wire do not fit
-//! that winding space, so the layer counts are configurable), faces
-//! 11.94 mm from the centre, which gives 18 mT at 1 A with air cores, core
-//! gain 1.
+//! The coils (docs/model.md): inner radius 10 mm, outer 20 mm, length
+//! 80 mm, 20 layers of 160 turns (the paper's 3200 turns of 0.7 mm wire do
+//! not fit that winding space, so the layer counts are configurable). Two
+//! layouts ([`Layout`]):
+//!
+//! - `iron-core`, the default: faces 20 mm from the centre, at the outer
+//!   radius, so that neighbouring windings meet at a corner but do not
+//!   intersect; the paper's iron cores as the core gain [`IRON_CORE_GAIN`],
+//!   chosen so that the centre field is 18 mT at 1 A with the exact turn sum
+//!   (the paper's Eq. 14 uses the core's permeability).
+//! - `air-core-compact`: faces 11.94 mm from the centre, air cores (gain
+//!   1), 17.994 mT at 1 A; neighbouring windings intersect, so it cannot
+//!   be built, but it is the field of the paper's Eqs. 13-17 without a core.
 
-use super::coil::{Coil, CoilSystem};
+use super::coil::{Coil, CoilSystem, Winding};
 use crate::error::{Error, Result};
 use crate::roots::{BrentParams, brent};
 use nalgebra::{Matrix3, Vector3};
@@ -74,6 +82,68 @@ impl DriveSignal {
     }
 }
 
+/// The core gain of the `iron-core` layout: 18 mT divided by the centre
+/// field of its air-core coils at 1 A (the exact sum over the turns, faces
+/// at 20 mm), so that the centre field is 18 mT at 1 A.
+pub const IRON_CORE_GAIN: f64 = 1.902_510_432_417_293_2;
+
+/// A named layout of the four coils.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Layout {
+    /// Faces at the outer radius (20 mm), iron cores: buildable, 18 mT at 1 A.
+    #[default]
+    IronCore,
+    /// Faces at 11.94 mm, air cores: 17.994 mT at 1 A; the windings intersect.
+    AirCoreCompact,
+}
+
+impl Layout {
+    /// Every layout, the default first.
+    pub const ALL: [Layout; 2] = [Layout::IronCore, Layout::AirCoreCompact];
+
+    /// `"iron-core"` or `"air-core-compact"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Layout::IronCore => "iron-core",
+            Layout::AirCoreCompact => "air-core-compact",
+        }
+    }
+
+    /// The layout's geometry.
+    pub fn geometry(self) -> DriverGeometry {
+        let coils = DriverGeometry {
+            inner_radius: 10e-3,
+            outer_radius: 20e-3,
+            length: 80e-3,
+            layers: 20,
+            turns_per_layer: 160,
+            face_distance: 20e-3,
+            core_gain: IRON_CORE_GAIN,
+        };
+        match self {
+            Layout::IronCore => coils,
+            Layout::AirCoreCompact => DriverGeometry {
+                face_distance: 11.94e-3,
+                core_gain: 1.0,
+                ..coils
+            },
+        }
+    }
+}
+
+impl std::str::FromStr for Layout {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Layout> {
+        Layout::ALL
+            .into_iter()
+            .find(|l| l.name() == s)
+            .ok_or_else(|| Error::InvalidInput {
+                name: "layout".into(),
+                message: format!("unknown layout '{s}': expected iron-core or air-core-compact"),
+            })
+    }
+}
+
 /// Geometry of the four identical coils.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DriverGeometry {
@@ -87,23 +157,16 @@ pub struct DriverGeometry {
     pub layers: usize,
     /// Turns per layer. Default 160.
     pub turns_per_layer: usize,
-    /// Distance from the centre to each coil's face (m). Default 11.94 mm.
+    /// Distance from the centre to each coil's face (m). Default 20 mm.
     pub face_distance: f64,
-    /// Core gain multiplying the field. Default 1 (air).
+    /// Core gain multiplying the field. Default [`IRON_CORE_GAIN`].
     pub core_gain: f64,
 }
 
 impl Default for DriverGeometry {
+    /// The `iron-core` layout.
     fn default() -> Self {
-        DriverGeometry {
-            inner_radius: 10e-3,
-            outer_radius: 20e-3,
-            length: 80e-3,
-            layers: 20,
-            turns_per_layer: 160,
-            face_distance: 11.94e-3,
-            core_gain: 1.0,
-        }
+        Layout::IronCore.geometry()
     }
 }
 
@@ -119,7 +182,6 @@ const LAYOUT: [(&str, [f64; 3], [f64; 3]); 4] = [
 /// currents of paper Eqs. 11-12.
 #[derive(Debug, Clone)]
 pub struct FourCoilDriver {
-    geometry: DriverGeometry,
     /// Coils A, B, C, D at 1 A.
     unit: [CoilSystem; 4],
 }
@@ -156,22 +218,64 @@ impl FourCoilDriver {
         Ok((times, fields, commanded))
     }
 
-    /// The driver of `geometry`.
-    pub fn new(geometry: DriverGeometry) -> Result<Self> {
-        crate::error::require_positive("face_distance", geometry.face_distance)?;
-        let coils = Self::coils_at(&geometry, [1.0; 4]);
-        let unit = [
-            CoilSystem::new(&coils[0..1], geometry.core_gain)?,
-            CoilSystem::new(&coils[1..2], geometry.core_gain)?,
-            CoilSystem::new(&coils[2..3], geometry.core_gain)?,
-            CoilSystem::new(&coils[3..4], geometry.core_gain)?,
-        ];
-        Ok(FourCoilDriver { geometry, unit })
+    /// The same coils in winding model `winding` (`pack_tolerance` as in
+    /// [`CoilSystem::with_winding`]).
+    pub fn with_winding(self, winding: Winding, pack_tolerance: f64) -> Result<Self> {
+        let [a, b, c, d] = self.unit;
+        Ok(FourCoilDriver {
+            unit: [
+                a.with_winding(winding, pack_tolerance)?,
+                b.with_winding(winding, pack_tolerance)?,
+                c.with_winding(winding, pack_tolerance)?,
+                d.with_winding(winding, pack_tolerance)?,
+            ],
+        })
     }
 
-    /// The geometry.
-    pub fn geometry(&self) -> &DriverGeometry {
-        &self.geometry
+    /// The winding model.
+    pub fn winding(&self) -> Winding {
+        self.unit[0].winding()
+    }
+
+    /// The driver of `geometry`, each coil the exact sum of its turns.
+    pub fn new(geometry: DriverGeometry) -> Result<Self> {
+        crate::error::require_positive("face_distance", geometry.face_distance)?;
+        Self::from_coils(&Self::coils_at(&geometry, [1.0; 4]), geometry.core_gain)
+    }
+
+    /// The driver of coils named A, B, C and D (in any order, each once;
+    /// their currents are the drive's, paper Eqs. 11-12, not `current`),
+    /// with `core_gain`, each the exact sum of its turns.
+    pub fn from_coils(coils: &[Coil], core_gain: f64) -> Result<Self> {
+        let one = |name: &str| -> Result<CoilSystem> {
+            let mut found = coils.iter().filter(|c| c.name == name);
+            match (found.next(), found.next()) {
+                (Some(c), None) => CoilSystem::new(
+                    &[Coil {
+                        current: 1.0,
+                        ..c.clone()
+                    }],
+                    core_gain,
+                ),
+                _ => Err(Error::InvalidInput {
+                    name: "coils".into(),
+                    message: format!(
+                        "the four-coil drive needs exactly one coil named {name} (coils A, B, C and D carry the currents of paper Eqs. 11-12); got {:?}",
+                        coils.iter().map(|c| c.name.as_str()).collect::<Vec<_>>()
+                    ),
+                }),
+            }
+        };
+        if coils.len() != 4 {
+            return Err(Error::invalid(
+                "number of coils",
+                coils.len() as f64,
+                "4 (coils A, B, C and D)",
+            ));
+        }
+        Ok(FourCoilDriver {
+            unit: [one("A")?, one("B")?, one("C")?, one("D")?],
+        })
     }
 
     /// Coils A, B, C, D with the given currents (A).
@@ -195,7 +299,13 @@ impl FourCoilDriver {
 
     /// Currents of coils A, B, C, D at time `t` (paper Eqs. 11-12).
     pub fn currents(signal: &DriveSignal, i_max: f64, t: f64) -> [f64; 4] {
-        let (s, c) = signal.angle(t).sin_cos();
+        Self::currents_at(signal.angle(t), i_max)
+    }
+
+    /// Currents of coils A, B, C, D for the field angle `phi` (rad from +y):
+    /// `I_max sin(phi)` in A and C, `I_max cos(phi)` in B and D.
+    pub fn currents_at(phi: f64, i_max: f64) -> [f64; 4] {
+        let (s, c) = phi.sin_cos();
         [i_max * s, i_max * c, i_max * s, i_max * c]
     }
 
@@ -210,18 +320,17 @@ impl FourCoilDriver {
         Ok(b)
     }
 
-    /// The field and its gradient at `p` for `currents`, by quadrature to
-    /// relative accuracy `rel_tol`.
+    /// The field (T) and its gradient (T/m) at `p` (m) for `currents` (A),
+    /// closed form.
     pub fn field_and_gradient(
         &self,
         p: &Vector3<f64>,
         currents: [f64; 4],
-        rel_tol: f64,
     ) -> Result<(Vector3<f64>, Matrix3<f64>)> {
         let (mut b, mut g) = (Vector3::zeros(), Matrix3::zeros());
         for (sys, i) in self.unit.iter().zip(currents) {
             if i != 0.0 {
-                let (bs, gs) = sys.field_and_gradient(p, rel_tol)?;
+                let (bs, gs) = sys.field_and_gradient(p)?;
                 b += bs * i;
                 g += gs * i;
             }

@@ -8,9 +8,12 @@
 //! ```
 //!
 //! `center_mm` is the centre of the winding; a single loop is a coil with
-//! equal radii, length 0 and one layer of one turn. Unknown keys are errors.
+//! equal radii, length 0 and one layer of one turn. The optional
+//! `"winding"` is `"turns"` (the default: the exact sum over the turns) or
+//! `"pack"` (the winding pack as a continuous current density). Unknown
+//! keys are errors.
 
-use super::coil::{Coil, CoilSystem};
+use super::coil::{Coil, CoilSystem, Winding};
 use super::driver::{DriverGeometry, FourCoilDriver};
 use crate::error::{Error, Result};
 use nalgebra::Vector3;
@@ -24,12 +27,19 @@ pub struct CoilsFile {
     /// Gain multiplying the field (1 for air cores).
     #[serde(default = "one")]
     pub core_gain: f64,
+    /// How the windings are modelled; left out of the file when `turns`.
+    #[serde(default, skip_serializing_if = "is_turns")]
+    pub winding: Winding,
     /// The coils.
     pub coils: Vec<CoilEntry>,
 }
 
 fn one() -> f64 {
     1.0
+}
+
+fn is_turns(w: &Winding) -> bool {
+    *w == Winding::Turns
 }
 
 /// One coil of a coils file.
@@ -115,7 +125,8 @@ impl CoilsFile {
         self.coils.iter().map(CoilEntry::coil).collect()
     }
 
-    /// The coil system, validated (the error names the coil and the field).
+    /// The coil system in the file's winding model, validated (the error
+    /// names the coil and the field).
     pub fn system(&self) -> Result<CoilSystem> {
         if self.coils.is_empty() {
             return Err(Error::InvalidInput {
@@ -123,7 +134,13 @@ impl CoilsFile {
                 message: "the file lists no coil".into(),
             });
         }
-        CoilSystem::new(&self.coils(), self.core_gain)
+        CoilSystem::new(&self.coils(), self.core_gain)?
+            .with_winding(self.winding, super::pack::DEFAULT_TOLERANCE)
+    }
+
+    /// The pairs of coils whose windings intersect ([`super::clearance`]).
+    pub fn intersecting_windings(&self) -> Vec<(String, String)> {
+        super::clearance::intersecting_windings(&self.coils())
     }
 
     /// The default four-coil driver with the given currents of coils A, B,
@@ -131,6 +148,7 @@ impl CoilsFile {
     pub fn default_driver(geometry: &DriverGeometry, currents: [f64; 4]) -> CoilsFile {
         CoilsFile {
             core_gain: geometry.core_gain,
+            winding: Winding::Turns,
             coils: FourCoilDriver::coils_at(geometry, currents)
                 .iter()
                 .map(CoilEntry::from_coil)

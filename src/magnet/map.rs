@@ -1,7 +1,7 @@
 //! What users look at: the field over a plane of the workspace, and the
 //! field at the centre over one period of the drive.
 
-use super::coil::{Coil, CoilSystem};
+use super::coil::{Coil, CoilSystem, Winding};
 use crate::error::{Error, Result};
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -111,18 +111,22 @@ pub fn winding_sections(coil: &Coil, plane: Plane) -> Vec<Rect> {
     }
 }
 
-/// The field of `coils` (with `core_gain`) over the square
-/// `[-half_width, half_width]^2` of `plane`, on an `n x n` grid, in parallel.
+/// The field of `coils` (with `core_gain`, in winding model `winding`)
+/// over the square `[-half_width, half_width]^2` of `plane`, on an `n x n`
+/// grid, in parallel. Points in a winding have no field: those cut by the
+/// plane are drawn, and the winding pack has no field in any.
 pub fn field_map(
     coils: &[Coil],
     core_gain: f64,
+    winding: Winding,
     plane: Plane,
     half_width: f64,
     n: usize,
 ) -> Result<FieldMap> {
     crate::error::require_within("extent_mm", half_width * 1e3, 0.0, 1e4, "(0, 1e4]")?;
     crate::error::require_count("resolution", n, 2, 2000)?;
-    let system = CoilSystem::new(coils, core_gain)?;
+    let system =
+        CoilSystem::new(coils, core_gain)?.with_winding(winding, super::pack::DEFAULT_TOLERANCE)?;
     let windings: Vec<(String, Rect)> = coils
         .iter()
         .flat_map(|c| {
@@ -143,10 +147,11 @@ pub fn field_map(
         .into_par_iter()
         .map(|k| {
             let (u, v) = (grid[k % n], grid[k / n]);
-            if inside(u, v) {
+            let p = plane.point(u, v);
+            if inside(u, v) || (winding == Winding::Pack && system.winding_at(&p).is_some()) {
                 Ok(None)
             } else {
-                system.field(&plane.point(u, v)).map(Some)
+                system.field(&p).map(Some)
             }
         })
         .collect::<Result<Vec<_>>>()?;

@@ -4,7 +4,10 @@
 //! - [`elliptic`]: complete elliptic integrals `K`, `E` (and `(K - E) / m`).
 //! - [`current_loop`]: one circular loop, by Biot-Savart quadrature and by
 //!   the closed form; its gradient.
-//! - [`coil`]: a multi-layer winding as a sum of loops; systems of coils.
+//! - [`clearance`]: which windings of a set of coils intersect.
+//! - [`coil`]: a multi-layer winding as a sum of loops or as a winding
+//!   pack; systems of coils.
+//! - [`pack`]: the winding pack's graded Gauss-Legendre rules.
 //! - [`driver`]: the paper's four coils and their currents (Eqs. 11-12).
 //! - [`mod@file`]: the coils file (JSON, millimetres).
 //! - [`map`]: the field over a plane of the workspace, for pictures.
@@ -12,18 +15,20 @@
 //! - [`source`]: the field sources the swimmers use (ideal uniform field or
 //!   the coils), torque `m x B` and force `(m . grad) B`.
 
+pub mod clearance;
 pub mod coil;
 pub mod current_loop;
 pub mod driver;
 pub mod elliptic;
 pub mod file;
 pub mod map;
+pub mod pack;
 pub mod schedule;
 pub mod source;
 
-pub use coil::{Coil, CoilSystem};
+pub use coil::{Coil, CoilSystem, Winding};
 pub use current_loop::{CurrentLoop, MU0};
-pub use driver::{DriveSignal, DriverGeometry, FourCoilDriver};
+pub use driver::{DriveSignal, DriverGeometry, FourCoilDriver, IRON_CORE_GAIN, Layout};
 pub use source::{
     CoilField, CoilTaylorField, DriveAngle, FieldSample, FieldSource, IdealField, magnetic_force,
     magnetic_torque,

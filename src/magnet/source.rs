@@ -40,23 +40,37 @@ impl FieldSource for IdealField {
     }
 }
 
-/// The four-coil electromagnet driven by the currents of paper Eqs. 11-12.
+/// The four-coil electromagnet driven by the currents of paper Eqs. 11-12:
+/// the coils' field and gradient themselves, closed form, at every point
+/// and time (in the driver's winding model).
 #[derive(Debug, Clone)]
 pub struct CoilField {
-    /// The coils.
-    pub driver: FourCoilDriver,
-    /// The drive signal.
-    pub signal: DriveSignal,
-    /// Peak current `I_max` (A). The paper's is 1 A.
-    pub i_max: f64,
-    /// Relative accuracy of the gradient quadrature. Default choice: 1e-10.
-    pub rel_tol: f64,
+    driver: FourCoilDriver,
+    drive: DriveAngle,
+    i_max: f64,
+}
+
+impl CoilField {
+    /// `driver` with the field direction `drive` and peak current `i_max` (A).
+    pub fn new(driver: FourCoilDriver, drive: DriveAngle, i_max: f64) -> Result<Self> {
+        if let DriveAngle::Signal(s) = &drive {
+            s.validate()?;
+        }
+        if !i_max.is_finite() {
+            return Err(crate::Error::invalid("imax_a", i_max, "a finite value"));
+        }
+        Ok(CoilField {
+            driver,
+            drive,
+            i_max,
+        })
+    }
 }
 
 impl FieldSource for CoilField {
     fn sample(&self, p: &Vector3<f64>, t: f64) -> Result<FieldSample> {
-        let currents = FourCoilDriver::currents(&self.signal, self.i_max, t);
-        let (field, gradient) = self.driver.field_and_gradient(p, currents, self.rel_tol)?;
+        let currents = FourCoilDriver::currents_at(self.drive.angle(t), self.i_max);
+        let (field, gradient) = self.driver.field_and_gradient(p, currents)?;
         Ok(FieldSample { field, gradient })
     }
 }
@@ -103,13 +117,13 @@ type TaylorTerms = (Vector3<f64>, Matrix3<f64>, [Matrix3<f64>; 3]);
 /// `B(p) = sum_c I_c(t) (B_c + G_c p + (1/2) H_c[p, p])`,
 /// `grad B(p) = sum_c I_c(t) (G_c + H_c[p])`,
 ///
-/// with `B_c` from the closed form, `G_c` from the Biot-Savart gradient
-/// quadrature and `H_c` from central differences of `G_c` (step 0.1 mm).
-/// The exact field costs milliseconds per point (12,800 loops); this one a
-/// few hundred floating-point operations, which the time-domain model needs
-/// at every evaluation. The neglected third-order term is about
-/// `(|p| / d)^3` relative, `d` ~ 12 mm the distance to the windings: 1e-5
-/// at 0.25 mm. Points farther than `radius` from the centre are refused.
+/// with `B_c` and `G_c` from the closed form and `H_c` from central
+/// differences of `G_c` (step 0.1 mm). It costs a few hundred
+/// floating-point operations per evaluation, against about 0.5 ms for the
+/// exact sum over 12,800 turns ([`CoilField`]). The neglected third-order
+/// term is about `(|p| / d)^3` relative, `d` ~ 12 mm the distance to the
+/// windings: 1e-5 at 0.25 mm. Points farther than `radius` from the centre
+/// are refused.
 #[derive(Debug, Clone)]
 pub struct CoilTaylorField {
     /// Per coil A, B, C, D.
@@ -146,20 +160,19 @@ impl CoilTaylorField {
         if !i_max.is_finite() {
             return Err(crate::Error::invalid("imax_a", i_max, "a finite value"));
         }
-        let tol = 1e-12;
         let h = 1e-4;
         let mut terms = [(Vector3::zeros(), Matrix3::zeros(), [Matrix3::zeros(); 3]); 4];
         for (c, term) in terms.iter_mut().enumerate() {
             let mut currents = [0.0; 4];
             currents[c] = 1.0;
             let b = driver.field(&Vector3::zeros(), currents)?;
-            let (_, g) = driver.field_and_gradient(&Vector3::zeros(), currents, tol)?;
+            let (_, g) = driver.field_and_gradient(&Vector3::zeros(), currents)?;
             let mut hs = [Matrix3::zeros(); 3];
             for (k, hk) in hs.iter_mut().enumerate() {
                 let mut e = Vector3::zeros();
                 e[k] = h;
-                let (_, gp) = driver.field_and_gradient(&e, currents, tol)?;
-                let (_, gm) = driver.field_and_gradient(&(-e), currents, tol)?;
+                let (_, gp) = driver.field_and_gradient(&e, currents)?;
+                let (_, gm) = driver.field_and_gradient(&(-e), currents)?;
                 *hk = (gp - gm) / (2.0 * h);
             }
             *term = (b, g, hs);
@@ -186,13 +199,7 @@ impl FieldSource for CoilTaylorField {
                 ),
             ));
         }
-        let (s, c) = self.drive.angle(t).sin_cos();
-        let currents = [
-            self.i_max * s,
-            self.i_max * c,
-            self.i_max * s,
-            self.i_max * c,
-        ];
+        let currents = FourCoilDriver::currents_at(self.drive.angle(t), self.i_max);
         let (mut field, mut gradient) = (Vector3::zeros(), Matrix3::zeros());
         for ((b, g, hs), i) in self.terms.iter().zip(currents) {
             let hp = hs[0] * p.x + hs[1] * p.y + hs[2] * p.z;

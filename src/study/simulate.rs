@@ -5,8 +5,8 @@
 use crate::error::{Error, Result, require_count, require_within};
 use crate::magnet::schedule::{DriveSchedule, ScheduledField};
 use crate::magnet::{
-    CoilTaylorField, DriveAngle, DriveSignal, DriverGeometry, FieldSource, FourCoilDriver,
-    IdealField,
+    Coil, CoilField, CoilTaylorField, DriveAngle, DriveSignal, FieldSource, FourCoilDriver,
+    IdealField, Layout, Winding,
 };
 use crate::model::TimeDomain;
 use crate::robot::Robot;
@@ -27,13 +27,83 @@ pub const MAX_PERIODS: usize = 100_000;
 pub const STROBE_INSTANTS: usize = 16;
 
 /// The field the robot swims in.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Drive {
     /// The uniform field of constant magnitude ([docs/model.md section 3](crate::model_doc#3-magnetic-actuation)).
     Ideal,
-    /// The four-coil electromagnet, expanded to second order about the
-    /// workspace centre (valid within 2 mm), with its gradient force.
-    Coils,
+    /// The four-coil electromagnet: its field and gradient at the head at
+    /// every evaluation, with the gradient force.
+    Coils(CoilDrive),
+    /// The same coils expanded to second order about the workspace centre
+    /// ([`CoilTaylorField`], valid within 2 mm).
+    CoilsTaylor(CoilDrive),
+}
+
+/// The coils of a coil drive: coils A, B, C and D, driven by the currents
+/// of paper Eqs. 11-12 with the peak current that gives the robot's field
+/// at the centre.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoilDrive {
+    /// The coils (their currents are the drive's).
+    pub coils: Vec<Coil>,
+    /// Their core gain.
+    pub core_gain: f64,
+    /// How their windings are modelled.
+    pub winding: Winding,
+}
+
+impl CoilDrive {
+    /// The coils of a named layout, the exact sum over their turns.
+    pub fn layout(layout: Layout) -> CoilDrive {
+        let g = layout.geometry();
+        CoilDrive {
+            coils: FourCoilDriver::coils_at(&g, [1.0; 4]),
+            core_gain: g.core_gain,
+            winding: Winding::Turns,
+        }
+    }
+
+    /// The driver, checked (coils A, B, C and D).
+    pub fn driver(&self) -> Result<FourCoilDriver> {
+        FourCoilDriver::from_coils(&self.coils, self.core_gain)?
+            .with_winding(self.winding, crate::magnet::pack::DEFAULT_TOLERANCE)
+    }
+
+    /// The field source following the field direction `drive`, with the
+    /// peak current that gives `field` (T) at the centre (its value at the
+    /// swing's extreme, `phi = pi/4`): the exact field, or with `taylor`
+    /// its expansion about the centre, valid within 2 mm.
+    pub fn source(
+        &self,
+        drive: DriveAngle,
+        field: f64,
+        taylor: bool,
+    ) -> Result<Box<dyn FieldSource>> {
+        let driver = self.driver()?;
+        let unit = driver
+            .field(
+                &nalgebra::Vector3::zeros(),
+                FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.0),
+            )?
+            .norm();
+        if !(unit.is_finite() && unit > 0.0) {
+            return Err(Error::invalid(
+                "centre field of the coils at 1 A (T)",
+                unit,
+                "a finite value > 0",
+            ));
+        }
+        Ok(if taylor {
+            Box::new(CoilTaylorField::with_drive(
+                &driver,
+                drive,
+                field / unit,
+                2e-3,
+            )?)
+        } else {
+            Box::new(CoilField::new(driver, drive, field / unit)?)
+        })
+    }
 }
 
 /// A time-domain run of one robot.
@@ -182,7 +252,11 @@ impl Simulation {
     /// Checks the robot and the settings.
     pub fn validate(&self) -> Result<()> {
         self.robot.validate()?;
-        crate::model::Model::TimeDomain(self.settings).validate()
+        crate::model::Model::TimeDomain(self.settings).validate()?;
+        match &self.drive {
+            Drive::Ideal => Ok(()),
+            Drive::Coils(c) | Drive::CoilsTaylor(c) => c.driver().map(|_| ()),
+        }
     }
 
     fn swimmer(&self) -> Result<Swimmer> {
@@ -287,10 +361,11 @@ impl Simulation {
         angle: DriveAngle,
         field: f64,
     ) -> Result<Box<dyn FieldSource>> {
-        Ok(match self.drive {
-            Drive::Ideal => ideal,
-            Drive::Coils => Box::new(coil_field(angle, field)?),
-        })
+        match &self.drive {
+            Drive::Ideal => Ok(ideal),
+            Drive::Coils(c) => c.source(angle, field, false),
+            Drive::CoilsTaylor(c) => c.source(angle, field, true),
+        }
     }
 }
 
@@ -301,19 +376,6 @@ fn linear(sw: &Swimmer, frequency: f64) -> Result<SteadySolution> {
         ..SteadyParams::default()
     };
     SteadyModel::new(sw, params)?.solve(frequency)
-}
-
-/// The paper's four coils about the workspace centre (valid within 2 mm),
-/// driven by `drive` with the current that gives `field` (T) at the centre.
-pub fn coil_field(drive: DriveAngle, field: f64) -> Result<CoilTaylorField> {
-    let driver = FourCoilDriver::new(DriverGeometry::default())?;
-    let unit = driver
-        .field(
-            &nalgebra::Vector3::zeros(),
-            FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.0),
-        )?
-        .norm();
-    CoilTaylorField::with_drive(&driver, drive, field / unit, 2e-3)
 }
 
 /// One more period from the final state, sampled at [`STROBE_INSTANTS`]

@@ -35,8 +35,8 @@ enum Command {
     Reversal(cmd::sweep::ReversalArgs),
     /// The coil field (mT) and its gradient (T/m) at the points of a CSV file.
     Field(cmd::field::FieldArgs),
-    /// Print the default four-coil driver as a coils file (JSON) to edit.
-    Coils(cmd::field::SignalArgs),
+    /// Print a layout of the four-coil driver as a coils file (JSON) to edit.
+    Coils(cmd::field::CoilsArgs),
     /// Pictures of the coil field: |B| and its direction over a plane, and the field at the centre over one period.
     FieldMap(cmd::field::FieldMapArgs),
     /// Swim one robot in the time domain (geometrically nonlinear) to its periodic state.

@@ -5,24 +5,113 @@ use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use twotail::magnet::file::CoilsFile;
 use twotail::magnet::map::Plane;
-use twotail::magnet::{DriveSignal, DriverGeometry, FourCoilDriver};
+use twotail::magnet::{DriveSignal, FourCoilDriver, Layout, Winding};
 
-/// `twotail coils`: the default driver at the signal's currents, as JSON.
-pub fn coils(args: SignalArgs) -> anyhow::Result<()> {
-    let (signal, i_max, t) = signal(&args)?;
+#[derive(Args)]
+pub struct CoilsArgs {
+    /// The layout of the four coils.
+    #[arg(long, value_enum, default_value_t = LayoutArg::IronCore)]
+    layout: LayoutArg,
+    #[command(flatten)]
+    signal: SignalArgs,
+}
+
+/// `twotail coils`: a layout at the signal's currents, as JSON.
+pub fn coils(args: CoilsArgs) -> anyhow::Result<()> {
+    let (signal, i_max, t) = signal(&args.signal)?;
     let currents = FourCoilDriver::currents(&signal, i_max, t);
-    println!(
-        "{}",
-        CoilsFile::default_driver(&DriverGeometry::default(), currents).to_json()
-    );
+    let file = CoilsFile::default_driver(&args.layout.layout().geometry(), currents);
+    warn_intersections(&file);
+    println!("{}", file.to_json());
     Ok(())
+}
+
+/// The layouts of the four coils (docs/model.md section 3).
+#[derive(Clone, Copy, ValueEnum)]
+pub enum LayoutArg {
+    /// Faces 20 mm from the centre, at the windings' outer radius; iron cores (core gain 1.9025) for 18 mT at 1 A.
+    IronCore,
+    /// Faces 11.94 mm from the centre, air cores: 17.994 mT at 1 A, but neighbouring windings intersect.
+    AirCoreCompact,
+}
+
+impl LayoutArg {
+    pub fn layout(self) -> Layout {
+        match self {
+            LayoutArg::IronCore => Layout::IronCore,
+            LayoutArg::AirCoreCompact => Layout::AirCoreCompact,
+        }
+    }
+}
+
+/// How the coils' windings are modelled.
+#[derive(Clone, Copy, ValueEnum)]
+pub enum WindingArg {
+    /// The exact sum over every turn (layers x turns_per_layer loops).
+    Turns,
+    /// The winding pack as a continuous current density (Gauss-Legendre rules): about 5e-5 from the turn sum, far faster.
+    Pack,
+}
+
+impl WindingArg {
+    pub fn winding(self) -> Winding {
+        match self {
+            WindingArg::Turns => Winding::Turns,
+            WindingArg::Pack => Winding::Pack,
+        }
+    }
+}
+
+/// Where the coils come from: a coils file or a named layout, and the
+/// winding model.
+#[derive(Args, Clone)]
+pub struct CoilSource {
+    /// Coils file (JSON, see `twotail coils`); default: the four coils of --layout.
+    #[arg(long, value_name = "FILE", conflicts_with = "layout")]
+    pub coils: Option<PathBuf>,
+    /// The layout of the four coils, when there is no --coils file [default: iron-core].
+    #[arg(long, value_enum)]
+    pub layout: Option<LayoutArg>,
+    /// The winding model [default: the coils file's, else turns].
+    #[arg(long, value_enum)]
+    pub winding: Option<WindingArg>,
+}
+
+impl CoilSource {
+    /// The layout named (the default if none).
+    pub fn layout(&self) -> Layout {
+        self.layout.map_or(Layout::default(), LayoutArg::layout)
+    }
+
+    /// The coils file or the layout at `currents`, in the winding model
+    /// asked for, with a warning on stderr for every pair of intersecting
+    /// windings.
+    pub fn file(&self, currents: [f64; 4]) -> anyhow::Result<CoilsFile> {
+        let mut file = match &self.coils {
+            Some(path) => CoilsFile::from_file(path)?,
+            None => CoilsFile::default_driver(&self.layout().geometry(), currents),
+        };
+        if let Some(w) = self.winding {
+            file.winding = w.winding();
+        }
+        warn_intersections(&file);
+        Ok(file)
+    }
+}
+
+/// Warns on stderr for every pair of coils whose windings intersect.
+pub fn warn_intersections(file: &CoilsFile) {
+    for (a, b) in file.intersecting_windings() {
+        eprintln!(
+            "twotail: warning: the windings of coils {a} and {b} intersect: this layout cannot be built (its field is computed all the same)"
+        );
+    }
 }
 
 #[derive(Args)]
 pub struct FieldMapArgs {
-    /// Coils file (JSON); default: the paper's four-coil driver at the signal's currents.
-    #[arg(long, value_name = "FILE")]
-    coils: Option<PathBuf>,
+    #[command(flatten)]
+    source: CoilSource,
     /// The plane through the centre.
     #[arg(long, value_enum, default_value_t = PlaneArg::Xy)]
     plane: PlaneArg,
@@ -81,23 +170,18 @@ pub struct SignalArgs {
 
 #[derive(Args)]
 pub struct FieldArgs {
-    /// Coils file (JSON, see `twotail coils`); default: the paper's four-coil driver at the signal's currents.
-    #[arg(long, value_name = "FILE")]
-    coils: Option<PathBuf>,
+    #[command(flatten)]
+    source: CoilSource,
     /// Points: CSV with columns x_mm,y_mm,z_mm.
     #[arg(long, value_name = "FILE")]
     points: PathBuf,
     /// Output CSV: the points, bx_mt,by_mt,bz_mt and the gradient dbi_dxj_t_m.
     #[arg(long, value_name = "FILE")]
     out: PathBuf,
-    /// Relative accuracy of the gradient (Biot-Savart quadrature), in (0, 1e-3].
-    #[arg(
-        long,
-        value_name = "TOL",
-        default_value_t = 1e-10,
-        allow_hyphen_values = true
-    )]
-    tolerance: f64,
+    /// Relative accuracy the winding pack's quadrature is chosen for, in [1e-14, 1e-3]
+    /// (with --winding pack only) [default: 1e-10].
+    #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
+    tolerance: Option<f64>,
     #[command(flatten)]
     signal: SignalArgs,
 }
@@ -127,36 +211,27 @@ fn signal(a: &SignalArgs) -> anyhow::Result<(DriveSignal, f64, f64)> {
     Ok((s, i_max, t))
 }
 
-/// The coils of `--coils`, or of the default driver at the signal's currents.
-fn coils_from(path: &Option<PathBuf>, s: &SignalArgs) -> anyhow::Result<CoilsFile> {
-    match path {
-        Some(path) => {
-            if s.omega_z_rad.is_some()
-                || s.freq.is_some()
-                || s.time_s.is_some()
-                || s.imax_a.is_some()
-                || s.swing_rad.is_some()
-            {
-                return Err(bad("--coils", "the currents come from the coils file: --omega-z-rad, --freq, --time-s, --imax-a and --swing-rad apply to the default driver only".into()));
-            }
-            Ok(CoilsFile::from_file(path)?)
-        }
-        None => {
-            let (signal, i_max, t) = signal(s)?;
-            Ok(CoilsFile::default_driver(
-                &DriverGeometry::default(),
-                FourCoilDriver::currents(&signal, i_max, t),
-            ))
-        }
+/// The coils of `--coils`, or of the layout at the signal's currents.
+fn coils_from(source: &CoilSource, s: &SignalArgs) -> anyhow::Result<CoilsFile> {
+    if source.coils.is_some()
+        && (s.omega_z_rad.is_some()
+            || s.freq.is_some()
+            || s.time_s.is_some()
+            || s.imax_a.is_some()
+            || s.swing_rad.is_some())
+    {
+        return Err(bad("--coils", "the currents come from the coils file: --omega-z-rad, --freq, --time-s, --imax-a and --swing-rad apply to a --layout only".into()));
     }
+    let (signal, i_max, t) = signal(s)?;
+    source.file(FourCoilDriver::currents(&signal, i_max, t))
 }
 
 pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
     check_picture("--out", &args.out)?;
     if let Some(p) = &args.period_plot {
         check_picture("--period-plot", p)?;
-        if args.coils.is_some() {
-            let why = "the period plot follows the default driver's signal: leave out --coils";
+        if args.source.coils.is_some() {
+            let why = "the period plot follows the layout's signal: leave out --coils";
             return Err(bad("--period-plot", why.into()));
         }
         if same_file(p, &args.out) {
@@ -164,7 +239,7 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
             return Err(bad("--period-plot", why.into()));
         }
     }
-    let coils = coils_from(&args.coils, &args.signal)?;
+    let coils = coils_from(&args.source, &args.signal)?;
     let plane = match args.plane {
         PlaneArg::Xy => Plane::Xy,
         PlaneArg::Xz => Plane::Xz,
@@ -174,13 +249,14 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
     let map = twotail::magnet::map::field_map(
         &coils.coils(),
         coils.core_gain,
+        coils.winding,
         plane,
         half_width,
         args.resolution,
     )
     .map_err(flagged)?;
     let (u, v) = plane.names();
-    let title = match &args.coils {
+    let title = match &args.source.coils {
         Some(p) => format!("|B| over the {u}{v} plane, {}", p.display()),
         None => {
             let (s, i_max, t) = signal(&args.signal)?;
@@ -194,7 +270,8 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
     println!("wrote {}", args.out.display());
     if let Some(p) = &args.period_plot {
         let (s, i_max, _) = signal(&args.signal)?;
-        let driver = FourCoilDriver::new(DriverGeometry::default())?;
+        let driver = FourCoilDriver::new(args.source.layout().geometry())?
+            .with_winding(coils.winding, twotail::magnet::pack::DEFAULT_TOLERANCE)?;
         let (times, fields, commanded) = driver.centre_over_period(&s, i_max, 64)?;
         twotail::plot::field_period(p, &times, &fields, &commanded)?;
         println!("wrote {}", p.display());
@@ -204,16 +281,28 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
 
 pub fn field(args: FieldArgs) -> anyhow::Result<()> {
     check_output("--out", &args.out)?;
-    let coils = coils_from(&args.coils, &args.signal)?;
-    let system = coils.system()?;
+    let coils = coils_from(&args.source, &args.signal)?;
+    let tolerance = match args.tolerance {
+        Some(_) if coils.winding != Winding::Pack => {
+            let why = "it sets the winding pack's accuracy: use it with --winding pack (or a coils file with \"winding\": \"pack\")";
+            return Err(bad("--tolerance", why.into()));
+        }
+        Some(t) => t,
+        None => twotail::magnet::pack::DEFAULT_TOLERANCE,
+    };
+    let system = coils
+        .system()?
+        .with_winding(coils.winding, tolerance)
+        .map_err(flagged)?;
     let points = twotail::io::read_points(&args.points)?;
-    let samples = system.samples(&points, args.tolerance).map_err(flagged)?;
+    let samples = system.samples(&points).map_err(flagged)?;
     twotail::io::write_field_csv(&args.out, &points, &samples)?;
     println!(
-        "wrote {} ({} points, {} loops)",
+        "wrote {} ({} points, {} coils, winding {})",
         args.out.display(),
         points.len(),
-        system.loop_count()
+        coils.coils.len(),
+        coils.winding.name()
     );
     Ok(())
 }

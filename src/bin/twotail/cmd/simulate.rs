@@ -5,14 +5,17 @@ use crate::args::{RobotArgs, check_output, check_picture, flagged};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use twotail::model::TimeDomain;
-use twotail::study::simulate::{Drive, Simulation, write_shapes, write_trajectory};
+use twotail::study::simulate::{CoilDrive, Drive, Simulation, write_shapes, write_trajectory};
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum DriveArg {
     /// Uniform field of constant magnitude (docs/model.md section 3).
     Ideal,
-    /// The four-coil electromagnet, with its gradient force.
+    /// The four-coil electromagnet: its field and gradient at the head at every evaluation, with the
+    /// gradient force.
     Coils,
+    /// The four coils expanded to second order about the workspace centre (valid within 2 mm): fast.
+    CoilsTaylor,
 }
 
 #[derive(Args)]
@@ -30,10 +33,13 @@ pub struct SimulateArgs {
         required_unless_present = "schedule"
     )]
     freq: Option<f64>,
-    /// The field: the ideal uniform one, or the paper's four coils (second-order expansion about the
-    /// workspace centre, valid within 2 mm), driven so that the centre field is the robot's field_mt.
+    /// The field: the ideal uniform one, or the four coils (--coils or --layout, --winding), driven
+    /// by the currents of paper Eqs. 11-12 (not a coils file's current_a) so that the centre field is the
+    /// robot's field_mt.
     #[arg(long, value_enum, default_value_t = DriveArg::Ideal)]
     drive: DriveArg,
+    #[command(flatten)]
+    coils: crate::cmd::field::CoilSource,
     /// A drive schedule instead: CSV with columns duration_s,frequency_hz,omega_z_rad, run segment after segment.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["freq", "periods", "shapes"])]
     schedule: Option<PathBuf>,
@@ -66,6 +72,40 @@ pub struct SimulateArgs {
 }
 
 impl SimulateArgs {
+    /// The drive of `--drive`, with the coils of `--coils` or `--layout`.
+    fn drive(&self) -> anyhow::Result<Drive> {
+        let c = &self.coils;
+        if self.drive == DriveArg::Ideal {
+            let given = [
+                ("--coils", c.coils.is_some()),
+                ("--layout", c.layout.is_some()),
+                ("--winding", c.winding.is_some()),
+            ];
+            if let Some((flag, _)) = given.iter().find(|(_, set)| *set) {
+                let why = "it describes the coils: use it with --drive coils or coils-taylor";
+                return Err(crate::args::bad(flag, why.into()));
+            }
+            return Ok(Drive::Ideal);
+        }
+        let file = c.file([1.0; 4])?;
+        let coils = CoilDrive {
+            coils: file.coils(),
+            core_gain: file.core_gain,
+            winding: file.winding,
+        };
+        coils.driver().map_err(|e| twotail::Error::InvalidInput {
+            name: c
+                .coils
+                .as_ref()
+                .map_or("--layout".into(), |p| p.display().to_string()),
+            message: e.to_string(),
+        })?;
+        Ok(match self.drive {
+            DriveArg::Coils => Drive::Coils(coils),
+            _ => Drive::CoilsTaylor(coils),
+        })
+    }
+
     /// The simulation of the flags, validated, and its output paths checked.
     fn simulation(&self) -> anyhow::Result<Simulation> {
         let mut robot = self.robot.robot()?;
@@ -83,10 +123,7 @@ impl SimulateArgs {
                 rel_tol: self.rel_tol,
                 ..TimeDomain::default()
             },
-            drive: match self.drive {
-                DriveArg::Ideal => Drive::Ideal,
-                DriveArg::Coils => Drive::Coils,
-            },
+            drive: self.drive()?,
         };
         sim.validate().map_err(flagged)?;
         if let Some(f) = self.freq {

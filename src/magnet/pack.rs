@@ -1,0 +1,190 @@
+//! Gauss-Legendre rules for a coil's winding pack taken as a continuous
+//! current density ([docs/model.md section 3](crate::model_doc#3-magnetic-actuation)).
+//!
+//! The field of the pack is `int int J B_loop(a, z') da dz'` over its
+//! cross-section `[r_in, r_out] x [-L/2, L/2]`, `J = N I / ((r_out - r_in) L)`.
+//! At a point outside the pack, at `(rho, z)` in the coil's frame, the
+//! integrand is analytic in each variable except where the loop passes
+//! through the point, `alpha^2 = (a - rho)^2 + (z - z')^2 = 0`: in `z'` at
+//! `z +- i |a - rho|`, nearest at `z +- i delta_rho` with `delta_rho` the
+//! radial distance from `rho` to `[r_in, r_out]`; in `a` at `rho +- i |z - z'|`,
+//! nearest at `rho +- i delta_z`.
+//!
+//! An `n`-point Gauss-Legendre rule on an interval then errs by about
+//! `r^(-2n)`, where `r > 1` is the parameter of the Bernstein ellipse
+//! (foci at the interval's ends) through the nearest singularity (Trefethen,
+//! *Approximation Theory and Approximation Practice*, ch. 19). Each interval
+//! gets the order that brings `r^(-2n)` below the tolerance (with `e^-4` of
+//! margin), up to [`MAX_ORDER`]; an interval that would need more is halved,
+//! so the rule is graded toward a nearby singularity and its cost grows
+//! only like the logarithm of the pack's size over the distance to it.
+
+use crate::error::{Error, Result};
+use std::sync::OnceLock;
+
+/// The default relative accuracy of the pack integral.
+pub const DEFAULT_TOLERANCE: f64 = 1e-10;
+
+/// The highest Gauss-Legendre order used on one interval.
+pub const MAX_ORDER: usize = 20;
+
+/// Halvings allowed before a point is too close to the pack (its distance
+/// below `2^-48` of the pack's size).
+const MAX_DEPTH: u32 = 48;
+
+/// The `n`-point Gauss-Legendre nodes and weights on `[-1, 1]`, `1 <= n <= MAX_ORDER`.
+pub fn legendre(n: usize) -> &'static [(f64, f64)] {
+    static RULES: OnceLock<Vec<Vec<(f64, f64)>>> = OnceLock::new();
+    &RULES.get_or_init(|| (0..=MAX_ORDER).map(legendre_rule).collect())[n]
+}
+
+/// Nodes by Newton's method on `P_n` from Chebyshev guesses, weights
+/// `2 / ((1 - x^2) P_n'(x)^2)` (Abramowitz & Stegun 25.4.29).
+fn legendre_rule(n: usize) -> Vec<(f64, f64)> {
+    let mut rule = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        for _ in 0..100 {
+            let (p, d) = legendre_and_derivative(n, x);
+            let step = p / d;
+            x -= step;
+            if step.abs() < 1e-16 {
+                break;
+            }
+        }
+        let dp = legendre_and_derivative(n, x).1;
+        rule.push((x, 2.0 / ((1.0 - x * x) * dp * dp)));
+    }
+    rule
+}
+
+/// `P_n(x)` and `P_n'(x)` by the three-term recurrence.
+fn legendre_and_derivative(n: usize, x: f64) -> (f64, f64) {
+    let (mut p0, mut p1) = (1.0, x);
+    if n == 0 {
+        return (1.0, 0.0);
+    }
+    for k in 2..=n {
+        let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+        p0 = p1;
+        p1 = p2;
+    }
+    (p1, n as f64 * (x * p1 - p0) / (x * x - 1.0))
+}
+
+/// The Bernstein-ellipse parameter `r >= 1` of the point `re + i im`
+/// relative to `[lo, hi]`: `r = A + sqrt(A^2 - 1)` with `A` half the sum of
+/// the point's distances to the ends over the half-width.
+fn bernstein(lo: f64, hi: f64, re: f64, im: f64) -> f64 {
+    let half = 0.5 * (hi - lo);
+    let (x, y) = ((re - 0.5 * (lo + hi)) / half, im / half);
+    let big = 0.5 * ((x - 1.0).hypot(y) + (x + 1.0).hypot(y));
+    big + (big * big - 1.0).max(0.0).sqrt()
+}
+
+/// A rule on `[lo, hi]` (`lo < hi`) for an integrand analytic but at
+/// `re +- i im`: nodes and weights (summing to `hi - lo`) appended to `out`,
+/// graded as the module docs say for relative accuracy `tol`.
+///
+/// # Errors
+/// [`Error::Numerical`] if the singularity is too close to the interval
+/// (after [`MAX_DEPTH`] halvings).
+pub fn graded_rule(
+    lo: f64,
+    hi: f64,
+    singularity: (f64, f64),
+    tol: f64,
+    out: &mut Vec<(f64, f64)>,
+) -> Result<()> {
+    graded(lo, hi, singularity, tol.ln().abs() + 4.0, 0, out)
+}
+
+fn graded(
+    lo: f64,
+    hi: f64,
+    (re, im): (f64, f64),
+    digits: f64,
+    depth: u32,
+    out: &mut Vec<(f64, f64)>,
+) -> Result<()> {
+    let r = bernstein(lo, hi, re, im);
+    let n = (digits / (2.0 * r.ln())).ceil();
+    if n <= MAX_ORDER as f64 {
+        let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        for &(x, w) in legendre((n as usize).max(2)) {
+            out.push((mid + half * x, half * w));
+        }
+        return Ok(());
+    }
+    if depth >= MAX_DEPTH {
+        return Err(Error::Numerical {
+            what: format!(
+                "winding-pack quadrature on [{lo:e}, {hi:e}] m with a singularity at {re:e} +- {im:e}i m"
+            ),
+            residual: r - 1.0,
+            tolerance: 0.0,
+        });
+    }
+    let mid = 0.5 * (lo + hi);
+    graded(lo, mid, (re, im), digits, depth + 1, out)?;
+    graded(mid, hi, (re, im), digits, depth + 1, out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn legendre_rules_integrate_polynomials_exactly() {
+        for n in 1..=MAX_ORDER {
+            let rule = legendre(n);
+            assert_eq!(rule.len(), n);
+            for k in 0..2 * n {
+                let sum: f64 = rule.iter().map(|&(x, w)| w * x.powi(k as i32)).sum();
+                let exact = if k % 2 == 0 {
+                    2.0 / (k + 1) as f64
+                } else {
+                    0.0
+                };
+                assert!((sum - exact).abs() < 1e-14, "n = {n}, x^{k}: {sum}");
+            }
+        }
+    }
+
+    #[test]
+    fn graded_rule_meets_its_tolerance_next_to_a_pole() {
+        // int_0^1 dx / ((x - re)^2 + im^2) = (atan((1 - re)/im) + atan(re/im)) / im.
+        for (re, im) in [
+            (0.5, 1.0),
+            (0.5, 1e-3),
+            (1.001, 0.0),
+            (1.0 + 1e-6, 0.0),
+            (-0.3, 0.2),
+        ] {
+            for tol in [1e-6, 1e-9, 1e-12] {
+                let mut rule = Vec::new();
+                graded_rule(0.0, 1.0, (re, im), tol, &mut rule).unwrap();
+                let sum: f64 = rule
+                    .iter()
+                    .map(|&(x, w)| w / ((x - re).powi(2) + im * im))
+                    .sum();
+                let exact = if im > 0.0 {
+                    (((1.0 - re) / im).atan() + (re / im).atan()) / im
+                } else {
+                    1.0 / (re - 1.0) - 1.0 / re
+                };
+                // x - re rounds to about 1e-16 absolute: allow for it next to the pole.
+                let distance = if im > 0.0 { im } else { re - 1.0 };
+                assert!(
+                    (sum / exact - 1.0).abs() < tol.max(1e-15 / distance),
+                    "({re}, {im}), tol {tol}: {sum} vs {exact} with {} nodes",
+                    rule.len()
+                );
+                let total: f64 = rule.iter().map(|w| w.1).sum();
+                assert!((total - 1.0).abs() < 1e-14);
+            }
+        }
+        let mut rule = Vec::new();
+        assert!(graded_rule(0.0, 1.0, (0.5, 0.0), 1e-10, &mut rule).is_err());
+    }
+}

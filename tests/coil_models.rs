@@ -1,0 +1,322 @@
+//! The closed-form gradient of a loop and the winding-pack model, against
+//! independent values: the Biot-Savart quadrature, differences of the
+//! closed-form field, the thick solenoid's analytic axis field, and the turn
+//! sum refined toward its continuum limit.
+
+use nalgebra::{Matrix3, Vector3};
+use twotail::magnet::file::CoilsFile;
+use twotail::magnet::{
+    Coil, CoilSystem, CurrentLoop, DriveSignal, FourCoilDriver, Layout, MU0, Winding,
+};
+
+fn tilted_loop() -> CurrentLoop {
+    CurrentLoop::new(
+        Vector3::new(1e-3, -2e-3, 0.5e-3),
+        Vector3::new(0.3, -0.4, 0.866),
+        5e-3,
+        2.5,
+    )
+    .unwrap()
+}
+
+/// Points from 0.05 to 20 radii from the loop's centre and wire: on the
+/// axis, just off it (1e-7 radii), next to the wire, in the loop's plane
+/// and far away, in several directions.
+fn gradient_points(l: &CurrentLoop) -> Vec<Vector3<f64>> {
+    let u = l.axis.cross(&Vector3::x()).normalize();
+    let v = l.axis.cross(&u);
+    let mut pts = Vec::new();
+    let cases = [
+        (0.0, 0.05),
+        (0.0, -1.0),
+        (0.0, 20.0),
+        (1e-7, 0.3),
+        (0.05, 0.0),
+        (0.5, 0.5),
+        (0.95, 0.0),
+        (1.0, 0.05),
+        (1.05, -0.02),
+        (1.3, 0.7),
+        (3.0, -2.0),
+        (12.0, 16.0),
+        (20.0, 0.0),
+        (0.0, 0.0),
+    ];
+    for (i, &(rho, z)) in cases.iter().enumerate() {
+        let phi = 0.9 * i as f64;
+        pts.push(
+            l.center + (u * phi.cos() + v * phi.sin()) * (rho * l.radius) + l.axis * (z * l.radius),
+        );
+    }
+    pts
+}
+
+/// Fourth-order central differences of the closed-form field, step `h`.
+fn differences(l: &CurrentLoop, p: &Vector3<f64>, h: f64) -> Matrix3<f64> {
+    let mut g = Matrix3::zeros();
+    for j in 0..3 {
+        let mut e = Vector3::zeros();
+        e[j] = h;
+        let f = |s: f64| l.field(&(p + e * s)).unwrap();
+        let d = (f(-2.0) - f(-1.0) * 8.0 + f(1.0) * 8.0 - f(2.0)) / (12.0 * h);
+        g.set_column(j, &d);
+    }
+    g
+}
+
+#[test]
+fn closed_form_gradient_against_quadrature_and_differences() {
+    let l = tilted_loop();
+    for p in gradient_points(&l) {
+        let (b, g) = l.field_and_gradient(&p).unwrap();
+        assert_eq!(
+            b,
+            l.field(&p).unwrap(),
+            "the field is the field's, bit for bit"
+        );
+        let (_, q) = l.field_and_gradient_quadrature(&p, 1e-14).unwrap();
+        let norm = q.norm();
+        if norm < 1e-12 * b.norm() / l.radius {
+            // The loop's centre: the gradient vanishes by symmetry.
+            assert!(g.norm() < 1e-14 * b.norm() / l.radius, "{p:?}: {g}");
+            continue;
+        }
+        assert!(
+            (g - q).norm() < 1e-10 * norm,
+            "{p:?}: closed form {g} vs quadrature {q}"
+        );
+        let d = p - l.center;
+        let z = d.dot(&l.axis);
+        let rho = (d - l.axis * z).norm();
+        let h = 1e-3 * ((rho - l.radius).powi(2) + z * z).sqrt();
+        let fd = differences(&l, &p, h);
+        assert!(
+            (g - fd).norm() < 1e-10 * norm,
+            "{p:?}: closed form {g} vs differences {fd}: {:e}",
+            (g - fd).norm() / norm
+        );
+        // Curl- and divergence-free by construction.
+        assert!((g - g.transpose()).norm() < 1e-14 * norm);
+        assert!(g.trace().abs() < 1e-14 * norm);
+    }
+}
+
+#[test]
+fn closed_form_gradient_on_the_axis_is_the_textbook_one() {
+    // dB_z/dz = -3 mu0 I a^2 z / (2 (a^2 + z^2)^(5/2)), and dB_x/dx = dB_y/dy = -dB_z/dz / 2.
+    let l = CurrentLoop::new(Vector3::zeros(), Vector3::z(), 2.0, 3.0).unwrap();
+    for z in [0.1f64, 1.0, 7.0, -40.0] {
+        let (_, g) = l.field_and_gradient(&Vector3::new(0.0, 0.0, z)).unwrap();
+        let want = -1.5 * MU0 * 3.0 * 4.0 * z / (4.0 + z * z).powf(2.5);
+        assert!((g[(2, 2)] / want - 1.0).abs() < 1e-13, "z = {z}");
+        assert!((g[(0, 0)] / (-want / 2.0) - 1.0).abs() < 1e-13);
+        assert!(g[(0, 2)].abs() < 1e-18 && g[(0, 1)].abs() < 1e-18);
+    }
+}
+
+#[test]
+fn system_gradient_is_the_sum_of_its_loops() {
+    let coils =
+        CoilsFile::default_driver(&Layout::AirCoreCompact.geometry(), [0.3, 0.8, -0.2, 0.5]);
+    let small: Vec<Coil> = coils
+        .coils()
+        .into_iter()
+        .map(|c| Coil {
+            layers: 3,
+            turns_per_layer: 5,
+            ..c
+        })
+        .collect();
+    let sys = CoilSystem::new(&small, 1.7).unwrap();
+    let p = Vector3::new(2e-3, -1e-3, 3e-3);
+    let (b, g) = sys.field_and_gradient(&p).unwrap();
+    let (mut bs, mut gs) = (Vector3::zeros(), Matrix3::zeros());
+    for l in sys.loops() {
+        let (bl, gl) = l.field_and_gradient(&p).unwrap();
+        bs += bl;
+        gs += gl;
+    }
+    assert!((b - bs * 1.7).norm() < 1e-14 * b.norm());
+    assert!((g - gs * 1.7).norm() < 1e-13 * g.norm());
+    assert_eq!(b, sys.field(&p).unwrap());
+    // On a coil's axis (x for A), where e_rho is any normal.
+    let on_axis = Vector3::new(1e-3, 0.0, 0.0);
+    let (_, g) = sys.field_and_gradient(&on_axis).unwrap();
+    let (_, q) = sys.field_and_gradient_quadrature(&on_axis, 1e-14).unwrap();
+    assert!((g - q).norm() < 1e-10 * q.norm(), "{g} vs {q}");
+}
+
+fn solenoid(layers: usize, turns: usize) -> Coil {
+    Coil {
+        name: "S".into(),
+        center: Vector3::zeros(),
+        axis: Vector3::z(),
+        inner_radius: 10e-3,
+        outer_radius: 20e-3,
+        length: 80e-3,
+        layers,
+        turns_per_layer: turns,
+        current: 1.0,
+    }
+}
+
+/// On-axis field of a thick finite solenoid of uniform current density
+/// (`turns` over the cross-section), between `u = z - L/2` and `z + L/2`:
+/// `B_z = mu0 N I / (2 L (r2 - r1)) [u ln((r2 + sqrt(r2^2 + u^2)) / (r1 + sqrt(r1^2 + u^2)))]`.
+fn thick_solenoid(r1: f64, r2: f64, len: f64, turns: f64, z: f64) -> f64 {
+    let f = |u: f64| u * ((r2 + (r2 * r2 + u * u).sqrt()) / (r1 + (r1 * r1 + u * u).sqrt())).ln();
+    MU0 * turns / (2.0 * len * (r2 - r1)) * (f(z + len / 2.0) - f(z - len / 2.0))
+}
+
+fn pack(coil: Coil, tol: f64) -> CoilSystem {
+    CoilSystem::new(&[coil], 1.0)
+        .unwrap()
+        .with_winding(Winding::Pack, tol)
+        .unwrap()
+}
+
+#[test]
+fn pack_on_the_axis_is_the_thick_solenoid() {
+    // In the bore, at the face and beyond it: the pack is the continuum
+    // the turn grid approximates, so it meets the formula to round-off.
+    let sys = pack(solenoid(20, 160), 1e-12);
+    for z in [0.0, 30e-3, 40e-3, 45e-3, 60e-3, 0.3] {
+        let want = thick_solenoid(10e-3, 20e-3, 80e-3, 3200.0, z);
+        let b = sys.field(&Vector3::new(0.0, 0.0, z)).unwrap();
+        assert!(
+            (b.z / want - 1.0).abs() < 1e-11,
+            "z = {z}: {} vs {want}",
+            b.z
+        );
+        assert!(b.x == 0.0 && b.y == 0.0);
+    }
+}
+
+#[test]
+fn pack_off_the_axis_is_the_limit_of_the_turn_sum() {
+    // The turn grid is the midpoint rule: B(k) = B_pack + c / k^2 + O(k^-4)
+    // for a k-times finer grid, so Richardson's (4 B(2k) - B(k)) / 3 meets
+    // the pack to O(k^-4).
+    let points = [
+        Vector3::new(5e-3, 2e-3, 55e-3),
+        Vector3::new(30e-3, 0.0, 10e-3),
+        Vector3::new(4e-3, -3e-3, 0.0),
+    ];
+    let turns = |k: usize| CoilSystem::new(&[solenoid(5 * k, 40 * k)], 1.0).unwrap();
+    let (coarse, fine) = (turns(2), turns(4));
+    let continuum = pack(solenoid(1, 3200), 1e-13);
+    for p in points {
+        let scale = 3200.0;
+        let b1 = coarse.field(&p).unwrap() * (scale / 800.0);
+        let b2 = fine.field(&p).unwrap();
+        let (g1, g2) = (
+            coarse.field_and_gradient(&p).unwrap().1 * (scale / 800.0),
+            fine.field_and_gradient(&p).unwrap().1,
+        );
+        let (b, g) = continuum.field_and_gradient(&p).unwrap();
+        let extrapolated = (b2 * 4.0 - b1) / 3.0;
+        let err2 = (b2 - b).norm() / b.norm();
+        assert!(err2 > 1e-6 && err2 < 1e-4, "{p:?}: turn-sum error {err2}");
+        let err1 = (b1 - b).norm() / b.norm();
+        assert!(
+            (err1 / err2 - 4.0).abs() < 0.2,
+            "{p:?}: order {}",
+            (err1 / err2).log2()
+        );
+        let err = (extrapolated - b).norm() / b.norm();
+        assert!(err < 1e-7 && err < 0.01 * err2, "{p:?}: {err}");
+        let gx = (g2 * 4.0 - g1) / 3.0;
+        assert!((gx - g).norm() < 1e-6 * g.norm(), "{p:?}: gradient");
+    }
+}
+
+#[test]
+fn pack_meets_its_tolerance_in_the_workspace_and_near_the_windings() {
+    let driver = FourCoilDriver::new(Layout::IronCore.geometry()).unwrap();
+    let currents = FourCoilDriver::currents(&DriveSignal::default(), 1.0, 0.3);
+    let at = |tol: f64| driver.clone().with_winding(Winding::Pack, tol).unwrap();
+    let (loose, tight) = (at(1e-8), at(1e-14));
+    let mut points: Vec<Vector3<f64>> = (0..40)
+        .map(|i| {
+            let f = i as f64;
+            Vector3::new((f * 0.37).sin(), (f * 0.71).cos(), (f * 1.3).sin()) * 0.5e-3
+        })
+        .collect();
+    // Near coil A's winding: in the bore, off the face, beside the outside.
+    points.extend([
+        Vector3::new(25e-3, 0.0, 9.9e-3),
+        Vector3::new(19.99e-3, 0.0, 15e-3),
+        Vector3::new(60e-3, 20.5e-3, 0.0),
+        Vector3::new(100.001e-3, 0.0, 12e-3),
+    ]);
+    for p in points {
+        let (bt, gt) = tight.field_and_gradient(&p, currents).unwrap();
+        let (bl, gl) = loose.field_and_gradient(&p, currents).unwrap();
+        assert!((bl - bt).norm() < 1e-8 * bt.norm(), "{p:?}: field");
+        assert!(
+            (gl - gt).norm() < 1e-8 * gt.norm().max(bt.norm() / 20e-3),
+            "{p:?}: gradient"
+        );
+    }
+}
+
+#[test]
+fn pack_and_turns_differ_by_the_turn_grid() {
+    // The 20 x 160 grid's own discretisation: about 5e-5 of the centre field.
+    for (layout, low, high) in [
+        (Layout::AirCoreCompact, 4.5e-5, 5.5e-5),
+        (Layout::IronCore, 6e-5, 7e-5),
+    ] {
+        let turns = FourCoilDriver::new(layout.geometry()).unwrap();
+        let pack = turns.clone().with_winding(Winding::Pack, 1e-12).unwrap();
+        let currents = [0.0, 1.0, 0.0, 1.0];
+        let (a, b) = (
+            turns.field(&Vector3::zeros(), currents).unwrap(),
+            pack.field(&Vector3::zeros(), currents).unwrap(),
+        );
+        let d = b.norm() / a.norm() - 1.0;
+        assert!(d > low && d < high, "{layout:?}: {d}");
+    }
+}
+
+#[test]
+fn pack_refuses_points_in_a_winding_and_names_the_coil() {
+    let sys = pack(solenoid(20, 160), 1e-10);
+    let e = sys
+        .field(&Vector3::new(15e-3, 0.0, 0.0))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("coil S") && e.contains("winding"), "{e}");
+    assert_eq!(sys.winding_at(&Vector3::new(0.0, 15e-3, 40e-3)), Some("S"));
+    assert_eq!(sys.winding_at(&Vector3::new(0.0, 9e-3, 0.0)), None);
+    // The turn sum is defined there (off the wires).
+    let turns = CoilSystem::new(&[solenoid(20, 160)], 1.0).unwrap();
+    assert!(turns.field(&Vector3::new(15.1e-3, 0.0, 0.1e-3)).is_ok());
+    assert!(
+        CoilSystem::new(&[solenoid(2, 2)], 1.0)
+            .unwrap()
+            .with_winding(Winding::Pack, 0.0)
+            .is_err()
+    );
+}
+
+#[test]
+fn intersecting_windings_are_found_and_touching_ones_are_not() {
+    let compact = CoilsFile::default_driver(&Layout::AirCoreCompact.geometry(), [1.0; 4]);
+    let pairs = compact.intersecting_windings();
+    let names: Vec<String> = pairs.iter().map(|(a, b)| format!("{a}{b}")).collect();
+    assert_eq!(names, ["AB", "AD", "BC", "CD"]);
+    let buildable = CoilsFile::default_driver(&Layout::IronCore.geometry(), [1.0; 4]);
+    assert!(buildable.intersecting_windings().is_empty());
+    // Faces at 19.5 mm: the corners overlap by 0.5 mm.
+    let g = twotail::magnet::DriverGeometry {
+        face_distance: 19.5e-3,
+        ..Layout::IronCore.geometry()
+    };
+    assert_eq!(
+        CoilsFile::default_driver(&g, [1.0; 4])
+            .intersecting_windings()
+            .len(),
+        4
+    );
+}
