@@ -308,9 +308,9 @@ fn intersecting_windings_are_found_and_touching_ones_are_not() {
     assert_eq!(names, ["AB", "AD", "BC", "CD"]);
     let buildable = CoilsFile::default_driver(&Layout::IronCore.geometry(), [1.0; 4]);
     assert!(buildable.intersecting_windings().is_empty());
-    // Faces at 19.5 mm: the corners overlap by 0.5 mm.
+    // Faces at 19.9 mm: the corners overlap by 0.1 mm, less than a grid cell.
     let g = twotail::magnet::DriverGeometry {
-        face_distance: 19.5e-3,
+        face_distance: 19.9e-3,
         ..Layout::IronCore.geometry()
     };
     assert_eq!(

@@ -6,78 +6,132 @@
 //! layout's neighbours meet along a corner) do not. With the margin of a
 //! point in a winding, `min(rho - r_in, r_out - rho, L/2 - |z|)` (positive
 //! inside), the test maximises `min(margin_a, margin_b)`: over a grid of
-//! cell midpoints of winding `a` (6 radii x 96 angles x 48 lengths), then by
-//! a compass search from the best 8 samples (steps from a cell down to
-//! `1e-9` of the winding's size). The windings intersect if the maximum is
+//! cell midpoints of winding `a` (4 radii x 64 angles x 32 lengths), then by
+//! a pattern search from the best 8 samples (steps from a cell down to
+//! `1e-6` of the winding's size, at most 100 moves). The windings intersect if the maximum is
 //! positive. Windings of zero cross-section (single loops, sheets) have no
 //! inside and never intersect by this definition.
 
 use super::coil::Coil;
 use nalgebra::Vector3;
 
-const RADII: usize = 6;
-const ANGLES: usize = 96;
-const LENGTHS: usize = 48;
+const RADII: usize = 4;
+const ANGLES: usize = 64;
+const LENGTHS: usize = 32;
 
 /// The pairs `(first, second)` of coils, in file order, whose windings
 /// intersect.
 pub fn intersecting_windings(coils: &[Coil]) -> Vec<(String, String)> {
+    let solids: Vec<Solid> = coils.iter().map(Solid::new).collect();
     let mut pairs = Vec::new();
-    for (i, a) in coils.iter().enumerate() {
-        for b in &coils[i + 1..] {
-            if may_meet(a, b) && overlaps(a, b) {
-                pairs.push((a.name.clone(), b.name.clone()));
+    for (i, a) in solids.iter().enumerate() {
+        for (j, b) in solids.iter().enumerate().skip(i + 1) {
+            if a.may_meet(b) && a.overlaps(b) {
+                pairs.push((coils[i].name.clone(), coils[j].name.clone()));
             }
         }
     }
     pairs
 }
 
-/// The bounding spheres of the windings meet.
-fn may_meet(a: &Coil, b: &Coil) -> bool {
-    let reach = |c: &Coil| c.outer_radius.hypot(0.5 * c.length);
-    (a.center - b.center).norm() < reach(a) + reach(b)
+/// A winding as a solid: centre, unit axis and two normals, radii and
+/// half-length.
+struct Solid {
+    center: Vector3<f64>,
+    axis: Vector3<f64>,
+    u: Vector3<f64>,
+    v: Vector3<f64>,
+    r_in: f64,
+    r_out: f64,
+    half: f64,
 }
 
-/// Some point lies strictly inside both windings (module docs).
-fn overlaps(a: &Coil, b: &Coil) -> bool {
-    let both = |p: &Vector3<f64>| margin(a, p).min(margin(b, p));
-    let mut samples: Vec<(f64, Vector3<f64>)> =
-        grid(a).into_iter().map(|p| (both(&p), p)).collect();
-    samples.sort_by(|x, y| y.0.total_cmp(&x.0));
-    let size = (a.outer_radius - a.inner_radius)
-        .max(a.length)
-        .max(a.outer_radius);
-    let step = (a.outer_radius - a.inner_radius).min(a.length) / RADII as f64;
-    samples
-        .iter()
-        .take(8)
-        .any(|&(best, p)| best > 0.0 || climb(&both, p, step, 1e-9 * size) > 0.0)
-}
-
-/// Cell midpoints of `a`'s winding.
-fn grid(a: &Coil) -> Vec<Vector3<f64>> {
-    let axis = a.axis.normalize();
-    let u = super::current_loop::any_normal(&axis);
-    let v = axis.cross(&u);
-    let cell = |k: usize, n: usize| (k as f64 + 0.5) / n as f64;
-    let mut out = Vec::with_capacity(RADII * ANGLES * LENGTHS);
-    for i in 0..RADII {
-        let r = a.inner_radius + (a.outer_radius - a.inner_radius) * cell(i, RADII);
-        for k in 0..LENGTHS {
-            let z = a.length * (cell(k, LENGTHS) - 0.5);
-            for j in 0..ANGLES {
-                let phi = 2.0 * std::f64::consts::PI * cell(j, ANGLES);
-                out.push(a.center + axis * z + (u * phi.cos() + v * phi.sin()) * r);
-            }
+impl Solid {
+    fn new(c: &Coil) -> Solid {
+        let axis = c.axis.normalize();
+        let u = super::current_loop::any_normal(&axis);
+        Solid {
+            center: c.center,
+            axis,
+            u,
+            v: axis.cross(&u),
+            r_in: c.inner_radius,
+            r_out: c.outer_radius,
+            half: 0.5 * c.length,
         }
     }
-    out
+
+    /// The bounding spheres meet.
+    fn may_meet(&self, b: &Solid) -> bool {
+        let reach = |s: &Solid| s.r_out.hypot(s.half);
+        (self.center - b.center).norm() < reach(self) + reach(b)
+    }
+
+    /// Some point lies strictly inside both windings (module docs).
+    fn overlaps(&self, b: &Solid) -> bool {
+        let both = |p: &Vector3<f64>| self.margin(p).min(b.margin(p));
+        // Only samples within `b`'s bounding sphere, widened by two of
+        // `a`'s cells (the search moves from the samples), can lead into `b`.
+        let cell = ((self.r_out - self.r_in) / RADII as f64)
+            .max(2.0 * self.half / LENGTHS as f64)
+            .max(2.0 * std::f64::consts::PI * self.r_out / ANGLES as f64);
+        let reach2 = (b.r_out.hypot(b.half) + 2.0 * cell).powi(2);
+        let mut samples: Vec<(f64, Vector3<f64>)> = self
+            .grid()
+            .into_iter()
+            .filter(|p| (p - b.center).norm_squared() <= reach2)
+            .map(|p| (both(&p), p))
+            .collect();
+        let best = 8.min(samples.len());
+        if best == 0 {
+            return false;
+        }
+        samples.select_nth_unstable_by(best - 1, |x, y| y.0.total_cmp(&x.0));
+        let size = (self.r_out - self.r_in)
+            .max(2.0 * self.half)
+            .max(self.r_out);
+        let step = (self.r_out - self.r_in).min(2.0 * self.half) / RADII as f64;
+        samples[..best]
+            .iter()
+            .any(|&(value, p)| value > 0.0 || climb(&both, p, step, 1e-6 * size) > 0.0)
+    }
+
+    /// Cell midpoints of the winding.
+    fn grid(&self) -> Vec<Vector3<f64>> {
+        let cell = |k: usize, n: usize| (k as f64 + 0.5) / n as f64;
+        let ring: Vec<Vector3<f64>> = (0..ANGLES)
+            .map(|j| {
+                let (s, c) = (2.0 * std::f64::consts::PI * cell(j, ANGLES)).sin_cos();
+                self.u * c + self.v * s
+            })
+            .collect();
+        let mut out = Vec::with_capacity(RADII * ANGLES * LENGTHS);
+        for i in 0..RADII {
+            let r = self.r_in + (self.r_out - self.r_in) * cell(i, RADII);
+            for k in 0..LENGTHS {
+                let at = self.center + self.axis * (2.0 * self.half * (cell(k, LENGTHS) - 0.5));
+                out.extend(ring.iter().map(|e| at + e * r));
+            }
+        }
+        out
+    }
+
+    /// How far inside the winding `p` lies (negative outside).
+    fn margin(&self, p: &Vector3<f64>) -> f64 {
+        let d = p - self.center;
+        let z = d.dot(&self.axis);
+        let rho = (d - self.axis * z).norm();
+        (rho - self.r_in)
+            .min(self.r_out - rho)
+            .min(self.half - z.abs())
+    }
 }
 
-/// Compass search for the maximum of `f` from `p`: try the six steps
-/// along the axes, move to the best improvement, halve the step when none
-/// improves, stop below `min_step`. Returns the value reached.
+/// Pattern search for the maximum of `f` from `p`: try the 26 steps to
+/// the neighbours of a cube (the margins' minimum has diagonal ridges),
+/// move to the best improvement, halve the step when none
+/// improves, stop below `min_step` or once inside both. Returns the value
+/// reached.
 fn climb(
     f: &dyn Fn(&Vector3<f64>) -> f64,
     mut p: Vector3<f64>,
@@ -85,15 +139,23 @@ fn climb(
     min_step: f64,
 ) -> f64 {
     let mut value = f(&p);
-    while step > min_step && value <= 0.0 {
-        let best = (0..6)
+    for _ in 0..100 {
+        if step <= min_step || value > 0.0 {
+            break;
+        }
+        let best = (0..27)
+            .filter(|&k| k != 13)
             .map(|k| {
-                let mut q = p;
-                q[k / 2] += if k % 2 == 0 { step } else { -step };
+                let e = Vector3::new(
+                    (k % 3) as f64 - 1.0,
+                    ((k / 3) % 3) as f64 - 1.0,
+                    (k / 9) as f64 - 1.0,
+                );
+                let q = p + e * step;
                 (f(&q), q)
             })
             .max_by(|x, y| x.0.total_cmp(&y.0))
-            .expect("six candidates");
+            .expect("26 candidates");
         if best.0 > value {
             (value, p) = best;
         } else {
@@ -101,15 +163,4 @@ fn climb(
         }
     }
     value
-}
-
-/// How far inside `c`'s winding `p` lies (negative outside).
-fn margin(c: &Coil, p: &Vector3<f64>) -> f64 {
-    let axis = c.axis.normalize();
-    let d = p - c.center;
-    let z = d.dot(&axis);
-    let rho = (d - axis * z).norm();
-    (rho - c.inner_radius)
-        .min(c.outer_radius - rho)
-        .min(0.5 * c.length - z.abs())
 }

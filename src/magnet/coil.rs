@@ -405,7 +405,7 @@ impl PreparedCoil {
         for (&(a, offset), l) in self.turns.iter().zip(&self.loops) {
             let z = at.z - offset;
             let alpha2 = (a - at.rho).powi(2) + z * z;
-            if alpha2.sqrt() <= WIRE_TOLERANCE * a {
+            if alpha2 <= (WIRE_TOLERANCE * a).powi(2) {
                 // Let the loop itself say where and why.
                 l.field(p)?;
             }

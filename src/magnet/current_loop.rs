@@ -426,19 +426,19 @@ pub(crate) fn loop_terms(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) -> L
     let Parts { m, d, inv, bz, g } = Parts::new(a, rho, z, alpha2, beta2);
     let g_over_m = if m < 0.05 { g_over_m_series(m) } else { g / m };
     let g_prime = 1.5 * d - g_over_m;
+    // Two reciprocals instead of eight divisions.
+    let (inv_a2, inv_b2) = (1.0 / alpha2, 1.0 / beta2);
     let z2 = z * z;
-    let m_rho = 4.0 * a * (a * a - rho * rho + z2) / (beta2 * beta2);
+    let m_rho = 4.0 * a * (a * a - rho * rho + z2) * (inv_b2 * inv_b2);
+    let za = z * a * inv;
     LoopTerms {
         bz,
         brho: z * a * inv * g,
-        brho_over_rho: z * a * inv * (4.0 * a / beta2) * g_over_m,
+        brho_over_rho: za * (4.0 * a * inv_b2) * g_over_m,
         dbz_drho: a
             * inv
-            * (g * (1.0 - 2.0 * z2 / alpha2 - z2 / beta2) - 2.0 * z2 * m * g_prime / beta2),
-        dbrho_drho: z
-            * a
-            * inv
-            * (g_prime * m_rho + g * (2.0 * (a - rho) / alpha2 - (a + rho) / beta2)),
+            * (g * (1.0 - z2 * (2.0 * inv_a2 + inv_b2)) - 2.0 * z2 * m * g_prime * inv_b2),
+        dbrho_drho: za * (g_prime * m_rho + g * (2.0 * (a - rho) * inv_a2 - (a + rho) * inv_b2)),
     }
 }
 
@@ -447,30 +447,45 @@ pub(crate) fn loop_terms(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) -> L
 /// from `K = (pi/2) sum c_n^2 m^n` and `D = (pi/2) sum c_n c_(n+1) m^n`.
 /// For `m < 0.05`, 14 terms leave less than `0.05^15 < 1e-19`.
 fn g_series(m: f64) -> f64 {
-    let (mut c_prev, mut c) = (1.0, 0.5); // c_0, c_1
-    let (mut sum, mut power) = (0.0, m);
-    for n in 1..15 {
-        let c_next = c * (2 * n + 1) as f64 / (2 * n + 2) as f64;
-        sum += (c * c - 2.0 * c * c_next + c_prev * c) * power;
-        power *= m;
-        c_prev = c;
-        c = c_next;
-    }
-    std::f64::consts::FRAC_PI_2 * sum
+    std::f64::consts::FRAC_PI_2 * power_sum(m, m)
 }
 
 /// `G(m) / m = (pi/2) sum_(n>=1) g_n m^(n-1)` (see [`g_series`]), for `m < 0.05`.
 fn g_over_m_series(m: f64) -> f64 {
-    let (mut c_prev, mut c) = (1.0, 0.5);
-    let (mut sum, mut power) = (0.0, 1.0);
-    for n in 1..15 {
-        let c_next = c * (2 * n + 1) as f64 / (2 * n + 2) as f64;
-        sum += (c * c - 2.0 * c * c_next + c_prev * c) * power;
+    std::f64::consts::FRAC_PI_2 * power_sum(m, 1.0)
+}
+
+/// `sum_n g_n first m^(n-1)` over [`G_SERIES`], in order. The terms are
+/// positive and falling, so once one leaves the sum unchanged so would all
+/// the rest: stopping there gives the bits of the whole sum.
+fn power_sum(m: f64, first: f64) -> f64 {
+    let (mut sum, mut power) = (0.0, first);
+    for g in G_SERIES {
+        let next = sum + g * power;
+        if next == sum {
+            break;
+        }
+        sum = next;
         power *= m;
+    }
+    sum
+}
+
+/// `g_1 ... g_14` of [`g_series`], computed once at compile time.
+const G_SERIES: [f64; 14] = g_coefficients();
+
+const fn g_coefficients() -> [f64; 14] {
+    let mut out = [0.0; 14];
+    let (mut c_prev, mut c) = (1.0, 0.5); // c_0, c_1
+    let mut n = 1;
+    while n < 15 {
+        let c_next = c * (2 * n + 1) as f64 / (2 * n + 2) as f64;
+        out[n - 1] = c * c - 2.0 * c * c_next + c_prev * c;
         c_prev = c;
         c = c_next;
+        n += 1;
     }
-    std::f64::consts::FRAC_PI_2 * sum
+    out
 }
 
 /// A unit vector normal to the unit vector `n`.
