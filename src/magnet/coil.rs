@@ -11,12 +11,14 @@
 //!
 //! Two models of a winding ([`Winding`]): the exact sum over those turns,
 //! and the winding pack, the same `N I` spread evenly over the
-//! cross-section and integrated by Gauss-Legendre rules ([`super::pack`]).
+//! cross-section: current sheets in closed form along the axis
+//! ([`super::sheet`]), a Gauss-Legendre rule over the radius ([`super::pack`]).
 //! The turn grid is a midpoint rule for the pack's integral, so the two
 //! differ by its discretisation error, `O((dr^2 + dz^2) / d^2)` at a
 //! distance `d`: about 5e-5 relative for the default coils at the centre.
 
 use super::current_loop::{CurrentLoop, LoopTerms, MU0, WIRE_TOLERANCE, axial_radial, loop_terms};
+use super::sheet::sheet_terms;
 use crate::error::{Error, Result};
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
@@ -415,9 +417,10 @@ impl PreparedCoil {
         Ok(sum)
     }
 
-    /// The winding pack's integral ([`super::pack`]): the turn count times
-    /// the mean of the loop terms over the cross-section, by a product of
-    /// graded Gauss-Legendre rules in the radius and along the axis.
+    /// The winding pack's integral: the turn count times the mean of the
+    /// loop terms over the cross-section, along the axis in closed form
+    /// (current sheets, [`super::sheet`]) and over the radius by a graded
+    /// Gauss-Legendre rule ([`super::pack`]).
     fn pack_terms(
         &self,
         at: &CoilPoint,
@@ -437,21 +440,19 @@ impl PreparedCoil {
                 ),
             });
         }
-        let (mut radial, mut axial) = (Vec::new(), Vec::new());
+        let mut radial = Vec::new();
         rule(r_in, r_out, (at.rho, delta_z), tol, &mut radial)?;
-        rule(-half, half, (at.z, delta_rho), tol, &mut axial)?;
         let mut sum = LoopTerms::default();
         let turns = self.loops.len() as f64;
-        for &(a, wa) in &radial {
-            for &(offset, wz) in &axial {
-                let z = at.z - offset;
-                let alpha2 = (a - at.rho).powi(2) + z * z;
-                let beta2 = (a + at.rho).powi(2) + z * z;
-                sum.add_scaled(
-                    &one_loop(a, at.rho, z, alpha2, beta2, gradient),
-                    turns * wa * wz,
-                );
-            }
+        for &(a, w) in &radial {
+            let terms = if half > 0.0 {
+                sheet_terms(a, at.rho, at.z, half, gradient)
+            } else {
+                let alpha2 = (a - at.rho).powi(2) + at.z * at.z;
+                let beta2 = (a + at.rho).powi(2) + at.z * at.z;
+                one_loop(a, at.rho, at.z, alpha2, beta2, gradient)
+            };
+            sum.add_scaled(&terms, turns * w);
         }
         Ok(sum)
     }

@@ -357,6 +357,7 @@ pub(crate) fn axial_radial(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) ->
 struct Parts {
     m: f64,
     d: f64,
+    beta: f64,
     inv: f64,
     bz: f64,
     g: f64,
@@ -378,7 +379,14 @@ impl Parts {
         } else {
             k - (2.0 - m) * d
         };
-        Parts { m, d, inv, bz, g }
+        Parts {
+            m,
+            d,
+            beta,
+            inv,
+            bz,
+            g,
+        }
     }
 }
 
@@ -423,7 +431,9 @@ impl LoopTerms {
 /// `alpha^2` and `beta^2`; `B_z` and `B_rho` are those of [`axial_radial`],
 /// bit for bit.
 pub(crate) fn loop_terms(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) -> LoopTerms {
-    let Parts { m, d, inv, bz, g } = Parts::new(a, rho, z, alpha2, beta2);
+    let Parts {
+        m, d, inv, bz, g, ..
+    } = Parts::new(a, rho, z, alpha2, beta2);
     let g_over_m = if m < 0.05 { g_over_m_series(m) } else { g / m };
     let g_prime = 1.5 * d - g_over_m;
     // Two reciprocals instead of eight divisions.
@@ -440,6 +450,31 @@ pub(crate) fn loop_terms(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) -> L
             * (g * (1.0 - z2 * (2.0 * inv_a2 + inv_b2)) - 2.0 * z2 * m * g_prime * inv_b2),
         dbrho_drho: za * (g_prime * m_rho + g * (2.0 * (a - rho) * inv_a2 - (a + rho) * inv_b2)),
     }
+}
+
+/// A loop's `(B_z, B_rho, A_phi / rho) / C` at `(rho, z)` in its frame, given
+/// `alpha^2` and `beta^2`: one AGM pass. The vector potential (Jackson
+/// 5.37) `A_phi = C (a / beta) [(2 - m) K - 2 E] / m = C (a / beta) (2 D - K)`,
+/// and `2 D - K = m (D - G / m)`, so `A_phi / rho = C 4 a^2 (D - G / m) / beta^3`,
+/// finite on the axis.
+pub(crate) fn field_and_potential(
+    a: f64,
+    rho: f64,
+    z: f64,
+    alpha2: f64,
+    beta2: f64,
+) -> (f64, f64, f64) {
+    let Parts {
+        m,
+        d,
+        beta,
+        inv,
+        bz,
+        g,
+    } = Parts::new(a, rho, z, alpha2, beta2);
+    let g_over_m = if m < 0.05 { g_over_m_series(m) } else { g / m };
+    let a_over_rho = 4.0 * a * a * (d - g_over_m) / (beta2 * beta);
+    (bz, z * a * inv * g, a_over_rho)
 }
 
 /// `G(m) = K - (2 - m) D = (pi/2) sum_(n>=1) g_n m^n`, with

@@ -11,6 +11,7 @@
 //! - [`driver`]: the paper's four coils and their currents (Eqs. 11-12).
 //! - [`mod@file`]: the coils file (JSON, millimetres).
 //! - [`map`]: the field over a plane of the workspace, for pictures.
+//! - [`sheet`]: a current sheet (thin solenoid) in closed form.
 //! - [`schedule`]: piecewise drives (duration, frequency, heading).
 //! - [`source`]: the field sources the swimmers use (ideal uniform field or
 //!   the coils), torque `m x B` and force `(m . grad) B`.
@@ -24,6 +25,7 @@ pub mod file;
 pub mod map;
 pub mod pack;
 pub mod schedule;
+pub mod sheet;
 pub mod source;
 
 pub use coil::{Coil, CoilSystem, Winding};

@@ -1,14 +1,16 @@
-//! Gauss-Legendre rules for a coil's winding pack taken as a continuous
-//! current density ([docs/model.md section 3](crate::model_doc#3-magnetic-actuation)).
+//! Graded Gauss-Legendre rules for a coil's winding pack taken as a
+//! continuous current density ([docs/model.md section 3](crate::model_doc#3-magnetic-actuation)).
 //!
 //! The field of the pack is `int int J B_loop(a, z') da dz'` over its
 //! cross-section `[r_in, r_out] x [-L/2, L/2]`, `J = N I / ((r_out - r_in) L)`.
-//! At a point outside the pack, at `(rho, z)` in the coil's frame, the
-//! integrand is analytic in each variable except where the loop passes
-//! through the point, `alpha^2 = (a - rho)^2 + (z - z')^2 = 0`: in `z'` at
-//! `z +- i |a - rho|`, nearest at `z +- i delta_rho` with `delta_rho` the
-//! radial distance from `rho` to `[r_in, r_out]`; in `a` at `rho +- i |z - z'|`,
-//! nearest at `rho +- i delta_z`.
+//! The integral along the axis is a current sheet's, in closed form
+//! ([`super::sheet`]); the one over the radius is this module's. At a point
+//! outside the pack, at `(rho, z)` in the coil's frame, the integrand is
+//! analytic in `a` except where a loop passes through the point,
+//! `alpha^2 = (a - rho)^2 + (z - z')^2 = 0`, nearest at `a = rho +- i delta_z`
+//! with `delta_z` the axial distance from `z` to `[-L/2, L/2]` (for a point
+//! in the bore or beside the coil, `delta_z = 0` and the singularity is the
+//! real `a = rho`, outside the interval).
 //!
 //! An `n`-point Gauss-Legendre rule on an interval then errs by about
 //! `r^(-2n)`, where `r > 1` is the parameter of the Bernstein ellipse
