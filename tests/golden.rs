@@ -424,6 +424,20 @@ fn reversal() {
 
 // ------------------------------------------------------- params and coils
 
+/// The drive-signal flags of `coils`, `field` and `field-map`, away from their defaults.
+const SIGNAL: [&str; 10] = [
+    "--omega-z-rad",
+    "0.3",
+    "--freq",
+    "2",
+    "--time-s",
+    "0.1",
+    "--imax-a",
+    "2",
+    "--swing-rad",
+    "0.5",
+];
+
 #[test]
 fn params_and_coils() {
     let mut case = Case::new("params");
@@ -432,40 +446,14 @@ fn params_and_coils() {
 
     let mut case = Case::new("coils");
     case.run_recording_stdout(&["coils"]);
-    case.run_recording_stdout(&[
-        "coils",
-        "--omega-z-rad",
-        "0.3",
-        "--freq",
-        "2",
-        "--time-s",
-        "0.1",
-        "--imax-a",
-        "2",
-        "--swing-rad",
-        "0.5",
-    ]);
+    case.run_recording_stdout(&[&["coils"][..], &SIGNAL].concat());
     case.check();
 
     // The compact air-core layout: the coils file of the layout that was
     // the default, byte for byte.
     let mut case = Case::new("coils_compact");
     case.run_recording_stdout(&["coils", "--layout", "air-core-compact"]);
-    case.run_recording_stdout(&[
-        "coils",
-        "--layout",
-        "air-core-compact",
-        "--omega-z-rad",
-        "0.3",
-        "--freq",
-        "2",
-        "--time-s",
-        "0.1",
-        "--imax-a",
-        "2",
-        "--swing-rad",
-        "0.5",
-    ]);
+    case.run_recording_stdout(&[&["coils", "--layout", "air-core-compact"][..], &SIGNAL].concat());
     case.check();
 }
 
@@ -486,23 +474,14 @@ fn field_and_field_map() {
     case.input("points.csv", POINTS);
     case.input("loop.json", LOOP_COILS);
     case.run(&["field", "--points", "points.csv", "--out", "field.csv"]);
-    case.run(&[
+    let field_signal = [
         "field",
         "--points",
         "points.csv",
         "--out",
         "field_signal.csv",
-        "--omega-z-rad",
-        "0.3",
-        "--freq",
-        "2",
-        "--time-s",
-        "0.1",
-        "--imax-a",
-        "2",
-        "--swing-rad",
-        "0.5",
-    ]);
+    ];
+    case.run(&[&field_signal[..], &SIGNAL].concat());
     case.run(&[
         "field",
         "--coils",

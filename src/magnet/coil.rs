@@ -441,7 +441,7 @@ impl PreparedCoil {
             });
         }
         let mut radial = Vec::new();
-        rule(r_in, r_out, (at.rho, delta_z), tol, &mut radial)?;
+        super::pack::mean_rule(r_in, r_out, (at.rho, delta_z), tol, &mut radial)?;
         let mut sum = LoopTerms::default();
         let turns = self.loops.len() as f64;
         for &(a, w) in &radial {
@@ -456,26 +456,4 @@ impl PreparedCoil {
         }
         Ok(sum)
     }
-}
-
-/// A graded rule on `[lo, hi]` with weights summing to 1 (the mean), or
-/// the single node `lo` if the interval is empty (a winding of one layer
-/// or of length 0).
-fn rule(
-    lo: f64,
-    hi: f64,
-    singularity: (f64, f64),
-    tol: f64,
-    out: &mut Vec<(f64, f64)>,
-) -> Result<()> {
-    if hi <= lo {
-        out.push((lo, 1.0));
-        return Ok(());
-    }
-    super::pack::graded_rule(lo, hi, singularity, tol, out)?;
-    let width = hi - lo;
-    for node in out.iter_mut() {
-        node.1 /= width;
-    }
-    Ok(())
 }

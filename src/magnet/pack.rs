@@ -101,6 +101,29 @@ pub fn graded_rule(
     graded(lo, hi, singularity, tol.ln().abs() + 4.0, 0, out)
 }
 
+/// [`graded_rule`] with weights summing to 1 (the mean over `[lo, hi]`),
+/// or the single node `lo` if the interval is empty (a winding of one
+/// layer).
+pub fn mean_rule(
+    lo: f64,
+    hi: f64,
+    singularity: (f64, f64),
+    tol: f64,
+    out: &mut Vec<(f64, f64)>,
+) -> Result<()> {
+    if hi <= lo {
+        out.push((lo, 1.0));
+        return Ok(());
+    }
+    let first = out.len();
+    graded_rule(lo, hi, singularity, tol, out)?;
+    let width = hi - lo;
+    for node in &mut out[first..] {
+        node.1 /= width;
+    }
+    Ok(())
+}
+
 fn graded(
     lo: f64,
     hi: f64,
