@@ -740,6 +740,35 @@ fn layouts_warn_of_intersecting_windings_and_winding_models_agree() {
     let (turns, pack) = (centre("turns"), centre("pack"));
     assert!((turns / 18.0 - 1.0).abs() < 1e-14, "{turns}");
     assert!((pack / turns - 1.0 - 6.7e-5).abs() < 0.3e-5, "{pack}");
+    // The pack's map with its defaults: grid points fall on the windings' surfaces.
+    twotail(dir.path())
+        .args(["field-map", "--winding", "pack", "--out", "pack.svg"])
+        .assert()
+        .success();
+    // A point on coil A's far end face (x = 100 mm) is in the winding, for the pack.
+    rejected(
+        &[
+            "field",
+            "--points",
+            "p.csv",
+            "--out",
+            "f.csv",
+            "--winding",
+            "pack",
+        ],
+        &[("p.csv", "x_mm,y_mm,z_mm\n100,15,0\n")],
+        &["coil A", "winding"],
+    );
+    rejected(
+        &["field", "--points", "p.csv", "--out", "p.csv"],
+        &[("p.csv", POINTS)],
+        &["--out", "--points"],
+    );
+    rejected(
+        &["coils", "--freq", "1e300", "--time-s", "1e300"],
+        &[],
+        &["--time-s", "overflows"],
+    );
     rejected(
         &["simulate", "--freq", "2", "--layout", "iron-core"],
         &[],

@@ -320,3 +320,48 @@ fn intersecting_windings_are_found_and_touching_ones_are_not() {
         4
     );
 }
+
+#[test]
+fn a_point_too_far_is_an_error_not_nan() {
+    for winding in [Winding::Turns, Winding::Pack] {
+        let sys = pack(solenoid(2, 3), 1e-10)
+            .with_winding(winding, 1e-10)
+            .unwrap();
+        let far = Vector3::new(1e300, 0.0, 1e300);
+        let e = sys.field_and_gradient(&far).unwrap_err().to_string();
+        assert!(e.contains("too far") && e.contains("overflows"), "{e}");
+        assert!(sys.field(&far).is_err());
+        // 1e100 m is far but fine: the field has decayed to zero.
+        let (b, g) = sys
+            .field_and_gradient(&Vector3::new(1e100, 0.0, 0.0))
+            .unwrap();
+        assert!(b.norm() < 1e-290 && g.norm() < 1e-290, "{b} {g}");
+    }
+}
+
+#[test]
+fn a_very_short_pack_is_its_loops() {
+    // A pack 1e-15 to 1e-6 of its radius long is the loops' mean at the
+    // midplane to (h / d)^2; the closed form's end difference would cancel.
+    let loop_coil = Coil {
+        length: 0.0,
+        ..solenoid(20, 160)
+    };
+    let p = Vector3::new(3e-3, 1e-3, 50e-3);
+    let want = pack(loop_coil.clone(), 1e-12)
+        .field_and_gradient(&p)
+        .unwrap();
+    for length in [1e-300, 1e-15, 1e-9, 1e-6] {
+        let c = Coil {
+            length,
+            ..loop_coil.clone()
+        };
+        let (b, g) = pack(c, 1e-12).field_and_gradient(&p).unwrap();
+        assert!(
+            (b - want.0).norm() < 1e-9 * want.0.norm(),
+            "{length}: {b} vs {}",
+            want.0
+        );
+        assert!((g - want.1).norm() < 1e-9 * want.1.norm(), "{length}");
+    }
+}

@@ -269,11 +269,8 @@ impl CoilSystem {
     /// The name of a coil whose winding (boundary included) holds `p`.
     pub fn winding_at(&self, p: &Vector3<f64>) -> Option<&str> {
         self.coils.iter().find_map(|c| {
-            let at = c.point(p);
-            let inside = at.rho >= c.inner_radius
-                && at.rho <= c.outer_radius
-                && at.z.abs() <= 0.5 * c.length;
-            inside.then_some(c.name.as_str())
+            let (delta_rho, delta_z) = c.distance(&c.point(p));
+            c.touches(delta_rho, delta_z).then_some(c.name.as_str())
         })
     }
 
@@ -296,7 +293,7 @@ impl CoilSystem {
             let t = self.terms(c, &at, p, false)?;
             b += (c.axis * t.bz + at.radial * t.brho) * (MU0 * c.current / PI);
         }
-        Ok(b * self.core_gain)
+        finite(p, b * self.core_gain, Matrix3::zeros()).map(|(b, _)| b)
     }
 
     /// The field (T) and its gradient `dB_i/dx_j` (T/m) at `p` (m), closed
@@ -316,7 +313,7 @@ impl CoilSystem {
             };
             g += t.gradient(&c.axis, &e_rho) * scale;
         }
-        Ok((b * self.core_gain, g * self.core_gain))
+        finite(p, b * self.core_gain, g * self.core_gain)
     }
 
     /// One coil's summed loop terms at `at`, per unit of one turn's current.
@@ -360,6 +357,26 @@ impl CoilSystem {
     }
 }
 
+/// The field and gradient at `p`, or an error if either is not finite (a
+/// point so far away, beyond about 1e150 m, that squares of its distance
+/// overflow, or currents near the range of `f64`).
+fn finite(
+    p: &Vector3<f64>,
+    b: Vector3<f64>,
+    g: Matrix3<f64>,
+) -> Result<(Vector3<f64>, Matrix3<f64>)> {
+    if b.iter().chain(g.iter()).all(|v| v.is_finite()) {
+        return Ok((b, g));
+    }
+    Err(Error::InvalidInput {
+        name: "field point".into(),
+        message: format!(
+            "the field at ({:e}, {:e}, {:e}) m overflows: the point is too far from the coils (expected within about 1e150 m) or the currents are too large",
+            p.x, p.y, p.z
+        ),
+    })
+}
+
 fn check_point(p: &Vector3<f64>) -> Result<()> {
     if !p.iter().all(|c| c.is_finite()) {
         return Err(Error::InvalidInput {
@@ -368,6 +385,26 @@ fn check_point(p: &Vector3<f64>) -> Result<()> {
         });
     }
     Ok(())
+}
+
+/// The mean of the loop terms over a sheet so short (`half` below `1e-3`
+/// of the distance to it) that the closed form's difference of its ends
+/// would cancel: three-point Gauss-Legendre along it, which errs by
+/// `(half / distance)^6 < 1e-18`; the loop itself for length 0.
+fn short_sheet(a: f64, at: &CoilPoint, half: f64, gradient: bool) -> LoopTerms {
+    let nodes: &[(f64, f64)] = if half > 0.0 {
+        super::pack::legendre(3)
+    } else {
+        &[(0.0, 2.0)]
+    };
+    let mut sum = LoopTerms::default();
+    for &(x, w) in nodes {
+        let z = at.z - half * x;
+        let alpha2 = (a - at.rho).powi(2) + z * z;
+        let beta2 = (a + at.rho).powi(2) + z * z;
+        sum.add_scaled(&one_loop(a, at.rho, z, alpha2, beta2, gradient), 0.5 * w);
+    }
+    sum
 }
 
 /// One loop's terms at `(rho, z)`: the field only, or with its derivatives.
@@ -417,6 +454,22 @@ impl PreparedCoil {
         Ok(sum)
     }
 
+    /// The radial and axial distances from `at` to the winding's
+    /// cross-section (zero inside it).
+    fn distance(&self, at: &CoilPoint) -> (f64, f64) {
+        let delta_rho = (self.inner_radius - at.rho)
+            .max(at.rho - self.outer_radius)
+            .max(0.0);
+        (delta_rho, (at.z.abs() - 0.5 * self.length).max(0.0))
+    }
+
+    /// In the winding or within `1e-9` of its size from it (where the
+    /// pack's integral would be singular, or graded beyond reason).
+    fn touches(&self, delta_rho: f64, delta_z: f64) -> bool {
+        let size = self.outer_radius.max(self.length);
+        delta_rho <= 1e-9 * size && delta_z <= 1e-9 * size
+    }
+
     /// The winding pack's integral: the turn count times the mean of the
     /// loop terms over the cross-section, along the axis in closed form
     /// (current sheets, [`super::sheet`]) and over the radius by a graded
@@ -429,13 +482,12 @@ impl PreparedCoil {
         tol: f64,
     ) -> Result<LoopTerms> {
         let (r_in, r_out, half) = (self.inner_radius, self.outer_radius, 0.5 * self.length);
-        let delta_rho = (r_in - at.rho).max(at.rho - r_out).max(0.0);
-        let delta_z = (at.z.abs() - half).max(0.0);
-        if delta_rho == 0.0 && delta_z == 0.0 {
+        let (delta_rho, delta_z) = self.distance(at);
+        if self.touches(delta_rho, delta_z) {
             return Err(Error::InvalidInput {
                 name: "field point".into(),
                 message: format!(
-                    "({:e}, {:e}, {:e}) m lies in the winding of coil {}: the winding pack's current density is not integrated there (--winding turns sums the turns)",
+                    "({:e}, {:e}, {:e}) m lies in (or on) the winding of coil {}: the winding pack's current density is not integrated there (--winding turns sums the turns)",
                     p.x, p.y, p.z, self.name
                 ),
             });
@@ -445,12 +497,10 @@ impl PreparedCoil {
         let mut sum = LoopTerms::default();
         let turns = self.loops.len() as f64;
         for &(a, w) in &radial {
-            let terms = if half > 0.0 {
+            let terms = if half > 1e-3 * delta_rho.hypot(delta_z) {
                 sheet_terms(a, at.rho, at.z, half, gradient)
             } else {
-                let alpha2 = (a - at.rho).powi(2) + at.z * at.z;
-                let beta2 = (a + at.rho).powi(2) + at.z * at.z;
-                one_loop(a, at.rho, at.z, alpha2, beta2, gradient)
+                short_sheet(a, at, half, gradient)
             };
             sum.add_scaled(&terms, turns * w);
         }

@@ -208,6 +208,13 @@ fn signal(a: &SignalArgs) -> anyhow::Result<(DriveSignal, f64, f64)> {
     }
     let i_max = finite("--imax-a", a.imax_a.unwrap_or(1.0))?;
     let t = finite("--time-s", a.time_s.unwrap_or(0.0))?;
+    if !(2.0 * std::f64::consts::PI * s.frequency * t).is_finite() {
+        let why = format!(
+            "the phase 2 pi f t of --freq {} and --time-s {t} overflows: expected a finite product",
+            s.frequency
+        );
+        return Err(bad("--time-s", why));
+    }
     Ok((s, i_max, t))
 }
 
@@ -281,6 +288,10 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
 
 pub fn field(args: FieldArgs) -> anyhow::Result<()> {
     check_output("--out", &args.out)?;
+    if same_file(&args.points, &args.out) {
+        let why = "it would overwrite the --points file: write the field elsewhere";
+        return Err(bad("--out", why.into()));
+    }
     let coils = coils_from(&args.source, &args.signal)?;
     let tolerance = match args.tolerance {
         Some(_) if coils.winding != Winding::Pack => {
