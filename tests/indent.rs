@@ -94,9 +94,6 @@ fn bad_curves_are_refused_with_the_reason() {
     let n = 121;
     assert!(e(&h[..n], &p[..n]).contains("no unloading segment"));
     assert!(e(&h[..5], &p[..5]).contains("at least"));
-    let mut neg = p.clone();
-    neg[10] = -1e-6;
-    assert!(e(&h, &neg).contains("negative load"));
     let mut wiggle = h.clone();
     wiggle[150] = wiggle[149] + 1e-9;
     assert!(e(&wiggle, &p).contains("depth rises"));
@@ -105,4 +102,32 @@ fn bad_curves_are_refused_with_the_reason() {
     assert!(e(&nan, &p).contains("finite"));
     // Errors name the file.
     assert!(e(&h[..5], &p[..5]).contains("curve.csv"));
+}
+
+#[test]
+fn negative_loads_of_real_instruments_are_accepted_outside_the_fit() {
+    // Noise near contact (loading) and adhesion at pull-off (the end of the
+    // unloading): below the fit window, so the modulus is the same bits.
+    let (h, p, _) = curve(0.58e9, 25e-6, 1e-6, 0.4e-6, 0.0, 3);
+    let clean = analyse("c", &h, &p, &IndentParams::default()).unwrap();
+    let mut noisy = p.clone();
+    noisy[2] = -1e-7;
+    let n = noisy.len();
+    noisy[n - 1] = -3e-7;
+    noisy[n - 2] = -1e-7;
+    let res = analyse("c", &h, &noisy, &IndentParams::default()).unwrap();
+    assert_eq!(res.negative_loads, 3);
+    assert_eq!(clean.negative_loads, 0);
+    assert_eq!(res.youngs_modulus, clean.youngs_modulus);
+    assert_eq!(res.fit_points, clean.fit_points);
+    // Even with the whole unloading fitted, its floor is zero.
+    let all = IndentParams {
+        fit_fraction: 1.0,
+        ..IndentParams::default()
+    };
+    let a = analyse("c", &h, &noisy, &all).unwrap();
+    assert_eq!(
+        a.fit_points,
+        analyse("c", &h, &p, &all).unwrap().fit_points - 2
+    );
 }

@@ -121,6 +121,11 @@ pub struct IndentResult {
     pub youngs_modulus: f64,
     /// Hardness `P_max / A` (Pa).
     pub hardness: f64,
+    /// Loads below zero in the curve (noise near contact, adhesion of a
+    /// soft sample at pull-off). They lie below the fit window, whose floor
+    /// `(1 - fit_fraction) P_max` is never negative, so they do not enter
+    /// the fit.
+    pub negative_loads: usize,
 }
 
 /// Reduced modulus from the unloading stiffness and the contact area
@@ -200,11 +205,14 @@ pub fn analyse(name: &str, h: &[f64], p: &[f64], params: &IndentParams) -> Resul
         reduced_modulus: reduced,
         youngs_modulus: youngs,
         hardness: p_max / contact_area,
+        negative_loads: p.iter().filter(|&&x| x < 0.0).count(),
     })
 }
 
 /// Checks that a curve has as many loads as depths, at least
-/// [`MIN_FIT_POINTS`] of them, every one finite and no load negative.
+/// [`MIN_FIT_POINTS`] of them, every one finite. Loads may be slightly
+/// negative, as real instruments record them near contact and at pull-off
+/// ([`IndentResult::negative_loads`]).
 fn check_curve(h: &[f64], p: &[f64]) -> std::result::Result<(), String> {
     if h.len() != p.len() || h.len() < MIN_FIT_POINTS {
         return Err(format!(
@@ -219,9 +227,6 @@ fn check_curve(h: &[f64], p: &[f64]) -> std::result::Result<(), String> {
                 "point {}: depth {hi} and load {pi} must be finite",
                 i + 1
             ));
-        }
-        if pi < 0.0 {
-            return Err(format!("point {}: negative load {pi:e} N", i + 1));
         }
     }
     Ok(())

@@ -127,7 +127,15 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
     let mut curves = Vec::new();
     for path in &args.curve {
         let (h, p) = twotail::study::indentation::read_curve(path)?;
-        results.push(analyse(&path.display().to_string(), &h, &p, &params)?);
+        let res = analyse(&path.display().to_string(), &h, &p, &params)?;
+        if res.negative_loads > 0 {
+            eprintln!(
+                "twotail: note: {}: {} negative loads (noise near contact, adhesion at pull-off), below the unloading fit window, which they do not enter",
+                path.display(),
+                res.negative_loads
+            );
+        }
+        results.push(res);
         curves.push((h, p));
     }
     if let Some(dir) = &args.plot {
