@@ -118,9 +118,8 @@ impl Solid {
 
     /// How far inside the winding `p` lies (negative outside).
     fn margin(&self, p: &Vector3<f64>) -> f64 {
-        let d = p - self.center;
-        let z = d.dot(&self.axis);
-        let rho = (d - self.axis * z).norm();
+        let (z, radial) = super::current_loop::split(&(p - self.center), &self.axis);
+        let rho = radial.norm();
         (rho - self.r_in)
             .min(self.r_out - rho)
             .min(self.half - z.abs())

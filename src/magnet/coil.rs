@@ -423,12 +423,7 @@ fn one_loop(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64, gradient: bool) -
 
 impl PreparedCoil {
     fn point(&self, p: &Vector3<f64>) -> CoilPoint {
-        let d = p - self.center;
-        let z = d.dot(&self.axis);
-        let radial = d - self.axis * z;
-        // Once more: near the axis `radial` is rounding, not normal to it
-        // (exact, so a no-op, for an axis along a coordinate).
-        let radial = radial - self.axis * self.axis.dot(&radial);
+        let (z, radial) = super::current_loop::split(&(p - self.center), &self.axis);
         let rho = radial.norm();
         let radial = if rho > 0.0 {
             radial / rho

@@ -152,10 +152,7 @@ impl CurrentLoop {
         let unit = length.max(0.5 * self.radius);
         let d = half / unit;
         let scale = 2.0 * unit;
-        let z = d.dot(&self.axis);
-        let radial = d - self.axis * z;
-        // Once more: near the axis `radial` is rounding, not normal to it.
-        let radial = radial - self.axis * self.axis.dot(&radial);
+        let (z, radial) = split(&d, &self.axis);
         let rho = radial.norm();
         let e_rho = if rho > 0.0 {
             radial / rho
@@ -364,6 +361,15 @@ struct Parts {
 }
 
 impl Parts {
+    /// `G(m) / m`, from its series near the axis.
+    fn g_over_m(&self) -> f64 {
+        if self.m < 0.05 {
+            g_over_m_series(self.m)
+        } else {
+            self.g / self.m
+        }
+    }
+
     fn new(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) -> Parts {
         let m = 4.0 * a * rho / beta2;
         let m1 = alpha2 / beta2;
@@ -431,10 +437,11 @@ impl LoopTerms {
 /// `alpha^2` and `beta^2`; `B_z` and `B_rho` are those of [`axial_radial`],
 /// bit for bit.
 pub(crate) fn loop_terms(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64) -> LoopTerms {
+    let parts = Parts::new(a, rho, z, alpha2, beta2);
+    let g_over_m = parts.g_over_m();
     let Parts {
         m, d, inv, bz, g, ..
-    } = Parts::new(a, rho, z, alpha2, beta2);
-    let g_over_m = if m < 0.05 { g_over_m_series(m) } else { g / m };
+    } = parts;
     let g_prime = 1.5 * d - g_over_m;
     // Two reciprocals instead of eight divisions.
     let (inv_a2, inv_b2) = (1.0 / alpha2, 1.0 / beta2);
@@ -464,15 +471,16 @@ pub(crate) fn field_and_potential(
     alpha2: f64,
     beta2: f64,
 ) -> (f64, f64, f64) {
+    let parts = Parts::new(a, rho, z, alpha2, beta2);
+    let g_over_m = parts.g_over_m();
     let Parts {
-        m,
         d,
         beta,
         inv,
         bz,
         g,
-    } = Parts::new(a, rho, z, alpha2, beta2);
-    let g_over_m = if m < 0.05 { g_over_m_series(m) } else { g / m };
+        ..
+    } = parts;
     let a_over_rho = 4.0 * a * a * (d - g_over_m) / (beta2 * beta);
     (bz, z * a * inv * g, a_over_rho)
 }
@@ -521,6 +529,16 @@ const fn g_coefficients() -> [f64; 14] {
         n += 1;
     }
     out
+}
+
+/// `d` split along the unit `axis`: its component `z` along it and the
+/// part normal to it. The normal part is projected twice: near the axis the
+/// first projection leaves rounding that is not normal to it (the second
+/// is exact, so a no-op, for an axis along a coordinate).
+pub(crate) fn split(d: &Vector3<f64>, axis: &Vector3<f64>) -> (f64, Vector3<f64>) {
+    let z = d.dot(axis);
+    let radial = d - axis * z;
+    (z, radial - axis * axis.dot(&radial))
 }
 
 /// A unit vector normal to the unit vector `n`.

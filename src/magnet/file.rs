@@ -128,14 +128,19 @@ impl CoilsFile {
     /// The coil system in the file's winding model, validated (the error
     /// names the coil and the field).
     pub fn system(&self) -> Result<CoilSystem> {
+        self.system_with(super::pack::DEFAULT_TOLERANCE)
+    }
+
+    /// [`CoilsFile::system`] with the winding pack's accuracy `pack_tolerance`
+    /// ([`CoilSystem::with_winding`]).
+    pub fn system_with(&self, pack_tolerance: f64) -> Result<CoilSystem> {
         if self.coils.is_empty() {
             return Err(Error::InvalidInput {
                 name: "coils".into(),
                 message: "the file lists no coil".into(),
             });
         }
-        CoilSystem::new(&self.coils(), self.core_gain)?
-            .with_winding(self.winding, super::pack::DEFAULT_TOLERANCE)
+        CoilSystem::new(&self.coils(), self.core_gain)?.with_winding(self.winding, pack_tolerance)
     }
 
     /// The pairs of coils whose windings intersect ([`super::clearance`]).

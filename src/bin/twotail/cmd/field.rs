@@ -301,10 +301,7 @@ pub fn field(args: FieldArgs) -> anyhow::Result<()> {
         Some(t) => t,
         None => twotail::magnet::pack::DEFAULT_TOLERANCE,
     };
-    let system = coils
-        .system()?
-        .with_winding(coils.winding, tolerance)
-        .map_err(flagged)?;
+    let system = coils.system_with(tolerance).map_err(flagged)?;
     let points = twotail::io::read_points(&args.points)?;
     let samples = system.samples(&points).map_err(flagged)?;
     twotail::io::write_field_csv(&args.out, &points, &samples)?;
