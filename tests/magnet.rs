@@ -1,8 +1,9 @@
 //! The coil field: closed form against quadrature, textbook limits, Maxwell's
 //! equations off the wires, the solenoid, and the paper's driver.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
+use twotail::magnet::file::CoilsFile;
 use twotail::magnet::{
     Coil, CoilSystem, CurrentLoop, DriveSignal, DriverGeometry, FieldSource, FourCoilDriver,
     IdealField, Layout, MU0, magnetic_force, magnetic_torque,
@@ -429,4 +430,133 @@ fn taylor_field_matches_the_coils_near_the_centre() {
         );
     }
     assert!(taylor.sample(&Vector3::new(2e-3, 0.0, 0.0), 0.0).is_err());
+}
+
+// ------------------------------------------------ the closed-form gradient
+
+/// Points from 0.05 to 20 radii from the loop's centre and wire: on the
+/// axis, just off it (1e-7 radii), next to the wire, in the loop's plane
+/// and far away, in several directions.
+fn gradient_points(l: &CurrentLoop) -> Vec<Vector3<f64>> {
+    let u = l.axis.cross(&Vector3::x()).normalize();
+    let v = l.axis.cross(&u);
+    let mut pts = Vec::new();
+    let cases = [
+        (0.0, 0.05),
+        (0.0, -1.0),
+        (0.0, 20.0),
+        (1e-7, 0.3),
+        (0.05, 0.0),
+        (0.5, 0.5),
+        (0.95, 0.0),
+        (1.0, 0.05),
+        (1.05, -0.02),
+        (1.3, 0.7),
+        (3.0, -2.0),
+        (12.0, 16.0),
+        (20.0, 0.0),
+        (0.0, 0.0),
+    ];
+    for (i, &(rho, z)) in cases.iter().enumerate() {
+        let phi = 0.9 * i as f64;
+        pts.push(
+            l.center + (u * phi.cos() + v * phi.sin()) * (rho * l.radius) + l.axis * (z * l.radius),
+        );
+    }
+    pts
+}
+
+/// Fourth-order central differences of the closed-form field, step `h`.
+fn differences(l: &CurrentLoop, p: &Vector3<f64>, h: f64) -> Matrix3<f64> {
+    let mut g = Matrix3::zeros();
+    for j in 0..3 {
+        let mut e = Vector3::zeros();
+        e[j] = h;
+        let f = |s: f64| l.field(&(p + e * s)).unwrap();
+        let d = (f(-2.0) - f(-1.0) * 8.0 + f(1.0) * 8.0 - f(2.0)) / (12.0 * h);
+        g.set_column(j, &d);
+    }
+    g
+}
+
+#[test]
+fn closed_form_gradient_against_quadrature_and_differences() {
+    let l = tilted_loop();
+    for p in gradient_points(&l) {
+        let (b, g) = l.field_and_gradient(&p).unwrap();
+        assert_eq!(
+            b,
+            l.field(&p).unwrap(),
+            "the field is the field's, bit for bit"
+        );
+        let (_, q) = l.field_and_gradient_quadrature(&p, 1e-14).unwrap();
+        let norm = q.norm();
+        if norm < 1e-12 * b.norm() / l.radius {
+            // The loop's centre: the gradient vanishes by symmetry.
+            assert!(g.norm() < 1e-14 * b.norm() / l.radius, "{p:?}: {g}");
+            continue;
+        }
+        assert!(
+            (g - q).norm() < 1e-10 * norm,
+            "{p:?}: closed form {g} vs quadrature {q}"
+        );
+        let d = p - l.center;
+        let z = d.dot(&l.axis);
+        let rho = (d - l.axis * z).norm();
+        let h = 1e-3 * ((rho - l.radius).powi(2) + z * z).sqrt();
+        let fd = differences(&l, &p, h);
+        assert!(
+            (g - fd).norm() < 1e-10 * norm,
+            "{p:?}: closed form {g} vs differences {fd}: {:e}",
+            (g - fd).norm() / norm
+        );
+        // Curl- and divergence-free by construction.
+        assert!((g - g.transpose()).norm() < 1e-14 * norm);
+        assert!(g.trace().abs() < 1e-14 * norm);
+    }
+}
+
+#[test]
+fn closed_form_gradient_on_the_axis_is_the_textbook_one() {
+    // dB_z/dz = -3 mu0 I a^2 z / (2 (a^2 + z^2)^(5/2)), and dB_x/dx = dB_y/dy = -dB_z/dz / 2.
+    let l = CurrentLoop::new(Vector3::zeros(), Vector3::z(), 2.0, 3.0).unwrap();
+    for z in [0.1f64, 1.0, 7.0, -40.0] {
+        let (_, g) = l.field_and_gradient(&Vector3::new(0.0, 0.0, z)).unwrap();
+        let want = -1.5 * MU0 * 3.0 * 4.0 * z / (4.0 + z * z).powf(2.5);
+        assert!((g[(2, 2)] / want - 1.0).abs() < 1e-13, "z = {z}");
+        assert!((g[(0, 0)] / (-want / 2.0) - 1.0).abs() < 1e-13);
+        assert!(g[(0, 2)].abs() < 1e-18 && g[(0, 1)].abs() < 1e-18);
+    }
+}
+
+#[test]
+fn system_gradient_is_the_sum_of_its_loops() {
+    let coils =
+        CoilsFile::default_driver(&Layout::AirCoreCompact.geometry(), [0.3, 0.8, -0.2, 0.5]);
+    let small: Vec<Coil> = coils
+        .coils()
+        .into_iter()
+        .map(|c| Coil {
+            layers: 3,
+            turns_per_layer: 5,
+            ..c
+        })
+        .collect();
+    let sys = CoilSystem::new(&small, 1.7).unwrap();
+    let p = Vector3::new(2e-3, -1e-3, 3e-3);
+    let (b, g) = sys.field_and_gradient(&p).unwrap();
+    let (mut bs, mut gs) = (Vector3::zeros(), Matrix3::zeros());
+    for l in sys.loops() {
+        let (bl, gl) = l.field_and_gradient(&p).unwrap();
+        bs += bl;
+        gs += gl;
+    }
+    assert!((b - bs * 1.7).norm() < 1e-14 * b.norm());
+    assert!((g - gs * 1.7).norm() < 1e-13 * g.norm());
+    assert_eq!(b, sys.field(&p).unwrap());
+    // On a coil's axis (x for A), where e_rho is any normal.
+    let on_axis = Vector3::new(1e-3, 0.0, 0.0);
+    let (_, g) = sys.field_and_gradient(&on_axis).unwrap();
+    let (_, q) = sys.field_and_gradient_quadrature(&on_axis, 1e-14).unwrap();
+    assert!((g - q).norm() < 1e-10 * q.norm(), "{g} vs {q}");
 }
