@@ -37,6 +37,30 @@ fn pack(coil: Coil, tol: f64) -> CoilSystem {
 }
 
 #[test]
+fn thick_solenoid_on_axis_converges_to_the_analytic_formula() {
+    for z in [0.0, 30e-3, 60e-3] {
+        let want = thick_solenoid(10e-3, 20e-3, 80e-3, 3200.0, z);
+        let err = |k: usize| {
+            let c = solenoid(5 * k, 40 * k);
+            let n = (c.layers * c.turns_per_layer) as f64;
+            let b = CoilSystem::new(&[c], 1.0)
+                .unwrap()
+                .field(&Vector3::new(0.0, 0.0, z))
+                .unwrap();
+            (b.z * 3200.0 / n / want - 1.0).abs()
+        };
+        let (e1, e2) = (err(2), err(4));
+        assert!(e1 < 1e-3 && e2 < 1e-4, "z = {z}: {e1} {e2}");
+        // The midpoint rule is second order: halving the grid quarters the error.
+        let order = (e1 / e2).log2();
+        assert!(
+            (order - 2.0).abs() < 0.2,
+            "z = {z}: order {order} ({e1}, {e2})"
+        );
+    }
+}
+
+#[test]
 fn pack_on_the_axis_is_the_thick_solenoid() {
     // In the bore, at the face and beyond it: the pack is the continuum
     // the turn grid approximates, so it meets the formula to round-off.

@@ -182,50 +182,6 @@ fn on_the_wire_is_an_error_not_nan() {
     assert!(CurrentLoop::new(Vector3::zeros(), Vector3::z(), -1.0, 1.0).is_err());
 }
 
-/// On-axis field of a thick finite solenoid of uniform current density
-/// (turns N over the cross-section (r2 - r1) x L):
-/// `B_z = mu0 N I / (2 L (r2 - r1)) [u ln((r2 + sqrt(r2^2 + u^2)) / (r1 + sqrt(r1^2 + u^2)))]`
-/// evaluated between `u = z - L/2` and `u = z + L/2`.
-fn thick_solenoid(r1: f64, r2: f64, len: f64, turns: f64, i: f64, z: f64) -> f64 {
-    let f = |u: f64| u * ((r2 + (r2 * r2 + u * u).sqrt()) / (r1 + (r1 * r1 + u * u).sqrt())).ln();
-    MU0 * turns * i / (2.0 * len * (r2 - r1)) * (f(z + len / 2.0) - f(z - len / 2.0))
-}
-
-#[test]
-fn thick_solenoid_on_axis_converges_to_the_analytic_formula() {
-    let coil = |layers: usize, turns: usize| Coil {
-        name: "S".into(),
-        center: Vector3::zeros(),
-        axis: Vector3::z(),
-        inner_radius: 10e-3,
-        outer_radius: 20e-3,
-        length: 80e-3,
-        layers,
-        turns_per_layer: turns,
-        current: 1.0,
-    };
-    for z in [0.0, 30e-3, 60e-3] {
-        let want = thick_solenoid(10e-3, 20e-3, 80e-3, 3200.0, 1.0, z);
-        let err = |k: usize| {
-            let c = coil(5 * k, 40 * k);
-            let n = (c.layers * c.turns_per_layer) as f64;
-            let b = CoilSystem::new(&[c], 1.0)
-                .unwrap()
-                .field(&Vector3::new(0.0, 0.0, z))
-                .unwrap();
-            (b.z * 3200.0 / n / want - 1.0).abs()
-        };
-        let (e1, e2) = (err(2), err(4));
-        assert!(e1 < 1e-3 && e2 < 1e-4, "z = {z}: {e1} {e2}");
-        // The midpoint rule is second order: halving the grid quarters the error.
-        let order = (e1 / e2).log2();
-        assert!(
-            (order - 2.0).abs() < 0.2,
-            "z = {z}: order {order} ({e1}, {e2})"
-        );
-    }
-}
-
 #[test]
 fn default_driver_gives_18_mt_constant_magnitude_and_follows_phi() {
     // The iron-core default: 18 mT at 1 A by its core gain; the compact
