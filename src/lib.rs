@@ -111,6 +111,7 @@ pub mod io;
 pub mod magnet;
 pub mod model;
 pub mod numerics;
+pub mod outputs;
 #[cfg(feature = "plot")]
 pub mod plot;
 pub mod progress;

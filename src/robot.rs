@@ -194,10 +194,7 @@ fn within(name: &str, value: f64, lo: f64, hi: f64, expected: &str) -> Result<()
 impl Robot {
     /// Reads and validates a robot file.
     pub fn from_file(path: &Path) -> Result<Robot> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text = crate::io::read_input(path)?;
         Robot::from_json(&text).map_err(|e| match e {
             Error::InvalidInput { message, .. } => Error::InvalidInput {
                 name: path.display().to_string(),

@@ -1,6 +1,7 @@
 //! Whole, sharded, resumed and merged studies through the library's run
 //! layer, in-process (tests/shard.rs does the same through processes).
 
+mod common;
 use std::path::Path;
 use std::sync::Mutex;
 use twotail::io::PictureFormat;
@@ -159,19 +160,19 @@ fn other_runs_and_older_formats_are_refused() {
     assert!(e.to_string().contains("'radius_um'"), "{e}");
     // A manifest of an older format (the first one; the one before the
     // periodic_error_um_s column): refused, naming both formats.
-    assert_eq!(twotail::run::FORMAT, "twotail-parts/3");
+    assert_eq!(twotail::run::FORMAT, "twotail-parts/4");
     let m = parts.join("manifest.json");
     let text = std::fs::read_to_string(&m).unwrap();
-    for older in ["twotail-parts/1", "twotail-parts/2"] {
+    for older in ["twotail-parts/1", "twotail-parts/2", "twotail-parts/3"] {
         std::fs::write(&m, text.replace(twotail::run::FORMAT, older)).unwrap();
         let e = run(&spec, &o).unwrap_err().to_string();
         assert!(e.contains(&format!("older format {older}")), "{e}");
-        assert!(e.contains("this twotail reads twotail-parts/3"), "{e}");
+        assert!(e.contains("this twotail reads twotail-parts/4"), "{e}");
         let e = merge(std::slice::from_ref(&parts), &MergeOptions::default())
             .unwrap_err()
             .to_string();
         assert!(e.contains(&format!("older format {older}")), "{e}");
-        assert!(e.contains("twotail-parts/3"), "{e}");
+        assert!(e.contains("twotail-parts/4"), "{e}");
     }
 }
 
@@ -325,15 +326,24 @@ fn a_run_resumes_a_partial_refinement_to_the_same_rows() {
         chunks.len()
     );
     assert!(rec.notes.contains(&note), "{:?}", rec.notes);
-    // A chunk that is not the refinement of its row is refused.
+    // An edited chunk fails its digest, and a forged one (a valid header
+    // for edited content) the key check: each is named and computed
+    // again, to the same rows.
     let text = std::fs::read_to_string(&chunks[2]).unwrap();
     let ratio = format!("{}", reversing[2].ratio);
     std::fs::write(&chunks[2], text.replacen(&ratio, "1.0", 1)).unwrap();
-    let mut o = RunOptions::whole(&parts);
-    o.chunk_size = Some(8);
-    o.refine_reversals = true;
-    let e = run(&JobSpec::Sweep(sweep_spec()), &o).unwrap_err();
-    assert!(e.to_string().contains("does not refine"), "{e}");
+    common::reframe_chunk(&chunks[3], |c| {
+        c.replacen(&format!("{}", reversing[3].ratio), "1.0", 1)
+    });
+    let (again, rec) = refined(&parts, 8, 1, true);
+    assert_eq!(again.reversals.as_ref(), Some(&rows));
+    let named = |what: &str, file: &Path| {
+        rec.notes.iter().any(|n| {
+            n.contains(what) && n.contains(&file.display().to_string()) && n.contains("again")
+        })
+    };
+    assert!(named("BLAKE3", &chunks[2]), "{:?}", rec.notes);
+    assert!(named("does not refine", &chunks[3]), "{:?}", rec.notes);
 }
 
 #[test]
@@ -348,6 +358,7 @@ fn a_merge_refines_the_reversals_of_the_shards_resumably() {
     let options = MergeOptions {
         refine_reversals: true,
         progress: &rec,
+        command: None,
     };
     let merged = |options: &MergeOptions| match merge(&dirs, options).unwrap().1 {
         Output::Sweep(s) => s,
@@ -372,6 +383,7 @@ fn a_merge_refines_the_reversals_of_the_shards_resumably() {
     let again = merged(&MergeOptions {
         refine_reversals: true,
         progress: &rec,
+        command: None,
     });
     assert_eq!(again.reversals, one.reversals);
     assert!(rec.record().notes.iter().any(|n| n.contains("resuming")));

@@ -289,10 +289,7 @@ pub mod paper {
 
 /// Reads `path` as UTF-8 text.
 fn read_text(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Io {
-        path: path.to_owned(),
-        source,
-    })?;
+    let bytes = crate::io::read_capped(path, crate::io::MAX_INPUT_BYTES)?;
     String::from_utf8(bytes).map_err(|e| Error::InvalidInput {
         name: path.display().to_string(),
         message: format!("not UTF-8 text ({e})"),

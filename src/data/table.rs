@@ -17,14 +17,11 @@ pub fn read_columns<const N: usize>(
         message,
     };
     let expected = columns.join(",");
-    let file = std::fs::File::open(path).map_err(|source| Error::Io {
-        path: path.to_owned(),
-        source,
-    })?;
+    let bytes = crate::io::read_capped(path, crate::io::MAX_INPUT_BYTES)?;
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
-        .from_reader(file);
+        .from_reader(&bytes[..]);
     let headers = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
     let mut idx = [0usize; N];
     for (slot, name) in idx.iter_mut().zip(columns) {

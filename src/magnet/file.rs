@@ -113,10 +113,7 @@ impl CoilsFile {
 
     /// Reads and validates a coils file.
     pub fn from_file(path: &Path) -> Result<CoilsFile> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })?;
+        let text = crate::io::read_input(path)?;
         CoilsFile::from_json(&path.display().to_string(), &text)
     }
 

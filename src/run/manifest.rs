@@ -8,8 +8,9 @@ use serde::{Deserialize, Serialize};
 /// The format of parts folders this version reads and writes. Folders of
 /// another format are refused: `twotail-parts/1` of the binary's early
 /// runs, `twotail-parts/2` of sweeps without the `periodic_error_um_s`
-/// column.
-pub const FORMAT: &str = "twotail-parts/3";
+/// column, `twotail-parts/3` of chunks without their identity and digest
+/// ([`super::chunk`]).
+pub const FORMAT: &str = "twotail-parts/4";
 
 /// What produced a parts folder: the format, the program version, the job
 /// and its chunking. Two runs share a parts folder only if their manifests
@@ -21,8 +22,8 @@ pub struct Manifest {
     pub format: String,
     /// The program version.
     pub version: String,
-    /// FNV-1a digest of the job's canonical JSON (to tell runs apart at a
-    /// glance, not for security).
+    /// BLAKE3 digest of the job's canonical JSON (to tell runs apart at a
+    /// glance).
     pub job_digest: String,
     /// The later stage of the job that these chunks are of, in the
     /// subfolder of that name of the job's parts folder: `reversals`, a

@@ -23,6 +23,8 @@
 //!
 //! [`Model`]: crate::model::Model
 
+pub mod chunk;
+pub mod lock;
 pub mod manifest;
 mod mc_files;
 pub mod monte_carlo;
@@ -32,16 +34,17 @@ pub mod refine;
 pub mod steer;
 pub mod sweep;
 
+pub use chunk::digest;
 pub use manifest::{FORMAT, Manifest};
-pub use parts::{MAX_SHARDS, Parts, Shard, digest};
+pub use parts::{MAX_SHARDS, Parts, Shard};
 
 use crate::error::{Error, Result, require_count};
 use crate::progress::Progress;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 /// One study as the run layer sees it: units of work, chunk by chunk.
 pub trait Job: Sync {
@@ -73,13 +76,22 @@ pub trait Job: Sync {
     }
     /// Computes the units `range`.
     fn compute(&self, range: Range<usize>) -> Result<Self::Part>;
-    /// The bytes of a chunk file.
-    fn encode(&self, part: &Self::Part) -> Result<Vec<u8>>;
-    /// A chunk read back from its file (`name` labels errors).
-    fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<Self::Part>;
-    /// The study's output from all its parts, in order.
-    fn assemble(&self, parts: Vec<Self::Part>) -> Result<Self::Output>;
+    /// The content of a chunk file.
+    fn encode<'p>(&self, part: &'p Self::Part) -> Result<Cow<'p, [u8]>>;
+    /// A chunk of the units `range` read back from its file (its identity
+    /// and digest already checked; `name` labels errors): refused unless
+    /// it holds one row per unit whose keys (ratio, frequency, sample
+    /// index) are the ones of its unit.
+    fn decode(&self, name: &str, range: Range<usize>, bytes: Vec<u8>) -> Result<Self::Part>;
+    /// The study's output from all its parts, in order, as they come: an
+    /// assembly keeps only what its output needs, so that memory is bounded
+    /// by the chunk where the output allows (a streamed sweep).
+    fn assemble(&self, parts: &mut PartStream<'_, Self::Part>) -> Result<Self::Output>;
 }
+
+/// The parts of a whole run, in order, as [`Job::assemble`] takes them:
+/// computed a few chunks at a time, in parallel, or read back and checked.
+pub type PartStream<'s, P> = dyn Iterator<Item = Result<P>> + 's;
 
 /// Which study, with everything its output depends on.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -156,6 +168,10 @@ pub struct RunOptions<'a> {
     pub refine_reversals: bool,
     /// Where progress goes.
     pub progress: &'a dyn Progress,
+    /// The command line that started the run, appended (with the shard,
+    /// the time, the host and the process) to the parts folder's
+    /// [`COMMANDS_LOG`], apart from the compared manifest. Default none.
+    pub command: Option<String>,
 }
 
 impl<'a> RunOptions<'a> {
@@ -168,6 +184,7 @@ impl<'a> RunOptions<'a> {
             keep_parts: false,
             refine_reversals: false,
             progress: &crate::progress::Silent,
+            command: None,
         }
     }
 }
@@ -180,6 +197,8 @@ pub struct MergeOptions<'a> {
     pub refine_reversals: bool,
     /// Where the refinement's progress goes.
     pub progress: &'a dyn Progress,
+    /// The command line, appended to the first folder's [`COMMANDS_LOG`].
+    pub command: Option<String>,
 }
 
 impl Default for MergeOptions<'_> {
@@ -187,6 +206,7 @@ impl Default for MergeOptions<'_> {
         MergeOptions {
             refine_reversals: false,
             progress: &crate::progress::Silent,
+            command: None,
         }
     }
 }
@@ -246,11 +266,12 @@ pub enum Outcome {
 /// Runs `spec` as `options` say: validates it, computes the missing chunks
 /// of the shard in parallel (on the current rayon pool), and for a whole
 /// run assembles the output (a sweep's reversals refined if asked) and
-/// removes the parts folder (unless kept).
+/// removes the parts folder (unless kept). A run that fails removes the
+/// parts folder if it created it (a killed run leaves it, to resume).
 pub fn run(spec: &JobSpec, options: &RunOptions) -> Result<Outcome> {
     spec.validate()?;
     let keep = options.keep_parts;
-    match spec {
+    in_parts_folder(options, || match spec {
         JobSpec::Sweep(s) => run_sweep(s, spec, options),
         JobSpec::Reversal(s) => finish(
             run_job(&s.reversal_job()?, spec, options)?,
@@ -261,7 +282,59 @@ pub fn run(spec: &JobSpec, options: &RunOptions) -> Result<Outcome> {
             finish(run_job(&m.job()?, spec, options)?, Output::MonteCarlo, keep)
         }
         JobSpec::Steer(s) => finish(run_job(&s.job()?, spec, options)?, Output::Steer, keep),
+    })
+}
+
+/// Runs `work` in the parts folder of `options`, created here if missing
+/// (and its parent), and removed again if this call created it and `work`
+/// fails. The command line of `options`, if any, is appended to the
+/// folder's `commands.log`.
+pub(crate) fn in_parts_folder<T>(o: &RunOptions, work: impl FnOnce() -> Result<T>) -> Result<T> {
+    let dir = &o.parts;
+    let io = |source| Error::Io {
+        path: dir.clone(),
+        source,
+    };
+    if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(io)?;
     }
+    let created = match std::fs::create_dir(dir) {
+        Ok(()) => true,
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && dir.is_dir() => false,
+        Err(e) => return Err(io(e)),
+    };
+    if let Some(command) = &o.command {
+        log_command(dir, &format!("{} {}", o.shard, command))?;
+    }
+    let result = work();
+    if result.is_err() && created {
+        let _ = std::fs::remove_dir_all(dir);
+    }
+    result
+}
+
+/// The log of the commands that worked in a parts folder.
+pub const COMMANDS_LOG: &str = "commands.log";
+
+/// Appends `line` (and the time, host and process) to the parts folder's
+/// [`COMMANDS_LOG`]: what ran there, apart from the compared manifest.
+pub(crate) fn log_command(dir: &Path, line: &str) -> Result<()> {
+    use std::io::Write;
+    let path = dir.join(COMMANDS_LOG);
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let entry = format!(
+        "{secs} {} pid {}: {line}\n",
+        lock::host(),
+        std::process::id()
+    );
+    std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&path)
+        .and_then(|mut f| f.write_all(entry.as_bytes()))
+        .map_err(|source| Error::Io { path, source })
 }
 
 /// A sweep: its points, then for a whole run its reversals if asked, in
@@ -296,14 +369,14 @@ fn finish<T>(r: RunResult<T>, wrap: impl FnOnce(T) -> Output, keep: bool) -> Res
     })
 }
 
-enum RunResult<T> {
+pub(crate) enum RunResult<T> {
     Share(ShareReport),
     /// The output, the manifest text and the parts folder.
     Done(T, String, Parts),
 }
 
 /// The chunk size of a run: the caller's, or the job's default.
-fn chunk_size<J: Job>(job: &J, chosen: Option<usize>) -> Result<usize> {
+pub(crate) fn chunk_size<J: Job>(job: &J, chosen: Option<usize>) -> Result<usize> {
     match chosen {
         None => Ok(job.default_chunk_size().max(1)),
         Some(n) => {
@@ -313,7 +386,11 @@ fn chunk_size<J: Job>(job: &J, chosen: Option<usize>) -> Result<usize> {
     }
 }
 
-fn run_job<J: Job>(job: &J, spec: &JobSpec, o: &RunOptions) -> Result<RunResult<J::Output>> {
+pub(crate) fn run_job<J: Job>(
+    job: &J,
+    spec: &JobSpec,
+    o: &RunOptions,
+) -> Result<RunResult<J::Output>> {
     let chunk = chunk_size(job, o.chunk_size)?;
     let manifest = Manifest::new(spec.clone(), chunk, job.chunk_count(chunk));
     let (parts, computed, output) = run_stage(job, &o.parts, &manifest, o.shard, o.progress)?;
@@ -330,9 +407,11 @@ fn run_job<J: Job>(job: &J, spec: &JobSpec, o: &RunOptions) -> Result<RunResult<
 }
 
 /// One stage of a run in the parts folder `dir` of `manifest` (whose
-/// chunking it follows): computes the chunks of `shard` missing there and,
-/// for the whole run, assembles the output from all chunks. Returns the
-/// folder, the chunks computed and the output (`None` for a share).
+/// chunking it follows), holding the lock of `shard` there: checks the
+/// chunks of `shard` already there, computes the missing and failing ones
+/// and, for the whole run, assembles the output from all chunks as they
+/// come. Returns the folder, the chunks computed and the output (`None`
+/// for a share).
 fn run_stage<J: Job>(
     job: &J,
     dir: &Path,
@@ -342,83 +421,173 @@ fn run_stage<J: Job>(
 ) -> Result<(Parts, usize, Option<J::Output>)> {
     let chunk = manifest.chunk_size;
     let parts = Parts::open(dir, &manifest.text())?;
-    let (computed, fresh) = compute_share(job, &parts, shard, progress, chunk)?;
+    let _lock = lock::acquire(dir, shard, progress)?;
+    let todo = chunks_to_compute(job, &parts, shard, progress, chunk)?;
+    let cost = |c: usize| job.cost(job.chunk_units(c, chunk));
+    progress.start(todo.iter().map(|&c| cost(c)).sum());
     if !shard.is_whole() {
-        return Ok((parts, computed, None));
+        let result = todo
+            .par_iter()
+            .try_for_each(|&c| compute_chunk(job, &parts, c, chunk, progress).map(drop));
+        progress.finish();
+        result?;
+        return Ok((parts, todo.len(), None));
     }
-    let mut fresh: std::collections::HashMap<usize, J::Part> = fresh.into_iter().collect();
-    let mut all = Vec::with_capacity(parts.chunks());
-    for c in 0..parts.chunks() {
-        match fresh.remove(&c) {
-            Some(p) => all.push(p),
-            None => all.push(read_part(job, &parts, c, chunk)?),
-        }
-    }
-    let output = job.assemble(all)?;
-    Ok((parts, computed, Some(output)))
+    let mut stream = Stream::new(job, &parts, chunk, &todo, progress);
+    let output = job.assemble(&mut stream);
+    progress.finish();
+    Ok((parts, todo.len(), Some(output?)))
 }
 
-/// Chunk `c` of `parts`, decoded.
+/// Computes chunk `c` and writes its file.
+fn compute_chunk<J: Job>(
+    job: &J,
+    parts: &Parts,
+    c: usize,
+    chunk: usize,
+    progress: &dyn Progress,
+) -> Result<J::Part> {
+    let units = job.chunk_units(c, chunk);
+    let part = job.compute(units.clone())?;
+    parts.write(c, units.clone(), &job.encode(&part)?)?;
+    progress.advance(job.cost(units));
+    Ok(part)
+}
+
+/// Chunk `c` of `parts`, read back, checked and decoded.
 fn read_part<J: Job>(job: &J, parts: &Parts, c: usize, chunk: usize) -> Result<J::Part> {
-    let name = format!("{} chunk {c}", parts.dir().display());
-    job.decode(&name, job.chunk_units(c, chunk), &parts.read(c)?)
+    let units = job.chunk_units(c, chunk);
+    let name = parts.path(c).display().to_string();
+    job.decode(&name, units.clone(), parts.read(c, units)?)
 }
 
-/// Chunks computed in this process: `(index, part)`.
-type Fresh<P> = Vec<(usize, P)>;
-
-/// Computes and writes the shard's chunks that are missing: how many, and
-/// for a whole run the parts themselves (no read-back of what it has just
-/// written).
-fn compute_share<J: Job>(
+/// The chunks of `shard` to compute: those missing, and those whose file
+/// fails its check (each reported by name, removed and computed again).
+/// Says how many were kept from an earlier run.
+fn chunks_to_compute<J: Job>(
     job: &J,
     parts: &Parts,
     shard: Shard,
     progress: &dyn Progress,
     chunk: usize,
-) -> Result<(usize, Fresh<J::Part>)> {
+) -> Result<Vec<usize>> {
     let owned: Vec<usize> = (0..parts.chunks()).filter(|&c| shard.owns(c)).collect();
-    let todo: Vec<usize> = owned.iter().copied().filter(|&c| !parts.done(c)).collect();
-    if todo.len() < owned.len() {
+    let checks: Vec<Option<String>> = owned
+        .par_iter()
+        .map(|&c| match parts.done(c) {
+            false => None,
+            true => read_part(job, parts, c, chunk).err().map(|e| e.to_string()),
+        })
+        .collect();
+    let mut todo = Vec::new();
+    let mut kept = 0;
+    for (&c, check) in owned.iter().zip(&checks) {
+        if let Some(why) = check {
+            progress.note(&format!("{why}; computing chunk {c} again"));
+            let path = parts.path(c);
+            std::fs::remove_file(&path).map_err(|source| Error::Io { path, source })?;
+            todo.push(c);
+        } else if parts.done(c) {
+            kept += 1;
+        } else {
+            todo.push(c);
+        }
+    }
+    if kept > 0 {
         progress.note(&format!(
-            "resuming from {}: {} of {} chunks already done",
+            "resuming from {}: {kept} of {} chunks already done",
             parts.dir().display(),
-            owned.len() - todo.len(),
             owned.len()
         ));
     }
-    let cost = |c: usize| job.cost(job.chunk_units(c, chunk));
-    progress.start(todo.iter().map(|&c| cost(c)).sum());
-    let kept = Mutex::new(Vec::new());
-    let result = todo.par_iter().try_for_each(|&c| -> Result<()> {
-        let part = job.compute(job.chunk_units(c, chunk))?;
-        parts.write(c, &job.encode(&part)?)?;
-        if shard.is_whole() {
-            kept.lock().expect("no panic holds it").push((c, part));
+    Ok(todo)
+}
+
+/// The parts of a whole run in order: the chunks to compute a window at a
+/// time, in parallel (each written to its file), the others read back and
+/// checked; so that at most a window of parts is in memory.
+struct Stream<'s, J: Job> {
+    job: &'s J,
+    parts: &'s Parts,
+    chunk: usize,
+    progress: &'s dyn Progress,
+    /// True for the chunks to compute.
+    todo: Vec<bool>,
+    /// The next chunk to give.
+    next: usize,
+    /// Computed chunks of the current window, by index.
+    window: std::collections::BTreeMap<usize, Result<J::Part>>,
+}
+
+impl<'s, J: Job> Stream<'s, J> {
+    fn new(
+        job: &'s J,
+        parts: &'s Parts,
+        chunk: usize,
+        todo: &[usize],
+        progress: &'s dyn Progress,
+    ) -> Stream<'s, J> {
+        let mut flags = vec![false; parts.chunks()];
+        for &c in todo {
+            flags[c] = true;
         }
-        progress.advance(cost(c));
-        Ok(())
-    });
-    progress.finish();
-    result?;
-    Ok((todo.len(), kept.into_inner().expect("no panic holds it")))
+        Stream {
+            job,
+            parts,
+            chunk,
+            progress,
+            todo: flags,
+            next: 0,
+            window: Default::default(),
+        }
+    }
+
+    /// Computes, in parallel, the chunks to compute among the next
+    /// `window` ones (twice the threads, at least 4).
+    fn compute_window(&mut self) {
+        let width = (2 * rayon::current_num_threads()).max(4);
+        let end = (self.next + width).min(self.todo.len());
+        let todo: Vec<usize> = (self.next..end).filter(|&c| self.todo[c]).collect();
+        let (job, parts, chunk, progress) = (self.job, self.parts, self.chunk, self.progress);
+        self.window = todo
+            .into_par_iter()
+            .map(|c| (c, compute_chunk(job, parts, c, chunk, progress)))
+            .collect();
+    }
+}
+
+impl<J: Job> Iterator for Stream<'_, J> {
+    type Item = Result<J::Part>;
+
+    fn next(&mut self) -> Option<Result<J::Part>> {
+        let c = self.next;
+        if c >= self.todo.len() {
+            return None;
+        }
+        if self.todo[c] && !self.window.contains_key(&c) {
+            self.compute_window();
+        }
+        self.next += 1;
+        Some(match self.window.remove(&c) {
+            Some(part) => part,
+            None => read_part(self.job, self.parts, c, self.chunk),
+        })
+    }
 }
 
 /// Joins the parts folders of the shards of one run (one shared folder, or
 /// one per shard) into the run's output: refuses folders of different runs
-/// or formats, missing chunks (naming them) and a chunk present twice with
-/// different bytes. A sweep's reversals are refined if `options` asks, as
-/// in a whole run but in the first folder of `dirs` (a killed merge
-/// resumes there). Returns the job, the output and the manifest text.
+/// or formats, missing chunks (naming them), a chunk present twice as two
+/// different chunks, and every chunk that fails its check (naming its
+/// file). A sweep's reversals are refined if `options` asks, as in a whole
+/// run but in the first folder of `dirs` (a killed merge resumes there).
+/// Returns the job, the output and the manifest text.
 pub fn merge(dirs: &[PathBuf], options: &MergeOptions) -> Result<(JobSpec, Output, String)> {
-    let (text, chunks) = parts::merge(dirs)?;
-    let name = dirs[0].join(parts::MANIFEST).display().to_string();
-    let manifest = Manifest::parse(&name, &text)?;
+    let (manifest, merged) = merged(dirs, options)?;
     let spec = manifest.job.clone();
-    spec.validate()?;
     let output = match &spec {
         JobSpec::Sweep(s) => {
-            let mut out = assemble_read(&s.sweep_job()?, &manifest, chunks)?;
+            let mut out = assemble_merged(&s.sweep_job()?, &manifest, &merged)?;
             if options.refine_reversals {
                 let rows = refine::refine(
                     s,
@@ -432,12 +601,27 @@ pub fn merge(dirs: &[PathBuf], options: &MergeOptions) -> Result<(JobSpec, Outpu
             Output::Sweep(out)
         }
         JobSpec::Reversal(s) => {
-            Output::Reversal(assemble_read(&s.reversal_job()?, &manifest, chunks)?)
+            Output::Reversal(assemble_merged(&s.reversal_job()?, &manifest, &merged)?)
         }
-        JobSpec::MonteCarlo(m) => Output::MonteCarlo(assemble_read(&m.job()?, &manifest, chunks)?),
-        JobSpec::Steer(s) => Output::Steer(assemble_read(&s.job()?, &manifest, chunks)?),
+        JobSpec::MonteCarlo(m) => {
+            Output::MonteCarlo(assemble_merged(&m.job()?, &manifest, &merged)?)
+        }
+        JobSpec::Steer(s) => Output::Steer(assemble_merged(&s.job()?, &manifest, &merged)?),
     };
-    Ok((spec, output, text))
+    Ok((spec, output, merged.manifest))
+}
+
+/// The parts folders `dirs` joined, and their manifest, parsed and its job
+/// validated.
+pub(crate) fn merged(dirs: &[PathBuf], o: &MergeOptions) -> Result<(Manifest, parts::Merged)> {
+    let merged = parts::merge(dirs)?;
+    let name = dirs[0].join(parts::MANIFEST).display().to_string();
+    let manifest = Manifest::parse(&name, &merged.manifest)?;
+    manifest.job.validate()?;
+    if let Some(command) = &o.command {
+        log_command(&dirs[0], command)?;
+    }
+    Ok((manifest, merged))
 }
 
 /// The job whose chunks the parts folder `dir` holds, from its manifest
@@ -448,10 +632,15 @@ pub fn job_of(dir: &Path) -> Result<JobSpec> {
     Ok(Manifest::parse(&name, &text)?.job)
 }
 
-/// The output of `job` from chunk bytes read back.
-fn assemble_read<J: Job>(job: &J, m: &Manifest, chunks: Vec<Vec<u8>>) -> Result<J::Output> {
+/// The output of `job` from the chunks of `merged`, read back and checked
+/// one at a time as the assembly takes them.
+pub(crate) fn assemble_merged<J: Job>(
+    job: &J,
+    m: &Manifest,
+    merged: &parts::Merged,
+) -> Result<J::Output> {
     let expected = job.chunk_count(m.chunk_size.max(1));
-    if m.chunks != expected || chunks.len() != m.chunks {
+    if m.chunks != expected || merged.chunks() != m.chunks {
         return Err(Error::InvalidInput {
             name: "manifest".into(),
             message: format!(
@@ -460,12 +649,12 @@ fn assemble_read<J: Job>(job: &J, m: &Manifest, chunks: Vec<Vec<u8>>) -> Result<
             ),
         });
     }
-    let parts = chunks
-        .iter()
-        .enumerate()
-        .map(|(c, b)| job.decode(&format!("chunk {c}"), job.chunk_units(c, m.chunk_size), b))
-        .collect::<Result<Vec<_>>>()?;
-    job.assemble(parts)
+    let mut parts = (0..m.chunks).map(|c| {
+        let units = job.chunk_units(c, m.chunk_size);
+        let name = merged.path(c).display().to_string();
+        job.decode(&name, units.clone(), merged.read(c, units)?)
+    });
+    job.assemble(&mut parts)
 }
 
 /// Items as JSON lines: the bytes of a chunk file.

@@ -1,7 +1,7 @@
 //! Monte Carlo propagation as a job: one run per measured group (or one for
 //! all inputs), its samples in chunks, and the folder of files it writes.
 
-use super::Job;
+use super::{Job, PartStream};
 use crate::error::{Error, Result};
 use crate::experiment::ReversalRecord;
 use crate::geometry::Geometry;
@@ -12,6 +12,7 @@ use crate::predict::Predictor;
 use crate::robot::Robot;
 use crate::uncertainty::{Distribution, McResult, McSetup, Sample, Uncertain, summarize_run};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::ops::Range;
 use std::path::Path;
 
@@ -197,9 +198,10 @@ pub struct McOutput {
     pub runs: Vec<(GroupRun, McResult)>,
 }
 
-/// Columns of a chunk line: redraws, the drawn values, the reversal, the speeds.
+/// Columns of a chunk line: the sample's unit of work (its key), redraws,
+/// the drawn values, the reversal, the speeds.
 fn chunk_columns(inputs: usize, frequencies: usize) -> Vec<String> {
-    let mut c = vec!["redraws".to_string()];
+    let mut c = vec!["unit".to_string(), "redraws".to_string()];
     c.extend((0..inputs).map(|i| format!("input_{i}")));
     c.push("reversal_hz".into());
     c.extend((0..frequencies).map(|j| format!("velocity_{j}_um_s")));
@@ -218,8 +220,18 @@ impl McJob<'_> {
         (run, range.start - run * n..range.end - run * n)
     }
 
-    fn row(s: &Sample) -> Vec<Option<f64>> {
-        let mut row = vec![Some(s.redraws as f64)];
+    /// The chunk content of `samples`, the units from `first`.
+    fn rows(&self, first: usize, samples: &[Sample]) -> Result<Vec<u8>> {
+        let rows: Vec<_> = samples
+            .iter()
+            .enumerate()
+            .map(|(i, s)| McJob::row(first + i, s))
+            .collect();
+        crate::io::table_rows("uncertainty chunk", &self.columns(), &rows)
+    }
+
+    fn row(unit: usize, s: &Sample) -> Vec<Option<f64>> {
+        let mut row = vec![Some(unit as f64), Some(s.redraws as f64)];
         row.extend(s.values.iter().map(|&v| Some(v)));
         row.push(s.reversal_hz);
         row.extend(s.velocities_um_s.iter().map(|&v| Some(v)));
@@ -227,8 +239,15 @@ impl McJob<'_> {
     }
 }
 
+/// A chunk of a Monte Carlo: its samples as its file gives them back, and
+/// the file's content.
+pub struct McPart {
+    samples: Vec<Sample>,
+    bytes: Vec<u8>,
+}
+
 impl Job for McJob<'_> {
-    type Part = Vec<Sample>;
+    type Part = McPart;
     type Output = McOutput;
 
     fn units(&self) -> usize {
@@ -250,24 +269,23 @@ impl Job for McJob<'_> {
         run * n + k * chunk..run * n + ((k + 1) * chunk).min(n)
     }
 
-    fn compute(&self, range: Range<usize>) -> Result<Vec<Sample>> {
+    fn compute(&self, range: Range<usize>) -> Result<McPart> {
         let (run, samples) = self.locate(&range);
         let setup = &self.runs[run].setup;
         let samples = samples
             .map(|k| setup.sample(k))
             .collect::<Result<Vec<_>>>()?;
         // What the chunk file gives back, so that every path agrees.
-        let bytes = self.encode(&samples)?;
-        self.decode("uncertainty chunk", range, &bytes)
+        let bytes = self.rows(range.start, &samples)?;
+        self.decode("uncertainty chunk", range, bytes)
     }
 
-    fn encode(&self, samples: &Vec<Sample>) -> Result<Vec<u8>> {
-        let rows: Vec<_> = samples.iter().map(McJob::row).collect();
-        crate::io::table_rows("uncertainty chunk", &self.columns(), &rows)
+    fn encode<'p>(&self, part: &'p McPart) -> Result<Cow<'p, [u8]>> {
+        Ok(Cow::Borrowed(&part.bytes))
     }
 
-    fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<Vec<Sample>> {
-        let text = super::sweep::utf8(name, bytes)?;
+    fn decode(&self, name: &str, range: Range<usize>, bytes: Vec<u8>) -> Result<McPart> {
+        let text = super::sweep::utf8(name, &bytes)?;
         let n_inputs = self.runs[0].setup.inputs.len();
         let rows = crate::io::parse_table_rows(name, text, self.columns().len())?;
         if rows.len() != range.len() {
@@ -276,25 +294,39 @@ impl Job for McJob<'_> {
                 message: format!("{} samples where {} were expected", rows.len(), range.len()),
             });
         }
-        Ok(rows
-            .into_iter()
-            .map(|row| Sample {
-                redraws: row[0].unwrap_or(0.0) as usize,
-                values: row[1..=n_inputs]
+        let mut samples = Vec::with_capacity(rows.len());
+        for (row, unit) in rows.into_iter().zip(range) {
+            if row[0] != Some(unit as f64) {
+                return Err(Error::InvalidInput {
+                    name: name.into(),
+                    message: format!(
+                        "holds sample {} where unit {unit} of this Monte Carlo belongs",
+                        row[0].map_or("(none)".into(), |u| u.to_string())
+                    ),
+                });
+            }
+            samples.push(Sample {
+                redraws: row[1].unwrap_or(0.0) as usize,
+                values: row[2..=n_inputs + 1]
                     .iter()
                     .map(|v| v.unwrap_or(f64::NAN))
                     .collect(),
-                reversal_hz: row[n_inputs + 1],
-                velocities_um_s: row[n_inputs + 2..]
+                reversal_hz: row[n_inputs + 2],
+                velocities_um_s: row[n_inputs + 3..]
                     .iter()
                     .map(|v| v.unwrap_or(f64::NAN))
                     .collect(),
-            })
-            .collect())
+            });
+        }
+        Ok(McPart { samples, bytes })
     }
 
-    fn assemble(&self, parts: Vec<Vec<Sample>>) -> Result<McOutput> {
-        let mut samples = parts.into_iter().flatten();
+    fn assemble(&self, parts: &mut PartStream<'_, McPart>) -> Result<McOutput> {
+        let mut all = Vec::with_capacity(self.units());
+        for p in parts {
+            all.extend(p?.samples);
+        }
+        let mut samples = all.into_iter();
         let mut runs = Vec::with_capacity(self.runs.len());
         for g in &self.runs {
             let own: Vec<Sample> = samples.by_ref().take(self.spec.samples).collect();

@@ -17,7 +17,10 @@
 //! chunks an unsharded run computes, in order; the output assembled from
 //! them is byte for byte the unsharded output.
 
+use super::chunk::Identity;
 use crate::error::{Error, Result};
+use std::io::Write;
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 /// A share `index / count` of a run's chunks.
@@ -108,17 +111,6 @@ impl std::fmt::Display for Shard {
     }
 }
 
-/// FNV-1a, 64 bits, of `bytes`, as 16 hex digits: the digest of a
-/// configuration in a manifest (to tell runs apart, not for security).
-pub fn digest(bytes: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
-
 /// The name of a manifest inside a parts folder.
 pub const MANIFEST: &str = "manifest.json";
 
@@ -127,6 +119,8 @@ pub const MANIFEST: &str = "manifest.json";
 pub struct Parts {
     dir: PathBuf,
     chunks: usize,
+    /// The BLAKE3 digest of the manifest text: the run every chunk names.
+    run: String,
 }
 
 /// What a manifest must hold for [`Parts`] and [`merge`]: the number of
@@ -143,42 +137,46 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
     }
 }
 
+fn head_of(name: &str, manifest: &str) -> Result<ManifestHead> {
+    serde_json::from_str(manifest).map_err(|e| Error::InvalidInput {
+        name: name.into(),
+        message: e.to_string(),
+    })
+}
+
 impl Parts {
     /// Opens (creating if needed) the parts folder `dir` of a run with the
     /// manifest `manifest` (JSON text with at least a `chunks` field).
-    /// A folder holding the manifest of another run is refused, naming
-    /// both.
+    /// The manifest is created race-free (a temporary linked into place
+    /// only if none is there); a folder holding the manifest of another run
+    /// is refused, naming the field in which they differ.
     pub fn open(dir: &Path, manifest: &str) -> Result<Parts> {
-        let head: ManifestHead =
-            serde_json::from_str(manifest).map_err(|e| Error::InvalidInput {
-                name: "manifest".into(),
-                message: e.to_string(),
-            })?;
+        let head = head_of("manifest", manifest)?;
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let path = dir.join(MANIFEST);
-        match std::fs::read_to_string(&path) {
-            Ok(old) if old == manifest => {}
-            Ok(old) => {
-                super::manifest::check_format(&dir.display().to_string(), &old)?;
-                return Err(Error::InvalidInput {
-                    name: dir.display().to_string(),
-                    message: format!(
-                        "this parts folder belongs to another run (remove it, or use another --parts folder): {}",
-                        difference(&old, manifest)
-                    ),
-                });
-            }
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                crate::io::atomic_write(&path, |w| {
-                    w.write_all(manifest.as_bytes()).map_err(io(&path))
-                })?;
-            }
-            Err(e) => return Err(io(&path)(e)),
+        if !path.exists() {
+            create_new(&path, manifest.as_bytes())?;
         }
-        Ok(Parts {
+        let old = crate::io::read_input(&path)?;
+        if old != manifest {
+            super::manifest::check_format(&dir.display().to_string(), &old)?;
+            return Err(Error::InvalidInput {
+                name: dir.display().to_string(),
+                message: format!(
+                    "this parts folder belongs to another run (remove it, or use another --parts folder): {}",
+                    difference(&old, manifest)
+                ),
+            });
+        }
+        Ok(Parts::of(dir, head.chunks, manifest))
+    }
+
+    fn of(dir: &Path, chunks: usize, manifest: &str) -> Parts {
+        Parts {
             dir: dir.to_owned(),
-            chunks: head.chunks,
-        })
+            chunks,
+            run: super::chunk::digest(manifest.as_bytes()),
+        }
     }
 
     /// The folder.
@@ -191,26 +189,48 @@ impl Parts {
         self.chunks
     }
 
-    fn path(&self, c: usize) -> PathBuf {
+    /// The file of chunk `c`.
+    pub fn path(&self, c: usize) -> PathBuf {
         self.dir.join(format!("chunk-{c:07}.part"))
     }
 
-    /// True if chunk `c` is finished (its file exists: files appear only
-    /// complete, by rename).
+    /// True if chunk `c`'s file exists (files appear only complete, by
+    /// rename; [`Parts::read`] checks them).
     pub fn done(&self, c: usize) -> bool {
         self.path(c).is_file()
     }
 
-    /// Writes chunk `c`, atomically.
-    pub fn write(&self, c: usize, bytes: &[u8]) -> Result<()> {
-        let path = self.path(c);
-        crate::io::atomic_write(&path, |w| w.write_all(bytes).map_err(io(&path)))
+    fn identity(&self, c: usize, units: Range<usize>) -> Identity<'_> {
+        Identity {
+            run: &self.run,
+            index: c,
+            units,
+        }
     }
 
-    /// Reads chunk `c`.
-    pub fn read(&self, c: usize) -> Result<Vec<u8>> {
+    /// Writes chunk `c`, of the units `units`, with the content `content`:
+    /// its header line and the content, atomically.
+    pub fn write(&self, c: usize, units: Range<usize>, content: &[u8]) -> Result<()> {
         let path = self.path(c);
-        std::fs::read(&path).map_err(io(&path))
+        let header = self.identity(c, units).header(content);
+        crate::io::atomic_write(&path, |w| {
+            w.write_all(&header)
+                .and_then(|_| w.write_all(content))
+                .map_err(io(&path))
+        })
+    }
+
+    /// The content of chunk `c` (of the units `units`), checked against its
+    /// identity and its digest ([`super::chunk`]); a failing chunk is
+    /// refused, naming its file and what is wrong.
+    pub fn read(&self, c: usize, units: Range<usize>) -> Result<Vec<u8>> {
+        let path = self.path(c);
+        let mut bytes = crate::io::read_capped(&path, MAX_CHUNK_BYTES)?;
+        let at = self
+            .identity(c, units)
+            .check(&path.display().to_string(), &bytes)?;
+        bytes.drain(..at);
+        Ok(bytes)
     }
 
     /// The chunks not yet finished.
@@ -221,6 +241,30 @@ impl Parts {
     /// Removes the folder (after the output is assembled).
     pub fn remove(self) -> Result<()> {
         std::fs::remove_dir_all(&self.dir).map_err(io(&self.dir))
+    }
+}
+
+/// Largest chunk file read back: a chunk of [`super::MAX_CHUNK_SIZE`]
+/// units of a few hundred bytes each, with room to spare.
+pub const MAX_CHUNK_BYTES: u64 = 4 << 30;
+
+/// Creates `path` with `bytes` unless it exists: a temporary beside it,
+/// linked into place without replacing a file another process put there
+/// first (which the caller then reads and compares).
+fn create_new(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = crate::io::parent_of(path);
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".twotail-")
+        .suffix(".tmp")
+        .tempfile_in(dir)
+        .map_err(io(path))?;
+    tmp.write_all(bytes)
+        .and_then(|_| tmp.as_file().sync_all())
+        .map_err(io(path))?;
+    match tmp.persist_noclobber(path) {
+        Ok(_) => Ok(()),
+        Err(e) if e.error.kind() == std::io::ErrorKind::AlreadyExists => Ok(()),
+        Err(e) => Err(io(path)(e.error)),
     }
 }
 
@@ -293,28 +337,69 @@ fn short(v: Option<&serde_json::Value>) -> String {
 /// The manifest text of the parts folder `dir`.
 pub fn read_manifest(dir: &Path) -> Result<String> {
     let p = dir.join(MANIFEST);
-    std::fs::read_to_string(&p).map_err(|e| Error::InvalidInput {
-        name: dir.display().to_string(),
-        message: format!("not a parts folder of twotail ({}: {e})", p.display()),
-    })
+    if !p.is_file() {
+        return Err(Error::InvalidInput {
+            name: dir.display().to_string(),
+            message: format!("not a parts folder of twotail (no file {})", p.display()),
+        });
+    }
+    crate::io::read_input(&p)
 }
 
-/// The parts folders of the shards of one run, joined: the manifest and
-/// every chunk in order. Refuses folders of different runs (naming the
-/// field in which they differ), missing chunks (naming them), and a chunk
-/// present in two folders with different bytes.
-pub fn merge(dirs: &[PathBuf]) -> Result<(String, Vec<Vec<u8>>)> {
+/// The parts folders of the shards of one run, joined: where each chunk
+/// is, read back (checked) only when the output is assembled.
+#[derive(Debug)]
+pub struct Merged {
+    /// The manifest text.
+    pub manifest: String,
+    /// The folder of each chunk, in order.
+    sources: Vec<Parts>,
+}
+
+impl Merged {
+    /// The number of chunks.
+    pub fn chunks(&self) -> usize {
+        self.sources.len()
+    }
+
+    /// The file of chunk `c`.
+    pub fn path(&self, c: usize) -> PathBuf {
+        self.sources[c].path(c)
+    }
+
+    /// The content of chunk `c` (of the units `units`), checked
+    /// ([`Parts::read`]).
+    pub fn read(&self, c: usize, units: Range<usize>) -> Result<Vec<u8>> {
+        self.sources[c].read(c, units)
+    }
+}
+
+/// The header line of chunk `c` in `p`: what a copy claims to be.
+fn header_line(p: &Parts, c: usize) -> Result<Vec<u8>> {
+    use std::io::{BufRead, Read};
+    let path = p.path(c);
+    let f = std::fs::File::open(&path).map_err(io(&path))?;
+    let mut line = Vec::new();
+    std::io::BufReader::new(f.take(2048))
+        .read_until(b'\n', &mut line)
+        .map_err(io(&path))?;
+    Ok(line)
+}
+
+/// Joins the parts folders of the shards of one run: refuses folders of
+/// different runs (naming the field in which they differ), missing chunks
+/// (naming them), and a chunk present in two folders as two different
+/// chunks (their headers, which hold the content's digest, differ).
+pub fn merge(dirs: &[PathBuf]) -> Result<Merged> {
     let first = dirs.first().ok_or_else(|| Error::InvalidInput {
         name: "merge".into(),
         message: "no parts folders given".into(),
     })?;
     let manifest = read_manifest(first)?;
-    super::manifest::check_format(&first.join(MANIFEST).display().to_string(), &manifest)?;
-    let head: ManifestHead = serde_json::from_str(&manifest).map_err(|e| Error::InvalidInput {
-        name: first.join(MANIFEST).display().to_string(),
-        message: e.to_string(),
-    })?;
-    let mut parts = Vec::new();
+    let name = first.join(MANIFEST).display().to_string();
+    super::manifest::check_format(&name, &manifest)?;
+    let head = head_of(&name, &manifest)?;
+    let mut folders = Vec::new();
     for d in dirs {
         let m = read_manifest(d)?;
         if m != manifest {
@@ -327,34 +412,27 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(String, Vec<Vec<u8>>)> {
                 ),
             });
         }
-        parts.push(Parts {
-            dir: d.clone(),
-            chunks: head.chunks,
-        });
+        folders.push(Parts::of(d, head.chunks, &manifest));
     }
-    let mut out = Vec::with_capacity(head.chunks);
+    let mut sources = Vec::with_capacity(head.chunks);
     let mut missing = Vec::new();
     for c in 0..head.chunks {
-        let mut found: Option<Vec<u8>> = None;
-        for p in &parts {
-            if p.done(c) {
-                let bytes = p.read(c)?;
-                match &found {
-                    Some(b) if *b != bytes => {
-                        return Err(Error::InvalidInput {
-                            name: p.dir.display().to_string(),
-                            message: format!(
-                                "chunk {c} differs from the same chunk in another folder"
-                            ),
-                        });
-                    }
-                    Some(_) => {}
-                    None => found = Some(bytes),
+        let mut found: Option<(&Parts, Vec<u8>)> = None;
+        for p in folders.iter().filter(|p| p.done(c)) {
+            let line = header_line(p, c)?;
+            match &found {
+                Some((q, l)) if *l != line => {
+                    return Err(Error::InvalidInput {
+                        name: p.path(c).display().to_string(),
+                        message: format!("differs from the same chunk in {}", q.path(c).display()),
+                    });
                 }
+                Some(_) => {}
+                None => found = Some((p, line)),
             }
         }
         match found {
-            Some(b) => out.push(b),
+            Some((p, _)) => sources.push(p.clone()),
             None => missing.push(c),
         }
     }
@@ -371,7 +449,7 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(String, Vec<Vec<u8>>)> {
             ),
         });
     }
-    Ok((manifest, out))
+    Ok(Merged { manifest, sources })
 }
 
 #[cfg(test)]
@@ -432,8 +510,8 @@ mod tests {
         );
         let (a, b) = (d.path().join("a"), d.path().join("b"));
         let pa = Parts::open(&a, m).unwrap();
-        pa.write(0, b"x\n").unwrap();
-        pa.write(2, b"z\n").unwrap();
+        pa.write(0, 0..1, b"x\n").unwrap();
+        pa.write(2, 2..3, b"z\n").unwrap();
         assert_eq!(pa.missing(), vec![1]);
         // Reopening finds the finished chunks.
         assert_eq!(Parts::open(&a, m).unwrap().missing(), vec![1]);
@@ -446,13 +524,15 @@ mod tests {
         let e = merge(std::slice::from_ref(&a)).unwrap_err();
         assert!(e.to_string().contains("1 of 3 chunks missing (1)"), "{e}");
         let pb = Parts::open(&b, m).unwrap();
-        pb.write(1, b"y\n").unwrap();
-        let (manifest, chunks) = merge(&[a.clone(), b.clone()]).unwrap();
-        assert_eq!(&manifest, m);
-        assert_eq!(chunks.concat(), b"x\ny\nz\n");
+        pb.write(1, 1..2, b"y\n").unwrap();
+        let merged = merge(&[a.clone(), b.clone()]).unwrap();
+        assert_eq!(&merged.manifest, m);
+        let all: Vec<u8> = (0..3)
+            .flat_map(|c| merged.read(c, c..c + 1).unwrap())
+            .collect();
+        assert_eq!(all, b"x\ny\nz\n");
         // A chunk twice with different bytes is refused.
-        pb.write(0, b"other\n").unwrap();
+        pb.write(0, 0..1, b"other\n").unwrap();
         assert!(merge(&[a, b]).is_err());
-        assert_eq!(digest(b"abc"), "e71fa2190541574b");
     }
 }

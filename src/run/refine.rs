@@ -26,11 +26,12 @@
 //! folder it is given.
 
 use super::sweep::SweepSpec;
-use super::{Job, JobSpec, Manifest, Shard};
+use super::{Job, JobSpec, Manifest, PartStream, Shard};
 use crate::error::{Error, Result};
 use crate::model::reversal::SignChanges;
 use crate::progress::Progress;
 use crate::sweep::{ReversalRow, Sweep};
+use std::borrow::Cow;
 use std::ops::Range;
 use std::path::Path;
 
@@ -129,13 +130,13 @@ impl Job for RefineJob<'_> {
         crate::sweep::refine_rows(&s.robot, self.sweep, &s.model, &self.rows[range])
     }
 
-    fn encode(&self, rows: &Vec<ReversalRow>) -> Result<Vec<u8>> {
-        Ok(super::json_lines(rows))
+    fn encode<'p>(&self, rows: &'p Vec<ReversalRow>) -> Result<Cow<'p, [u8]>> {
+        Ok(Cow::Owned(super::json_lines(rows)))
     }
 
-    fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<Vec<ReversalRow>> {
+    fn decode(&self, name: &str, range: Range<usize>, bytes: Vec<u8>) -> Result<Vec<ReversalRow>> {
         let rows: Vec<ReversalRow> =
-            super::from_json_lines(name, "reversal row", bytes, range.len())?;
+            super::from_json_lines(name, "reversal row", &bytes, range.len())?;
         for (row, &r) in rows.iter().zip(&self.rows[range]) {
             self.check(name, r, row)?;
         }
@@ -144,13 +145,12 @@ impl Job for RefineJob<'_> {
 
     /// Every ratio's row: the refined ones, and the rows without a sign
     /// change (no root; balanced if `U` is zero at every frequency).
-    fn assemble(&self, parts: Vec<Vec<ReversalRow>>) -> Result<Vec<ReversalRow>> {
-        let mut refined = self
-            .rows
-            .iter()
-            .copied()
-            .zip(parts.into_iter().flatten())
-            .peekable();
+    fn assemble(&self, parts: &mut PartStream<'_, Vec<ReversalRow>>) -> Result<Vec<ReversalRow>> {
+        let mut all = Vec::with_capacity(self.rows.len());
+        for p in parts {
+            all.extend(p?);
+        }
+        let mut refined = self.rows.iter().copied().zip(all).peekable();
         let rows = (0..self.scans.len())
             .map(|r| match refined.next_if(|(u, _)| *u == r) {
                 Some((_, row)) => row,

@@ -1,7 +1,7 @@
 //! The steering search as a job: candidate robots in chunks, then the pairs
 //! from all of them, and the files it writes.
 
-use super::Job;
+use super::{Job, PartStream};
 use crate::design::{Candidate, SteeringPair, Window};
 use crate::error::{Error, Result};
 use crate::io::PictureFormat;
@@ -10,6 +10,7 @@ use crate::predict::Predictor;
 use crate::robot::Robot;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
+use std::borrow::Cow;
 use std::ops::Range;
 use std::path::Path;
 
@@ -147,19 +148,36 @@ impl Job for SteerJob<'_> {
             .map(|rob| crate::design::candidate(&self.spec.reference, &self.predictor, rob))
             .collect::<Result<Vec<_>>>()?;
         // What the chunk file gives back, so that every path agrees.
-        self.decode("steering chunk", range, &self.encode(&cands)?)
+        self.decode("steering chunk", range, super::json_lines(&cands))
     }
 
-    fn encode(&self, cands: &Vec<Candidate>) -> Result<Vec<u8>> {
-        Ok(super::json_lines(cands))
+    fn encode<'p>(&self, cands: &'p Vec<Candidate>) -> Result<Cow<'p, [u8]>> {
+        Ok(Cow::Owned(super::json_lines(cands)))
     }
 
-    fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<Vec<Candidate>> {
-        super::from_json_lines(name, "candidate", bytes, range.len())
+    fn decode(&self, name: &str, range: Range<usize>, bytes: Vec<u8>) -> Result<Vec<Candidate>> {
+        let cands: Vec<Candidate> = super::from_json_lines(name, "candidate", &bytes, range.len())?;
+        for (c, rob) in cands.iter().zip(&self.robots[range]) {
+            let same = c.ratio.to_bits() == rob.tails.ratio.to_bits()
+                && c.short_length_um.to_bits() == rob.tails.short_length_um.to_bits();
+            if !same {
+                return Err(Error::InvalidInput {
+                    name: name.into(),
+                    message: format!(
+                        "holds the candidate of ratio {}, short tail {} um where this search has ratio {}, short tail {} um",
+                        c.ratio, c.short_length_um, rob.tails.ratio, rob.tails.short_length_um
+                    ),
+                });
+            }
+        }
+        Ok(cands)
     }
 
-    fn assemble(&self, parts: Vec<Vec<Candidate>>) -> Result<SteerOutput> {
-        let candidates: Vec<Candidate> = parts.into_iter().flatten().collect();
+    fn assemble(&self, parts: &mut PartStream<'_, Vec<Candidate>>) -> Result<SteerOutput> {
+        let mut candidates: Vec<Candidate> = Vec::new();
+        for p in parts {
+            candidates.extend(p?);
+        }
         let pairs = crate::design::pairs_of(
             &self.spec.reference,
             &self.predictor,

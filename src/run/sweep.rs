@@ -1,14 +1,17 @@
 //! Sweeps and reversal searches as jobs: the grid in chunks of points
 //! (sweep) or of ratios (reversal search), and the files they write.
 
-use super::Job;
+use super::{Job, PartStream};
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::outputs::OutputSet;
 use crate::robot::Robot;
 use crate::sweep::{Grid, ReversalRow, Sweep, SweepPoint};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+use std::io::Write;
 use std::ops::Range;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Largest accepted ratio of a grid.
 pub const MAX_RATIO: f64 = 100.0;
@@ -87,13 +90,33 @@ impl SweepSpec {
         self.ratios.len() * self.frequencies.len()
     }
 
-    /// The sweep as a job (points in chunks).
+    /// The sweep as a job (points in chunks), its output in memory.
     pub fn sweep_job(&self) -> Result<SweepJob<'_>> {
         let (ratios, frequencies) = self.grids()?;
         Ok(SweepJob {
             spec: self,
             ratios,
             frequencies,
+            sink: None,
+            keep_points: true,
+        })
+    }
+
+    /// The sweep as a job whose CSV goes to `out` (the file `path`) as it
+    /// is assembled, keeping the points only if `keep_points`.
+    fn streamed_job<'a>(
+        &'a self,
+        out: Box<dyn Write + Send + 'a>,
+        path: &Path,
+        keep_points: bool,
+    ) -> Result<SweepJob<'a>> {
+        Ok(SweepJob {
+            sink: Some(Sink {
+                out: std::sync::Mutex::new(out),
+                path: path.to_owned(),
+            }),
+            keep_points,
+            ..self.sweep_job()?
         })
     }
 
@@ -144,6 +167,17 @@ pub struct SweepJob<'a> {
     spec: &'a SweepSpec,
     ratios: Grid,
     frequencies: Grid,
+    /// Where the CSV goes: `None` keeps it in [`SweepOutput::csv`].
+    sink: Option<Sink<'a>>,
+    /// Keep every point in [`SweepOutput::sweep`] (always without a sink).
+    keep_points: bool,
+}
+
+/// A CSV written as the sweep is assembled, and the file it goes to (for
+/// errors).
+struct Sink<'a> {
+    out: std::sync::Mutex<Box<dyn Write + Send + 'a>>,
+    path: PathBuf,
 }
 
 /// A chunk of a sweep: its points as its file gives them back, and its CSV
@@ -157,13 +191,16 @@ pub struct SweepPart {
 /// if the run refined them, the reversal frequencies.
 #[derive(Debug, Clone)]
 pub struct SweepOutput {
-    /// The grid and its points.
+    /// The grid and its points (no points where a run streamed its CSV to
+    /// a file without a picture: [`run_to_files`]).
     pub sweep: Sweep,
-    /// The CSV file's bytes.
+    /// The CSV file's bytes (empty where a run streamed them to a file).
     pub csv: Vec<u8>,
     /// The refined reversals, one row per ratio, if the run or merge was
     /// asked for them ([`super::RunOptions::refine_reversals`]).
     pub reversals: Option<Vec<ReversalRow>>,
+    /// Ratios with a sign change of `U` on the grid.
+    pub sign_change_ratios: usize,
 }
 
 /// A point as reading its CSV row back gives it: the um/s and um columns
@@ -179,6 +216,61 @@ fn as_read_back(p: &SweepPoint) -> SweepPoint {
     }
 }
 
+impl<'a> SweepJob<'a> {
+    /// Fails unless every point of `points`, the units from `first`, is at
+    /// the ratio and frequency of its unit.
+    fn check_keys(&self, name: &str, first: usize, points: &[SweepPoint]) -> Result<()> {
+        let (r, f) = (&self.spec.ratios, &self.spec.frequencies);
+        for (i, p) in points.iter().enumerate() {
+            let u = first + i;
+            let (ratio, freq) = (r[u / f.len()], f[u % f.len()]);
+            if p.ratio.to_bits() != ratio.to_bits() || p.frequency.to_bits() != freq.to_bits() {
+                return Err(Error::InvalidInput {
+                    name: name.into(),
+                    message: format!(
+                        "row {} is at ratio {}, {} Hz where point {u} of this sweep is at ratio {ratio}, {freq} Hz",
+                        i + 1,
+                        p.ratio,
+                        p.frequency
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Appends `bytes` to the CSV: the sink's file, or `csv`.
+    fn put(&self, csv: &mut Vec<u8>, bytes: &[u8]) -> Result<()> {
+        match &self.sink {
+            None => {
+                csv.extend_from_slice(bytes);
+                Ok(())
+            }
+            Some(sink) => {
+                let mut out = sink.out.lock().expect("no panic holds it");
+                out.write_all(bytes).map_err(|source| Error::Io {
+                    path: sink.path.clone(),
+                    source,
+                })
+            }
+        }
+    }
+
+    /// Flushes the sink's file.
+    fn flush(&self) -> Result<()> {
+        match &self.sink {
+            None => Ok(()),
+            Some(sink) => {
+                let mut out = sink.out.lock().expect("no panic holds it");
+                out.flush().map_err(|source| Error::Io {
+                    path: sink.path.clone(),
+                    source,
+                })
+            }
+        }
+    }
+}
+
 impl Job for SweepJob<'_> {
     type Part = SweepPart;
     type Output = SweepOutput;
@@ -188,11 +280,7 @@ impl Job for SweepJob<'_> {
     }
 
     fn default_chunk_size(&self) -> usize {
-        if self.spec.model.is_steady() {
-            16_384
-        } else {
-            4
-        }
+        if self.spec.model.is_steady() { 4096 } else { 4 }
     }
 
     fn compute(&self, range: Range<usize>) -> Result<SweepPart> {
@@ -207,26 +295,31 @@ impl Job for SweepJob<'_> {
         })
     }
 
-    fn encode(&self, part: &SweepPart) -> Result<Vec<u8>> {
-        Ok(part.bytes.clone())
+    fn encode<'p>(&self, part: &'p SweepPart) -> Result<Cow<'p, [u8]>> {
+        Ok(Cow::Borrowed(&part.bytes))
     }
 
-    fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<SweepPart> {
-        let text = utf8(name, bytes)?;
+    fn decode(&self, name: &str, range: Range<usize>, bytes: Vec<u8>) -> Result<SweepPart> {
+        let text = utf8(name, &bytes)?;
         let points = crate::io::read_sweep_rows(name, text, range.len())?;
-        Ok(SweepPart {
-            points,
-            bytes: bytes.to_vec(),
-        })
+        self.check_keys(name, range.start, &points)?;
+        Ok(SweepPart { points, bytes })
     }
 
-    fn assemble(&self, parts: Vec<SweepPart>) -> Result<SweepOutput> {
-        let mut csv = crate::io::sweep_header().into_bytes();
-        let mut points = Vec::with_capacity(self.units());
+    fn assemble(&self, parts: &mut PartStream<'_, SweepPart>) -> Result<SweepOutput> {
+        let mut csv = Vec::new();
+        self.put(&mut csv, crate::io::sweep_header().as_bytes())?;
+        let mut scan = RowScan::new(self.spec);
+        let mut points = Vec::new();
         for p in parts {
-            csv.extend_from_slice(&p.bytes);
-            points.extend(p.points);
+            let p = p?;
+            self.put(&mut csv, &p.bytes)?;
+            scan.add(&p.points)?;
+            if self.keep_points {
+                points.extend(p.points);
+            }
         }
+        self.flush()?;
         Ok(SweepOutput {
             sweep: Sweep {
                 ratios: self.spec.ratios.clone(),
@@ -235,7 +328,40 @@ impl Job for SweepJob<'_> {
             },
             csv,
             reversals: None,
+            sign_change_ratios: scan.count,
         })
+    }
+}
+
+/// The ratios with a sign change of `U` on the grid, counted row by row
+/// as the points stream past (one row in memory).
+struct RowScan {
+    row: Vec<SweepPoint>,
+    per_row: usize,
+    tolerance: f64,
+    count: usize,
+}
+
+impl RowScan {
+    fn new(spec: &SweepSpec) -> RowScan {
+        RowScan {
+            row: Vec::with_capacity(spec.frequencies.len()),
+            per_row: spec.frequencies.len(),
+            tolerance: spec.model.zero_tolerance(),
+            count: 0,
+        }
+    }
+
+    fn add(&mut self, points: &[SweepPoint]) -> Result<()> {
+        for p in points {
+            self.row.push(*p);
+            if self.row.len() == self.per_row {
+                let scan =
+                    crate::model::reversal::sign_changes(self.row.drain(..), self.tolerance)?;
+                self.count += usize::from(!scan.brackets.is_empty());
+            }
+        }
+        Ok(())
     }
 }
 
@@ -283,16 +409,32 @@ impl Job for ReversalJob<'_> {
         crate::sweep::reversals(&s.robot, &ratios, &frequencies, &s.model, &|_| {})
     }
 
-    fn encode(&self, rows: &Vec<ReversalRow>) -> Result<Vec<u8>> {
-        Ok(super::json_lines(rows))
+    fn encode<'p>(&self, rows: &'p Vec<ReversalRow>) -> Result<Cow<'p, [u8]>> {
+        Ok(Cow::Owned(super::json_lines(rows)))
     }
 
-    fn decode(&self, name: &str, range: Range<usize>, bytes: &[u8]) -> Result<Vec<ReversalRow>> {
-        super::from_json_lines(name, "reversal row", bytes, range.len())
+    fn decode(&self, name: &str, range: Range<usize>, bytes: Vec<u8>) -> Result<Vec<ReversalRow>> {
+        let rows: Vec<ReversalRow> =
+            super::from_json_lines(name, "reversal row", &bytes, range.len())?;
+        for (row, &ratio) in rows.iter().zip(&self.spec.ratios[range]) {
+            if row.ratio.to_bits() != ratio.to_bits() {
+                return Err(Error::InvalidInput {
+                    name: name.into(),
+                    message: format!(
+                        "holds the row of ratio {} where this search has ratio {ratio}",
+                        row.ratio
+                    ),
+                });
+            }
+        }
+        Ok(rows)
     }
 
-    fn assemble(&self, parts: Vec<Vec<ReversalRow>>) -> Result<ReversalOutput> {
-        let rows: Vec<ReversalRow> = parts.into_iter().flatten().collect();
+    fn assemble(&self, parts: &mut PartStream<'_, Vec<ReversalRow>>) -> Result<ReversalOutput> {
+        let mut rows: Vec<ReversalRow> = Vec::new();
+        for p in parts {
+            rows.extend(p?);
+        }
         let mut csv = crate::io::REVERSAL_HEADER.as_bytes().to_vec();
         csv.extend(crate::io::reversal_rows(&rows)?);
         Ok(ReversalOutput { rows, csv })
@@ -313,17 +455,33 @@ pub struct SweepWritten {
     pub reversals: Option<Vec<ReversalRow>>,
 }
 
-/// Writes a finished sweep: the CSV at `out`, its provenance (the
-/// `manifest` text) beside it, and with `picture` the velocity map with the
-/// refined reversal curve (SVG or PNG by extension; `plot` feature). The
-/// reversals are the output's if the run refined them, else refined here
-/// (neither resumable nor with progress: ask the run for them).
+/// Writes a finished sweep as one set of files ([`crate::outputs`]): the
+/// CSV at `out`, its provenance (the `manifest` text and the build) beside
+/// it, and with `picture` the velocity map with the refined reversal curve
+/// (SVG or PNG by extension; `plot` feature). The reversals are the
+/// output's if the run refined them, else refined here (neither resumable
+/// nor with progress: ask the run for them).
 pub fn write_sweep(
     spec: &SweepSpec,
     output: &SweepOutput,
     manifest: &str,
     out: &Path,
     picture: Option<&Path>,
+) -> Result<SweepWritten> {
+    let mut set = OutputSet::new();
+    set.write(out, &output.csv)?;
+    finish_set(spec, output, manifest, out, picture, set)
+}
+
+/// Completes `set`, which holds the sweep's CSV at `out` (its main output):
+/// adds the provenance and the picture, then commits the set.
+fn finish_set(
+    spec: &SweepSpec,
+    output: &SweepOutput,
+    manifest: &str,
+    out: &Path,
+    picture: Option<&Path>,
+    mut set: OutputSet,
 ) -> Result<SweepWritten> {
     // Refined reversals are drawn on the picture; without one, the ratios
     // with a sign change on the grid are counted (the time-domain
@@ -339,19 +497,120 @@ pub fn write_sweep(
     };
     let reversing_ratios = match &reversals {
         Some(rows) => rows.iter().filter(|r| !r.roots.is_empty()).count(),
-        None => crate::sweep::ratios_with_sign_change(&output.sweep, &spec.model)?,
+        None => output.sign_change_ratios,
     };
-    write_bytes(out, &output.csv)?;
-    super::provenance::write_provenance(out, manifest)?;
+    let prov = super::provenance::text(manifest)?;
+    set.write(&super::provenance::provenance_path(out), prov.as_bytes())?;
     if let (Some(p), Some(rows)) = (picture, &reversals) {
-        draw_sweep(spec, output, rows, p)?;
+        set.create(p)?;
+        let tmp = set.temporary(p).expect("just added").to_owned();
+        draw_sweep(spec, output, rows, &tmp)?;
     }
+    set.commit()?;
     Ok(SweepWritten {
         out: out.to_owned(),
         picture: picture.map(Path::to_owned),
         reversing_ratios,
         reversals,
     })
+}
+
+/// Where a finished sweep goes: its CSV and, if any, its picture.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepFiles<'p> {
+    /// The CSV.
+    pub out: &'p Path,
+    /// The picture (SVG or PNG by extension), which needs the points in
+    /// memory and refines the reversals.
+    pub picture: Option<&'p Path>,
+}
+
+/// How [`run_to_files`] ended.
+#[derive(Debug, Clone)]
+pub enum SweepRun {
+    /// A share is done; merge the parts folders when all are.
+    Share(super::ShareReport),
+    /// The whole sweep is written.
+    Written(SweepWritten),
+}
+
+/// Runs a sweep into its files, as [`super::run`] runs it (shards, resume,
+/// the parts folder), but with the CSV written to its temporary as the
+/// chunks are assembled: with no picture and no refinement, memory is
+/// bounded by a few chunks whatever the grid. The CSV, its provenance and
+/// the picture are then written as one set ([`crate::outputs`]).
+pub fn run_to_files(
+    spec: &SweepSpec,
+    options: &super::RunOptions,
+    files: &SweepFiles,
+) -> Result<SweepRun> {
+    let job_spec = super::JobSpec::Sweep(spec.clone());
+    job_spec.validate()?;
+    super::in_parts_folder(options, || {
+        if !options.shard.is_whole() {
+            return match super::run_job(&spec.sweep_job()?, &job_spec, options)? {
+                super::RunResult::Share(r) => Ok(SweepRun::Share(r)),
+                super::RunResult::Done(..) => unreachable!("a share assembles nothing"),
+            };
+        }
+        let mut set = OutputSet::new();
+        let file = set.create(files.out)?;
+        let refine = files.picture.is_some() || options.refine_reversals;
+        let sink = Box::new(std::io::BufWriter::with_capacity(1 << 20, file));
+        let job = spec.streamed_job(sink, files.out, refine)?;
+        let super::RunResult::Done(mut output, manifest, parts) =
+            super::run_job(&job, &job_spec, options)?
+        else {
+            unreachable!("a whole run assembles")
+        };
+        if refine {
+            let chunk = super::chunk_size(&job, options.chunk_size)?;
+            let rows =
+                super::refine::refine(spec, &output.sweep, parts.dir(), chunk, options.progress)?;
+            output.reversals = Some(rows);
+        }
+        let written = finish_set(spec, &output, &manifest, files.out, files.picture, set)?;
+        if !options.keep_parts {
+            parts.remove()?;
+        }
+        Ok(SweepRun::Written(written))
+    })
+}
+
+/// Merges the parts folders `dirs` of a sharded sweep into its files, as
+/// [`run_to_files`] writes them (the CSV streamed; the reversals refined in
+/// the first folder if there is a picture or `options` asks).
+pub fn merge_to_files(
+    dirs: &[PathBuf],
+    options: &super::MergeOptions,
+    files: &SweepFiles,
+) -> Result<SweepWritten> {
+    let (manifest, merged) = super::merged(dirs, options)?;
+    let super::JobSpec::Sweep(spec) = &manifest.job else {
+        return Err(Error::InvalidInput {
+            name: dirs[0].display().to_string(),
+            message: format!("holds a {} job, not a sweep", manifest.job.name()),
+        });
+    };
+    let mut set = OutputSet::new();
+    let file = set.create(files.out)?;
+    let refine = files.picture.is_some() || options.refine_reversals;
+    let sink = Box::new(std::io::BufWriter::with_capacity(1 << 20, file));
+    let job = spec.streamed_job(sink, files.out, refine)?;
+    let mut output = super::assemble_merged(&job, &manifest, &merged)?;
+    if refine {
+        let chunk = manifest.chunk_size;
+        let rows = super::refine::refine(spec, &output.sweep, &dirs[0], chunk, options.progress)?;
+        output.reversals = Some(rows);
+    }
+    finish_set(
+        spec,
+        &output,
+        &merged.manifest,
+        files.out,
+        files.picture,
+        set,
+    )
 }
 
 #[cfg(feature = "plot")]
@@ -417,18 +676,12 @@ pub fn written_with_provenance(out: &Path) -> String {
     format!("{} (what produced it: {})", out.display(), prov.display())
 }
 
-/// Writes a finished reversal search: the CSV at `out` and its provenance.
+/// Writes a finished reversal search as one set: the CSV at `out` and its
+/// provenance ([`crate::outputs`]).
 pub fn write_reversal(output: &ReversalOutput, manifest: &str, out: &Path) -> Result<()> {
-    write_bytes(out, &output.csv)?;
-    super::provenance::write_provenance(out, manifest)
-}
-
-/// Writes `bytes` to `path`, atomically.
-pub(crate) fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
-    crate::io::atomic_write(path, |w| {
-        w.write_all(bytes).map_err(|source| Error::Io {
-            path: path.to_owned(),
-            source,
-        })
-    })
+    let mut set = OutputSet::new();
+    set.write(out, &output.csv)?;
+    let prov = super::provenance::text(manifest)?;
+    set.write(&super::provenance::provenance_path(out), prov.as_bytes())?;
+    set.commit()
 }

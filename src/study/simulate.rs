@@ -423,7 +423,7 @@ pub fn write_trajectory(path: &Path, trajectory: &[[f64; 4]]) -> Result<()> {
         }
         text.push('\n');
     }
-    crate::run::sweep::write_bytes(path, text.as_bytes())
+    crate::io::write_text(path, &text)
 }
 
 /// Writes the strobe's shapes as CSV `time_s,tail,node,x_um,y_um`.
@@ -442,7 +442,7 @@ pub fn write_shapes(path: &Path, strobe: &[StrobeFrame]) -> Result<()> {
             }
         }
     }
-    crate::run::sweep::write_bytes(path, text.as_bytes())
+    crate::io::write_text(path, &text)
 }
 
 /// The strobe picture: the shapes of the last period, the head and the

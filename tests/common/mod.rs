@@ -46,3 +46,24 @@ pub fn stdout_of(cmd: &mut Command) -> String {
 pub fn robots_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("data/robots")
 }
+
+/// Rewrites the chunk file `path` with its content changed by `edit`,
+/// under a header that is valid for the new content (its run, index and
+/// units kept): a forged chunk that only the job's key checks can refuse.
+#[allow(dead_code)]
+pub fn reframe_chunk(path: &Path, edit: impl FnOnce(&str) -> String) {
+    let file = std::fs::read_to_string(path).unwrap();
+    let (line, content) = file.split_once('\n').unwrap();
+    let head: serde_json::Value =
+        serde_json::from_str(line.strip_prefix("twotail-chunk ").unwrap()).unwrap();
+    let units = head["units"].as_array().unwrap();
+    let id = twotail::run::chunk::Identity {
+        run: head["run"].as_str().unwrap(),
+        index: head["index"].as_u64().unwrap() as usize,
+        units: units[0].as_u64().unwrap() as usize..units[1].as_u64().unwrap() as usize,
+    };
+    let content = edit(content);
+    let mut bytes = id.header(content.as_bytes());
+    bytes.extend_from_slice(content.as_bytes());
+    std::fs::write(path, bytes).unwrap();
+}

@@ -220,6 +220,7 @@ impl ShardArgs {
             keep_parts: self.keep_parts,
             refine_reversals: false,
             progress,
+            command: Some(command_line()),
         })
     }
 
@@ -441,6 +442,14 @@ pub fn run_job(
         }
         twotail::run::Outcome::Done(output, manifest) => Ok(Some((output, manifest))),
     }
+}
+
+/// This process's command line, for the parts folder's log.
+pub fn command_line() -> String {
+    std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// Warns on stderr before a long run: `points` of `model` on `threads`.

@@ -36,15 +36,21 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let options = MergeOptions {
         refine_reversals: picture.is_some(),
         progress: &bar,
+        command: Some(crate::args::command_line()),
     };
-    let (spec, output, manifest) = twotail::run::merge(&args.parts, &options).map_err(flagged)?;
     let out = &args.out;
+    if let JobSpec::Sweep(s) = twotail::run::job_of(first).map_err(flagged)? {
+        let files = twotail::run::sweep::SweepFiles {
+            out,
+            picture: picture.as_deref(),
+        };
+        let written =
+            twotail::run::sweep::merge_to_files(&args.parts, &options, &files).map_err(flagged)?;
+        print!("{}", written.report(&s, None));
+        return Ok(());
+    }
+    let (spec, output, manifest) = twotail::run::merge(&args.parts, &options).map_err(flagged)?;
     match (&spec, &output) {
-        (JobSpec::Sweep(s), Output::Sweep(o)) => {
-            let written =
-                twotail::run::sweep::write_sweep(s, o, &manifest, out, picture.as_deref())?;
-            print!("{}", written.report(s, None));
-        }
         (JobSpec::Reversal(_), Output::Reversal(o)) => {
             check_output("--out", out)?;
             twotail::run::sweep::write_reversal(o, &manifest, out)?;

@@ -8,7 +8,9 @@ use crate::args::{
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
-use twotail::run::sweep::{SweepSpec, write_reversal, write_sweep, written_with_provenance};
+use twotail::run::sweep::{
+    SweepFiles, SweepRun, SweepSpec, run_to_files, write_reversal, written_with_provenance,
+};
 use twotail::run::{JobSpec, Output};
 
 /// The robot, the model and the grid, shared by `sweep` and `reversal`.
@@ -65,21 +67,25 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let picture = args.plot.picture(&args.out)?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
     let start = Instant::now();
-    let job = JobSpec::Sweep(spec.clone());
+    let bar = Bar::new("points");
+    let options = args.shard.options(&args.out, &bar)?;
     // The picture draws the refined reversals: the run refines them, with
-    // progress and resumably, after the points.
-    let refine = picture.is_some();
-    let Some((output, manifest)) = run_job(&pool, &job, &args.shard, &args.out, refine)? else {
-        return Ok(());
+    // progress and resumably, after the points; without a picture the CSV
+    // streams to its file.
+    let files = SweepFiles {
+        out: &args.out,
+        picture: picture.as_deref(),
     };
-    let Output::Sweep(out) = output else {
-        unreachable!("a sweep job gives a sweep")
-    };
-    let written =
-        pool.install(|| write_sweep(&spec, &out, &manifest, &args.out, picture.as_deref()))?;
-    // The whole run: points, reversals and files.
-    let timing = (start.elapsed().as_secs_f64(), pool.current_num_threads());
-    print!("{}", written.report(&spec, Some(timing)));
+    match pool
+        .install(|| run_to_files(&spec, &options, &files))
+        .map_err(flagged)?
+    {
+        SweepRun::Share(r) => print!("{}", r.summary(&args.out)),
+        SweepRun::Written(written) => {
+            let timing = (start.elapsed().as_secs_f64(), pool.current_num_threads());
+            print!("{}", written.report(&spec, Some(timing)));
+        }
+    }
     Ok(())
 }
 

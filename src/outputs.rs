@@ -1,0 +1,203 @@
+//! The files of one command written as a set: temporaries first, then
+//! renames, so that a failure leaves nothing behind.
+//!
+//! Every file of the set is written to a temporary in its target's folder
+//! (`.twotail-XXXXXX.tmp.EXT`, keeping the extension, which decides a
+//! picture's format). [`OutputSet::commit`] then
+//! 1. flushes every temporary to the disk (`fsync`),
+//! 2. renames the companions (provenance, pictures, summaries) into place,
+//!    in the order they were added,
+//! 3. renames the main output (the first file added) into place, last,
+//! 4. flushes the folders, so that the renames survive a crash.
+//!
+//! A set of renames is not one atomic step: a crash between two renames
+//! leaves some companions beside the older main output (or none). Since
+//! the main output is renamed last, a main output that is there always has
+//! its companions. On any failure before the main output's rename, every
+//! temporary is removed, and every companion this run renamed into place
+//! where no file was before; a companion that replaced an older file
+//! cannot be brought back (the older file is gone), which the error says.
+//! Dropping a set without committing it removes its temporaries.
+
+use crate::error::{Error, Result};
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// One file of the set.
+#[derive(Debug)]
+struct Pending {
+    target: PathBuf,
+    tmp: tempfile::TempPath,
+    existed: bool,
+}
+
+/// The files of one command, pending until [`OutputSet::commit`].
+#[derive(Debug, Default)]
+pub struct OutputSet {
+    files: Vec<Pending>,
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> Error + '_ {
+    move |source| Error::Io {
+        path: path.to_owned(),
+        source,
+    }
+}
+
+impl OutputSet {
+    /// An empty set.
+    pub fn new() -> OutputSet {
+        OutputSet::default()
+    }
+
+    /// Adds `target` to the set (the first added is the main output) and
+    /// returns its temporary, created empty in the target's folder, open
+    /// for writing.
+    pub fn create(&mut self, target: &Path) -> Result<File> {
+        let dir = crate::io::parent_of(target);
+        let ext = target.extension().and_then(|e| e.to_str()).unwrap_or("");
+        let mut builder = tempfile::Builder::new();
+        let suffix = format!(".tmp.{ext}");
+        builder.prefix(".twotail-").suffix(&suffix);
+        // Private (0600) by default; an output is an ordinary file.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(std::fs::Permissions::from_mode(0o666));
+        }
+        let (file, tmp) = builder.tempfile_in(dir).map_err(io(target))?.into_parts();
+        self.files.push(Pending {
+            target: target.to_owned(),
+            tmp,
+            existed: target.exists(),
+        });
+        Ok(file)
+    }
+
+    /// Adds `target` with the content `bytes`.
+    pub fn write(&mut self, target: &Path, bytes: &[u8]) -> Result<()> {
+        let mut f = self.create(target)?;
+        f.write_all(bytes).map_err(io(target))
+    }
+
+    /// The temporary of `target` (added before), for writers that take a
+    /// path (pictures).
+    pub fn temporary(&self, target: &Path) -> Option<&Path> {
+        self.files
+            .iter()
+            .find(|p| p.target == target)
+            .map(|p| p.tmp.as_ref())
+    }
+
+    /// Flushes, then renames every file into place, companions first and
+    /// the main output last, then flushes the folders.
+    pub fn commit(self) -> Result<()> {
+        for p in &self.files {
+            File::open(&p.tmp)
+                .and_then(|f| f.sync_all())
+                .map_err(io(&p.target))?;
+        }
+        let mut files = self.files.into_iter();
+        let Some(main) = files.next() else {
+            return Ok(());
+        };
+        let mut placed: Vec<(PathBuf, bool)> = Vec::new();
+        for p in files {
+            let (target, existed) = (p.target.clone(), p.existed);
+            if let Err(e) = p.tmp.persist(&target) {
+                return Err(undo(&placed, io(&target)(e.error)));
+            }
+            placed.push((target, existed));
+        }
+        let target = main.target.clone();
+        if let Err(e) = main.tmp.persist(&target) {
+            return Err(undo(&placed, io(&target)(e.error)));
+        }
+        placed.push((target, main.existed));
+        sync_folders(placed.iter().map(|(t, _)| t.as_path()))
+    }
+}
+
+/// Removes the companions in `placed` that this run created, after
+/// `error`; says which older files were replaced.
+fn undo(placed: &[(PathBuf, bool)], error: Error) -> Error {
+    let mut replaced = Vec::new();
+    for (target, existed) in placed {
+        if *existed {
+            replaced.push(target.display().to_string());
+        } else {
+            let _ = std::fs::remove_file(target);
+        }
+    }
+    if replaced.is_empty() {
+        return error;
+    }
+    Error::InvalidInput {
+        name: "output".into(),
+        message: format!(
+            "{error}; the older {} had already been replaced by this run's",
+            replaced.join(", ")
+        ),
+    }
+}
+
+/// Flushes each distinct folder of `targets`, so that renames into it are
+/// on the disk.
+fn sync_folders<'p>(targets: impl Iterator<Item = &'p Path>) -> Result<()> {
+    let mut done: Vec<&Path> = Vec::new();
+    for t in targets {
+        let dir = crate::io::parent_of(t);
+        if done.contains(&dir) {
+            continue;
+        }
+        done.push(dir);
+        #[cfg(unix)]
+        File::open(dir)
+            .and_then(|d| d.sync_all())
+            .map_err(io(dir))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_set_lands_whole_or_not_at_all() {
+        let d = tempfile::tempdir().unwrap();
+        let (main, side) = (d.path().join("a.csv"), d.path().join("a.csv.json"));
+        let mut set = OutputSet::new();
+        set.write(&main, b"rows\n").unwrap();
+        set.write(&side, b"{}\n").unwrap();
+        let tmp = set.temporary(&main).unwrap().to_owned();
+        assert!(tmp.to_string_lossy().ends_with(".tmp.csv"), "{tmp:?}");
+        assert!(!main.exists() && tmp.exists());
+        set.commit().unwrap();
+        assert_eq!(std::fs::read(&main).unwrap(), b"rows\n");
+        assert_eq!(std::fs::read(&side).unwrap(), b"{}\n");
+        // A set dropped before its commit leaves nothing.
+        let mut set = OutputSet::new();
+        set.write(&d.path().join("b.csv"), b"x").unwrap();
+        drop(set);
+        let names: Vec<_> = std::fs::read_dir(d.path()).unwrap().collect();
+        assert_eq!(names.len(), 2);
+        // A companion that cannot be renamed (its target is a folder) takes
+        // the companions placed before it along, and the main output stays
+        // unwritten.
+        let c = d.path().join("c.csv");
+        let first = d.path().join("c.svg");
+        let blocked = d.path().join("c.csv.json");
+        std::fs::create_dir(&blocked).unwrap();
+        std::fs::write(blocked.join("x"), b"").unwrap();
+        let mut set = OutputSet::new();
+        set.write(&c, b"main").unwrap();
+        set.write(&first, b"<svg/>").unwrap();
+        set.write(&blocked, b"{}").unwrap();
+        assert!(set.commit().is_err());
+        assert!(!c.exists() && !first.exists());
+        let left = std::fs::read_dir(d.path()).unwrap().count();
+        assert_eq!(left, 3, "a.csv, a.csv.json and the folder c.csv.json");
+    }
+}
