@@ -611,18 +611,9 @@ pub fn check_picture(name: &str, path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// True if two output paths name the same file (their directories exist).
+/// True if two paths name the same file: see [`crate::files::same_file`].
 pub fn same_file(a: &Path, b: &Path) -> bool {
-    let resolve = |p: &Path| {
-        parent_of(p)
-            .canonicalize()
-            .ok()
-            .map(|d| d.join(p.file_name().unwrap_or_default()))
-    };
-    match (resolve(a), resolve(b)) {
-        (Some(x), Some(y)) => x == y,
-        _ => a == b,
-    }
+    crate::files::same_file(a, b)
 }
 
 /// Checks, before any work, that the output folder `out` can be made (it

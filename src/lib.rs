@@ -106,6 +106,7 @@
 pub mod beam;
 pub mod data;
 pub mod error;
+pub mod files;
 pub mod hydro;
 pub mod io;
 pub mod magnet;

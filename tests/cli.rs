@@ -929,7 +929,7 @@ fn field_map_draws_both_pictures() {
     rejected(
         &["field-map", "--out", "a.svg", "--period-plot", "./a.svg"],
         &[],
-        &["same file"],
+        &["--period-plot", "is also the output --out"],
     );
 }
 

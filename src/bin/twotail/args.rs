@@ -376,7 +376,22 @@ pub fn check_output_dir(out: &Path, files: &[String]) -> anyhow::Result<()> {
     Ok(twotail::io::check_output_dir("--out", out, files)?)
 }
 
-pub use twotail::io::same_file;
+pub use twotail::files::Files;
+pub use twotail::files::same_file;
+
+/// `files` checked ([`Files::check`]): no output replaces an input or
+/// another output, and every output is a regular file.
+pub fn check_files(files: Files) -> anyhow::Result<()> {
+    Ok(files.check()?)
+}
+
+/// `out` and its provenance record, as outputs of `flag`.
+pub fn with_provenance(files: Files, flag: &str, out: &Path) -> Files {
+    let prov = twotail::run::provenance::provenance_path(out);
+    files
+        .output(flag, Some(out))
+        .output(&format!("{flag}'s provenance record"), Some(&prov))
+}
 
 /// A progress bar on stderr (hidden when stderr is not a terminal); notes
 /// go to stderr as `twotail: ...`. Each stage of the work (a sweep's points,

@@ -1,7 +1,7 @@
 //! `twotail compare`: measurements, the paper's model and this crate's
 //! models side by side ([`twotail::study::compare`]).
 
-use crate::args::{FormatArg, ThreadArgs, bad, check_output_dir, flagged};
+use crate::args::{Files, FormatArg, ThreadArgs, bad, check_files, check_output_dir, flagged};
 use anyhow::Context;
 use clap::Args;
 use std::path::PathBuf;
@@ -118,6 +118,12 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let pool = args.threads.pool()?;
     let spec = args.spec()?;
     check_output_dir(&args.out, &spec.output_files())?;
+    let files = Files::new()
+        .input("--config", args.config.as_deref())
+        .input("--speeds-config", args.speeds_config.as_deref())
+        .input("--reversals", args.reversals.as_deref())
+        .input("--speeds", args.speeds.as_deref());
+    check_files(files.outputs_in("--out", &args.out, &spec.output_files()))?;
     if spec.models.iter().any(|m| !m.is_steady()) {
         eprintln!("twotail: the time-domain model takes about a minute for these tables");
     }

@@ -2,7 +2,8 @@
 //! ([`twotail::design`]); the steering search runs as a library job.
 
 use crate::args::{
-    FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_output_dir, flagged, run_job,
+    Files, FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_files, check_output_dir,
+    flagged, run_job,
 };
 use clap::{Args, Subcommand};
 use std::path::{Path, PathBuf};
@@ -121,6 +122,8 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
     target.validate().map_err(flagged)?;
     let pool = args.base.threads.pool()?;
     check_output_dir(&args.out, &target.output_files())?;
+    let files = Files::new().input("--config", args.base.robot.config.as_deref());
+    check_files(files.outputs_in("--out", &args.out, &target.output_files()))?;
     let designs = pool.install(|| target.designs())?;
     print!("{}", target.table(&designs));
     let band = target.reference.drive.band_hz;
@@ -165,6 +168,8 @@ fn steer(args: SteerArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     let pool = args.base.threads.pool()?;
     check_output_dir(&args.out, &spec.output_files())?;
+    let files = Files::new().input("--config", args.base.robot.config.as_deref());
+    check_files(files.outputs_in("--out", &args.out, &spec.output_files()))?;
     let started = std::time::Instant::now();
     let job = JobSpec::Steer(spec.clone());
     let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, false)? else {

@@ -1,6 +1,6 @@
 //! `twotail field`, `field-map` and `coils`: the four-coil electromagnet.
 
-use crate::args::{bad, check_output, check_picture, flagged, same_file};
+use crate::args::{Files, bad, check_files, check_output, check_picture, flagged, same_file};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use twotail::magnet::file::CoilsFile;
@@ -235,6 +235,11 @@ fn coils_from(source: &CoilSource, s: &SignalArgs) -> anyhow::Result<CoilsFile> 
 
 pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
     check_picture("--out", &args.out)?;
+    let files = Files::new()
+        .input("--coils", args.source.coils.as_deref())
+        .output("--out", Some(&args.out))
+        .output("--period-plot", args.period_plot.as_deref());
+    check_files(files)?;
     if let Some(p) = &args.period_plot {
         check_picture("--period-plot", p)?;
         if args.source.coils.is_some() {
@@ -288,10 +293,11 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
 
 pub fn field(args: FieldArgs) -> anyhow::Result<()> {
     check_output("--out", &args.out)?;
-    if same_file(&args.points, &args.out) {
-        let why = "it would overwrite the --points file: write the field elsewhere";
-        return Err(bad("--out", why.into()));
-    }
+    let files = Files::new()
+        .input("--points", Some(&args.points))
+        .input("--coils", args.source.coils.as_deref())
+        .output("--out", Some(&args.out));
+    check_files(files)?;
     let coils = coils_from(&args.source, &args.signal)?;
     let tolerance = match args.tolerance {
         Some(_) if coils.winding != Winding::Pack => {

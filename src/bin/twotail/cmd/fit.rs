@@ -1,7 +1,7 @@
 //! `twotail fit`: calibration of robot parameters to measurements
 //! ([`twotail::fit`]), for one or more geometry hypotheses.
 
-use crate::args::{ModelArgs, PlotArgs, RobotArgs, ThreadArgs, check_output};
+use crate::args::{Files, ModelArgs, PlotArgs, RobotArgs, ThreadArgs, check_files, check_output};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::Robot;
@@ -131,6 +131,13 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     let unknowns = unknowns(&args, &reference)?;
     check_output("--out", &args.out)?;
     let plot = args.plot.picture(&args.out)?;
+    let files = Files::new()
+        .input("--config", args.robot.config.as_deref())
+        .input("--reversals", args.reversals.as_deref())
+        .input("--speeds", args.speeds.as_deref())
+        .output("--out", Some(&args.out))
+        .output("--plot", plot.as_deref());
+    check_files(files)?;
     let (data, sources) = load_data(&args.reversals, &args.speeds)?;
     check_rows(&data, &geometries, &reference)?;
     let started = std::time::Instant::now();

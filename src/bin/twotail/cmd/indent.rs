@@ -1,7 +1,7 @@
 //! `twotail indent`: the tail modulus from nanoindentation curves
 //! (Oliver-Pharr, [`twotail::indent`]).
 
-use crate::args::{RobotArgs, bad, check_output, flagged};
+use crate::args::{Files, RobotArgs, bad, check_files, check_output, flagged};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use twotail::indent::{IndentParams, Tip, analyse};
@@ -114,6 +114,14 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
             check_output(flag, p)?;
         }
     }
+    let mut files = Files::new().input("--config", args.robot.config.as_deref());
+    for c in &args.curve {
+        files = files.input("--curve", Some(c));
+    }
+    let files = files
+        .output("--out", args.out.as_deref())
+        .output("--robot-out", args.robot_out.as_deref());
+    check_files(files)?;
     let robot = args.robot.robot()?;
     if let Some(dir) = &args.plot {
         if !dir.is_dir() {

@@ -1,7 +1,9 @@
 //! `twotail merge`: the parts folders of a sharded run joined into its
 //! output, through the library's [`twotail::run::merge`].
 
-use crate::args::{Bar, PlotArgs, check_output, check_output_dir, flagged};
+use crate::args::{
+    Bar, Files, PlotArgs, check_files, check_output, check_output_dir, flagged, with_provenance,
+};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::run::{JobSpec, MergeOptions, Output};
@@ -25,13 +27,26 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     // A sweep's picture draws its reversals: the merge refines them, with
     // progress and resumably, in the first parts folder.
     let first = args.parts.first().expect("clap requires --parts");
-    let picture = match twotail::run::job_of(first).map_err(flagged)? {
+    let job = twotail::run::job_of(first).map_err(flagged)?;
+    let mut files = Files::new();
+    for dir in &args.parts {
+        files = files.input_folder("--parts", dir);
+    }
+    let picture = match &job {
         JobSpec::Sweep(_) => {
             check_output("--out", &args.out)?;
             args.plot.picture(&args.out)?
         }
         _ => None,
     };
+    let files = match &job {
+        JobSpec::Sweep(_) | JobSpec::Reversal(_) => {
+            with_provenance(files, "--out", &args.out).output("--plot", picture.as_deref())
+        }
+        JobSpec::MonteCarlo(m) => files.outputs_in("--out", &args.out, &m.output_files()?),
+        JobSpec::Steer(s) => files.outputs_in("--out", &args.out, &s.output_files()),
+    };
+    check_files(files)?;
     let bar = Bar::new(twotail::run::refine::STAGE);
     let options = MergeOptions {
         refine_reversals: picture.is_some(),
@@ -39,7 +54,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
         command: Some(crate::args::command_line()),
     };
     let out = &args.out;
-    if let JobSpec::Sweep(s) = twotail::run::job_of(first).map_err(flagged)? {
+    if let JobSpec::Sweep(s) = job {
         let files = twotail::run::sweep::SweepFiles {
             out,
             picture: picture.as_deref(),

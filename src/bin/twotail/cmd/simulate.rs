@@ -1,7 +1,7 @@
 //! `twotail simulate`: one robot in the time domain
 //! ([`twotail::study::simulate`]).
 
-use crate::args::{RobotArgs, check_output, check_picture, flagged};
+use crate::args::{Files, RobotArgs, check_files, check_output, check_picture, flagged};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use twotail::model::TimeDomain;
@@ -129,6 +129,15 @@ impl SimulateArgs {
         if let Some(f) = self.freq {
             sim.periodic(f, self.periods).map_err(flagged)?;
         }
+        let files = Files::new()
+            .input("--config", self.robot.config.as_deref())
+            .input("--coils", self.coils.coils.as_deref())
+            .input("--schedule", self.schedule.as_deref())
+            .output("--out", self.out.as_deref())
+            .output("--shapes", self.shapes.as_deref())
+            .output("--summary", self.summary.as_deref())
+            .output("--plot", self.plot.as_deref());
+        check_files(files)?;
         let outputs = [
             ("--out", &self.out),
             ("--shapes", &self.shapes),

@@ -2,8 +2,8 @@
 //! sharded or resumed through the library's run layer.
 
 use crate::args::{
-    Bar, GridArgs, ModelArgs, PlotArgs, RobotArgs, ShardArgs, ThreadArgs, check_output, flagged,
-    run_job, warn_if_long,
+    Bar, Files, GridArgs, ModelArgs, PlotArgs, RobotArgs, ShardArgs, ThreadArgs, check_files,
+    check_output, flagged, run_job, warn_if_long, with_provenance,
 };
 use clap::Args;
 use std::path::PathBuf;
@@ -62,9 +62,12 @@ pub struct ReversalArgs {
 }
 
 pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
-    let (spec, pool) = args.study.spec()?;
     check_output("--out", &args.out)?;
     let picture = args.plot.picture(&args.out)?;
+    let files = Files::new().input("--config", args.study.robot.config.as_deref());
+    let files = with_provenance(files, "--out", &args.out).output("--plot", picture.as_deref());
+    check_files(files)?;
+    let (spec, pool) = args.study.spec()?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
     let start = Instant::now();
     let bar = Bar::new("points");
@@ -111,6 +114,8 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
         return Ok(());
     };
     check_output("--out", out)?;
+    let files = Files::new().input("--config", args.study.robot.config.as_deref());
+    check_files(with_provenance(files, "--out", out))?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
     let job = JobSpec::Reversal(spec);
     let Some((output, manifest)) = run_job(&pool, &job, &args.shard, out, false)? else {

@@ -2,7 +2,8 @@
 //! as a library job ([`twotail::run::monte_carlo`]).
 
 use crate::args::{
-    FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_output_dir, flagged, run_job,
+    Files, FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_files, check_output_dir,
+    flagged, run_job,
 };
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -117,6 +118,8 @@ pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     let pool = args.threads.pool()?;
     check_output_dir(&args.out, &spec.output_files()?)?;
+    let files = Files::new().input("--config", args.robot.config.as_deref());
+    check_files(files.outputs_in("--out", &args.out, &spec.output_files()?))?;
     let started = std::time::Instant::now();
     let job = JobSpec::MonteCarlo(spec.clone());
     let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, false)? else {

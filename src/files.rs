@@ -1,0 +1,237 @@
+//! The files of one command, checked against each other before any work:
+//! no output replaces an input or another output.
+//!
+//! Each file is named by the flag that gave it. Two paths are the same
+//! file if their canonical forms are equal (the folder resolved, so
+//! `./a.csv`, `a.csv` and `d/../a.csv` agree, and so do symbolic links to
+//! the same folder) or, where both exist, if they are the same file on
+//! the disk (device and inode: hard links). An output must be a regular
+//! file or not exist yet, in an existing folder: `-` (standard output),
+//! devices, FIFOs, sockets and folders are refused. A folder output
+//! (uncertainty, design) is checked through the files it will hold.
+
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// The inputs and outputs of one command.
+#[derive(Debug, Default, Clone)]
+pub struct Files {
+    inputs: Vec<(String, PathBuf)>,
+    /// Folders read whole (parts folders): no output may lie inside.
+    folders: Vec<(String, PathBuf)>,
+    outputs: Vec<(String, PathBuf)>,
+}
+
+fn bad(flag: &str, message: String) -> Error {
+    Error::InvalidInput {
+        name: flag.into(),
+        message,
+    }
+}
+
+/// The path with its folder resolved (the file itself need not exist);
+/// the path as given where the folder does not exist.
+fn canonical(p: &Path) -> PathBuf {
+    if let Ok(c) = p.canonicalize() {
+        return c;
+    }
+    let dir = crate::io::parent_of(p);
+    match (dir.canonicalize(), p.file_name()) {
+        (Ok(d), Some(name)) => d.join(name),
+        _ => p.to_owned(),
+    }
+}
+
+/// True if `a` and `b` name the same file.
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    if canonical(a) == canonical(b) {
+        return true;
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+            return x.dev() == y.dev() && x.ino() == y.ino();
+        }
+    }
+    false
+}
+
+impl Files {
+    /// No files yet.
+    pub fn new() -> Files {
+        Files::default()
+    }
+
+    /// An input file, given by `flag` (ignored if `None`).
+    pub fn input(mut self, flag: &str, path: Option<&Path>) -> Files {
+        if let Some(p) = path {
+            self.inputs.push((flag.into(), p.to_owned()));
+        }
+        self
+    }
+
+    /// A folder read whole (a parts folder of `merge`), given by `flag`:
+    /// no output may lie inside it.
+    pub fn input_folder(mut self, flag: &str, dir: &Path) -> Files {
+        self.folders.push((flag.into(), dir.to_owned()));
+        self
+    }
+
+    /// An output file, given by `flag` (ignored if `None`).
+    pub fn output(mut self, flag: &str, path: Option<&Path>) -> Files {
+        if let Some(p) = path {
+            self.outputs.push((flag.into(), p.to_owned()));
+        }
+        self
+    }
+
+    /// The output files `names` inside the output folder `dir` (given by
+    /// `flag`).
+    pub fn outputs_in(mut self, flag: &str, dir: &Path, names: &[String]) -> Files {
+        for n in names {
+            self.outputs.push((flag.into(), dir.join(n)));
+        }
+        self
+    }
+
+    /// Refuses an output that is an input or another output (naming both
+    /// flags), and an output that is not a regular file.
+    pub fn check(&self) -> Result<()> {
+        for (i, (flag, out)) in self.outputs.iter().enumerate() {
+            check_writable(flag, out)?;
+            for (other, input) in &self.inputs {
+                if same_file(out, input) {
+                    return Err(bad(
+                        flag,
+                        format!(
+                            "'{}' is also the input {other} ('{}'): the output would replace it; choose another path",
+                            out.display(),
+                            input.display()
+                        ),
+                    ));
+                }
+            }
+            for (other, dir) in &self.folders {
+                if canonical(out).starts_with(canonical(dir)) {
+                    return Err(bad(
+                        flag,
+                        format!(
+                            "'{}' lies inside the folder {other} ('{}'), which this command reads: choose a path outside it",
+                            out.display(),
+                            dir.display()
+                        ),
+                    ));
+                }
+            }
+            for (other, o) in &self.outputs[..i] {
+                if same_file(out, o) {
+                    return Err(bad(
+                        flag,
+                        format!(
+                            "'{}' is also the output {other} ('{}'): one would replace the other; choose two paths",
+                            out.display(),
+                            o.display()
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Refuses `-`, and an existing path that is not a regular file.
+fn check_writable(flag: &str, out: &Path) -> Result<()> {
+    if out.as_os_str() == "-" {
+        return Err(bad(
+            flag,
+            "'-' (standard output) is not supported: give a file path".into(),
+        ));
+    }
+    let Ok(meta) = std::fs::metadata(out) else {
+        return Ok(());
+    };
+    let kind = meta.file_type();
+    if kind.is_file() {
+        return Ok(());
+    }
+    let what = if kind.is_dir() {
+        "a folder"
+    } else {
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::FileTypeExt;
+            if kind.is_fifo() {
+                "a FIFO"
+            } else if kind.is_block_device() || kind.is_char_device() {
+                "a device"
+            } else if kind.is_socket() {
+                "a socket"
+            } else {
+                "not a regular file"
+            }
+        }
+        #[cfg(not(unix))]
+        "not a regular file"
+    };
+    Err(bad(
+        flag,
+        format!(
+            "'{}' is {what}: an output must be a regular file (it is written to a temporary and renamed into place)",
+            out.display()
+        ),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outputs_never_replace_inputs_or_each_other() {
+        let d = tempfile::tempdir().unwrap();
+        let input = d.path().join("robot.json");
+        std::fs::write(&input, "{}").unwrap();
+        let alias = d.path().join("sub/../robot.json");
+        std::fs::create_dir(d.path().join("sub")).unwrap();
+        let linked = d.path().join("hard.json");
+        std::fs::hard_link(&input, &linked).unwrap();
+        let ok = Files::new()
+            .input("--config", Some(&input))
+            .output("--out", Some(&d.path().join("a.csv")));
+        ok.check().unwrap();
+        for (out, flag) in [
+            (&input, "--config"),
+            (&alias, "--config"),
+            (&linked, "--config"),
+        ] {
+            let e = Files::new()
+                .input("--config", Some(&input))
+                .output("--out", Some(out))
+                .check()
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("--out") && e.contains(flag), "{e}");
+        }
+        let a = d.path().join("a");
+        let e = Files::new()
+            .output("--out", Some(&a))
+            .output("--summary", Some(&d.path().join("./a")))
+            .check()
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--summary") && e.contains("--out"), "{e}");
+        let e = Files::new()
+            .input_folder("--parts", d.path())
+            .output("--out", Some(&d.path().join("manifest.json")))
+            .check()
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("inside the folder --parts"), "{e}");
+        for bad in [Path::new("-"), d.path(), Path::new("/dev/null")] {
+            let e = Files::new().output("--out", Some(bad)).check().unwrap_err();
+            assert!(e.is_input_error(), "{bad:?}");
+        }
+    }
+}
