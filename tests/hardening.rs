@@ -2,8 +2,22 @@
 //! and the predictor (no panic, every number finite, the balance held), and
 //! random or mutated text through every reader (an error, never a panic).
 //! The same readers are fuzzed by `cargo fuzz` (see `fuzz/`).
+//!
+//! And the tamper suite: parts folders edited, moved, mixed with other
+//! runs, truncated or appended to, manifests deleted, and processes racing
+//! on one folder. Merge refuses every damaged chunk by name; a resumed run
+//! recomputes it, saying so, to the bytes of a clean run; a second process
+//! on the same share is refused, naming the holder.
 
+mod common;
+use common::{reframe_chunk, reframe_chunk_as, twotail};
+
+use predicates::prelude::*;
 use proptest::prelude::*;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command as Process, Stdio};
+use std::time::{Duration, Instant};
 use twotail::Robot;
 use twotail::experiment::{self, paper};
 use twotail::predict::Predictor;
@@ -138,5 +152,379 @@ proptest! {
         let _ = twotail::sweep::Grid::parse("--freq", &t, 0.0, 1e6);
         let _ = twotail::uncertainty::Uncertain::parse("--vary", &t);
         let _ = twotail::shard::Shard::parse("--shard", &t, &|_| None);
+    }
+}
+
+// ------------------------------------------------------------ tamper suite
+
+const SWEEP: [&str; 8] = [
+    "sweep",
+    "--ratio",
+    "1:2:5",
+    "--freq",
+    "1:20:40",
+    "--no-plot",
+    "--chunk-size",
+    "50",
+];
+
+/// A sweep's clean output, and a parts folder `p` of its two shards.
+fn sharded(dir: &Path, extra: &[&str]) -> Vec<u8> {
+    twotail(dir)
+        .args(SWEEP)
+        .args(extra)
+        .args(["--out", "clean.csv"])
+        .assert()
+        .success();
+    for k in 0..2 {
+        twotail(dir)
+            .args(SWEEP)
+            .args(extra)
+            .args([
+                "--out",
+                "m.csv",
+                "--parts",
+                "p",
+                "--shard",
+                &format!("{k}/2"),
+            ])
+            .assert()
+            .success();
+    }
+    fs::read(dir.join("clean.csv")).unwrap()
+}
+
+fn chunk(dir: &Path, c: usize) -> PathBuf {
+    dir.join(format!("p/chunk-{c:07}.part"))
+}
+
+/// Merging `p` fails with exit 2, naming `file` and saying `why`, and
+/// writes nothing.
+fn merge_refuses(dir: &Path, file: &str, why: &str) {
+    twotail(dir)
+        .args(["merge", "--parts", "p", "--out", "m.csv", "--no-plot"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains(file).and(predicate::str::contains(why)));
+    assert!(!dir.join("m.csv").exists());
+}
+
+/// Resuming on `p` as a whole run notes `why` for `file`, computes it
+/// again and gives `clean`.
+fn resume_recomputes(dir: &Path, extra: &[&str], file: &str, why: &str, clean: &[u8]) {
+    twotail(dir)
+        .args(SWEEP)
+        .args(extra)
+        .args(["--out", "r.csv", "--parts", "p"])
+        .assert()
+        .success()
+        .stderr(
+            predicate::str::contains(file)
+                .and(predicate::str::contains(why))
+                .and(predicate::str::contains("again")),
+        );
+    assert_eq!(fs::read(dir.join("r.csv")).unwrap(), clean);
+}
+
+/// One tamper: its name, what it does to the folder, and what merge and
+/// resume say about which chunk.
+struct Tamper {
+    name: &'static str,
+    apply: fn(&Path),
+    chunk: usize,
+    why: &'static str,
+}
+
+fn edit_digit(d: &Path) {
+    let p = chunk(d, 1);
+    let text = fs::read_to_string(&p).unwrap();
+    let at = text
+        .rfind(|c: char| c.is_ascii_digit() && c != '9')
+        .unwrap();
+    let mut b = text.into_bytes();
+    b[at] += 1;
+    fs::write(p, b).unwrap();
+}
+
+fn move_chunk(d: &Path) {
+    fs::copy(chunk(d, 1), chunk(d, 3)).unwrap();
+}
+
+fn truncate(d: &Path) {
+    let b = fs::read(chunk(d, 0)).unwrap();
+    fs::write(chunk(d, 0), &b[..b.len() - 10]).unwrap();
+}
+
+fn append(d: &Path) {
+    let mut b = fs::read(chunk(d, 2)).unwrap();
+    b.extend_from_slice(b"1.5,2.0,garbage\n");
+    fs::write(chunk(d, 2), b).unwrap();
+}
+
+fn forge_keys(d: &Path) {
+    // A valid header over rows moved to another frequency.
+    reframe_chunk(&chunk(d, 2), |c| {
+        c.replacen(",1.0,", ",1.5,", 1).replacen("\n1.", "\n2.", 1)
+    });
+}
+
+fn no_header(d: &Path) {
+    let text = fs::read_to_string(chunk(d, 3)).unwrap();
+    fs::write(chunk(d, 3), text.split_once('\n').unwrap().1).unwrap();
+}
+
+const TAMPERS: [Tamper; 6] = [
+    Tamper {
+        name: "edited digit",
+        apply: edit_digit,
+        chunk: 1,
+        why: "BLAKE3",
+    },
+    Tamper {
+        name: "moved",
+        apply: move_chunk,
+        chunk: 3,
+        why: "is chunk 1",
+    },
+    Tamper {
+        name: "truncated",
+        apply: truncate,
+        chunk: 0,
+        why: "truncated",
+    },
+    Tamper {
+        name: "appended",
+        apply: append,
+        chunk: 2,
+        why: "appended",
+    },
+    Tamper {
+        name: "forged keys",
+        apply: forge_keys,
+        chunk: 2,
+        why: "where point",
+    },
+    Tamper {
+        name: "no header",
+        apply: no_header,
+        chunk: 3,
+        why: "not a chunk",
+    },
+];
+
+#[test]
+fn damaged_chunks_are_refused_by_merge_and_recomputed_by_resume() {
+    for t in &TAMPERS {
+        let d = tempfile::tempdir().unwrap();
+        let clean = sharded(d.path(), &[]);
+        (t.apply)(d.path());
+        let file = format!("chunk-{:07}.part", t.chunk);
+        merge_refuses(d.path(), &file, t.why);
+        resume_recomputes(d.path(), &[], &file, t.why, &clean);
+        eprintln!("tamper '{}': refused and recomputed", t.name);
+    }
+}
+
+/// A robot file like the default with another tail radius.
+fn other_robot(dir: &Path) {
+    let mut r = twotail::Robot::default();
+    r.tails.radius_um = 2.3;
+    fs::write(dir.join("other.json"), r.to_json()).unwrap();
+}
+
+#[test]
+fn chunks_of_another_robot_are_refused_even_without_the_manifest() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    other_robot(p);
+    let clean = sharded(p, &[]);
+    // A chunk copied from the run of another robot (same grid, same chunks).
+    twotail(p)
+        .args(SWEEP)
+        .args(["--config", "other.json", "--out", "o.csv", "--parts", "q"])
+        .args(["--shard", "0/2"])
+        .assert()
+        .success();
+    fs::copy(p.join("q/chunk-0000002.part"), chunk(p, 2)).unwrap();
+    merge_refuses(p, "chunk-0000002.part", "another run");
+    resume_recomputes(p, &[], "chunk-0000002.part", "another run", &clean);
+    // The manifest deleted, then the other robot run on the folder: each
+    // chunk of the first robot is recomputed, none mixed in.
+    let clean_other = {
+        twotail(p)
+            .args(SWEEP)
+            .args(["--config", "other.json", "--out", "oc.csv"])
+            .assert()
+            .success();
+        fs::read(p.join("oc.csv")).unwrap()
+    };
+    sharded(p, &[]);
+    fs::remove_file(p.join("p/manifest.json")).unwrap();
+    twotail(p)
+        .args(["merge", "--parts", "p", "--out", "m.csv"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("not a parts folder"));
+    twotail(p)
+        .args(SWEEP)
+        .args(["--config", "other.json", "--out", "r.csv", "--parts", "p"])
+        .assert()
+        .success()
+        .stderr(
+            predicate::str::contains("another run")
+                .and(predicate::str::contains("computing chunk 3 again")),
+        );
+    assert_eq!(fs::read(p.join("r.csv")).unwrap(), clean_other);
+}
+
+#[test]
+fn damaged_reversal_and_monte_carlo_chunks_are_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    let rev = [
+        "reversal",
+        "--ratio",
+        "1.2:2:6",
+        "--freq",
+        "1:20:20",
+        "--chunk-size",
+        "2",
+    ];
+    twotail(p)
+        .args(rev)
+        .args([
+            "--out",
+            "r.csv",
+            "--parts",
+            "p",
+            "--shard",
+            "0/1",
+            "--keep-parts",
+        ])
+        .assert()
+        .success();
+    append(p);
+    merge_refuses(p, "chunk-0000002.part", "appended");
+    fs::remove_dir_all(p.join("p")).unwrap();
+    let mc = [
+        "uncertainty",
+        "--vary",
+        "ratio=1.48:0.08",
+        "--samples",
+        "40",
+        "--seed",
+        "3",
+    ];
+    for k in 0..2 {
+        twotail(p)
+            .args(mc)
+            .args(["--out", "u", "--chunk-size", "10", "--parts", "p"])
+            .args(["--shard", &format!("{k}/2")])
+            .assert()
+            .success();
+    }
+    edit_digit(p);
+    twotail(p)
+        .args(["merge", "--parts", "p", "--out", "u"])
+        .assert()
+        .code(2)
+        .stderr(
+            predicate::str::contains("chunk-0000001.part").and(predicate::str::contains("BLAKE3")),
+        );
+    assert!(!p.join("u").exists());
+    // A forged chunk: a valid header for chunk 3 over the samples of chunk
+    // 0.
+    fs::copy(chunk(p, 0), chunk(p, 3)).unwrap();
+    reframe_chunk_as(&chunk(p, 3), Some((3, 30..40)), |c| c.to_string());
+    reframe_chunk(&chunk(p, 1), |c| c.to_string());
+    twotail(p)
+        .args(["merge", "--parts", "p", "--out", "u"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("holds sample 0 where unit 30"));
+}
+
+/// A slow time-domain sweep of `args` on the parts folder `p`, started in
+/// the background once its lock is there.
+fn slow_run(dir: &Path, extra: &[&str], lock: &str) -> std::process::Child {
+    let child = Process::new(assert_cmd::cargo::cargo_bin!("twotail"))
+        .args(["sweep", "--model", "nonlinear", "--segments", "8"])
+        .args([
+            "--ratio",
+            "1.3,1.6",
+            "--freq",
+            "1:10:30",
+            "--no-plot",
+            "--chunk-size",
+            "2",
+        ])
+        .args(["--out", "k.csv", "--parts", "p"])
+        .args(extra)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let t = Instant::now();
+    while !dir.join("p").join(lock).exists() && t.elapsed() < Duration::from_secs(30) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child
+}
+
+#[test]
+fn a_second_process_on_the_same_share_is_refused() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    let same = [
+        "sweep",
+        "--model",
+        "nonlinear",
+        "--segments",
+        "8",
+        "--ratio",
+        "1.3,1.6",
+        "--freq",
+        "1:10:30",
+        "--no-plot",
+        "--chunk-size",
+        "2",
+        "--out",
+        "k.csv",
+        "--parts",
+        "p",
+    ];
+    for (first, second, holder) in [
+        (&[][..], &[][..], "a whole run is being computed"),
+        (
+            &["--shard", "1/3"][..],
+            &["--shard", "1/3"][..],
+            "shard 1/3 is being computed",
+        ),
+        (
+            &["--shard", "1/3"][..],
+            &[][..],
+            "shard 1/3 is being computed",
+        ),
+    ] {
+        let lock = if first.is_empty() {
+            "lock-0-of-1"
+        } else {
+            "lock-1-of-3"
+        };
+        let mut child = slow_run(p, first, lock);
+        twotail(p).args(same).args(second).assert().code(2).stderr(
+            predicate::str::contains(holder).and(predicate::str::contains(child.id().to_string())),
+        );
+        child.kill().unwrap();
+        child.wait().unwrap();
+        // The killed process left a stale lock: the next run clears it.
+        twotail(p)
+            .args(same)
+            .args(first)
+            .assert()
+            .success()
+            .stderr(predicate::str::contains("cleared the stale lock"));
+        let _ = fs::remove_dir_all(p.join("p"));
     }
 }

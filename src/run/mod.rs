@@ -692,3 +692,26 @@ pub(crate) fn from_json_lines<T: serde::de::DeserializeOwned>(
     }
     Ok(items)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failing_run_removes_the_parts_folder_it_made_and_only_that() {
+        let d = tempfile::tempdir().unwrap();
+        let o = RunOptions::whole(d.path().join("new.parts"));
+        let fail = || -> Result<()> { Err(Error::invalid("x", 1.0, "a test failure")) };
+        assert!(in_parts_folder(&o, fail).is_err());
+        assert!(!o.parts.exists(), "made by the failing run: removed");
+        std::fs::create_dir(&o.parts).unwrap();
+        std::fs::write(o.parts.join("chunk-0000000.part"), "x").unwrap();
+        assert!(in_parts_folder(&o, fail).is_err());
+        assert!(o.parts.join("chunk-0000000.part").exists(), "an earlier run's: kept");
+        let mut logged = RunOptions::whole(d.path().join("log.parts"));
+        logged.command = Some("twotail sweep --out x.csv".into());
+        in_parts_folder(&logged, || Ok(())).unwrap();
+        let log = std::fs::read_to_string(logged.parts.join(COMMANDS_LOG)).unwrap();
+        assert!(log.contains("0/1 twotail sweep --out x.csv"), "{log}");
+    }
+}

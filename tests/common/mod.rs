@@ -50,17 +50,30 @@ pub fn robots_dir() -> PathBuf {
 /// Rewrites the chunk file `path` with its content changed by `edit`,
 /// under a header that is valid for the new content (its run, index and
 /// units kept): a forged chunk that only the job's key checks can refuse.
-#[allow(dead_code)]
 pub fn reframe_chunk(path: &Path, edit: impl FnOnce(&str) -> String) {
+    reframe_chunk_as(path, None, edit)
+}
+
+/// As [`reframe_chunk`], with the header's index and units replaced by
+/// `place` if given: a chunk forged for another place of the run.
+pub fn reframe_chunk_as(
+    path: &Path,
+    place: Option<(usize, std::ops::Range<usize>)>,
+    edit: impl FnOnce(&str) -> String,
+) {
     let file = std::fs::read_to_string(path).unwrap();
     let (line, content) = file.split_once('\n').unwrap();
     let head: serde_json::Value =
         serde_json::from_str(line.strip_prefix("twotail-chunk ").unwrap()).unwrap();
     let units = head["units"].as_array().unwrap();
+    let (index, units) = place.unwrap_or((
+        head["index"].as_u64().unwrap() as usize,
+        units[0].as_u64().unwrap() as usize..units[1].as_u64().unwrap() as usize,
+    ));
     let id = twotail::run::chunk::Identity {
         run: head["run"].as_str().unwrap(),
-        index: head["index"].as_u64().unwrap() as usize,
-        units: units[0].as_u64().unwrap() as usize..units[1].as_u64().unwrap() as usize,
+        index,
+        units,
     };
     let content = edit(content);
     let mut bytes = id.header(content.as_bytes());
