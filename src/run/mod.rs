@@ -707,7 +707,10 @@ mod tests {
         std::fs::create_dir(&o.parts).unwrap();
         std::fs::write(o.parts.join("chunk-0000000.part"), "x").unwrap();
         assert!(in_parts_folder(&o, fail).is_err());
-        assert!(o.parts.join("chunk-0000000.part").exists(), "an earlier run's: kept");
+        assert!(
+            o.parts.join("chunk-0000000.part").exists(),
+            "an earlier run's: kept"
+        );
         let mut logged = RunOptions::whole(d.path().join("log.parts"));
         logged.command = Some("twotail sweep --out x.csv".into());
         in_parts_folder(&logged, || Ok(())).unwrap();

@@ -337,17 +337,19 @@ impl Job for McJob<'_> {
     }
 }
 
-/// Writes a finished Monte Carlo into the folder `dir` (created if
-/// missing): `samples.csv`, `summary.csv`, `summary.json` and, with the
+/// Writes a finished Monte Carlo into the folder `out` (created if
+/// missing), as one set ([`crate::outputs::write_folder`]): `samples.csv`, `summary.csv`, `summary.json` and, with the
 /// `plot` feature, the histograms.
-pub fn write_monte_carlo(spec: &MonteCarloSpec, output: &McOutput, dir: &Path) -> Result<()> {
-    crate::io::create_dir(dir)?;
-    super::mc_files::samples_csv(spec, output, &dir.join("samples.csv"))?;
-    super::mc_files::summary_csv(spec, output, &dir.join("summary.csv"))?;
-    super::mc_files::summary_json(spec, output, &dir.join("summary.json"))?;
-    #[cfg(feature = "plot")]
-    super::mc_files::histograms(spec, output, dir)?;
-    Ok(())
+pub fn write_monte_carlo(spec: &MonteCarloSpec, output: &McOutput, out: &Path) -> Result<()> {
+    crate::outputs::write_folder(out, "summary.json", |dir| {
+        crate::io::create_dir(dir)?;
+        super::mc_files::samples_csv(spec, output, &dir.join("samples.csv"))?;
+        super::mc_files::summary_csv(spec, output, &dir.join("summary.csv"))?;
+        super::mc_files::summary_json(spec, output, &dir.join("summary.json"))?;
+        #[cfg(feature = "plot")]
+        super::mc_files::histograms(spec, output, dir)?;
+        Ok(())
+    })
 }
 
 fn fmt(v: Option<f64>) -> String {

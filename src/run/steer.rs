@@ -191,24 +191,26 @@ impl Job for SteerJob<'_> {
 /// Writes a finished steering search into the folder `dir` (created if
 /// missing): `design_steering.csv`, `.json` and, with the `plot` feature
 /// and at least one pair, a picture of the best pair.
-pub fn write_steering(spec: &SteerSpec, output: &SteerOutput, dir: &Path) -> Result<()> {
-    crate::io::create_dir(dir)?;
-    steering_csv(&output.pairs, &dir.join("design_steering.csv"))?;
-    crate::io::write_json(
-        &dir.join("design_steering.json"),
-        &json!({
-            "produced_by": {"program": "twotail design steer", "version": env!("CARGO_PKG_VERSION"),
-                "config": spec.labels.config,
-                "model": spec.model.name(), "ratio": spec.labels.ratio, "short_um": spec.labels.short_um},
-            "pairs": output.pairs,
-        }),
-    )?;
-    #[cfg(feature = "plot")]
-    if let Some(best) = output.pairs.first() {
-        let path = dir.join(format!("design_steering.{}", spec.picture_format.ext()));
-        crate::study::pictures::steering(&spec.reference, best, &path)?;
-    }
-    Ok(())
+pub fn write_steering(spec: &SteerSpec, output: &SteerOutput, out: &Path) -> Result<()> {
+    crate::outputs::write_folder(out, "design_steering.json", |dir| {
+        crate::io::create_dir(dir)?;
+        steering_csv(&output.pairs, &dir.join("design_steering.csv"))?;
+        crate::io::write_json(
+            &dir.join("design_steering.json"),
+            &json!({
+                "produced_by": {"program": "twotail design steer", "version": env!("CARGO_PKG_VERSION"),
+                    "config": spec.labels.config,
+                    "model": spec.model.name(), "ratio": spec.labels.ratio, "short_um": spec.labels.short_um},
+                "pairs": output.pairs,
+            }),
+        )?;
+        #[cfg(feature = "plot")]
+        if let Some(best) = output.pairs.first() {
+            let path = dir.join(format!("design_steering.{}", spec.picture_format.ext()));
+            crate::study::pictures::steering(&spec.reference, best, &path)?;
+        }
+        Ok(())
+    })
 }
 
 /// The CSV of the pairs, one row per pair.

@@ -18,6 +18,9 @@ pub const MAX_RATIO: f64 = 100.0;
 /// Largest accepted frequency of a grid (Hz).
 pub const MAX_FREQUENCY_HZ: f64 = 1e6;
 
+/// Bytes of a sweep's CSV a point, about (a row of 13 numbers).
+pub const CSV_BYTES_PER_POINT: f64 = 235.0;
+
 /// A sweep or a reversal search: a robot, a model and a grid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -50,6 +53,7 @@ impl SweepSpec {
     /// every ratio (the long tail must stay slender).
     pub fn validate(&self) -> Result<()> {
         self.model.validate()?;
+        self.check_size()?;
         let (ratios, frequencies) = self.grids()?;
         crate::sweep::grid_points(&ratios, &frequencies)?;
         for &r in &self.ratios {
@@ -62,6 +66,28 @@ impl SweepSpec {
                 })?;
         }
         Ok(())
+    }
+
+    /// Refuses a grid above [`crate::sweep::MAX_SWEEP_POINTS`] points, with
+    /// the point count, the limit, and the time and disk the grid would
+    /// take (at the model's cost a point on one thread, and the CSV's
+    /// [`CSV_BYTES_PER_POINT`]).
+    pub fn check_size(&self) -> Result<()> {
+        let points = self.ratios.len() as f64 * self.frequencies.len() as f64;
+        let max = crate::sweep::MAX_SWEEP_POINTS;
+        if points <= max as f64 {
+            return Ok(());
+        }
+        let hours = points * self.model.seconds_per_point() / 3600.0;
+        let gb = points * CSV_BYTES_PER_POINT / 1e9;
+        Err(Error::InvalidInput {
+            name: "grid points (ratios x frequencies)".into(),
+            message: format!(
+                "{} ratios x {} frequencies = {points:.3e} points, above the limit of {max}: about {hours:.3} h of one thread and {gb:.3} GB of CSV; split the grid (several runs over parts of --ratio)",
+                self.ratios.len(),
+                self.frequencies.len()
+            ),
+        })
     }
 
     /// The two axes as grids, checked.

@@ -348,20 +348,22 @@ fn reversal_line(r: &Row) -> String {
 /// Writes the comparison into the folder `dir` (created if missing):
 /// `compare_reversals.csv`, `compare_speeds.csv`, `compare.json` and, with
 /// the `plot` feature, the two pictures.
-pub fn write_comparison(spec: &CompareSpec, c: &Comparison, dir: &Path) -> Result<()> {
-    crate::io::create_dir(dir)?;
-    reversals_csv(c, &dir.join("compare_reversals.csv"))?;
-    speeds_csv(spec, c, &dir.join("compare_speeds.csv"))?;
-    crate::io::write_json(&dir.join("compare.json"), &comparison_json(spec, c))?;
-    #[cfg(feature = "plot")]
-    {
-        let ext = spec.picture_format.ext();
-        let reversals = dir.join(format!("compare_reversals.{ext}"));
-        crate::study::pictures::compare_reversals(spec, c, &reversals)?;
-        let speeds = dir.join(format!("compare_speeds.{ext}"));
-        crate::study::pictures::compare_speeds(spec, c, &speeds)?;
-    }
-    Ok(())
+pub fn write_comparison(spec: &CompareSpec, c: &Comparison, out: &Path) -> Result<()> {
+    crate::outputs::write_folder(out, "compare.json", |dir| {
+        crate::io::create_dir(dir)?;
+        reversals_csv(c, &dir.join("compare_reversals.csv"))?;
+        speeds_csv(spec, c, &dir.join("compare_speeds.csv"))?;
+        crate::io::write_json(&dir.join("compare.json"), &comparison_json(spec, c))?;
+        #[cfg(feature = "plot")]
+        {
+            let ext = spec.picture_format.ext();
+            let reversals = dir.join(format!("compare_reversals.{ext}"));
+            crate::study::pictures::compare_reversals(spec, c, &reversals)?;
+            let speeds = dir.join(format!("compare_speeds.{ext}"));
+            crate::study::pictures::compare_speeds(spec, c, &speeds)?;
+        }
+        Ok(())
+    })
 }
 
 fn reversals_csv(c: &Comparison, path: &Path) -> Result<()> {

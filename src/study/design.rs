@@ -563,34 +563,36 @@ impl ReversalTarget {
     /// Writes `designs` into the folder `dir` (created if missing):
     /// `design_reversal.csv`, `.json` and, with the `plot` feature, the
     /// picture of the steady reversal curve, the target and the designs.
-    pub fn write(&self, designs: &[RatioDesign], dir: &std::path::Path) -> Result<()> {
-        crate::io::create_dir(dir)?;
-        design_csv(designs, &dir.join("design_reversal.csv"))?;
-        let robots = designs
-            .iter()
-            .map(|d| {
-                self.geometry
-                    .robot(&self.reference, d.ratio, None, "design")
-            })
-            .collect::<Result<Vec<_>>>()?;
-        crate::io::write_json(
-            &dir.join("design_reversal.json"),
-            &serde_json::json!({
-                "produced_by": {"program": "twotail design reversal", "version": env!("CARGO_PKG_VERSION"),
-                    "config": self.config,
-                    "model": self.predictor.model.name(), "geometry": self.geometry.name()},
-                "target_hz": self.target_hz,
-                "designs": designs,
-                "robots": robots,
-            }),
-        )?;
-        #[cfg(feature = "plot")]
-        crate::study::pictures::design_reversal(
-            &dir.join(format!("design_reversal.{}", self.picture_format.ext())),
-            self,
-            designs,
-        )?;
-        Ok(())
+    pub fn write(&self, designs: &[RatioDesign], out: &std::path::Path) -> Result<()> {
+        crate::outputs::write_folder(out, "design_reversal.json", |dir| {
+            crate::io::create_dir(dir)?;
+            design_csv(designs, &dir.join("design_reversal.csv"))?;
+            let robots = designs
+                .iter()
+                .map(|d| {
+                    self.geometry
+                        .robot(&self.reference, d.ratio, None, "design")
+                })
+                .collect::<Result<Vec<_>>>()?;
+            crate::io::write_json(
+                &dir.join("design_reversal.json"),
+                &serde_json::json!({
+                    "produced_by": {"program": "twotail design reversal", "version": env!("CARGO_PKG_VERSION"),
+                        "config": self.config,
+                        "model": self.predictor.model.name(), "geometry": self.geometry.name()},
+                    "target_hz": self.target_hz,
+                    "designs": designs,
+                    "robots": robots,
+                }),
+            )?;
+            #[cfg(feature = "plot")]
+            crate::study::pictures::design_reversal(
+                &dir.join(format!("design_reversal.{}", self.picture_format.ext())),
+                self,
+                designs,
+            )?;
+            Ok(())
+        })
     }
 }
 

@@ -174,11 +174,21 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
         fit: args.fit.clone(),
         geometry: args.geometry.clone(),
     };
-    twotail::io::write_json(&args.out, &fit_json(&results, best, &labels))?;
+    let mut set = twotail::outputs::OutputSet::new();
+    let doc = fit_json(&results, best, &labels);
+    set.write(
+        &args.out,
+        (serde_json::to_string_pretty(&doc)? + "\n").as_bytes(),
+    )?;
+    if let Some(p) = &plot {
+        set.write_with(p, |t| {
+            twotail::study::pictures::fit(t, &results, &data, &predictor)
+        })?;
+    }
+    set.commit()?;
     let elapsed = started.elapsed().as_secs_f64();
     match &plot {
         Some(p) => {
-            twotail::study::pictures::fit(p, &results, &data, &predictor)?;
             println!(
                 "wrote {} and {} in {elapsed:.1} s",
                 args.out.display(),

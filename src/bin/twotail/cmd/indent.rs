@@ -171,13 +171,18 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
         sd / 1e9,
         results.len()
     );
+    let mut set = twotail::outputs::OutputSet::new();
     if let Some(out) = &args.out {
-        twotail::study::indentation::write_results_csv(out, &names, &results)?;
-        println!("wrote {}", out.display());
+        set.write_with(out, |p| {
+            twotail::study::indentation::write_results_csv(p, &names, &results)
+        })?;
     }
     if let Some(path) = &args.robot_out {
         let robot = twotail::study::indentation::robot_with_modulus(robot, &names, &results)?;
-        twotail::io::write_text(path, &robot.to_json())?;
+        set.write(path, robot.to_json().as_bytes())?;
+    }
+    set.commit()?;
+    for path in args.out.iter().chain(&args.robot_out) {
         println!("wrote {}", path.display());
     }
     Ok(())

@@ -5,6 +5,7 @@ use crate::args::{Files, RobotArgs, check_files, check_output, check_picture, fl
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use twotail::model::TimeDomain;
+use twotail::outputs::OutputSet;
 use twotail::study::simulate::{CoilDrive, Drive, Simulation, write_shapes, write_trajectory};
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -163,19 +164,24 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
     let freq = args.freq.expect("clap requires --freq without --schedule");
     let strobe = args.shapes.is_some() || args.plot.is_some();
     let run = sim.run(freq, args.periods, strobe).map_err(flagged)?;
+    // One set: the trajectory (the main output) renamed into place last.
+    let mut set = OutputSet::new();
     if let Some(out) = &args.out {
-        write_trajectory(out, &run.trajectory)?;
+        set.write_with(out, |p| write_trajectory(p, &run.trajectory))?;
     }
     if let Some(path) = &args.shapes {
-        write_shapes(path, &run.strobe)?;
+        set.write_with(path, |p| write_shapes(p, &run.strobe))?;
     }
     if let Some(path) = &args.plot {
-        twotail::study::simulate::draw_strobe(path, &run, &sim.robot, freq)?;
+        set.write_with(path, |p| {
+            twotail::study::simulate::draw_strobe(p, &run, &sim.robot, freq)
+        })?;
     }
     if let Some(path) = &args.summary {
         let doc = run.summary_json(&sim, freq);
-        twotail::io::write_text(path, &serde_json::to_string_pretty(&doc)?)?;
+        set.write(path, serde_json::to_string_pretty(&doc)?.as_bytes())?;
     }
+    set.commit()?;
     print!("{}", run.report());
     Ok(())
 }
@@ -183,13 +189,15 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
 fn schedule(args: &SimulateArgs, sim: &Simulation, path: &std::path::Path) -> anyhow::Result<()> {
     let schedule = twotail::magnet::schedule::DriveSchedule::from_csv(path)?;
     let run = sim.run_schedule(&schedule).map_err(flagged)?;
+    let mut set = OutputSet::new();
     if let Some(out) = &args.out {
-        write_trajectory(out, &run.trajectory)?;
+        set.write_with(out, |p| write_trajectory(p, &run.trajectory))?;
     }
     if let Some(path) = &args.summary {
         let doc = run.summary_json(&schedule);
-        twotail::io::write_text(path, &serde_json::to_string_pretty(&doc)?)?;
+        set.write(path, serde_json::to_string_pretty(&doc)?.as_bytes())?;
     }
+    set.commit()?;
     print!("{}", run.table(&schedule));
     println!("{} steps in {:.2} s", run.info.steps, run.elapsed_s);
     Ok(())
