@@ -105,11 +105,21 @@ impl OutputSet {
     /// Flushes, then renames every file into place, companions first and
     /// the main output last, then flushes the folders.
     pub fn commit(self) -> Result<()> {
-        for p in &self.files {
-            File::open(&p.tmp)
-                .and_then(|f| f.sync_all())
-                .map_err(io(&p.target))?;
-        }
+        // Flushed at once, so that the file system joins them in one
+        // journal commit.
+        std::thread::scope(|s| {
+            let flushes: Vec<_> = self
+                .files
+                .iter()
+                .map(|p| s.spawn(move || File::open(&p.tmp).and_then(|f| f.sync_all())))
+                .collect();
+            for (p, f) in self.files.iter().zip(flushes) {
+                f.join()
+                    .expect("a flush does not panic")
+                    .map_err(io(&p.target))?;
+            }
+            Ok::<(), Error>(())
+        })?;
         let mut files = self.files.into_iter();
         let Some(main) = files.next() else {
             return Ok(());
@@ -151,6 +161,75 @@ fn undo(placed: &[(PathBuf, bool)], error: Error) -> Error {
             "{error}; the older {} had already been replaced by this run's",
             replaced.join(", ")
         ),
+    }
+}
+
+/// A file written front to back that is flushed to the disk as it grows:
+/// every few megabytes a background thread flushes what is written so far
+/// (`fdatasync`), while the writer goes on, so that the flush of the set
+/// at [`OutputSet::commit`] waits for the last few megabytes only. (On a
+/// virtual disk a flush costs about the time to write all the data sent
+/// since the previous one, and the disk is idle while the sweep computes.)
+#[derive(Debug)]
+pub struct Trickle {
+    file: File,
+    written: u64,
+    flushed: u64,
+    flusher: Option<std::thread::JoinHandle<()>>,
+}
+
+/// Bytes between two background flushes.
+const TRICKLE_BYTES: u64 = 4 << 20;
+
+impl Trickle {
+    /// `file`, written from its start.
+    pub fn new(file: File) -> Trickle {
+        Trickle {
+            file,
+            written: 0,
+            flushed: 0,
+            flusher: None,
+        }
+    }
+
+    /// Starts a background flush if enough is written and none runs.
+    fn maybe_flush(&mut self) {
+        let busy = self.flusher.as_ref().is_some_and(|h| !h.is_finished());
+        if busy || self.written - self.flushed < TRICKLE_BYTES {
+            return;
+        }
+        let Ok(f) = self.file.try_clone() else {
+            return;
+        };
+        if let Some(h) = self.flusher.take() {
+            let _ = h.join();
+        }
+        // Advisory: a failure here is the commit's flush's to report.
+        self.flusher = Some(std::thread::spawn(move || {
+            let _ = f.sync_data();
+        }));
+        self.flushed = self.written;
+    }
+}
+
+impl Write for Trickle {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        let n = self.file.write(buf)?;
+        self.written += n as u64;
+        self.maybe_flush();
+        Ok(n)
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+impl Drop for Trickle {
+    fn drop(&mut self) {
+        if let Some(h) = self.flusher.take() {
+            let _ = h.join();
+        }
     }
 }
 

@@ -1267,3 +1267,175 @@ fn a_model_flag_the_chosen_model_does_not_use_is_refused() {
         &["--beam"],
     );
 }
+
+// ------------------------------------------------- inputs and outputs
+
+/// Runs `twotail args` in a folder holding `files`, expecting exit 2 with
+/// `needles`, every file unchanged and nothing added.
+fn refused_intact(args: &[&str], files: &[(&str, &str)], needles: &[&str]) {
+    let dir = tempdir();
+    for (name, text) in files {
+        fs::write(dir.path().join(name), text).unwrap();
+    }
+    let out = twotail(dir.path())
+        .args(args)
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    for n in needles {
+        assert!(
+            stderr.contains(n),
+            "`{}`: no `{n}` in {stderr}",
+            args.join(" ")
+        );
+    }
+    for (name, text) in files {
+        assert_eq!(
+            &fs::read_to_string(dir.path().join(name)).unwrap(),
+            text,
+            "{name}"
+        );
+    }
+    let kept: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
+    assert_eq!(listing(dir.path()), names(&kept), "`{}`", args.join(" "));
+}
+
+#[test]
+fn no_output_replaces_an_input_or_another_output() {
+    let robot = twotail::Robot::default().to_json();
+    let curve = "depth_nm,load_un\n0,0\n";
+    let cases: [(&[&str], &[(&str, &str)], &[&str]); 9] = [
+        (
+            &[
+                "sweep",
+                "--config",
+                "r.json",
+                "--out",
+                "r.json",
+                "--no-plot",
+            ],
+            &[("r.json", &robot)],
+            &["--out", "--config"],
+        ),
+        (
+            &["reversal", "--config", "./r.json", "--out", "r.json"],
+            &[("r.json", &robot)],
+            &["--out", "--config"],
+        ),
+        (
+            &[
+                "simulate",
+                "--freq",
+                "5",
+                "--out",
+                "a.csv",
+                "--summary",
+                "./a.csv",
+            ],
+            &[],
+            &["--summary", "--out"],
+        ),
+        (
+            &[
+                "simulate", "--freq", "5", "--config", "r.json", "--plot", "r.json",
+            ],
+            &[("r.json", &robot)],
+            &["--plot"],
+        ),
+        (
+            &["field", "--points", "p.csv", "--out", "p.csv"],
+            &[("p.csv", "x_mm,y_mm,z_mm\n0,0,0\n")],
+            &["--out", "--points"],
+        ),
+        (
+            &["fit", "--reversals", "v.csv", "--out", "v.csv"],
+            &[("v.csv", "ratio,reversal_hz,sd_hz\n")],
+            &["--out", "--reversals"],
+        ),
+        (
+            &["indent", "--curve", "c.csv", "--out", "c.csv"],
+            &[("c.csv", curve)],
+            &["--out", "--curve"],
+        ),
+        (
+            &[
+                "sweep",
+                "--out",
+                "x.csv",
+                "--no-plot",
+                "--config",
+                "x.csv.provenance.json",
+            ],
+            &[("x.csv.provenance.json", &robot)],
+            &["provenance", "--config"],
+        ),
+        (
+            &["sweep", "--out", "-", "--no-plot"],
+            &[],
+            &["'-'", "standard output"],
+        ),
+    ];
+    for (args, files, needles) in cases {
+        refused_intact(args, files, needles);
+    }
+    refused_intact(
+        &["sweep", "--out", "/dev/null", "--no-plot"],
+        &[],
+        &["a device"],
+    );
+}
+
+#[test]
+fn a_merge_never_writes_into_its_parts_folders() {
+    let dir = tempdir();
+    let p = dir.path();
+    twotail(p)
+        .args(["sweep", "--ratio", "1.5", "--freq", "2,3", "--no-plot"])
+        .args(["--out", "s.csv", "--shard", "0/2"])
+        .assert()
+        .success();
+    let manifest = fs::read(p.join("s.parts/manifest.json")).unwrap();
+    for out in [
+        "s.parts/manifest.json",
+        "s.parts/x.csv",
+        "./s.parts/../s.parts/y.csv",
+    ] {
+        twotail(p)
+            .args(["merge", "--parts", "s.parts", "--out", out, "--no-plot"])
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains("inside the folder --parts"));
+    }
+    assert_eq!(fs::read(p.join("s.parts/manifest.json")).unwrap(), manifest);
+}
+
+#[test]
+fn oversized_grids_and_input_files_are_refused_at_once() {
+    let started = std::time::Instant::now();
+    let e = rejected(
+        &[
+            "sweep",
+            "--ratio",
+            "1:2:100000",
+            "--freq",
+            "1:20:100000",
+            "--no-plot",
+        ],
+        &[],
+        &[
+            "1.000e10 points",
+            "limit of 50000000",
+            "h of one thread",
+            "GB of CSV",
+        ],
+    );
+    assert!(e.contains("grid points"), "{e}");
+    assert!(started.elapsed().as_secs() < 10, "refused at once");
+    rejected(
+        &["sweep", "--config", "/dev/zero", "--no-plot"],
+        &[],
+        &["/dev/zero", "more than 268435456 bytes"],
+    );
+}

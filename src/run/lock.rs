@@ -74,8 +74,8 @@ pub fn acquire(dir: &Path, shard: Shard, progress: &dyn Progress) -> Result<Lock
     };
     use std::io::Write;
     let text = format!("host {}\npid {}\n", host(), std::process::id());
+    // Not flushed to the disk: after a crash its process is gone anyway.
     file.write_all(text.as_bytes())
-        .and_then(|_| file.sync_all())
         .map_err(|source| Error::Io {
             path: path.clone(),
             source,

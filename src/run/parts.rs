@@ -157,7 +157,14 @@ impl Parts {
         if !path.exists() {
             create_new(&path, manifest.as_bytes())?;
         }
-        let old = crate::io::read_input(&path)?;
+        let mut old = crate::io::read_input(&path)?;
+        if serde_json::from_str::<serde_json::Value>(&old).is_err() {
+            // Torn by a crash before it reached the disk (it is not flushed):
+            // it is made from the job alone, and every chunk carries its
+            // own identity, so it is written again.
+            crate::io::write_text(&path, manifest)?;
+            old = manifest.to_string();
+        }
         if old != manifest {
             super::manifest::check_format(&dir.display().to_string(), &old)?;
             return Err(Error::InvalidInput {
@@ -250,7 +257,8 @@ pub const MAX_CHUNK_BYTES: u64 = 4 << 30;
 
 /// Creates `path` with `bytes` unless it exists: a temporary beside it,
 /// linked into place without replacing a file another process put there
-/// first (which the caller then reads and compares).
+/// first (which the caller then reads and compares). Not flushed to the
+/// disk (a torn manifest is written again, see [`Parts::open`]).
 fn create_new(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = crate::io::parent_of(path);
     let mut tmp = tempfile::Builder::new()
@@ -258,9 +266,7 @@ fn create_new(path: &Path, bytes: &[u8]) -> Result<()> {
         .suffix(".tmp")
         .tempfile_in(dir)
         .map_err(io(path))?;
-    tmp.write_all(bytes)
-        .and_then(|_| tmp.as_file().sync_all())
-        .map_err(io(path))?;
+    tmp.write_all(bytes).map_err(io(path))?;
     match tmp.persist_noclobber(path) {
         Ok(_) => Ok(()),
         Err(e) if e.error.kind() == std::io::ErrorKind::AlreadyExists => Ok(()),

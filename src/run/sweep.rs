@@ -582,7 +582,10 @@ pub fn run_to_files(
         let mut set = OutputSet::new();
         let file = set.create(files.out)?;
         let refine = files.picture.is_some() || options.refine_reversals;
-        let sink = Box::new(std::io::BufWriter::with_capacity(1 << 20, file));
+        let sink = Box::new(std::io::BufWriter::with_capacity(
+            1 << 20,
+            crate::outputs::Trickle::new(file),
+        ));
         let job = spec.streamed_job(sink, files.out, refine)?;
         let super::RunResult::Done(mut output, manifest, parts) =
             super::run_job(&job, &job_spec, options)?
@@ -621,7 +624,10 @@ pub fn merge_to_files(
     let mut set = OutputSet::new();
     let file = set.create(files.out)?;
     let refine = files.picture.is_some() || options.refine_reversals;
-    let sink = Box::new(std::io::BufWriter::with_capacity(1 << 20, file));
+    let sink = Box::new(std::io::BufWriter::with_capacity(
+        1 << 20,
+        crate::outputs::Trickle::new(file),
+    ));
     let job = spec.streamed_job(sink, files.out, refine)?;
     let mut output = super::assemble_merged(&job, &manifest, &merged)?;
     if refine {
