@@ -1302,11 +1302,14 @@ fn refused_intact(args: &[&str], files: &[(&str, &str)], needles: &[&str]) {
     assert_eq!(listing(dir.path()), names(&kept), "`{}`", args.join(" "));
 }
 
+/// The arguments, the files in the folder and what stderr must say.
+type Case<'a> = (&'a [&'a str], &'a [(&'a str, &'a str)], &'a [&'a str]);
+
 #[test]
 fn no_output_replaces_an_input_or_another_output() {
     let robot = twotail::Robot::default().to_json();
     let curve = "depth_nm,load_un\n0,0\n";
-    let cases: [(&[&str], &[(&str, &str)], &[&str]); 9] = [
+    let cases: [Case; 9] = [
         (
             &[
                 "sweep",
