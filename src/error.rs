@@ -1,8 +1,8 @@
 //! The crate's one error type.
 //!
 //! Every variant carries the numbers that explain the failure, so that a
-//! message such as `tails.radius_um = -2 is out of range: expected a finite
-//! value > 0` can be shown to a user as it is.
+//! message such as `tails.radius_um = -2 is out of range: expected a value in
+//! [1e-3, 1e3]` can be shown to a user as it is.
 
 use std::path::PathBuf;
 
@@ -13,7 +13,7 @@ pub enum Error {
     /// A parameter is outside its valid range. `name` is the field or flag
     /// as the user spells it (`tails.radius_um`, `--freq`), `value` is in
     /// the units of that name.
-    #[error("{name} = {value} is out of range: expected {expected}")]
+    #[error("{name} = {} is out of range: expected {expected}", readable(*.value))]
     InvalidParameter {
         /// Field or flag, as spelt in the file or on the command line.
         name: String,
@@ -75,6 +75,19 @@ pub enum Error {
         /// The operating-system error.
         source: std::io::Error,
     },
+}
+
+/// `value` as a user reads it: Rust's shortest round-trip form (`2.5`,
+/// `1000`), in exponent form below `1e-4` and where it would need more than
+/// 17 characters (`1e-10`, `1e308` rather than 309 characters).
+pub fn readable(value: f64) -> String {
+    let plain = value.to_string();
+    let tiny = value != 0.0 && value.abs() < 1e-4;
+    if tiny || plain.trim_start_matches('-').len() > 17 {
+        format!("{value:e}")
+    } else {
+        plain
+    }
 }
 
 /// `Result` with the crate's [`Error`].

@@ -564,11 +564,12 @@ pub fn check_output(name: &str, path: &Path) -> Result<()> {
 /// Fails unless `path` is a picture path (.svg or .png) in an existing directory.
 pub fn check_picture(name: &str, path: &Path) -> Result<()> {
     check_output(name, path)?;
+    // The renderer draws PNG for `.png` in any case, SVG otherwise.
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if !matches!(ext, "svg" | "png") {
+    if !(ext.eq_ignore_ascii_case("svg") || ext.eq_ignore_ascii_case("png")) {
         return Err(bad(
             name,
-            format!("'{}' must end in .svg or .png", path.display()),
+            format!("'{}' must end in .svg or .png (any case)", path.display()),
         ));
     }
     Ok(())

@@ -28,6 +28,97 @@ fn um(x: f64) -> f64 {
 /// Magnetisation of iron at saturation (A/m), behind the default moment.
 pub const IRON_SATURATION_MAGNETISATION: f64 = 1.7e6;
 
+/// The valid range of one input, in the units of its name: where the
+/// models' numerics have been checked to hold (the corners of these ranges
+/// are tested together, `tests/domains.rs`), and wide enough for any robot
+/// of the paper's kind, from micrometre to centimetre scale.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Domain {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end (included).
+    pub hi: f64,
+    /// True when `lo` itself is excluded (`(0, pi/2]`).
+    pub open_below: bool,
+    /// The range as users read it, `"[1e-3, 1e4]"`.
+    pub text: &'static str,
+}
+
+impl Domain {
+    const fn closed(lo: f64, hi: f64, text: &'static str) -> Domain {
+        Domain {
+            lo,
+            hi,
+            open_below: false,
+            text,
+        }
+    }
+
+    /// True if `value` is finite and in the range.
+    pub fn contains(&self, value: f64) -> bool {
+        let above = if self.open_below {
+            value > self.lo
+        } else {
+            value >= self.lo
+        };
+        value.is_finite() && above && value <= self.hi
+    }
+
+    /// Checks `value`; the error names `name`, the value and the range.
+    pub fn check(&self, name: &str, value: f64) -> Result<()> {
+        if self.contains(value) {
+            Ok(())
+        } else {
+            Err(Error::invalid(
+                name,
+                value,
+                format!("a value in {}", self.text),
+            ))
+        }
+    }
+}
+
+/// Domains of the robot file's fields and of the drive frequency (one
+/// table, docs/model.md section 1 and the README list the same).
+pub mod domain {
+    use super::Domain;
+
+    /// `head.major_diameter_um` and `head.minor_diameter_um` (um).
+    pub const HEAD_DIAMETER_UM: Domain = Domain::closed(0.1, 1e4, "[0.1, 1e4]");
+    /// `head.magnetic_moment_a_m2` (A m^2).
+    pub const MAGNETIC_MOMENT_A_M2: Domain = Domain::closed(1e-18, 1e-3, "[1e-18, 1e-3]");
+    /// `tails.short_length_um` (um).
+    pub const TAIL_LENGTH_UM: Domain = Domain::closed(1.0, 1e4, "[1, 1e4]");
+    /// `tails.ratio`.
+    pub const RATIO: Domain = Domain::closed(1.0, 100.0, "[1, 100]");
+    /// `tails.radius_um` and `tails.long_radius_um` (um).
+    pub const TAIL_RADIUS_UM: Domain = Domain::closed(1e-3, 1e3, "[1e-3, 1e3]");
+    /// `tails.youngs_modulus_pa` (Pa).
+    pub const YOUNGS_MODULUS_PA: Domain = Domain::closed(1.0, 1e12, "[1, 1e12]");
+    /// `tails.poisson_ratio`.
+    pub const POISSON_RATIO: Domain = Domain {
+        lo: -1.0,
+        hi: 0.5,
+        open_below: true,
+        text: "(-1, 0.5]",
+    };
+    /// `tails.density_kg_m3` and `fluid.density_kg_m3` (kg/m^3).
+    pub const DENSITY_KG_M3: Domain = Domain::closed(1e-3, 1e5, "[1e-3, 1e5]");
+    /// `fluid.viscosity_pa_s` (Pa s).
+    pub const VISCOSITY_PA_S: Domain = Domain::closed(1e-5, 1e5, "[1e-5, 1e5]");
+    /// `drive.field_mt` (mT).
+    pub const FIELD_MT: Domain = Domain::closed(1e-3, 1e4, "[1e-3, 1e4]");
+    /// `drive.swing_rad` (rad).
+    pub const SWING_RAD: Domain = Domain::closed(1e-6, std::f64::consts::FRAC_PI_2, "[1e-6, pi/2]");
+    /// Drive frequencies of the steady model and `drive.band_hz` (Hz).
+    /// Below a tail sperm number of [`crate::swim::steady::MIN_SPERM_NUMBER`]
+    /// the steady model refuses a frequency as well.
+    pub const FREQUENCY_HZ: Domain = Domain::closed(1e-6, 1e6, "[1e-6, 1e6]");
+    /// Drive frequencies of the time-domain model (Hz): its cost grows
+    /// with the frequency (about a minute a period at 1e6 Hz).
+    pub const TIME_DOMAIN_FREQUENCY_HZ: Domain = Domain::closed(1e-6, 1e4, "[1e-6, 1e4]");
+}
+
 /// A two-tailed robot, as written in a robot file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -179,18 +270,6 @@ pub fn iron_volume_fraction(iron_to_polymer: f64, iron_density: f64, polymer_den
     v_iron / (v_iron + 1.0 / polymer_density)
 }
 
-fn positive(name: &str, value: f64) -> Result<()> {
-    crate::error::require_positive(name, value)
-}
-
-fn within(name: &str, value: f64, lo: f64, hi: f64, expected: &str) -> Result<()> {
-    if value.is_finite() && value >= lo && value <= hi {
-        Ok(())
-    } else {
-        Err(Error::invalid(name, value, expected))
-    }
-}
-
 impl Robot {
     /// Reads and validates a robot file.
     pub fn from_file(path: &Path) -> Result<Robot> {
@@ -218,6 +297,8 @@ impl Robot {
 
     /// Parses and validates a robot from JSON text.
     pub fn from_json(text: &str) -> Result<Robot> {
+        let sections = ["head", "tails", "fluid", "drive"];
+        crate::data::json::object("robot", "a robot file", text, &sections, &[])?;
         let robot: Robot = serde_json::from_str(text).map_err(|e| Error::InvalidInput {
             name: "robot".into(),
             message: e.to_string(),
@@ -244,21 +325,21 @@ impl Robot {
     }
 
     /// Checks every field; the error names the first field out of range, its
-    /// value and the valid range.
+    /// value and the valid range ([`domain`]).
     pub fn validate(&self) -> Result<()> {
         self.validate_head()?;
         self.validate_tails()?;
-        positive("fluid.viscosity_pa_s", self.fluid.viscosity_pa_s)?;
-        positive("fluid.density_kg_m3", self.fluid.density_kg_m3)?;
+        domain::VISCOSITY_PA_S.check("fluid.viscosity_pa_s", self.fluid.viscosity_pa_s)?;
+        domain::DENSITY_KG_M3.check("fluid.density_kg_m3", self.fluid.density_kg_m3)?;
         self.validate_drive()
     }
 
-    /// The head's checks of [`Self::validate`]: positive sizes and moment,
-    /// a prolate head.
+    /// The head's checks of [`Self::validate`]: sizes and moment in their
+    /// domains, a prolate head.
     fn validate_head(&self) -> Result<()> {
         let h = &self.head;
-        positive("head.major_diameter_um", h.major_diameter_um)?;
-        positive("head.minor_diameter_um", h.minor_diameter_um)?;
+        domain::HEAD_DIAMETER_UM.check("head.major_diameter_um", h.major_diameter_um)?;
+        domain::HEAD_DIAMETER_UM.check("head.minor_diameter_um", h.minor_diameter_um)?;
         if h.minor_diameter_um > h.major_diameter_um {
             return Err(Error::invalid(
                 "head.minor_diameter_um",
@@ -269,29 +350,22 @@ impl Robot {
                 ),
             ));
         }
-        positive("head.magnetic_moment_a_m2", h.magnetic_moment_a_m2)
+        domain::MAGNETIC_MOMENT_A_M2.check("head.magnetic_moment_a_m2", h.magnetic_moment_a_m2)
     }
 
-    /// The tails' checks of [`Self::validate`]: positive sizes and
-    /// material, a Poisson ratio in (-1, 0.5], tails slender enough for
-    /// resistive-force theory.
+    /// The tails' checks of [`Self::validate`]: sizes and material in their
+    /// domains, tails slender enough for resistive-force theory.
     fn validate_tails(&self) -> Result<()> {
         let t = &self.tails;
-        positive("tails.short_length_um", t.short_length_um)?;
-        within("tails.ratio", t.ratio, 1.0, 100.0, "a value in [1, 100]")?;
-        positive("tails.radius_um", t.radius_um)?;
+        domain::TAIL_LENGTH_UM.check("tails.short_length_um", t.short_length_um)?;
+        domain::RATIO.check("tails.ratio", t.ratio)?;
+        domain::TAIL_RADIUS_UM.check("tails.radius_um", t.radius_um)?;
         if let Some(r) = t.long_radius_um {
-            positive("tails.long_radius_um", r)?;
+            domain::TAIL_RADIUS_UM.check("tails.long_radius_um", r)?;
         }
-        positive("tails.youngs_modulus_pa", t.youngs_modulus_pa)?;
-        if !(t.poisson_ratio.is_finite() && t.poisson_ratio > -1.0 && t.poisson_ratio <= 0.5) {
-            return Err(Error::invalid(
-                "tails.poisson_ratio",
-                t.poisson_ratio,
-                "a value in (-1, 0.5]",
-            ));
-        }
-        positive("tails.density_kg_m3", t.density_kg_m3)?;
+        domain::YOUNGS_MODULUS_PA.check("tails.youngs_modulus_pa", t.youngs_modulus_pa)?;
+        domain::POISSON_RATIO.check("tails.poisson_ratio", t.poisson_ratio)?;
+        domain::DENSITY_KG_M3.check("tails.density_kg_m3", t.density_kg_m3)?;
         self.validate_slender()
     }
 
@@ -327,23 +401,14 @@ impl Robot {
         Ok(())
     }
 
-    /// The drive's checks of [`Self::validate`]: a positive field, a swing
-    /// in (0, pi/2], a positive, increasing band.
+    /// The drive's checks of [`Self::validate`]: field and swing in their
+    /// domains, an increasing band of frequencies in theirs.
     fn validate_drive(&self) -> Result<()> {
         let d = &self.drive;
-        positive("drive.field_mt", d.field_mt)?;
-        if !(d.swing_rad.is_finite()
-            && d.swing_rad > 0.0
-            && d.swing_rad <= std::f64::consts::FRAC_PI_2)
-        {
-            return Err(Error::invalid(
-                "drive.swing_rad",
-                d.swing_rad,
-                "a value in (0, pi/2]",
-            ));
-        }
-        positive("drive.band_hz[0]", d.band_hz[0])?;
-        positive("drive.band_hz[1]", d.band_hz[1])?;
+        domain::FIELD_MT.check("drive.field_mt", d.field_mt)?;
+        domain::SWING_RAD.check("drive.swing_rad", d.swing_rad)?;
+        domain::FREQUENCY_HZ.check("drive.band_hz[0]", d.band_hz[0])?;
+        domain::FREQUENCY_HZ.check("drive.band_hz[1]", d.band_hz[1])?;
         if d.band_hz[1] <= d.band_hz[0] {
             return Err(Error::invalid(
                 "drive.band_hz[1]",

@@ -400,7 +400,7 @@ fn bad_freq_from_zero() {
     rejected_by_both(
         &["--ratio", "1.2,1.6", "--freq", "0:20:10"],
         &[],
-        &["--freq", "= 0 ", "(0, 1e6]"],
+        &["--freq", "= 0 ", "[1e-6, 1e6]"],
     );
 }
 
@@ -412,7 +412,7 @@ fn bad_freq_message_shows_a_readable_range() {
         let stderr = rejected(
             &["sweep", "--ratio", "1.5", "--freq", freq],
             &[],
-            &["--freq", "(0, "],
+            &["--freq", "[1e-6, "],
         );
         assert!(
             !stderr.contains("0000000000"),
@@ -436,7 +436,7 @@ fn bad_freq_above_the_cap() {
     rejected_by_both(
         &["--ratio", "1.5", "--freq", "1e7"],
         &[],
-        &["--freq", "10000000", "(0, 1e6]"],
+        &["--freq", "10000000", "[1e-6, 1e6]"],
     );
     // The cap itself is accepted.
     let dir = tempdir();
@@ -547,7 +547,7 @@ fn config_with_negative_radius() {
             "--config", "c.json", "--ratio", "1.2,1.6", "--freq", "1:20:20",
         ],
         &[("c.json", r#"{"tails": {"radius_um": -2}}"#)],
-        &["tails.radius_um", "-2", "> 0"],
+        &["tails.radius_um", "-2", "[1e-3, 1e3]"],
     );
 }
 
@@ -765,7 +765,7 @@ fn layouts_warn_of_intersecting_windings_and_winding_models_agree() {
         &["--out", "--points"],
     );
     rejected(
-        &["coils", "--freq", "1e300", "--time-s", "1e300"],
+        &["coils", "--freq", "1e6", "--time-s", "1e303"],
         &[],
         &["--time-s", "overflows"],
     );
@@ -968,7 +968,11 @@ fn simulate_writes_trajectory_shapes_and_summary() {
     // 16 instants x 2 tails x 9 nodes.
     assert_eq!(shapes.lines().count(), 1 + 16 * 2 * 9);
     assert_eq!(listing(dir.path()), names(&["j.json", "s.csv", "t.csv"]));
-    rejected(&["simulate", "--freq", "-1"], &[], &["--freq", "(0, 1e4]"]);
+    rejected(
+        &["simulate", "--freq", "-1"],
+        &[],
+        &["--freq", "[1e-6, 1e4]"],
+    );
     rejected(
         &["simulate", "--freq", "2", "--segments", "1"],
         &[],

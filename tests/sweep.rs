@@ -116,7 +116,7 @@ fn bad_grids_name_the_flag_and_the_valid_forms() {
         ("1,x", "'x' is not a number"),
         ("1.5,1.2", "strictly increasing"),
         ("1:2:2.5", "whole number"),
-        ("nan", "finite"),
+        ("nan", "[1, 100]"),
         ("", "not a number"),
     ] {
         let e = Grid::parse("--ratio", text, 1.0, 100.0)

@@ -348,17 +348,16 @@ fn parse_table<T>(
         .comment(Some(b'#'))
         .from_reader(text.as_bytes());
     let headers = reader.headers().map_err(|e| bad(csv_message(&e)))?.clone();
+    if let Some(column) = crate::table::repeated_column(&headers) {
+        return Err(bad(format!("the column '{column}' appears twice")));
+    }
     let mut columns = Vec::with_capacity(required.len() + optional.len());
     for (&column, is_required) in required
         .iter()
         .map(|c| (c, true))
         .chain(optional.iter().map(|c| (c, false)))
     {
-        let mut found = headers.iter().enumerate().filter(|(_, h)| *h == column);
-        let index = found.next().map(|(i, _)| i);
-        if found.next().is_some() {
-            return Err(bad(format!("the column '{column}' appears twice")));
-        }
+        let index = headers.iter().position(|h| h == column);
         if is_required && index.is_none() {
             return Err(bad(format!("no column '{column}': {expected}")));
         }

@@ -4,5 +4,6 @@
 pub mod experiment;
 pub mod geometry;
 pub mod indent;
+pub(crate) mod json;
 pub mod parameter;
 pub mod table;

@@ -7,7 +7,7 @@
 //! they see in their robot files.
 
 use crate::error::{Error, Result};
-use crate::robot::Robot;
+use crate::robot::{Domain, Robot};
 
 /// One adjustable field of a robot file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -142,26 +142,34 @@ impl Parameter {
         self != Parameter::PoissonRatio
     }
 
-    /// The closed range a fit may search: `[1, 100]` for the ratio,
-    /// `[-0.99, 0.5]` for the Poisson ratio, `(0, inf)` (as `[tiny, MAX]`)
-    /// for the rest.
-    pub fn domain(self) -> (f64, f64) {
+    /// The parameter's valid range, that of its robot-file field
+    /// ([`crate::robot::domain`]): what a fit may search and what an
+    /// uncertainty draw may take.
+    pub fn domain(self) -> Domain {
+        use crate::robot::domain as d;
         match self {
-            Parameter::Ratio => (1.0, 100.0),
-            Parameter::PoissonRatio => (-0.99, 0.5),
-            Parameter::SwingRad => (f64::MIN_POSITIVE, std::f64::consts::FRAC_PI_2),
-            _ => (f64::MIN_POSITIVE, f64::MAX),
+            Parameter::Ratio => d::RATIO,
+            Parameter::ShortLengthUm => d::TAIL_LENGTH_UM,
+            Parameter::RadiusUm => d::TAIL_RADIUS_UM,
+            Parameter::YoungsModulusPa => d::YOUNGS_MODULUS_PA,
+            Parameter::PoissonRatio => d::POISSON_RATIO,
+            Parameter::ViscosityPaS => d::VISCOSITY_PA_S,
+            Parameter::MagneticMomentAM2 => d::MAGNETIC_MOMENT_A_M2,
+            Parameter::MajorDiameterUm | Parameter::MinorDiameterUm => d::HEAD_DIAMETER_UM,
+            Parameter::FieldMt => d::FIELD_MT,
+            Parameter::SwingRad => d::SWING_RAD,
         }
     }
 
     /// Default search bounds of a fit starting at `start`: a factor of 10
-    /// either way for scale parameters, the valid range for the others.
+    /// either way for scale parameters, within the valid range; the valid
+    /// range for the ratio and (to -0.99) the Poisson ratio.
     pub fn default_bounds(self, start: f64) -> (f64, f64) {
+        let d = self.domain();
         match self {
-            Parameter::Ratio => (1.0, 100.0),
-            Parameter::PoissonRatio => (-0.99, 0.5),
-            Parameter::SwingRad => (start / 10.0, std::f64::consts::FRAC_PI_2),
-            _ => (start / 10.0, start * 10.0),
+            Parameter::Ratio => (d.lo, d.hi),
+            Parameter::PoissonRatio => (-0.99, d.hi),
+            _ => ((start / 10.0).max(d.lo), (start * 10.0).min(d.hi)),
         }
     }
 }

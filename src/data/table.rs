@@ -4,7 +4,18 @@
 use crate::error::{Error, Result};
 use std::path::Path;
 
-/// Reads the columns `columns` (by header name; other columns are ignored)
+/// The first header name that appears more than once: a file with two
+/// columns of one name is ambiguous, whichever of them is read.
+pub fn repeated_column(headers: &csv::StringRecord) -> Option<&str> {
+    headers
+        .iter()
+        .enumerate()
+        .find(|&(i, h)| headers.iter().take(i).any(|earlier| earlier == h))
+        .map(|(_, h)| h)
+}
+
+/// Reads the columns `columns` (by header name; other columns are ignored,
+/// a repeated name is an error)
 /// of the CSV file `path` as finite numbers, at most `max_rows` rows. Errors
 /// name the file, the line, the column and the value.
 pub fn read_columns<const N: usize>(
@@ -26,6 +37,9 @@ pub fn read_columns<const N: usize>(
         .comment(Some(b'#'))
         .from_reader(file);
     let headers = reader.headers().map_err(|e| bad(e.to_string()))?.clone();
+    if let Some(column) = repeated_column(&headers) {
+        return Err(bad(format!("the column '{column}' appears twice")));
+    }
     let mut idx = [0usize; N];
     for (slot, name) in idx.iter_mut().zip(columns) {
         *slot = headers.iter().position(|h| h == name).ok_or_else(|| {

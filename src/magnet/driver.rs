@@ -59,18 +59,14 @@ impl DriveSignal {
         self.heading + self.swing * (2.0 * std::f64::consts::PI * self.frequency * t).cos()
     }
 
-    /// Checks the signal.
+    /// Checks the signal: a frequency in `[0, 1e6]` Hz (0 for a still
+    /// field; the upper end of [`crate::robot::domain::FREQUENCY_HZ`]), a
+    /// swing in a robot's [`crate::robot::domain::SWING_RAD`], a finite
+    /// heading.
     pub fn validate(&self) -> Result<()> {
-        if !(self.frequency.is_finite() && self.frequency >= 0.0) {
-            return Err(Error::invalid(
-                "frequency_hz",
-                self.frequency,
-                "a finite value >= 0",
-            ));
-        }
-        if !self.swing.is_finite() {
-            return Err(Error::invalid("swing_rad", self.swing, "a finite value"));
-        }
+        let hi = crate::robot::domain::FREQUENCY_HZ.hi;
+        crate::error::require_within("frequency_hz", self.frequency, 0.0, hi, "[0, 1e6]")?;
+        crate::robot::domain::SWING_RAD.check("swing_rad", self.swing)?;
         if !self.heading.is_finite() {
             return Err(Error::invalid(
                 "omega_z_rad",

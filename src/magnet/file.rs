@@ -100,13 +100,107 @@ impl CoilEntry {
     }
 }
 
+/// Checks the `winding` of a coils file: left out, `"turns"` or `"pack"`.
+fn check_winding(name: &str, winding: Option<&serde_json::Value>) -> Result<()> {
+    match winding.map(|w| w.as_str()) {
+        None | Some(Some("turns" | "pack")) => Ok(()),
+        _ => Err(Error::InvalidInput {
+            name: name.to_string(),
+            message: format!(
+                "winding = {}: expected \"turns\" or \"pack\" (or leave it out for \"turns\")",
+                winding.map_or(String::new(), |w| w.to_string())
+            ),
+        }),
+    }
+}
+
+/// Largest coordinate, radius and length of a coils file (mm): 1 km.
+pub const MAX_SIZE_MM: f64 = 1e6;
+/// Largest current of a coil, and peak current of a drive (A).
+pub const MAX_CURRENT_A: f64 = 1e6;
+/// A drive's peak current `I_max` (A): positive (a sign only swaps the
+/// coils), at most [`MAX_CURRENT_A`].
+pub const PEAK_CURRENT_A: crate::robot::Domain = crate::robot::Domain {
+    lo: 0.0,
+    hi: MAX_CURRENT_A,
+    open_below: true,
+    text: "(0, 1e6]",
+};
+/// Largest core gain.
+pub const MAX_CORE_GAIN: f64 = 1e6;
+
+impl CoilEntry {
+    /// Checks the coil in the file's own names and units (mm, A): a finite
+    /// centre within [`MAX_SIZE_MM`], radii in `[1e-3, 1e6]` mm with the outer
+    /// one at least the inner one, a length in `[0, 1e6]` mm, a current in
+    /// `[-1e6, 1e6]` A. The turns and the axis are checked by
+    /// [`Coil::validate`].
+    pub fn validate(&self) -> Result<()> {
+        use crate::error::require_within;
+        let name = |f: &str| format!("coil {}: {f}", self.name);
+        for (i, &c) in self.center_mm.iter().enumerate() {
+            require_within(
+                &name(&format!("center_mm[{i}]")),
+                c,
+                -MAX_SIZE_MM,
+                MAX_SIZE_MM,
+                "[-1e6, 1e6]",
+            )?;
+        }
+        require_within(
+            &name("inner_radius_mm"),
+            self.inner_radius_mm,
+            1e-3,
+            MAX_SIZE_MM,
+            "[1e-3, 1e6]",
+        )?;
+        if !(self.outer_radius_mm.is_finite()
+            && self.outer_radius_mm >= self.inner_radius_mm
+            && self.outer_radius_mm <= MAX_SIZE_MM)
+        {
+            return Err(Error::invalid(
+                name("outer_radius_mm"),
+                self.outer_radius_mm,
+                format!(
+                    "a value in [inner_radius_mm = {}, 1e6]",
+                    self.inner_radius_mm
+                ),
+            ));
+        }
+        require_within(
+            &name("length_mm"),
+            self.length_mm,
+            0.0,
+            MAX_SIZE_MM,
+            "[0, 1e6]",
+        )?;
+        require_within(
+            &name("current_a"),
+            self.current_a,
+            -MAX_CURRENT_A,
+            MAX_CURRENT_A,
+            "[-1e6, 1e6]",
+        )
+    }
+}
+
 impl CoilsFile {
+    /// Checks the core gain (in `(0, 1e6]`) and every coil
+    /// ([`CoilEntry::validate`]) in the file's own names and units.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::require_within("core_gain", self.core_gain, 0.0, MAX_CORE_GAIN, "(0, 1e6]")?;
+        self.coils.iter().try_for_each(CoilEntry::validate)
+    }
+
     /// Parses and validates a coils file.
     pub fn from_json(name: &str, text: &str) -> Result<CoilsFile> {
+        let map = crate::data::json::object(name, "a coils file", text, &[], &["coils"])?;
+        check_winding(name, map.get("winding"))?;
         let f: CoilsFile = serde_json::from_str(text).map_err(|e| Error::InvalidInput {
             name: name.to_string(),
             message: e.to_string(),
         })?;
+        f.validate()?;
         f.system()?;
         Ok(f)
     }

@@ -35,10 +35,16 @@ pub struct DriveSchedule {
 
 /// Largest number of segments.
 pub const MAX_SEGMENTS: usize = 100_000;
+/// Largest number of drive periods of a simulation, a schedule's in all
+/// (the bound of `simulate --periods`).
+pub const MAX_PERIODS: usize = 100_000;
 
 impl DriveSchedule {
-    /// A schedule, checked: at least one segment, each with a finite positive
-    /// duration and frequency and a finite heading.
+    /// A schedule, checked: at least one segment, each with a frequency in
+    /// the time-domain model's domain
+    /// ([`crate::robot::domain::TIME_DOMAIN_FREQUENCY_HZ`], as
+    /// `simulate --freq`), a positive duration, at most [`MAX_PERIODS`]
+    /// drive periods in all (as `simulate --periods`) and a finite heading.
     pub fn new(segments: Vec<ScheduleSegment>) -> Result<Self> {
         if segments.is_empty() || segments.len() > MAX_SEGMENTS {
             return Err(Error::invalid(
@@ -49,15 +55,14 @@ impl DriveSchedule {
         }
         let mut starts = Vec::with_capacity(segments.len());
         let (mut t, mut psi) = (0.0, 0.0);
+        let mut periods = 0.0;
         for (i, s) in segments.iter().enumerate() {
-            crate::error::require_positive(
-                &format!("schedule row {}: duration_s", i + 1),
-                s.duration,
-            )?;
-            crate::error::require_positive(
+            crate::robot::domain::TIME_DOMAIN_FREQUENCY_HZ.check(
                 &format!("schedule row {}: frequency_hz", i + 1),
                 s.frequency,
             )?;
+            check_duration(i, s, periods)?;
+            periods += s.frequency * s.duration;
             if !s.heading.is_finite() {
                 return Err(Error::invalid(
                     format!("schedule row {}: omega_z_rad", i + 1),
@@ -122,6 +127,28 @@ impl DriveSchedule {
         let s = &self.segments[i];
         s.heading + swing * (psi0 + 2.0 * PI * s.frequency * (t - t0)).cos()
     }
+}
+
+/// Checks the duration of row `i` (from 0) after `periods` drive periods of
+/// the rows before: positive, and at most what is left of [`MAX_PERIODS`].
+fn check_duration(i: usize, s: &ScheduleSegment, periods: f64) -> Result<()> {
+    let left = MAX_PERIODS as f64 - periods;
+    let longest = left / s.frequency;
+    let name = format!("schedule row {}: duration_s", i + 1);
+    crate::error::require_positive(&name, s.duration)?;
+    if s.duration > longest {
+        return Err(Error::invalid(
+            name,
+            s.duration,
+            format!(
+                "a value in (0, {}] at {} Hz: a schedule runs at most {MAX_PERIODS} drive periods in all, and the rows before take {}",
+                crate::error::readable(longest),
+                s.frequency,
+                crate::error::readable(periods)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The ideal uniform field following a schedule.

@@ -145,6 +145,16 @@ impl Model {
         Model::Steady(Steady::default())
     }
 
+    /// The drive frequencies the model accepts (Hz): the steady model's
+    /// [`crate::robot::domain::FREQUENCY_HZ`], the time-domain model's
+    /// narrower [`crate::robot::domain::TIME_DOMAIN_FREQUENCY_HZ`].
+    pub fn frequency_domain(&self) -> crate::robot::Domain {
+        match self {
+            Model::Steady(_) => crate::robot::domain::FREQUENCY_HZ,
+            Model::TimeDomain(_) => crate::robot::domain::TIME_DOMAIN_FREQUENCY_HZ,
+        }
+    }
+
     /// The time-domain model with its defaults.
     pub fn time_domain() -> Model {
         Model::TimeDomain(TimeDomain::default())

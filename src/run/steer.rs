@@ -62,12 +62,17 @@ impl SteerSpec {
                 "values in (1, 100] (identical tails do not swim)",
             ));
         }
+        let lengths = crate::robot::domain::TAIL_LENGTH_UM;
         if let Some(&l) = self
             .short_lengths_um
             .iter()
-            .find(|&&l| !(l > 0.0 && l <= 1e4))
+            .find(|&&l| !lengths.contains(l))
         {
-            return Err(Error::invalid("short_um", l, "every value in (0, 1e4]"));
+            return Err(Error::invalid(
+                "short_um",
+                l,
+                format!("every value in {}", lengths.text),
+            ));
         }
         crate::error::require_count("keep", self.keep, 1, 1000)?;
         let n = self.ratios.len() * self.short_lengths_um.len();

@@ -10,10 +10,11 @@ use serde::{Deserialize, Serialize};
 use std::ops::Range;
 use std::path::Path;
 
-/// Largest accepted ratio of a grid.
-pub const MAX_RATIO: f64 = 100.0;
-/// Largest accepted frequency of a grid (Hz).
-pub const MAX_FREQUENCY_HZ: f64 = 1e6;
+/// Largest accepted ratio of a grid ([`crate::robot::domain::RATIO`]).
+pub const MAX_RATIO: f64 = crate::robot::domain::RATIO.hi;
+/// Largest accepted frequency of a grid (Hz,
+/// [`crate::robot::domain::FREQUENCY_HZ`]).
+pub const MAX_FREQUENCY_HZ: f64 = crate::robot::domain::FREQUENCY_HZ.hi;
 
 /// A sweep or a reversal search: a robot, a model and a grid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -25,7 +26,7 @@ pub struct SweepSpec {
     pub model: Model,
     /// Length ratios, strictly increasing, each in `[1, 100]`.
     pub ratios: Vec<f64>,
-    /// Frequencies (Hz), strictly increasing, each in `(0, 1e6]`.
+    /// Frequencies (Hz), strictly increasing, each in `[1e-6, 1e6]`.
     pub frequencies: Vec<f64>,
 }
 
@@ -65,19 +66,25 @@ impl SweepSpec {
     pub fn grids(&self) -> Result<(Grid, Grid)> {
         let ratios = Grid::list("ratio", self.ratios.clone())?;
         let frequencies = Grid::list("frequency_hz", self.frequencies.clone())?;
-        if let Some(&r) = self
-            .ratios
-            .iter()
-            .find(|&&r| !(1.0..=MAX_RATIO).contains(&r))
-        {
-            return Err(Error::invalid("ratio", r, "every value in [1, 100]"));
+        use crate::robot::domain::RATIO;
+        if let Some(&r) = self.ratios.iter().find(|&&r| !RATIO.contains(r)) {
+            return Err(Error::invalid(
+                "ratio",
+                r,
+                format!("every value in {}", RATIO.text),
+            ));
         }
-        if let Some(&f) = self
-            .frequencies
-            .iter()
-            .find(|&&f| !(f > 0.0 && f <= MAX_FREQUENCY_HZ))
-        {
-            return Err(Error::invalid("frequency_hz", f, "every value in (0, 1e6]"));
+        let domain = self.model.frequency_domain();
+        if let Some(&f) = self.frequencies.iter().find(|&&f| !domain.contains(f)) {
+            return Err(Error::invalid(
+                "frequency_hz",
+                f,
+                format!(
+                    "every value in {} for the {} model",
+                    domain.text,
+                    self.model.name()
+                ),
+            ));
         }
         Ok((ratios, frequencies))
     }

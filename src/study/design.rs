@@ -97,13 +97,7 @@ pub fn ratio_for_reversal(
     target_hz: f64,
     max_ratio: f64,
 ) -> Result<Vec<RatioDesign>> {
-    if !(target_hz.is_finite() && target_hz > 0.0 && target_hz <= 1e6) {
-        return Err(Error::invalid(
-            "target reversal_hz",
-            target_hz,
-            "a value in (0, 1e6]",
-        ));
-    }
+    crate::robot::domain::FREQUENCY_HZ.check("target reversal_hz", target_hz)?;
     if !(max_ratio.is_finite() && max_ratio > 1.02 && max_ratio <= 100.0) {
         return Err(Error::invalid(
             "max ratio",
@@ -514,7 +508,7 @@ pub struct ReversalTarget {
     pub geometry: Geometry,
     /// The model.
     pub predictor: Predictor,
-    /// The target reversal frequency (Hz), in `(0, 1e6]`.
+    /// The target reversal frequency (Hz), in `[1e-6, 1e6]`.
     pub target_hz: f64,
     /// Largest ratio searched, in `(1.02, 100]`.
     pub max_ratio: f64,
@@ -525,11 +519,11 @@ pub struct ReversalTarget {
 }
 
 impl ReversalTarget {
-    /// Checks the model, the target in `(0, 1e6]` Hz, the largest ratio in
+    /// Checks the model, the target in `[1e-6, 1e6]` Hz, the largest ratio in
     /// `(1.02, 100]` and the geometry (not `explicit`).
     pub fn validate(&self) -> Result<()> {
         self.predictor.model.validate()?;
-        crate::error::require_within("target_hz", self.target_hz, 0.0, 1e6, "(0, 1e6]")?;
+        crate::robot::domain::FREQUENCY_HZ.check("target_hz", self.target_hz)?;
         crate::error::require_within("max_ratio", self.max_ratio, 1.02, 100.0, "(1.02, 100]")?;
         if self.geometry == Geometry::Explicit {
             return Err(Error::InvalidInput {

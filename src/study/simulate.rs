@@ -2,7 +2,7 @@
 //! frequency, or along a drive schedule, with its trajectory and the shapes
 //! of its last period ([docs/model.md section 5](crate::model_doc#5-the-time-domain-model)).
 
-use crate::error::{Error, Result, require_count, require_within};
+use crate::error::{Error, Result, require_count};
 use crate::magnet::schedule::{DriveSchedule, ScheduledField};
 use crate::magnet::{
     Coil, CoilField, CoilTaylorField, DriveAngle, DriveSignal, FieldSource, FourCoilDriver,
@@ -20,9 +20,9 @@ use nalgebra::{DVector, Vector2};
 use std::path::Path;
 
 /// Largest drive frequency of a simulation (Hz).
-pub const MAX_FREQUENCY_HZ: f64 = 1e4;
+pub const MAX_FREQUENCY_HZ: f64 = crate::robot::domain::TIME_DOMAIN_FREQUENCY_HZ.hi;
 /// Largest number of periods of a fixed-length run.
-pub const MAX_PERIODS: usize = 100_000;
+pub const MAX_PERIODS: usize = crate::magnet::schedule::MAX_PERIODS;
 /// Instants of the last period sampled for the shapes and the strobe.
 pub const STROBE_INSTANTS: usize = 16;
 
@@ -267,9 +267,9 @@ impl Simulation {
     /// The periodic-state parameters at `frequency` (Hz, in `(0, 1e4]`),
     /// or for exactly `periods` periods (in `[1, 100000]`).
     pub fn periodic(&self, frequency: f64, periods: Option<usize>) -> Result<PeriodicParams> {
-        require_within("frequency_hz", frequency, 0.0, MAX_FREQUENCY_HZ, "(0, 1e4]")?;
+        crate::robot::domain::TIME_DOMAIN_FREQUENCY_HZ.check("frequency_hz", frequency)?;
         if let Some(n) = periods {
-            require_count("periods", n, 1, MAX_PERIODS)?;
+            require_count("periods", n, 2, MAX_PERIODS)?;
         }
         let mut p = self.settings.periodic(frequency);
         p.fixed_periods = periods;

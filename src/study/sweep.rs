@@ -37,6 +37,30 @@ impl Grid {
     /// every value must lie in `[min, max]`, or in `(0, max]` if `min` is 0
     /// (a frequency grid).
     pub fn parse(flag: &str, text: &str, min: f64, max: f64) -> Result<Grid> {
+        // A lower bound of 0 is open: frequencies must be positive.
+        let range = if min == 0.0 {
+            format!("(0, {max:e}]")
+        } else {
+            format!("[{min}, {max}]")
+        };
+        let inside = |v: f64| (if min == 0.0 { v > 0.0 } else { v >= min }) && v <= max;
+        Grid::parse_checked(flag, text, &inside, &range)
+    }
+
+    /// [`Grid::parse`] with every value in `domain`.
+    pub fn parse_in(flag: &str, text: &str, domain: &crate::robot::Domain) -> Result<Grid> {
+        Grid::parse_checked(flag, text, &|v| domain.contains(v), domain.text)
+    }
+
+    /// [`Grid::parse`] with every value (and a range's START and STOP,
+    /// before the range is built) passing `inside`, the valid `range` in
+    /// words.
+    fn parse_checked(
+        flag: &str,
+        text: &str,
+        inside: &dyn Fn(f64) -> bool,
+        range: &str,
+    ) -> Result<Grid> {
         let bad = |message: String| Error::InvalidInput {
             name: flag.to_string(),
             message,
@@ -47,12 +71,19 @@ impl Grid {
                 .parse::<f64>()
                 .map_err(|_| bad(format!("'{s}' is not a number; {forms}")))
         };
+        let out_of_range =
+            |name: String, v: f64| Error::invalid(name, v, format!("every value in {range}"));
         let grid = if text.contains(':') {
             let parts: Vec<&str> = text.split(':').collect();
             if parts.len() != 3 {
                 return Err(bad(format!("'{text}' has {} fields; {forms}", parts.len())));
             }
             let (start, stop) = (number(parts[0])?, number(parts[1])?);
+            for (end, v) in [("START", start), ("STOP", stop)] {
+                if v.is_finite() && !inside(v) {
+                    return Err(out_of_range(format!("{flag} {end}"), v));
+                }
+            }
             let count: usize = parts[2].trim().parse().map_err(|_| {
                 bad(format!(
                     "COUNT '{}' is not a whole number >= 1; {forms}",
@@ -62,21 +93,15 @@ impl Grid {
             Grid::range(flag, start, stop, count)?
         } else {
             let values = text.split(',').map(number).collect::<Result<Vec<f64>>>()?;
+            if let Some(&v) = values.iter().find(|&&v| !inside(v)) {
+                return Err(out_of_range(flag.to_string(), v));
+            }
             Grid::list(flag, values)?
         };
-        // A lower bound of 0 is open: frequencies must be positive.
-        let range = if min == 0.0 {
-            format!("(0, {max:e}]")
-        } else {
-            format!("[{min}, {max}]")
-        };
-        for &v in &grid.values {
-            let above = if min == 0.0 { v > 0.0 } else { v >= min };
-            if !(above && v <= max) {
-                return Err(Error::invalid(flag, v, format!("every value in {range}")));
-            }
+        match grid.values.iter().find(|&&v| !inside(v)) {
+            Some(&v) => Err(out_of_range(flag.to_string(), v)),
+            None => Ok(grid),
         }
-        Ok(grid)
     }
 
     /// `count` values from `start` to `stop` inclusive, evenly spaced:
@@ -117,12 +142,20 @@ impl Grid {
             ));
         }
         let n = (count - 1) as f64;
-        let values = (0..count)
+        let values: Vec<f64> = (0..count)
             .map(|i| {
                 let i = i as f64;
                 (start * (n - i) + stop * i) / n
             })
             .collect();
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(Error::InvalidInput {
+                name: flag.to_string(),
+                message: format!(
+                    "the range {start}:{stop}:{count} overflows (its steps exceed the largest number, about 1.8e308)"
+                ),
+            });
+        }
         Grid::list(flag, values)
     }
 

@@ -120,19 +120,11 @@ impl Uncertain {
 }
 
 fn in_domain(p: Parameter, v: f64) -> bool {
-    match p {
-        Parameter::Ratio => v >= 1.0,
-        Parameter::PoissonRatio => v > -1.0 && v <= 0.5,
-        _ => v > 0.0,
-    }
+    p.domain().contains(v)
 }
 
-fn domain_text(p: Parameter) -> &'static str {
-    match p {
-        Parameter::Ratio => "a value >= 1",
-        Parameter::PoissonRatio => "a value in (-1, 0.5]",
-        _ => "a value > 0",
-    }
+fn domain_text(p: Parameter) -> String {
+    format!("a value in {}", p.domain().text)
 }
 
 /// A Monte Carlo run.
@@ -263,7 +255,7 @@ impl McSetup {
             }
         }
         for &f in &self.frequencies {
-            crate::error::require_positive("frequency_hz", f)?;
+            crate::robot::domain::FREQUENCY_HZ.check("frequency_hz", f)?;
         }
         let means: Vec<f64> = self.inputs.iter().map(|u| u.mean).collect();
         self.robot(&means).map_err(|e| Error::InvalidInput {

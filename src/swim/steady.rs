@@ -54,6 +54,19 @@ use crate::swimmer::{Swimmer, Tail};
 use num_complex::Complex64 as C;
 use std::f64::consts::PI;
 
+/// Smallest tail sperm number the steady model accepts. The beam solution
+/// of a nearly rigid tail loses about `1e-10 (1.3e-3 / Sp)^4` of the
+/// velocity to rounding (measured on the paper's robot: 4e-6 at
+/// `Sp = 1.3e-4`, 1.5e-10 at `1.3e-3`); at 0.01 that is below 1e-13.
+pub const MIN_SPERM_NUMBER: f64 = 1e-2;
+
+/// `x` rounded up to three significant digits (for a bound quoted in an
+/// error, which must still hold when read back).
+fn round3(x: f64) -> f64 {
+    let scale = 10f64.powi(x.abs().log10().floor() as i32 - 2);
+    (x / scale).ceil() * scale
+}
+
 /// Parameters of the steady solver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyParams {
@@ -204,13 +217,7 @@ impl SteadyModel {
     /// order, then the mean thrusts and velocity at second order, with the
     /// balance check from volume integrals ([docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model)).
     pub fn solve(&self, frequency: f64) -> Result<SteadySolution> {
-        if !(frequency.is_finite() && frequency > 0.0) {
-            return Err(Error::invalid(
-                "frequency_hz",
-                frequency,
-                "a finite value > 0",
-            ));
-        }
+        self.check_frequency(frequency)?;
         let omega = 2.0 * PI * frequency;
         let iw = C::new(0.0, omega);
         let body = self.body_balance(omega)?;
@@ -251,6 +258,38 @@ impl SteadyModel {
             shape_a,
             shape_b,
         })
+    }
+
+    /// Checks that `frequency` (Hz) lies in
+    /// [`crate::robot::domain::FREQUENCY_HZ`] and that every tail's sperm
+    /// number there is at least [`MIN_SPERM_NUMBER`]; the error gives the
+    /// lowest frequency this robot allows.
+    pub fn check_frequency(&self, frequency: f64) -> Result<()> {
+        let domain = crate::robot::domain::FREQUENCY_HZ;
+        domain.check("frequency_hz", frequency)?;
+        let omega = 2.0 * PI * frequency;
+        let sperm = self
+            .tails
+            .iter()
+            .flatten()
+            .map(|tm| tm.tail.sperm_number(tm.rft.normal, omega))
+            .fold(f64::INFINITY, f64::min);
+        if sperm < MIN_SPERM_NUMBER {
+            // Sp grows as f^(1/4).
+            let lowest = format!(
+                "{:.2e}",
+                round3(frequency * (MIN_SPERM_NUMBER / sperm).powi(4))
+            );
+            return Err(Error::invalid(
+                "frequency_hz",
+                frequency,
+                format!(
+                    "a value in [{}, {:e}] for this robot (below {} Hz a tail's sperm number is under {MIN_SPERM_NUMBER}, where the steady model loses accuracy)",
+                    lowest, domain.hi, lowest,
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The first-order balances of the whole robot at `omega` (rad/s), a
@@ -300,7 +339,12 @@ impl SteadyModel {
         let mut force_scale = force_sum.l1_norm();
         let magnetic = (C::from(self.swimmer.swing) - theta) * mb;
         let mut torque_sum = -iw * self.head.rotation * theta + magnetic;
-        let mut torque_scale = (iw * self.head.rotation * theta).l1_norm() + magnetic.l1_norm();
+        // The magnetic torque is the sum `mb swing - mb theta`; when the
+        // field dominates (low frequency, strong head) theta is close to
+        // the swing and the sum cancels, so its rounding is relative to
+        // the two terms, not to their difference.
+        let mut torque_scale = (iw * self.head.rotation * theta).l1_norm()
+            + mb.abs() * (self.swimmer.swing.abs() + theta.l1_norm());
         let mut out = TailLoads {
             thrust: [0.0; 2],
             shapes: [None, None],

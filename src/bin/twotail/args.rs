@@ -160,7 +160,8 @@ pub struct GridArgs {
         allow_hyphen_values = true
     )]
     pub ratio: String,
-    /// Drive frequencies in Hz, each in (0, 1e6]: a list or a range `START:STOP:COUNT`.
+    /// Drive frequencies in Hz, each in [1e-6, 1e6] (and where the tails' sperm numbers are at
+    /// least 0.01): a list or a range `START:STOP:COUNT`.
     #[arg(
         long,
         value_name = "F",
@@ -173,9 +174,9 @@ pub struct GridArgs {
 impl GridArgs {
     /// The two axes, parsed and range-checked.
     pub fn grids(&self) -> anyhow::Result<(twotail::sweep::Grid, twotail::sweep::Grid)> {
-        use twotail::run::sweep::{MAX_FREQUENCY_HZ, MAX_RATIO};
-        let ratios = twotail::sweep::Grid::parse("--ratio", &self.ratio, 1.0, MAX_RATIO)?;
-        let freqs = twotail::sweep::Grid::parse("--freq", &self.freq, 0.0, MAX_FREQUENCY_HZ)?;
+        use twotail::robot::domain::{FREQUENCY_HZ, RATIO};
+        let ratios = twotail::sweep::Grid::parse_in("--ratio", &self.ratio, &RATIO)?;
+        let freqs = twotail::sweep::Grid::parse_in("--freq", &self.freq, &FREQUENCY_HZ)?;
         Ok((ratios, freqs))
     }
 }
@@ -312,7 +313,7 @@ pub fn bad(flag: &str, message: String) -> anyhow::Error {
 }
 
 /// The library's names of settings, and the flags that set them.
-const FLAGS: [(&str, &str); 25] = [
+const FLAGS: [(&str, &str); 27] = [
     ("tolerance", "--tolerance"),
     ("target_hz", "--target-hz"),
     ("max_ratio", "--max-ratio"),
@@ -338,6 +339,8 @@ const FLAGS: [(&str, &str); 25] = [
     ("short_um", "--short-um"),
     ("periods", "--periods"),
     ("max_periods", "--periods"),
+    ("swing_rad", "--swing-rad"),
+    ("omega_z_rad", "--omega-z-rad"),
 ];
 
 /// A library error about a setting, with the setting named by its flag.

@@ -367,13 +367,13 @@ pub(super) fn check_setup(setup: &FitSetup, observations: &[Observation]) -> Res
         let name = format!("bounds of {}", u.parameter);
         let start = u.parameter.get(&setup.reference);
         let positive = !u.parameter.is_positive() || u.lower > 0.0;
-        let (dlo, dhi) = u.parameter.domain();
-        if !(u.lower >= dlo && u.upper <= dhi) {
+        let domain = u.parameter.domain();
+        if !(domain.contains(u.lower) && domain.contains(u.upper)) {
             return Err(Error::InvalidInput {
                 name,
                 message: format!(
-                    "[{}, {}] leaves the valid range [{dlo}, {dhi}] of {}",
-                    u.lower, u.upper, u.parameter
+                    "[{}, {}] leaves the valid range {} of {}",
+                    u.lower, u.upper, domain.text, u.parameter
                 ),
             });
         }

@@ -31,13 +31,14 @@ pub struct PeriodicParams {
 }
 
 impl PeriodicParams {
-    /// Checks the frequency (in `(0, 1e6]` Hz), the integrator's
+    /// Checks the frequency (in
+    /// [`crate::robot::domain::TIME_DOMAIN_FREQUENCY_HZ`]), the integrator's
     /// tolerances, the periodic tolerance (in `[1e-12, 0.1]`), the period
     /// counts (`1 <= min_periods <= max_periods <= 100000`, a fixed count
-    /// in `[1, 100000]`) and the steps per period (in `[1, 100000]`).
+    /// in `[2, 100000]`: one period alone has no error estimate) and the steps per period (in `[1, 100000]`).
     pub fn validate(&self) -> Result<()> {
         use crate::error::{require_count, require_within};
-        require_within("frequency_hz", self.frequency, 0.0, 1e6, "(0, 1e6]")?;
+        crate::robot::domain::TIME_DOMAIN_FREQUENCY_HZ.check("frequency_hz", self.frequency)?;
         self.ode.validate()?;
         require_within(
             "periodic_tolerance",
@@ -55,7 +56,7 @@ impl PeriodicParams {
             100_000,
         )?;
         if let Some(n) = self.fixed_periods {
-            require_count("periods", n, 1, 100_000)?;
+            require_count("periods", n, 2, 100_000)?;
         }
         Ok(())
     }
@@ -90,7 +91,10 @@ pub struct PeriodicResult {
     /// Mean velocity of every period run (m/s).
     pub period_velocities: Vec<f64>,
     /// Estimated error of `mean_velocity` against the exactly periodic
-    /// state (m/s, >= 0; infinite if fewer than five periods were run).
+    /// state (m/s, >= 0). For a fixed count of fewer than five periods
+    /// (too few to extrapolate) it is the last period's change,
+    /// `|u_n - u_(n-1)|`, which bounds the error of `u_n` while the
+    /// transient at least halves each period.
     pub periodic_error: f64,
     /// Integrator statistics over the whole run.
     pub info: OdeInfo,
@@ -257,6 +261,11 @@ impl PeriodicRun<'_, '_> {
         let n = self.velocities.len();
         let (mean, error) = extrapolate(&self.velocities);
         let mean = if fixed { self.velocities[n - 1] } else { mean };
+        let error = if fixed && (2..5).contains(&n) {
+            (self.velocities[n - 1] - self.velocities[n - 2]).abs()
+        } else {
+            error
+        };
         PeriodicResult {
             mean_velocity: mean,
             periodic_error: error,

@@ -141,8 +141,9 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
 
 impl SteerArgs {
     fn spec(&self) -> anyhow::Result<SteerSpec> {
-        let ratios = Grid::parse("--ratio", &self.ratio, 1.0, twotail::run::sweep::MAX_RATIO)?;
-        let shorts = Grid::parse("--short-um", &self.short_um, 0.0, 1e4)?;
+        use twotail::robot::domain::{RATIO, TAIL_LENGTH_UM};
+        let ratios = Grid::parse_in("--ratio", &self.ratio, &RATIO)?;
+        let shorts = Grid::parse_in("--short-um", &self.short_um, &TAIL_LENGTH_UM)?;
         let spec = SteerSpec {
             reference: self.base.robot.robot()?,
             model: self.base.model.model()?,

@@ -154,16 +154,17 @@ pub struct SignalArgs {
     /// Heading Omega_z (rad), the mean field direction from +y [default: 0].
     #[arg(long, value_name = "RAD", allow_hyphen_values = true)]
     omega_z_rad: Option<f64>,
-    /// Drive frequency f (Hz) [default: 1].
+    /// Drive frequency f (Hz), in [0, 1e6] (0: a still field) [default: 1].
     #[arg(long, value_name = "HZ", allow_hyphen_values = true)]
     freq: Option<f64>,
     /// Time t (s) [default: 0].
     #[arg(long, value_name = "S", allow_hyphen_values = true)]
     time_s: Option<f64>,
-    /// Peak current I_max (A) [default: 1].
+    /// Peak current I_max (A), in (0, 1e6] [default: 1].
     #[arg(long, value_name = "A", allow_hyphen_values = true)]
     imax_a: Option<f64>,
-    /// Swing of the field direction (rad) [default: pi/4].
+    /// Swing of the field direction (rad), in [1e-6, pi/2] as a robot's drive.swing_rad
+    /// [default: pi/4].
     #[arg(long, value_name = "RAD", allow_hyphen_values = true)]
     swing_rad: Option<f64>,
 }
@@ -196,17 +197,13 @@ fn signal(a: &SignalArgs) -> anyhow::Result<(DriveSignal, f64, f64)> {
         }
     };
     let s = DriveSignal {
-        frequency: finite("--freq", a.freq.unwrap_or(1.0))?,
-        swing: finite(
-            "--swing-rad",
-            a.swing_rad.unwrap_or(std::f64::consts::FRAC_PI_4),
-        )?,
+        frequency: a.freq.unwrap_or(1.0),
+        swing: a.swing_rad.unwrap_or(std::f64::consts::FRAC_PI_4),
         heading: finite("--omega-z-rad", a.omega_z_rad.unwrap_or(0.0))?,
     };
-    if s.frequency < 0.0 {
-        return Err(twotail::Error::invalid("--freq", s.frequency, "a finite value >= 0").into());
-    }
-    let i_max = finite("--imax-a", a.imax_a.unwrap_or(1.0))?;
+    s.validate().map_err(flagged)?;
+    let i_max = a.imax_a.unwrap_or(1.0);
+    twotail::magnet::file::PEAK_CURRENT_A.check("--imax-a", i_max)?;
     let t = finite("--time-s", a.time_s.unwrap_or(0.0))?;
     if !(2.0 * std::f64::consts::PI * s.frequency * t).is_finite() {
         let why = format!(

@@ -43,7 +43,8 @@ pub struct SimulateArgs {
     /// A drive schedule instead: CSV with columns duration_s,frequency_hz,omega_z_rad, run segment after segment.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["freq", "periods", "shapes"])]
     schedule: Option<PathBuf>,
-    /// Run exactly N periods instead of running until the mean velocity has converged, in [1, 100000].
+    /// Run exactly N periods instead of running until the mean velocity has converged, in [2, 100000]
+    /// (with fewer than 5 the periodic error is the last period's change).
     #[arg(long, value_name = "N")]
     periods: Option<usize>,
     /// Segments per tail, in [2, 400].

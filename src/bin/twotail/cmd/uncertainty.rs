@@ -81,11 +81,10 @@ impl UncertaintyArgs {
             (None, false) => None,
         };
         let frequencies = match &self.speed_at {
-            Some(text) => twotail::sweep::Grid::parse(
+            Some(text) => twotail::sweep::Grid::parse_in(
                 "--speed-at",
                 text,
-                0.0,
-                twotail::run::sweep::MAX_FREQUENCY_HZ,
+                &twotail::robot::domain::FREQUENCY_HZ,
             )?
             .values()
             .to_vec(),
