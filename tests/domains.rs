@@ -264,9 +264,9 @@ fn a_frequency_below_the_robots_sperm_number_floor_is_refused_with_its_lowest() 
         "{text}"
     );
     let lowest: f64 = text
-        .split("in [")
+        .split(">= ")
         .nth(1)
-        .and_then(|s| s.split(',').next())
+        .and_then(|s| s.split(' ').next())
         .and_then(|s| s.parse().ok())
         .unwrap_or_else(|| panic!("{text}"));
     let s = model.solve(lowest).unwrap();

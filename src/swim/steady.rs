@@ -265,8 +265,7 @@ impl SteadyModel {
     /// number there is at least [`MIN_SPERM_NUMBER`]; the error gives the
     /// lowest frequency this robot allows.
     pub fn check_frequency(&self, frequency: f64) -> Result<()> {
-        let domain = crate::robot::domain::FREQUENCY_HZ;
-        domain.check("frequency_hz", frequency)?;
+        crate::robot::domain::FREQUENCY_HZ.check("frequency_hz", frequency)?;
         let omega = 2.0 * PI * frequency;
         let sperm = self
             .tails
@@ -276,16 +275,15 @@ impl SteadyModel {
             .fold(f64::INFINITY, f64::min);
         if sperm < MIN_SPERM_NUMBER {
             // Sp grows as f^(1/4).
-            let lowest = format!(
-                "{:.2e}",
-                round3(frequency * (MIN_SPERM_NUMBER / sperm).powi(4))
-            );
+            let lowest = round3(frequency * (MIN_SPERM_NUMBER / sperm).powi(4));
+            // Three digits, read back so that 24.9 prints as 24.9.
+            let lowest: f64 = format!("{lowest:.2e}").parse().unwrap_or(lowest);
+            let lowest = crate::error::readable(lowest);
             return Err(Error::invalid(
                 "frequency_hz",
                 frequency,
                 format!(
-                    "a value in [{}, {:e}] for this robot (below {} Hz a tail's sperm number is under {MIN_SPERM_NUMBER}, where the steady model loses accuracy)",
-                    lowest, domain.hi, lowest,
+                    "a value >= {lowest} Hz for this robot (below it a tail's sperm number is under {MIN_SPERM_NUMBER}, where the steady model loses accuracy)",
                 ),
             ));
         }
