@@ -73,5 +73,30 @@ fn thread_scaling(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, single_solve, sweeps, thread_scaling);
+/// The 201 x 400 sweep as `twotail sweep --no-plot` runs it: through the
+/// run layer, its chunks written to a parts folder and the CSV streamed to
+/// its file, flushed and renamed into place with its provenance.
+fn sweep_to_file(c: &mut Criterion) {
+    use twotail::run::RunOptions;
+    use twotail::run::sweep::{SweepFiles, SweepSpec, run_to_files};
+    let ratios = Grid::parse("--ratio", "1:2:201", 1.0, 100.0).unwrap();
+    let freqs = Grid::parse("--freq", "1:20:400", 0.0, 1e6).unwrap();
+    let spec = SweepSpec::new(Robot::default(), Model::steady(), &ratios, &freqs).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.csv");
+    let files = SweepFiles {
+        out: &out,
+        picture: None,
+    };
+    let options = RunOptions::whole(dir.path().join("x.parts"));
+    let mut group = c.benchmark_group("sweep_to_file");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(spec.points() as u64));
+    group.bench_function("large_201x400_no_plot", |b| {
+        b.iter(|| run_to_files(&spec, &options, &files).unwrap())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, single_solve, sweeps, thread_scaling, sweep_to_file);
 criterion_main!(benches);
