@@ -5,7 +5,7 @@
 //! left behind.
 
 mod common;
-use common::{listing, names, robots_dir, stdout_of, tempdir, twotail};
+use common::{listing, names, rejected, robots_dir, stdout_of, tempdir, twotail};
 
 use predicates::prelude::*;
 use std::fs;
@@ -325,44 +325,6 @@ fn sweep_help_lists_every_flag() {
 }
 
 // ------------------------------------------------------------- bad input
-
-/// Runs `twotail ARGS` in a fresh directory holding `files` (name, text):
-/// exit code 2, every needle in stderr, nothing on stdout, and no file
-/// besides `files` left behind. Returns stderr.
-fn rejected(args: &[&str], files: &[(&str, &str)], needles: &[&str]) -> String {
-    let dir = tempdir();
-    for (name, text) in files {
-        fs::write(dir.path().join(name), text).unwrap();
-    }
-    let out = twotail(dir.path())
-        .args(args)
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    for needle in needles {
-        assert!(
-            stderr.contains(needle),
-            "`twotail {}`: stderr lacks `{needle}`:\n{stderr}",
-            args.join(" ")
-        );
-    }
-    assert!(
-        out.stdout.is_empty(),
-        "`twotail {}` printed {:?}",
-        args.join(" "),
-        String::from_utf8_lossy(&out.stdout)
-    );
-    let kept: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
-    assert_eq!(
-        listing(dir.path()),
-        names(&kept),
-        "`twotail {}` left files behind",
-        args.join(" ")
-    );
-    stderr
-}
 
 /// [`rejected`] for `sweep` (with its default outputs) and for
 /// `reversal --out r.csv`, on the grid flags `grid`.
@@ -1274,38 +1236,6 @@ fn a_model_flag_the_chosen_model_does_not_use_is_refused() {
 
 // ------------------------------------------------- inputs and outputs
 
-/// Runs `twotail args` in a folder holding `files`, expecting exit 2 with
-/// `needles`, every file unchanged and nothing added.
-fn refused_intact(args: &[&str], files: &[(&str, &str)], needles: &[&str]) {
-    let dir = tempdir();
-    for (name, text) in files {
-        fs::write(dir.path().join(name), text).unwrap();
-    }
-    let out = twotail(dir.path())
-        .args(args)
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    for n in needles {
-        assert!(
-            stderr.contains(n),
-            "`{}`: no `{n}` in {stderr}",
-            args.join(" ")
-        );
-    }
-    for (name, text) in files {
-        assert_eq!(
-            &fs::read_to_string(dir.path().join(name)).unwrap(),
-            text,
-            "{name}"
-        );
-    }
-    let kept: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
-    assert_eq!(listing(dir.path()), names(&kept), "`{}`", args.join(" "));
-}
-
 /// The arguments, the files in the folder and what stderr must say.
 type Case<'a> = (&'a [&'a str], &'a [(&'a str, &'a str)], &'a [&'a str]);
 
@@ -1385,9 +1315,9 @@ fn no_output_replaces_an_input_or_another_output() {
         ),
     ];
     for (args, files, needles) in cases {
-        refused_intact(args, files, needles);
+        rejected(args, files, needles);
     }
-    refused_intact(
+    rejected(
         &["sweep", "--out", "/dev/null", "--no-plot"],
         &[],
         &["a device"],

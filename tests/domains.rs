@@ -284,27 +284,9 @@ fn a_frequency_below_the_robots_sperm_number_floor_is_refused_with_its_lowest() 
 mod common;
 use common::{tempdir, twotail};
 
-/// Runs `twotail args` in a fresh folder holding `files`; it must exit 2
-/// with every needle in its message. Returns the message.
+/// [`common::rejected`], with a message of at most 400 bytes.
 fn refused(args: &[&str], files: &[(&str, &str)], needles: &[&str]) -> String {
-    let dir = tempdir();
-    for (name, text) in files {
-        std::fs::write(dir.path().join(name), text).unwrap();
-    }
-    let out = twotail(dir.path())
-        .args(args)
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
-    let stderr = String::from_utf8(out.stderr).unwrap();
-    for needle in needles {
-        assert!(
-            stderr.contains(needle),
-            "`twotail {}`: stderr lacks `{needle}`:\n{stderr}",
-            args.join(" ")
-        );
-    }
+    let stderr = common::rejected(args, files, needles);
     assert!(stderr.len() < 400, "overlong message:\n{stderr}");
     stderr
 }

@@ -444,21 +444,32 @@ fn damaged_reversal_and_monte_carlo_chunks_are_refused() {
         .stderr(predicate::str::contains("holds sample 0 where unit 30"));
 }
 
-/// A slow time-domain sweep of `args` on the parts folder `p`, started in
-/// the background once its lock is there.
+/// A time-domain sweep of a few seconds on the parts folder `p`.
+const SLOW: [&str; 17] = [
+    "sweep",
+    "--model",
+    "nonlinear",
+    "--segments",
+    "8",
+    "--ratio",
+    "1.3,1.6",
+    "--freq",
+    "1:10:30",
+    "--no-plot",
+    "--chunk-size",
+    "2",
+    "--out",
+    "k.csv",
+    "--parts",
+    "p",
+    "--threads=2",
+];
+
+/// [`SLOW`] with `extra`, started in the background; returns once its lock
+/// `lock` is there.
 fn slow_run(dir: &Path, extra: &[&str], lock: &str) -> std::process::Child {
     let child = Process::new(assert_cmd::cargo::cargo_bin!("twotail"))
-        .args(["sweep", "--model", "nonlinear", "--segments", "8"])
-        .args([
-            "--ratio",
-            "1.3,1.6",
-            "--freq",
-            "1:10:30",
-            "--no-plot",
-            "--chunk-size",
-            "2",
-        ])
-        .args(["--out", "k.csv", "--parts", "p"])
+        .args(SLOW)
         .args(extra)
         .current_dir(dir)
         .stdout(Stdio::null())
@@ -476,24 +487,7 @@ fn slow_run(dir: &Path, extra: &[&str], lock: &str) -> std::process::Child {
 fn a_second_process_on_the_same_share_is_refused() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path();
-    let same = [
-        "sweep",
-        "--model",
-        "nonlinear",
-        "--segments",
-        "8",
-        "--ratio",
-        "1.3,1.6",
-        "--freq",
-        "1:10:30",
-        "--no-plot",
-        "--chunk-size",
-        "2",
-        "--out",
-        "k.csv",
-        "--parts",
-        "p",
-    ];
+    let same = SLOW;
     for (first, second, holder) in [
         (&[][..], &[][..], "a whole run is being computed"),
         (

@@ -135,14 +135,17 @@ impl SweepSpec {
         })
     }
 
-    /// The sweep as a job whose CSV goes to `out` (the file `path`) as it
-    /// is assembled, keeping the points only if `keep_points`.
-    fn streamed_job<'a>(
-        &'a self,
-        out: Box<dyn Write + Send + 'a>,
+    /// The sweep as a job whose CSV goes, as it is assembled, to the
+    /// temporary of `path` added to `set` (flushed as it grows), keeping
+    /// the points only if `keep_points`.
+    fn streamed_job(
+        &self,
+        set: &mut OutputSet,
         path: &Path,
         keep_points: bool,
-    ) -> Result<SweepJob<'a>> {
+    ) -> Result<SweepJob<'_>> {
+        let file = crate::outputs::Trickle::new(set.create(path)?);
+        let out = Box::new(std::io::BufWriter::with_capacity(1 << 20, file));
         Ok(SweepJob {
             sink: Some(Sink {
                 out: std::sync::Mutex::new(out),
@@ -587,13 +590,8 @@ pub fn run_to_files(
             };
         }
         let mut set = OutputSet::new();
-        let file = set.create(files.out)?;
         let refine = files.picture.is_some() || options.refine_reversals;
-        let sink = Box::new(std::io::BufWriter::with_capacity(
-            1 << 20,
-            crate::outputs::Trickle::new(file),
-        ));
-        let job = spec.streamed_job(sink, files.out, refine)?;
+        let job = spec.streamed_job(&mut set, files.out, refine)?;
         let super::RunResult::Done(mut output, manifest, parts) =
             super::run_job(&job, &job_spec, options)?
         else {
@@ -629,13 +627,8 @@ pub fn merge_to_files(
         });
     };
     let mut set = OutputSet::new();
-    let file = set.create(files.out)?;
     let refine = files.picture.is_some() || options.refine_reversals;
-    let sink = Box::new(std::io::BufWriter::with_capacity(
-        1 << 20,
-        crate::outputs::Trickle::new(file),
-    ));
-    let job = spec.streamed_job(sink, files.out, refine)?;
+    let job = spec.streamed_job(&mut set, files.out, refine)?;
     let mut output = super::assemble_merged(&job, &manifest, &merged)?;
     if refine {
         let chunk = manifest.chunk_size;

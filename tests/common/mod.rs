@@ -80,3 +80,40 @@ pub fn reframe_chunk_as(
     bytes.extend_from_slice(content.as_bytes());
     std::fs::write(path, bytes).unwrap();
 }
+
+/// Runs `twotail ARGS` in a fresh directory holding `files` (name, text):
+/// exit code 2, every needle in stderr, nothing on stdout, every file
+/// unchanged and none added. Returns stderr.
+pub fn rejected(args: &[&str], files: &[(&str, &str)], needles: &[&str]) -> String {
+    let dir = tempdir();
+    for (name, text) in files {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
+    let out = twotail(dir.path())
+        .args(args)
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    let shown = args.join(" ");
+    for needle in needles {
+        assert!(
+            stderr.contains(needle),
+            "`twotail {shown}`: stderr lacks `{needle}`:\n{stderr}"
+        );
+    }
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.is_empty(), "`twotail {shown}` printed {stdout:?}");
+    for (name, text) in files {
+        let now = std::fs::read_to_string(dir.path().join(name)).unwrap();
+        assert_eq!(&now, text, "`twotail {shown}` changed {name}");
+    }
+    let kept: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
+    assert_eq!(
+        listing(dir.path()),
+        names(&kept),
+        "`twotail {shown}` left files behind"
+    );
+    stderr
+}
