@@ -284,6 +284,18 @@ fn a_frequency_below_the_robots_sperm_number_floor_is_refused_with_its_lowest() 
 mod common;
 use common::{tempdir, twotail};
 
+/// A one-point sweep of the robot file `r.json`.
+const ONE_POINT: [&str; 8] = [
+    "sweep",
+    "--config",
+    "r.json",
+    "--ratio",
+    "1.5",
+    "--freq",
+    "2",
+    "--no-plot",
+];
+
 /// [`common::rejected`], with a message of at most 400 bytes.
 fn refused(args: &[&str], files: &[(&str, &str)], needles: &[&str]) -> String {
     let stderr = common::rejected(args, files, needles);
@@ -421,18 +433,8 @@ fn robot_and_coils_files_must_be_json_objects() {
         ("\"x\"", "a string"),
         ("null", "null"),
     ] {
-        let args = [
-            "sweep",
-            "--config",
-            "r.json",
-            "--ratio",
-            "1.5",
-            "--freq",
-            "2",
-            "--no-plot",
-        ];
         refused(
-            &args,
+            &ONE_POINT,
             &[("r.json", text)],
             &["a robot file is a JSON object", kind],
         );
@@ -443,18 +445,8 @@ fn robot_and_coils_files_must_be_json_objects() {
             &["a coils file is a JSON object", kind],
         );
     }
-    let args = [
-        "sweep",
-        "--config",
-        "r.json",
-        "--ratio",
-        "1.5",
-        "--freq",
-        "2",
-        "--no-plot",
-    ];
     refused(
-        &args,
+        &ONE_POINT,
         &[("r.json", r#"{"head": [80, 25, 1e-9]}"#)],
         &["'head' is an object"],
     );
