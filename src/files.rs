@@ -20,6 +20,8 @@ pub struct Files {
     /// Folders read whole (parts folders): no output may lie inside.
     folders: Vec<(String, PathBuf)>,
     outputs: Vec<(String, PathBuf)>,
+    /// Output folders.
+    out_dirs: Vec<(String, PathBuf)>,
 }
 
 fn bad(flag: &str, message: String) -> Error {
@@ -29,16 +31,27 @@ fn bad(flag: &str, message: String) -> Error {
     }
 }
 
-/// The path with its folder resolved (the file itself need not exist);
-/// the path as given where the folder does not exist.
+/// The path resolved: its deepest existing ancestor made canonical, the
+/// rest appended (so the file and its folders need not exist yet).
 fn canonical(p: &Path) -> PathBuf {
-    if let Ok(c) = p.canonicalize() {
-        return c;
-    }
-    let dir = crate::io::parent_of(p);
-    match (dir.canonicalize(), p.file_name()) {
-        (Ok(d), Some(name)) => d.join(name),
-        _ => p.to_owned(),
+    let absolute = if p.is_absolute() {
+        p.to_owned()
+    } else {
+        std::env::current_dir().map_or_else(|_| p.to_owned(), |d| d.join(p))
+    };
+    let mut rest = Vec::new();
+    let mut head = absolute.as_path();
+    loop {
+        if let Ok(c) = head.canonicalize() {
+            return rest.iter().rev().fold(c, |acc, name| acc.join(name));
+        }
+        match (head.parent(), head.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_owned());
+                head = parent;
+            }
+            _ => return absolute,
+        }
     }
 }
 
@@ -71,8 +84,8 @@ impl Files {
         self
     }
 
-    /// A folder read whole (a parts folder of `merge`), given by `flag`:
-    /// no output may lie inside it.
+    /// A parts folder (of a run, or read whole by `merge`), given by
+    /// `flag`: no output may be it or lie inside it.
     pub fn input_folder(mut self, flag: &str, dir: &Path) -> Files {
         self.folders.push((flag.into(), dir.to_owned()));
         self
@@ -89,6 +102,7 @@ impl Files {
     /// The output files `names` inside the output folder `dir` (given by
     /// `flag`).
     pub fn outputs_in(mut self, flag: &str, dir: &Path, names: &[String]) -> Files {
+        self.out_dirs.push((flag.into(), dir.to_owned()));
         for n in names {
             self.outputs.push((flag.into(), dir.join(n)));
         }
@@ -98,6 +112,14 @@ impl Files {
     /// Refuses an output that is an input or another output (naming both
     /// flags), and an output that is not a regular file.
     pub fn check(&self) -> Result<()> {
+        for (flag, dir) in &self.out_dirs {
+            if dir.as_os_str() == "-" {
+                return Err(bad(
+                    flag,
+                    "'-' (standard output) is not supported: give a folder path".into(),
+                ));
+            }
+        }
         for (i, (flag, out)) in self.outputs.iter().enumerate() {
             check_writable(flag, out)?;
             for (other, input) in &self.inputs {
@@ -117,7 +139,7 @@ impl Files {
                     return Err(bad(
                         flag,
                         format!(
-                            "'{}' lies inside the folder {other} ('{}'), which this command reads: choose a path outside it",
+                            "'{}' lies inside the folder {other} ('{}'), which this command uses for its parts: choose a path outside it",
                             out.display(),
                             dir.display()
                         ),

@@ -58,9 +58,13 @@ pub fn read_capped(path: &Path, cap: u64) -> Result<Vec<u8>> {
         source,
     };
     let file = std::fs::File::open(path).map_err(io_err)?;
-    let mut bytes = Vec::new();
-    file.take(cap + 1).read_to_end(&mut bytes).map_err(io_err)?;
-    if bytes.len() as u64 > cap {
+    let size = file.metadata().map_err(io_err)?.len();
+    let mut bytes = Vec::with_capacity(size.min(cap) as usize);
+    // A regular file larger than the cap is refused unread.
+    if size <= cap {
+        file.take(cap + 1).read_to_end(&mut bytes).map_err(io_err)?;
+    }
+    if size > cap || bytes.len() as u64 > cap {
         return Err(Error::InvalidInput {
             name: path.display().to_string(),
             message: format!(
@@ -195,6 +199,21 @@ pub fn write_sweep(w: &mut dyn Write, sweep: &Sweep) -> Result<()> {
     w.write_all(sweep_header().as_bytes()).map_err(write_err)?;
     w.write_all(&sweep_rows(&sweep.points, 0)?)
         .map_err(write_err)
+}
+
+/// True if every cell of the rows `text` is a number in the form
+/// [`sweep_rows`] writes it (shortest round trip, `,` between cells, `\n`
+/// after each row): rows that give back, cell for cell, their own bytes.
+pub fn is_canonical(text: &str) -> bool {
+    let mut buf = ryu::Buffer::new();
+    text.is_empty()
+        || text.ends_with('\n')
+            && text[..text.len() - 1].split('\n').all(|row| {
+                row.split(',').all(|cell| {
+                    cell.parse::<f64>()
+                        .is_ok_and(|v| v.is_finite() && buf.format_finite(v) == cell)
+                })
+            })
 }
 
 /// Reads back `count` rows written by [`sweep_rows`] (no header).

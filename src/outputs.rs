@@ -14,9 +14,8 @@
 //! leaves some companions beside the older main output (or none). Since
 //! the main output is renamed last, a main output that is there always has
 //! its companions. On any failure before the main output's rename, every
-//! temporary is removed, and every companion this run renamed into place
-//! where no file was before; a companion that replaced an older file
-//! cannot be brought back (the older file is gone), which the error says.
+//! temporary is removed, and every file this run renamed into place; an
+//! older file it replaced, moved aside before the rename, is put back.
 //! Dropping a set without committing it removes its temporaries.
 
 use crate::error::{Error, Result};
@@ -124,44 +123,62 @@ impl OutputSet {
         let Some(main) = files.next() else {
             return Ok(());
         };
-        let mut placed: Vec<(PathBuf, bool)> = Vec::new();
-        for p in files {
-            let (target, existed) = (p.target.clone(), p.existed);
-            if let Err(e) = p.tmp.persist(&target) {
-                return Err(undo(&placed, io(&target)(e.error)));
+        // A companion that replaces an older file moves it aside first, to
+        // be put back if the set fails.
+        let mut placed: Vec<Placed> = Vec::new();
+        for p in files.chain(std::iter::once(main)) {
+            let target = p.target.clone();
+            let aside = if p.existed {
+                let aside = aside_path(&target);
+                if let Err(e) = std::fs::rename(&target, &aside) {
+                    return Err(undo(placed, io(&target)(e)));
+                }
+                Some(aside)
+            } else {
+                None
+            };
+            let result = p.tmp.persist(&target).map_err(|e| io(&target)(e.error));
+            placed.push(Placed { target, aside });
+            if let Err(e) = result {
+                return Err(undo(placed, e));
             }
-            placed.push((target, existed));
         }
-        let target = main.target.clone();
-        if let Err(e) = main.tmp.persist(&target) {
-            return Err(undo(&placed, io(&target)(e.error)));
+        for p in &placed {
+            if let Some(a) = &p.aside {
+                let _ = std::fs::remove_file(a);
+            }
         }
-        placed.push((target, main.existed));
-        sync_folders(placed.iter().map(|(t, _)| t.as_path()))
+        sync_folders(placed.iter().map(|p| p.target.as_path()))
     }
 }
 
-/// Removes the companions in `placed` that this run created, after
-/// `error`; says which older files were replaced.
-fn undo(placed: &[(PathBuf, bool)], error: Error) -> Error {
-    let mut replaced = Vec::new();
-    for (target, existed) in placed {
-        if *existed {
-            replaced.push(target.display().to_string());
-        } else {
-            let _ = std::fs::remove_file(target);
+/// A file of a set renamed into place, and where the older file it
+/// replaced was moved.
+struct Placed {
+    target: PathBuf,
+    aside: Option<PathBuf>,
+}
+
+/// A free name beside `target` for the older file it replaces.
+fn aside_path(target: &Path) -> PathBuf {
+    let name = target.file_name().unwrap_or_default().to_string_lossy();
+    let pid = std::process::id();
+    (0..)
+        .map(|k| target.with_file_name(format!(".twotail-{pid}-{k}.old.{name}")))
+        .find(|p| !p.exists())
+        .expect("a free name")
+}
+
+/// Undoes the renames of `placed`, latest first, after `error`: removes
+/// each new file and puts the older one it replaced back.
+fn undo(placed: Vec<Placed>, error: Error) -> Error {
+    for p in placed.iter().rev() {
+        let _ = std::fs::remove_file(&p.target);
+        if let Some(a) = &p.aside {
+            let _ = std::fs::rename(a, &p.target);
         }
     }
-    if replaced.is_empty() {
-        return error;
-    }
-    Error::InvalidInput {
-        name: "output".into(),
-        message: format!(
-            "{error}; the older {} had already been replaced by this run's",
-            replaced.join(", ")
-        ),
-    }
+    error
 }
 
 /// A file written front to back that is flushed to the disk as it grows:
@@ -316,22 +333,36 @@ mod tests {
         drop(set);
         let names: Vec<_> = std::fs::read_dir(d.path()).unwrap().collect();
         assert_eq!(names.len(), 2);
-        // A companion that cannot be renamed (its target is a folder) takes
-        // the companions placed before it along, and the main output stays
-        // unwritten.
-        let c = d.path().join("c.csv");
-        let first = d.path().join("c.svg");
-        let blocked = d.path().join("c.csv.json");
-        std::fs::create_dir(&blocked).unwrap();
-        std::fs::write(blocked.join("x"), b"").unwrap();
+        // A set failing after two renames puts the older file back and
+        // removes the new one.
+        let (older, new) = (d.path().join("c.svg"), d.path().join("c.json"));
+        std::fs::write(&older, "new picture").unwrap();
+        std::fs::write(&new, "new record").unwrap();
+        let aside = aside_path(&older);
+        std::fs::write(&aside, "old picture").unwrap();
+        let placed = vec![
+            Placed {
+                target: older.clone(),
+                aside: Some(aside.clone()),
+            },
+            Placed {
+                target: new.clone(),
+                aside: None,
+            },
+        ];
+        let e = undo(placed, Error::invalid("x", 0.0, "a test failure"));
+        assert!(e.is_input_error());
+        assert_eq!(std::fs::read_to_string(&older).unwrap(), "old picture");
+        assert!(!new.exists() && !aside.exists());
+        // A set whose temporary went missing fails before any rename.
         let mut set = OutputSet::new();
-        set.write(&c, b"main").unwrap();
-        set.write(&first, b"<svg/>").unwrap();
-        set.write(&blocked, b"{}").unwrap();
+        set.write(&d.path().join("d.csv"), b"main").unwrap();
+        set.write(&older, b"replacement").unwrap();
+        let tmp = set.temporary(&older).unwrap().to_owned();
+        std::fs::remove_file(&tmp).unwrap();
         assert!(set.commit().is_err());
-        assert!(!c.exists() && !first.exists());
-        let left = std::fs::read_dir(d.path()).unwrap().count();
-        assert_eq!(left, 3, "a.csv, a.csv.json and the folder c.csv.json");
+        assert!(!d.path().join("d.csv").exists());
+        assert_eq!(std::fs::read_to_string(&older).unwrap(), "old picture");
     }
 
     #[test]

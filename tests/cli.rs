@@ -1362,7 +1362,7 @@ fn oversized_grids_and_input_files_are_refused_at_once() {
         ],
         &[],
         &[
-            "1.000e10 points",
+            "10000000000 points",
             "limit of 50000000",
             "h of one thread",
             "GB of CSV",

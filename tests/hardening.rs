@@ -522,3 +522,50 @@ fn a_second_process_on_the_same_share_is_refused() {
         let _ = fs::remove_dir_all(p.join("p"));
     }
 }
+
+#[test]
+fn a_parts_folder_is_never_a_users_folder() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    fs::create_dir_all(p.join("u/sub")).unwrap();
+    fs::write(p.join("u/notes.txt"), "precious").unwrap();
+    let one = ["sweep", "--ratio", "1.5", "--freq", "5", "--no-plot"];
+    for parts in ["u", "."] {
+        twotail(p)
+            .args(one)
+            .args(["--out", "x.csv", "--parts", parts])
+            .assert()
+            .code(2);
+    }
+    assert_eq!(
+        fs::read_to_string(p.join("u/notes.txt")).unwrap(),
+        "precious"
+    );
+    assert!(p.join("u/sub").is_dir() && !p.join("x.csv").exists());
+    // A parts folder given a file of the user's keeps it when the run
+    // removes its own files.
+    twotail(p)
+        .args(one)
+        .args(["--out", "y.csv", "--parts", "q", "--shard", "0/2"])
+        .assert()
+        .success();
+    fs::write(p.join("q/mine.txt"), "kept").unwrap();
+    twotail(p)
+        .args(one)
+        .args(["--out", "y.csv", "--parts", "q"])
+        .assert()
+        .success();
+    assert!(p.join("y.csv").exists());
+    let left: Vec<_> = fs::read_dir(p.join("q"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, ["mine.txt"]);
+    // --parts on an output.
+    twotail(p)
+        .args(["uncertainty", "--vary", "ratio=1.48:0.08", "--samples", "4"])
+        .args(["--out", "od", "--parts", "od"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("inside the folder --parts"));
+}

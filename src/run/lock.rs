@@ -157,7 +157,12 @@ fn refusal(dir: &Path, held: &str, shard: Shard) -> Error {
     } else {
         format!("shard {shard}")
     };
-    let clear = if holder_host == host() {
+    let clear = if pid == "?" {
+        format!(
+            "; the lock file does not say which process holds it (written by a process killed while taking it?): if no twotail works on this folder, remove {} and rerun",
+            path.display()
+        )
+    } else if holder_host == host() {
         String::new()
     } else {
         format!(

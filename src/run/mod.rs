@@ -295,6 +295,7 @@ pub(crate) fn in_parts_folder<T>(o: &RunOptions, work: impl FnOnce() -> Result<T
         path: dir.clone(),
         source,
     };
+    parts::check_folder(dir)?;
     if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
         std::fs::create_dir_all(parent).map_err(io)?;
     }
@@ -308,7 +309,7 @@ pub(crate) fn in_parts_folder<T>(o: &RunOptions, work: impl FnOnce() -> Result<T
     }
     let result = work();
     if result.is_err() && created {
-        let _ = std::fs::remove_dir_all(dir);
+        let _ = parts::remove_ours(dir);
     }
     result
 }
@@ -422,6 +423,10 @@ fn run_stage<J: Job>(
     let chunk = manifest.chunk_size;
     let parts = Parts::open(dir, &manifest.text())?;
     let _lock = lock::acquire(dir, shard, progress)?;
+    if shard.is_whole() {
+        // Alone on the folder: temporaries are of killed runs.
+        parts.clear_temporaries();
+    }
     let todo = chunks_to_compute(job, &parts, shard, progress, chunk)?;
     let cost = |c: usize| job.cost(job.chunk_units(c, chunk));
     progress.start(todo.iter().map(|&c| cost(c)).sum());
@@ -472,6 +477,15 @@ fn chunks_to_compute<J: Job>(
     chunk: usize,
 ) -> Result<Vec<usize>> {
     let owned: Vec<usize> = (0..parts.chunks()).filter(|&c| shard.owns(c)).collect();
+    if let Some(c) = owned
+        .iter()
+        .find(|&&c| parts.path(c).exists() && !parts.done(c))
+    {
+        return Err(Error::InvalidInput {
+            name: parts.path(*c).display().to_string(),
+            message: "is not a file, where a chunk goes: remove it".into(),
+        });
+    }
     let checks: Vec<Option<String>> = owned
         .par_iter()
         .map(|&c| match parts.done(c) {

@@ -240,14 +240,93 @@ impl Parts {
         Ok(bytes)
     }
 
+    /// Removes the temporaries of chunks (`.twotail-*`) left by killed
+    /// runs: for a process alone on the folder (a whole run holds every
+    /// chunk's lock), as shards of a shared folder write theirs at once.
+    pub fn clear_temporaries(&self) {
+        let Ok(entries) = std::fs::read_dir(&self.dir) else {
+            return;
+        };
+        for e in entries.filter_map(|e| e.ok()) {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if name.starts_with(".twotail-") && e.file_type().is_ok_and(|t| t.is_file()) {
+                let _ = std::fs::remove_file(e.path());
+            }
+        }
+    }
+
     /// The chunks not yet finished.
     pub fn missing(&self) -> Vec<usize> {
         (0..self.chunks).filter(|&c| !self.done(c)).collect()
     }
 
-    /// Removes the folder (after the output is assembled).
+    /// Removes the run's files from the folder (after the output is
+    /// assembled), and the folder if nothing else is left in it: files
+    /// that are not twotail's are never touched.
     pub fn remove(self) -> Result<()> {
-        std::fs::remove_dir_all(&self.dir).map_err(io(&self.dir))
+        remove_ours(&self.dir)
+    }
+}
+
+/// True for the names twotail writes in a parts folder: the manifest,
+/// chunks, locks, the command log, temporaries and the stages' subfolders.
+fn is_ours(name: &str) -> bool {
+    name == MANIFEST
+        || name == super::COMMANDS_LOG
+        || name == super::refine::STAGE
+        || (name.starts_with("chunk-") && name.ends_with(".part"))
+        || (name.starts_with("lock-") && name.contains("-of-"))
+        || name.starts_with(".twotail-")
+        || name.starts_with(".lock-")
+}
+
+/// Removes twotail's files from the parts folder `dir` (its stages'
+/// subfolders likewise), then `dir` itself if it is empty.
+pub(crate) fn remove_ours(dir: &Path) -> Result<()> {
+    for entry in std::fs::read_dir(dir).map_err(io(dir))? {
+        let entry = entry.map_err(io(dir))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !is_ours(&name) {
+            continue;
+        }
+        let path = entry.path();
+        let is_dir = entry.file_type().map_err(io(&path))?.is_dir();
+        if is_dir && name == super::refine::STAGE {
+            remove_ours(&path)?;
+        } else if !is_dir {
+            std::fs::remove_file(&path).map_err(io(&path))?;
+        }
+    }
+    match std::fs::remove_dir(dir) {
+        Ok(()) => Ok(()),
+        // Other files are left, and the folder with them.
+        Err(_) if dir.is_dir() => Ok(()),
+        Err(e) => Err(io(dir)(e)),
+    }
+}
+
+/// Refuses a parts folder `dir` that exists, has no manifest and holds
+/// files other than twotail's (chunks, locks, logs, temporaries): it is
+/// not a parts folder, and its files are not twotail's to mix with. (A
+/// parts folder whose manifest was deleted is taken: its chunks carry
+/// their own identity.)
+pub fn check_folder(dir: &Path) -> Result<()> {
+    if !dir.exists() || dir.join(MANIFEST).is_file() {
+        return Ok(());
+    }
+    let entries = std::fs::read_dir(dir).map_err(io(dir))?;
+    let foreign = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .find(|n| !is_ours(n));
+    match foreign {
+        None => Ok(()),
+        Some(name) => Err(Error::InvalidInput {
+            name: dir.display().to_string(),
+            message: format!(
+                "is not a parts folder of twotail (no manifest.json) and holds other files ('{name}'): give a new or empty folder as --parts"
+            ),
+        }),
     }
 }
 

@@ -164,7 +164,8 @@ impl Job for SteerJob<'_> {
         let cands: Vec<Candidate> = super::from_json_lines(name, "candidate", &bytes, range.len())?;
         for (c, rob) in cands.iter().zip(&self.robots[range]) {
             let same = c.ratio.to_bits() == rob.tails.ratio.to_bits()
-                && c.short_length_um.to_bits() == rob.tails.short_length_um.to_bits();
+                && c.short_length_um.to_bits() == rob.tails.short_length_um.to_bits()
+                && c.long_length_um.to_bits() == rob.long_length_um().to_bits();
             if !same {
                 return Err(Error::InvalidInput {
                     name: name.into(),

@@ -84,9 +84,10 @@ impl SweepSpec {
         Err(Error::InvalidInput {
             name: "grid points (ratios x frequencies)".into(),
             message: format!(
-                "{} ratios x {} frequencies = {points:.3e} points, above the limit of {max}: about {hours:.3} h of one thread and {gb:.3} GB of CSV; split the grid (several runs over parts of --ratio)",
+                "{} ratios x {} frequencies = {} points, above the limit of {max}: about {hours:.3} h of one thread and {gb:.3} GB of CSV; split the grid (several runs over parts of --ratio)",
                 self.ratios.len(),
-                self.frequencies.len()
+                self.frequencies.len(),
+                self.ratios.len() as u128 * self.frequencies.len() as u128
             ),
         })
     }
@@ -335,10 +336,19 @@ impl Job for SweepJob<'_> {
         Ok(Cow::Borrowed(&part.bytes))
     }
 
+    /// Also refuses rows not written as this version writes them (`1.20`
+    /// for `1.2`, CRLF line ends): the chunk's bytes go into the CSV as
+    /// they are.
     fn decode(&self, name: &str, range: Range<usize>, bytes: Vec<u8>) -> Result<SweepPart> {
         let text = utf8(name, &bytes)?;
         let points = crate::io::read_sweep_rows(name, text, range.len())?;
         self.check_keys(name, range.start, &points)?;
+        if !crate::io::is_canonical(text) {
+            return Err(Error::InvalidInput {
+                name: name.into(),
+                message: "its rows are not in the form twotail writes them (edited, then given a new digest?)".into(),
+            });
+        }
         Ok(SweepPart { points, bytes })
     }
 

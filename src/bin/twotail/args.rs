@@ -225,6 +225,12 @@ impl ShardArgs {
         })
     }
 
+    /// `files` with the parts folder of the output `out`, in which no
+    /// output may lie.
+    pub fn files(&self, files: Files, out: &Path) -> anyhow::Result<Files> {
+        Ok(files.input_folder("--parts", &self.parts_dir(out)?))
+    }
+
     fn parts_dir(&self, out: &Path) -> anyhow::Result<PathBuf> {
         let dir = self
             .parts

@@ -170,7 +170,8 @@ fn steer(args: SteerArgs) -> anyhow::Result<()> {
     let pool = args.base.threads.pool()?;
     check_output_dir(&args.out, &spec.output_files())?;
     let files = Files::new().input("--config", args.base.robot.config.as_deref());
-    check_files(files.outputs_in("--out", &args.out, &spec.output_files()))?;
+    let files = files.outputs_in("--out", &args.out, &spec.output_files());
+    check_files(args.shard.files(files, &args.out)?)?;
     let started = std::time::Instant::now();
     let job = JobSpec::Steer(spec.clone());
     let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, false)? else {

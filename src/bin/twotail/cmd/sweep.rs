@@ -66,7 +66,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let picture = args.plot.picture(&args.out)?;
     let files = Files::new().input("--config", args.study.robot.config.as_deref());
     let files = with_provenance(files, "--out", &args.out).output("--plot", picture.as_deref());
-    check_files(files)?;
+    check_files(args.shard.files(files, &args.out)?)?;
     let (spec, pool) = args.study.spec()?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
     let start = Instant::now();
@@ -115,7 +115,10 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
     };
     check_output("--out", out)?;
     let files = Files::new().input("--config", args.study.robot.config.as_deref());
-    check_files(with_provenance(files, "--out", out))?;
+    check_files(
+        args.shard
+            .files(with_provenance(files, "--out", out), out)?,
+    )?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
     let job = JobSpec::Reversal(spec);
     let Some((output, manifest)) = run_job(&pool, &job, &args.shard, out, false)? else {
