@@ -631,11 +631,6 @@ pub fn check_picture(name: &str, path: &Path) -> Result<()> {
     Ok(())
 }
 
-/// True if two paths name the same file: see [`crate::files::same_file`].
-pub fn same_file(a: &Path, b: &Path) -> bool {
-    crate::files::same_file(a, b)
-}
-
 /// Checks, before any work, that the output folder `out` can be made (it
 /// is not a file; its parent exists) and that none of `files` in it is a
 /// directory, so that writing cannot fail half-way for those reasons.

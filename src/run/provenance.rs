@@ -44,9 +44,3 @@ pub fn text(manifest: &str) -> Result<String> {
     };
     Ok(serde_json::to_string_pretty(&record).expect("a provenance record serialises") + "\n")
 }
-
-/// Writes the provenance record of `manifest` (the run's manifest text) to
-/// [`provenance_path`] of `out`, atomically.
-pub fn write_provenance(out: &Path, manifest: &str) -> Result<()> {
-    crate::io::write_text(&provenance_path(out), &text(manifest)?)
-}

@@ -548,9 +548,7 @@ fn finish_set(
     let prov = super::provenance::text(manifest)?;
     set.write(&super::provenance::provenance_path(out), prov.as_bytes())?;
     if let (Some(p), Some(rows)) = (picture, &reversals) {
-        set.create(p)?;
-        let tmp = set.temporary(p).expect("just added").to_owned();
-        draw_sweep(spec, output, rows, &tmp)?;
+        set.write_with(p, |tmp| draw_sweep(spec, output, rows, tmp))?;
     }
     set.commit()?;
     Ok(SweepWritten {

@@ -1,6 +1,6 @@
 //! `twotail field`, `field-map` and `coils`: the four-coil electromagnet.
 
-use crate::args::{Files, bad, check_files, check_output, check_picture, flagged, same_file};
+use crate::args::{Files, bad, check_files, check_output, check_picture, flagged};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use twotail::magnet::file::CoilsFile;
@@ -241,10 +241,6 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
         check_picture("--period-plot", p)?;
         if args.source.coils.is_some() {
             let why = "the period plot follows the layout's signal: leave out --coils";
-            return Err(bad("--period-plot", why.into()));
-        }
-        if same_file(p, &args.out) {
-            let why = "the two pictures cannot be the same file";
             return Err(bad("--period-plot", why.into()));
         }
     }
