@@ -25,6 +25,13 @@ fn um(x: f64) -> f64 {
     x / 1e6
 }
 
+/// `x > 0` rounded up to 4 significant digits, for a limit in a message
+/// (a value written as shown passes it).
+fn rounded_up(x: f64) -> f64 {
+    let scale = 10f64.powi(3 - x.log10().floor() as i32);
+    (x * scale).ceil() / scale
+}
+
 /// Magnetisation of iron at saturation (A/m), behind the default moment.
 pub const IRON_SATURATION_MAGNETISATION: f64 = 1.7e6;
 
@@ -106,6 +113,9 @@ pub mod domain {
     pub const DENSITY_KG_M3: Domain = Domain::closed(1e-3, 1e5, "[1e-3, 1e5]");
     /// `fluid.viscosity_pa_s` (Pa s).
     pub const VISCOSITY_PA_S: Domain = Domain::closed(1e-5, 1e5, "[1e-5, 1e5]");
+    /// `fluid.wall_distance_um` (um); the head sets a lower limit too
+    /// ([`crate::hydro::wall::min_distance`]).
+    pub const WALL_DISTANCE_UM: Domain = Domain::closed(1e-2, 1e9, "[1e-2, 1e9]");
     /// `drive.field_mt` (mT).
     pub const FIELD_MT: Domain = Domain::closed(1e-3, 1e4, "[1e-3, 1e4]");
     /// `drive.swing_rad` (rad).
@@ -191,6 +201,13 @@ pub struct Fluid {
     /// Density (kg/m^3). Default 1260 (glycerine). Only used to report the
     /// Reynolds number: the models are inertia-free in the fluid.
     pub density_kg_m3: f64,
+    /// Height of the robot's axis above a plane wall parallel to the beat
+    /// plane (um), for a robot swimming just above the container's floor;
+    /// absent: unbounded fluid. At least 1.1 times the head's Stokes radius
+    /// across its axis (24.7 um for the default head); see
+    /// [`crate::hydro::wall`].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wall_distance_um: Option<f64>,
 }
 
 /// The magnetic drive: a field of constant magnitude whose direction swings
@@ -238,6 +255,7 @@ impl Default for Fluid {
         Fluid {
             viscosity_pa_s: 0.95,
             density_kg_m3: 1260.0,
+            wall_distance_um: None,
         }
     }
 }
@@ -309,6 +327,23 @@ impl Robot {
         serde_json::to_string_pretty(self).expect("a Robot always serialises")
     }
 
+    /// The closest wall distance this robot allows (um): the larger of the
+    /// head's limit ([`crate::hydro::wall::min_distance`]) and the distance
+    /// at which both tails stay slender
+    /// ([`crate::hydro::wall::slender_distance`]).
+    pub fn closest_wall_um(&self) -> f64 {
+        let (h, t) = (&self.head, &self.tails);
+        let head = crate::hydro::wall::min_distance(
+            um(h.major_diameter_um / 2.0),
+            um(h.minor_diameter_um / 2.0),
+        )
+        .unwrap_or(f64::INFINITY);
+        let long_radius = t.long_radius_um.unwrap_or(t.radius_um);
+        let short = crate::hydro::wall::slender_distance(um(t.short_length_um), um(t.radius_um));
+        let long = crate::hydro::wall::slender_distance(um(self.long_length_um()), um(long_radius));
+        head.max(short).max(long) * 1e6
+    }
+
     /// Length of the long tail (um).
     pub fn long_length_um(&self) -> f64 {
         self.tails.short_length_um * self.tails.ratio
@@ -328,7 +363,60 @@ impl Robot {
         self.validate_tails()?;
         domain::VISCOSITY_PA_S.check("fluid.viscosity_pa_s", self.fluid.viscosity_pa_s)?;
         domain::DENSITY_KG_M3.check("fluid.density_kg_m3", self.fluid.density_kg_m3)?;
+        self.validate_wall()?;
         self.validate_drive()
+    }
+
+    /// The wall's checks of [`Self::validate`]: a distance in its domain,
+    /// no closer than [`crate::hydro::wall::min_distance`] of the head, and
+    /// at which both tails stay slender.
+    fn validate_wall(&self) -> Result<()> {
+        let Some(h) = self.fluid.wall_distance_um else {
+            return Ok(());
+        };
+        let name = "fluid.wall_distance_um";
+        domain::WALL_DISTANCE_UM.check(name, h)?;
+        let head = &self.head;
+        let limit = crate::hydro::wall::min_distance(
+            um(head.major_diameter_um / 2.0),
+            um(head.minor_diameter_um / 2.0),
+        )? * 1e6;
+        if h < limit * (1.0 - 1e-12) {
+            return Err(Error::invalid(
+                name,
+                h,
+                format!(
+                    ">= {} um for this head: 1.1 x its Stokes radius across its axis (closer, the gap is small against the head and no closed form exists)",
+                    rounded_up(limit)
+                ),
+            ));
+        }
+        let t = &self.tails;
+        let long_radius = t.long_radius_um.unwrap_or(t.radius_um);
+        let slender = [
+            (t.short_length_um, t.radius_um, "short"),
+            (self.long_length_um(), long_radius, "long"),
+        ]
+        .map(|(l, a, which)| {
+            (
+                crate::hydro::wall::slender_distance(um(l), um(a)) * 1e6,
+                which,
+            )
+        });
+        for (closest, which) in slender {
+            if h < closest * (1.0 - 1e-12) {
+                return Err(Error::invalid(
+                    name,
+                    h,
+                    format!(
+                        ">= {} um for these tails: closer, the {which} tail is not slender against the wall (its blended length under {:.2} radii)",
+                        rounded_up(closest),
+                        crate::hydro::rft::MIN_ASPECT_RATIO * (-0.807f64).exp()
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The head's checks of [`Self::validate`]: sizes and moment in their
@@ -442,6 +530,7 @@ impl Robot {
                 t.long_radius_um.unwrap_or(t.radius_um),
             )),
             viscosity: self.fluid.viscosity_pa_s,
+            wall_distance: self.fluid.wall_distance_um.map(um),
             field: self.drive.field_mt / 1e3,
             swing: self.drive.swing_rad,
         })

@@ -99,6 +99,9 @@ pub struct Swimmer {
     pub tail_b: Option<Tail>,
     /// Dynamic viscosity of the fluid `mu` (Pa s).
     pub viscosity: f64,
+    /// Distance `h` from the robot's axis to a plane wall parallel to the
+    /// beat plane (m); `None` in unbounded fluid ([`crate::hydro::wall`]).
+    pub wall_distance: Option<f64>,
     /// Field magnitude `B0` (T).
     pub field: f64,
     /// Amplitude of the field's swing about the heading (rad): in the body
@@ -138,6 +141,9 @@ impl Swimmer {
             t.check("tail_b")?;
         }
         require_positive("viscosity", self.viscosity)?;
+        if let Some(h) = self.wall_distance {
+            require_positive("wall_distance", h)?;
+        }
         require_positive("field", self.field)?;
         if !(self.swing.is_finite() && self.swing >= 0.0) {
             return Err(crate::Error::invalid(

@@ -170,6 +170,55 @@ fn every_corner_of_the_robot_domains_solves_or_is_refused() {
     );
 }
 
+/// The closest wall `robot` allows, within the wall's domain: the larger
+/// of the head's limit and the tails' slender limit, a hair outside.
+fn closest_wall_um(robot: &Robot) -> f64 {
+    let um = 1e-6;
+    let t = &robot.tails;
+    let head = twotail::hydro::wall::min_distance(
+        robot.head.major_diameter_um / 2.0 * um,
+        robot.head.minor_diameter_um / 2.0 * um,
+    )
+    .unwrap();
+    let slender = [
+        (t.short_length_um, t.radius_um),
+        (robot.long_length_um(), t.radius_um),
+    ]
+    .map(|(l, a)| twotail::hydro::wall::slender_distance(l * um, a * um));
+    let closest = head.max(slender[0]).max(slender[1]) / um * (1.0 + 1e-9);
+    closest.max(domain::WALL_DISTANCE_UM.lo)
+}
+
+// The wall's domain corners: every corner of the head and tail sizes, with
+// the wall at the closest distance allowed and at the far end of its
+// domain, solves or is refused as input at both ends of the frequency
+// domain.
+#[test]
+fn every_size_corner_next_to_the_wall_solves_or_is_refused() {
+    let frequencies = [lowest(&domain::FREQUENCY_HZ), 1.0, domain::FREQUENCY_HZ.hi];
+    let mut solved = 0;
+    for mut robot in corners(&[0, 1, 3, 4, 5]) {
+        let closest = closest_wall_um(&robot);
+        for h in [closest, domain::WALL_DISTANCE_UM.hi] {
+            robot.fluid.wall_distance_um = Some(h);
+            if closest > domain::WALL_DISTANCE_UM.hi {
+                // A tail of exactly 10 radii is slender in no wall's presence.
+                let e = robot.validate().unwrap_err().to_string();
+                assert!(e.contains("fluid.wall_distance_um"), "{e}");
+                continue;
+            }
+            for &f in &frequencies {
+                match solves_or_refuses(&robot, BeamModel::TimoshenkoRayleigh, f) {
+                    Ok(true) => solved += 1,
+                    Ok(false) => {}
+                    Err(e) => panic!("wall {h} um, {f} Hz: {e}\n{robot:?}"),
+                }
+            }
+        }
+    }
+    assert!(solved > 0);
+}
+
 #[test]
 fn every_field_is_refused_just_outside_its_domain_with_the_range() {
     for (name, d, set) in fields() {

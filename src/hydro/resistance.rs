@@ -123,7 +123,18 @@ pub fn straight_tail_resistance(
 /// `Z_r = Z_h + Z_A + Z_B` for the straight robot of a [`crate::Swimmer`]:
 /// head at the origin along x, tail A from `x = +a_h` along +x, tail B from
 /// `x = -a_h` along -x.
+///
+/// Unbounded fluid only: near a wall the crate models the planar block
+/// alone ([`super::wall`]), so a swimmer with a wall is an error; its
+/// planar resistances are [`super::head_of`] and [`super::tail_of`].
 pub fn robot_resistance(swimmer: &crate::Swimmer) -> Result<Matrix6<f64>> {
+    if let Some(h) = swimmer.wall_distance {
+        return Err(Error::invalid(
+            "wall_distance",
+            h,
+            "none: the 6x6 resistance is that of unbounded fluid (near a wall only the planar block is modelled: hydro::head_of, hydro::tail_of)",
+        ));
+    }
     let head = SpheroidResistance::new(
         swimmer.head.semi_major,
         swimmer.head.semi_minor,

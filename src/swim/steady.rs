@@ -155,15 +155,11 @@ impl SteadyModel {
                 "a finite value > 0",
             ));
         }
-        let head = SpheroidResistance::new(
-            swimmer.head.semi_major,
-            swimmer.head.semi_minor,
-            swimmer.viscosity,
-        )?;
+        let head = crate::hydro::head_of(swimmer)?;
         let a = swimmer.head.semi_major;
         let prepare = |tail: Option<Tail>, sign: f64| -> Result<Option<TailModel>> {
             let Some(tail) = tail else { return Ok(None) };
-            let rft = RftCoefficients::new(tail.length, tail.radius, swimmer.viscosity)?;
+            let rft = crate::hydro::tail_of(swimmer, &tail)?;
             let (x0, x1, joint, xj) = if sign > 0.0 {
                 (a, a + tail.length, End::Lower, a)
             } else {

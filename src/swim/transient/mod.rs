@@ -114,11 +114,7 @@ impl<'a> TransientModel<'a> {
     ) -> Result<Self> {
         swimmer.check()?;
         params.validate()?;
-        let head = SpheroidResistance::new(
-            swimmer.head.semi_major,
-            swimmer.head.semi_minor,
-            swimmer.viscosity,
-        )?;
+        let head = crate::hydro::head_of(swimmer)?;
         let mut tails = Vec::new();
         let mut offset = 3;
         for (tail, sigma) in [(swimmer.tail_a, 1.0), (swimmer.tail_b, -1.0)] {
@@ -126,7 +122,7 @@ impl<'a> TransientModel<'a> {
                 tails.push(TailGeom {
                     sigma,
                     elastica: Elastica::new(t.bending_stiffness(), t.length, params.segments),
-                    rft: RftCoefficients::new(t.length, t.radius, swimmer.viscosity)?,
+                    rft: crate::hydro::tail_of(swimmer, &t)?,
                     offset,
                 });
                 offset += params.segments;
