@@ -126,7 +126,7 @@ pub mod swimmer;
 // The paths of the modules before they were grouped into `numerics`,
 // `data` and `study`, kept so that code written against them still builds.
 pub use data::{experiment, geometry, indent, parameter, table};
-pub use numerics::{lm, ode, random, roots};
+pub use numerics::{lm, ode, random, roots, stats};
 pub use study::{design, fit, predict, sweep, uncertainty};
 
 /// Shards, parts folders and chunk files: [`run::parts`] (the old path).

@@ -45,11 +45,89 @@ fn fit_on_the_shipped_figure6_data_writes_values_errors_and_a_picture() {
 }
 
 #[test]
+fn fit_reports_p_values_information_criteria_and_a_robot_every_command_takes() {
+    let d = tempfile::tempdir().unwrap();
+    let out = twotail(d.path())
+        .args([
+            "fit",
+            "--geometry",
+            "fixed-long",
+            "--no-loo",
+            "--no-plot",
+            "--sd",
+            "mean",
+        ])
+        .args(["--robot-out", "fitted.json"])
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let stdout = String::from_utf8(out).unwrap();
+    assert!(
+        stdout.contains("sd / sqrt(n)") && stdout.contains("p = "),
+        "{stdout}"
+    );
+    assert!(stdout.contains("scaled by sqrt(chi2/dof)"), "{stdout}");
+    let doc = json(&d.path().join("fit.json"));
+    let chi2 = doc["objective_chi_square"].as_f64().unwrap();
+    // 3 groups, 1 parameter: 2 dof, p = exp(-chi2 / 2), AIC = chi2 + 2,
+    // AICc = AIC + 4.
+    let p = doc["p_value"].as_f64().unwrap();
+    assert!((p / (-chi2 / 2.0).exp() - 1.0).abs() < 1e-9, "{p} {chi2}");
+    assert!((doc["aic"].as_f64().unwrap() - chi2 - 2.0).abs() < 1e-9);
+    assert!((doc["aicc"].as_f64().unwrap() - chi2 - 6.0).abs() < 1e-9);
+    assert_eq!(doc["sd_meaning"], "mean");
+    let r = &doc["fitted"]["radius_um"];
+    let scaled = r["stderr_scaled"].as_f64().unwrap();
+    assert_eq!(r["stderr_headline"].as_f64(), Some(scaled));
+    assert!(scaled > r["stderr"].as_f64().unwrap());
+    // The fitted robot is a robot file: reversal takes it.
+    let robot = fs::read_to_string(d.path().join("fitted.json")).unwrap();
+    assert!(robot.contains("Fitted by twotail fit"), "{robot}");
+    let fitted: twotail::Robot = twotail::Robot::from_json(&robot).unwrap();
+    assert_eq!(fitted.tails.radius_um, r["value"].as_f64().unwrap());
+    twotail(d.path())
+        .args(["reversal", "--config", "fitted.json", "--ratio", "1.5"])
+        .assert()
+        .success();
+}
+
+#[test]
+fn a_joint_fit_of_reversals_and_speeds_says_the_speed_sd_is_assumed() {
+    let d = tempfile::tempdir().unwrap();
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = twotail(d.path())
+        .args(["fit", "--no-loo", "--no-plot", "--geometry", "fixed-long"])
+        .args(["--fit", "radius_um,magnetic_moment_a_m2"])
+        .arg("--reversals")
+        .arg(repo.join("data/experiments/figure6_reversals.csv"))
+        .arg("--speeds")
+        .arg(repo.join("data/experiments/figure5_speeds.csv"))
+        .arg("--speeds-config")
+        .arg(repo.join("data/robots/figure5.json"))
+        .assert()
+        .success()
+        .get_output()
+        .stdout
+        .clone();
+    let stdout = String::from_utf8(out).unwrap();
+    assert!(stdout.contains("ASSUMED sd of 2 um/s"), "{stdout}");
+    let doc = json(&d.path().join("fit.json"));
+    assert_eq!(doc["residuals"].as_array().unwrap().len(), 9);
+    assert_eq!(doc["assumed_speed_sd_um_s"].as_f64(), Some(2.0));
+    assert_eq!(doc["dof"].as_u64(), Some(7));
+}
+
+#[test]
 fn fit_input_errors_exit_2_and_write_nothing() {
     let d = tempfile::tempdir().unwrap();
     fs::write(d.path().join("r.csv"), "ratio,reversal_hz,sd_hz\n1.3,4,\n").unwrap();
-    let cases: [&[&str]; 6] = [
+    let cases: [&[&str]; 9] = [
         &["fit", "--fit", "radius"],
+        &["fit", "--fit", "wall_distance_um"],
+        &["fit", "--sd", "median"],
+        &["fit", "--robot-out", "fit.json"],
         &["fit", "--fit", "radius_um", "--bound", "radius_um=3:1"],
         &["fit", "--bound", "viscosity_pa_s=0.1:2"],
         &["fit", "--geometry", "fixed-middle"],
@@ -245,7 +323,8 @@ fn compare_writes_tables_with_residuals_and_pictures() {
         .assert()
         .success()
         .stdout(predicate::str::contains("steady_fixed_long"))
-        .stdout(predicate::str::contains("[-13.6]"));
+        .stdout(predicate::str::contains("[-12.1]"))
+        .stdout(predicate::str::contains("goodness of fit, nothing fitted"));
     let files = listing(&d.path().join("c"));
     for f in [
         "compare_reversals.csv",

@@ -7,7 +7,6 @@ use twotail::Robot;
 use twotail::experiment::{ReversalRecord, SpeedRecord};
 use twotail::fit::{FitData, FitSetup, Unknown, fit, leave_one_out};
 use twotail::geometry::Geometry;
-use twotail::lm::LmParams;
 use twotail::parameter::Parameter;
 use twotail::predict::Predictor;
 use twotail::random::Stream;
@@ -61,28 +60,25 @@ fn synthetic(noise: f64, replicate: u64) -> FitData {
             line: i + 2,
         })
         .collect();
-    FitData { reversals, speeds }
+    FitData {
+        reversals,
+        speeds,
+        ..FitData::default()
+    }
 }
 
 fn setup(parameters: &[Parameter]) -> FitSetup {
     let reference = Robot::default();
-    FitSetup {
-        unknowns: parameters
-            .iter()
-            .map(|&p| {
-                let (lower, upper) = p.default_bounds(p.get(&reference));
-                Unknown {
-                    parameter: p,
-                    lower,
-                    upper,
-                }
-            })
-            .collect(),
+    let unknowns = parameters
+        .iter()
+        .map(|&p| Unknown::around(p, &reference).unwrap())
+        .collect();
+    FitSetup::new(
         reference,
-        geometry: Geometry::FixedShort,
-        predictor: Predictor::steady(),
-        lm: LmParams::default(),
-    }
+        Geometry::FixedShort,
+        unknowns,
+        Predictor::steady(),
+    )
 }
 
 const BOTH: [Parameter; 2] = [Parameter::RadiusUm, Parameter::MagneticMomentAM2];
@@ -245,6 +241,7 @@ fn a_trial_point_with_an_invalid_robot_is_refused() {
             long_length_um: None,
             line: 2,
         }],
+        ..FitData::default()
     };
     let mut s = setup(&[Parameter::RadiusUm]);
     s.reference =
@@ -255,4 +252,217 @@ fn a_trial_point_with_an_invalid_robot_is_refused() {
     s.unknowns[0].upper = hi;
     let r = fit(&data, &s).unwrap();
     assert!(r.estimates[0].value > 0.0);
+}
+
+/// Reversal data of `truth` at `RATIOS`, exact, with a ratio sd and n.
+fn reversals_of(truth: &Robot, geometry: Geometry, ratio_sd: Option<f64>) -> FitData {
+    let p = Predictor::steady();
+    let reversals = RATIOS
+        .iter()
+        .enumerate()
+        .map(|(i, &r)| {
+            let robot = geometry.robot(truth, r, None, "test").unwrap();
+            ReversalRecord {
+                ratio: r,
+                ratio_sd,
+                reversal_hz: Some(p.first_reversal(&robot).unwrap().unwrap()),
+                sd_hz: Some(SD_HZ),
+                n: Some(4.0),
+                short_length_um: None,
+                long_length_um: None,
+                line: i + 2,
+            }
+        })
+        .collect();
+    FitData {
+        reversals,
+        ..FitData::default()
+    }
+}
+
+#[test]
+fn the_ratio_sd_widens_each_residual_by_the_models_slope() {
+    // sd_eff^2 = sd_f^2 + (df/dr)^2 sd_r^2, the slope by an independent
+    // central difference of the fitted robot's reversal frequency.
+    let mut data = reversals_of(&truth(), Geometry::FixedShort, Some(0.1));
+    for (k, r) in data.reversals.iter_mut().enumerate() {
+        *r.reversal_hz.as_mut().unwrap() += [0.3, -0.2, 0.25, -0.1][k];
+    }
+    let r = fit(&data, &setup(&[Parameter::RadiusUm])).unwrap();
+    let p = Predictor::steady();
+    for res in &r.residuals {
+        let ratio = res.observation.ratio;
+        let h = twotail::fit::RATIO_STEP;
+        let f = |x: f64| p.first_reversal(&r.robot.with_ratio(x)).unwrap().unwrap();
+        let slope = (f(ratio + h) - f(ratio - h)) / (2.0 * h);
+        let want = SD_HZ.hypot(slope * 0.1);
+        let got = res.sd_effective.unwrap();
+        assert!((got / want - 1.0).abs() < 1e-9, "{ratio}: {got} vs {want}");
+        assert!(got > SD_HZ * 1.01, "the slope must matter: {got}");
+        let z = (res.predicted.unwrap() - res.observation.observed) / want;
+        assert!((res.normalized.unwrap() - z).abs() < 1e-9);
+    }
+    // chi2 is the sum of the widened residuals, and the fit's p-value is
+    // the chi-square tail with 3 dof: Q(3/2, x/2) = erfc(sqrt(x/2)) +
+    // sqrt(2x/pi) exp(-x/2) (closed form for odd dof).
+    let chi2: f64 = r
+        .residuals
+        .iter()
+        .map(|x| x.normalized.unwrap().powi(2))
+        .sum();
+    assert!((chi2 / r.chi_square - 1.0).abs() < 1e-9);
+    let g = &r.goodness;
+    assert_eq!((g.dof, g.parameters), (3, 1));
+    assert!((g.aic - (r.chi_square + 2.0)).abs() < 1e-12);
+    assert!((g.aicc.unwrap() - (r.chi_square + 2.0 + 4.0 / 2.0)).abs() < 1e-12);
+    let x = r.chi_square;
+    let q = erfc((x / 2.0).sqrt()) + (2.0 * x / std::f64::consts::PI).sqrt() * (-x / 2.0).exp();
+    assert!(
+        (g.p_value.unwrap() / q - 1.0).abs() < 1e-6,
+        "{:?} {q}",
+        g.p_value
+    );
+}
+
+/// `erfc` by its continued fraction (x > 0.5) or series, for the p-value check.
+fn erfc(x: f64) -> f64 {
+    // Abramowitz-Stegun 7.1.26 is too coarse; use the series of erf.
+    if x < 3.0 {
+        let mut term = x;
+        let mut sum = x;
+        for n in 1..200 {
+            term *= -x * x / n as f64;
+            sum += term / (2 * n + 1) as f64;
+        }
+        1.0 - 2.0 / std::f64::consts::PI.sqrt() * sum
+    } else {
+        // Continued fraction (Lentz), converges fast for large x.
+        let mut f = 0.0;
+        for k in (1..60).rev() {
+            f = k as f64 / 2.0 / (x + f);
+        }
+        (-x * x).exp() / std::f64::consts::PI.sqrt() / (x + f)
+    }
+}
+
+#[test]
+fn sd_mean_divides_both_sds_by_sqrt_n_and_keeps_the_spread_without_n() {
+    use twotail::fit::{SdMeaning, observations};
+    let mut data = reversals_of(&truth(), Geometry::FixedShort, Some(0.1));
+    data.reversals[0].n = None;
+    let obs = observations(&data, SdMeaning::Mean).unwrap();
+    assert_eq!(
+        (obs[0].sd, obs[0].ratio_sd, obs[0].sd_basis),
+        (SD_HZ, Some(0.1), "spread (n unknown)")
+    );
+    assert_eq!(
+        (obs[1].sd, obs[1].ratio_sd, obs[1].sd_basis),
+        (SD_HZ / 2.0, Some(0.05), "mean")
+    );
+    let spread = observations(&data, SdMeaning::Spread).unwrap();
+    assert!(
+        spread
+            .iter()
+            .all(|o| o.sd == SD_HZ && o.sd_basis == "spread")
+    );
+    assert!(SdMeaning::parse("--sd", "median").is_err());
+}
+
+#[test]
+fn a_joint_fit_shares_the_tails_and_scales_the_speed_robots_moment() {
+    // Reversals of the default robot and speeds of the Figure 5 robot, both
+    // made with radius 2.6 um and heads magnetised twice as strongly as
+    // their files say: the joint fit gives back both.
+    let p = Predictor::steady();
+    let mut data = reversals_of(&truth(), Geometry::FixedShort, None);
+    let fig5 = Robot::from_file(std::path::Path::new("data/robots/figure5.json")).unwrap();
+    let reference = Robot::default();
+    let mut made = fig5.clone();
+    made.tails.radius_um = TRUE_RADIUS_UM;
+    made.head.magnetic_moment_a_m2 *= TRUE_MOMENT / reference.head.magnetic_moment_a_m2;
+    data.speeds = [1.0, 3.0, 6.0]
+        .iter()
+        .enumerate()
+        .map(|(i, &f)| SpeedRecord {
+            ratio: fig5.tails.ratio,
+            frequency_hz: f,
+            velocity_um_s: p.velocity(&made, f).unwrap() * 1e6,
+            sd_um_s: Some(0.5),
+            short_length_um: None,
+            long_length_um: None,
+            line: i + 2,
+        })
+        .collect();
+    let mut s = setup(&BOTH);
+    s.speed_robot = Some(fig5);
+    let r = fit(&data, &s).unwrap();
+    assert!(
+        (r.estimates[0].value / TRUE_RADIUS_UM - 1.0).abs() < 1e-6,
+        "{:?}",
+        r.estimates[0]
+    );
+    assert!(
+        (r.estimates[1].value / TRUE_MOMENT - 1.0).abs() < 1e-5,
+        "{:?}",
+        r.estimates[1]
+    );
+    assert!(r.estimates.iter().all(|e| e.identifiable));
+}
+
+#[test]
+fn both_radii_and_the_wall_distance_are_fittable() {
+    // Tails of 2.2 and 1.9 um radius, 40 um above the wall: the fit of the
+    // three from reversals made by that robot gives them back, radius_um
+    // the short tail's. (Started near the truth: where the radii differ
+    // more, reversals appear and vanish in the band, and a fit from afar
+    // can end in another minimum.)
+    let mut made = Robot::default();
+    made.tails.radius_um = 2.2;
+    made.tails.long_radius_um = Some(1.9);
+    made.fluid.wall_distance_um = Some(40.0);
+    let data = reversals_of(&made, Geometry::FixedShort, None);
+    let mut reference = Robot::default();
+    reference.tails.radius_um = 2.3;
+    reference.tails.long_radius_um = Some(2.0);
+    reference.fluid.wall_distance_um = Some(50.0);
+    let params = [
+        Parameter::LongRadiusUm,
+        Parameter::RadiusUm,
+        Parameter::WallDistanceUm,
+    ];
+    let unknowns = params
+        .iter()
+        .map(|&p| Unknown::around(p, &reference).unwrap())
+        .collect();
+    let s = FitSetup::new(
+        reference,
+        Geometry::FixedShort,
+        unknowns,
+        Predictor::steady(),
+    );
+    let r = fit(&data, &s).unwrap();
+    let v: Vec<f64> = r.estimates.iter().map(|e| e.value).collect();
+    assert!(r.chi_square < 1e-8, "{v:?}: chi2 {}", r.chi_square);
+    assert!((v[0] / 1.9 - 1.0).abs() < 1e-4, "{v:?}");
+    assert!((v[1] / 2.2 - 1.0).abs() < 1e-4, "{v:?}");
+    assert!((v[2] / 40.0 - 1.0).abs() < 1e-3, "{v:?}");
+    let t = &r.robot.tails;
+    assert!((t.radius_um / 2.2 - 1.0).abs() < 1e-4);
+    assert!((t.long_radius_um.unwrap() / 1.9 - 1.0).abs() < 1e-4);
+}
+
+#[test]
+fn a_wall_distance_needs_a_start() {
+    let e = Unknown::around(Parameter::WallDistanceUm, &Robot::default()).unwrap_err();
+    assert!(
+        e.is_input_error() && e.to_string().contains("fluid.wall_distance_um"),
+        "{e}"
+    );
+    let mut r = Robot::default();
+    r.fluid.wall_distance_um = Some(100.0);
+    let u = Unknown::around(Parameter::WallDistanceUm, &r).unwrap();
+    assert!(
+        u.lower >= r.closest_wall_um() && u.lower < 100.0 && u.upper == 1000.0,
+        "{u:?}"
+    );
 }

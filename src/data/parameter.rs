@@ -19,14 +19,21 @@ pub enum Parameter {
     /// `tails.short_length_um`, the short tail's length (um).
     ShortLengthUm,
     /// `tails.radius_um`, the tail radius (um); with `long_radius_um` set,
-    /// both radii are scaled together.
+    /// both radii are scaled together (a fit of both sets the short tail's
+    /// only, [`crate::fit`]).
     RadiusUm,
+    /// `tails.long_radius_um`, the long tail's radius (um); `radius_um`
+    /// where the robot file leaves it out.
+    LongRadiusUm,
     /// `tails.youngs_modulus_pa` (Pa).
     YoungsModulusPa,
     /// `tails.poisson_ratio`.
     PoissonRatio,
     /// `fluid.viscosity_pa_s` (Pa s).
     ViscosityPaS,
+    /// `fluid.wall_distance_um`, the robot's height above the wall (um);
+    /// infinite where the robot file leaves it out (unbounded fluid).
+    WallDistanceUm,
     /// `head.magnetic_moment_a_m2` (A m^2).
     MagneticMomentAM2,
     /// `head.major_diameter_um` (um).
@@ -41,13 +48,15 @@ pub enum Parameter {
 
 impl Parameter {
     /// Every parameter, in a fixed order.
-    pub const ALL: [Parameter; 11] = [
+    pub const ALL: [Parameter; 13] = [
         Parameter::Ratio,
         Parameter::ShortLengthUm,
         Parameter::RadiusUm,
+        Parameter::LongRadiusUm,
         Parameter::YoungsModulusPa,
         Parameter::PoissonRatio,
         Parameter::ViscosityPaS,
+        Parameter::WallDistanceUm,
         Parameter::MagneticMomentAM2,
         Parameter::MajorDiameterUm,
         Parameter::MinorDiameterUm,
@@ -61,9 +70,11 @@ impl Parameter {
             Parameter::Ratio => "ratio",
             Parameter::ShortLengthUm => "short_length_um",
             Parameter::RadiusUm => "radius_um",
+            Parameter::LongRadiusUm => "long_radius_um",
             Parameter::YoungsModulusPa => "youngs_modulus_pa",
             Parameter::PoissonRatio => "poisson_ratio",
             Parameter::ViscosityPaS => "viscosity_pa_s",
+            Parameter::WallDistanceUm => "wall_distance_um",
             Parameter::MagneticMomentAM2 => "magnetic_moment_a_m2",
             Parameter::MajorDiameterUm => "major_diameter_um",
             Parameter::MinorDiameterUm => "minor_diameter_um",
@@ -94,9 +105,11 @@ impl Parameter {
             Parameter::Ratio => robot.tails.ratio,
             Parameter::ShortLengthUm => robot.tails.short_length_um,
             Parameter::RadiusUm => robot.tails.radius_um,
+            Parameter::LongRadiusUm => robot.tails.long_radius_um.unwrap_or(robot.tails.radius_um),
             Parameter::YoungsModulusPa => robot.tails.youngs_modulus_pa,
             Parameter::PoissonRatio => robot.tails.poisson_ratio,
             Parameter::ViscosityPaS => robot.fluid.viscosity_pa_s,
+            Parameter::WallDistanceUm => robot.fluid.wall_distance_um.unwrap_or(f64::INFINITY),
             Parameter::MagneticMomentAM2 => robot.head.magnetic_moment_a_m2,
             Parameter::MajorDiameterUm => robot.head.major_diameter_um,
             Parameter::MinorDiameterUm => robot.head.minor_diameter_um,
@@ -118,9 +131,11 @@ impl Parameter {
                 }
                 robot.tails.radius_um = value;
             }
+            Parameter::LongRadiusUm => robot.tails.long_radius_um = Some(value),
             Parameter::YoungsModulusPa => robot.tails.youngs_modulus_pa = value,
             Parameter::PoissonRatio => robot.tails.poisson_ratio = value,
             Parameter::ViscosityPaS => robot.fluid.viscosity_pa_s = value,
+            Parameter::WallDistanceUm => robot.fluid.wall_distance_um = Some(value),
             Parameter::MagneticMomentAM2 => robot.head.magnetic_moment_a_m2 = value,
             Parameter::MajorDiameterUm => robot.head.major_diameter_um = value,
             Parameter::MinorDiameterUm => robot.head.minor_diameter_um = value,
@@ -150,10 +165,11 @@ impl Parameter {
         match self {
             Parameter::Ratio => d::RATIO,
             Parameter::ShortLengthUm => d::TAIL_LENGTH_UM,
-            Parameter::RadiusUm => d::TAIL_RADIUS_UM,
+            Parameter::RadiusUm | Parameter::LongRadiusUm => d::TAIL_RADIUS_UM,
             Parameter::YoungsModulusPa => d::YOUNGS_MODULUS_PA,
             Parameter::PoissonRatio => d::POISSON_RATIO,
             Parameter::ViscosityPaS => d::VISCOSITY_PA_S,
+            Parameter::WallDistanceUm => d::WALL_DISTANCE_UM,
             Parameter::MagneticMomentAM2 => d::MAGNETIC_MOMENT_A_M2,
             Parameter::MajorDiameterUm | Parameter::MinorDiameterUm => d::HEAD_DIAMETER_UM,
             Parameter::FieldMt => d::FIELD_MT,
@@ -170,6 +186,45 @@ impl Parameter {
             Parameter::Ratio => (d.lo, d.hi),
             Parameter::PoissonRatio => (-0.99, d.hi),
             _ => ((start / 10.0).max(d.lo), (start * 10.0).min(d.hi)),
+        }
+    }
+}
+
+/// How a parameter fitted to one robot carries over to another robot of
+/// the same experiment ([`crate::fit`] with a speed robot).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sharing {
+    /// The same value on both: the tails' material and radii, the fluid,
+    /// the wall, the drive.
+    Same,
+    /// The same factor on both: the head's moment and sizes, which differ
+    /// from robot to robot but are made the same way.
+    Scaled,
+    /// Each robot keeps its own: its tail lengths.
+    Own,
+}
+
+impl Parameter {
+    /// How this parameter carries over to another robot ([`Sharing`]).
+    pub fn sharing(self) -> Sharing {
+        match self {
+            Parameter::Ratio | Parameter::ShortLengthUm => Sharing::Own,
+            Parameter::MagneticMomentAM2
+            | Parameter::MajorDiameterUm
+            | Parameter::MinorDiameterUm => Sharing::Scaled,
+            _ => Sharing::Same,
+        }
+    }
+
+    /// Sets the parameters `values` (one per entry of `params`) in `robot`,
+    /// `radius_um` before `long_radius_um`: so a list with both sets the
+    /// short tail's radius with the first and the long tail's with the
+    /// second.
+    pub fn set_all(params: &[Parameter], values: &[f64], robot: &mut Robot) {
+        let mut order: Vec<usize> = (0..params.len()).collect();
+        order.sort_by_key(|&j| params[j] != Parameter::RadiusUm);
+        for j in order {
+            params[j].set(robot, values[j]);
         }
     }
 }
@@ -241,6 +296,23 @@ mod tests {
         robot.tails.long_radius_um = Some(3.0);
         Parameter::RadiusUm.set(&mut robot, 4.0);
         assert_eq!(robot.tails.long_radius_um, Some(6.0));
+    }
+
+    #[test]
+    fn setting_both_radii_sets_each_tail_in_either_order() {
+        let both = [Parameter::LongRadiusUm, Parameter::RadiusUm];
+        let mut robot = Robot::default();
+        Parameter::set_all(&both, &[5.0, 3.0], &mut robot);
+        assert_eq!(
+            (robot.tails.radius_um, robot.tails.long_radius_um),
+            (3.0, Some(5.0))
+        );
+        let mut robot = Robot::default();
+        Parameter::set_all(&[both[1], both[0]], &[3.0, 5.0], &mut robot);
+        assert_eq!(
+            (robot.tails.radius_um, robot.tails.long_radius_um),
+            (3.0, Some(5.0))
+        );
     }
 
     #[test]

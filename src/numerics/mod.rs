@@ -7,3 +7,4 @@ pub mod ode;
 pub mod random;
 pub mod roots;
 pub mod rosenbrock;
+pub mod stats;

@@ -4,6 +4,7 @@
 
 use crate::error::Result;
 use crate::experiment::{ReversalRecord, SpeedRecord};
+use crate::fit::{Assessment, FitData, FitSetup, SdMeaning, assess};
 use crate::geometry::Geometry;
 use crate::io::PictureFormat;
 use crate::model::Model;
@@ -47,6 +48,10 @@ pub struct CompareSpec {
     pub geometries: Vec<Geometry>,
     /// Format of the pictures.
     pub picture_format: PictureFormat,
+    /// What the measured sds stand for.
+    pub sd: SdMeaning,
+    /// True if the speeds' sds are assumed, not measured.
+    pub speed_sd_assumed: bool,
     /// What the user typed.
     pub labels: CompareLabels,
 }
@@ -90,6 +95,11 @@ pub struct Comparison {
     pub predictors: Vec<Predictor>,
     /// Speeds (um/s): `cells[i * predictors.len() + k]` for speed row `i`.
     pub speed_cells: Vec<f64>,
+    /// Each column's goodness of fit to the measured reversal frequencies
+    /// (nothing fitted; weighted as a fit weights them).
+    pub reversal_stats: Vec<Assessment>,
+    /// Each model's goodness of fit to the measured speeds.
+    pub speed_stats: Vec<Assessment>,
 }
 
 /// The speed robot at a speed row's ratio (its lengths if the row gives them).
@@ -210,12 +220,60 @@ impl CompareSpec {
         }
         let predictors: Vec<Predictor> = self.models.iter().map(|&m| Predictor::new(m)).collect();
         let speed_cells = self.speed_cells(&predictors)?;
+        let (reversal_stats, speed_stats) = self.statistics(&columns, &predictors)?;
         Ok(Comparison {
             columns,
             rows,
             predictors,
             speed_cells,
+            reversal_stats,
+            speed_stats,
         })
+    }
+
+    /// The goodness of fit of every column to the measured reversals and
+    /// of every model to the measured speeds ([`assess`]).
+    fn statistics(
+        &self,
+        columns: &[Column],
+        predictors: &[Predictor],
+    ) -> Result<(Vec<Assessment>, Vec<Assessment>)> {
+        let reversals = FitData {
+            reversals: self.measured.clone(),
+            ..FitData::default()
+        };
+        let speeds = FitData {
+            speeds: self.speeds.clone(),
+            speed_sd_assumed: self.speed_sd_assumed,
+            ..FitData::default()
+        };
+        let setup = |geometry, predictor: &Predictor| FitSetup {
+            sd: self.sd,
+            speed_robot: Some(self.speed_robot.clone()),
+            ..FitSetup::new(
+                self.reference.clone(),
+                geometry,
+                Vec::new(),
+                predictor.clone(),
+            )
+        };
+        let has_sd = |d: &FitData| {
+            d.reversals
+                .iter()
+                .any(|r| r.reversal_hz.is_some() && r.sd_hz.is_some())
+                || d.speeds.iter().any(|s| s.sd_um_s.is_some())
+        };
+        let rev = columns
+            .iter()
+            .filter(|_| has_sd(&reversals))
+            .map(|c| assess(&reversals, &setup(c.geometry, &c.predictor)))
+            .collect::<Result<_>>()?;
+        let spd = predictors
+            .iter()
+            .filter(|_| has_sd(&speeds))
+            .map(|p| assess(&speeds, &setup(Geometry::FixedShort, p)))
+            .collect::<Result<_>>()?;
+        Ok((rev, spd))
     }
 
     /// Speeds of the speed robot at the measured frequencies, per model.
@@ -264,6 +322,19 @@ fn residual(model: f64, measured: Option<f64>, sd: Option<f64>) -> Option<f64> {
 }
 
 impl Comparison {
+    /// `(model - measured) / sd_eff` of row `r` under column `k`, as its
+    /// statistics weigh it (`None` without a measured value and sd, or a
+    /// model value).
+    pub fn reversal_z(&self, r: &Row, k: usize) -> Option<f64> {
+        let line = r.measured.as_ref()?.line;
+        self.reversal_stats
+            .get(k)?
+            .residuals
+            .iter()
+            .find(|res| res.observation.line == line)?
+            .normalized
+    }
+
     /// The speed of speed row `i` under model `k` (um/s).
     pub fn speed(&self, i: usize, k: usize) -> f64 {
         self.speed_cells[i * self.predictors.len() + k]
@@ -272,7 +343,7 @@ impl Comparison {
     /// The reversal table as printed.
     pub fn reversal_table(&self, band: [f64; 2]) -> String {
         let mut out = format!(
-            "reversal frequency (Hz): lowest reversal in the {}-{} Hz band; (model - measured)/sd in brackets\n",
+            "reversal frequency (Hz): lowest reversal in the {}-{} Hz band; in brackets (model - measured)/sd_eff, sd_eff the sd widened by the ratio sd (effective variance)\n",
             band[0], band[1]
         );
         out += &format!("{:>6} {:>14} {:>8}", "ratio", "measured", "paper");
@@ -281,10 +352,14 @@ impl Comparison {
         }
         out += "\n";
         for r in &self.rows {
-            out += &reversal_line(r);
+            let z: Vec<Option<f64>> = (0..self.columns.len())
+                .map(|k| self.reversal_z(r, k))
+                .collect();
+            out += &reversal_line(r, &z);
         }
         out += "(+n): n more reversals in the band\n";
-        out
+        let names: Vec<&str> = self.columns.iter().map(|c| c.name.as_str()).collect();
+        out + &statistics_block(&names, &self.reversal_stats)
     }
 
     /// The speed table as printed.
@@ -311,11 +386,42 @@ impl Comparison {
             }
             out += "\n";
         }
-        out
+        let names: Vec<&str> = self.predictors.iter().map(|p| p.model.name()).collect();
+        out + &statistics_block(&names, &self.speed_stats)
     }
 }
 
-fn reversal_line(r: &Row) -> String {
+/// The goodness of fit of each named column, with what the sds mean and,
+/// for speeds, their assumed sd; empty without statistics.
+fn statistics_block(names: &[&str], stats: &[Assessment]) -> String {
+    let Some(first) = stats.first() else {
+        return String::new();
+    };
+    let mut out = format!(
+        "goodness of fit, nothing fitted ({}; ratio sds enter by effective variance):\n",
+        first.sd.describe()
+    );
+    if let Some(sd) = first.assumed_speed_sd {
+        out += &format!(
+            "  the speeds are weighted by an ASSUMED sd of {sd} um/s (the paper gives none)\n"
+        );
+    }
+    for (name, a) in names.iter().zip(stats) {
+        let g = &a.goodness;
+        let opt = |v: Option<f64>, p: usize| v.map_or("undefined".into(), |v| format!("{v:.p$e}"));
+        out += &format!(
+            "  {name:<26} chi2 = {:.4e} with {} dof: chi2/dof = {}, p = {}, AIC = {:.4e}\n",
+            g.chi_square,
+            g.dof,
+            opt(g.reduced_chi_square, 3),
+            opt(g.p_value, 2),
+            g.aic
+        );
+    }
+    out
+}
+
+fn reversal_line(r: &Row, z: &[Option<f64>]) -> String {
     let meas = match &r.measured {
         Some(m) => match m.reversal_hz {
             Some(f) => format!("{f} +- {}", opt(m.sd_hz, 1)),
@@ -334,11 +440,9 @@ fn reversal_line(r: &Row) -> String {
         } else {
             String::new()
         };
-        let m = r.measured.as_ref();
-        let z = match v {
-            Some(v) => residual(*v, m.and_then(|m| m.reversal_hz), m.and_then(|m| m.sd_hz))
-                .map_or(String::new(), |z| format!(" [{z:+.1}]")),
-            None => String::new(),
+        let z = match (v, z[k]) {
+            (Some(_), Some(z)) => format!(" [{z:+.1}]"),
+            _ => String::new(),
         };
         out += &format!(" {:>26}", format!("{}{extra}{z}", opt(*v, 3)));
     }
@@ -377,8 +481,9 @@ fn reversals_csv(c: &Comparison, path: &Path) -> Result<()> {
     .to_vec();
     for col in &c.columns {
         head.push(format!("{}_reversal_hz", col.name));
-        head.push(format!("{}_residual_sd", col.name));
+        head.push(format!("{}_residual_sd_eff", col.name));
     }
+    let columns = c.columns.len();
     let table: Vec<Vec<Option<f64>>> = c
         .rows
         .iter()
@@ -390,11 +495,9 @@ fn reversals_csv(c: &Comparison, path: &Path) -> Result<()> {
                 m.and_then(|m| m.sd_hz),
                 r.paper.as_ref().and_then(|p| p.reversal_hz),
             ];
-            for f in &r.models {
+            for (k, f) in r.models.iter().enumerate().take(columns) {
                 v.push(*f);
-                v.push(f.and_then(|f| {
-                    residual(f, m.and_then(|m| m.reversal_hz), m.and_then(|m| m.sd_hz))
-                }));
+                v.push(f.and(c.reversal_z(r, k)));
             }
             v
         })
@@ -451,10 +554,33 @@ fn comparison_json(spec: &CompareSpec, c: &Comparison) -> serde_json::Value {
             "models": c.columns.iter().zip(&r.models).zip(&r.counts).map(|((col, f), n)| json!({
                 "model": col.name, "lowest_reversal_in_band_hz": f, "reversals_in_band": n})).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
+        "statistics": {
+            "sd_meaning": spec.sd.name(),
+            "sd_note": spec.sd.describe(),
+            "reversals": c.columns.iter().zip(&c.reversal_stats).map(|(col, a)| statistics_json(&col.name, a)).collect::<Vec<_>>(),
+            "speeds": c.predictors.iter().zip(&c.speed_stats).map(|(p, a)| statistics_json(p.model.name(), a)).collect::<Vec<_>>(),
+            "assumed_speed_sd_um_s": c.speed_stats.first().and_then(|a| a.assumed_speed_sd),
+        },
         "speeds": spec.speeds.iter().enumerate().map(|(i, s)| json!({
             "frequency_hz": s.frequency_hz, "measured_velocity_um_s": s.velocity_um_s, "measured_sd_um_s": s.sd_um_s,
             "models": c.predictors.iter().enumerate().map(|(k, p)| json!({
                 "model": p.model.name(), "velocity_um_s": c.speed(i, k)})).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
+    })
+}
+
+/// One column's statistics in `compare.json`.
+fn statistics_json(name: &str, a: &Assessment) -> serde_json::Value {
+    let g = &a.goodness;
+    json!({
+        "model": name,
+        "chi_square": g.chi_square,
+        "dof": g.dof,
+        "reduced_chi_square": g.reduced_chi_square,
+        "p_value": g.p_value,
+        "aic": g.aic,
+        "aicc": g.aicc,
+        "undefined": g.undefined,
+        "residuals": a.residuals,
     })
 }

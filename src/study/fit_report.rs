@@ -26,9 +26,26 @@ pub fn loo_rms(loo: &[HeldOut]) -> Option<f64> {
     (!v.is_empty()).then(|| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt())
 }
 
-fn estimate_text(e: &Estimate) -> String {
-    let mut s = match e.stderr {
-        Some(se) => format!("{} = {:.6e} +- {:.2e}", e.parameter, e.value, se),
+/// The standard error to show first and what it is: the one scaled by
+/// `sqrt(chi2 / dof)` when `chi2 / dof > 1` (the scatter exceeds the sds),
+/// else the one from the sds as given.
+pub fn headline_stderr(e: &Estimate, r: &FitResult) -> Option<(f64, String)> {
+    let se = e.stderr?;
+    match (e.stderr_scaled, r.goodness.reduced_chi_square) {
+        (Some(scaled), Some(red)) if red > 1.0 => Some((
+            scaled,
+            format!(
+                "scaled by sqrt(chi2/dof) = {:.3}; {se:.2e} from the sds alone",
+                red.sqrt()
+            ),
+        )),
+        _ => Some((se, "from the sds as given".to_string())),
+    }
+}
+
+fn estimate_text(e: &Estimate, r: &FitResult) -> String {
+    let mut s = match headline_stderr(e, r) {
+        Some((se, basis)) => format!("{} = {:.6e} +- {:.2e} ({basis})", e.parameter, e.value, se),
         None => format!(
             "{} = {:.6e} (not identifiable from these data)",
             e.parameter, e.value
@@ -49,7 +66,7 @@ pub fn fit_table(results: &[Fitted]) -> String {
     }
     if results.len() > 1 {
         out += "hypotheses side by side (same data, same fitted parameters):\n";
-        out += "  geometry        chi2/dof    trend      no-reversal rows    loo rms (sd)\n";
+        out += "  geometry        chi2/dof   p-value      AIC     AICc    trend      no-reversal rows    loo rms (sd)\n";
         for (r, loo) in results {
             out += &side_by_side(r, loo.as_deref());
         }
@@ -61,19 +78,24 @@ pub fn fit_table(results: &[Fitted]) -> String {
 /// rows without a reversal, the trend and the leave-one-out rms.
 fn hypothesis_table(r: &FitResult, loo: Option<&[HeldOut]>) -> String {
     let mut out = format!(
-        "geometry {} ({} model): chi2 = {:.4} with {} dof{}\n",
+        "geometry {} ({} model): {}{}\n",
         r.geometry,
         r.model,
-        r.chi_square,
-        r.dof,
+        statistics_text(r),
         if r.converged { "" } else { " (NOT converged)" }
     );
-    for e in &r.estimates {
-        out += &format!("  {}\n", estimate_text(e));
+    out += &format!("  {}\n", r.sd.describe());
+    if let Some(sd) = r.assumed_speed_sd {
+        out += &format!(
+            "  every statistic here weights the speeds by an ASSUMED sd of {sd} um/s (the paper gives none)\n"
+        );
     }
-    out += "  observation                  observed      sd   predicted  (pred-obs)/sd";
+    for e in &r.estimates {
+        out += &format!("  {}\n", estimate_text(e, r));
+    }
+    out += "  observation                  observed      sd  sd_eff   predicted  (pred-obs)/sd_eff";
     out += if loo.is_some() {
-        "   held-out (pred-obs)/sd\n"
+        "   held-out (pred-obs)/sd_eff\n"
     } else {
         "\n"
     };
@@ -82,10 +104,11 @@ fn hypothesis_table(r: &FitResult, loo: Option<&[HeldOut]>) -> String {
     for (k, res) in r.residuals.iter().enumerate() {
         let o = &res.observation;
         out += &format!(
-            "  {:<26} {:>10.4} {:>7.3} {:>11} {:>14}",
+            "  {:<26} {:>10.4} {:>7.3} {:>7} {:>11} {:>18}",
             o.label(),
             o.observed,
             o.sd,
+            res.sd_effective.map_or("-".into(), |v| format!("{v:.3}")),
             predicted(res.predicted),
             normalized(res.normalized),
         );
@@ -100,6 +123,22 @@ fn hypothesis_table(r: &FitResult, loo: Option<&[HeldOut]>) -> String {
         out += "\n";
     }
     out + &checks(r, loo)
+}
+
+/// `chi2 = 14.0 with 2 dof: chi2/dof = 7.0, p = 9.1e-4, AIC = 16.0, AICc
+/// undefined`.
+pub fn statistics_text(r: &FitResult) -> String {
+    let g = &r.goodness;
+    let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("undefined".into(), f);
+    format!(
+        "chi2 = {:.4} with {} dof: chi2/dof = {}, p = {}, AIC = {:.3}, AICc = {}",
+        g.chi_square,
+        g.dof,
+        opt(g.reduced_chi_square, &|v| format!("{v:.3}")),
+        opt(g.p_value, &|v| format!("{v:.3e}")),
+        g.aic,
+        opt(g.aicc, &|v| format!("{v:.3}")),
+    )
 }
 
 /// The rows without a reversal, the trend and the leave-one-out rms.
@@ -134,14 +173,18 @@ fn checks(r: &FitResult, loo: Option<&[HeldOut]>) -> String {
 /// One line of the side-by-side table.
 fn side_by_side(r: &FitResult, loo: Option<&[HeldOut]>) -> String {
     let nr = &r.no_reversal;
+    let g = &r.goodness;
     format!(
-        "  {:<14} {:>9} {:>9} {:>18} {:>14}\n",
+        "  {:<14} {:>9} {:>9} {:>8.3} {:>8} {:>9} {:>18} {:>14}\n",
         r.geometry.name(),
         if r.dof > 0 {
             format!("{:.3}", r.chi_square / r.dof as f64)
         } else {
             format!("{:.3}/0", r.chi_square)
         },
+        g.p_value.map_or("-".into(), |p| format!("{p:.2e}")),
+        g.aic,
+        g.aicc.map_or("-".into(), |v| format!("{v:.3}")),
         r.trend_matches
             .map_or("-", |t| if t { "matches" } else { "opposite" }),
         if nr.is_empty() {
@@ -168,6 +211,8 @@ pub fn hypothesis_json(r: &FitResult, loo: &Option<Vec<HeldOut>>) -> Value {
                 e.parameter.name().to_string(),
                 json!({
                     "value": e.value,
+                    "stderr_headline": headline_stderr(e, r).map(|h| h.0),
+                    "stderr_headline_is": headline_stderr(e, r).map(|h| h.1),
                     "stderr": e.stderr,
                     "stderr_scaled": e.stderr_scaled,
                     "identifiable": e.identifiable,
@@ -184,7 +229,14 @@ pub fn hypothesis_json(r: &FitResult, loo: &Option<Vec<HeldOut>>) -> Value {
         "fitted": fitted,
         "objective_chi_square": r.chi_square,
         "dof": r.dof,
-        "reduced_chi_square": (r.dof > 0).then(|| r.chi_square / r.dof as f64),
+        "reduced_chi_square": r.goodness.reduced_chi_square,
+        "p_value": r.goodness.p_value,
+        "aic": r.goodness.aic,
+        "aicc": r.goodness.aicc,
+        "undefined": r.goodness.undefined,
+        "sd_meaning": r.sd.name(),
+        "sd_note": r.sd.describe(),
+        "assumed_speed_sd_um_s": r.assumed_speed_sd,
         "converged": r.converged,
         "iterations": r.iterations,
         "correlation": r.correlation,

@@ -40,8 +40,13 @@
 mod problem;
 mod report;
 
-pub use problem::{FitData, FitSetup, Observation, Unknown, observations, positive_sd};
-pub use report::{Estimate, FitResult, HeldOut, NoReversalCheck, Residual, leave_one_out};
+pub use problem::{
+    FitData, FitSetup, Observation, Predicted, RATIO_STEP, SdMeaning, Unknown, observations,
+    positive_sd,
+};
+pub use report::{
+    Assessment, Estimate, FitResult, HeldOut, NoReversalCheck, Residual, assess, leave_one_out,
+};
 
 use crate::error::{Error, Result};
 use crate::lm::{LmResult, minimise};
@@ -57,7 +62,7 @@ use problem::{Problem, bounds_internal, check_setup};
 /// if the model cannot be evaluated at the start (for instance a group
 /// without any reversal to compare).
 pub fn fit(data: &FitData, setup: &FitSetup) -> Result<FitResult> {
-    let obs = observations(data)?;
+    let obs = observations(data, setup.sd)?;
     fit_observations(data, &obs, setup)
 }
 
@@ -70,7 +75,7 @@ struct Run {
     /// Internal upper bounds.
     hi: Vec<f64>,
     /// The model's value for every observation at the minimiser.
-    predicted: Vec<Option<f64>>,
+    predicted: Vec<Option<Predicted>>,
 }
 
 /// The last run of a fit, on the unknowns the data determine.
@@ -221,7 +226,7 @@ fn fit_determined(setup: &FitSetup, obs: &[Observation]) -> Result<Fitted> {
 fn undetermined(
     jac: &DMatrix<f64>,
     problem: &Problem,
-    predicted: &[Option<f64>],
+    predicted: &[Option<Predicted>],
     obs: &[Observation],
 ) -> Vec<usize> {
     // Noise of one residual's value, in units of its sd, over the step.
@@ -230,7 +235,8 @@ fn undetermined(
         .iter()
         .zip(obs)
         .map(|(p, o)| {
-            let v = acc * p.unwrap_or(o.observed).abs().max(o.sd) / o.sd;
+            let (value, sd) = p.map_or((o.observed, o.sd), |p| (p.value, p.sd_effective));
+            let v = acc * value.abs().max(sd) / sd;
             v * v
         })
         .sum::<f64>()

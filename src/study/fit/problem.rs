@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 use crate::experiment::{ReversalRecord, SpeedRecord};
 use crate::geometry::Geometry;
 use crate::lm::{LeastSquares, LmParams};
-use crate::parameter::Parameter;
+use crate::parameter::{Parameter, Sharing};
 use crate::predict::Predictor;
 use crate::robot::Robot;
 use nalgebra::{DMatrix, DVector};
@@ -20,6 +20,60 @@ pub struct FitData {
     pub reversals: Vec<ReversalRecord>,
     /// Mean speeds at given frequencies.
     pub speeds: Vec<SpeedRecord>,
+    /// True if the speeds' sds are assumed, not measured (the paper's
+    /// Figure 5 speeds, whose file says so): every statistic of a fit that
+    /// uses them says so beside it.
+    pub speed_sd_assumed: bool,
+}
+
+/// What the measured sds of a group stand for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SdMeaning {
+    /// The spread between the robots of a group: each residual is weighted
+    /// by the sd as given, the scatter of one robot.
+    #[default]
+    Spread,
+    /// The error of the group mean, `sd / sqrt(n)`; a row without `n`
+    /// keeps its spread, and says so.
+    Mean,
+}
+
+impl SdMeaning {
+    /// `spread` or `mean`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SdMeaning::Spread => "spread",
+            SdMeaning::Mean => "mean",
+        }
+    }
+
+    /// The meaning called `text` (`spread`, `mean`); `flag` names the flag
+    /// in the error.
+    pub fn parse(flag: &str, text: &str) -> Result<SdMeaning> {
+        match text.trim() {
+            "spread" => Ok(SdMeaning::Spread),
+            "mean" => Ok(SdMeaning::Mean),
+            other => Err(Error::InvalidInput {
+                name: flag.into(),
+                message: format!(
+                    "'{other}': expected spread (the between-robot spread, as given) or mean (the error of the group mean, sd / sqrt(n))"
+                ),
+            }),
+        }
+    }
+
+    /// One line for every output: what the sds mean.
+    pub fn describe(self) -> &'static str {
+        match self {
+            SdMeaning::Spread => {
+                "sds are the between-robot spread of each group, as given (--sd spread)"
+            }
+            SdMeaning::Mean => {
+                "sds are the errors of the group means, sd / sqrt(n); rows without n keep their spread (--sd mean)"
+            }
+        }
+    }
 }
 
 /// One parameter to fit, with its start (the reference robot's value) and bounds.
@@ -47,6 +101,82 @@ pub struct FitSetup {
     pub predictor: Predictor,
     /// Stopping rules.
     pub lm: LmParams,
+    /// What the measured sds stand for.
+    pub sd: SdMeaning,
+    /// The robot of the speeds, if it is not the reference (the Figure 5
+    /// robot of a joint fit): it keeps its own geometry and takes the
+    /// fitted parameters as [`Parameter::sharing`] says.
+    pub speed_robot: Option<Robot>,
+}
+
+impl FitSetup {
+    /// A fit of `unknowns` of `reference` with the default stopping rules,
+    /// the sds as the spread, and the speeds on the reference robot.
+    pub fn new(
+        reference: Robot,
+        geometry: Geometry,
+        unknowns: Vec<Unknown>,
+        predictor: Predictor,
+    ) -> FitSetup {
+        FitSetup {
+            reference,
+            geometry,
+            unknowns,
+            predictor,
+            lm: LmParams::default(),
+            sd: SdMeaning::Spread,
+            speed_robot: None,
+        }
+    }
+
+    /// The speed robot with the parameters of `fitted` (the reference robot
+    /// with the fitted values): the same value of a shared parameter, the
+    /// same factor of a head's, its own tail lengths. `None` without a
+    /// speed robot.
+    pub fn speed_robot_for(&self, fitted: &Robot) -> Option<Robot> {
+        let base = self.speed_robot.as_ref()?;
+        let params: Vec<Parameter> = self.unknowns.iter().map(|u| u.parameter).collect();
+        let values: Vec<f64> = params
+            .iter()
+            .map(|p| match p.sharing() {
+                Sharing::Same => p.get(fitted),
+                Sharing::Scaled => p.get(base) * p.get(fitted) / p.get(&self.reference),
+                Sharing::Own => p.get(base),
+            })
+            .collect();
+        let mut r = base.clone();
+        Parameter::set_all(&params, &values, &mut r);
+        Some(r)
+    }
+}
+
+impl Unknown {
+    /// `parameter` with its default bounds around the reference's value
+    /// ([`Parameter::default_bounds`]); a wall distance no closer than
+    /// the reference robot allows. Errors if the reference has no value to
+    /// start from (a wall distance in unbounded fluid).
+    pub fn around(parameter: Parameter, reference: &Robot) -> Result<Unknown> {
+        let start = parameter.get(reference);
+        if !start.is_finite() {
+            return Err(Error::InvalidInput {
+                name: format!("--fit {parameter}"),
+                message: format!(
+                    "the robot file has no {parameter} to start from: set fluid.{parameter} (for instance 60)"
+                ),
+            });
+        }
+        let (mut lower, upper) = parameter.default_bounds(start);
+        if parameter == Parameter::WallDistanceUm {
+            lower = lower
+                .max(reference.closest_wall_um() * (1.0 + 1e-9))
+                .min(start);
+        }
+        Ok(Unknown {
+            parameter,
+            lower,
+            upper,
+        })
+    }
 }
 
 /// One observation, as the fit sees it.
@@ -60,8 +190,15 @@ pub struct Observation {
     pub frequency_hz: Option<f64>,
     /// The measured value: Hz for a reversal, um/s for a speed.
     pub observed: f64,
-    /// Its standard deviation, same units.
+    /// Its standard deviation, same units, as [`SdMeaning`] reads it.
     pub sd: f64,
+    /// The sd of the group's ratio, read the same way; `None` for a speed
+    /// or a row without one. It enters the residual's weight by effective
+    /// variance ([`crate::fit`]).
+    pub ratio_sd: Option<f64>,
+    /// What `sd` is: `spread`, `mean` (sd / sqrt(n)) or `spread (n
+    /// unknown)`.
+    pub sd_basis: &'static str,
     /// Short-tail length stated by the row (um), if any.
     pub short_length_um: Option<f64>,
     /// Where it comes from (file line).
@@ -89,37 +226,53 @@ impl Observation {
 }
 
 /// The observations of `data` that enter the residuals, in order:
-/// reversals with a value, then speeds. Missing sds are an error naming
-/// the row.
-pub fn observations(data: &FitData) -> Result<Vec<Observation>> {
+/// reversals with a value, then speeds, with their sds read as `sd` says.
+/// Missing sds are an error naming the row.
+pub fn observations(data: &FitData, sd: SdMeaning) -> Result<Vec<Observation>> {
     let mut out = Vec::new();
     for r in &data.reversals {
         if let Some(f) = r.reversal_hz {
-            let sd = positive_sd(r.sd_hz, f, "reversals", "sd_hz", r.line)?;
+            let given = positive_sd(r.sd_hz, f, "reversals", "sd_hz", r.line)?;
+            let (divisor, sd_basis) = divisor(sd, r.n);
             out.push(Observation {
                 kind: "reversal",
                 ratio: r.ratio,
                 frequency_hz: None,
                 observed: f,
-                sd,
+                sd: given / divisor,
+                ratio_sd: r.ratio_sd.filter(|&v| v > 0.0).map(|v| v / divisor),
+                sd_basis,
                 short_length_um: r.short_um(),
                 line: r.line,
             });
         }
     }
     for s in &data.speeds {
-        let sd = positive_sd(s.sd_um_s, s.velocity_um_s, "speeds", "sd_um_s", s.line)?;
+        let given = positive_sd(s.sd_um_s, s.velocity_um_s, "speeds", "sd_um_s", s.line)?;
+        let (divisor, sd_basis) = divisor(sd, None);
         out.push(Observation {
             kind: "speed",
             ratio: s.ratio,
             frequency_hz: Some(s.frequency_hz),
             observed: s.velocity_um_s,
-            sd,
+            sd: given / divisor,
+            ratio_sd: None,
+            sd_basis,
             short_length_um: s.short_um(),
             line: s.line,
         });
     }
     Ok(out)
+}
+
+/// What divides a row's sds under `sd`, and what the result is:
+/// `sqrt(n)` for the mean of `n` robots, 1 for the spread (or an unknown n).
+fn divisor(sd: SdMeaning, n: Option<f64>) -> (f64, &'static str) {
+    match (sd, n) {
+        (SdMeaning::Spread, _) => (1.0, "spread"),
+        (SdMeaning::Mean, Some(n)) if n >= 1.0 => (n.sqrt(), "mean"),
+        (SdMeaning::Mean, _) => (1.0, "spread (n unknown)"),
+    }
 }
 
 /// The sd of a row of `file` (`reversals`, `speeds`), which must be
@@ -142,6 +295,24 @@ pub fn positive_sd(
             ),
         }),
     }
+}
+
+/// Step in the ratio of the slope `df/dr` behind the effective variance:
+/// small against the groups' ratio sds (0.08-0.16), large against the
+/// accuracy of a reversal frequency.
+pub const RATIO_STEP: f64 = 0.01;
+
+/// The model's value for an observation, with the weight of its residual.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Predicted {
+    /// Hz for a reversal, um/s for a speed.
+    pub value: f64,
+    /// The sd that weights the residual: the observation's, widened by its
+    /// ratio sd through the slope (effective variance).
+    pub sd_effective: f64,
+    /// `df/dr` of the model's reversal frequency (Hz per unit ratio), where
+    /// the ratio sd enters.
+    pub slope_per_ratio: Option<f64>,
 }
 
 /// The least-squares problem of one fit, in the internal coordinates
@@ -174,27 +345,81 @@ impl Problem<'_> {
     /// The reference robot with the internal coordinates `x`.
     pub(super) fn robot(&self, x: &[f64]) -> Robot {
         let mut r = self.setup.reference.clone();
-        for (j, u) in self.setup.unknowns.iter().enumerate() {
-            u.parameter.set(&mut r, self.to_value(j, x[j]));
-        }
+        let params: Vec<Parameter> = self.setup.unknowns.iter().map(|u| u.parameter).collect();
+        let values: Vec<f64> = (0..x.len()).map(|j| self.to_value(j, x[j])).collect();
+        Parameter::set_all(&params, &values, &mut r);
         r
     }
 
-    /// The model's value for `o` (Hz or um/s), `None` without a reversal.
-    pub(super) fn predict(&self, robot: &Robot, o: &Observation) -> Result<Option<f64>> {
+    /// The model's value for `o` (Hz or um/s) and the weight of its
+    /// residual, `None` without a reversal.
+    pub(super) fn predict(&self, robot: &Robot, o: &Observation) -> Result<Option<Predicted>> {
         let what = o.what();
-        let r = self
-            .setup
-            .geometry
-            .robot(robot, o.ratio, o.short_length_um, &what)?;
-        match o.frequency_hz {
-            None => self.setup.predictor.first_reversal(&r),
-            Some(f) => Ok(Some(self.setup.predictor.velocity(&r, f)? * 1e6)),
-        }
+        let setup = self.setup;
+        let Some(f) = o.frequency_hz else {
+            let r = setup
+                .geometry
+                .robot(robot, o.ratio, o.short_length_um, &what)?;
+            let Some(value) = setup.predictor.first_reversal(&r)? else {
+                return Ok(None);
+            };
+            return Ok(Some(self.weighted(robot, o, value)?));
+        };
+        let r = match setup.speed_robot_for(robot) {
+            Some(s) => Geometry::FixedShort.robot(&s, o.ratio, o.short_length_um, &what)?,
+            None => setup
+                .geometry
+                .robot(robot, o.ratio, o.short_length_um, &what)?,
+        };
+        let value = setup.predictor.velocity(&r, f)? * 1e6;
+        Ok(Some(Predicted {
+            value,
+            sd_effective: o.sd,
+            slope_per_ratio: None,
+        }))
+    }
+
+    /// The reversal frequency `value` of `o` with its effective sd:
+    /// `sd_eff^2 = sd_f^2 + (df/dr)^2 sd_r^2` (effective variance; Orear
+    /// 1982), the slope `df/dr` of the model's reversal frequency in the
+    /// ratio by central differences over `RATIO_STEP` (one-sided at the
+    /// ratio's domain edge or where one side has no reversal; the sd alone
+    /// where neither has one).
+    fn weighted(&self, robot: &Robot, o: &Observation, value: f64) -> Result<Predicted> {
+        let Some(sd_r) = o.ratio_sd else {
+            return Ok(Predicted {
+                value,
+                sd_effective: o.sd,
+                slope_per_ratio: None,
+            });
+        };
+        let at = |ratio: f64| -> Result<Option<f64>> {
+            if !crate::robot::domain::RATIO.contains(ratio) {
+                return Ok(None);
+            }
+            let r = self
+                .setup
+                .geometry
+                .robot(robot, ratio, o.short_length_um, &o.what())?;
+            self.setup.predictor.first_reversal(&r)
+        };
+        let h = RATIO_STEP;
+        let slope = match (at(o.ratio + h)?, at(o.ratio - h)?) {
+            (Some(up), Some(down)) => Some((up - down) / (2.0 * h)),
+            (Some(up), None) => Some((up - value) / h),
+            (None, Some(down)) => Some((value - down) / h),
+            (None, None) => None,
+        };
+        let spread = slope.map_or(0.0, |s| s * sd_r);
+        Ok(Predicted {
+            value,
+            sd_effective: o.sd.hypot(spread),
+            slope_per_ratio: slope,
+        })
     }
 
     /// The model's values for every observation at `x`, in parallel.
-    pub(super) fn predictions(&self, x: &[f64]) -> Result<Vec<Option<f64>>> {
+    pub(super) fn predictions(&self, x: &[f64]) -> Result<Vec<Option<Predicted>>> {
         let robot = self.robot(x);
         self.observations
             .par_iter()
@@ -224,6 +449,11 @@ impl LeastSquares for Problem<'_> {
         if robot.validate().is_err() {
             return Ok(None);
         }
+        if let Some(s) = self.setup.speed_robot_for(&robot) {
+            if s.validate().is_err() {
+                return Ok(None);
+            }
+        }
         // A trial point where a row's robot is not valid (a tail too short
         // for its radius) or the model fails is refused, like one without a
         // reversal; the start was checked to be evaluable.
@@ -232,7 +462,7 @@ impl LeastSquares for Problem<'_> {
         };
         Ok(p.into_iter()
             .zip(self.observations)
-            .map(|(v, o)| v.map(|v| (v - o.observed) / o.sd))
+            .map(|(v, o)| v.map(|v| (v.value - o.observed) / v.sd_effective))
             .collect())
     }
 

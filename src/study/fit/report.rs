@@ -3,11 +3,12 @@
 //! correlations; and the leave-one-out check.
 
 use super::Fitted;
-use super::problem::{FitData, FitSetup, Observation, Problem, observations};
+use super::problem::{FitData, FitSetup, Observation, Predicted, Problem, observations};
 use crate::error::{Error, Result};
 use crate::geometry::Geometry;
 use crate::parameter::Parameter;
 use crate::robot::Robot;
+use crate::stats::GoodnessOfFit;
 use serde::Serialize;
 
 /// A fitted parameter.
@@ -52,7 +53,12 @@ pub struct Residual {
     pub predicted: Option<f64>,
     /// `predicted - observed`.
     pub residual: Option<f64>,
-    /// `(predicted - observed) / sd`.
+    /// The sd that weights it: `sd`, widened by the ratio sd through the
+    /// model's slope (effective variance, [`crate::fit`]).
+    pub sd_effective: Option<f64>,
+    /// The model's `df/dr` there (Hz per unit ratio), if the ratio sd entered.
+    pub slope_hz_per_ratio: Option<f64>,
+    /// `(predicted - observed) / sd_effective`.
     pub normalized: Option<f64>,
 }
 
@@ -87,6 +93,14 @@ pub struct FitResult {
     pub chi_square: f64,
     /// Observations minus fitted parameters.
     pub dof: usize,
+    /// chi2/dof, its p-value, AIC and AICc, with the fitted (identifiable)
+    /// parameters as `k`.
+    pub goodness: GoodnessOfFit,
+    /// What the sds stand for.
+    pub sd: super::SdMeaning,
+    /// The speeds' sd (um/s) if the fit uses speeds whose sd is assumed
+    /// (the same for every speed; the largest otherwise).
+    pub assumed_speed_sd: Option<f64>,
     /// Correlation matrix of the identifiable estimates (`None` entries
     /// for the others), in the order of `estimates`.
     pub correlation: Vec<Vec<Option<f64>>>,
@@ -109,6 +123,61 @@ fn serialize_geometry<S: serde::Serializer>(
     s.serialize_str(g.name())
 }
 
+/// A model against data without fitting anything: the reference robot's
+/// residuals and goodness of fit ([`assess`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Assessment {
+    /// Observed, predicted and residuals.
+    pub residuals: Vec<Residual>,
+    /// chi2 over the observations with a prediction, with `k = 0`.
+    pub goodness: GoodnessOfFit,
+    /// What the sds stand for.
+    pub sd: super::SdMeaning,
+    /// The speeds' sd if they enter with an assumed one.
+    pub assumed_speed_sd: Option<f64>,
+}
+
+/// The reference robot of `setup` (its unknowns ignored) against `data`:
+/// the residuals weighted as a fit weights them (the sds as `setup.sd`
+/// reads them, the ratio sds by effective variance) and the statistics
+/// with no fitted parameter. Observations without a model value (no
+/// reversal) are left out of chi2 and counted in `undefined`.
+pub fn assess(data: &FitData, setup: &FitSetup) -> Result<Assessment> {
+    let bare = FitSetup {
+        unknowns: Vec::new(),
+        ..setup.clone()
+    };
+    let obs = observations(data, setup.sd)?;
+    let problem = Problem {
+        setup: &bare,
+        observations: &obs,
+    };
+    let predicted = problem.predictions(&[])?;
+    let residuals: Vec<Residual> = obs
+        .iter()
+        .zip(&predicted)
+        .map(|(o, p)| residual(o, *p))
+        .collect();
+    let z: Vec<f64> = residuals.iter().filter_map(|r| r.normalized).collect();
+    let mut goodness = GoodnessOfFit::new(z.iter().map(|v| v * v).sum(), z.len(), 0);
+    if z.len() < obs.len() {
+        goodness.undefined.insert(
+            "residuals",
+            format!(
+                "{} of {} observations have no model value (no reversal) and are left out",
+                obs.len() - z.len(),
+                obs.len()
+            ),
+        );
+    }
+    Ok(Assessment {
+        assumed_speed_sd: assumed_speed_sd(data, &obs),
+        residuals,
+        goodness,
+        sd: setup.sd,
+    })
+}
+
 /// One leave-one-out round: the fit without `held_out`, and its prediction of it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HeldOut {
@@ -123,12 +192,14 @@ pub struct HeldOut {
 }
 
 /// `o` next to the model's value `predicted`.
-pub(super) fn residual(o: &Observation, predicted: Option<f64>) -> Residual {
+pub(super) fn residual(o: &Observation, predicted: Option<Predicted>) -> Residual {
     Residual {
         observation: o.clone(),
-        predicted,
-        residual: predicted.map(|p| p - o.observed),
-        normalized: predicted.map(|p| (p - o.observed) / o.sd),
+        predicted: predicted.map(|p| p.value),
+        residual: predicted.map(|p| p.value - o.observed),
+        sd_effective: predicted.map(|p| p.sd_effective),
+        slope_hz_per_ratio: predicted.and_then(|p| p.slope_per_ratio),
+        normalized: predicted.map(|p| (p.value - o.observed) / p.sd_effective),
     }
 }
 
@@ -148,8 +219,9 @@ pub(super) fn report(
         .zip(&fitted.run.predicted)
         .map(|(o, p)| residual(o, *p))
         .collect();
-    let dof = obs.len().saturating_sub(fitted.free.len());
-    let scale = (dof > 0).then(|| (fitted.run.lm.chi_square / dof as f64).sqrt());
+    let goodness = GoodnessOfFit::new(fitted.run.lm.chi_square, obs.len(), fitted.free.len());
+    let dof = goodness.dof;
+    let scale = goodness.reduced_chi_square.map(f64::sqrt);
     let estimates = estimates(setup, &fitted, scale);
     let correlation = correlation(setup.unknowns.len(), &fitted);
     let no_reversal = no_reversal_checks(data, &fitted.robot, setup)?;
@@ -162,11 +234,25 @@ pub(super) fn report(
         no_reversal,
         chi_square: fitted.run.lm.chi_square,
         dof,
+        goodness,
+        sd: setup.sd,
+        assumed_speed_sd: assumed_speed_sd(data, obs),
         correlation,
         iterations: fitted.run.lm.iterations,
         converged: fitted.run.lm.converged,
         robot: fitted.robot,
     })
+}
+
+/// The speeds' sd if `obs` holds speeds of `data` whose sd is assumed.
+fn assumed_speed_sd(data: &FitData, obs: &[Observation]) -> Option<f64> {
+    if !data.speed_sd_assumed {
+        return None;
+    }
+    obs.iter()
+        .filter(|o| o.kind == "speed")
+        .map(|o| o.sd)
+        .reduce(f64::max)
 }
 
 /// Every unknown's estimate, in the order of `setup.unknowns`; those fixed
@@ -282,7 +368,7 @@ fn no_reversal_checks(
 /// Rounds that fail (for instance a fit on too few data whose model loses
 /// its reversal) are errors.
 pub fn leave_one_out(data: &FitData, setup: &FitSetup) -> Result<Vec<HeldOut>> {
-    let obs = observations(data)?;
+    let obs = observations(data, setup.sd)?;
     if obs.len() < 2 {
         return Err(Error::InvalidInput {
             name: "leave-one-out".into(),
@@ -299,8 +385,8 @@ pub fn leave_one_out(data: &FitData, setup: &FitSetup) -> Result<Vec<HeldOut>> {
                 .map(|(_, o)| o.clone())
                 .collect();
             let reduced = FitData {
-                reversals: Vec::new(),
-                speeds: Vec::new(),
+                speed_sd_assumed: data.speed_sd_assumed,
+                ..FitData::default()
             };
             let f = super::fit_observations(&reduced, &rest, setup)?;
             let problem = Problem {

@@ -48,6 +48,10 @@ pub struct CompareArgs {
     /// Format of the pictures.
     #[arg(long, value_enum, default_value_t = FormatArg::Svg)]
     format: FormatArg,
+    /// What the sds of the data stand for: spread (the between-robot spread of a group, as
+    /// given) or mean (the error of the group mean, sd / sqrt(n), where the row gives n).
+    #[arg(long, value_name = "MEANING", default_value = "spread")]
+    sd: String,
 }
 
 /// The models of `--models`, each at most once.
@@ -80,6 +84,10 @@ impl CompareArgs {
     fn spec(&self) -> anyhow::Result<CompareSpec> {
         let label = |p: &Option<PathBuf>| p.as_ref().map(|p| p.display().to_string());
         let models = parse_models(&self.models, self.segments)?;
+        let speeds = match &self.speeds {
+            Some(p) => experiment::read_speeds(p)?,
+            None => experiment::paper::figure5_speeds(),
+        };
         let spec = CompareSpec {
             reference: match &self.config {
                 Some(p) => Robot::from_file(p)?,
@@ -94,10 +102,9 @@ impl CompareArgs {
                 None => experiment::paper::figure6_reversals().rows,
             },
             paper: experiment::paper::figure2a_model().rows,
-            speeds: match &self.speeds {
-                Some(p) => experiment::read_speeds(p)?.rows,
-                None => experiment::paper::figure5_speeds().rows,
-            },
+            speeds: speeds.rows,
+            speed_sd_assumed: speeds.provenance.contains("ASSUMED"),
+            sd: twotail::fit::SdMeaning::parse("--sd", &self.sd)?,
             models,
             geometries: Geometry::parse_list("--geometry", &self.geometry)?,
             picture_format: self.format.into(),

@@ -6,9 +6,8 @@ use clap::Args;
 use std::path::PathBuf;
 use twotail::Robot;
 use twotail::experiment;
-use twotail::fit::{FitData, FitSetup, Unknown, fit as fit_data, leave_one_out};
+use twotail::fit::{FitData, FitSetup, SdMeaning, Unknown, fit as fit_data, leave_one_out};
 use twotail::geometry::Geometry;
-use twotail::lm::LmParams;
 use twotail::parameter::{self, Parameter};
 use twotail::predict::Predictor;
 use twotail::study::fit_report::{FitLabels, fit_json, fit_table};
@@ -30,8 +29,19 @@ pub struct FitArgs {
     /// Speeds: CSV with columns ratio,frequency_hz,velocity_um_s,sd_um_s (optional lengths).
     #[arg(long, value_name = "FILE")]
     pub speeds: Option<PathBuf>,
+    /// The robot of the speeds, for a joint fit of two experiments (the paper's Figure 5
+    /// robot: data/robots/figure5.json). It keeps its own tail lengths and takes the fitted
+    /// tail material and radii, fluid, wall and drive as they are, and the fitted head moment
+    /// and sizes as the same factor of its own. Default: the speeds are of the --config robot.
+    #[arg(long, value_name = "FILE", requires = "speeds")]
+    pub speeds_config: Option<PathBuf>,
+    /// What the sds of the data stand for: spread (the between-robot spread of a group, as
+    /// given) or mean (the error of the group mean, sd / sqrt(n), where the row gives n).
+    #[arg(long, value_name = "MEANING", default_value = "spread")]
+    pub sd: String,
     /// The parameters to fit, comma-separated, named as in the robot file: any of radius_um,
-    /// magnetic_moment_a_m2, youngs_modulus_pa, viscosity_pa_s, short_length_um, ...
+    /// long_radius_um, wall_distance_um, magnetic_moment_a_m2, youngs_modulus_pa,
+    /// viscosity_pa_s, short_length_um, ... With both radii, radius_um is the short tail's.
     #[arg(long, value_name = "LIST", default_value = "radius_um")]
     pub fit: String,
     /// Bounds of a fitted parameter, NAME=LOWER:UPPER (repeatable); default: a factor 10
@@ -50,6 +60,10 @@ pub struct FitArgs {
     /// Output JSON.
     #[arg(long, value_name = "FILE", default_value = "fit.json")]
     pub out: PathBuf,
+    /// Also write the fitted robot (the best hypothesis's, lowest chi2) as a robot file that
+    /// every command takes (--config).
+    #[arg(long, value_name = "FILE")]
+    pub robot_out: Option<PathBuf>,
     /// Picture of the data and the fitted models.
     #[command(flatten)]
     pub plot: PlotArgs,
@@ -71,7 +85,10 @@ pub fn load_data(
         sources.push(p.display().to_string());
     }
     if let Some(p) = speeds {
-        data.speeds = experiment::read_speeds(p)?.rows;
+        let table = experiment::read_speeds(p)?;
+        // The paper's Figure 5 file says its sd is ASSUMED.
+        data.speed_sd_assumed = table.provenance.contains("ASSUMED");
+        data.speeds = table.rows;
         sources.push(p.display().to_string());
     }
     Ok((data, sources))
@@ -82,15 +99,8 @@ fn unknowns(args: &FitArgs, reference: &Robot) -> anyhow::Result<Vec<Unknown>> {
     let params = parameter::parse_list("--fit", &args.fit)?;
     let mut out: Vec<Unknown> = params
         .iter()
-        .map(|&p| {
-            let (lower, upper) = p.default_bounds(p.get(reference));
-            Unknown {
-                parameter: p,
-                lower,
-                upper,
-            }
-        })
-        .collect();
+        .map(|&p| Unknown::around(p, reference))
+        .collect::<twotail::Result<_>>()?;
     for text in &args.bounds {
         let bad = |message: String| twotail::Error::InvalidInput {
             name: "--bound".into(),
@@ -125,45 +135,46 @@ fn unknowns(args: &FitArgs, reference: &Robot) -> anyhow::Result<Vec<Unknown>> {
 
 pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     let reference = args.robot.robot()?;
+    let speed_robot = match &args.speeds_config {
+        Some(p) => Some(Robot::from_file(p)?),
+        None => None,
+    };
+    let sd = SdMeaning::parse("--sd", &args.sd)?;
     let predictor = Predictor::new(args.model.model()?);
     let pool = args.threads.pool()?;
     let geometries = Geometry::parse_list("--geometry", &args.geometry)?;
     let unknowns = unknowns(&args, &reference)?;
     check_output("--out", &args.out)?;
+    if let Some(p) = &args.robot_out {
+        check_output("--robot-out", p)?;
+    }
     let plot = args.plot.picture(&args.out)?;
     let files = Files::new()
         .input("--config", args.robot.config.as_deref())
         .input("--reversals", args.reversals.as_deref())
         .input("--speeds", args.speeds.as_deref())
+        .input("--speeds-config", args.speeds_config.as_deref())
         .output("--out", Some(&args.out))
+        .output("--robot-out", args.robot_out.as_deref())
         .output("--plot", plot.as_deref());
     check_files(files)?;
     let (data, sources) = load_data(&args.reversals, &args.speeds)?;
-    check_rows(&data, &geometries, &reference)?;
+    check_rows(&data, &geometries, &reference, speed_robot.as_ref(), sd)?;
     let started = std::time::Instant::now();
-    let mut results = Vec::new();
-    for &geometry in &geometries {
-        let setup = FitSetup {
-            reference: reference.clone(),
-            geometry,
-            unknowns: unknowns.clone(),
-            predictor: predictor.clone(),
-            lm: LmParams::default(),
-        };
-        eprintln!(
-            "twotail: fitting {} ({} model, geometry {geometry})",
-            args.fit,
-            predictor.model.name()
-        );
-        let r = pool.install(|| fit_data(&data, &setup))?;
-        let loo = if args.no_loo {
-            None
-        } else {
-            eprintln!("twotail: leave-one-out, geometry {geometry}");
-            Some(pool.install(|| leave_one_out(&data, &setup))?)
-        };
-        results.push((r, loo));
-    }
+    let setups: Vec<FitSetup> = geometries
+        .iter()
+        .map(|&geometry| FitSetup {
+            sd,
+            speed_robot: speed_robot.clone(),
+            ..FitSetup::new(
+                reference.clone(),
+                geometry,
+                unknowns.clone(),
+                predictor.clone(),
+            )
+        })
+        .collect();
+    let results = pool.install(|| run_fits(&args, &data, &setups))?;
     let best = (0..results.len())
         .min_by(|&a, &b| results[a].0.chi_square.total_cmp(&results[b].0.chi_square))
         .expect("at least one geometry");
@@ -185,6 +196,10 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
             twotail::study::pictures::fit(t, &results, &data, &predictor)
         })?;
     }
+    if let Some(p) = &args.robot_out {
+        let robot = fitted_robot(&results[best].0, &args);
+        set.write(p, (robot.to_json() + "\n").as_bytes())?;
+    }
     set.commit()?;
     let elapsed = started.elapsed().as_secs_f64();
     match &plot {
@@ -200,9 +215,64 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Each setup's fit and, unless `--no-loo`, its leave-one-out check.
+fn run_fits(
+    args: &FitArgs,
+    data: &FitData,
+    setups: &[FitSetup],
+) -> anyhow::Result<Vec<twotail::study::fit_report::Fitted>> {
+    let mut results = Vec::new();
+    for setup in setups {
+        let (geometry, model) = (setup.geometry, setup.predictor.model.name());
+        eprintln!(
+            "twotail: fitting {} ({model} model, geometry {geometry})",
+            args.fit
+        );
+        let r = fit_data(data, setup)?;
+        let loo = if args.no_loo {
+            None
+        } else {
+            eprintln!("twotail: leave-one-out, geometry {geometry}");
+            Some(leave_one_out(data, setup)?)
+        };
+        results.push((r, loo));
+    }
+    Ok(results)
+}
+
+/// The fitted robot of `r` as a robot file, its provenance saying how it
+/// was made.
+fn fitted_robot(r: &twotail::fit::FitResult, args: &FitArgs) -> Robot {
+    let mut robot = r.robot.clone();
+    let values: Vec<String> = r
+        .estimates
+        .iter()
+        .map(|e| format!("{} = {}", e.parameter, e.value))
+        .collect();
+    robot.provenance = format!(
+        "Fitted by twotail fit --fit {} (geometry {}, {} model, --sd {}): {}; {}. Started from {}.",
+        args.fit,
+        r.geometry,
+        r.model,
+        r.sd.name(),
+        values.join(", "),
+        twotail::study::fit_report::statistics_text(r),
+        args.robot
+            .label()
+            .unwrap_or_else(|| "the default robot".into()),
+    );
+    robot
+}
+
 /// Checks every row against every geometry before any work.
-fn check_rows(data: &FitData, geometries: &[Geometry], reference: &Robot) -> anyhow::Result<()> {
-    twotail::fit::observations(data)?;
+fn check_rows(
+    data: &FitData,
+    geometries: &[Geometry],
+    reference: &Robot,
+    speed_robot: Option<&Robot>,
+    sd: SdMeaning,
+) -> anyhow::Result<()> {
+    twotail::fit::observations(data, sd)?;
     for g in geometries {
         for r in &data.reversals {
             let line = format!("reversals line {}", r.line);
@@ -210,7 +280,10 @@ fn check_rows(data: &FitData, geometries: &[Geometry], reference: &Robot) -> any
         }
         for s in &data.speeds {
             let line = format!("speeds line {}", s.line);
-            g.robot(reference, s.ratio, s.short_um(), &line)?;
+            match speed_robot {
+                Some(robot) => Geometry::FixedShort.robot(robot, s.ratio, s.short_um(), &line)?,
+                None => g.robot(reference, s.ratio, s.short_um(), &line)?,
+            };
         }
     }
     Ok(())
