@@ -30,6 +30,23 @@ fn single_solve(c: &mut Criterion) {
     group.finish();
 }
 
+/// One solve of the default robot in unbounded fluid and 30 um above a
+/// wall: the wall changes only the coefficients, prepared once, so the two
+/// should cost the same (the issue asks within 2x).
+fn wall_solve(c: &mut Criterion) {
+    let mut group = c.benchmark_group("steady_solve_wall");
+    group.throughput(Throughput::Elements(1));
+    for (name, wall) in [("unbounded", None), ("wall_30um", Some(30.0))] {
+        let mut robot = Robot::default();
+        robot.fluid.wall_distance_um = wall;
+        let model = SteadyModel::new(&robot.swimmer().unwrap(), SteadyParams::default()).unwrap();
+        group.bench_function(name, |b| {
+            b.iter(|| model.solve(black_box(4.2)).unwrap().velocity)
+        });
+    }
+    group.finish();
+}
+
 fn sweeps(c: &mut Criterion) {
     let robot = Robot::default();
     let params = Model::steady();
@@ -98,5 +115,12 @@ fn sweep_to_file(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, single_solve, sweeps, thread_scaling, sweep_to_file);
+criterion_group!(
+    benches,
+    single_solve,
+    wall_solve,
+    sweeps,
+    thread_scaling,
+    sweep_to_file
+);
 criterion_main!(benches);

@@ -104,5 +104,26 @@ fn runs(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, pieces, runs);
+/// One time-domain point (5 Hz, 20 segments) in unbounded fluid and 30 um
+/// above a wall (the issue asks within 1.5x).
+fn wall_point(c: &mut Criterion) {
+    let mut group = c.benchmark_group("time_domain_wall");
+    group.sample_size(10);
+    for (name, wall) in [("unbounded", None), ("wall_30um", Some(30.0))] {
+        let mut robot = Robot::default();
+        robot.fluid.wall_distance_um = wall;
+        let prepared = Model::TimeDomain(TimeDomain {
+            segments: 20,
+            ..TimeDomain::default()
+        })
+        .prepare(&robot)
+        .unwrap();
+        group.bench_function(format!("point_5hz_n20_{name}"), |b| {
+            b.iter(|| black_box(prepared.point(5.0).unwrap()))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, pieces, runs, wall_point);
 criterion_main!(benches);
