@@ -11,7 +11,7 @@ use common::files_in;
 
 use std::path::{Path, PathBuf};
 use twotail::Error;
-use twotail::plot::{Chart, Series, SeriesStyle, histogram, xy_chart};
+use twotail::plot::{Chart, Histogram, Series, SeriesStyle, histogram, xy_chart};
 
 /// Checks that `path` is a PNG of 900 x 600 px that decodes completely.
 fn assert_png_900_by_600(path: &Path) {
@@ -283,6 +283,43 @@ fn histogram_of_1000_values_is_written_with_its_markers() {
     assert_png_900_by_600(&png);
     keep_for_demo(&png, "hist_demo.png");
     assert_eq!(files_in(dir.path()), ["hist.png", "hist.svg"]);
+}
+
+/// Edges inside the range the values and markers set are drawn and listed;
+/// one outside is neither, and does not widen the range; notes close the
+/// legend.
+#[test]
+fn histogram_edges_do_not_widen_the_range_and_notes_are_listed() {
+    let dir = tempfile::tempdir().unwrap();
+    let values = normal_values();
+    let h = Histogram {
+        title: "reversals in the band".into(),
+        x_label: "f (Hz)".into(),
+        bins: 20,
+        markers: vec![(20.0, "top of the band, 20 Hz".into(), (128, 128, 128))],
+        edges: vec![
+            (-50.0, "far below".into(), (128, 128, 128)),
+            (4.0, "inside".into(), (128, 128, 128)),
+        ],
+        notes: vec!["12 of 30 in the band".into()],
+    };
+    let svg = dir.path().join("h.svg");
+    h.write(&svg, &values).unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for words in ["top of the band, 20 Hz", "inside", "12 of 30 in the band"] {
+        assert!(text.contains(words), "{words} missing");
+    }
+    assert!(!text.contains("far below"));
+    // The axis reaches the marker at 20 but not the edge at -50: no tick
+    // label is negative (the values lie in about [1, 5]).
+    assert!(text.contains(">\n20\n<") && !text.contains(">\n-"));
+    let bad = Histogram {
+        edges: vec![(f64::NAN, "nan".into(), (0, 0, 0))],
+        ..h
+    };
+    let err = bad.write(&dir.path().join("bad.svg"), &values).unwrap_err();
+    assert!(matches!(err, Error::NonFinite { .. }), "{err}");
+    assert_eq!(files_in(dir.path()), ["h.svg"]);
 }
 
 #[test]

@@ -127,6 +127,69 @@ fn uncertainty_of_the_paper_groups_by_default() {
     assert_eq!(doc["runs"].as_array().unwrap().len(), 4);
 }
 
+/// A robot whose drive band ends at 4.5 Hz, in the middle of the spread of
+/// the reversals: the table, the summaries and the histogram count only the
+/// reversals in the band and give both shares, and the picture marks the top
+/// of the band.
+#[test]
+fn uncertainty_counts_reversals_in_the_band_and_states_the_rest() {
+    let d = tempfile::tempdir().unwrap();
+    let mut robot = twotail::Robot::default();
+    robot.drive.band_hz = [1.0, 4.5];
+    fs::write(
+        d.path().join("robot.json"),
+        serde_json::to_string(&robot).unwrap(),
+    )
+    .unwrap();
+    let args = [
+        "uncertainty",
+        "--config",
+        "robot.json",
+        "--vary",
+        "ratio=1.48:0.08",
+        "--samples",
+        "40",
+        "--out",
+        "u",
+    ];
+    let out = twotail(d.path()).args(args).assert().success();
+    let stdout = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    let run = &json(&d.path().join("u/summary.json"))["runs"][0];
+    let count = |key: &str| run[key].as_u64().unwrap();
+    let (inside, outside, above) = (count("in_band"), count("outside_band"), count("above_band"));
+    assert!(inside > 0 && above > 0, "{run}");
+    assert_eq!(
+        (inside + outside, outside),
+        (40, above + count("below_band"))
+    );
+    assert_eq!(count("without_reversal"), 0);
+    assert_eq!(run["band_hz"], serde_json::json!([1.0, 4.5]));
+    let summary = &run["reversal_in_band_hz"];
+    assert_eq!(summary["n"].as_u64(), Some(inside));
+    assert!(summary["q95"].as_f64().unwrap() <= 4.5, "{summary}");
+    assert!(
+        run.get("reversal_hz").is_none(),
+        "renamed: its meaning changed"
+    );
+    let pct = |k: u64| format!("{k} ({:.1} %)", 100.0 * k as f64 / 40.0);
+    for words in [pct(inside), pct(outside), "[1, 4.5] Hz".to_string()] {
+        assert!(stdout.contains(&words), "{words} missing from\n{stdout}");
+    }
+    let csv = fs::read_to_string(d.path().join("u/summary.csv")).unwrap();
+    assert!(csv.starts_with("group_ratio,frequency_hz,n,mean,sd,q05,q50,q95,measured,measured_sd,without_reversal,outside_band,in_band,above_band,below_band,band_low_hz,band_high_hz\n"), "{csv}");
+    let svg = fs::read_to_string(d.path().join("u/reversal_all.svg")).unwrap();
+    for words in [
+        "top of the drive band, 4.5 Hz".to_string(),
+        format!("{inside} of 40 reverse in the band"),
+        format!("{outside} none in band"),
+        format!("{above} above"),
+    ] {
+        assert!(svg.contains(&words), "{words} missing from the histogram");
+    }
+    // The bottom of the band, at 1 Hz, is far left of the values: not drawn.
+    assert!(!svg.contains("bottom of the drive band"));
+}
+
 #[test]
 fn uncertainty_input_errors_exit_2() {
     let d = tempfile::tempdir().unwrap();

@@ -3,7 +3,7 @@
 use twotail::geometry::Geometry;
 use twotail::parameter::Parameter;
 use twotail::predict::Predictor;
-use twotail::uncertainty::{Distribution, McSetup, Uncertain, run};
+use twotail::uncertainty::{Distribution, McSetup, Uncertain, in_band_reversals, run, summarize};
 use twotail::{BeamModel, Robot};
 
 fn setup(inputs: Vec<Uncertain>, samples: usize, frequencies: Vec<f64>) -> McSetup {
@@ -47,7 +47,7 @@ fn zero_spreads_give_the_deterministic_answer() {
         .first_reversal(&Robot::default().with_ratio(1.48))
         .unwrap()
         .unwrap();
-    let rev = r.reversal.unwrap();
+    let rev = r.reversal_in_band.unwrap();
     assert_eq!((rev.mean, rev.sd, rev.q05, rev.q95), (f0, 0.0, f0, f0));
     assert_eq!(r.at_means.reversal_hz, Some(f0));
     for (j, f) in [2.0, 8.0].into_iter().enumerate() {
@@ -90,7 +90,7 @@ fn a_linear_response_gives_the_analytic_sd() {
         }
         // The sd of an sd estimate from n = 4000 draws is about 1.1 % (normal)
         // and 0.7 % (uniform); 5 % is over 4 of them.
-        let rev = r.reversal.unwrap();
+        let rev = r.reversal_in_band.unwrap();
         let expected = f0 * 0.1;
         assert!(
             (rev.sd / expected - 1.0).abs() < 0.05,
@@ -132,6 +132,45 @@ fn a_quadratic_response_gives_the_analytic_sd() {
     );
     // The mean is shifted by the variance: U(m) (1 + s^2/m^2).
     assert!((r.speeds[0].mean / (u0 * (1.0 + c * c)) - 1.0).abs() < 0.01);
+}
+
+/// A drive band narrower than the spread of the reversals: the summary
+/// holds only the reversals inside it, the others are counted by side
+/// (regression: the summary and histogram mixed in reversals far above the
+/// band while reporting the share with none in it).
+#[test]
+fn reversals_outside_the_band_are_counted_not_summarized() {
+    let mut s = setup(
+        vec![vary(Parameter::Ratio, 1.48, 0.08, Distribution::Normal)],
+        400,
+        vec![],
+    );
+    s.reference.drive.band_hz = [4.3, 4.6];
+    let r = run(&s, &|_| {}).unwrap();
+    let all: Vec<f64> = r.samples.iter().filter_map(|x| x.reversal_hz).collect();
+    assert_eq!(all.len(), 400, "every draw reverses somewhere");
+    let inside: Vec<f64> = all
+        .iter()
+        .copied()
+        .filter(|f| (4.3..=4.6).contains(f))
+        .collect();
+    let above = all.iter().filter(|&&f| f > 4.6).count();
+    let below = all.iter().filter(|&&f| f < 4.3).count();
+    assert!(
+        above > 0 && below > 0 && !inside.is_empty(),
+        "{above} {below}"
+    );
+    assert_eq!(
+        (r.in_band, r.outside_band, r.above_band, r.below_band),
+        (inside.len(), above + below, above, below)
+    );
+    assert_eq!(r.without_reversal, 0);
+    assert_eq!(in_band_reversals(&r.samples, r.band_hz), inside);
+    let summary = r.reversal_in_band.unwrap();
+    assert_eq!(summary, summarize(&inside).unwrap());
+    assert!(summary.q05 >= 4.3 && summary.q95 <= 4.6, "{summary:?}");
+    // The summary of every reversal, which the old one was, differs.
+    assert_ne!(summarize(&all).unwrap().mean, summary.mean);
 }
 
 #[test]

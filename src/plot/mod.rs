@@ -42,7 +42,7 @@ mod render;
 mod swim;
 mod velocity;
 
-pub use chart::{Chart, Series, SeriesStyle, histogram, xy_chart};
+pub use chart::{Chart, Histogram, Marker, Series, SeriesStyle, histogram, xy_chart};
 pub use field::{field_map, field_period};
 pub use indent::indentation_curve;
 pub use swim::swim_strobe;

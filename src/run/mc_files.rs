@@ -1,9 +1,8 @@
 //! The files of a finished Monte Carlo: samples, summaries, histograms.
 
-#[cfg(feature = "plot")]
-use super::monte_carlo::GroupRun;
-use super::monte_carlo::{McOutput, MonteCarloSpec};
+use super::monte_carlo::{GroupRun, McOutput, MonteCarloSpec};
 use crate::error::Result;
+use crate::uncertainty::McResult;
 use serde_json::json;
 use std::path::Path;
 
@@ -46,36 +45,54 @@ pub(super) fn summary_csv(spec: &MonteCarloSpec, output: &McOutput, path: &Path)
         "measured_sd",
         "without_reversal",
         "outside_band",
+        "in_band",
+        "above_band",
+        "below_band",
+        "band_low_hz",
+        "band_high_hz",
     ]
     .map(String::from)
     .to_vec();
     let mut rows = Vec::new();
     for (g, r) in &output.runs {
-        let gr = g.group.as_ref();
-        let s = r.reversal;
-        rows.push(vec![
-            gr.map(|x| x.ratio),
-            None,
-            Some(s.map_or(0.0, |s| s.n as f64)),
-            s.map(|s| s.mean),
-            s.map(|s| s.sd),
-            s.map(|s| s.q05),
-            s.map(|s| s.q50),
-            s.map(|s| s.q95),
-            gr.and_then(|x| x.reversal_hz),
-            gr.and_then(|x| x.sd_hz),
-            Some(r.without_reversal as f64),
-            Some(r.outside_band as f64),
-        ]);
+        let ratio = g.group.as_ref().map(|x| x.ratio);
+        rows.push(reversal_row(g, r));
         for (j, &f) in spec.frequencies.iter().enumerate() {
             let s = r.speeds[j];
-            let mut row = vec![gr.map(|x| x.ratio), Some(f), Some(s.n as f64)];
+            let mut row = vec![ratio, Some(f), Some(s.n as f64)];
             row.extend([s.mean, s.sd, s.q05, s.q50, s.q95].map(Some));
-            row.extend([None; 4]);
+            row.extend([None; 9]);
             rows.push(row);
         }
     }
     crate::io::write_table(path, &columns, &rows)
+}
+
+/// The reversal row of `summary.csv`: the summary of the reversals in the
+/// band (`n` = `in_band`), the measured value, the counts and the band.
+fn reversal_row(g: &GroupRun, r: &McResult) -> Vec<Option<f64>> {
+    let gr = g.group.as_ref();
+    let s = r.reversal_in_band;
+    let count = |n: usize| Some(n as f64);
+    vec![
+        gr.map(|x| x.ratio),
+        None,
+        count(s.map_or(0, |s| s.n)),
+        s.map(|s| s.mean),
+        s.map(|s| s.sd),
+        s.map(|s| s.q05),
+        s.map(|s| s.q50),
+        s.map(|s| s.q95),
+        gr.and_then(|x| x.reversal_hz),
+        gr.and_then(|x| x.sd_hz),
+        count(r.without_reversal),
+        count(r.outside_band),
+        count(r.in_band),
+        count(r.above_band),
+        count(r.below_band),
+        Some(r.band_hz[0]),
+        Some(r.band_hz[1]),
+    ]
 }
 
 /// `summary.json`: what produced it, and every run's inputs and results.
@@ -99,9 +116,13 @@ pub(super) fn summary_json(spec: &MonteCarloSpec, output: &McOutput, path: &Path
             })).collect::<Vec<_>>(),
             "measured_reversal_hz": g.group.as_ref().and_then(|x| x.reversal_hz),
             "measured_sd_hz": g.group.as_ref().and_then(|x| x.sd_hz),
-            "reversal_hz": r.reversal,
-            "without_reversal": r.without_reversal,
+            "band_hz": r.band_hz,
+            "reversal_in_band_hz": r.reversal_in_band,
+            "in_band": r.in_band,
             "outside_band": r.outside_band,
+            "above_band": r.above_band,
+            "below_band": r.below_band,
+            "without_reversal": r.without_reversal,
             "redraws": r.redraws,
             "at_means": r.at_means,
             "speeds": spec.frequencies.iter().zip(&r.speeds)
@@ -150,18 +171,23 @@ pub(super) fn histograms(spec: &MonteCarloSpec, output: &McOutput, dir: &Path) -
     Ok(())
 }
 
+/// The histogram of the reversal frequencies in the drive band
+/// ([`crate::uncertainty::in_band_reversals`]), with the model's mean and
+/// 5/95 % quantiles, the measured value, the band's top (and its bottom if
+/// it falls inside the axis), and the counts in and out of the band; none
+/// if no sample reverses in the band.
 #[cfg(feature = "plot")]
 fn reversal_histogram(
     spec: &MonteCarloSpec,
     g: &GroupRun,
-    r: &crate::uncertainty::McResult,
+    r: &McResult,
     path: &Path,
 ) -> Result<()> {
-    use crate::study::pictures::{MEASURED, PALETTE};
-    let Some(s) = r.reversal else {
+    use crate::study::pictures::{BAND_EDGE, MEASURED, PALETTE};
+    let Some(s) = r.reversal_in_band else {
         return Ok(());
     };
-    let values: Vec<f64> = r.samples.iter().filter_map(|s| s.reversal_hz).collect();
+    let band = r.band_hz;
     let mut markers = vec![
         (
             s.mean,
@@ -175,16 +201,53 @@ fn reversal_histogram(
         let sd = g.group.as_ref().and_then(|x| x.sd_hz).unwrap_or(0.0);
         markers.push((f, format!("measured {f} +- {sd} Hz"), MEASURED));
     }
-    crate::plot::histogram(
+    markers.push((
+        band[1],
+        format!("top of the drive band, {} Hz", band[1]),
+        BAND_EDGE,
+    ));
+    let bottom = format!("bottom of the drive band, {} Hz", band[0]);
+    crate::plot::Histogram {
+        title: format!("reversal frequency in the drive band, {}", title(g)),
+        x_label: "reversal frequency (Hz)".into(),
+        bins: spec.bins,
+        markers,
+        edges: vec![(band[0], bottom, BAND_EDGE)],
+        notes: band_notes(r),
+    }
+    .write(
         path,
-        &format!(
-            "reversal frequency, {} ({} samples)",
-            title(g),
-            values.len()
-        ),
-        "reversal frequency (Hz)",
-        &values,
-        spec.bins,
-        &markers,
+        &crate::uncertainty::in_band_reversals(&r.samples, band),
     )
+}
+
+/// The counts of a run as legend lines: the samples with a reversal in the
+/// band, and those without one split by where their lowest reversal lies.
+#[cfg(feature = "plot")]
+fn band_notes(r: &McResult) -> Vec<String> {
+    let n = r.samples.len();
+    let mut none = format!(
+        "{} none in band ({})",
+        r.outside_band,
+        percent(r.outside_band, n)
+    );
+    if r.outside_band > 0 {
+        none += &format!(
+            ": {} above, {} below, {} no reversal",
+            r.above_band, r.below_band, r.without_reversal
+        );
+    }
+    vec![
+        format!(
+            "{} of {n} reverse in the band ({})",
+            r.in_band,
+            percent(r.in_band, n)
+        ),
+        none,
+    ]
+}
+
+/// `part` as a percentage of `whole`, one decimal: `21.0 %`.
+pub(super) fn percent(part: usize, whole: usize) -> String {
+    format!("{:.1} %", 100.0 * part as f64 / whole.max(1) as f64)
 }

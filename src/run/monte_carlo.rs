@@ -357,37 +357,34 @@ fn fmt(v: Option<f64>) -> String {
 }
 
 impl McOutput {
-    /// The runs as a readable table: the reversal and each speed.
+    /// The runs as a readable table: the reversal and each speed. The
+    /// reversal row summarizes the lowest reversals inside the drive band
+    /// only, and counts the samples with one (`in band`) and without one
+    /// (`none in band`), the latter split into those reversing above and
+    /// below the band (the rest have no reversal at all); a last line says
+    /// so, with the band.
     pub fn table(&self, frequencies: &[f64]) -> String {
-        let o = self;
-        let mut out = String::from(
-            "run        quantity            measured  model: mean      sd     q05     q50     q95   none in band\n",
+        let mut out = format!(
+            "{:<10} {:<18} {:>13} {:>13} {:>7} {:>7} {:>7} {:>7} {:>14} {:>14} {:>14} {:>14}\n",
+            "run",
+            "quantity",
+            "measured",
+            "model: mean",
+            "sd",
+            "q05",
+            "q50",
+            "q95",
+            "in band",
+            "none in band",
+            "above band",
+            "below band"
         );
-        for (g, r) in &o.runs {
-            let measured = match &g.group {
-                Some(x) => x
-                    .reversal_hz
-                    .map_or("none".into(), |f| format!("{f} +- {}", fmt(x.sd_hz))),
-                None => "-".into(),
-            };
-            let s = r.reversal;
-            out += &format!(
-                "{:<10} {:<18} {:>10} {:>13} {:>7} {:>7} {:>7} {:>7} {:>9}/{}\n",
-                g.label,
-                "reversal_hz",
-                measured,
-                fmt(s.map(|s| s.mean)),
-                fmt(s.map(|s| s.sd)),
-                fmt(s.map(|s| s.q05)),
-                fmt(s.map(|s| s.q50)),
-                fmt(s.map(|s| s.q95)),
-                r.outside_band,
-                r.samples.len()
-            );
+        for (g, r) in &self.runs {
+            out += &reversal_line(g, r);
             for (j, f) in frequencies.iter().enumerate() {
                 let s = r.speeds[j];
                 out += &format!(
-                    "{:<10} {:<18} {:>10} {:>13.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3}\n",
+                    "{:<10} {:<18} {:>13} {:>13.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3}\n",
                     g.label,
                     format!("velocity_um_s@{f}Hz"),
                     "-",
@@ -399,6 +396,43 @@ impl McOutput {
                 );
             }
         }
+        if let Some((g, r)) = self.runs.first() {
+            let (lo, hi) = g.setup.predictor.search_hz;
+            out += &format!(
+                "reversal_hz: only the samples whose lowest reversal lies in the drive band [{}, {}] Hz; \
+                 none in band = above + below + no reversal in {lo}-{hi} Hz\n",
+                r.band_hz[0], r.band_hz[1]
+            );
+        }
         out
     }
+}
+
+/// The table's reversal row of run `g`: measured, the summary of the
+/// reversals in the band and the counts, each as `count (percent)`.
+fn reversal_line(g: &GroupRun, r: &McResult) -> String {
+    let measured = match &g.group {
+        Some(x) => x
+            .reversal_hz
+            .map_or("none".into(), |f| format!("{f} +- {}", fmt(x.sd_hz))),
+        None => "-".into(),
+    };
+    let s = r.reversal_in_band;
+    let n = r.samples.len();
+    let share = |k: usize| format!("{k} ({})", super::mc_files::percent(k, n));
+    format!(
+        "{:<10} {:<18} {:>13} {:>13} {:>7} {:>7} {:>7} {:>7} {:>14} {:>14} {:>14} {:>14}\n",
+        g.label,
+        "reversal_hz",
+        measured,
+        fmt(s.map(|s| s.mean)),
+        fmt(s.map(|s| s.sd)),
+        fmt(s.map(|s| s.q05)),
+        fmt(s.map(|s| s.q50)),
+        fmt(s.map(|s| s.q95)),
+        share(r.in_band),
+        share(r.outside_band),
+        share(r.above_band),
+        share(r.below_band)
+    )
 }

@@ -21,6 +21,8 @@ pub const PALETTE: [(u8, u8, u8); 6] = [
 ];
 /// The measurements' colour.
 pub const MEASURED: (u8, u8, u8) = (0, 0, 0);
+/// Colour of the edges of the drive band in histograms (grey).
+pub const BAND_EDGE: (u8, u8, u8) = (128, 128, 128);
 
 /// `n` ratios from `lo` to `hi` for a model curve.
 pub fn ratio_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {

@@ -177,18 +177,36 @@ pub struct Summary {
 }
 
 /// The outcome of a run.
+///
+/// The samples are counted by where their lowest reversal `f` lies with
+/// respect to the reference robot's drive band `[lo, hi]` =
+/// [`McResult::band_hz`]:
+/// `samples.len() = in_band + outside_band` and
+/// `outside_band = above_band + below_band + without_reversal`.
+/// Only a lowest reversal is computed, so a sample whose lowest reversal
+/// lies below the band counts as below it even if it reverses again inside.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct McResult {
     /// Every sample, in index order.
     pub samples: Vec<Sample>,
-    /// The reversal frequencies of the samples that have one.
-    pub reversal: Option<Summary>,
+    /// The drive band (Hz) of the reference robot, `[lo, hi]`: the
+    /// frequencies the experiment drives.
+    pub band_hz: [f64; 2],
+    /// The lowest reversal frequencies (Hz) that lie in the band,
+    /// `lo <= f <= hi` ([`in_band_reversals`]); `None` if no sample has one.
+    pub reversal_in_band: Option<Summary>,
+    /// Samples whose lowest reversal lies in the band.
+    pub in_band: usize,
+    /// Samples with no reversal in the band, `samples.len() - in_band`
+    /// (those above it, below it and without any): the ones an experiment
+    /// in that band would see swim one way only.
+    pub outside_band: usize,
+    /// Samples whose lowest reversal lies above the band, `f > hi`.
+    pub above_band: usize,
+    /// Samples whose lowest reversal lies below the band, `f < lo`.
+    pub below_band: usize,
     /// Samples without a reversal in the search range.
     pub without_reversal: usize,
-    /// Samples whose lowest reversal does not lie in the reference robot's
-    /// drive band (including those without any): the ones an experiment in
-    /// that band would see swim one way only.
-    pub outside_band: usize,
     /// The speeds, one summary per frequency.
     pub speeds: Vec<Summary>,
     /// Total redraws.
@@ -354,27 +372,45 @@ pub fn summarize_run(setup: &McSetup, samples: Vec<Sample>) -> Result<McResult> 
     }
     let means: Vec<f64> = setup.inputs.iter().map(|u| u.mean).collect();
     let at_means = setup.evaluate(means.clone(), &setup.robot(&means)?, 0)?;
-    let reversals: Vec<f64> = samples.iter().filter_map(|s| s.reversal_hz).collect();
     let speeds = (0..setup.frequencies.len())
         .map(|j| {
             let v: Vec<f64> = samples.iter().map(|s| s.velocities_um_s[j]).collect();
             summarize(&v).expect("at least one sample")
         })
         .collect();
-    let band = setup.reference.drive.band_hz;
-    let outside_band = samples
-        .iter()
-        .filter(|s| s.reversal_hz.is_none_or(|f| f < band[0] || f > band[1]))
-        .count();
+    let band_hz = setup.reference.drive.band_hz;
+    let in_band = in_band_reversals(&samples, band_hz);
+    let count = |keep: &dyn Fn(f64) -> bool| {
+        samples
+            .iter()
+            .filter(|s| s.reversal_hz.is_some_and(keep))
+            .count()
+    };
+    let (above_band, below_band) = (count(&|f| f > band_hz[1]), count(&|f| f < band_hz[0]));
     Ok(McResult {
-        outside_band,
-        reversal: summarize(&reversals),
-        without_reversal: samples.len() - reversals.len(),
+        band_hz,
+        reversal_in_band: summarize(&in_band),
+        in_band: in_band.len(),
+        outside_band: samples.len() - in_band.len(),
+        above_band,
+        below_band,
+        without_reversal: samples.iter().filter(|s| s.reversal_hz.is_none()).count(),
         speeds,
         redraws: samples.iter().map(|s| s.redraws).sum(),
         samples,
         at_means,
     })
+}
+
+/// The lowest reversal frequencies (Hz) of `samples` that lie in the band
+/// `[lo, hi]` = `band_hz`, ends included, in sample order: what the
+/// summary [`McResult::reversal_in_band`] and the histogram count.
+pub fn in_band_reversals(samples: &[Sample], band_hz: [f64; 2]) -> Vec<f64> {
+    samples
+        .iter()
+        .filter_map(|s| s.reversal_hz)
+        .filter(|f| (band_hz[0]..=band_hz[1]).contains(f))
+        .collect()
 }
 
 #[cfg(test)]
@@ -387,6 +423,81 @@ mod tests {
         assert_eq!((s.mean, s.q50, s.q05, s.q95), (3.0, 3.0, 1.2, 4.8));
         assert!((s.sd - 2.5f64.sqrt()).abs() < 1e-15);
         assert_eq!(summarize(&[]), None);
+    }
+
+    /// Samples with the given lowest reversals and nothing else.
+    fn with_reversals(reversals: &[Option<f64>]) -> Vec<Sample> {
+        reversals
+            .iter()
+            .map(|&reversal_hz| Sample {
+                values: Vec::new(),
+                reversal_hz,
+                velocities_um_s: Vec::new(),
+                redraws: 0,
+            })
+            .collect()
+    }
+
+    #[test]
+    fn only_reversals_in_the_band_are_summarized_and_the_rest_counted() {
+        // The default drive band is [1, 20] Hz, ends included.
+        let reversals = [
+            Some(2.0),
+            Some(35.0), // above
+            Some(5.0),
+            None,
+            Some(20.0), // the top edge: in
+            Some(0.5),  // below
+            Some(1.0),  // the bottom edge: in
+            Some(40.0), // above
+        ];
+        let setup = McSetup {
+            reference: Robot::default(),
+            geometry: Geometry::FixedShort,
+            inputs: Vec::new(),
+            predictor: Predictor::steady(),
+            samples: reversals.len(),
+            seed: 1,
+            frequencies: Vec::new(),
+        };
+        assert_eq!(setup.reference.drive.band_hz, [1.0, 20.0]);
+        let r = summarize_run(&setup, with_reversals(&reversals)).unwrap();
+        assert_eq!(
+            (r.in_band, r.outside_band, r.above_band, r.below_band),
+            (4, 4, 2, 1)
+        );
+        assert_eq!((r.without_reversal, r.band_hz), (1, [1.0, 20.0]));
+        assert_eq!(
+            in_band_reversals(&r.samples, r.band_hz),
+            [2.0, 5.0, 20.0, 1.0]
+        );
+        // By hand, of 2, 5, 20, 1: mean 7; squared deviations 25, 4, 169,
+        // 36, sum 234, sd sqrt(234 / 3); sorted 1, 2, 5, 20, positions
+        // 3 q: q05 = 1 + 0.15 (2 - 1), q50 = 2 + 0.5 (5 - 2),
+        // q95 = 5 + 0.85 (20 - 5).
+        let s = r.reversal_in_band.unwrap();
+        assert_eq!((s.n, s.mean, s.q50), (4, 7.0, 3.5));
+        assert!((s.sd - 78f64.sqrt()).abs() < 1e-12, "{}", s.sd);
+        assert!((s.q05 - 1.15).abs() < 1e-12, "{}", s.q05);
+        assert!((s.q95 - 17.75).abs() < 1e-12, "{}", s.q95);
+        // Nothing in the band: no summary, every sample counted outside.
+        let none = [Some(30.0), None, Some(0.2)];
+        let setup = McSetup {
+            samples: none.len(),
+            ..setup
+        };
+        let r = summarize_run(&setup, with_reversals(&none)).unwrap();
+        assert_eq!(r.reversal_in_band, None);
+        assert_eq!(
+            (
+                r.in_band,
+                r.outside_band,
+                r.above_band,
+                r.below_band,
+                r.without_reversal
+            ),
+            (0, 3, 1, 1, 1)
+        );
     }
 
     #[test]

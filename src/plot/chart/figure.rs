@@ -32,7 +32,7 @@ pub(super) struct Figure<'a> {
     /// Histogram bars (none for an x-y chart).
     pub(super) bars: Vec<Bar>,
     /// Vertical marker lines of a histogram.
-    pub(super) vlines: &'a [(f64, String, (u8, u8, u8))],
+    pub(super) vlines: Vec<super::histogram::Marker>,
     /// The plotted x range.
     pub(super) x: Range<f64>,
     /// The plotted y range, before any room is made for the legend.

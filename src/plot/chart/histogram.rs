@@ -16,6 +16,10 @@ pub(super) const BAR_FILL: RGBColor = RGBColor(160, 190, 225);
 /// Outline of the histogram bars.
 pub(super) const BAR_EDGE: RGBColor = RGBColor(40, 70, 160);
 
+/// A vertical marker line of a histogram: its x, its label (left out of
+/// the legend if empty) and its rgb colour.
+pub type Marker = (f64, String, (u8, u8, u8));
+
 /// Draws a histogram of `values` to `path`, 900 x 600 px: `bins` equal bins
 /// (1 to 1000) over [min, max] of the values (the maximum falls in the last
 /// bin; a single distinct value gets one bin of width 1 % of |value|, or 1
@@ -26,6 +30,7 @@ pub(super) const BAR_EDGE: RGBColor = RGBColor(40, 70, 160);
 ///
 /// The format follows the extension: `.png` (any case) gives a PNG bitmap,
 /// anything else an SVG document. The file is written atomically.
+/// [`Histogram`] adds lines that do not widen the x range and notes.
 ///
 /// # Errors
 /// [`Error::InvalidInput`] if `values` is empty, `bins` is out of range or
@@ -38,10 +43,47 @@ pub fn histogram(
     x_label: &str,
     values: &[f64],
     bins: usize,
-    markers: &[(f64, String, (u8, u8, u8))],
+    markers: &[Marker],
 ) -> Result<()> {
-    let figure = Figure::histogram(title, x_label, values, bins, markers)?;
-    write_picture(path, &figure)
+    let h = Histogram {
+        title: title.to_string(),
+        x_label: x_label.to_string(),
+        bins,
+        markers: markers.to_vec(),
+        ..Histogram::default()
+    };
+    h.write(path, values)
+}
+
+/// A histogram as [`histogram`] draws it, with two additions: `edges`,
+/// marker lines that do not widen the x range, and `notes`, lines of text
+/// at the end of the legend.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Histogram {
+    /// Title above the plot.
+    pub title: String,
+    /// Description of the x axis.
+    pub x_label: String,
+    /// Number of equal bins, 1 to 1000.
+    pub bins: usize,
+    /// Vertical marker lines; the x range holds the values and all of them.
+    pub markers: Vec<Marker>,
+    /// Vertical lines drawn, and listed in the legend, only if they fall
+    /// inside the x range that the values and `markers` set (e.g. the lower
+    /// edge of a band that reaches far below the values).
+    pub edges: Vec<Marker>,
+    /// Lines of text after the legend's entries, with nothing drawn before
+    /// them (e.g. counts of values left out).
+    pub notes: Vec<String>,
+}
+
+impl Histogram {
+    /// Draws the histogram of `values` to `path`, as [`histogram`] does
+    /// (same format, checks and errors; an edge's x must be finite too).
+    pub fn write(&self, path: &Path, values: &[f64]) -> Result<()> {
+        let figure = Figure::histogram(self, values)?;
+        write_picture(path, &figure)
+    }
 }
 
 /// One histogram bar: its x interval and count.
@@ -56,35 +98,31 @@ pub(super) struct Bar {
 
 impl<'a> Figure<'a> {
     /// Checks the input of a histogram and bins the values.
-    pub(super) fn histogram(
-        title: &'a str,
-        x_label: &'a str,
-        values: &[f64],
-        bins: usize,
-        markers: &'a [(f64, String, (u8, u8, u8))],
-    ) -> Result<Figure<'a>> {
-        check_histogram(values, bins, markers)?;
-        let bars = bin(values, bins)?;
+    pub(super) fn histogram(h: &'a Histogram, values: &[f64]) -> Result<Figure<'a>> {
+        check_histogram(values, h.bins, h.markers.iter().chain(&h.edges))?;
+        let bars = bin(values, h.bins)?;
         let edges = [bars[0].lo, bars[bars.len() - 1].hi];
         let x_span = extent(
             edges
                 .into_iter()
-                .chain(markers.iter().map(|m| m.0))
+                .chain(h.markers.iter().map(|m| m.0))
                 .map(|x| (x, 0.0)),
         )
         .expect("two edges");
         let x = padded("x", x_span)?;
+        let mut vlines = h.markers.clone();
+        vlines.extend(h.edges.iter().filter(|m| x.contains(&m.0)).cloned());
         let top = bars.iter().map(|b| b.count).max().unwrap_or(0) as f64;
-        let legend = histogram_legend(values.len(), bars.len(), markers);
+        let legend = histogram_legend(values.len(), bars.len(), &vlines, &h.notes);
         Ok(Figure {
-            title,
-            x_label,
+            title: &h.title,
+            x_label: &h.x_label,
             y_label: "count",
             series: &[],
             bands: Vec::new(),
             hlines: &[],
             bars,
-            vlines: markers,
+            vlines,
             x,
             y: 0.0..top * (1.0 + MARGIN),
             y_auto: true,
@@ -92,6 +130,7 @@ impl<'a> Figure<'a> {
             legend,
         })
     }
+
     /// The histogram bars, filled and outlined.
     pub(super) fn draw_bars<DB: DrawingBackend>(&self, chart: &mut Plane<'_, DB>) -> DrawResult {
         let bars = self.bars.iter().filter(|b| b.count > 0);
@@ -137,10 +176,10 @@ fn invalid(message: String) -> Error {
 
 /// Checks everything the histogram's documentation promises to refuse,
 /// but for the span of the values (see [`bin`]).
-fn check_histogram(
+fn check_histogram<'m>(
     values: &[f64],
     bins: usize,
-    markers: &[(f64, String, (u8, u8, u8))],
+    markers: impl Iterator<Item = &'m Marker>,
 ) -> Result<()> {
     if values.is_empty() {
         return Err(invalid("no values to count".to_string()));
@@ -154,7 +193,7 @@ fn check_histogram(
             context: format!("value {} ({})", i + 1, values[i]),
         });
     }
-    for (k, (x, label, _)) in markers.iter().enumerate() {
+    for (k, (x, label, _)) in markers.enumerate() {
         if !x.is_finite() {
             return Err(Error::NonFinite {
                 quantity: "histogram marker".to_string(),
@@ -211,11 +250,12 @@ fn bin(values: &[f64], bins: usize) -> Result<Vec<Bar>> {
 }
 
 /// The legend of a histogram of `n_values` values in `n_bins` bins: the
-/// counts, then the markers with a non-empty label.
+/// counts, the markers with a non-empty label, then the notes.
 fn histogram_legend(
     n_values: usize,
     n_bins: usize,
-    markers: &[(f64, String, (u8, u8, u8))],
+    markers: &[Marker],
+    notes: &[String],
 ) -> Vec<(String, Sample)> {
     let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
     let mut legend = vec![(
@@ -228,5 +268,6 @@ fn histogram_legend(
             .filter(|m| !m.1.is_empty())
             .map(|m| (m.1.clone(), Sample::Rule(rgb(m.2)))),
     );
+    legend.extend(notes.iter().map(|n| (n.clone(), Sample::Text)));
     legend
 }

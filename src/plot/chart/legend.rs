@@ -37,6 +37,8 @@ pub(super) enum Sample {
     Bar,
     /// A marker line of a histogram (drawn horizontally in the legend).
     Rule(RGBColor),
+    /// Nothing: a line of text.
+    Text,
 }
 
 impl Figure<'_> {
@@ -168,6 +170,7 @@ fn show_sample<'b, DB: DrawingBackend + 'b>(entry: &mut SeriesAnno<'b, DB>, samp
                     + Circle::new((0, 0), MARKER_RADIUS, c.filled())
             });
         }
+        Sample::Text => {}
         Sample::Bar => {
             entry.legend(|(x, y)| {
                 EmptyElement::at((x, y))

@@ -30,5 +30,5 @@ mod range;
 mod series;
 mod xy;
 
-pub use histogram::histogram;
+pub use histogram::{Histogram, Marker, histogram};
 pub use xy::{Chart, Series, SeriesStyle, xy_chart};

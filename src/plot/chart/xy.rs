@@ -117,7 +117,7 @@ impl<'a> Figure<'a> {
                 .collect(),
             hlines: &c.hlines,
             bars: Vec::new(),
-            vlines: &[],
+            vlines: Vec::new(),
             x,
             y,
             y_auto: c.y_range.is_none(),
