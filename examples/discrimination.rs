@@ -10,22 +10,25 @@
 //! cargo run --release --example discrimination -- nonlinear fixed-long
 //! ```
 //!
-//! Arguments, both optional: the model (`steady` or `nonlinear`) and a
-//! comma-separated list of geometries (default all three). The near-wall
-//! rows start with the axis 30 um above the wall (the closest the Figure 2a
-//! head allows is 24.68 um); the speeds' sd, 2 um/s, is assumed (the paper
-//! gives none). Not part of CI.
+//! Arguments, all optional: the model (`steady` or `nonlinear`), a
+//! comma-separated list of geometries (default all three) and of the
+//! parameter sets to fit, numbered 1-4 as in `SETS` (default all). The near-wall
+//! rows start with the axis 40 um above the wall, for both robots (the
+//! closest the heads allow is 24.68 um for Figure 2a's and 32.91 um for
+//! Figure 5's); the speeds' sd, 2 um/s, is assumed (the paper gives none).
+//! Not part of CI.
 
+use twotail::Robot;
 use twotail::experiment::paper;
 use twotail::fit::{FitData, FitResult, FitSetup, HeldOut, Unknown, fit, leave_one_out};
 use twotail::geometry::Geometry;
 use twotail::model::{Model, Steady, TimeDomain};
 use twotail::parameter::Parameter;
 use twotail::predict::Predictor;
-use twotail::Robot;
 
-/// The wall distance the near-wall rows start from (um).
-const WALL_START_UM: f64 = 30.0;
+/// The wall distance the near-wall rows start from (um): above the closest
+/// both heads allow (24.68 um for Figure 2a's, 32.91 um for Figure 5's).
+const WALL_START_UM: f64 = 40.0;
 
 /// The fitted parameter sets, and whether each needs a wall.
 const SETS: [(&[Parameter], bool); 4] = [
@@ -45,6 +48,11 @@ struct Row {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    let only_sets: Option<Vec<usize>> = args.get(2).map(|t| {
+        t.split(',')
+            .filter_map(|k| k.trim().parse::<usize>().ok())
+            .collect()
+    });
     let model = match args.first().map(String::as_str) {
         None | Some("steady") => Model::Steady(Steady::default()),
         Some("nonlinear") => Model::TimeDomain(TimeDomain {
@@ -55,7 +63,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     };
     let geometries = Geometry::parse_list(
         "geometry",
-        args.get(1).map_or("fixed-short,fixed-long,fixed-total", String::as_str),
+        args.get(1)
+            .map_or("fixed-short,fixed-long,fixed-total", String::as_str),
     )?;
     let speeds = paper::figure5_speeds();
     let data = FitData {
@@ -67,8 +76,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut rows = Vec::new();
     for &geometry in &geometries {
         for wall in [false, true] {
-            for (params, needs_wall) in SETS {
-                if needs_wall && !wall {
+            for (k, (params, needs_wall)) in SETS.into_iter().enumerate() {
+                let chosen = only_sets.as_ref().is_none_or(|s| s.contains(&(k + 1)));
+                if (needs_wall && !wall) || !chosen {
                     continue;
                 }
                 rows.push(fit_row(&data, &figure5, geometry, wall, params, model)?);
@@ -96,10 +106,15 @@ fn fit_row(
         reference.fluid.wall_distance_um = Some(WALL_START_UM);
         speed_robot.fluid.wall_distance_um = Some(WALL_START_UM);
     }
-    let unknowns = params
+    let mut unknowns = params
         .iter()
         .map(|&p| Unknown::around(p, &reference))
         .collect::<twotail::Result<Vec<_>>>()?;
+    for u in unknowns.iter_mut() {
+        if u.parameter == Parameter::WallDistanceUm {
+            u.lower = u.lower.max(speed_robot.closest_wall_um() * (1.0 + 1e-9));
+        }
+    }
     let setup = FitSetup {
         speed_robot: Some(speed_robot),
         ..FitSetup::new(reference, geometry, unknowns, Predictor::new(model))
@@ -131,7 +146,7 @@ fn table(rows: &[Row], model: &Model) -> String {
         "{} model; joint fit of Figure 6 (3 groups) and Figure 5 (6 speeds, sd 2 um/s ASSUMED); errors scaled by sqrt(chi2/dof) where it exceeds 1\n\n",
         model.name()
     );
-    out += "| geometry | fluid | fitted (scaled error) | chi2/dof | p | AIC | LOO rms (sd) | ratio 2.14 in 1-20 Hz | Figure 5 speeds at 1-6 Hz (um/s) |\n";
+    out += "| geometry | fluid | fitted (scaled error) | chi2/dof (chi2 reversals + speeds) | p | AIC | LOO rms (sd) | ratio 2.14 in 1-20 Hz | Figure 5 speeds at 1-6 Hz (um/s) |\n";
     out += "|---|---|---|---|---|---|---|---|---|\n";
     for r in rows {
         out += &line(r);
@@ -152,10 +167,18 @@ fn line(r: &Row) -> String {
     let fitted: Vec<String> = res
         .estimates
         .iter()
-        .map(|e| match twotail::study::fit_report::headline_stderr(e, res) {
-            Some((se, _)) => format!("{} {:.4} +- {:.2}", e.parameter, e.value, se),
-            None => format!("{} {:.4} (not identifiable)", e.parameter, e.value),
-        })
+        .map(
+            |e| match twotail::study::fit_report::headline_stderr(e, res) {
+                Some((se, _)) => format!(
+                    "{} {} +- {}{}",
+                    e.parameter,
+                    number(e.value),
+                    number(se),
+                    if e.at_bound { " (at its bound)" } else { "" }
+                ),
+                None => format!("{} {} (not identifiable)", e.parameter, number(e.value)),
+            },
+        )
         .collect();
     let no_rev = res.no_reversal.first().map_or("-".to_string(), |c| {
         if c.consistent {
@@ -176,16 +199,36 @@ fn line(r: &Row) -> String {
         .as_deref()
         .and_then(twotail::study::fit_report::loo_rms)
         .map_or("not run".into(), |v| format!("{v:.2}"));
+    let part = |kind: &str| -> f64 {
+        res.residuals
+            .iter()
+            .filter(|x| x.observation.kind == kind)
+            .filter_map(|x| x.normalized)
+            .map(|z| z * z)
+            .sum()
+    };
     format!(
-        "| {} | {} | {} | {} | {} | {:.1} | {loo} | {no_rev} | {} |\n",
+        "| {} | {} | {} | {} ({:.0} + {:.0}) | {} | {:.1} | {loo} | {no_rev} | {} |\n",
         r.geometry,
         if r.wall { "near wall" } else { "unbounded" },
         fitted.join("; "),
-        g.reduced_chi_square.map_or("-".into(), |v| format!("{v:.2}")),
+        g.reduced_chi_square
+            .map_or("-".into(), |v| format!("{v:.2}")),
+        part("reversal"),
+        part("speed"),
         g.p_value.map_or("-".into(), |v| format!("{v:.1e}")),
         g.aic,
         speeds.join(", "),
     )
+}
+
+/// `v` with 4 significant digits, in exponent form outside [0.01, 1e4).
+fn number(v: f64) -> String {
+    if v != 0.0 && !(0.01..1e4).contains(&v.abs()) {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.4}")
+    }
 }
 
 /// The leave-one-out errors of row `r`, each next to the measured sd.
@@ -211,8 +254,12 @@ fn held_out(r: &Row) -> String {
             o.label(),
             o.observed,
             o.sd,
-            h.held_out.predicted.map_or("none".into(), |v| format!("{v:.2}")),
-            h.held_out.normalized.map_or("-".into(), |v| format!("{v:+.2}")),
+            h.held_out
+                .predicted
+                .map_or("none".into(), |v| format!("{v:.2}")),
+            h.held_out
+                .normalized
+                .map_or("-".into(), |v| format!("{v:+.2}")),
         );
     }
     out

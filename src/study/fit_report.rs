@@ -70,6 +70,10 @@ pub fn fit_table(results: &[Fitted]) -> String {
         for (r, loo) in results {
             out += &side_by_side(r, loo.as_deref());
         }
+        out += &format!("  ({})\n", results[0].0.sd.describe());
+        if let Some(sd) = results[0].0.assumed_speed_sd {
+            out += &format!("  (the speeds weighted by an ASSUMED sd of {sd} um/s)\n");
+        }
     }
     out
 }

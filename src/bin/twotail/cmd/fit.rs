@@ -143,7 +143,19 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     let predictor = Predictor::new(args.model.model()?);
     let pool = args.threads.pool()?;
     let geometries = Geometry::parse_list("--geometry", &args.geometry)?;
-    let unknowns = unknowns(&args, &reference)?;
+    let mut unknowns = unknowns(&args, &reference)?;
+    if let Some(s) = &speed_robot {
+        // A shared wall no closer than the speed robot allows either.
+        for u in unknowns.iter_mut() {
+            let bounded = args
+                .bounds
+                .iter()
+                .any(|b| b.trim().starts_with("wall_distance_um"));
+            if u.parameter == Parameter::WallDistanceUm && !bounded {
+                u.lower = u.lower.max(s.closest_wall_um() * (1.0 + 1e-9)).min(u.upper);
+            }
+        }
+    }
     check_output("--out", &args.out)?;
     if let Some(p) = &args.robot_out {
         check_output("--robot-out", p)?;
