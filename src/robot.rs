@@ -404,6 +404,15 @@ impl Robot {
             )
         });
         for (closest, which) in slender {
+            if closest.is_infinite() {
+                return Err(Error::invalid(
+                    name,
+                    h,
+                    format!(
+                        "no wall: the {which} tail, 10 radii long, is slender only in unbounded fluid (leave fluid.wall_distance_um out or make the tail longer)"
+                    ),
+                ));
+            }
             if h < closest * (1.0 - 1e-12) {
                 return Err(Error::invalid(
                     name,

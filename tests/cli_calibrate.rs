@@ -71,12 +71,24 @@ fn fit_reports_p_values_information_criteria_and_a_robot_every_command_takes() {
     assert!(stdout.contains("scaled by sqrt(chi2/dof)"), "{stdout}");
     let doc = json(&d.path().join("fit.json"));
     let chi2 = doc["objective_chi_square"].as_f64().unwrap();
-    // 3 groups, 1 parameter: 2 dof, p = exp(-chi2 / 2), AIC = chi2 + 2,
-    // AICc = AIC + 4.
+    // 3 groups, 1 parameter: 2 dof, p = exp(-chi2 / 2), AIC = chi2 + the
+    // effective variance's sum ln(sd_eff^2 / sd^2) + 2, AICc = AIC + 4.
     let p = doc["p_value"].as_f64().unwrap();
     assert!((p / (-chi2 / 2.0).exp() - 1.0).abs() < 1e-9, "{p} {chi2}");
-    assert!((doc["aic"].as_f64().unwrap() - chi2 - 2.0).abs() < 1e-9);
-    assert!((doc["aicc"].as_f64().unwrap() - chi2 - 6.0).abs() < 1e-9);
+    let term: f64 = doc["residuals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            (r["sd_effective"].as_f64().unwrap() / r["sd"].as_f64().unwrap())
+                .powi(2)
+                .ln()
+        })
+        .sum();
+    assert!(term > 0.1, "the ratio sds widen the weights: {term}");
+    assert!((doc["aic_variance_term"].as_f64().unwrap() - term).abs() < 1e-9);
+    assert!((doc["aic"].as_f64().unwrap() - chi2 - term - 2.0).abs() < 1e-9);
+    assert!((doc["aicc"].as_f64().unwrap() - chi2 - term - 6.0).abs() < 1e-9);
     assert_eq!(doc["sd_meaning"], "mean");
     let r = &doc["fitted"]["radius_um"];
     let scaled = r["stderr_scaled"].as_f64().unwrap();

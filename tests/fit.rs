@@ -313,8 +313,16 @@ fn the_ratio_sd_widens_each_residual_by_the_models_slope() {
     assert!((chi2 / r.chi_square - 1.0).abs() < 1e-9);
     let g = &r.goodness;
     assert_eq!((g.dof, g.parameters), (3, 1));
-    assert!((g.aic - (r.chi_square + 2.0)).abs() < 1e-12);
-    assert!((g.aicc.unwrap() - (r.chi_square + 2.0 + 4.0 / 2.0)).abs() < 1e-12);
+    // AIC = -2 ln L + 2k up to the data's constant: chi2 + sum ln(sd_eff^2
+    // / sd^2) + 2k.
+    let term: f64 = r
+        .residuals
+        .iter()
+        .map(|x| (x.sd_effective.unwrap() / SD_HZ).powi(2).ln())
+        .sum();
+    assert!((g.variance_term - term).abs() < 1e-12 && term > 0.0);
+    assert!((g.aic - (r.chi_square + term + 2.0)).abs() < 1e-12);
+    assert!((g.aicc.unwrap() - (r.chi_square + term + 2.0 + 4.0 / 2.0)).abs() < 1e-12);
     let x = r.chi_square;
     let q = erfc((x / 2.0).sqrt()) + (2.0 * x / std::f64::consts::PI).sqrt() * (-x / 2.0).exp();
     assert!(
@@ -465,4 +473,74 @@ fn a_wall_distance_needs_a_start() {
         u.lower >= r.closest_wall_um() && u.lower < 100.0 && u.upper == 1000.0,
         "{u:?}"
     );
+}
+
+#[test]
+fn the_weights_are_held_during_a_minimisation_and_settle_at_its_end() {
+    // Orear's iteration: at the reported minimum every weight is the
+    // effective sd there, and the fit does not buy a lower chi2 with a
+    // steeper slope: no one-sided move of the radius lowers the chi2 of the
+    // residuals at *fixed* weights.
+    let mut data = reversals_of(&truth(), Geometry::FixedShort, Some(0.1));
+    for (k, r) in data.reversals.iter_mut().enumerate() {
+        *r.reversal_hz.as_mut().unwrap() += [0.6, -0.4, 0.5, -0.3][k];
+    }
+    let r = fit(&data, &setup(&[Parameter::RadiusUm])).unwrap();
+    let p = Predictor::steady();
+    let w: Vec<f64> = r
+        .residuals
+        .iter()
+        .map(|x| x.sd_effective.unwrap())
+        .collect();
+    let chi2_at = |radius: f64| -> f64 {
+        let mut robot = r.robot.clone();
+        robot.tails.radius_um = radius;
+        r.residuals
+            .iter()
+            .zip(&w)
+            .map(|(x, w)| {
+                let f = p
+                    .first_reversal(&robot.with_ratio(x.observation.ratio))
+                    .unwrap()
+                    .unwrap();
+                ((f - x.observation.observed) / w).powi(2)
+            })
+            .sum()
+    };
+    let a = r.estimates[0].value;
+    let at = chi2_at(a);
+    assert!(
+        (at / r.chi_square - 1.0).abs() < 1e-3,
+        "{at} {}",
+        r.chi_square
+    );
+    for d in [1e-3, -1e-3] {
+        assert!(chi2_at(a * (1.0 + d)) >= at * (1.0 - 1e-6), "{d}");
+    }
+}
+
+#[test]
+fn a_radius_set_aside_stays_at_its_start() {
+    // One reversal cannot determine two radii: the one set aside keeps its
+    // start in the fitted robot, whichever it is.
+    let mut data = reversals_of(&truth(), Geometry::FixedShort, None);
+    data.reversals.truncate(1);
+    let reference = Robot::default();
+    let params = [Parameter::LongRadiusUm, Parameter::RadiusUm];
+    let unknowns = params
+        .iter()
+        .map(|&p| Unknown::around(p, &reference).unwrap())
+        .collect();
+    let s = FitSetup::new(
+        reference,
+        Geometry::FixedShort,
+        unknowns,
+        Predictor::steady(),
+    );
+    let r = fit(&data, &s).unwrap();
+    let aside: Vec<_> = r.estimates.iter().filter(|e| !e.identifiable).collect();
+    assert_eq!(aside.len(), 1);
+    let e = aside[0];
+    assert_eq!(e.parameter.get(&r.robot), e.start, "{:?}", e.parameter);
+    assert_eq!(e.value, e.start);
 }

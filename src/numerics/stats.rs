@@ -10,7 +10,8 @@
 //!   upper incomplete gamma function ([`gamma_q`]);
 //! - **AIC** `= chi2 + 2 k` (`-2 ln L` up to a constant that is the same
 //!   for every model of the same data, so only differences matter; Akaike
-//!   1974);
+//!   1974), plus `sum ln(sd_eff,i^2 / sd_i^2)` where the weights depend on
+//!   the model ([`GoodnessOfFit::with_variance_term`]);
 //! - **AICc** `= AIC + 2 k (k + 1) / (n - k - 1)`, the small-sample
 //!   correction (Hurvich and Tsai 1989), undefined for `n <= k + 1`.
 
@@ -103,10 +104,13 @@ pub struct GoodnessOfFit {
     pub reduced_chi_square: Option<f64>,
     /// `P(chi2_dof >= chi2)`; `None` without degrees of freedom.
     pub p_value: Option<f64>,
-    /// `chi2 + 2 k`.
+    /// `chi2 + variance_term + 2 k`.
     pub aic: f64,
     /// `AIC + 2 k (k + 1) / (n - k - 1)`; `None` for `n <= k + 1`.
     pub aicc: Option<f64>,
+    /// `sum ln(sd_eff,i^2 / sd_i^2)`: what weights that differ from the
+    /// measured sds (effective variance) add to `-2 ln L`; 0 without.
+    pub variance_term: f64,
     /// Why each `None` above is undefined, keyed by its name.
     pub undefined: std::collections::BTreeMap<&'static str, String>,
 }
@@ -150,8 +154,20 @@ impl GoodnessOfFit {
             p_value,
             aic,
             aicc,
+            variance_term: 0.0,
             undefined,
         }
+    }
+
+    /// The same with `term = sum ln(sd_eff,i^2 / sd_i^2)` added to AIC and
+    /// AICc: with weights that depend on the model (effective variance),
+    /// `-2 ln L = chi2 + sum ln(2 pi sd_eff,i^2)`, which is `chi2 + term` up
+    /// to a constant of the data alone.
+    pub fn with_variance_term(mut self, term: f64) -> GoodnessOfFit {
+        self.variance_term = term;
+        self.aic += term;
+        self.aicc = self.aicc.map(|a| a + term);
+        self
     }
 }
 

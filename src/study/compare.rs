@@ -238,12 +238,23 @@ impl CompareSpec {
         columns: &[Column],
         predictors: &[Predictor],
     ) -> Result<(Vec<Assessment>, Vec<Assessment>)> {
+        // Rows without an sd cannot weight a residual: left out.
         let reversals = FitData {
-            reversals: self.measured.clone(),
+            reversals: self
+                .measured
+                .iter()
+                .filter(|r| r.reversal_hz.is_none() || r.sd_hz.is_some())
+                .cloned()
+                .collect(),
             ..FitData::default()
         };
         let speeds = FitData {
-            speeds: self.speeds.clone(),
+            speeds: self
+                .speeds
+                .iter()
+                .filter(|s| s.sd_um_s.is_some())
+                .cloned()
+                .collect(),
             speed_sd_assumed: self.speed_sd_assumed,
             ..FitData::default()
         };
@@ -323,16 +334,22 @@ fn residual(model: f64, measured: Option<f64>, sd: Option<f64>) -> Option<f64> {
 
 impl Comparison {
     /// `(model - measured) / sd_eff` of row `r` under column `k`, as its
-    /// statistics weigh it (`None` without a measured value and sd, or a
-    /// model value).
+    /// statistics weigh it: `None` without a measured value and sd, or
+    /// where the statistics' model value (the lowest reversal, wherever it
+    /// lies) is not the row's (the lowest in the band).
     pub fn reversal_z(&self, r: &Row, k: usize) -> Option<f64> {
         let line = r.measured.as_ref()?.line;
-        self.reversal_stats
+        let res = self
+            .reversal_stats
             .get(k)?
             .residuals
             .iter()
-            .find(|res| res.observation.line == line)?
-            .normalized
+            .find(|res| res.observation.line == line)?;
+        let same = match (res.predicted, r.models[k]) {
+            (Some(a), Some(b)) => (a - b).abs() <= 1e-6 * b.abs(),
+            _ => false,
+        };
+        same.then_some(res.normalized)?
     }
 
     /// The speed of speed row `i` under model `k` (um/s).
@@ -357,7 +374,7 @@ impl Comparison {
                 .collect();
             out += &reversal_line(r, &z);
         }
-        out += "(+n): n more reversals in the band\n";
+        out += "(+n): n more reversals in the band; no bracket: the lowest reversal lies below the band (the statistics below use it)\n";
         let names: Vec<&str> = self.columns.iter().map(|c| c.name.as_str()).collect();
         out + &statistics_block(&names, &self.reversal_stats)
     }

@@ -237,6 +237,7 @@ pub fn hypothesis_json(r: &FitResult, loo: &Option<Vec<HeldOut>>) -> Value {
         "p_value": r.goodness.p_value,
         "aic": r.goodness.aic,
         "aicc": r.goodness.aicc,
+        "aic_variance_term": r.goodness.variance_term,
         "undefined": r.goodness.undefined,
         "sd_meaning": r.sd.name(),
         "sd_note": r.sd.describe(),

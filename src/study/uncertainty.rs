@@ -283,17 +283,22 @@ impl McSetup {
         Ok(())
     }
 
-    /// The robot with `values` of the inputs: the ratio through the geometry.
+    /// The robot with `values` of the inputs: the ratio through the
+    /// geometry, the others by [`Parameter::set_all`] (so a drawn
+    /// `long_radius_um` is the long tail's whatever the order of the inputs).
     fn robot(&self, values: &[f64]) -> Result<Robot> {
         let mut r = self.reference.clone();
         let mut ratio = r.tails.ratio;
+        let (mut params, mut set) = (Vec::new(), Vec::new());
         for (u, &v) in self.inputs.iter().zip(values) {
             if u.parameter == Parameter::Ratio {
                 ratio = v;
             } else {
-                u.parameter.set(&mut r, v);
+                params.push(u.parameter);
+                set.push(v);
             }
         }
+        Parameter::set_all(&params, &set, &mut r);
         self.geometry.robot(&r, ratio, None, "vary")
     }
 

@@ -97,30 +97,90 @@ impl Fitted {
     }
 }
 
-/// One Levenberg-Marquardt run of `setup` (its unknowns all free), from
-/// the reference's values.
+/// Passes of Orear's iteration at most, and the relative change of every
+/// weight below which it stops.
+const WEIGHT_PASSES: usize = 8;
+const WEIGHT_TOLERANCE: f64 = 1e-4;
+
+/// One fit of `setup` (its unknowns all free) from the reference's values:
+/// Levenberg-Marquardt with the residual weights `sd_eff` held fixed, the
+/// weights then recomputed at the minimum (effective variance there), and
+/// again, until no weight changes by more than `WEIGHT_TOLERANCE` (Orear
+/// 1982). Holding them fixed inside a minimisation keeps it from lowering
+/// chi2 by steepening the model's slope `df/dr` instead of approaching the
+/// data. Without ratio sds the weights are the sds, and one pass suffices.
 fn run_once(setup: &FitSetup, obs: &[Observation]) -> Result<Run> {
-    let problem = Problem {
+    let free = Problem {
         setup,
         observations: obs,
+        weights: None,
     };
-    let x0 = start(&problem);
-    let (lo, hi) = bounds_internal(&problem);
-    let run = minimise(&problem, &x0, &lo, &hi, &setup.lm)?;
-    if !run.chi_square.is_finite() {
-        return Err(Error::Numerical {
-            what: "the fit: the objective chi2 is not finite (an sd far smaller than its value?)"
-                .into(),
-            residual: run.chi_square,
-            tolerance: f64::MAX,
-        });
+    let (lo, hi) = bounds_internal(&free);
+    let mut x = start(&free);
+    let mut weights = weights_at(&free, &x)?;
+    for pass in 1..=WEIGHT_PASSES {
+        let problem = Problem {
+            weights: Some(&weights),
+            ..free
+        };
+        let mut lm = minimise(&problem, &x, &lo, &hi, &setup.lm)?;
+        let predicted = free.predictions(&lm.x)?;
+        let next: Vec<f64> = predicted
+            .iter()
+            .zip(&weights)
+            .map(|(p, w)| p.map_or(*w, |p| p.sd_effective))
+            .collect();
+        let settled = next
+            .iter()
+            .zip(&weights)
+            .all(|(a, b)| (a / b - 1.0).abs() <= WEIGHT_TOLERANCE);
+        if settled || pass == WEIGHT_PASSES {
+            lm.chi_square = chi_square(&predicted, obs, lm.chi_square);
+            check_finite(lm.chi_square)?;
+            return Ok(Run {
+                lm,
+                lo,
+                hi,
+                predicted,
+            });
+        }
+        x = lm.x;
+        weights = next;
     }
-    let predicted = problem.predictions(&run.x)?;
-    Ok(Run {
-        lm: run,
-        lo,
-        hi,
-        predicted,
+    unreachable!("the last pass returns")
+}
+
+/// The effective sds at `x` (each observation's sd where the model has no value).
+fn weights_at(problem: &Problem, x: &[f64]) -> Result<Vec<f64>> {
+    Ok(problem
+        .predictions(x)?
+        .iter()
+        .zip(problem.observations)
+        .map(|(p, o)| p.map_or(o.sd, |p| p.sd_effective))
+        .collect())
+}
+
+/// `sum ((value - observed) / sd_eff)^2` of `predicted`; `fallback` if an
+/// observation has no value.
+fn chi_square(predicted: &[Option<Predicted>], obs: &[Observation], fallback: f64) -> f64 {
+    predicted
+        .iter()
+        .zip(obs)
+        .map(|(p, o)| p.map(|p| ((p.value - o.observed) / p.sd_effective).powi(2)))
+        .sum::<Option<f64>>()
+        .unwrap_or(fallback)
+}
+
+/// An error unless the objective is finite.
+fn check_finite(chi_square: f64) -> Result<()> {
+    if chi_square.is_finite() {
+        return Ok(());
+    }
+    Err(Error::Numerical {
+        what: "the fit: the objective chi2 is not finite (an sd far smaller than its value?)"
+            .into(),
+        residual: chi_square,
+        tolerance: f64::MAX,
     })
 }
 
@@ -147,6 +207,7 @@ fn check_start(setup: &FitSetup, obs: &[Observation]) -> Result<()> {
     let problem = Problem {
         setup,
         observations: obs,
+        weights: None,
     };
     let start = problem.predictions(&start(&problem))?;
     if let Some(k) = start.iter().position(Option::is_none) {
@@ -172,15 +233,25 @@ fn fit_determined(setup: &FitSetup, obs: &[Observation]) -> Result<Fitted> {
     let mut free: Vec<usize> = (0..setup.unknowns.len()).collect();
     let mut current = setup.reference.clone();
     loop {
+        let held = (0..setup.unknowns.len())
+            .filter(|j| !free.contains(j))
+            .map(|j| setup.unknowns[j].parameter)
+            .chain(setup.held.iter().copied())
+            .collect();
+        // The speed robot as it is at `current`, so that a head factor of
+        // this pass is relative to the fit's own reference.
         let sub = FitSetup {
             reference: current.clone(),
             unknowns: free.iter().map(|&j| setup.unknowns[j]).collect(),
+            speed_robot: setup.speed_robot_for(&current),
+            held,
             ..setup.clone()
         };
         let run = run_once(&sub, obs)?;
         let problem = Problem {
             setup: &sub,
             observations: obs,
+            weights: None,
         };
         let drop = undetermined(&run.lm.jacobian, &problem, &run.predicted, obs);
         // The fitted values become the next start.

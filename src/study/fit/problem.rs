@@ -107,6 +107,10 @@ pub struct FitSetup {
     /// robot of a joint fit): it keeps its own geometry and takes the
     /// fitted parameters as [`Parameter::sharing`] says.
     pub speed_robot: Option<Robot>,
+    /// Parameters held at the reference's values whatever the unknowns do
+    /// (those a fit set aside as not identifiable: a set-aside
+    /// `long_radius_um` must not follow a fitted `radius_um`).
+    pub held: Vec<Parameter>,
 }
 
 impl FitSetup {
@@ -126,6 +130,7 @@ impl FitSetup {
             lm: LmParams::default(),
             sd: SdMeaning::Spread,
             speed_robot: None,
+            held: Vec::new(),
         }
     }
 
@@ -146,6 +151,9 @@ impl FitSetup {
             .collect();
         let mut r = base.clone();
         Parameter::set_all(&params, &values, &mut r);
+        for p in self.held.iter().filter(|p| p.sharing() == Sharing::Same) {
+            p.set(&mut r, p.get(base));
+        }
         Some(r)
     }
 }
@@ -322,6 +330,10 @@ pub(super) struct Problem<'a> {
     pub(super) setup: &'a FitSetup,
     /// The observations that give the residuals.
     pub(super) observations: &'a [Observation],
+    /// The sds that weight the residuals, held fixed during one
+    /// minimisation (Orear's iteration, see [`super::fit`]); `None`: each
+    /// evaluation computes its own (effective variance at that point).
+    pub(super) weights: Option<&'a [f64]>,
 }
 
 impl Problem<'_> {
@@ -348,12 +360,26 @@ impl Problem<'_> {
         let params: Vec<Parameter> = self.setup.unknowns.iter().map(|u| u.parameter).collect();
         let values: Vec<f64> = (0..x.len()).map(|j| self.to_value(j, x[j])).collect();
         Parameter::set_all(&params, &values, &mut r);
+        for p in &self.setup.held {
+            p.set(&mut r, p.get(&self.setup.reference));
+        }
         r
     }
 
     /// The model's value for `o` (Hz or um/s) and the weight of its
     /// residual, `None` without a reversal.
     pub(super) fn predict(&self, robot: &Robot, o: &Observation) -> Result<Option<Predicted>> {
+        self.predict_weighted(robot, o, None)
+    }
+
+    /// [`Self::predict`], the residual weighted by `weight` if given (no
+    /// slope computed) or by the effective sd at `robot`.
+    fn predict_weighted(
+        &self,
+        robot: &Robot,
+        o: &Observation,
+        weight: Option<f64>,
+    ) -> Result<Option<Predicted>> {
         let what = o.what();
         let setup = self.setup;
         let Some(f) = o.frequency_hz else {
@@ -363,7 +389,14 @@ impl Problem<'_> {
             let Some(value) = setup.predictor.first_reversal(&r)? else {
                 return Ok(None);
             };
-            return Ok(Some(self.weighted(robot, o, value)?));
+            return Ok(Some(match weight {
+                Some(w) => Predicted {
+                    value,
+                    sd_effective: w,
+                    slope_per_ratio: None,
+                },
+                None => self.weighted(robot, o, value)?,
+            }));
         };
         let r = match setup.speed_robot_for(robot) {
             Some(s) => Geometry::FixedShort.robot(&s, o.ratio, o.short_length_um, &what)?,
@@ -393,15 +426,20 @@ impl Problem<'_> {
                 slope_per_ratio: None,
             });
         };
+        // A side whose robot cannot be built (outside the ratio's domain, a
+        // wall too close for its tails) or evaluated has no value.
         let at = |ratio: f64| -> Result<Option<f64>> {
             if !crate::robot::domain::RATIO.contains(ratio) {
                 return Ok(None);
             }
-            let r = self
+            let Ok(r) = self
                 .setup
                 .geometry
-                .robot(robot, ratio, o.short_length_um, &o.what())?;
-            self.setup.predictor.first_reversal(&r)
+                .robot(robot, ratio, o.short_length_um, &o.what())
+            else {
+                return Ok(None);
+            };
+            Ok(self.setup.predictor.first_reversal(&r).ok().flatten())
         };
         let h = RATIO_STEP;
         let slope = match (at(o.ratio + h)?, at(o.ratio - h)?) {
@@ -418,12 +456,14 @@ impl Problem<'_> {
         })
     }
 
-    /// The model's values for every observation at `x`, in parallel.
+    /// The model's values for every observation at `x`, in parallel,
+    /// weighted by [`Self::weights`] if set.
     pub(super) fn predictions(&self, x: &[f64]) -> Result<Vec<Option<Predicted>>> {
         let robot = self.robot(x);
         self.observations
             .par_iter()
-            .map(|o| self.predict(&robot, o))
+            .enumerate()
+            .map(|(i, o)| self.predict_weighted(&robot, o, self.weights.map(|w| w[i])))
             .collect()
     }
 

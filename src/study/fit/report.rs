@@ -151,6 +151,7 @@ pub fn assess(data: &FitData, setup: &FitSetup) -> Result<Assessment> {
     let problem = Problem {
         setup: &bare,
         observations: &obs,
+        weights: None,
     };
     let predicted = problem.predictions(&[])?;
     let residuals: Vec<Residual> = obs
@@ -159,7 +160,8 @@ pub fn assess(data: &FitData, setup: &FitSetup) -> Result<Assessment> {
         .map(|(o, p)| residual(o, *p))
         .collect();
     let z: Vec<f64> = residuals.iter().filter_map(|r| r.normalized).collect();
-    let mut goodness = GoodnessOfFit::new(z.iter().map(|v| v * v).sum(), z.len(), 0);
+    let mut goodness = GoodnessOfFit::new(z.iter().map(|v| v * v).sum(), z.len(), 0)
+        .with_variance_term(variance_term(&residuals));
     if z.len() < obs.len() {
         goodness.undefined.insert(
             "residuals",
@@ -219,7 +221,8 @@ pub(super) fn report(
         .zip(&fitted.run.predicted)
         .map(|(o, p)| residual(o, *p))
         .collect();
-    let goodness = GoodnessOfFit::new(fitted.run.lm.chi_square, obs.len(), fitted.free.len());
+    let goodness = GoodnessOfFit::new(fitted.run.lm.chi_square, obs.len(), fitted.free.len())
+        .with_variance_term(variance_term(&residuals));
     let dof = goodness.dof;
     let scale = goodness.reduced_chi_square.map(f64::sqrt);
     let estimates = estimates(setup, &fitted, scale);
@@ -242,6 +245,15 @@ pub(super) fn report(
         converged: fitted.run.lm.converged,
         robot: fitted.robot,
     })
+}
+
+/// `sum ln(sd_eff^2 / sd^2)` over `residuals`: the part of `-2 ln L` that
+/// the effective variance adds to chi2, and that differs between models.
+fn variance_term(residuals: &[Residual]) -> f64 {
+    residuals
+        .iter()
+        .filter_map(|r| Some((r.sd_effective? / r.observation.sd).powi(2).ln()))
+        .sum()
 }
 
 /// The speeds' sd if `obs` holds speeds of `data` whose sd is assumed.
@@ -392,6 +404,7 @@ pub fn leave_one_out(data: &FitData, setup: &FitSetup) -> Result<Vec<HeldOut>> {
             let problem = Problem {
                 setup,
                 observations: &obs[k..=k],
+                weights: None,
             };
             let p = problem.predict(&f.robot, &obs[k])?;
             Ok(HeldOut {

@@ -145,16 +145,7 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     let geometries = Geometry::parse_list("--geometry", &args.geometry)?;
     let mut unknowns = unknowns(&args, &reference)?;
     if let Some(s) = &speed_robot {
-        // A shared wall no closer than the speed robot allows either.
-        for u in unknowns.iter_mut() {
-            let bounded = args
-                .bounds
-                .iter()
-                .any(|b| b.trim().starts_with("wall_distance_um"));
-            if u.parameter == Parameter::WallDistanceUm && !bounded {
-                u.lower = u.lower.max(s.closest_wall_um() * (1.0 + 1e-9)).min(u.upper);
-            }
-        }
+        shared_wall_bound(&mut unknowns, s, &reference, &args)?;
     }
     check_output("--out", &args.out)?;
     if let Some(p) = &args.robot_out {
@@ -223,6 +214,41 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
             );
         }
         None => println!("wrote {} in {elapsed:.1} s", args.out.display()),
+    }
+    Ok(())
+}
+
+/// A shared wall no closer than the speed robot `s` allows either: the
+/// lower bound of a fitted `wall_distance_um` without `--bound` raised to
+/// its limit, and a start closer than that refused.
+fn shared_wall_bound(
+    unknowns: &mut [Unknown],
+    s: &Robot,
+    reference: &Robot,
+    args: &FitArgs,
+) -> anyhow::Result<()> {
+    // A shared wall no closer than the speed robot allows either.
+    for u in unknowns.iter_mut() {
+        let bounded = args
+            .bounds
+            .iter()
+            .any(|b| b.trim().starts_with("wall_distance_um"));
+        if u.parameter == Parameter::WallDistanceUm && !bounded {
+            let closest = s.closest_wall_um();
+            let start = Parameter::WallDistanceUm.get(reference);
+            if start < closest {
+                return Err(twotail::Error::invalid(
+                    "fluid.wall_distance_um",
+                    start,
+                    format!(
+                        ">= {:.2} um, the closest wall the --speeds-config robot allows (the wall is shared)",
+                        (closest * 100.0).ceil() / 100.0
+                    ),
+                )
+                .into());
+            }
+            u.lower = u.lower.max(closest * (1.0 + 1e-9));
+        }
     }
     Ok(())
 }
