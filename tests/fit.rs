@@ -68,7 +68,11 @@ fn synthetic(noise: f64, replicate: u64) -> FitData {
 }
 
 fn setup(parameters: &[Parameter]) -> FitSetup {
-    let reference = Robot::default();
+    setup_from(Robot::default(), parameters)
+}
+
+/// A steady fixed-short fit of `parameters` of `reference`, default bounds.
+fn setup_from(reference: Robot, parameters: &[Parameter]) -> FitSetup {
     let unknowns = parameters
         .iter()
         .map(|&p| Unknown::around(p, &reference).unwrap())
@@ -438,16 +442,7 @@ fn both_radii_and_the_wall_distance_are_fittable() {
         Parameter::RadiusUm,
         Parameter::WallDistanceUm,
     ];
-    let unknowns = params
-        .iter()
-        .map(|&p| Unknown::around(p, &reference).unwrap())
-        .collect();
-    let s = FitSetup::new(
-        reference,
-        Geometry::FixedShort,
-        unknowns,
-        Predictor::steady(),
-    );
+    let s = setup_from(reference, &params);
     let r = fit(&data, &s).unwrap();
     let v: Vec<f64> = r.estimates.iter().map(|e| e.value).collect();
     assert!(r.chi_square < 1e-8, "{v:?}: chi2 {}", r.chi_square);
@@ -527,16 +522,7 @@ fn a_radius_set_aside_stays_at_its_start() {
     data.reversals.truncate(1);
     let reference = Robot::default();
     let params = [Parameter::LongRadiusUm, Parameter::RadiusUm];
-    let unknowns = params
-        .iter()
-        .map(|&p| Unknown::around(p, &reference).unwrap())
-        .collect();
-    let s = FitSetup::new(
-        reference,
-        Geometry::FixedShort,
-        unknowns,
-        Predictor::steady(),
-    );
+    let s = setup_from(reference, &params);
     let r = fit(&data, &s).unwrap();
     let aside: Vec<_> = r.estimates.iter().filter(|e| !e.identifiable).collect();
     assert_eq!(aside.len(), 1);

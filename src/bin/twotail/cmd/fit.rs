@@ -182,28 +182,13 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
         .min_by(|&a, &b| results[a].0.chi_square.total_cmp(&results[b].0.chi_square))
         .expect("at least one geometry");
     print!("{}", fit_table(&results));
-    let labels = FitLabels {
-        config: args.robot.label(),
-        data: sources,
-        fit: args.fit.clone(),
-        geometry: args.geometry.clone(),
+    let outputs = Outputs {
+        plot: plot.as_deref(),
+        sources,
+        data: &data,
+        predictor: &predictor,
     };
-    let mut set = twotail::outputs::OutputSet::new();
-    let doc = fit_json(&results, best, &labels);
-    set.write(
-        &args.out,
-        (serde_json::to_string_pretty(&doc)? + "\n").as_bytes(),
-    )?;
-    if let Some(p) = &plot {
-        set.write_with(p, |t| {
-            twotail::study::pictures::fit(t, &results, &data, &predictor)
-        })?;
-    }
-    if let Some(p) = &args.robot_out {
-        let robot = fitted_robot(&results[best].0, &args);
-        set.write(p, (robot.to_json() + "\n").as_bytes())?;
-    }
-    set.commit()?;
+    write_outputs(&args, &results, best, outputs)?;
     let elapsed = started.elapsed().as_secs_f64();
     match &plot {
         Some(p) => {
@@ -215,6 +200,46 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
         }
         None => println!("wrote {} in {elapsed:.1} s", args.out.display()),
     }
+    Ok(())
+}
+
+/// What the outputs of a fit need besides the arguments and the results.
+struct Outputs<'a> {
+    plot: Option<&'a std::path::Path>,
+    sources: Vec<String>,
+    data: &'a FitData,
+    predictor: &'a Predictor,
+}
+
+/// `fit.json`, the picture and the fitted robot, written as one set.
+fn write_outputs(
+    args: &FitArgs,
+    results: &[twotail::study::fit_report::Fitted],
+    best: usize,
+    o: Outputs,
+) -> anyhow::Result<()> {
+    let labels = FitLabels {
+        config: args.robot.label(),
+        data: o.sources,
+        fit: args.fit.clone(),
+        geometry: args.geometry.clone(),
+    };
+    let mut set = twotail::outputs::OutputSet::new();
+    let doc = fit_json(results, best, &labels);
+    set.write(
+        &args.out,
+        (serde_json::to_string_pretty(&doc)? + "\n").as_bytes(),
+    )?;
+    if let Some(p) = o.plot {
+        set.write_with(p, |t| {
+            twotail::study::pictures::fit(t, results, o.data, o.predictor)
+        })?;
+    }
+    if let Some(p) = &args.robot_out {
+        let robot = fitted_robot(&results[best].0, args);
+        set.write(p, (robot.to_json() + "\n").as_bytes())?;
+    }
+    set.commit()?;
     Ok(())
 }
 
