@@ -170,23 +170,11 @@ fn every_corner_of_the_robot_domains_solves_or_is_refused() {
     );
 }
 
-/// The closest wall `robot` allows, within the wall's domain: the larger
-/// of the head's limit and the tails' slender limit, a hair outside.
+/// The closest wall `robot` allows ([`Robot::closest_wall_um`]), a hair
+/// outside, within the wall's domain: that the robot file's check accepts
+/// it is part of the test.
 fn closest_wall_um(robot: &Robot) -> f64 {
-    let um = 1e-6;
-    let t = &robot.tails;
-    let head = twotail::hydro::wall::min_distance(
-        robot.head.major_diameter_um / 2.0 * um,
-        robot.head.minor_diameter_um / 2.0 * um,
-    )
-    .unwrap();
-    let slender = [
-        (t.short_length_um, t.radius_um),
-        (robot.long_length_um(), t.radius_um),
-    ]
-    .map(|(l, a)| twotail::hydro::wall::slender_distance(l * um, a * um));
-    let closest = head.max(slender[0]).max(slender[1]) / um * (1.0 + 1e-9);
-    closest.max(domain::WALL_DISTANCE_UM.lo)
+    (robot.closest_wall_um() * (1.0 + 1e-9)).max(domain::WALL_DISTANCE_UM.lo)
 }
 
 // The wall's domain corners: every corner of the head and tail sizes, with
