@@ -67,6 +67,10 @@ pub enum Error {
         context: String,
     },
 
+    /// The computation was stopped on request ([`crate::cancel`]).
+    #[error("interrupted")]
+    Cancelled,
+
     /// Reading or writing a file failed.
     #[error("{}: {source}", path.display())]
     Io {

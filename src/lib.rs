@@ -52,7 +52,7 @@
 //! | numerics | Rosenbrock integrator, Brent, Levenberg-Marquardt, random streams | [`numerics`] | Shampine & Reichelt 1997, Brent 1973, Moré 1978 |
 //! | files | CSV with units, atomic writes, output checks | [`io`] | |
 //! | | pictures (feature `plot`) | `plot` | |
-//! | | progress reports | [`progress`] | |
+//! | | progress reports; interrupting a long call | [`progress`], [`cancel`] | |
 //! | | reference problems with known answers | [`mod@reference`] | |
 //!
 //! ## A whole study from Rust
@@ -104,6 +104,7 @@
 #![warn(missing_docs)]
 
 pub mod beam;
+pub mod cancel;
 pub mod data;
 pub mod error;
 pub mod files;

@@ -119,6 +119,7 @@ pub fn minimise(
     };
     let mut converged = false;
     while run.iterations <= params.max_iterations {
+        crate::cancel::check()?;
         if run.f < 1e-30 {
             converged = true;
             break;

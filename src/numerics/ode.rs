@@ -291,6 +291,7 @@ impl<'a, S: OdeSystem + ?Sized> Integrator<'a, S> {
                     tolerance: self.params.max_steps as f64,
                 });
             }
+            crate::cancel::check()?;
             steps_here += 1;
             pass.last = pass.t + pass.h >= t1 * (1.0 - 1e-15) - 1e-300;
             if pass.last {

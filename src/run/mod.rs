@@ -452,6 +452,7 @@ fn compute_chunk<J: Job>(
     chunk: usize,
     progress: &dyn Progress,
 ) -> Result<J::Part> {
+    crate::cancel::check()?;
     let units = job.chunk_units(c, chunk);
     let part = job.compute(units.clone())?;
     parts.write(c, units.clone(), &job.encode(&part)?)?;
