@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::robot::Robot;
+use std::path::Path;
 
 /// The shipped robots: name, file text.
 const SHIPPED: [(&str, &str); 3] = [
@@ -35,6 +36,28 @@ pub fn named(name: &str) -> Result<Robot> {
     Robot::from_json(text)
 }
 
+/// The robot of a robot file at `path`, or, where no file is there, of the
+/// shipped robot of that name: an existing file always wins. Neither is a
+/// file error that names the shipped robots.
+pub fn load(path: &Path) -> Result<Robot> {
+    if path.exists() {
+        return Robot::from_file(path);
+    }
+    match path.to_str().and_then(text) {
+        Some(_) => named(path.to_str().unwrap_or_default()),
+        None => Err(Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                format!(
+                    "no such file, nor a shipped robot (the shipped robots are {})",
+                    names().join(", ")
+                ),
+            ),
+        }),
+    }
+}
+
 /// The provenance line of the shipped robot `name` (its file's
 /// `provenance`), or `None`.
 pub fn provenance(name: &str) -> Option<String> {
@@ -59,6 +82,21 @@ mod tests {
         let mut shipped = named("figure2a").unwrap();
         shipped.provenance = Robot::default().provenance;
         assert_eq!(shipped, Robot::default());
+    }
+
+    #[test]
+    fn load_takes_a_file_first_then_a_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("figure5");
+        let mut robot = named("figure4").unwrap();
+        robot.provenance = "a file named figure5".into();
+        std::fs::write(&file, robot.to_json()).unwrap();
+        assert_eq!(load(&file).unwrap(), robot);
+        let by_name = load(Path::new("figure5")).unwrap();
+        assert_eq!(by_name, named("figure5").unwrap());
+        let e = load(&dir.path().join("figure9")).unwrap_err();
+        assert!(matches!(e, Error::Io { .. }), "{e}");
+        assert!(e.to_string().contains("figure2a, figure4, figure5"), "{e}");
     }
 
     #[test]

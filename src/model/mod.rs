@@ -160,6 +160,53 @@ impl Model {
         Model::TimeDomain(TimeDomain::default())
     }
 
+    /// The model named `name` (`steady` or `nonlinear`) with its own
+    /// settings, each defaulting to the model's: the steady model's `beam`
+    /// theory, the time-domain model's `segments` per tail. A setting the
+    /// model does not take is refused, naming it, as is an unknown name or
+    /// a setting out of range.
+    pub fn named(name: &str, beam: Option<BeamModel>, segments: Option<usize>) -> Result<Model> {
+        let refuse = |setting: &str, why: &str| Error::InvalidInput {
+            name: setting.into(),
+            message: why.into(),
+        };
+        let model = match name {
+            "steady" => {
+                if segments.is_some() {
+                    return Err(refuse(
+                        "segments",
+                        "applies to the time-domain model (nonlinear) only",
+                    ));
+                }
+                Model::Steady(Steady {
+                    beam: beam.unwrap_or_default(),
+                    ..Steady::default()
+                })
+            }
+            "nonlinear" => {
+                if beam == Some(BeamModel::TimoshenkoRayleigh) {
+                    return Err(refuse(
+                        "beam",
+                        "the time-domain model's tails are euler-bernoulli; timoshenko-rayleigh needs the steady model",
+                    ));
+                }
+                let d = TimeDomain::default();
+                Model::TimeDomain(TimeDomain {
+                    segments: segments.unwrap_or(d.segments),
+                    ..d
+                })
+            }
+            other => {
+                return Err(refuse(
+                    "model",
+                    &format!("'{other}' is not a model: expected steady or nonlinear"),
+                ));
+            }
+        };
+        model.validate()?;
+        Ok(model)
+    }
+
     /// The name in files, outputs and on the command line: `steady` or
     /// `nonlinear`.
     pub fn name(&self) -> &'static str {

@@ -5,7 +5,7 @@ use anyhow::Context;
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
-use twotail::model::{Model, Steady, TimeDomain};
+use twotail::model::Model;
 use twotail::run::{RunOptions, Shard};
 use twotail::{BeamModel, Robot};
 
@@ -79,42 +79,11 @@ impl ModelArgs {
     /// The model of the flags, validated; a flag the chosen model does not
     /// use is refused.
     pub fn model(&self) -> anyhow::Result<Model> {
-        let unused = |flag: &str, why: &str| -> anyhow::Error {
-            twotail::Error::InvalidInput {
-                name: flag.into(),
-                message: why.into(),
-            }
-            .into()
+        let name = match self.model {
+            ModelArg::Steady => "steady",
+            ModelArg::Nonlinear => "nonlinear",
         };
-        let m = match self.model {
-            ModelArg::Steady => {
-                if self.segments.is_some() {
-                    return Err(unused(
-                        "--segments",
-                        "applies to the time-domain model (--model nonlinear) only",
-                    ));
-                }
-                Model::Steady(Steady {
-                    beam: self.beam.map_or(BeamModel::TimoshenkoRayleigh, Into::into),
-                    ..Steady::default()
-                })
-            }
-            ModelArg::Nonlinear => {
-                if self.beam == Some(BeamArg::TimoshenkoRayleigh) {
-                    return Err(unused(
-                        "--beam",
-                        "the time-domain model's tails are euler-bernoulli; timoshenko-rayleigh needs --model steady",
-                    ));
-                }
-                let d = TimeDomain::default();
-                Model::TimeDomain(TimeDomain {
-                    segments: self.segments.unwrap_or(d.segments),
-                    ..d
-                })
-            }
-        };
-        m.validate().map_err(flagged)?;
-        Ok(m)
+        Model::named(name, self.beam.map(Into::into), self.segments).map_err(flagged)
     }
 }
 
@@ -320,7 +289,9 @@ pub fn bad(flag: &str, message: String) -> anyhow::Error {
 }
 
 /// The library's names of settings, and the flags that set them.
-const FLAGS: [(&str, &str); 27] = [
+const FLAGS: [(&str, &str); 29] = [
+    ("model", "--model"),
+    ("beam", "--beam"),
     ("tolerance", "--tolerance"),
     ("target_hz", "--target-hz"),
     ("max_ratio", "--max-ratio"),

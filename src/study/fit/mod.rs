@@ -39,6 +39,7 @@
 
 mod problem;
 mod report;
+mod request;
 
 pub use problem::{
     FitData, FitSetup, Observation, Predicted, RATIO_STEP, SdMeaning, Unknown, observations,
@@ -47,6 +48,7 @@ pub use problem::{
 pub use report::{
     Assessment, Estimate, FitResult, HeldOut, NoReversalCheck, Residual, assess, leave_one_out,
 };
+pub use request::{FitRequest, FitRun, load_data, parse_bound};
 
 use crate::error::{Error, Result};
 use crate::lm::{LmResult, minimise};

@@ -1,0 +1,133 @@
+//! Between Python's values and the library's: errors, JSON documents,
+//! robots, grids, models and CSV tables.
+
+use numpy::PyArray1;
+use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+use std::path::PathBuf;
+use twotail::{BeamModel, Error, Model, Robot};
+
+/// The library's error as a Python exception: `ValueError` for bad input,
+/// `OSError` for a file, `KeyboardInterrupt` for a stop on request,
+/// `RuntimeError` for the rest (numerical failures).
+pub fn to_py(e: Error) -> PyErr {
+    let text = e.to_string();
+    match e {
+        Error::InvalidParameter { .. } | Error::InvalidInput { .. } => PyValueError::new_err(text),
+        Error::Io { .. } => PyOSError::new_err(text),
+        Error::Cancelled => PyKeyboardInterrupt::new_err(text),
+        _ => PyRuntimeError::new_err(text),
+    }
+}
+
+/// A JSON text as Python values (`json.loads`).
+pub fn from_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+/// Python values as JSON text (`json.dumps`, NaN and infinities refused).
+pub fn to_json(value: &Bound<'_, PyAny>) -> PyResult<String> {
+    let kwargs = PyDict::new(value.py());
+    kwargs.set_item("allow_nan", false)?;
+    value
+        .py()
+        .import("json")?
+        .call_method("dumps", (value,), Some(&kwargs))?
+        .extract()
+}
+
+/// The robot of a `robot=` argument: `None` for the default robot, a
+/// dict as a robot file holds, or a path or a shipped robot's name (an
+/// existing file of that name wins).
+pub fn robot(value: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
+    let Some(v) = value.filter(|v| !v.is_none()) else {
+        return Ok(Robot::default());
+    };
+    if v.is_instance_of::<PyDict>() {
+        return Robot::from_json(&to_json(v)?).map_err(to_py);
+    }
+    let path: PathBuf = v.extract().map_err(|_| {
+        PyTypeError::new_err(
+            "robot: expected None, a dict (a robot file's content), a path or a shipped robot's name",
+        )
+    })?;
+    twotail::data::robots::load(&path).map_err(to_py)
+}
+
+/// A grid argument: `None` for `default` (the command line's), a string
+/// in the command line's syntax (`1.25,1.5` or `START:STOP:COUNT`), or
+/// numbers (a list, a tuple, a numpy array), checked as `name` in `domain`.
+pub fn grid(
+    name: &str,
+    value: Option<&Bound<'_, PyAny>>,
+    default: &str,
+    domain: &twotail::robot::Domain,
+) -> PyResult<twotail::sweep::Grid> {
+    let text = match value.filter(|v| !v.is_none()) {
+        None => default.to_string(),
+        Some(v) if v.is_instance_of::<PyString>() => v.extract()?,
+        Some(v) => numbers(name, v)?
+            .iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(","),
+    };
+    twotail::sweep::Grid::parse_in(name, &text, domain).map_err(to_py)
+}
+
+/// A sequence of numbers (a list, a tuple, a one-dimensional array).
+pub fn numbers(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let list = value
+        .py()
+        .import("numpy")?
+        .call_method1("asarray", (value, "float64"))?;
+    if list.getattr("ndim")?.extract::<usize>()? > 1 {
+        return Err(PyValueError::new_err(format!(
+            "{name}: expected a one-dimensional sequence of numbers"
+        )));
+    }
+    list.call_method0("ravel")?
+        .call_method0("tolist")?
+        .extract()
+        .map_err(|_| PyTypeError::new_err(format!("{name}: expected numbers")))
+}
+
+/// The model of `model=`, `beam=` and `segments=`, as on the command line.
+pub fn model(name: &str, beam: Option<&str>, segments: Option<usize>) -> PyResult<Model> {
+    let beam = beam
+        .map(|b| b.parse::<BeamModel>())
+        .transpose()
+        .map_err(to_py)?;
+    Model::named(name, beam, segments).map_err(to_py)
+}
+
+/// A CSV table (a header, then numbers; an empty cell is NaN, the
+/// documented "none") as a dict of numpy arrays, one per column, in order.
+pub fn columns<'py>(py: Python<'py>, csv: &[u8]) -> PyResult<Bound<'py, PyDict>> {
+    let text = std::str::from_utf8(csv)
+        .map_err(|e| PyRuntimeError::new_err(format!("the table is not UTF-8: {e}")))?;
+    let mut lines = text.lines();
+    let names: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
+    let mut values: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    for line in lines.filter(|l| !l.is_empty()) {
+        for (c, cell) in line.split(',').enumerate() {
+            let v = if cell.is_empty() {
+                f64::NAN
+            } else {
+                cell.parse::<f64>().map_err(|_| {
+                    PyRuntimeError::new_err(format!(
+                        "column {}: '{cell}' is not a number",
+                        names[c]
+                    ))
+                })?
+            };
+            values[c].push(v);
+        }
+    }
+    let dict = PyDict::new(py);
+    for (name, column) in names.iter().zip(values) {
+        dict.set_item(*name, PyArray1::from_vec(py, column))?;
+    }
+    Ok(dict)
+}

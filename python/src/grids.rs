@@ -1,0 +1,134 @@
+//! Sweeps and reversal searches over ratio x frequency, and any library
+//! job, through the library's run layer.
+
+use crate::call::compute;
+use crate::convert::{columns, from_json, grid, model, robot, to_json, to_py};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use twotail::robot::domain::{FREQUENCY_HZ, RATIO};
+use twotail::run::sweep::SweepSpec;
+use twotail::run::{JobSpec, Output, RunOptions};
+
+/// Grid defaults: those of the command line.
+const RATIO_DEFAULT: &str = "1:2:101";
+const FREQUENCY_DEFAULT: &str = "1:20:191";
+
+/// The specification of a sweep or reversal search from the arguments.
+fn spec(
+    ratio: Option<&Bound<'_, PyAny>>,
+    freq: Option<&Bound<'_, PyAny>>,
+    robot_arg: Option<&Bound<'_, PyAny>>,
+    (name, beam, segments): (&str, Option<&str>, Option<usize>),
+) -> PyResult<SweepSpec> {
+    let ratios = grid("ratio", ratio, RATIO_DEFAULT, &RATIO)?;
+    let freqs = grid("frequency_hz", freq, FREQUENCY_DEFAULT, &FREQUENCY_HZ)?;
+    let model = model(name, beam, segments)?;
+    SweepSpec::new(robot(robot_arg)?, model, &ratios, &freqs).map_err(to_py)
+}
+
+/// Runs `job` whole in a temporary parts folder: its output and manifest.
+fn run_job(py: Python<'_>, job: JobSpec, threads: Option<usize>) -> PyResult<(Output, String)> {
+    job.validate().map_err(to_py)?;
+    compute(py, threads, move || {
+        let dir = tempfile::tempdir().map_err(|e| twotail::Error::Io {
+            path: std::env::temp_dir(),
+            source: e,
+        })?;
+        let options = RunOptions::whole(dir.path().join("run.parts"));
+        match twotail::run(&job, &options)? {
+            twotail::Outcome::Done(output, manifest) => Ok((output, manifest)),
+            _ => unreachable!("a whole run is done or fails"),
+        }
+    })
+}
+
+/// The mean velocity and the other columns of `twotail sweep`'s CSV over
+/// ratio x frequency: a dict of numpy arrays, one per column
+/// (`ratio`, `frequency_hz`, `velocity_um_s`, ...), in the CSV's order and
+/// units, one entry per point, the ratio varying slowest.
+///
+/// `ratio` and `freq` take numbers (a list or an array) or the command
+/// line's text (`"1:2:101"`, the default, and `"1:20:191"`); `robot` a
+/// dict, a path or a shipped name; `model` `"steady"` or `"nonlinear"`,
+/// with `beam` and `segments` defaulting to the model's own; `threads`
+/// the workers (default one per core; the numbers do not depend on it).
+#[pyfunction]
+#[pyo3(signature = (ratio=None, freq=None, robot=None, model="steady", beam=None, segments=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    ratio: Option<&Bound<'py, PyAny>>,
+    freq: Option<&Bound<'py, PyAny>>,
+    robot: Option<&Bound<'py, PyAny>>,
+    model: &str,
+    beam: Option<&str>,
+    segments: Option<usize>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = spec(ratio, freq, robot, (model, beam, segments))?;
+    match run_job(py, JobSpec::Sweep(s), threads)?.0 {
+        Output::Sweep(o) => columns(py, &o.csv),
+        _ => unreachable!("a sweep gives a sweep"),
+    }
+}
+
+/// The reversal frequencies at each ratio, as `twotail reversal --out`
+/// writes them: a dict of numpy arrays `ratio` and `reversal_hz`. A ratio
+/// with several reversals appears once per reversal; one without any in
+/// the frequency range has `reversal_hz` NaN (the CSV's empty cell).
+/// Arguments as `sweep`'s; `freq` is the scan that brackets the reversals.
+#[pyfunction]
+#[pyo3(signature = (ratio=None, freq=None, robot=None, model="steady", beam=None, segments=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn reversal<'py>(
+    py: Python<'py>,
+    ratio: Option<&Bound<'py, PyAny>>,
+    freq: Option<&Bound<'py, PyAny>>,
+    robot: Option<&Bound<'py, PyAny>>,
+    model: &str,
+    beam: Option<&str>,
+    segments: Option<usize>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = spec(ratio, freq, robot, (model, beam, segments))?;
+    match run_job(py, JobSpec::Reversal(s), threads)?.0 {
+        Output::Reversal(o) => columns(py, &o.csv),
+        _ => unreachable!("a reversal search gives reversals"),
+    }
+}
+
+/// Runs any library study specification (`twotail.run({"job": "sweep",
+/// ...})`, the JSON of the library's `JobSpec`, as a run's parts folder
+/// records it in its manifest): a dict with `job`, `manifest` (the
+/// specification as run) and the output: `columns` (sweep, reversal),
+/// `table` (monte-carlo: the printed summary; steer: the pairs).
+#[pyfunction]
+#[pyo3(signature = (job, threads=None))]
+pub fn run<'py>(
+    py: Python<'py>,
+    job: &Bound<'py, PyAny>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let spec: JobSpec = serde_json::from_str(&to_json(job)?).map_err(|e| {
+        to_py(twotail::Error::InvalidInput {
+            name: "job".into(),
+            message: e.to_string(),
+        })
+    })?;
+    let name = spec.name();
+    let frequencies = match &spec {
+        JobSpec::MonteCarlo(m) => m.frequencies.clone(),
+        _ => Vec::new(),
+    };
+    let (output, manifest) = run_job(py, spec, threads)?;
+    let out = PyDict::new(py);
+    out.set_item("job", name)?;
+    out.set_item("manifest", from_json(py, &manifest)?)?;
+    match output {
+        Output::Sweep(o) => out.set_item("columns", columns(py, &o.csv)?)?,
+        Output::Reversal(o) => out.set_item("columns", columns(py, &o.csv)?)?,
+        Output::MonteCarlo(o) => out.set_item("table", o.table(&frequencies))?,
+        Output::Steer(o) => out.set_item("table", o.table())?,
+    }
+    Ok(out)
+}

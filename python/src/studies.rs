@@ -1,0 +1,269 @@
+//! Calibration, uncertainty and inverse design: `twotail fit`,
+//! `uncertainty` and `design reversal`, returning what their JSON holds.
+
+use crate::call::compute;
+use crate::convert::{columns, from_json, model, robot, to_py};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+use std::path::{Path, PathBuf};
+use twotail::design::ReversalTarget;
+use twotail::fit::{FitRequest, SdMeaning, load_data};
+use twotail::geometry::Geometry;
+use twotail::predict::Predictor;
+use twotail::run::monte_carlo::{McLabels, MonteCarloSpec, paper_spreads, write_monte_carlo};
+use twotail::run::{JobSpec, Output, RunOptions};
+use twotail::study::fit_report::{FitLabels, fit_json};
+use twotail::uncertainty::Uncertain;
+
+/// A list argument: a comma-separated string or a sequence of strings,
+/// as the command line's comma-separated text; `None` for `default`.
+fn list_text(name: &str, value: Option<&Bound<'_, PyAny>>, default: &str) -> PyResult<String> {
+    let Some(value) = value.filter(|v| !v.is_none()) else {
+        return Ok(default.into());
+    };
+    if value.is_instance_of::<PyString>() {
+        return value.extract();
+    }
+    let items: Vec<String> = value.extract().map_err(|_| {
+        PyTypeError::new_err(format!("{name}: expected a string or a list of strings"))
+    })?;
+    Ok(items.join(","))
+}
+
+/// A file the library read or wrote, as text, or an `OSError`.
+fn read(path: &Path) -> PyResult<String> {
+    std::fs::read_to_string(path).map_err(|e| {
+        to_py(twotail::Error::Io {
+            path: path.to_path_buf(),
+            source: e,
+        })
+    })
+}
+
+/// A fresh temporary folder, or the library's file error.
+fn temp_dir() -> twotail::Result<tempfile::TempDir> {
+    tempfile::tempdir().map_err(|e| twotail::Error::Io {
+        path: std::env::temp_dir(),
+        source: e,
+    })
+}
+
+/// Calibrates robot parameters to measurements, as `twotail fit`: the
+/// content of `fit.json` (the best hypothesis, every hypothesis under
+/// `hypotheses`, statistics, leave-one-out), plus `fitted_robot`, the best
+/// hypothesis's robot as a robot-file dict (`fit --robot-out`).
+///
+/// `reversals`, `speeds`: CSV paths (default, neither given: the paper's
+/// Figure 6); `speeds_robot` the speeds' own robot for a joint fit; `fit`
+/// the parameters (default `"radius_um"`, or a list); `bounds` a dict
+/// `{name: (lower, upper)}`; `geometry` one or more of fixed-short (the
+/// default), fixed-long, fixed-total, explicit; `sd` `spread` or `mean`;
+/// `leave_one_out` one refit per observation.
+#[pyfunction]
+#[pyo3(signature = (robot=None, reversals=None, speeds=None, speeds_robot=None, fit=None, bounds=None, geometry=None, sd="spread", model="steady", beam=None, segments=None, leave_one_out=true, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn fit<'py>(
+    py: Python<'py>,
+    robot: Option<&Bound<'py, PyAny>>,
+    reversals: Option<PathBuf>,
+    speeds: Option<PathBuf>,
+    speeds_robot: Option<&Bound<'py, PyAny>>,
+    fit: Option<&Bound<'py, PyAny>>,
+    bounds: Option<&Bound<'py, PyDict>>,
+    geometry: Option<&Bound<'py, PyAny>>,
+    sd: &str,
+    model: &str,
+    beam: Option<&str>,
+    segments: Option<usize>,
+    leave_one_out: bool,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let fit_text = list_text("fit", fit, "radius_um")?;
+    let geometry_text = list_text("geometry", geometry, "fixed-short")?;
+    let mut bound_list = Vec::new();
+    for (k, v) in bounds.into_iter().flat_map(|b| b.iter()) {
+        let name: String = k.extract()?;
+        let (lo, hi): (f64, f64) = v.extract().map_err(|_| {
+            PyTypeError::new_err(format!("bounds[{name:?}]: expected (lower, upper)"))
+        })?;
+        let text = format!("{name}={lo:?}:{hi:?}");
+        bound_list.push(twotail::fit::parse_bound("bounds", &text).map_err(to_py)?);
+    }
+    let (data, sources) = load_data(reversals.as_deref(), speeds.as_deref()).map_err(to_py)?;
+    let request = FitRequest {
+        reference: crate::convert::robot(robot)?,
+        speed_robot: speeds_robot
+            .filter(|r| !r.is_none())
+            .map(|r| crate::convert::robot(Some(r)))
+            .transpose()?,
+        data,
+        sd: SdMeaning::parse("sd", sd).map_err(to_py)?,
+        predictor: Predictor::new(self::model(model, beam, segments)?),
+        parameters: twotail::parameter::parse_list("fit", &fit_text).map_err(to_py)?,
+        bounds: bound_list,
+        geometries: Geometry::parse_list("geometry", &geometry_text).map_err(to_py)?,
+        leave_one_out,
+    };
+    request.check().map_err(to_py)?;
+    request.unknowns().map_err(to_py)?;
+    let labels = FitLabels {
+        config: None,
+        data: sources,
+        fit: fit_text.clone(),
+        geometry: geometry_text,
+    };
+    let (doc, robot) = compute(py, threads, move || {
+        let run = request.run(&|_| {})?;
+        let doc = fit_json(&run.results, run.best, &labels);
+        Ok((doc, run.fitted_robot(&fit_text, "the robot given")))
+    })?;
+    let out = from_json(py, &doc.to_string())?;
+    out.set_item("fitted_robot", from_json(py, &robot.to_json())?)?;
+    Ok(out)
+}
+
+/// Propagates measurement spreads by Monte Carlo, as `twotail
+/// uncertainty`: the content of `summary.json` (`produced_by`, `runs`),
+/// plus `samples`, the columns of `samples.csv` as numpy arrays.
+///
+/// `vary`: uncertain parameters `"NAME=MEAN:SD"` or `"NAME=MEAN:SD:uniform"`
+/// (a list); `groups`: `"paper"` (the Figure 6 groups) or a reversal CSV
+/// path; with neither, the paper's own spreads on the Figure 6 groups.
+/// `speed_at`: frequencies (Hz) at which to report the speed.
+#[pyfunction]
+#[pyo3(signature = (vary=None, groups=None, robot=None, geometry="fixed-short", samples=2000, seed=1, speed_at=None, bins=40, model="steady", beam=None, segments=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn uncertainty<'py>(
+    py: Python<'py>,
+    vary: Option<Vec<String>>,
+    groups: Option<String>,
+    robot: Option<&Bound<'py, PyAny>>,
+    geometry: &str,
+    samples: usize,
+    seed: u64,
+    speed_at: Option<&Bound<'py, PyAny>>,
+    bins: usize,
+    model: &str,
+    beam: Option<&str>,
+    segments: Option<usize>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let vary_text = vary.unwrap_or_default();
+    let mut inputs: Vec<Uncertain> = vary_text
+        .iter()
+        .map(|s| Uncertain::parse("vary", s))
+        .collect::<twotail::Result<_>>()
+        .map_err(to_py)?;
+    let group_rows = match (&groups, inputs.is_empty()) {
+        (Some(g), _) if g == "paper" => Some(twotail::experiment::paper::figure6_reversals().rows),
+        (Some(g), _) => Some(
+            twotail::experiment::read_reversals(Path::new(g))
+                .map_err(to_py)?
+                .rows,
+        ),
+        (None, true) => {
+            let (paper_inputs, paper_groups) = paper_spreads();
+            inputs = paper_inputs;
+            Some(paper_groups)
+        }
+        (None, false) => None,
+    };
+    let frequencies = match speed_at.filter(|v| !v.is_none()) {
+        Some(v) => crate::convert::grid(
+            "speed_at",
+            Some(v),
+            "",
+            &twotail::robot::domain::FREQUENCY_HZ,
+        )?
+        .values()
+        .to_vec(),
+        None => Vec::new(),
+    };
+    let spec = MonteCarloSpec {
+        reference: crate::convert::robot(robot)?,
+        model: self::model(model, beam, segments)?,
+        geometry: Geometry::parse("geometry", geometry).map_err(to_py)?,
+        vary: inputs,
+        groups: group_rows,
+        samples,
+        seed,
+        frequencies,
+        bins,
+        picture_format: Default::default(),
+        labels: McLabels {
+            config: None,
+            vary: vary_text,
+            groups,
+        },
+    };
+    spec.plan().map_err(to_py)?;
+    monte_carlo(py, spec, threads)
+}
+
+/// Runs a Monte Carlo whole and reads its folder back: `summary.json`
+/// with `samples` (the columns of `samples.csv`).
+pub fn monte_carlo<'py>(
+    py: Python<'py>,
+    spec: MonteCarloSpec,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let (dir, summary, samples) = compute(py, threads, move || {
+        let dir = temp_dir()?;
+        let options = RunOptions::whole(dir.path().join("run.parts"));
+        let job = JobSpec::MonteCarlo(spec.clone());
+        let Ok(twotail::Outcome::Done(Output::MonteCarlo(o), _)) = twotail::run(&job, &options)
+        else {
+            return Err(twotail::run(&job, &options)
+                .err()
+                .unwrap_or(twotail::Error::Cancelled));
+        };
+        let out = dir.path().join("out");
+        write_monte_carlo(&spec, &o, &out)?;
+        Ok((dir, out.join("summary.json"), out.join("samples.csv")))
+    })?;
+    let doc = from_json(py, &read(&summary)?)?;
+    doc.set_item("samples", columns(py, read(&samples)?.as_bytes())?)?;
+    drop(dir);
+    Ok(doc)
+}
+
+/// The length ratio that puts the reversal at `target_hz`, with its
+/// sensitivities, as `twotail design reversal`: the content of
+/// `design_reversal.json`. `geometry`: what stays fixed as the ratio
+/// changes; `max_ratio`: the largest ratio searched, in (1.02, 100].
+#[pyfunction]
+#[pyo3(signature = (target_hz, robot=None, geometry="fixed-short", max_ratio=3.0, model="steady", beam=None, segments=None, threads=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn design_reversal<'py>(
+    py: Python<'py>,
+    target_hz: f64,
+    robot: Option<&Bound<'py, PyAny>>,
+    geometry: &str,
+    max_ratio: f64,
+    model: &str,
+    beam: Option<&str>,
+    segments: Option<usize>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let target = ReversalTarget {
+        reference: self::robot(robot)?,
+        geometry: Geometry::parse("geometry", geometry).map_err(to_py)?,
+        predictor: Predictor::new(self::model(model, beam, segments)?),
+        target_hz,
+        max_ratio,
+        picture_format: Default::default(),
+        config: None,
+    };
+    target.validate().map_err(to_py)?;
+    let (dir, json) = compute(py, threads, move || {
+        let designs = target.designs()?;
+        let dir = temp_dir()?;
+        let out = dir.path().join("design");
+        target.write(&designs, &out)?;
+        Ok((dir, out.join("design_reversal.json")))
+    })?;
+    let text = read(&json).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    drop(dir);
+    from_json(py, &text)
+}
