@@ -39,14 +39,11 @@ where
             result
         })
         .map_err(|e| PyRuntimeError::new_err(format!("could not start a thread: {e}")))?;
-    loop {
-        match py.detach(|| match finished.lock() {
-            Ok(rx) => rx.recv_timeout(POLL),
-            Err(_) => Err(RecvTimeoutError::Disconnected),
-        }) {
-            Err(RecvTimeoutError::Timeout) => {}
-            _ => break,
-        }
+    let wait = || match finished.lock() {
+        Ok(rx) => rx.recv_timeout(POLL),
+        Err(_) => Err(RecvTimeoutError::Disconnected),
+    };
+    while let Err(RecvTimeoutError::Timeout) = py.detach(wait) {
         if let Err(interrupt) = py.check_signals() {
             twotail::cancel::request();
             let _ = py.detach(|| worker.join());

@@ -96,10 +96,13 @@ fn trajectory<'py>(py: Python<'py>, out: &Bound<'py, PyDict>, t: &[[f64; 4]]) ->
 /// segment of a schedule) and the trajectory `time_s`, `x_um`, `y_um`,
 /// `head_angle_rad` as numpy arrays, at every accepted step.
 ///
-/// The trajectory is in the lab frame: the origin at the head centre at
-/// t = 0, y along the mean field direction (the heading the robot starts
-/// on, the body's +x along lab +y), `head_angle_rad` the angle of the
-/// body's +x axis from lab +x (pi/2 at the start).
+/// The trajectory is in the lab frame: lab +y is the mean field direction,
+/// along which the robot starts (its body +x, the short tail's side, along
+/// lab +y, so that a positive body velocity is motion toward +y); the
+/// origin is the centre of the head's lateral beat at t = 0 (the head
+/// starts on the steady solution's shape, displaced along x by its beat);
+/// `head_angle_rad` is the angle of the body's +x axis from lab +x,
+/// counter-clockwise (pi/2 less the steady beat's head angle at t = 0).
 ///
 /// Either `freq` (Hz, in (0, 1e4]; run to the periodic state, or
 /// `periods` periods) or `schedule` (a CSV path or rows `(duration_s,
