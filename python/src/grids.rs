@@ -3,6 +3,7 @@
 
 use crate::call::compute;
 use crate::convert::{columns, from_json, grid, model, robot, to_json, to_py};
+use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use twotail::robot::domain::{FREQUENCY_HZ, RATIO};
@@ -27,7 +28,7 @@ fn spec(
 }
 
 /// Runs `job` whole in a temporary parts folder: its output and manifest.
-fn run_job(py: Python<'_>, job: JobSpec, threads: Option<usize>) -> PyResult<(Output, String)> {
+pub fn run_job(py: Python<'_>, job: JobSpec, threads: Option<usize>) -> PyResult<(Output, String)> {
     job.validate().map_err(to_py)?;
     compute(py, threads, move || {
         let dir = tempfile::tempdir().map_err(|e| twotail::Error::Io {
@@ -37,7 +38,10 @@ fn run_job(py: Python<'_>, job: JobSpec, threads: Option<usize>) -> PyResult<(Ou
         let options = RunOptions::whole(dir.path().join("run.parts"));
         match twotail::run(&job, &options)? {
             twotail::Outcome::Done(output, manifest) => Ok((output, manifest)),
-            _ => unreachable!("a whole run is done or fails"),
+            twotail::Outcome::Share(_) => Err(twotail::Error::InvalidInput {
+                name: "job".into(),
+                message: "a whole run gave a share".into(),
+            }),
         }
     })
 }
@@ -68,7 +72,7 @@ pub fn sweep<'py>(
     let s = spec(ratio, freq, robot, (model, beam, segments))?;
     match run_job(py, JobSpec::Sweep(s), threads)?.0 {
         Output::Sweep(o) => columns(py, &o.csv),
-        _ => unreachable!("a sweep gives a sweep"),
+        _ => Err(PyRuntimeError::new_err("a sweep gave another output")),
     }
 }
 
@@ -93,22 +97,26 @@ pub fn reversal<'py>(
     let s = spec(ratio, freq, robot, (model, beam, segments))?;
     match run_job(py, JobSpec::Reversal(s), threads)?.0 {
         Output::Reversal(o) => columns(py, &o.csv),
-        _ => unreachable!("a reversal search gives reversals"),
+        _ => Err(PyRuntimeError::new_err(
+            "a reversal search gave another output",
+        )),
     }
 }
 
 /// Runs any library study specification (`twotail.run({"job": "sweep",
-/// ...})`, the JSON of the library's `JobSpec`, as a run's parts folder
-/// records it in its manifest): a dict with `job`, `manifest` (the
-/// specification as run) and the output: `columns` (sweep, reversal),
-/// `table` (monte-carlo: the printed summary; steer: the pairs).
+/// ...})`, the JSON of the library's `JobSpec`, as a parts folder's
+/// `manifest.json` records it under `job`): a dict with `job` and the
+/// output. A sweep or reversal search gives `columns` (its CSV's, as
+/// `sweep` and `reversal` do) and `manifest` (the specification as run); a
+/// Monte Carlo what `uncertainty` gives; a steering search the content of
+/// `design_steering.json` (`pairs`).
 #[pyfunction]
 #[pyo3(signature = (job, threads=None))]
 pub fn run<'py>(
     py: Python<'py>,
     job: &Bound<'py, PyAny>,
     threads: Option<usize>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<Bound<'py, PyAny>> {
     let spec: JobSpec = serde_json::from_str(&to_json(job)?).map_err(|e| {
         to_py(twotail::Error::InvalidInput {
             name: "job".into(),
@@ -116,19 +124,24 @@ pub fn run<'py>(
         })
     })?;
     let name = spec.name();
-    let frequencies = match &spec {
-        JobSpec::MonteCarlo(m) => m.frequencies.clone(),
-        _ => Vec::new(),
+    let out = match spec {
+        JobSpec::MonteCarlo(m) => {
+            m.plan().map_err(to_py)?;
+            crate::studies::monte_carlo(py, m, threads)?
+        }
+        JobSpec::Steer(s) => crate::studies::steer(py, s, threads)?,
+        grid_job => {
+            let (output, manifest) = run_job(py, grid_job, threads)?;
+            let out = PyDict::new(py);
+            out.set_item("manifest", from_json(py, &manifest)?)?;
+            match output {
+                Output::Sweep(o) => out.set_item("columns", columns(py, &o.csv)?)?,
+                Output::Reversal(o) => out.set_item("columns", columns(py, &o.csv)?)?,
+                _ => return Err(PyRuntimeError::new_err("a grid job gave another output")),
+            }
+            out.into_any()
+        }
     };
-    let (output, manifest) = run_job(py, spec, threads)?;
-    let out = PyDict::new(py);
     out.set_item("job", name)?;
-    out.set_item("manifest", from_json(py, &manifest)?)?;
-    match output {
-        Output::Sweep(o) => out.set_item("columns", columns(py, &o.csv)?)?,
-        Output::Reversal(o) => out.set_item("columns", columns(py, &o.csv)?)?,
-        Output::MonteCarlo(o) => out.set_item("table", o.table(&frequencies))?,
-        Output::Steer(o) => out.set_item("table", o.table())?,
-    }
     Ok(out)
 }

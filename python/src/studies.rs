@@ -12,7 +12,8 @@ use twotail::fit::{FitRequest, SdMeaning, load_data};
 use twotail::geometry::Geometry;
 use twotail::predict::Predictor;
 use twotail::run::monte_carlo::{McLabels, MonteCarloSpec, paper_spreads, write_monte_carlo};
-use twotail::run::{JobSpec, Output, RunOptions};
+use twotail::run::steer::{SteerSpec, write_steering};
+use twotail::run::{JobSpec, Output};
 use twotail::study::fit_report::{FitLabels, fit_json};
 use twotail::uncertainty::Uncertain;
 
@@ -208,24 +209,38 @@ pub fn monte_carlo<'py>(
     spec: MonteCarloSpec,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (dir, summary, samples) = compute(py, threads, move || {
-        let dir = temp_dir()?;
-        let options = RunOptions::whole(dir.path().join("run.parts"));
-        let job = JobSpec::MonteCarlo(spec.clone());
-        let Ok(twotail::Outcome::Done(Output::MonteCarlo(o), _)) = twotail::run(&job, &options)
-        else {
-            return Err(twotail::run(&job, &options)
-                .err()
-                .unwrap_or(twotail::Error::Cancelled));
-        };
-        let out = dir.path().join("out");
-        write_monte_carlo(&spec, &o, &out)?;
-        Ok((dir, out.join("summary.json"), out.join("samples.csv")))
-    })?;
-    let doc = from_json(py, &read(&summary)?)?;
-    doc.set_item("samples", columns(py, read(&samples)?.as_bytes())?)?;
-    drop(dir);
+    let (output, _) = crate::grids::run_job(py, JobSpec::MonteCarlo(spec.clone()), threads)?;
+    let Output::MonteCarlo(o) = output else {
+        return Err(PyRuntimeError::new_err("a Monte Carlo gave another output"));
+    };
+    let dir = temp_dir().map_err(to_py)?;
+    let out = dir.path().join("out");
+    write_monte_carlo(&spec, &o, &out).map_err(to_py)?;
+    let doc = from_json(py, &read(&out.join("summary.json"))?)?;
+    doc.set_item(
+        "samples",
+        columns(py, read(&out.join("samples.csv"))?.as_bytes())?,
+    )?;
     Ok(doc)
+}
+
+/// Runs a steering search whole: the content of `design_steering.json`.
+pub fn steer<'py>(
+    py: Python<'py>,
+    spec: SteerSpec,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    spec.validate().map_err(to_py)?;
+    let (output, _) = crate::grids::run_job(py, JobSpec::Steer(spec.clone()), threads)?;
+    let Output::Steer(o) = output else {
+        return Err(PyRuntimeError::new_err(
+            "a steering search gave another output",
+        ));
+    };
+    let dir = temp_dir().map_err(to_py)?;
+    let out = dir.path().join("out");
+    write_steering(&spec, &o, &out).map_err(to_py)?;
+    from_json(py, &read(&out.join("design_steering.json"))?)
 }
 
 /// The length ratio that puts the reversal at `target_hz`, with its

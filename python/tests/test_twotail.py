@@ -283,3 +283,21 @@ def test_ctrl_c_interrupts_a_long_call():
     assert child.returncode == 0, out
     assert "interrupted" in out
     assert time.monotonic() - sent < 10.0
+
+
+def test_run_takes_monte_carlo_and_steering_jobs(cli, tmp_path):
+    cli("uncertainty", "--vary", "radius_um=2.2:0.1", "--samples", "20", "--keep-parts", "--out", "u", cwd=tmp_path)
+    job = json.loads((next(tmp_path.glob("u*.parts")) / "manifest.json").read_text())["job"]
+    out = twotail.run(job)
+    assert out["job"] == "monte-carlo"
+    theirs = json.loads((tmp_path / "u" / "summary.json").read_text())
+    assert out["runs"] == theirs["runs"]
+    assert_same_columns(out["samples"], read_csv(tmp_path / "u" / "samples.csv"))
+
+    steer = ["--ratio", "1.2:2:4", "--short-um", "150:250:3"]
+    cli("design", "steer", *steer, "--keep-parts", "--out", "d", cwd=tmp_path)
+    job = json.loads((next(tmp_path.glob("d*.parts")) / "manifest.json").read_text())["job"]
+    out = twotail.run(job)
+    assert out["job"] == "steer"
+    theirs = json.loads((tmp_path / "d" / "design_steering.json").read_text())
+    assert out["pairs"] == theirs["pairs"]
