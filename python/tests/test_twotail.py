@@ -301,3 +301,32 @@ def test_run_takes_monte_carlo_and_steering_jobs(cli, tmp_path):
     assert out["job"] == "steer"
     theirs = json.loads((tmp_path / "d" / "design_steering.json").read_text())
     assert out["pairs"] == theirs["pairs"]
+
+
+def test_a_jupyter_interrupt_stops_a_long_call():
+    # The kernel's interrupt is a SIGINT too; the test extras install both.
+    manager = pytest.importorskip("jupyter_client.manager")
+    pytest.importorskip("ipykernel")
+    km, kc = manager.start_new_kernel(kernel_name="python3")
+    try:
+        imported = kc.execute_interactive("import twotail", timeout=60)
+        assert imported["content"]["status"] == "ok"
+        msg_id = kc.execute('twotail.sweep([1.5], "1:20:200", model="nonlinear", segments=16)')
+        time.sleep(2.0)
+        sent = time.monotonic()
+        km.interrupt_kernel()
+        while True:
+            reply = kc.get_shell_msg(timeout=30)
+            if reply["parent_header"].get("msg_id") == msg_id:
+                break
+        assert reply["content"]["status"] == "error"
+        assert reply["content"]["ename"] == "KeyboardInterrupt"
+        assert time.monotonic() - sent < 10.0
+        # The kernel lives on and computes again.
+        again = kc.execute_interactive(
+            "assert len(twotail.sweep([1.5], [2.0])['ratio']) == 1", timeout=60
+        )
+        assert again["content"]["status"] == "ok"
+    finally:
+        kc.stop_channels()
+        km.shutdown_kernel(now=True)
