@@ -1333,19 +1333,22 @@ fn a_merge_never_writes_into_its_parts_folders() {
         .args(["--out", "s.csv", "--shard", "0/2"])
         .assert()
         .success();
-    let manifest = fs::read(p.join("s.parts/manifest.json")).unwrap();
+    let manifest = fs::read(p.join("s.csv.parts/manifest.json")).unwrap();
     for out in [
-        "s.parts/manifest.json",
-        "s.parts/x.csv",
-        "./s.parts/../s.parts/y.csv",
+        "s.csv.parts/manifest.json",
+        "s.csv.parts/x.csv",
+        "./s.csv.parts/../s.csv.parts/y.csv",
     ] {
         twotail(p)
-            .args(["merge", "--parts", "s.parts", "--out", out, "--no-plot"])
+            .args(["merge", "--parts", "s.csv.parts", "--out", out, "--no-plot"])
             .assert()
             .code(2)
             .stderr(predicate::str::contains("inside the folder --parts"));
     }
-    assert_eq!(fs::read(p.join("s.parts/manifest.json")).unwrap(), manifest);
+    assert_eq!(
+        fs::read(p.join("s.csv.parts/manifest.json")).unwrap(),
+        manifest
+    );
 }
 
 #[test]

@@ -220,7 +220,7 @@ fn a_killed_sweep_resumes_to_the_same_bytes() {
         "2",
     ];
     let mut child = spawn_quiet(p, &args, &["--out", "k.csv"]);
-    let parts = p.join("k.parts");
+    let parts = p.join("k.csv.parts");
     let chunks = || count_files(&parts, |name| name.starts_with("chunk"));
     let t = Instant::now();
     while chunks() < 3 && t.elapsed() < Duration::from_secs(60) {
@@ -426,7 +426,7 @@ fn a_sweep_killed_while_refining_its_reversals_resumes_to_the_same_bytes() {
     // Killed after the first row's refinement, on one thread.
     let extra = ["--threads", "1", "--out", "k.csv", "--plot", "k.svg"];
     let mut child = spawn_quiet(p, &args, &extra);
-    let stage = p.join("k.parts/reversals");
+    let stage = p.join("k.csv.parts/reversals");
     let refined = || count_files(&stage, |name| name.ends_with(".part"));
     let t = Instant::now();
     while refined() < 1 && t.elapsed() < Duration::from_secs(60) {
@@ -448,7 +448,10 @@ fn a_sweep_killed_while_refining_its_reversals_resumes_to_the_same_bytes() {
         .stderr(predicate::str::contains(
             "reversals: 1 of 2 chunks already done",
         ));
-    assert!(!p.join("k.parts").exists(), "the parts folder is removed");
+    assert!(
+        !p.join("k.csv.parts").exists(),
+        "the parts folder is removed"
+    );
     for (a, b) in [("k.csv", "fresh.csv"), ("k.svg", "fresh.svg")] {
         assert_eq!(
             fs::read(p.join(a)).unwrap(),

@@ -1,8 +1,13 @@
 //! The robots shipped with the crate, by name: the files of `data/robots`,
 //! embedded in the library so that they are found from any directory.
+//!
+//! Wherever a robot file is taken, a shipped robot's name is taken too
+//! ([`resolve`]): an existing file of that name wins, so that a file
+//! called `figure5` in the working directory is read as a file.
 
 use crate::error::{Error, Result};
 use crate::robot::Robot;
+use std::path::{Path, PathBuf};
 
 /// The shipped robots: name, file text.
 const SHIPPED: [(&str, &str); 3] = [
@@ -42,6 +47,82 @@ pub fn provenance(name: &str) -> Option<String> {
     value.get("provenance")?.as_str().map(str::to_string)
 }
 
+/// Where a robot comes from: a robot file, or a robot shipped with the
+/// crate.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Source {
+    /// A robot file on the disk.
+    File(PathBuf),
+    /// The shipped robot of this name ([`names`]).
+    Shipped(&'static str),
+}
+
+/// The robot that `given` names, as given by `flag`: the file `given` if a
+/// regular file is there, else the shipped robot of that name.
+///
+/// Anything else is an input error of `flag` that quotes the file's own
+/// error and lists the shipped names; a name is the file name without
+/// `.json` (`figure5`, not `figure5.json`), so a missing `figure5.json`
+/// is refused with a hint rather than read as the shipped one: a path
+/// stays a path.
+pub fn resolve(flag: &str, given: &Path) -> Result<Source> {
+    if given.is_file() {
+        return Ok(Source::File(given.to_owned()));
+    }
+    if let Some(name) = given
+        .to_str()
+        .and_then(|s| names().into_iter().find(|n| *n == s))
+    {
+        return Ok(Source::Shipped(name));
+    }
+    let why = match std::fs::metadata(given) {
+        Ok(_) => "not a regular file".to_string(),
+        Err(e) => e.to_string(),
+    };
+    let hint = given
+        .to_str()
+        .and_then(|s| s.strip_suffix(".json"))
+        .filter(|stem| text(stem).is_some())
+        .map_or(String::new(), |stem| {
+            format!(" (the shipped one is named without .json: {stem})")
+        });
+    Err(Error::InvalidInput {
+        name: flag.into(),
+        message: format!(
+            "'{}' is neither a robot file ({why}) nor the name of a shipped robot: {}{hint}",
+            given.display(),
+            names().join(", ")
+        ),
+    })
+}
+
+impl Source {
+    /// The robot, read and validated.
+    pub fn robot(&self) -> Result<Robot> {
+        match self {
+            Source::File(path) => Robot::from_file(path),
+            Source::Shipped(name) => named(name),
+        }
+    }
+
+    /// What the outputs record as its origin: the path as given, or
+    /// `NAME (shipped)`.
+    pub fn label(&self) -> String {
+        match self {
+            Source::File(path) => path.display().to_string(),
+            Source::Shipped(name) => format!("{name} (shipped)"),
+        }
+    }
+
+    /// The file, if it is one (an input that no output may replace).
+    pub fn file(&self) -> Option<&Path> {
+        match self {
+            Source::File(path) => Some(path),
+            Source::Shipped(_) => None,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -66,5 +147,33 @@ mod tests {
         let e = named("figure9").unwrap_err();
         assert!(e.is_input_error());
         assert!(e.to_string().contains("figure2a, figure4, figure5"), "{e}");
+    }
+
+    #[test]
+    fn a_name_resolves_to_the_shipped_robot_and_an_existing_file_wins() {
+        let shipped = resolve("--config", Path::new("figure5")).unwrap();
+        assert_eq!(shipped, Source::Shipped("figure5"));
+        assert_eq!(shipped.label(), "figure5 (shipped)");
+        assert_eq!(shipped.file(), None);
+        let d = tempfile::tempdir().unwrap();
+        let file = d.path().join("figure5");
+        std::fs::write(&file, Robot::default().to_json()).unwrap();
+        let found = resolve("--config", &file).unwrap();
+        assert_eq!(found, Source::File(file.clone()));
+        assert_eq!(found.robot().unwrap(), Robot::default());
+    }
+
+    #[test]
+    fn neither_a_file_nor_a_name_quotes_both() {
+        let e = resolve("--config", Path::new("no/such/robot.json")).unwrap_err();
+        assert!(e.is_input_error());
+        let text = e.to_string();
+        assert!(
+            text.contains("--config") && text.contains("no/such/robot.json"),
+            "{text}"
+        );
+        assert!(text.contains("figure2a, figure4, figure5"), "{text}");
+        let e = resolve("--config", Path::new("figure5.json")).unwrap_err();
+        assert!(e.to_string().contains("without .json: figure5"), "{e}");
     }
 }

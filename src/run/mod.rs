@@ -211,9 +211,46 @@ impl Default for MergeOptions<'_> {
     }
 }
 
-/// The parts folder beside an output: `out` with the extension `.parts`.
+/// The parts folder beside an output: `out` with `.parts` appended to its
+/// name (`res.csv` -> `res.csv.parts`, the folder `unc` -> `unc.parts`),
+/// as its provenance record is `res.csv.provenance.json`.
 pub fn parts_beside(out: &Path) -> PathBuf {
-    out.with_extension("parts")
+    let mut name = out.file_name().unwrap_or_default().to_os_string();
+    name.push(".parts");
+    out.with_file_name(name)
+}
+
+/// The parts folder that earlier versions put beside `out`, its extension
+/// replaced (`res.csv` -> `res.parts`), if that differs from
+/// [`parts_beside`].
+pub fn old_parts_beside(out: &Path) -> Option<PathBuf> {
+    let old = out.with_extension("parts");
+    (old != parts_beside(out)).then_some(old)
+}
+
+/// Refuses to start afresh beside an earlier version's parts folder: if
+/// `out` has no parts folder ([`parts_beside`]) but the folder under the
+/// old name ([`old_parts_beside`]) holds a run's manifest, an input error
+/// of `flag` says to rename it (to resume) or to delete it, rather than
+/// silently computing everything again.
+pub fn check_old_parts(flag: &str, out: &Path) -> Result<()> {
+    let new = parts_beside(out);
+    let Some(old) = old_parts_beside(out) else {
+        return Ok(());
+    };
+    if new.exists() || !old.join(parts::MANIFEST).is_file() {
+        return Ok(());
+    }
+    Err(Error::InvalidInput {
+        name: flag.into(),
+        message: format!(
+            "the parts folder of '{}' is now '{}', and a parts folder of an earlier version is at '{}': rename it to '{}' to resume that run, or delete it to start afresh",
+            out.display(),
+            new.display(),
+            old.display(),
+            new.display()
+        ),
+    })
 }
 
 /// Largest number of units per chunk.
@@ -710,6 +747,36 @@ pub(crate) fn from_json_lines<T: serde::de::DeserializeOwned>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_parts_folder_appends_parts_to_the_outputs_name() {
+        assert_eq!(
+            parts_beside(Path::new("d/res.csv")),
+            Path::new("d/res.csv.parts")
+        );
+        assert_eq!(parts_beside(Path::new("unc")), Path::new("unc.parts"));
+        assert_eq!(
+            old_parts_beside(Path::new("d/res.csv")),
+            Some(PathBuf::from("d/res.parts"))
+        );
+        assert_eq!(old_parts_beside(Path::new("unc")), None);
+    }
+
+    #[test]
+    fn an_old_parts_folder_with_a_manifest_is_refused_until_renamed() {
+        let d = tempfile::tempdir().unwrap();
+        let out = d.path().join("res.csv");
+        let old = d.path().join("res.parts");
+        check_old_parts("--parts", &out).unwrap();
+        std::fs::create_dir(&old).unwrap();
+        check_old_parts("--parts", &out).unwrap();
+        std::fs::write(old.join(parts::MANIFEST), "{}").unwrap();
+        let e = check_old_parts("--parts", &out).unwrap_err();
+        assert!(e.is_input_error());
+        assert!(e.to_string().contains("rename it to"), "{e}");
+        std::fs::create_dir(parts_beside(&out)).unwrap();
+        check_old_parts("--parts", &out).unwrap();
+    }
 
     #[test]
     fn a_failing_run_removes_the_parts_folder_it_made_and_only_that() {

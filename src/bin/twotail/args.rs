@@ -12,27 +12,80 @@ use twotail::{BeamModel, Robot};
 /// Largest accepted `--threads`.
 pub const MAX_THREADS: usize = 1024;
 
-/// The robot file.
+/// The robot: a robot file or a shipped robot's name.
 #[derive(Args, Clone)]
 pub struct RobotArgs {
-    /// Robot file (JSON, see `twotail params`); default: the paper's Figure 2a robot.
-    #[arg(long, value_name = "FILE")]
+    /// The robot: a robot file (JSON, see `twotail params`) or a shipped robot's name (`twotail
+    /// params --list`; an existing file of that name wins) [default: the paper's Figure 2a
+    /// robot, figure2a].
+    #[arg(long, value_name = "FILE|NAME")]
     pub config: Option<PathBuf>,
+}
+
+/// The help of `--config` for a command that uses the robot as `role`
+/// says: what it takes and its default.
+pub fn config_help(role: &str) -> String {
+    format!(
+        "{role}: a robot file (JSON, see `twotail params`) or a shipped robot's name (`twotail \
+         params --list`; an existing file of that name wins) [default: the paper's Figure 2a \
+         robot, figure2a]"
+    )
+}
+
+/// The help of `--chunk-size` for a command whose chunks hold `units`
+/// (`points (ratio x frequency)`), by default `steady` of them with the
+/// steady model and `nonlinear` with the time-domain one.
+pub fn chunk_help(units: &str, steady: usize, nonlinear: usize) -> String {
+    format!(
+        "The {units} per chunk, in [1, {}]: a chunk is what a killed run can lose and the \
+         smallest share of the work [default: {steady} with the steady model, {nonlinear} with \
+         the time-domain one, a fraction of a second of work]",
+        twotail::run::MAX_CHUNK_SIZE
+    )
 }
 
 impl RobotArgs {
     /// The robot of `--config`, or the default one.
     pub fn robot(&self) -> anyhow::Result<Robot> {
         Ok(match &self.config {
-            Some(path) => Robot::from_file(path)?,
+            Some(given) => robot_source("--config", given)?.robot()?,
             None => Robot::default(),
         })
     }
 
-    /// `--config` as given, for the outputs' `produced_by`.
+    /// `--config` for the outputs' `produced_by`: the path as given, or
+    /// `NAME (shipped)`.
     pub fn label(&self) -> Option<String> {
-        self.config.as_ref().map(|p| p.display().to_string())
+        self.config.as_deref().map(|p| robot_label(p))
     }
+
+    /// `--config` if it is a file: an input no output may replace.
+    pub fn file(&self) -> Option<&Path> {
+        robot_file(self.config.as_deref())
+    }
+}
+
+/// The robot that the flag `flag` gave as `given`: a file, or a shipped
+/// robot's name ([`twotail::data::robots::resolve`]).
+pub fn robot_source(flag: &str, given: &Path) -> anyhow::Result<twotail::data::robots::Source> {
+    Ok(twotail::data::robots::resolve(flag, given)?)
+}
+
+/// The robot of a flag that takes a robot file or a shipped robot's name.
+pub fn load_robot(flag: &str, given: &Path) -> anyhow::Result<Robot> {
+    Ok(robot_source(flag, given)?.robot()?)
+}
+
+/// A robot flag's value as the outputs record it: the path as given, or
+/// `NAME (shipped)` when it names a shipped robot.
+pub fn robot_label(given: &Path) -> String {
+    twotail::data::robots::resolve("", given)
+        .map_or_else(|_| given.display().to_string(), |s| s.label())
+}
+
+/// A robot flag's value if it is a file: an input no output may replace.
+pub fn robot_file(given: Option<&Path>) -> Option<&Path> {
+    given.filter(|p| p.is_file())
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -190,15 +243,15 @@ pub struct ShardArgs {
     #[arg(long, value_name = "K/N|slurm")]
     pub shard: Option<String>,
     /// Folder of the finished chunks and the run's manifest [default: the output path with
-    /// .parts]. Running the same command again skips the chunks already there (resume).
+    /// .parts appended: res.csv.parts]. Running the same command again skips the chunks
+    /// already there (resume).
     #[arg(long, value_name = "DIR")]
     pub parts: Option<PathBuf>,
     /// Keep the parts folder after the output is assembled.
     #[arg(long)]
     pub keep_parts: bool,
-    /// Units of work per chunk, in [1, 1000000]: points (sweep), ratios (reversal), samples
-    /// (uncertainty) or candidate robots (design steer); what a killed run can lose
-    /// [default: a fraction of a second of the model's work].
+    /// Units of work per chunk, in [1, 1000000] (each command says which units and their
+    /// default); what a killed run can lose.
     #[arg(long, value_name = "N")]
     pub chunk_size: Option<usize>,
 }
@@ -232,10 +285,13 @@ impl ShardArgs {
     }
 
     fn parts_dir(&self, out: &Path) -> anyhow::Result<PathBuf> {
-        let dir = self
-            .parts
-            .clone()
-            .unwrap_or_else(|| twotail::run::parts_beside(out));
+        let dir = match &self.parts {
+            Some(dir) => dir.clone(),
+            None => {
+                twotail::run::check_old_parts("--parts", out)?;
+                twotail::run::parts_beside(out)
+            }
+        };
         if dir.exists() && !dir.is_dir() {
             return Err(bad(
                 "--parts",

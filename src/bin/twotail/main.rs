@@ -11,7 +11,7 @@
 mod args;
 mod cmd;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -27,8 +27,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Print the default robot (the paper's Figure 2a robot) as JSON.
-    Params,
+    /// Print a robot file (JSON) to edit: the default robot (the paper's Figure 2a robot), a
+    /// shipped robot by name or a file as read; --list names the shipped robots.
+    Params(cmd::params::ParamsArgs),
     /// Map the mean velocity over length ratio x frequency (the paper's Figure 2a): CSV and a picture.
     Sweep(cmd::sweep::SweepArgs),
     /// Find the reversal frequencies (roots of the mean velocity in frequency) at each ratio.
@@ -59,6 +60,13 @@ enum Command {
     /// into its output, byte for byte that of one unsharded run; refuses incomplete or
     /// mismatched sets.
     Merge(cmd::merge::MergeArgs),
+    /// Print the shell completion script of twotail for bash, zsh, fish, elvish or powershell
+    /// (e.g. `twotail completions bash > ~/.local/share/bash-completion/completions/twotail`).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
 }
 
 fn main() -> ExitCode {
@@ -82,10 +90,7 @@ fn main() -> ExitCode {
 
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Params => {
-            println!("{}", twotail::Robot::default().to_json());
-            Ok(())
-        }
+        Command::Params(a) => cmd::params::params(a),
         Command::Sweep(a) => cmd::sweep::sweep(a),
         Command::Reversal(a) => cmd::sweep::reversal(a),
         Command::Field(a) => cmd::field::field(a),
@@ -98,5 +103,14 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Design(a) => cmd::design::design(a),
         Command::Compare(a) => cmd::compare::compare(a),
         Command::Merge(a) => cmd::merge::merge(a),
+        Command::Completions { shell } => {
+            clap_complete::generate(
+                shell,
+                &mut Cli::command(),
+                "twotail",
+                &mut std::io::stdout(),
+            );
+            Ok(())
+        }
     }
 }

@@ -1,8 +1,10 @@
 //! `twotail compare`: measurements, the paper's model and this crate's
 //! models side by side ([`twotail::study::compare`]).
 
-use crate::args::{Files, FormatArg, ThreadArgs, bad, check_files, check_output_dir, flagged};
-use anyhow::Context;
+use crate::args::{
+    Files, FormatArg, ThreadArgs, bad, check_files, check_output_dir, flagged, load_robot,
+    robot_file, robot_label,
+};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::Robot;
@@ -11,17 +13,16 @@ use twotail::geometry::Geometry;
 use twotail::model::{Model, TimeDomain};
 use twotail::study::compare::{CompareLabels, CompareSpec, write_comparison};
 
-/// The Figure 5 robot, shipped in data/robots.
-const FIGURE5_ROBOT: &str = include_str!("../../../../data/robots/figure5.json");
-
 #[derive(Args)]
 pub struct CompareArgs {
-    /// Robot for the reversal frequencies (its short tail, head, radius...); default: the
-    /// paper's Figure 2a robot, the one behind the paper's own predictions.
-    #[arg(long, value_name = "FILE")]
+    /// Robot for the reversal frequencies (its short tail, head, radius...): a robot file or a
+    /// shipped robot's name (`twotail params --list`); default: the paper's Figure 2a robot,
+    /// the one behind the paper's own predictions.
+    #[arg(long, value_name = "FILE|NAME")]
     config: Option<PathBuf>,
-    /// Robot for the speeds; default: the Figure 5 robot (data/robots/figure5.json).
-    #[arg(long, value_name = "FILE")]
+    /// Robot for the speeds: a robot file or a shipped robot's name; default: figure5, the
+    /// paper's Figure 5 robot (data/robots/figure5.json).
+    #[arg(long, value_name = "FILE|NAME")]
     speeds_config: Option<PathBuf>,
     /// Measured reversal frequencies (ratio,reversal_hz,sd_hz[,ratio_sd]); default: Figure 6.
     #[arg(long, value_name = "FILE")]
@@ -82,7 +83,7 @@ fn parse_models(text: &str, segments: usize) -> anyhow::Result<Vec<Model>> {
 
 impl CompareArgs {
     fn spec(&self) -> anyhow::Result<CompareSpec> {
-        let label = |p: &Option<PathBuf>| p.as_ref().map(|p| p.display().to_string());
+        let label = |p: &Option<PathBuf>| p.as_deref().map(robot_label);
         let models = parse_models(&self.models, self.segments)?;
         let speeds = match &self.speeds {
             Some(p) => experiment::read_speeds(p)?,
@@ -90,12 +91,12 @@ impl CompareArgs {
         };
         let spec = CompareSpec {
             reference: match &self.config {
-                Some(p) => Robot::from_file(p)?,
+                Some(p) => load_robot("--config", p)?,
                 None => Robot::default(),
             },
             speed_robot: match &self.speeds_config {
-                Some(p) => Robot::from_file(p)?,
-                None => Robot::from_json(FIGURE5_ROBOT).context("the shipped Figure 5 robot")?,
+                Some(p) => load_robot("--speeds-config", p)?,
+                None => twotail::data::robots::named("figure5")?,
             },
             measured: match &self.reversals {
                 Some(p) => experiment::read_reversals(p)?.rows,
@@ -126,8 +127,8 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     check_output_dir(&args.out, &spec.output_files())?;
     let files = Files::new()
-        .input("--config", args.config.as_deref())
-        .input("--speeds-config", args.speeds_config.as_deref())
+        .input("--config", robot_file(args.config.as_deref()))
+        .input("--speeds-config", robot_file(args.speeds_config.as_deref()))
         .input("--reversals", args.reversals.as_deref())
         .input("--speeds", args.speeds.as_deref());
     check_files(files.outputs_in("--out", &args.out, &spec.output_files()))?;

@@ -31,9 +31,12 @@ enum DesignMode {
 
 /// The reference robot, the model and the threads of both designs.
 #[derive(Args)]
+#[command(mut_arg("config", |a| a.help(crate::args::config_help(
+    "The reference robot: its head, tail radii and material, fluid and drive band are kept; \
+     the design chooses the ratio (reversal: with the tail length that --geometry keeps) or the \
+     ratio and the short tail (steer)",
+))))]
 struct DesignModel {
-    /// The reference robot: its head, radius, material, fluid and drive band, and the tail
-    /// length the geometry keeps.
     #[command(flatten)]
     robot: RobotArgs,
     #[command(flatten)]
@@ -70,6 +73,9 @@ struct ReversalDesignArgs {
 }
 
 #[derive(Args)]
+#[command(mut_arg("chunk_size", |a| a.help(crate::args::chunk_help(
+    "candidate robots (ratio x short tail)", 32, 1,
+))))]
 struct SteerArgs {
     #[command(flatten)]
     base: DesignModel,
@@ -122,7 +128,7 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
     target.validate().map_err(flagged)?;
     let pool = args.base.threads.pool()?;
     check_output_dir(&args.out, &target.output_files())?;
-    let files = Files::new().input("--config", args.base.robot.config.as_deref());
+    let files = Files::new().input("--config", args.base.robot.file());
     check_files(files.outputs_in("--out", &args.out, &target.output_files()))?;
     let designs = pool.install(|| target.designs())?;
     print!("{}", target.table(&designs));
@@ -169,7 +175,7 @@ fn steer(args: SteerArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     let pool = args.base.threads.pool()?;
     check_output_dir(&args.out, &spec.output_files())?;
-    let files = Files::new().input("--config", args.base.robot.config.as_deref());
+    let files = Files::new().input("--config", args.base.robot.file());
     let files = files.outputs_in("--out", &args.out, &spec.output_files());
     check_files(args.shard.files(files, &args.out)?)?;
     let started = std::time::Instant::now();

@@ -1,7 +1,10 @@
 //! `twotail fit`: calibration of robot parameters to measurements
 //! ([`twotail::fit`]), for one or more geometry hypotheses.
 
-use crate::args::{Files, ModelArgs, PlotArgs, RobotArgs, ThreadArgs, check_files, check_output};
+use crate::args::{
+    Files, ModelArgs, PlotArgs, RobotArgs, ThreadArgs, check_files, check_output, load_robot,
+    robot_file,
+};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::Robot;
@@ -13,8 +16,11 @@ use twotail::predict::Predictor;
 use twotail::study::fit_report::{FitLabels, fit_json, fit_table};
 
 #[derive(Args)]
+#[command(mut_arg("config", |a| a.help(crate::args::config_help(
+    "The reference robot: its values of the --fit parameters start the fit (and set their \
+     default bounds), its other values are kept, and --geometry keeps its lengths",
+))))]
 pub struct FitArgs {
-    /// The reference robot, whose values start a fit and whose lengths the geometry keeps.
     #[command(flatten)]
     pub robot: RobotArgs,
     #[command(flatten)]
@@ -29,11 +35,11 @@ pub struct FitArgs {
     /// Speeds: CSV with columns ratio,frequency_hz,velocity_um_s,sd_um_s (optional lengths).
     #[arg(long, value_name = "FILE")]
     pub speeds: Option<PathBuf>,
-    /// The robot of the speeds, for a joint fit of two experiments (the paper's Figure 5
-    /// robot: data/robots/figure5.json). It keeps its own tail lengths and takes the fitted
+    /// The robot of the speeds, a robot file or a shipped robot's name, for a joint fit of two
+    /// experiments (the paper's Figure 5 robot: figure5). It keeps its own tail lengths and takes the fitted
     /// tail material and radii, fluid, wall and drive as they are, and the fitted head moment
     /// and sizes as the same factor of its own. Default: the speeds are of the --config robot.
-    #[arg(long, value_name = "FILE", requires = "speeds")]
+    #[arg(long, value_name = "FILE|NAME", requires = "speeds")]
     pub speeds_config: Option<PathBuf>,
     /// What the sds of the data stand for: spread (the between-robot spread of a group, as
     /// given) or mean (the error of the group mean, sd / sqrt(n), where the row gives n).
@@ -136,7 +142,7 @@ fn unknowns(args: &FitArgs, reference: &Robot) -> anyhow::Result<Vec<Unknown>> {
 pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     let reference = args.robot.robot()?;
     let speed_robot = match &args.speeds_config {
-        Some(p) => Some(Robot::from_file(p)?),
+        Some(p) => Some(load_robot("--speeds-config", p)?),
         None => None,
     };
     let sd = SdMeaning::parse("--sd", &args.sd)?;
@@ -153,10 +159,10 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     }
     let plot = args.plot.picture(&args.out)?;
     let files = Files::new()
-        .input("--config", args.robot.config.as_deref())
+        .input("--config", args.robot.file())
         .input("--reversals", args.reversals.as_deref())
         .input("--speeds", args.speeds.as_deref())
-        .input("--speeds-config", args.speeds_config.as_deref())
+        .input("--speeds-config", robot_file(args.speeds_config.as_deref()))
         .output("--out", Some(&args.out))
         .output("--robot-out", args.robot_out.as_deref())
         .output("--plot", plot.as_deref());

@@ -1,12 +1,15 @@
 //! `twotail indent`: the tail modulus from nanoindentation curves
 //! (Oliver-Pharr, [`twotail::indent`]).
 
-use crate::args::{Files, RobotArgs, bad, check_files, check_output, flagged};
+use crate::args::{Files, FormatArg, RobotArgs, check_files, check_output, flagged};
 use clap::{Args, ValueEnum};
-use std::path::PathBuf;
-use twotail::indent::{IndentParams, Tip, analyse};
+use std::path::{Path, PathBuf};
+use twotail::indent::{IndentParams, IndentResult, Tip, analyse};
 
 #[derive(Args)]
+#[command(mut_arg("config", |a| a.help(crate::args::config_help(
+    "The robot that --robot-out writes with the measured modulus",
+))))]
 pub struct IndentArgs {
     /// A curve: CSV with columns depth_nm,load_un (others, such as time_s, ignored). Repeat for several.
     #[arg(long, value_name = "FILE", required = true, num_args = 1..)]
@@ -68,12 +71,15 @@ pub struct IndentArgs {
     /// Write a robot file (the default robot, or --config) with the mean modulus as tails.youngs_modulus_pa.
     #[arg(long, value_name = "FILE")]
     robot_out: Option<PathBuf>,
-    /// The robot to update for --robot-out.
     #[command(flatten)]
     robot: RobotArgs,
-    /// Draw each curve with its fitted unloading law into this directory, as <curve name>.svg.
+    /// Draw each curve with its fitted unloading law into this folder (created if missing), as
+    /// <curve file name without extension>.svg (or .png with --format png).
     #[arg(long, value_name = "DIR")]
     plot: Option<PathBuf>,
+    /// Format of the pictures of --plot.
+    #[arg(long, value_enum, default_value_t = FormatArg::Svg, requires = "plot")]
+    format: FormatArg,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -107,58 +113,87 @@ impl IndentArgs {
     }
 }
 
+/// A curve read and analysed: its depths (m), loads (N) and result.
+struct Analysed {
+    depth: Vec<f64>,
+    load: Vec<f64>,
+    result: IndentResult,
+}
+
+impl IndentArgs {
+    /// The pictures of `--plot`, one per curve, in its folder (checked:
+    /// it is a folder or can be made).
+    fn pictures(&self) -> anyhow::Result<Vec<PathBuf>> {
+        let Some(dir) = &self.plot else {
+            return Ok(Vec::new());
+        };
+        let ext = twotail::io::PictureFormat::from(self.format).ext();
+        let names: Vec<String> = self
+            .curve
+            .iter()
+            .map(|c| {
+                let stem = c
+                    .file_stem()
+                    .map_or("curve".into(), |s| s.to_string_lossy());
+                format!("{stem}.{ext}")
+            })
+            .collect();
+        twotail::io::check_output_dir("--plot", dir, &names)?;
+        Ok(names.iter().map(|n| dir.join(n)).collect())
+    }
+
+    /// Every output checked against every input and each other.
+    fn check_files(&self, pictures: &[PathBuf]) -> anyhow::Result<()> {
+        for (flag, p) in [("--out", &self.out), ("--robot-out", &self.robot_out)] {
+            if let Some(p) = p {
+                check_output(flag, p)?;
+            }
+        }
+        let mut files = Files::new().input("--config", self.robot.file());
+        for c in &self.curve {
+            files = files.input("--curve", Some(c));
+        }
+        for p in pictures {
+            files = files.output("--plot", Some(p));
+        }
+        check_files(
+            files
+                .output("--out", self.out.as_deref())
+                .output("--robot-out", self.robot_out.as_deref()),
+        )
+    }
+}
+
+/// Reads and analyses the curve `path`, with a note on stderr about its
+/// negative loads.
+fn analyse_curve(path: &Path, params: &IndentParams) -> anyhow::Result<Analysed> {
+    let (depth, load) = twotail::study::indentation::read_curve(path)?;
+    let result = analyse(&path.display().to_string(), &depth, &load, params)?;
+    if result.negative_loads > 0 {
+        eprintln!(
+            "twotail: note: {}: {} negative loads (noise near contact, adhesion at pull-off), below the unloading fit window, which they do not enter",
+            path.display(),
+            result.negative_loads
+        );
+    }
+    Ok(Analysed {
+        depth,
+        load,
+        result,
+    })
+}
+
 pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
     let params = args.params()?;
-    for (flag, p) in [("--out", &args.out), ("--robot-out", &args.robot_out)] {
-        if let Some(p) = p {
-            check_output(flag, p)?;
-        }
-    }
-    let mut files = Files::new().input("--config", args.robot.config.as_deref());
-    for c in &args.curve {
-        files = files.input("--curve", Some(c));
-    }
-    let files = files
-        .output("--out", args.out.as_deref())
-        .output("--robot-out", args.robot_out.as_deref());
-    check_files(files)?;
+    let pictures = args.pictures()?;
+    args.check_files(&pictures)?;
     let robot = args.robot.robot()?;
-    if let Some(dir) = &args.plot {
-        if !dir.is_dir() {
-            return Err(bad(
-                "--plot",
-                format!("'{}' is not a directory", dir.display()),
-            ));
-        }
-    }
-    let mut results = Vec::new();
-    let mut curves = Vec::new();
-    for path in &args.curve {
-        let (h, p) = twotail::study::indentation::read_curve(path)?;
-        let res = analyse(&path.display().to_string(), &h, &p, &params)?;
-        if res.negative_loads > 0 {
-            eprintln!(
-                "twotail: note: {}: {} negative loads (noise near contact, adhesion at pull-off), below the unloading fit window, which they do not enter",
-                path.display(),
-                res.negative_loads
-            );
-        }
-        results.push(res);
-        curves.push((h, p));
-    }
-    if let Some(dir) = &args.plot {
-        for ((path, (h, p)), res) in args.curve.iter().zip(&curves).zip(&results) {
-            let stem = path
-                .file_stem()
-                .map_or("curve".into(), |s| s.to_string_lossy().into_owned());
-            let title = format!(
-                "{}: E = {:.4} GPa",
-                path.display(),
-                res.youngs_modulus / 1e9
-            );
-            twotail::plot::indentation_curve(&dir.join(format!("{stem}.svg")), h, p, res, &title)?;
-        }
-    }
+    let curves = args
+        .curve
+        .iter()
+        .map(|p| analyse_curve(p, &params))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let results: Vec<IndentResult> = curves.iter().map(|c| c.result).collect();
     let names: Vec<String> = args.curve.iter().map(|p| p.display().to_string()).collect();
     print!(
         "{}",
@@ -171,19 +206,54 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
         sd / 1e9,
         results.len()
     );
-    let mut set = twotail::outputs::OutputSet::new();
-    if let Some(out) = &args.out {
-        set.write_with(out, |p| {
-            twotail::study::indentation::write_results_csv(p, &names, &results)
-        })?;
-    }
-    if let Some(path) = &args.robot_out {
-        let robot = twotail::study::indentation::robot_with_modulus(robot, &names, &results)?;
-        set.write(path, robot.to_json().as_bytes())?;
-    }
-    set.commit()?;
+    let robot = match &args.robot_out {
+        Some(_) => Some(twotail::study::indentation::robot_with_modulus(
+            robot, &names, &results,
+        )?),
+        None => None,
+    };
+    write_outputs(&args, &names, &curves, robot, &pictures)?;
     for path in args.out.iter().chain(&args.robot_out) {
         println!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// The table, the robot and the pictures, written as one set; the
+/// pictures' folder is created if missing, and removed again if writing
+/// fails.
+fn write_outputs(
+    args: &IndentArgs,
+    names: &[String],
+    curves: &[Analysed],
+    robot: Option<twotail::Robot>,
+    pictures: &[PathBuf],
+) -> anyhow::Result<()> {
+    let created = args.plot.as_ref().filter(|d| !d.exists());
+    if let Some(dir) = created {
+        twotail::io::create_dir(dir)?;
+    }
+    let result = (|| -> anyhow::Result<()> {
+        let mut set = twotail::outputs::OutputSet::new();
+        if let Some(out) = &args.out {
+            let results: Vec<IndentResult> = curves.iter().map(|c| c.result).collect();
+            set.write_with(out, |p| {
+                twotail::study::indentation::write_results_csv(p, names, &results)
+            })?;
+        }
+        if let (Some(path), Some(robot)) = (&args.robot_out, &robot) {
+            set.write(path, robot.to_json().as_bytes())?;
+        }
+        for ((picture, c), name) in pictures.iter().zip(curves).zip(names) {
+            let title = format!("{name}: E = {:.4} GPa", c.result.youngs_modulus / 1e9);
+            set.write_with(picture, |p| {
+                twotail::plot::indentation_curve(p, &c.depth, &c.load, &c.result, &title)
+            })?;
+        }
+        Ok(set.commit()?)
+    })();
+    if let (Err(_), Some(dir)) = (&result, created) {
+        let _ = std::fs::remove_dir(dir);
+    }
+    result
 }

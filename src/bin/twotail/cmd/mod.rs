@@ -7,6 +7,7 @@ pub mod field;
 pub mod fit;
 pub mod indent;
 pub mod merge;
+pub mod params;
 pub mod simulate;
 pub mod sweep;
 pub mod uncertainty;

@@ -20,6 +20,7 @@ pub enum DriveArg {
 }
 
 #[derive(Args)]
+#[command(mut_arg("config", |a| a.help(crate::args::config_help("The robot to swim"))))]
 pub struct SimulateArgs {
     #[command(flatten)]
     robot: RobotArgs,
@@ -59,7 +60,19 @@ pub struct SimulateArgs {
         allow_hyphen_values = true
     )]
     rel_tol: f64,
-    /// Trajectory CSV: time_s,x_um,y_um,head_angle_rad at every step.
+    /// Trajectory CSV: time_s,x_um,y_um,head_angle_rad at every step, the head centre and the
+    /// body axis in the lab frame (see --help).
+    ///
+    /// The lab frame is the coils' (docs/model.md section 1): the origin at the workspace
+    /// centre, x along the axis of coils A and C, y along that of B and D, angles
+    /// counter-clockwise from +x. x_um, y_um are the head centre's position. head_angle_rad is
+    /// the angle from lab +x of the body axis, the body frame's +x: the head's magnetic moment,
+    /// pointing from the head to the short tail. The mean field points along +y, so a
+    /// fixed-frequency run starts with the robot along +y (head_angle_rad near pi/2, the head
+    /// centre shifted off the origin by the beat's first harmonic) and a positive mean
+    /// velocity (short tail ahead, below the reversal) moves it toward +y. A schedule row
+    /// turns the mean field to the heading pi/2 - omega_z_rad from +x, and the row's velocity
+    /// is measured along that heading.
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Tail shapes over the last period, 16 instants: time_s,tail,node,x_um,y_um.
@@ -132,7 +145,7 @@ impl SimulateArgs {
             sim.periodic(f, self.periods).map_err(flagged)?;
         }
         let files = Files::new()
-            .input("--config", self.robot.config.as_deref())
+            .input("--config", self.robot.file())
             .input("--coils", self.coils.coils.as_deref())
             .input("--schedule", self.schedule.as_deref())
             .output("--out", self.out.as_deref())

@@ -15,6 +15,9 @@ use twotail::run::{JobSpec, Output};
 
 /// The robot, the model and the grid, shared by `sweep` and `reversal`.
 #[derive(Args)]
+#[command(mut_arg("config", |a| a.help(crate::args::config_help(
+    "The robot, whose tail ratio --ratio replaces (its short tail kept)",
+))))]
 pub struct StudyArgs {
     #[command(flatten)]
     robot: RobotArgs,
@@ -38,6 +41,9 @@ impl StudyArgs {
 }
 
 #[derive(Args)]
+#[command(mut_arg("chunk_size", |a| a.help(crate::args::chunk_help(
+    "points (ratio x frequency)", 4096, 4,
+))))]
 pub struct SweepArgs {
     #[command(flatten)]
     study: StudyArgs,
@@ -51,6 +57,9 @@ pub struct SweepArgs {
 }
 
 #[derive(Args)]
+#[command(mut_arg("chunk_size", |a| a.help(crate::args::chunk_help(
+    "ratios (each scanned over every --freq)", 64, 1,
+))))]
 pub struct ReversalArgs {
     #[command(flatten)]
     study: StudyArgs,
@@ -64,7 +73,7 @@ pub struct ReversalArgs {
 pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     check_output("--out", &args.out)?;
     let picture = args.plot.picture(&args.out)?;
-    let files = Files::new().input("--config", args.study.robot.config.as_deref());
+    let files = Files::new().input("--config", args.study.robot.file());
     let files = with_provenance(files, "--out", &args.out).output("--plot", picture.as_deref());
     check_files(args.shard.files(files, &args.out)?)?;
     let (spec, pool) = args.study.spec()?;
@@ -114,7 +123,7 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
         return Ok(());
     };
     check_output("--out", out)?;
-    let files = Files::new().input("--config", args.study.robot.config.as_deref());
+    let files = Files::new().input("--config", args.study.robot.file());
     check_files(
         args.shard
             .files(with_provenance(files, "--out", out), out)?,

@@ -13,9 +13,14 @@ use twotail::run::{JobSpec, Output};
 use twotail::uncertainty::Uncertain;
 
 #[derive(Args)]
+#[command(mut_arg("config", |a| a.help(crate::args::config_help(
+    "The reference robot: the values of the parameters not varied by --vary, and the tail \
+     length that --geometry keeps as a drawn ratio changes",
+))))]
+#[command(mut_arg("chunk_size", |a| a.help(crate::args::chunk_help(
+    "samples (of one group's run)", 256, 2,
+))))]
 pub struct UncertaintyArgs {
-    /// The reference robot: the means of the parameters not varied, and the lengths the
-    /// geometry keeps.
     #[command(flatten)]
     robot: RobotArgs,
     #[command(flatten)]
@@ -117,7 +122,7 @@ pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     let pool = args.threads.pool()?;
     check_output_dir(&args.out, &spec.output_files()?)?;
-    let files = Files::new().input("--config", args.robot.config.as_deref());
+    let files = Files::new().input("--config", args.robot.file());
     let files = files.outputs_in("--out", &args.out, &spec.output_files()?);
     check_files(args.shard.files(files, &args.out)?)?;
     let started = std::time::Instant::now();
