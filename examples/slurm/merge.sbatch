@@ -4,7 +4,7 @@
 # the missing chunks) or parts of a different run (another config, grid,
 # model or version). For the picture it refines the reversal frequencies
 # (a few time-domain runs for every ratio with a sign change), resumably in
-# map.parts/reversals: resubmitted after a time limit, it skips the rows done.
+# map.csv.parts/reversals: resubmitted after a time limit, it skips the rows done.
 #SBATCH --job-name=twotail-merge
 #SBATCH --cpus-per-task=4
 #SBATCH --time=00:30:00
@@ -12,4 +12,4 @@
 set -euo pipefail
 
 TWOTAIL=${TWOTAIL:-./target/release/twotail}
-"$TWOTAIL" merge --parts map.parts --out map.csv
+"$TWOTAIL" merge --parts map.csv.parts --out map.csv

@@ -9,8 +9,8 @@ trap 'rm -rf "$work"' EXIT
 grid=(--ratio 1:2:101 --freq 1:20:400 --chunk-size 4096)
 for id in 0 1 2 3; do
     SLURM_ARRAY_TASK_ID=$id SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_COUNT=4 \
-        "$TWOTAIL" sweep "${grid[@]}" --out "$work/map.csv" --parts "$work/map.parts" --shard slurm
+        "$TWOTAIL" sweep "${grid[@]}" --out "$work/map.csv" --parts "$work/map.csv.parts" --shard slurm
 done
-"$TWOTAIL" merge --parts "$work/map.parts" --out "$work/map.csv"
+"$TWOTAIL" merge --parts "$work/map.csv.parts" --out "$work/map.csv"
 "$TWOTAIL" sweep "${grid[@]}" --out "$work/one.csv"
 cmp "$work/map.csv" "$work/one.csv" && echo "merged shards = one run, byte for byte"

@@ -20,5 +20,5 @@ set -euo pipefail
 TWOTAIL=${TWOTAIL:-./target/release/twotail}
 # The same command in every task; only the shard differs (from SLURM_ARRAY_TASK_ID).
 "$TWOTAIL" sweep --model nonlinear --ratio 1:2:41 --freq 1:20:96 \
-    --out map.csv --parts map.parts --shard slurm \
+    --out map.csv --parts map.csv.parts --shard slurm \
     --threads "${SLURM_CPUS_PER_TASK:-1}"

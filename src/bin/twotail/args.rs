@@ -56,7 +56,7 @@ impl RobotArgs {
     /// `--config` for the outputs' `produced_by`: the path as given, or
     /// `NAME (shipped)`.
     pub fn label(&self) -> Option<String> {
-        self.config.as_deref().map(|p| robot_label(p))
+        self.config.as_deref().map(robot_label)
     }
 
     /// `--config` if it is a file: an input no output may replace.

@@ -60,8 +60,8 @@ pub struct SimulateArgs {
         allow_hyphen_values = true
     )]
     rel_tol: f64,
-    /// Trajectory CSV: time_s,x_um,y_um,head_angle_rad at every step, the head centre and the
-    /// body axis in the lab frame (see --help).
+    /// Trajectory CSV: time_s,x_um,y_um,head_angle_rad at every step: the head centre and the
+    /// body axis's angle in the coils' lab frame, origin at the workspace centre.
     ///
     /// The lab frame is the coils' (docs/model.md section 1): the origin at the workspace
     /// centre, x along the axis of coils A and C, y along that of B and D, angles
