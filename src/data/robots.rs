@@ -57,8 +57,9 @@ pub enum Source {
     Shipped(&'static str),
 }
 
-/// The robot that `given` names, as given by `flag`: the file `given` if a
-/// regular file is there, else the shipped robot of that name.
+/// The robot that `given` names, as given by `flag`: the file `given` if
+/// anything but a folder is there (a regular file, or a pipe such as a
+/// shell's `<(...)`), else the shipped robot of that name.
 ///
 /// Anything else is an input error of `flag` that quotes the file's own
 /// error and lists the shipped names; a name is the file name without
@@ -66,7 +67,7 @@ pub enum Source {
 /// is refused with a hint rather than read as the shipped one: a path
 /// stays a path.
 pub fn resolve(flag: &str, given: &Path) -> Result<Source> {
-    if given.is_file() {
+    if given.exists() && !given.is_dir() {
         return Ok(Source::File(given.to_owned()));
     }
     if let Some(name) = given
@@ -76,7 +77,7 @@ pub fn resolve(flag: &str, given: &Path) -> Result<Source> {
         return Ok(Source::Shipped(name));
     }
     let why = match std::fs::metadata(given) {
-        Ok(_) => "not a regular file".to_string(),
+        Ok(_) => "a folder".to_string(),
         Err(e) => e.to_string(),
     };
     let hint = given

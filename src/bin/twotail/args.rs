@@ -83,9 +83,11 @@ pub fn robot_label(given: &Path) -> String {
         .map_or_else(|_| given.display().to_string(), |s| s.label())
 }
 
-/// A robot flag's value if it is a file: an input no output may replace.
+/// A robot flag's value unless it names a shipped robot: an input file no
+/// output may replace.
 pub fn robot_file(given: Option<&Path>) -> Option<&Path> {
-    given.filter(|p| p.is_file())
+    use twotail::data::robots::{Source, resolve};
+    given.filter(|p| !matches!(resolve("", p), Ok(Source::Shipped(_))))
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
