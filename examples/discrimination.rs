@@ -20,7 +20,7 @@
 
 use twotail::Robot;
 use twotail::experiment::paper;
-use twotail::fit::{FitData, FitResult, FitSetup, HeldOut, Unknown, fit, leave_one_out};
+use twotail::fit::{FitData, FitRequest, FitResult, HeldOut, SdMeaning, fit, leave_one_out};
 use twotail::geometry::Geometry;
 use twotail::model::{Model, Steady, TimeDomain};
 use twotail::parameter::Parameter;
@@ -106,19 +106,20 @@ fn fit_row(
         reference.fluid.wall_distance_um = Some(WALL_START_UM);
         speed_robot.fluid.wall_distance_um = Some(WALL_START_UM);
     }
-    let mut unknowns = params
-        .iter()
-        .map(|&p| Unknown::around(p, &reference))
-        .collect::<twotail::Result<Vec<_>>>()?;
-    for u in unknowns.iter_mut() {
-        if u.parameter == Parameter::WallDistanceUm {
-            u.lower = u.lower.max(speed_robot.closest_wall_um() * (1.0 + 1e-9));
-        }
-    }
-    let setup = FitSetup {
+    // The request raises a fitted wall's lower bound to the speed robot's
+    // closest wall too (the wall is shared).
+    let request = FitRequest {
+        reference,
         speed_robot: Some(speed_robot),
-        ..FitSetup::new(reference, geometry, unknowns, Predictor::new(model))
+        data: data.clone(),
+        sd: SdMeaning::default(),
+        predictor: Predictor::new(model),
+        parameters: params.to_vec(),
+        bounds: Vec::new(),
+        geometries: vec![geometry],
+        leave_one_out: false,
     };
+    let setup = request.setups()?.remove(0);
     let names: Vec<&str> = params.iter().map(|p| p.name()).collect();
     eprintln!(
         "fitting {} ({geometry}, {})",

@@ -7,11 +7,9 @@ use crate::args::{
 };
 use clap::Args;
 use std::path::PathBuf;
-use twotail::Robot;
-use twotail::experiment;
-use twotail::fit::{FitData, FitSetup, SdMeaning, Unknown, fit as fit_data, leave_one_out};
+use twotail::fit::{FitData, FitRequest, FitRun, SdMeaning, load_data};
 use twotail::geometry::Geometry;
-use twotail::parameter::{self, Parameter};
+use twotail::parameter;
 use twotail::predict::Predictor;
 use twotail::study::fit_report::{FitLabels, fit_json, fit_table};
 
@@ -75,84 +73,29 @@ pub struct FitArgs {
     pub plot: PlotArgs,
 }
 
-/// The data of `--reversals`/`--speeds`, or the paper's Figure 6 if neither is given.
-pub fn load_data(
-    reversals: &Option<PathBuf>,
-    speeds: &Option<PathBuf>,
-) -> anyhow::Result<(FitData, Vec<String>)> {
-    let mut sources = Vec::new();
-    let mut data = FitData::default();
-    if reversals.is_none() && speeds.is_none() {
-        data.reversals = experiment::paper::figure6_reversals().rows;
-        sources.push("the paper's Figure 6 (data/experiments/figure6_reversals.csv)".to_string());
-    }
-    if let Some(p) = reversals {
-        data.reversals = experiment::read_reversals(p)?.rows;
-        sources.push(p.display().to_string());
-    }
-    if let Some(p) = speeds {
-        let table = experiment::read_speeds(p)?;
-        // The paper's Figure 5 file says its sd is ASSUMED.
-        data.speed_sd_assumed = table.provenance.contains("ASSUMED");
-        data.speeds = table.rows;
-        sources.push(p.display().to_string());
-    }
-    Ok((data, sources))
-}
-
-/// The unknowns of `--fit` with the bounds of `--bound`.
-fn unknowns(args: &FitArgs, reference: &Robot) -> anyhow::Result<Vec<Unknown>> {
-    let params = parameter::parse_list("--fit", &args.fit)?;
-    let mut out: Vec<Unknown> = params
-        .iter()
-        .map(|&p| Unknown::around(p, reference))
-        .collect::<twotail::Result<_>>()?;
-    for text in &args.bounds {
-        let bad = |message: String| twotail::Error::InvalidInput {
-            name: "--bound".into(),
-            message,
-        };
-        let (name, range) = text
-            .split_once('=')
-            .ok_or_else(|| bad(format!("'{text}': expected NAME=LOWER:UPPER")))?;
-        let p = Parameter::parse("--bound", name)?;
-        let (lo, hi) = range
-            .split_once(':')
-            .ok_or_else(|| bad(format!("'{text}': expected NAME=LOWER:UPPER")))?;
-        let num = |s: &str| -> anyhow::Result<f64> {
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| bad(format!("'{text}': '{s}' is not a finite number")).into())
-        };
-        let (lo, hi) = (num(lo)?, num(hi)?);
-        let u = out.iter_mut().find(|u| u.parameter == p).ok_or_else(|| {
-            bad(format!(
-                "'{p}' is not among the fitted parameters (--fit {})",
-                args.fit
-            ))
-        })?;
-        u.lower = lo;
-        u.upper = hi;
-    }
-    Ok(out)
-}
-
 pub fn fit(args: FitArgs) -> anyhow::Result<()> {
-    let reference = args.robot.robot()?;
     let speed_robot = match &args.speeds_config {
         Some(p) => Some(load_robot("--speeds-config", p)?),
         None => None,
     };
-    let sd = SdMeaning::parse("--sd", &args.sd)?;
-    let predictor = Predictor::new(args.model.model()?);
+    let bounds = args
+        .bounds
+        .iter()
+        .map(|b| twotail::fit::parse_bound("--bound", b))
+        .collect::<twotail::Result<_>>()?;
+    let request = FitRequest {
+        reference: args.robot.robot()?,
+        speed_robot,
+        data: FitData::default(),
+        sd: SdMeaning::parse("--sd", &args.sd)?,
+        predictor: Predictor::new(args.model.model()?),
+        parameters: parameter::parse_list("--fit", &args.fit)?,
+        bounds,
+        geometries: Geometry::parse_list("--geometry", &args.geometry)?,
+        leave_one_out: !args.no_loo,
+    };
     let pool = args.threads.pool()?;
-    let geometries = Geometry::parse_list("--geometry", &args.geometry)?;
-    let mut unknowns = unknowns(&args, &reference)?;
-    if let Some(s) = &speed_robot {
-        shared_wall_bound(&mut unknowns, s, &reference, &args)?;
-    }
+    request.unknowns().map_err(as_flags)?;
     check_output("--out", &args.out)?;
     if let Some(p) = &args.robot_out {
         check_output("--robot-out", p)?;
@@ -167,34 +110,20 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
         .output("--robot-out", args.robot_out.as_deref())
         .output("--plot", plot.as_deref());
     check_files(files)?;
-    let (data, sources) = load_data(&args.reversals, &args.speeds)?;
-    check_rows(&data, &geometries, &reference, speed_robot.as_ref(), sd)?;
+    let (data, sources) = load_data(args.reversals.as_deref(), args.speeds.as_deref())?;
+    let request = FitRequest { data, ..request };
+    request.check()?;
     let started = std::time::Instant::now();
-    let setups: Vec<FitSetup> = geometries
-        .iter()
-        .map(|&geometry| FitSetup {
-            sd,
-            speed_robot: speed_robot.clone(),
-            ..FitSetup::new(
-                reference.clone(),
-                geometry,
-                unknowns.clone(),
-                predictor.clone(),
-            )
-        })
-        .collect();
-    let results = pool.install(|| run_fits(&args, &data, &setups))?;
-    let best = (0..results.len())
-        .min_by(|&a, &b| results[a].0.chi_square.total_cmp(&results[b].0.chi_square))
-        .expect("at least one geometry");
-    print!("{}", fit_table(&results));
+    let note = |m: &str| eprintln!("twotail: {m}");
+    let run = pool.install(|| request.run(&note)).map_err(as_flags)?;
+    print!("{}", fit_table(&run.results));
     let outputs = Outputs {
         plot: plot.as_deref(),
         sources,
-        data: &data,
-        predictor: &predictor,
+        data: &request.data,
+        predictor: &request.predictor,
     };
-    write_outputs(&args, &results, best, outputs)?;
+    write_outputs(&args, &run, outputs)?;
     let elapsed = started.elapsed().as_secs_f64();
     match &plot {
         Some(p) => {
@@ -209,6 +138,16 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The library's names of the fit's settings as the flags that set them.
+fn as_flags(e: twotail::Error) -> anyhow::Error {
+    match e {
+        twotail::Error::InvalidInput { name, message } if name == "bound" => {
+            crate::args::bad("--bound", message)
+        }
+        other => other.into(),
+    }
+}
+
 /// What the outputs of a fit need besides the arguments and the results.
 struct Outputs<'a> {
     plot: Option<&'a std::path::Path>,
@@ -218,12 +157,8 @@ struct Outputs<'a> {
 }
 
 /// `fit.json`, the picture and the fitted robot, written as one set.
-fn write_outputs(
-    args: &FitArgs,
-    results: &[twotail::study::fit_report::Fitted],
-    best: usize,
-    o: Outputs,
-) -> anyhow::Result<()> {
+fn write_outputs(args: &FitArgs, run: &FitRun, o: Outputs) -> anyhow::Result<()> {
+    let (results, best) = (&run.results[..], run.best);
     let labels = FitLabels {
         config: args.robot.label(),
         data: o.sources,
@@ -242,118 +177,13 @@ fn write_outputs(
         })?;
     }
     if let Some(p) = &args.robot_out {
-        let robot = fitted_robot(&results[best].0, args);
+        let from = args
+            .robot
+            .label()
+            .unwrap_or_else(|| "the default robot".into());
+        let robot = run.fitted_robot(&args.fit, &from);
         set.write(p, (robot.to_json() + "\n").as_bytes())?;
     }
     set.commit()?;
-    Ok(())
-}
-
-/// A shared wall no closer than the speed robot `s` allows either: the
-/// lower bound of a fitted `wall_distance_um` without `--bound` raised to
-/// its limit, and a start closer than that refused.
-fn shared_wall_bound(
-    unknowns: &mut [Unknown],
-    s: &Robot,
-    reference: &Robot,
-    args: &FitArgs,
-) -> anyhow::Result<()> {
-    // A shared wall no closer than the speed robot allows either.
-    for u in unknowns.iter_mut() {
-        let bounded = args
-            .bounds
-            .iter()
-            .any(|b| b.trim().starts_with("wall_distance_um"));
-        if u.parameter == Parameter::WallDistanceUm && !bounded {
-            let closest = s.closest_wall_um();
-            let start = Parameter::WallDistanceUm.get(reference);
-            if start < closest {
-                return Err(twotail::Error::invalid(
-                    "fluid.wall_distance_um",
-                    start,
-                    format!(
-                        ">= {:.2} um, the closest wall the --speeds-config robot allows (the wall is shared)",
-                        (closest * 100.0).ceil() / 100.0
-                    ),
-                )
-                .into());
-            }
-            u.lower = u.lower.max(closest * (1.0 + 1e-9));
-        }
-    }
-    Ok(())
-}
-
-/// Each setup's fit and, unless `--no-loo`, its leave-one-out check.
-fn run_fits(
-    args: &FitArgs,
-    data: &FitData,
-    setups: &[FitSetup],
-) -> anyhow::Result<Vec<twotail::study::fit_report::Fitted>> {
-    let mut results = Vec::new();
-    for setup in setups {
-        let (geometry, model) = (setup.geometry, setup.predictor.model.name());
-        eprintln!(
-            "twotail: fitting {} ({model} model, geometry {geometry})",
-            args.fit
-        );
-        let r = fit_data(data, setup)?;
-        let loo = if args.no_loo {
-            None
-        } else {
-            eprintln!("twotail: leave-one-out, geometry {geometry}");
-            Some(leave_one_out(data, setup)?)
-        };
-        results.push((r, loo));
-    }
-    Ok(results)
-}
-
-/// The fitted robot of `r` as a robot file, its provenance saying how it
-/// was made.
-fn fitted_robot(r: &twotail::fit::FitResult, args: &FitArgs) -> Robot {
-    let mut robot = r.robot.clone();
-    let values: Vec<String> = r
-        .estimates
-        .iter()
-        .map(|e| format!("{} = {}", e.parameter, e.value))
-        .collect();
-    robot.provenance = format!(
-        "Fitted by twotail fit --fit {} (geometry {}, {} model, --sd {}): {}; {}. Started from {}.",
-        args.fit,
-        r.geometry,
-        r.model,
-        r.sd.name(),
-        values.join(", "),
-        twotail::study::fit_report::statistics_text(r),
-        args.robot
-            .label()
-            .unwrap_or_else(|| "the default robot".into()),
-    );
-    robot
-}
-
-/// Checks every row against every geometry before any work.
-fn check_rows(
-    data: &FitData,
-    geometries: &[Geometry],
-    reference: &Robot,
-    speed_robot: Option<&Robot>,
-    sd: SdMeaning,
-) -> anyhow::Result<()> {
-    twotail::fit::observations(data, sd)?;
-    for g in geometries {
-        for r in &data.reversals {
-            let line = format!("reversals line {}", r.line);
-            g.robot(reference, r.ratio, r.short_um(), &line)?;
-        }
-        for s in &data.speeds {
-            let line = format!("speeds line {}", s.line);
-            match speed_robot {
-                Some(robot) => Geometry::FixedShort.robot(robot, s.ratio, s.short_um(), &line)?,
-                None => g.robot(reference, s.ratio, s.short_um(), &line)?,
-            };
-        }
-    }
     Ok(())
 }
