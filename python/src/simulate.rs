@@ -96,13 +96,15 @@ fn trajectory<'py>(py: Python<'py>, out: &Bound<'py, PyDict>, t: &[[f64; 4]]) ->
 /// segment of a schedule) and the trajectory `time_s`, `x_um`, `y_um`,
 /// `head_angle_rad` as numpy arrays, at every accepted step.
 ///
-/// The trajectory is in the lab frame: lab +y is the mean field direction,
-/// along which the robot starts (its body +x, the short tail's side, along
-/// lab +y, so that a positive body velocity is motion toward +y); the
-/// origin is the centre of the head's lateral beat at t = 0 (the head
-/// starts on the steady solution's shape, displaced along x by its beat);
-/// `head_angle_rad` is the angle of the body's +x axis from lab +x,
-/// counter-clockwise (pi/2 less the steady beat's head angle at t = 0).
+/// The trajectory is in the coils' lab frame (docs/model.md section 1):
+/// the origin at the workspace centre, x along coils A and C, y along B
+/// and D, angles counter-clockwise from +x. `x_um`, `y_um` are the head
+/// centre; `head_angle_rad` is the angle from +x of the body's +x axis
+/// (the magnetic moment, pointing to the short tail). The mean field is
+/// along +y, so a run at `freq` starts along +y (the angle near pi/2, the
+/// head shifted off the origin by its beat) and a positive mean velocity
+/// carries it toward +y; a schedule row turns the heading to
+/// pi/2 - omega_z_rad.
 ///
 /// Either `freq` (Hz, in (0, 1e4]; run to the periodic state, or
 /// `periods` periods) or `schedule` (a CSV path or rows `(duration_s,
