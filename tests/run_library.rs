@@ -36,6 +36,7 @@ fn mc_spec() -> MonteCarloSpec {
         frequencies: vec![3.0],
         bins: 10,
         picture_format: PictureFormat::Svg,
+        picture_size: Default::default(),
         labels: McLabels::default(),
     }
 }
@@ -48,6 +49,7 @@ fn steer_spec() -> SteerSpec {
         short_lengths_um: vec![150.0, 250.0],
         keep: 3,
         picture_format: PictureFormat::Svg,
+        picture_size: Default::default(),
         labels: SteerLabels::default(),
     }
 }

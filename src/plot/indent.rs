@@ -2,14 +2,13 @@
 //! unloading law, the unloading tangent and the contact depth.
 
 use super::axes::{draw_axes, draw_legend};
-use super::render::{DrawResult, FONT, Picture, msg, write_picture};
+use super::render::{DrawResult, FONT, Picture, PictureFile, msg, write_picture};
 use crate::error::{Error, Result};
 use crate::indent::IndentResult;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::ops::Range;
-use std::path::Path;
 
 /// Size of the picture in pixels (width, height).
 const SIZE: (u32, u32) = (800, 600);
@@ -44,15 +43,15 @@ const MEASURED: RGBColor = RGBColor(40, 70, 160);
 /// `depth_m` and `load_n` differ or there are fewer than 2 points, or the
 /// result has no positive maximum load or stiffness; [`Error::Io`] if
 /// rendering or writing fails.
-pub fn indentation_curve(
-    path: &Path,
+pub fn indentation_curve<'a>(
+    file: impl Into<PictureFile<'a>>,
     depth_m: &[f64],
     load_n: &[f64],
     result: &IndentResult,
     title: &str,
 ) -> Result<()> {
     let curve = Curve::new(depth_m, load_n, result, title)?;
-    write_picture(path, &curve)
+    write_picture(file.into(), &curve)
 }
 
 /// A curve and its analysis, checked and converted to nm and uN.

@@ -28,11 +28,13 @@
 //! | `indent`    | a load-displacement curve with its fitted unloading law     |
 //! | `chart`     | x-y charts and histograms                                   |
 //! | `render`    | the `Picture` trait, the font, SVG and PNG files           |
+//! | `bitmap`    | the PNG drawing surface, its text on one baseline           |
 //! | `axes`      | tick labels and framed axes shared by the heatmaps          |
 //! | `grid`      | heatmap cell edges and cells                                |
 //! | `colour`    | colour scales and colour bars                               |
 
 mod axes;
+mod bitmap;
 mod chart;
 mod colour;
 mod field;
@@ -42,8 +44,10 @@ mod render;
 mod swim;
 mod velocity;
 
+pub use crate::io::{PICTURE_PX, PictureSize};
 pub use chart::{Chart, Histogram, Marker, Series, SeriesStyle, histogram, xy_chart};
 pub use field::{field_map, field_period};
 pub use indent::indentation_curve;
+pub use render::PictureFile;
 pub use swim::swim_strobe;
 pub use velocity::{velocity_map, velocity_map_titled};

@@ -3,40 +3,97 @@
 //! [`write_picture`], which picks the format from the extension and writes
 //! the file atomically.
 
+use super::bitmap::Baseline;
 use crate::error::{Error, Result};
+use crate::io::PictureSize;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 /// Font family used for all text; registered from the embedded font.
 pub(super) const FONT: &str = "sans-serif";
 /// DejaVu Sans, embedded so that no system font is needed.
-const FONT_BYTES: &[u8] = include_bytes!("../../data/fonts/DejaVuSans.ttf");
+pub(super) const FONT_BYTES: &[u8] = include_bytes!("../../data/fonts/DejaVuSans.ttf");
 /// A rendering failure inside plotters, as a message.
 pub(super) type DrawResult = std::result::Result<(), String>;
 
 /// A picture that can be drawn on any plotters backend.
 pub(super) trait Picture {
-    /// Size in pixels (width, height).
+    /// The picture's own size in pixels (width, height).
     fn size(&self) -> (u32, u32);
-    /// Draws the whole picture on `root` (which starts at pixel (0, 0)).
+    /// Draws the whole picture on `root` (which starts at pixel (0, 0)),
+    /// laid out for the size of `root`.
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
 }
 
-/// Renders `picture` to `path`, as PNG if the extension is `png` (any case)
-/// and as SVG otherwise, and writes the file atomically.
-pub(super) fn write_picture(path: &Path, picture: &impl Picture) -> Result<()> {
+/// Where a picture goes and how big it is: a path (SVG, or PNG if it ends
+/// in `.png`, any case) and a [`PictureSize`].
+///
+/// Every picture function takes `impl Into<PictureFile>`: a `&Path` or
+/// `&PathBuf` alone gives the picture's own size, and
+/// `PictureFile::new(path, size)` (or `(path, size)`) the size asked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PictureFile<'a> {
+    /// The file.
+    pub path: &'a Path,
+    /// Its size in pixels.
+    pub size: PictureSize,
+}
+
+impl<'a> PictureFile<'a> {
+    /// The picture `path` of `size`.
+    pub fn new(path: &'a Path, size: PictureSize) -> PictureFile<'a> {
+        PictureFile { path, size }
+    }
+}
+
+impl<'a> From<&'a Path> for PictureFile<'a> {
+    fn from(path: &'a Path) -> Self {
+        PictureFile::new(path, PictureSize::default())
+    }
+}
+
+impl<'a> From<&'a PathBuf> for PictureFile<'a> {
+    fn from(path: &'a PathBuf) -> Self {
+        PictureFile::new(path, PictureSize::default())
+    }
+}
+
+impl<'a> From<(&'a Path, PictureSize)> for PictureFile<'a> {
+    fn from((path, size): (&'a Path, PictureSize)) -> Self {
+        PictureFile::new(path, size)
+    }
+}
+
+impl<'a> From<(&'a PathBuf, PictureSize)> for PictureFile<'a> {
+    fn from((path, size): (&'a PathBuf, PictureSize)) -> Self {
+        PictureFile::new(path, size)
+    }
+}
+
+/// Renders `picture` to `file`, at the size asked (its own size for the
+/// sides not given), as PNG if the extension is `png` (any case) and as
+/// SVG otherwise, and writes the file atomically.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] if a side of the size is outside
+/// [`crate::io::PICTURE_PX`] (nothing is written); [`Error::Io`] if
+/// rendering or writing fails.
+pub(super) fn write_picture(file: PictureFile<'_>, picture: &impl Picture) -> Result<()> {
+    file.size.validate()?;
+    let path = file.path;
+    let size = file.size.resolve(picture.size());
     register_font().map_err(|m| plot_error(path, m))?;
     let png = path
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("png"));
     let bytes = if png {
-        render_png(path, picture)?
+        render_png(path, size, picture)?
     } else {
-        render_svg(path, picture)?.into_bytes()
+        render_svg(path, size, picture)?.into_bytes()
     };
     crate::io::atomic_write(path, |out| {
         out.write_all(&bytes).map_err(|source| Error::Io {
@@ -73,10 +130,10 @@ pub(super) fn msg<E: std::fmt::Display>(e: E) -> String {
 }
 
 /// Renders an SVG document in memory.
-fn render_svg(path: &Path, picture: &impl Picture) -> Result<String> {
+fn render_svg(path: &Path, size: (u32, u32), picture: &impl Picture) -> Result<String> {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, picture.size()).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
         picture.draw(&root).map_err(|m| plot_error(path, m))?;
         root.present().map_err(|e| plot_error(path, msg(e)))?;
     }
@@ -84,11 +141,10 @@ fn render_svg(path: &Path, picture: &impl Picture) -> Result<String> {
 }
 
 /// Renders into an RGB buffer in memory and encodes it as PNG.
-fn render_png(path: &Path, picture: &impl Picture) -> Result<Vec<u8>> {
-    let (w, h) = picture.size();
+fn render_png(path: &Path, (w, h): (u32, u32), picture: &impl Picture) -> Result<Vec<u8>> {
     let mut rgb = vec![0u8; (w * h * 3) as usize];
     {
-        let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
+        let root = Baseline(BitMapBackend::with_buffer(&mut rgb, (w, h))).into_drawing_area();
         picture.draw(&root).map_err(|m| plot_error(path, m))?;
         root.present().map_err(|e| plot_error(path, msg(e)))?;
     }

@@ -3,21 +3,21 @@
 
 use super::axes::{decimals, draw_axes, draw_legend};
 use super::colour::{draw_colour_bar, ramp};
-use super::render::{DrawResult, FONT, Picture, msg, write_picture};
+use super::render::{DrawResult, FONT, Picture, PictureFile, msg, write_picture};
 use crate::error::{Error, Result};
 use nalgebra::Vector2;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::Ranged;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::ops::Range;
-use std::path::Path;
 
 /// Size of the picture in pixels (width, height).
 const SIZE: (u32, u32) = (1200, 600);
-/// Width of the strobe panel (its colour bar included); the trajectory
-/// panel takes the rest.
-const STROBE_WIDTH: i32 = 650;
+/// Share of the width for the strobe panel (its colour bar included); the
+/// trajectory panel takes the rest.
+const STROBE_SHARE: f64 = 650.0 / 1200.0;
 /// Width of the colour bar's area, labels included.
 const BAR_WIDTH: i32 = 110;
 /// Points on the outline of each head ellipse.
@@ -58,13 +58,16 @@ const PATH_COLOUR: RGBColor = RGBColor(34, 94, 168);
 ///   and its last with a triangle, with their times in the legend. A path
 ///   less than 1 um across is drawn on a range of 1 um.
 ///
-/// Both panels have axes "x (um)" and "y (um)" at equal scales on x and y
+/// The tails of the latest instant are named at their free ends, "long
+/// tail" and "short tail" (by their lengths along the centreline).
+///
+/// Both panels have axes "x (µm)" and "y (µm)" at equal scales on x and y
 /// (a length is as long across as up), with ranges that fit the drawing
 /// with a margin and fill the plot area.
 ///
 /// The format follows the extension: `.png` (any case) gives a PNG bitmap,
-/// anything else an SVG document, both 1200 x 600 px. The file is written
-/// atomically.
+/// anything else an SVG document, both 1200 x 600 px unless `file` asks
+/// another size. The file is written atomically.
 ///
 /// # Errors
 /// [`Error::NonFinite`] if a time, position, angle or semi-axis is NaN or
@@ -73,8 +76,8 @@ const PATH_COLOUR: RGBColor = RGBColor(34, 94, 168);
 /// `shapes` and `head` differ in length or in their times, a centreline has
 /// no nodes, a semi-axis is negative or the trajectory's times decrease;
 /// [`Error::Io`] if rendering or writing fails.
-pub fn swim_strobe(
-    path: &Path,
+pub fn swim_strobe<'a>(
+    file: impl Into<PictureFile<'a>>,
     shapes: &[(f64, Vec<Vec<Vector2<f64>>>)],
     head: &[(f64, Vector2<f64>, f64)],
     head_semi_axes_m: (f64, f64),
@@ -82,7 +85,7 @@ pub fn swim_strobe(
     title: &str,
 ) -> Result<()> {
     let strobe = Strobe::new(shapes, head, head_semi_axes_m, trajectory, title)?;
-    write_picture(path, &strobe)
+    write_picture(file.into(), &strobe)
 }
 
 /// A point `(x, y)` (um).
@@ -351,6 +354,14 @@ fn head_path(trajectory: &[(f64, Vector2<f64>)]) -> Result<(Vec<PathPoint>, Boun
     Ok((path, path_box))
 }
 
+/// The length of a polyline (µm).
+fn arc_length(points: &[(f64, f64)]) -> f64 {
+    points
+        .windows(2)
+        .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
+        .sum()
+}
+
 /// Where `t` lies in `(t0, t1)`, from 0 to 1; 1 (the darkest colour) for a
 /// single instant.
 fn time_fraction((t0, t1): (f64, f64), t: f64) -> f64 {
@@ -413,7 +424,8 @@ impl Picture for Strobe {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         root.fill(&WHITE).map_err(msg)?;
         let body = root.titled(&self.title, (FONT, 22)).map_err(msg)?;
-        let (left, right) = body.split_horizontally(STROBE_WIDTH);
+        let width = f64::from(body.dim_in_pixel().0);
+        let (left, right) = body.split_horizontally((width * STROBE_SHARE).round() as i32);
         self.draw_strobe(root, &left)?;
         self.draw_path(root, &right)
     }
@@ -455,11 +467,56 @@ impl Strobe {
                 )
                 .map_err(msg)?;
         }
-        draw_axes(root, &mut chart, (x, y.clone()), ("x (um)", "y (um)"))?;
+        draw_axes(root, &mut chart, (x, y.clone()), ("x (µm)", "y (µm)"))?;
+        self.name_tails(root, &chart)?;
         // The colour bar, as tall as the plot area.
         let (_, py0) = chart.backend_coord(&(0.0, y.end));
         let (_, py1) = chart.backend_coord(&(0.0, y.start));
         self.draw_time_bar(root, &bar_area, (py0, py1))
+    }
+
+    /// Names the tails of the latest instant at their free ends: "long
+    /// tail" and "short tail" by their lengths along the centreline
+    /// ("tail" for tails of one length), set beyond the end along the
+    /// tail when it points up or down, and along the tail towards the head
+    /// when it points sideways, so that the name stays in the plot area.
+    fn name_tails<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        chart: &Chart<'_, DB>,
+    ) -> DrawResult {
+        let Some(last) = self.instants.last() else {
+            return Ok(());
+        };
+        let lengths: Vec<f64> = last.tails.iter().map(|t| arc_length(t)).collect();
+        let longest = lengths.iter().copied().fold(0.0, f64::max);
+        let shortest = lengths.iter().copied().fold(f64::INFINITY, f64::min);
+        for (tail, &length) in last.tails.iter().zip(&lengths) {
+            let name = if longest - shortest <= 1e-6 * longest {
+                "tail"
+            } else if length == longest {
+                "long tail"
+            } else {
+                "short tail"
+            };
+            let (Some(&tip), Some(&from)) = (tail.last(), tail.first()) else {
+                continue;
+            };
+            let (tx, ty) = chart.backend_coord(&tip);
+            let (fx, fy) = chart.backend_coord(&from);
+            let (dx, dy) = (tx - fx, ty - fy);
+            let (pos, offset) = if dy.abs() >= dx.abs() {
+                let v = if dy < 0 { VPos::Bottom } else { VPos::Top };
+                (Pos::new(HPos::Center, v), (0, 6 * dy.signum()))
+            } else {
+                let h = if dx > 0 { HPos::Right } else { HPos::Left };
+                (Pos::new(h, VPos::Bottom), (0, -8))
+            };
+            let style = TextStyle::from((FONT, 15).into_font()).pos(pos);
+            root.draw(&Text::new(name, (tx + offset.0, ty + offset.1), style))
+                .map_err(msg)?;
+        }
+        Ok(())
     }
 
     /// The colour bar of the times on `area`, from the pixel row `py0` at
@@ -548,7 +605,7 @@ impl Strobe {
             .label(format!("end, t = {t_end:.t_dec$} s"))
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 8, BLACK.filled()));
         let corner = self.legend_corner(&x, &y);
-        draw_axes(root, &mut chart, (x, y), ("x (um)", "y (um)"))?;
+        draw_axes(root, &mut chart, (x, y), ("x (µm)", "y (µm)"))?;
         draw_legend(&mut chart, corner)?;
         Ok(())
     }

@@ -4,14 +4,13 @@
 use super::axes::{draw_axes, draw_legend, tick_label};
 use super::colour::{draw_colour_bar, ramp};
 use super::grid::{draw_cells, edges, pixel_edges};
-use super::render::{DrawResult, FONT, Picture, msg, write_picture};
+use super::render::{DrawResult, FONT, Picture, PictureFile, msg, write_picture};
 use crate::error::{Error, Result};
 use crate::sweep::{ReversalRow, Sweep};
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::prelude::*;
 use std::ops::Range;
-use std::path::Path;
 
 /// Size of the picture in pixels (width, height).
 const SIZE: (u32, u32) = (900, 650);
@@ -39,26 +38,31 @@ const STOPS: [(f64, (u8, u8, u8)); 7] = [
 /// with a legend entry "reversal frequency" (only if there is a root to
 /// show; roots outside the sweep's cells are left out).
 ///
-/// The colour scale is diverging and symmetric, `+-max|U|`: blue for
+/// The colour scale is diverging and symmetric, `±max|U|`: blue for
 /// negative `U` (short tail pushing), white at zero, red for positive `U`
 /// (long tail pushing). Because `|U|` spans orders of magnitude, colours
 /// follow the signed compression `c = sign(U) (|U| / max|U|)^0.5`; the colour
-/// bar at the right is labelled in actual um/s. Each grid point is a cell
+/// bar at the right is labelled in actual µm/s, at round values and at
+/// both ends (`±max|U|`, three significant digits). Each grid point is a cell
 /// whose edges are the midpoints between neighbouring grid values (half a
 /// spacing beyond the ends; 1% of the value, or 0.01, for a single value).
 ///
 /// The format follows the extension: `.png` (any case) gives a PNG bitmap,
-/// anything else an SVG document, both 900 x 650 px. The file is written
-/// atomically.
+/// anything else an SVG document, both 900 x 650 px unless `file` asks
+/// another size. The file is written atomically.
 ///
 /// # Errors
 /// [`Error::NonFinite`] if a grid value, velocity or reversal frequency is
 /// NaN or infinite (nothing is written); [`Error::InvalidInput`] if the
 /// sweep is empty, its grids are not strictly increasing, or its number of
 /// points does not match them; [`Error::Io`] if rendering or writing fails.
-pub fn velocity_map(path: &Path, sweep: &Sweep, reversals: &[ReversalRow]) -> Result<()> {
+pub fn velocity_map<'a>(
+    file: impl Into<PictureFile<'a>>,
+    sweep: &Sweep,
+    reversals: &[ReversalRow],
+) -> Result<()> {
     velocity_map_titled(
-        path,
+        file,
         sweep,
         reversals,
         "mean velocity, steady model (+: long tail pushes)",
@@ -67,15 +71,15 @@ pub fn velocity_map(path: &Path, sweep: &Sweep, reversals: &[ReversalRow]) -> Re
 
 /// [`velocity_map`] with a title of the caller's choosing (the model's name,
 /// say).
-pub fn velocity_map_titled(
-    path: &Path,
+pub fn velocity_map_titled<'a>(
+    file: impl Into<PictureFile<'a>>,
     sweep: &Sweep,
     reversals: &[ReversalRow],
     title: &str,
 ) -> Result<()> {
     let mut map = Map::new(sweep, reversals)?;
     map.title = title.to_string();
-    write_picture(path, &map)
+    write_picture(file.into(), &map)
 }
 
 /// A sweep checked and reduced to what the picture needs.
@@ -196,21 +200,54 @@ fn level_colour(level: u8) -> RGBColor {
     ramp(&STOPS, f64::from(level) / HALF_LEVELS - 1.0)
 }
 
-/// The colour bar's axis: velocity in um/s, placed by the same compression
-/// as the colours, with ticks at round values.
+/// The colour bar's axis: velocity in µm/s, placed by the same compression
+/// as the colours, with ticks at round values and at both ends.
 struct SqrtAxis {
     u_max: f64,
     ticks: Vec<f64>,
 }
 
 impl SqrtAxis {
-    /// The axis over `[-u_max, u_max]` (um/s).
-    fn new(u_max: f64) -> SqrtAxis {
+    /// The axis over `[-u_max, u_max]` (µm/s) drawn `height` px tall.
+    fn new(u_max: f64, height: i32) -> SqrtAxis {
         SqrtAxis {
             u_max,
-            ticks: ticks(u_max),
+            ticks: ticks(u_max, tick_gap(height)),
         }
     }
+
+    /// The label of tick `v`: an end of the scale with three significant
+    /// digits, a round value as it is.
+    fn label(&self, v: f64) -> String {
+        if (v.abs() - self.u_max).abs() <= 1e-9 * self.u_max {
+            significant(v, 3)
+        } else {
+            tick_label(v)
+        }
+    }
+}
+
+/// The least spacing of the colour bar's ticks in the compressed
+/// coordinate `c` (which spans 2 over the bar's `height` px): 0.13, or
+/// more where 22 px between labels would be closer.
+fn tick_gap(height: i32) -> f64 {
+    0.13f64.max(2.0 * 22.0 / f64::from(height.max(1)))
+}
+
+/// `v` with `digits` significant digits, without trailing zeros
+/// (`1.82`, `-0.5`, `1230`).
+fn significant(v: f64, digits: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (digits - 1 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    tick_label(s.parse().unwrap_or(v))
 }
 
 impl Ranged for SqrtAxis {
@@ -235,16 +272,17 @@ impl Ranged for SqrtAxis {
     }
 }
 
-/// Round tick values (1, 2, 5 times a power of ten) for a sqrt-compressed
-/// axis over `[-u_max, u_max]`, spaced at least 0.13 apart in `c` and
-/// clear of the zero tick; symmetric, increasing, zero included.
-fn ticks(u_max: f64) -> Vec<f64> {
+/// Tick values for a sqrt-compressed axis over `[-u_max, u_max]`: both
+/// ends, zero, and round values (1, 2, 5 times a power of ten) between,
+/// spaced at least `gap` apart in `c` and that far from the ends and from
+/// zero; symmetric and increasing.
+fn ticks(u_max: f64, gap: f64) -> Vec<f64> {
     if u_max.is_nan() || u_max <= 0.0 {
         return vec![0.0];
     }
     let top = u_max.log10().floor() as i32;
-    let mut positive = Vec::new();
-    let mut last_c = f64::INFINITY;
+    let mut positive = vec![u_max];
+    let mut last_c = 1.0;
     'outer: for k in (top - 8..=top).rev() {
         for m in [5.0, 2.0, 1.0] {
             let v = if k >= 0 {
@@ -256,10 +294,10 @@ fn ticks(u_max: f64) -> Vec<f64> {
                 continue;
             }
             let c = compress(v, u_max);
-            if c < 0.15 {
+            if c < gap.max(0.15) {
                 break 'outer;
             }
-            if last_c - c >= 0.13 {
+            if last_c - c >= gap {
                 positive.push(v);
                 last_c = c;
             }
@@ -285,9 +323,10 @@ impl Picture for Map {
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &Map) -> DrawResult {
     root.fill(&WHITE).map_err(msg)?;
     let body = root.titled(map.title.as_str(), (FONT, 22)).map_err(msg)?;
-    let (left, right) = body.split_horizontally(785);
-    let top = 8;
-    let bottom = 55;
+    // The colour bar keeps its 115 px at the right, the map takes the rest.
+    let (width, height) = body.dim_in_pixel();
+    let (left, right) = body.split_horizontally(width as i32 - 115);
+    let (top, bottom) = (8u32, 55u32);
 
     // The heatmap and its axes.
     let (x0, x1) = (map.x_edges[0], map.x_edges[map.x_edges.len() - 1]);
@@ -314,20 +353,22 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &Map) -> DrawRes
     draw_reversals(&mut chart, map)?;
 
     // The colour bar.
+    let bar_height = height as i32 - (top + bottom) as i32;
     let mut bar = ChartBuilder::on(&right)
         .margin_top(top)
         .margin_left(14)
         .x_label_area_size(bottom)
         .margin_right(6)
         .right_y_label_area_size(72)
-        .build_cartesian_2d(0f64..1f64, SqrtAxis::new(map.u_max))
+        .build_cartesian_2d(0f64..1f64, SqrtAxis::new(map.u_max, bar_height))
         .map_err(msg)?;
     let (bx0, by0) = bar.backend_coord(&(0.0, map.u_max));
     let (bx1, by1) = bar.backend_coord(&(1.0, -map.u_max));
     draw_colour_bar(root, (bx0, by0), (bx1, by1), |t| {
         level_colour(level(2.0 * t - 1.0))
     })?;
-    let fmt = |v: &f64| tick_label(*v);
+    let axis = SqrtAxis::new(map.u_max, bar_height);
+    let fmt = |v: &f64| axis.label(*v);
     bar.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
@@ -337,7 +378,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &Map) -> DrawRes
         .y_label_formatter(&fmt)
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 15))
-        .y_desc("velocity (um/s), sqrt colour scale")
+        .y_desc("velocity (µm/s), sqrt colour scale")
         .draw()
         .map_err(msg)?;
     Ok(())

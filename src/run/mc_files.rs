@@ -136,11 +136,7 @@ pub(super) fn summary_json(spec: &MonteCarloSpec, output: &McOutput, path: &Path
 #[cfg(feature = "plot")]
 fn title(g: &GroupRun) -> String {
     match &g.group {
-        Some(r) => format!(
-            "group of ratio {} +- {}",
-            r.ratio,
-            r.ratio_sd.unwrap_or(0.0)
-        ),
+        Some(r) => format!("group of ratio {} ± {}", r.ratio, r.ratio_sd.unwrap_or(0.0)),
         None => "all inputs".into(),
     }
 }
@@ -150,14 +146,19 @@ fn title(g: &GroupRun) -> String {
 pub(super) fn histograms(spec: &MonteCarloSpec, output: &McOutput, dir: &Path) -> Result<()> {
     let ext = spec.picture_format.ext();
     for (g, r) in &output.runs {
-        reversal_histogram(spec, g, r, &dir.join(format!("reversal_{}.{ext}", g.label)))?;
+        let path = dir.join(format!("reversal_{}.{ext}", g.label));
+        reversal_histogram(spec, g, r, &path)?;
         for (j, f) in spec.frequencies.iter().enumerate() {
             let v: Vec<f64> = r.samples.iter().map(|s| s.velocities_um_s[j]).collect();
             let s = r.speeds[j];
             crate::plot::histogram(
-                &dir.join(format!("velocity_{}_at_{f}_hz.{ext}", g.label)),
+                (
+                    dir.join(format!("velocity_{}_at_{f}_hz.{ext}", g.label))
+                        .as_path(),
+                    spec.picture_size,
+                ),
                 &format!("mean velocity at {f} Hz, {}", title(g)),
-                "mean velocity (um/s)",
+                "mean velocity (µm/s)",
                 &v,
                 spec.bins,
                 &[(
@@ -199,7 +200,7 @@ fn reversal_histogram(
     ];
     if let Some(f) = g.group.as_ref().and_then(|x| x.reversal_hz) {
         let sd = g.group.as_ref().and_then(|x| x.sd_hz).unwrap_or(0.0);
-        markers.push((f, format!("measured {f} +- {sd} Hz"), MEASURED));
+        markers.push((f, format!("measured {f} ± {sd} Hz"), MEASURED));
     }
     markers.push((
         band[1],
@@ -216,7 +217,7 @@ fn reversal_histogram(
         notes: band_notes(r),
     }
     .write(
-        path,
+        (path, spec.picture_size),
         &crate::uncertainty::in_band_reversals(&r.samples, band),
     )
 }

@@ -5,7 +5,7 @@ use super::{Job, PartStream};
 use crate::error::{Error, Result};
 use crate::experiment::ReversalRecord;
 use crate::geometry::Geometry;
-use crate::io::PictureFormat;
+use crate::io::{PictureFormat, PictureSize};
 use crate::model::Model;
 use crate::parameter::Parameter;
 use crate::predict::Predictor;
@@ -54,6 +54,9 @@ pub struct MonteCarloSpec {
     pub bins: usize,
     /// Format of the histograms.
     pub picture_format: PictureFormat,
+    /// Size of the pictures (default: each picture's own).
+    #[serde(default, skip_serializing_if = "PictureSize::is_default")]
+    pub picture_size: PictureSize,
     /// What the user typed, for the outputs.
     pub labels: McLabels,
 }

@@ -4,7 +4,7 @@
 use super::{Job, PartStream};
 use crate::design::{Candidate, SteeringPair, Window};
 use crate::error::{Error, Result};
-use crate::io::PictureFormat;
+use crate::io::{PictureFormat, PictureSize};
 use crate::model::Model;
 use crate::predict::Predictor;
 use crate::robot::Robot;
@@ -46,6 +46,9 @@ pub struct SteerSpec {
     pub keep: usize,
     /// Format of the picture.
     pub picture_format: PictureFormat,
+    /// Size of the picture (default: each picture's own).
+    #[serde(default, skip_serializing_if = "PictureSize::is_default")]
+    pub picture_size: PictureSize,
     /// What the user typed, for the outputs.
     pub labels: SteerLabels,
 }
@@ -213,7 +216,7 @@ pub fn write_steering(spec: &SteerSpec, output: &SteerOutput, out: &Path) -> Res
         #[cfg(feature = "plot")]
         if let Some(best) = output.pairs.first() {
             let path = dir.join(format!("design_steering.{}", spec.picture_format.ext()));
-            crate::study::pictures::steering(&spec.reference, best, &path)?;
+            crate::study::pictures::steering(&spec.reference, best, (&path, spec.picture_size))?;
         }
         Ok(())
     })

@@ -516,6 +516,7 @@ pub fn write_sweep(
 ) -> Result<SweepWritten> {
     let mut set = OutputSet::new();
     set.write(out, &output.csv)?;
+    let picture = picture.map(|p| (p, crate::io::PictureSize::default()));
     finish_set(spec, output, manifest, out, picture, set)
 }
 
@@ -526,7 +527,7 @@ fn finish_set(
     output: &SweepOutput,
     manifest: &str,
     out: &Path,
-    picture: Option<&Path>,
+    picture: Option<(&Path, crate::io::PictureSize)>,
     mut set: OutputSet,
 ) -> Result<SweepWritten> {
     // Refined reversals are drawn on the picture; without one, the ratios
@@ -547,13 +548,13 @@ fn finish_set(
     };
     let prov = super::provenance::text(manifest)?;
     set.write(&super::provenance::provenance_path(out), prov.as_bytes())?;
-    if let (Some(p), Some(rows)) = (picture, &reversals) {
-        set.write_with(p, |tmp| draw_sweep(spec, output, rows, tmp))?;
+    if let (Some((p, size)), Some(rows)) = (picture, &reversals) {
+        set.write_with(p, |tmp| draw_sweep(spec, output, rows, (tmp, size)))?;
     }
     set.commit()?;
     Ok(SweepWritten {
         out: out.to_owned(),
-        picture: picture.map(Path::to_owned),
+        picture: picture.map(|(p, _)| p.to_owned()),
         reversing_ratios,
         reversals,
     })
@@ -567,6 +568,8 @@ pub struct SweepFiles<'p> {
     /// The picture (SVG or PNG by extension), which needs the points in
     /// memory and refines the reversals.
     pub picture: Option<&'p Path>,
+    /// The picture's size (default: its own, 900 x 650 px).
+    pub picture_size: crate::io::PictureSize,
 }
 
 /// How [`run_to_files`] ended.
@@ -611,7 +614,7 @@ pub fn run_to_files(
                 super::refine::refine(spec, &output.sweep, parts.dir(), chunk, options.progress)?;
             output.reversals = Some(rows);
         }
-        let written = finish_set(spec, &output, &manifest, files.out, files.picture, set)?;
+        let written = finish_set(spec, &output, &manifest, files.out, files.drawn(), set)?;
         if !options.keep_parts {
             parts.remove()?;
         }
@@ -648,9 +651,16 @@ pub fn merge_to_files(
         &output,
         &merged.manifest,
         files.out,
-        files.picture,
+        files.drawn(),
         set,
     )
+}
+
+impl SweepFiles<'_> {
+    /// The picture with its size, if any.
+    fn drawn(&self) -> Option<(&Path, crate::io::PictureSize)> {
+        self.picture.map(|p| (p, self.picture_size))
+    }
 }
 
 #[cfg(feature = "plot")]
@@ -658,7 +668,7 @@ fn draw_sweep(
     spec: &SweepSpec,
     output: &SweepOutput,
     rows: &[ReversalRow],
-    p: &Path,
+    p: (&Path, crate::io::PictureSize),
 ) -> Result<()> {
     let title = if spec.model.is_steady() {
         "mean velocity, steady model (+: long tail pushes)"
@@ -669,7 +679,12 @@ fn draw_sweep(
 }
 
 #[cfg(not(feature = "plot"))]
-fn draw_sweep(_: &SweepSpec, _: &SweepOutput, _: &[ReversalRow], p: &Path) -> Result<()> {
+fn draw_sweep(
+    _: &SweepSpec,
+    _: &SweepOutput,
+    _: &[ReversalRow],
+    (p, _): (&Path, crate::io::PictureSize),
+) -> Result<()> {
     Err(Error::InvalidInput {
         name: p.display().to_string(),
         message: "pictures need the crate's `plot` feature".into(),

@@ -48,6 +48,8 @@ pub struct CompareSpec {
     pub geometries: Vec<Geometry>,
     /// Format of the pictures.
     pub picture_format: PictureFormat,
+    /// Size of the pictures (default: each picture's own).
+    pub picture_size: crate::io::PictureSize,
     /// What the measured sds stand for.
     pub sd: SdMeaning,
     /// True if the speeds' sds are assumed, not measured.
@@ -479,9 +481,9 @@ pub fn write_comparison(spec: &CompareSpec, c: &Comparison, out: &Path) -> Resul
         {
             let ext = spec.picture_format.ext();
             let reversals = dir.join(format!("compare_reversals.{ext}"));
-            crate::study::pictures::compare_reversals(spec, c, &reversals)?;
+            crate::study::pictures::compare_reversals(spec, c, (&reversals, spec.picture_size))?;
             let speeds = dir.join(format!("compare_speeds.{ext}"));
-            crate::study::pictures::compare_speeds(spec, c, &speeds)?;
+            crate::study::pictures::compare_speeds(spec, c, (&speeds, spec.picture_size))?;
         }
         Ok(())
     })

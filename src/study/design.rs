@@ -514,6 +514,8 @@ pub struct ReversalTarget {
     pub max_ratio: f64,
     /// Format of the picture.
     pub picture_format: crate::io::PictureFormat,
+    /// Size of the picture (default: each picture's own).
+    pub picture_size: crate::io::PictureSize,
     /// The robot file, as the user gave it (echoed in the JSON).
     pub config: Option<String>,
 }
@@ -581,7 +583,11 @@ impl ReversalTarget {
             )?;
             #[cfg(feature = "plot")]
             crate::study::pictures::design_reversal(
-                &dir.join(format!("design_reversal.{}", self.picture_format.ext())),
+                (
+                    dir.join(format!("design_reversal.{}", self.picture_format.ext()))
+                        .as_path(),
+                    self.picture_size,
+                ),
                 self,
                 designs,
             )?;

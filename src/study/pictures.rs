@@ -5,10 +5,9 @@ use crate::design::{Candidate, RatioDesign, ReversalTarget, SteeringPair};
 use crate::error::Result;
 use crate::fit::{FitData, FitResult, HeldOut};
 use crate::geometry::Geometry;
-use crate::plot::{Chart, Series, SeriesStyle, xy_chart};
+use crate::plot::{Chart, PictureFile, Series, SeriesStyle, xy_chart};
 use crate::predict::Predictor;
 use crate::robot::Robot;
-use std::path::Path;
 
 /// Colours of successive models or hypotheses.
 pub const PALETTE: [(u8, u8, u8); 6] = [
@@ -87,8 +86,8 @@ pub fn measured_reversals(data: &FitData) -> Option<Series> {
 /// The fit's picture: the data with error bars and each hypothesis's fitted
 /// model (a curve for the steady model, the fitted points for the
 /// time-domain one); reversals if there are any, else speeds.
-pub fn fit(
-    path: &Path,
+pub fn fit<'a>(
+    file: impl Into<PictureFile<'a>>,
     results: &[(FitResult, Option<Vec<HeldOut>>)],
     data: &FitData,
     predictor: &Predictor,
@@ -97,7 +96,7 @@ pub fn fit(
         Some(measured) => fit_reversals(results, data, predictor, measured),
         None => fit_speeds(results, data),
     };
-    xy_chart(path, &chart)
+    xy_chart(file, &chart)
 }
 
 fn fit_reversals(
@@ -181,7 +180,7 @@ fn fit_speeds(results: &[(FitResult, Option<Vec<HeldOut>>)], data: &FitData) -> 
     });
     chart.title = "mean speed: measured and fitted".into();
     chart.x_label = "frequency (Hz)".into();
-    chart.y_label = "mean velocity (um/s)".into();
+    chart.y_label = "mean velocity (µm/s)".into();
     chart.hlines.push((0.0, String::new()));
     chart
 }
@@ -189,7 +188,11 @@ fn fit_speeds(results: &[(FitResult, Option<Vec<HeldOut>>)], data: &FitData) -> 
 /// The design picture: the steady model's reversal frequency along the
 /// ratio (up to the largest ratio searched), the target and the designs
 /// with their 10 % ratio tolerance.
-pub fn design_reversal(path: &Path, t: &ReversalTarget, designs: &[RatioDesign]) -> Result<()> {
+pub fn design_reversal<'a>(
+    file: impl Into<PictureFile<'a>>,
+    t: &ReversalTarget,
+    designs: &[RatioDesign],
+) -> Result<()> {
     let ratios = ratio_grid(1.02, t.max_ratio, 120);
     let curve = steady_reversal_curve(&t.reference, t.geometry, &ratios);
     let mut chart = Chart {
@@ -219,12 +222,16 @@ pub fn design_reversal(path: &Path, t: &ReversalTarget, designs: &[RatioDesign])
     chart
         .hlines
         .push((t.target_hz, format!("target {} Hz", t.target_hz)));
-    xy_chart(path, &chart)
+    xy_chart(file, &chart)
 }
 
 /// The best steering pair's speeds (steady model) across the reference's
 /// band, its two windows shaded.
-pub fn steering(reference: &Robot, best: &SteeringPair, path: &Path) -> Result<()> {
+pub fn steering<'a>(
+    reference: &Robot,
+    best: &SteeringPair,
+    file: impl Into<PictureFile<'a>>,
+) -> Result<()> {
     let band = reference.drive.band_hz;
     let freqs: Vec<f64> = (0..=200)
         .map(|i| band[0] + (band[1] - band[0]) * i as f64 / 200.0)
@@ -239,7 +246,7 @@ pub fn steering(reference: &Robot, best: &SteeringPair, path: &Path) -> Result<(
     let mut chart = Chart {
         title: "two robots steered by frequency alone (best pair)".into(),
         x_label: "frequency (Hz)".into(),
-        y_label: "mean velocity (um/s), steady model".into(),
+        y_label: "mean velocity (µm/s), steady model".into(),
         ..Chart::default()
     };
     for (k, c) in [&best.robot_1, &best.robot_2].into_iter().enumerate() {
@@ -249,7 +256,7 @@ pub fn steering(reference: &Robot, best: &SteeringPair, path: &Path) -> Result<(
             .map(|&f| Ok((f, steady.velocity(&r, f)? * 1e6)))
             .collect::<Result<Vec<_>>>()?;
         let label = format!(
-            "robot {}: ratio {:.3}, tails {:.0}/{:.0} um",
+            "robot {}: ratio {:.3}, tails {:.0}/{:.0} µm",
             k + 1,
             c.ratio,
             c.short_length_um,
@@ -259,23 +266,42 @@ pub fn steering(reference: &Robot, best: &SteeringPair, path: &Path) -> Result<(
             .series
             .push(series(label, points, SeriesStyle::Line, PALETTE[k]));
     }
-    if let Some(w) = &best.window_a {
-        chart.bands.push((w.low_hz, w.high_hz, PALETTE[0]));
-    }
-    if let Some(w) = &best.window_b {
-        chart.bands.push((w.low_hz, w.high_hz, PALETTE[1]));
+    // Each window is shaded in the colour of the robot that swims forward
+    // (positive velocity) in it.
+    let windows = [
+        (
+            &best.window_a,
+            "A",
+            "robot 1 forward, robot 2 back",
+            PALETTE[0],
+        ),
+        (
+            &best.window_b,
+            "B",
+            "robot 1 back, robot 2 forward",
+            PALETTE[1],
+        ),
+    ];
+    for (window, name, what, colour) in windows {
+        if let Some(w) = window {
+            chart.bands.push((w.low_hz, w.high_hz, colour));
+            chart.band_labels.push(format!(
+                "window {name}, {:.2}\u{2013}{:.2} Hz: {what}",
+                w.low_hz, w.high_hz
+            ));
+        }
     }
     chart.hlines.push((0.0, String::new()));
-    xy_chart(path, &chart)
+    xy_chart(file, &chart)
 }
 
 /// The comparison's reversal picture: each column's model (a steady curve
 /// under a length hypothesis, markers otherwise), the paper's model, the
 /// measurements with their spreads and the groups without a reversal.
-pub fn compare_reversals(
+pub fn compare_reversals<'a>(
     spec: &crate::study::compare::CompareSpec,
     c: &crate::study::compare::Comparison,
-    path: &Path,
+    file: impl Into<PictureFile<'a>>,
 ) -> Result<()> {
     let band = spec.reference.drive.band_hz;
     let mut chart = Chart {
@@ -327,7 +353,7 @@ pub fn compare_reversals(
     chart
         .hlines
         .push((band[1], format!("top of the drive band, {} Hz", band[1])));
-    xy_chart(path, &chart)
+    xy_chart(file, &chart)
 }
 
 /// The measured groups: with a reversal (error bars), and without one
@@ -366,16 +392,16 @@ fn measured_groups(chart: &mut Chart, rows: &[crate::study::compare::Row], band:
 
 /// The comparison's speed picture: the steady model's curve for the speed
 /// robot, the time-domain points, the measurements.
-pub fn compare_speeds(
+pub fn compare_speeds<'a>(
     spec: &crate::study::compare::CompareSpec,
     c: &crate::study::compare::Comparison,
-    path: &Path,
+    file: impl Into<PictureFile<'a>>,
 ) -> Result<()> {
     let speeds = &spec.speeds;
     let mut chart = Chart {
         title: "mean speed of the Figure 5 robot: experiment and models".into(),
         x_label: "frequency (Hz)".into(),
-        y_label: "mean velocity (um/s)".into(),
+        y_label: "mean velocity (µm/s)".into(),
         ..Chart::default()
     };
     if let Some(first) = speeds.first() {
@@ -423,5 +449,5 @@ pub fn compare_speeds(
         colour: MEASURED,
     });
     chart.hlines.push((0.0, String::new()));
-    xy_chart(path, &chart)
+    xy_chart(file, &chart)
 }

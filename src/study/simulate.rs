@@ -448,7 +448,12 @@ pub fn write_shapes(path: &Path, strobe: &[StrobeFrame]) -> Result<()> {
 /// The strobe picture: the shapes of the last period, the head and the
 /// trajectory (`plot` feature).
 #[cfg(feature = "plot")]
-pub fn draw_strobe(path: &Path, run: &PeriodicRun, sw: &Robot, frequency: f64) -> Result<()> {
+pub fn draw_strobe<'a>(
+    file: impl Into<crate::plot::PictureFile<'a>>,
+    run: &PeriodicRun,
+    sw: &Robot,
+    frequency: f64,
+) -> Result<()> {
     let sw = sw.swimmer()?;
     let shapes: Vec<(f64, Vec<Vec<Vector2<f64>>>)> = run
         .strobe
@@ -466,13 +471,13 @@ pub fn draw_strobe(path: &Path, run: &PeriodicRun, sw: &Robot, frequency: f64) -
         .map(|[t, x, y, _]| (*t, Vector2::new(*x, *y)))
         .collect();
     let title = format!(
-        "time-domain model, {} Hz: {:.3} um/s, head angle amplitude {:.3} rad",
+        "time-domain model, {} Hz: {:.3} µm/s, head angle amplitude {:.3} rad",
         frequency,
         run.result.mean_velocity * 1e6,
         run.result.head_angle_amplitude
     );
     crate::plot::swim_strobe(
-        path,
+        file,
         &shapes,
         &head,
         (sw.head.semi_major, sw.head.semi_minor),

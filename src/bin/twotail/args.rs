@@ -271,6 +271,33 @@ pub struct PlotArgs {
     /// Do not draw the picture.
     #[arg(long)]
     pub no_plot: bool,
+    #[command(flatten)]
+    pub size: SizeArgs,
+}
+
+/// The size of the pictures a command draws.
+#[derive(Args, Clone)]
+pub struct SizeArgs {
+    /// Width of the pictures in pixels, in [200, 10000]: a PNG's pixels, an SVG's width (text
+    /// keeps its size) [default: each picture's own, or in its proportions to --height].
+    #[arg(long, value_name = "PX")]
+    pub width: Option<u32>,
+    /// Height of the pictures in pixels, in [200, 10000] [default: each picture's own, or in
+    /// its proportions to --width].
+    #[arg(long, value_name = "PX")]
+    pub height: Option<u32>,
+}
+
+impl SizeArgs {
+    /// The size of `--width` and `--height`, checked.
+    pub fn size(&self) -> anyhow::Result<twotail::io::PictureSize> {
+        let size = twotail::io::PictureSize {
+            width_px: self.width,
+            height_px: self.height,
+        };
+        size.validate().map_err(flagged)?;
+        Ok(size)
+    }
 }
 
 impl PlotArgs {
@@ -320,7 +347,7 @@ pub fn bad(flag: &str, message: String) -> anyhow::Error {
 }
 
 /// The library's names of settings, and the flags that set them.
-const FLAGS: [(&str, &str); 27] = [
+const FLAGS: [(&str, &str); 29] = [
     ("tolerance", "--tolerance"),
     ("target_hz", "--target-hz"),
     ("max_ratio", "--max-ratio"),
@@ -348,6 +375,8 @@ const FLAGS: [(&str, &str); 27] = [
     ("max_periods", "--periods"),
     ("swing_rad", "--swing-rad"),
     ("omega_z_rad", "--omega-z-rad"),
+    ("width_px", "--width"),
+    ("height_px", "--height"),
 ];
 
 /// A library error about a setting, with the setting named by its flag.

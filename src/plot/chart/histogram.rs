@@ -5,9 +5,8 @@ use super::figure::{Figure, Plane, ranges, rgb};
 use super::legend::Sample;
 use super::range::{MARGIN, distinct, extent, padded};
 use crate::error::{Error, Result};
-use crate::plot::render::{DrawResult, msg, write_picture};
+use crate::plot::render::{DrawResult, PictureFile, msg, write_picture};
 use plotters::prelude::*;
-use std::path::Path;
 
 /// Most bins of a histogram.
 const MAX_BINS: usize = 1000;
@@ -37,8 +36,8 @@ pub type Marker = (f64, String, (u8, u8, u8));
 /// the values span too wide a range to draw; [`Error::NonFinite`] if a value
 /// or a marker's x is NaN or infinite; nothing is written in these cases.
 /// [`Error::Io`] if rendering or writing fails.
-pub fn histogram(
-    path: &Path,
+pub fn histogram<'a>(
+    file: impl Into<PictureFile<'a>>,
     title: &str,
     x_label: &str,
     values: &[f64],
@@ -52,7 +51,7 @@ pub fn histogram(
         markers: markers.to_vec(),
         ..Histogram::default()
     };
-    h.write(path, values)
+    h.write(file, values)
 }
 
 /// A histogram as [`histogram`] draws it, with two additions: `edges`,
@@ -80,9 +79,9 @@ pub struct Histogram {
 impl Histogram {
     /// Draws the histogram of `values` to `path`, as [`histogram`] does
     /// (same format, checks and errors; an edge's x must be finite too).
-    pub fn write(&self, path: &Path, values: &[f64]) -> Result<()> {
+    pub fn write<'a>(&self, file: impl Into<PictureFile<'a>>, values: &[f64]) -> Result<()> {
         let figure = Figure::histogram(self, values)?;
-        write_picture(path, &figure)
+        write_picture(file.into(), &figure)
     }
 }
 

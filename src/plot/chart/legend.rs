@@ -4,7 +4,7 @@
 
 use super::figure::{Figure, Plane};
 use super::histogram::{BAR_EDGE, BAR_FILL};
-use super::series::{CAP, MARKER_RADIUS};
+use super::series::{BAND_ALPHA, CAP, MARKER_RADIUS};
 use super::xy::{SeriesStyle, half_width};
 use crate::plot::render::{DrawResult, FONT, msg};
 use plotters::chart::SeriesAnno;
@@ -35,6 +35,8 @@ pub(super) enum Sample {
     Marker(RGBColor, bool),
     /// A histogram bar.
     Bar,
+    /// A swatch of a shaded band of this colour.
+    Shade(RGBColor),
     /// A marker line of a histogram (drawn horizontally in the legend).
     Rule(RGBColor),
     /// Nothing: a line of text.
@@ -171,6 +173,13 @@ fn show_sample<'b, DB: DrawingBackend + 'b>(entry: &mut SeriesAnno<'b, DB>, samp
             });
         }
         Sample::Text => {}
+        Sample::Shade(c) => {
+            entry.legend(move |(x, y)| {
+                EmptyElement::at((x, y))
+                    + Rectangle::new([(2, -6), (22, 6)], c.mix(BAND_ALPHA).filled())
+                    + Rectangle::new([(2, -6), (22, 6)], c.mix(0.6).stroke_width(1))
+            });
+        }
         Sample::Bar => {
             entry.legend(|(x, y)| {
                 EmptyElement::at((x, y))

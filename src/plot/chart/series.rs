@@ -15,7 +15,7 @@ pub(super) const MARKER_RADIUS: i32 = 4;
 /// Half-length of an error bar's cap (px).
 pub(super) const CAP: i32 = 4;
 /// Opacity of the shaded bands.
-const BAND_ALPHA: f64 = 0.2;
+pub(super) const BAND_ALPHA: f64 = 0.2;
 /// Colour of the reference lines and their labels.
 const REFERENCE: RGBColor = RGBColor(70, 70, 70);
 

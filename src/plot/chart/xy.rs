@@ -6,9 +6,8 @@ use super::figure::{Figure, rgb};
 use super::legend::Sample;
 use super::range::{extent, padded};
 use crate::error::{Error, Result};
-use crate::plot::render::write_picture;
+use crate::plot::render::{PictureFile, write_picture};
 use std::ops::Range;
-use std::path::Path;
 
 /// How one series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -55,6 +54,10 @@ pub struct Chart {
     /// Shaded vertical bands (x_lo, x_hi, rgb colour), drawn behind the
     /// series, light (alpha 0.2). The ends may be given in either order.
     pub bands: Vec<(f64, f64, (u8, u8, u8))>,
+    /// Legend text of the bands, in the order of `bands` (after the
+    /// series' entries, each with a swatch of its band's shade); a band
+    /// without a label, or with an empty one, has no entry.
+    pub band_labels: Vec<String>,
     /// Horizontal dotted reference lines at these y values (e.g. y = 0, a
     /// target frequency), with an optional label (empty for none) written
     /// above the line's left end.
@@ -67,7 +70,7 @@ pub struct Chart {
     pub y_range: Option<(f64, f64)>,
 }
 
-/// Draws `chart` to `path`, 900 x 600 px, with a legend in the upper right
+/// Draws `chart` to `file`, 900 x 600 px unless `file` asks another size, with a legend in the upper right
 /// corner of the series with a non-empty label.
 ///
 /// Series are drawn in order over the shaded bands and the reference
@@ -88,9 +91,9 @@ pub struct Chart {
 /// wide a range to draw; [`Error::NonFinite`] if a coordinate, error bar,
 /// band edge, reference line or range end is NaN or infinite; nothing is
 /// written in these cases. [`Error::Io`] if rendering or writing fails.
-pub fn xy_chart(path: &Path, chart: &Chart) -> Result<()> {
+pub fn xy_chart<'a>(file: impl Into<PictureFile<'a>>, chart: &Chart) -> Result<()> {
     let figure = Figure::chart(chart)?;
-    write_picture(path, &figure)
+    write_picture(file.into(), &figure)
 }
 
 impl<'a> Figure<'a> {
@@ -167,8 +170,15 @@ fn data_y_range(c: &Chart, x: &Range<f64>) -> Result<Range<f64>> {
     padded("y", span.expect("checked: some point"))
 }
 
-/// The legend entries of the series with a label and points, in order.
+/// The legend entries of the series with a label and points, in order,
+/// then those of the labelled bands.
 fn chart_legend(c: &Chart) -> Vec<(String, Sample)> {
+    let bands = c
+        .bands
+        .iter()
+        .zip(&c.band_labels)
+        .filter(|(_, label)| !label.is_empty())
+        .map(|(b, label)| (label.clone(), Sample::Shade(rgb(b.2))));
     c.series
         .iter()
         .filter(|s| !s.label.is_empty() && !s.points.is_empty())
@@ -181,6 +191,7 @@ fn chart_legend(c: &Chart) -> Vec<(String, Sample)> {
             };
             (s.label.clone(), sample)
         })
+        .chain(bands)
         .collect()
 }
 

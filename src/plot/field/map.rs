@@ -9,10 +9,9 @@ use crate::magnet::map::{FieldMap, Rect};
 use crate::plot::axes::{draw_axes, tick_label};
 use crate::plot::colour::draw_colour_bar;
 use crate::plot::grid::{draw_cells, edges, pixel_edges};
-use crate::plot::render::{DrawResult, FONT, Picture, msg, write_picture};
+use crate::plot::render::{DrawResult, FONT, Picture, PictureFile, msg, write_picture};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::Path;
 
 /// Size of the field map in pixels (width, height).
 const MAP_SIZE: (u32, u32) = (900, 780);
@@ -55,8 +54,8 @@ const BAR_WIDTH: i32 = 150;
 /// if a grid is empty or not strictly increasing, the number of field values
 /// is not `u.len() * v.len()`, or a winding's corners are not ordered;
 /// [`Error::Io`] if rendering or writing fails.
-pub fn field_map(path: &Path, map: &FieldMap, title: &str) -> Result<()> {
-    write_picture(path, &MapPicture::new(map, title)?)
+pub fn field_map<'a>(file: impl Into<PictureFile<'a>>, map: &FieldMap, title: &str) -> Result<()> {
+    write_picture(file.into(), &MapPicture::new(map, title)?)
 }
 
 /// A field map checked and reduced to what the picture needs (lengths in

@@ -3,13 +3,12 @@
 
 use crate::error::{Error, Result};
 use crate::plot::axes::{AXIS_TICKS, decimals, draw_legend};
-use crate::plot::render::{DrawResult, FONT, Picture, msg, write_picture};
+use crate::plot::render::{DrawResult, FONT, Picture, PictureFile, msg, write_picture};
 use nalgebra::Vector3;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::Ranged;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use std::path::Path;
 
 /// Size of the period plot in pixels (width, height).
 const PERIOD_SIZE: (u32, u32) = (900, 700);
@@ -41,13 +40,16 @@ type Panel<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoor
 /// NaN or infinite (nothing is written); [`Error::InvalidInput`] if the
 /// three slices are empty or of different lengths, or the times are not
 /// strictly increasing; [`Error::Io`] if rendering or writing fails.
-pub fn field_period(
-    path: &Path,
+pub fn field_period<'a>(
+    file: impl Into<PictureFile<'a>>,
     times_s: &[f64],
     fields_t: &[Vector3<f64>],
     commanded_rad: &[f64],
 ) -> Result<()> {
-    write_picture(path, &PeriodPicture::new(times_s, fields_t, commanded_rad)?)
+    write_picture(
+        file.into(),
+        &PeriodPicture::new(times_s, fields_t, commanded_rad)?,
+    )
 }
 
 /// The field at the centre over a period, checked and reduced to what the

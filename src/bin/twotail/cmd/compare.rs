@@ -1,7 +1,9 @@
 //! `twotail compare`: measurements, the paper's model and this crate's
 //! models side by side ([`twotail::study::compare`]).
 
-use crate::args::{Files, FormatArg, ThreadArgs, bad, check_files, check_output_dir, flagged};
+use crate::args::{
+    Files, FormatArg, SizeArgs, ThreadArgs, bad, check_files, check_output_dir, flagged,
+};
 use anyhow::Context;
 use clap::Args;
 use std::path::PathBuf;
@@ -48,6 +50,8 @@ pub struct CompareArgs {
     /// Format of the pictures.
     #[arg(long, value_enum, default_value_t = FormatArg::Svg)]
     format: FormatArg,
+    #[command(flatten)]
+    size: SizeArgs,
     /// What the sds of the data stand for: spread (the between-robot spread of a group, as
     /// given) or mean (the error of the group mean, sd / sqrt(n), where the row gives n).
     #[arg(long, value_name = "MEANING", default_value = "spread")]
@@ -108,6 +112,7 @@ impl CompareArgs {
             models,
             geometries: Geometry::parse_list("--geometry", &self.geometry)?,
             picture_format: self.format.into(),
+            picture_size: self.size.size()?,
             labels: CompareLabels {
                 config: label(&self.config),
                 speeds_config: label(&self.speeds_config),

@@ -2,8 +2,8 @@
 //! ([`twotail::design`]); the steering search runs as a library job.
 
 use crate::args::{
-    Files, FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_files, check_output_dir,
-    flagged, run_job,
+    Files, FormatArg, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, check_files,
+    check_output_dir, flagged, run_job,
 };
 use clap::{Args, Subcommand};
 use std::path::{Path, PathBuf};
@@ -67,6 +67,8 @@ struct ReversalDesignArgs {
     /// Format of the picture.
     #[arg(long, value_enum, default_value_t = FormatArg::Svg)]
     format: FormatArg,
+    #[command(flatten)]
+    size: SizeArgs,
 }
 
 #[derive(Args)]
@@ -99,6 +101,8 @@ struct SteerArgs {
     #[arg(long, value_enum, default_value_t = FormatArg::Svg)]
     format: FormatArg,
     #[command(flatten)]
+    size: SizeArgs,
+    #[command(flatten)]
     shard: ShardArgs,
 }
 
@@ -117,6 +121,7 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
         target_hz: args.target_hz,
         max_ratio: args.max_ratio,
         picture_format: args.format.into(),
+        picture_size: args.size.size()?,
         config: args.base.robot.label(),
     };
     target.validate().map_err(flagged)?;
@@ -154,6 +159,7 @@ impl SteerArgs {
             short_lengths_um: shorts.values().to_vec(),
             keep: self.keep,
             picture_format: self.format.into(),
+            picture_size: self.size.size()?,
             labels: SteerLabels {
                 config: self.base.robot.label(),
                 ratio: self.ratio.clone(),

@@ -133,6 +133,8 @@ pub struct FieldMapArgs {
     #[arg(long, value_name = "FILE")]
     period_plot: Option<PathBuf>,
     #[command(flatten)]
+    size: crate::args::SizeArgs,
+    #[command(flatten)]
     signal: SignalArgs,
 }
 
@@ -232,6 +234,7 @@ fn coils_from(source: &CoilSource, s: &SignalArgs) -> anyhow::Result<CoilsFile> 
 
 pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
     check_picture("--out", &args.out)?;
+    let size = args.size.size()?;
     let files = Files::new()
         .input("--coils", args.source.coils.as_deref())
         .output("--out", Some(&args.out))
@@ -271,14 +274,14 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
             )
         }
     };
-    twotail::plot::field_map(&args.out, &map, &title)?;
+    twotail::plot::field_map((args.out.as_path(), size), &map, &title)?;
     println!("wrote {}", args.out.display());
     if let Some(p) = &args.period_plot {
         let (s, i_max, _) = signal(&args.signal)?;
         let driver = FourCoilDriver::new(args.source.layout().geometry())?
             .with_winding(coils.winding, twotail::magnet::pack::DEFAULT_TOLERANCE)?;
         let (times, fields, commanded) = driver.centre_over_period(&s, i_max, 64)?;
-        twotail::plot::field_period(p, &times, &fields, &commanded)?;
+        twotail::plot::field_period((p.as_path(), size), &times, &fields, &commanded)?;
         println!("wrote {}", p.display());
     }
     Ok(())

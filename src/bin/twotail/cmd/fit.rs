@@ -152,6 +152,7 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
         check_output("--robot-out", p)?;
     }
     let plot = args.plot.picture(&args.out)?;
+    let plot_size = args.plot.size.size()?;
     let files = Files::new()
         .input("--config", args.robot.config.as_deref())
         .input("--reversals", args.reversals.as_deref())
@@ -183,7 +184,7 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
         .expect("at least one geometry");
     print!("{}", fit_table(&results));
     let outputs = Outputs {
-        plot: plot.as_deref(),
+        plot: plot.as_deref().map(|p| (p, plot_size)),
         sources,
         data: &data,
         predictor: &predictor,
@@ -205,7 +206,7 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
 
 /// What the outputs of a fit need besides the arguments and the results.
 struct Outputs<'a> {
-    plot: Option<&'a std::path::Path>,
+    plot: Option<(&'a std::path::Path, twotail::io::PictureSize)>,
     sources: Vec<String>,
     data: &'a FitData,
     predictor: &'a Predictor,
@@ -230,9 +231,9 @@ fn write_outputs(
         &args.out,
         (serde_json::to_string_pretty(&doc)? + "\n").as_bytes(),
     )?;
-    if let Some(p) = o.plot {
+    if let Some((p, size)) = o.plot {
         set.write_with(p, |t| {
-            twotail::study::pictures::fit(t, results, o.data, o.predictor)
+            twotail::study::pictures::fit((t, size), results, o.data, o.predictor)
         })?;
     }
     if let Some(p) = &args.robot_out {

@@ -74,6 +74,8 @@ pub struct IndentArgs {
     /// Draw each curve with its fitted unloading law into this directory, as <curve name>.svg.
     #[arg(long, value_name = "DIR")]
     plot: Option<PathBuf>,
+    #[command(flatten)]
+    size: crate::args::SizeArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -123,6 +125,7 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
         .output("--robot-out", args.robot_out.as_deref());
     check_files(files)?;
     let robot = args.robot.robot()?;
+    let size = args.size.size()?;
     if let Some(dir) = &args.plot {
         if !dir.is_dir() {
             return Err(bad(
@@ -156,7 +159,8 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
                 path.display(),
                 res.youngs_modulus / 1e9
             );
-            twotail::plot::indentation_curve(&dir.join(format!("{stem}.svg")), h, p, res, &title)?;
+            let file = dir.join(format!("{stem}.svg"));
+            twotail::plot::indentation_curve((file.as_path(), size), h, p, res, &title)?;
         }
     }
     let names: Vec<String> = args.curve.iter().map(|p| p.display().to_string()).collect();

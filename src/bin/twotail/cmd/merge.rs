@@ -24,6 +24,9 @@ pub struct MergeArgs {
 
 pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
+    // The run's picture sizes unless --width or --height is given.
+    let size = args.plot.size.size()?;
+    let sized = |s: twotail::io::PictureSize| if size.is_default() { s } else { size };
     // A sweep's picture draws its reversals: the merge refines them, with
     // progress and resumably, in the first parts folder.
     let first = args.parts.first().expect("clap requires --parts");
@@ -58,6 +61,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
         let files = twotail::run::sweep::SweepFiles {
             out,
             picture: picture.as_deref(),
+            picture_size: size,
         };
         let written =
             twotail::run::sweep::merge_to_files(&args.parts, &options, &files).map_err(flagged)?;
@@ -80,11 +84,15 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
                 started.elapsed().as_secs_f64(),
                 rayon::current_num_threads(),
             );
-            super::uncertainty::finish(m, o, out, timing)?;
+            let mut m = m.clone();
+            m.picture_size = sized(m.picture_size);
+            super::uncertainty::finish(&m, o, out, timing)?;
         }
         (JobSpec::Steer(s), Output::Steer(o)) => {
             check_output_dir(out, &s.output_files())?;
-            super::design::finish_steer(s, o, out, started.elapsed().as_secs_f64())?;
+            let mut s = s.clone();
+            s.picture_size = sized(s.picture_size);
+            super::design::finish_steer(&s, o, out, started.elapsed().as_secs_f64())?;
         }
         _ => unreachable!("a job gives its own output"),
     }

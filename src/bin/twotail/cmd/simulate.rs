@@ -1,7 +1,7 @@
 //! `twotail simulate`: one robot in the time domain
 //! ([`twotail::study::simulate`]).
 
-use crate::args::{Files, RobotArgs, check_files, check_output, check_picture, flagged};
+use crate::args::{Files, RobotArgs, SizeArgs, check_files, check_output, check_picture, flagged};
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 use twotail::model::TimeDomain;
@@ -71,6 +71,8 @@ pub struct SimulateArgs {
     /// Picture: a strobe of the shapes over the last period and the trajectory, SVG or PNG.
     #[arg(long, value_name = "FILE", conflicts_with = "schedule")]
     plot: Option<PathBuf>,
+    #[command(flatten)]
+    size: SizeArgs,
 }
 
 impl SimulateArgs {
@@ -163,6 +165,7 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
         return schedule(&args, &sim, path);
     }
     let freq = args.freq.expect("clap requires --freq without --schedule");
+    let size = args.size.size()?;
     let strobe = args.shapes.is_some() || args.plot.is_some();
     let run = sim.run(freq, args.periods, strobe).map_err(flagged)?;
     // One set: the trajectory (the main output) renamed into place last.
@@ -175,7 +178,7 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
     }
     if let Some(path) = &args.plot {
         set.write_with(path, |p| {
-            twotail::study::simulate::draw_strobe(p, &run, &sim.robot, freq)
+            twotail::study::simulate::draw_strobe((p, size), &run, &sim.robot, freq)
         })?;
     }
     if let Some(path) = &args.summary {

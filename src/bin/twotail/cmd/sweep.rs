@@ -64,6 +64,7 @@ pub struct ReversalArgs {
 pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     check_output("--out", &args.out)?;
     let picture = args.plot.picture(&args.out)?;
+    let picture_size = args.plot.size.size()?;
     let files = Files::new().input("--config", args.study.robot.config.as_deref());
     let files = with_provenance(files, "--out", &args.out).output("--plot", picture.as_deref());
     check_files(args.shard.files(files, &args.out)?)?;
@@ -78,6 +79,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let files = SweepFiles {
         out: &args.out,
         picture: picture.as_deref(),
+        picture_size,
     };
     match pool
         .install(|| run_to_files(&spec, &options, &files))

@@ -2,8 +2,8 @@
 //! as a library job ([`twotail::run::monte_carlo`]).
 
 use crate::args::{
-    Files, FormatArg, ModelArgs, RobotArgs, ShardArgs, ThreadArgs, check_files, check_output_dir,
-    flagged, run_job,
+    Files, FormatArg, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, check_files,
+    check_output_dir, flagged, run_job,
 };
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -55,6 +55,8 @@ pub struct UncertaintyArgs {
     #[arg(long, value_enum, default_value_t = FormatArg::Svg)]
     format: FormatArg,
     #[command(flatten)]
+    size: SizeArgs,
+    #[command(flatten)]
     shard: ShardArgs,
 }
 
@@ -102,6 +104,7 @@ impl UncertaintyArgs {
             frequencies,
             bins: self.bins,
             picture_format: self.format.into(),
+            picture_size: self.size.size()?,
             labels: McLabels {
                 config: self.robot.label(),
                 vary: self.vary.clone(),
