@@ -557,8 +557,9 @@ impl PictureFormat {
     }
 }
 
-/// Smallest and largest accepted side of a picture, in pixels.
-pub const PICTURE_PX: std::ops::RangeInclusive<u32> = 200..=10000;
+/// Smallest and largest accepted side of a picture, in pixels (below 400 px
+/// the labels of the pictures no longer fit).
+pub const PICTURE_PX: std::ops::RangeInclusive<u32> = 400..=10000;
 
 /// The size asked of a picture, in pixels: the PNG's pixels, and the SVG's
 /// `width` and `height` (its user units are these pixels). Text keeps its

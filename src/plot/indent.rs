@@ -2,7 +2,7 @@
 //! unloading law, the unloading tangent and the contact depth.
 
 use super::axes::{draw_axes, draw_legend};
-use super::render::{DrawResult, FONT, Picture, PictureFile, msg, write_picture};
+use super::render::{DrawResult, Picture, PictureFile, msg, titled, write_picture};
 use crate::error::{Error, Result};
 use crate::indent::IndentResult;
 use plotters::coord::Shift;
@@ -254,7 +254,7 @@ type Plot<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoord
 /// Draws the whole picture on `root` (which must start at pixel (0, 0)).
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Curve) -> DrawResult {
     root.fill(&WHITE).map_err(msg)?;
-    let body = root.titled(c.title.as_str(), (FONT, 22)).map_err(msg)?;
+    let body = titled(root, c.title.as_str(), 22)?;
     let mut chart = ChartBuilder::on(&body)
         .margin_top(8)
         .margin_right(20)

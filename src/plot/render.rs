@@ -124,6 +124,30 @@ fn plot_error(path: &Path, message: String) -> Error {
     }
 }
 
+/// Smallest font size (px) a title is shrunk to.
+const MIN_TITLE_FONT: u32 = 11;
+
+/// The part of `area` under `title`, set in `size` px, or smaller (down
+/// to 11 px) where that is needed to fit the title in the width of a
+/// narrow picture.
+pub(super) fn titled<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    size: u32,
+) -> std::result::Result<DrawingArea<DB, Shift>, String> {
+    let room = area.dim_in_pixel().0.saturating_sub(10);
+    let mut fitted = size;
+    while fitted > MIN_TITLE_FONT {
+        let font: TextStyle = (FONT, fitted).into_font().into();
+        let (w, _) = area.estimate_text_size(title, &font).map_err(msg)?;
+        if w <= room {
+            break;
+        }
+        fitted -= 1;
+    }
+    area.titled(title, (FONT, fitted)).map_err(msg)
+}
+
 /// Turns any displayable error (plotters' errors) into a message.
 pub(super) fn msg<E: std::fmt::Display>(e: E) -> String {
     e.to_string()

@@ -3,14 +3,13 @@
 
 use super::axes::{decimals, draw_axes, draw_legend};
 use super::colour::{draw_colour_bar, ramp};
-use super::render::{DrawResult, FONT, Picture, PictureFile, msg, write_picture};
+use super::render::{DrawResult, FONT, Picture, PictureFile, msg, titled, write_picture};
 use crate::error::{Error, Result};
 use nalgebra::Vector2;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::Ranged;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::ops::Range;
 
 /// Size of the picture in pixels (width, height).
@@ -423,7 +422,7 @@ impl Picture for Strobe {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         root.fill(&WHITE).map_err(msg)?;
-        let body = root.titled(&self.title, (FONT, 22)).map_err(msg)?;
+        let body = titled(root, &self.title, 22)?;
         let width = f64::from(body.dim_in_pixel().0);
         let (left, right) = body.split_horizontally((width * STROBE_SHARE).round() as i32);
         self.draw_strobe(root, &left)?;
@@ -438,9 +437,7 @@ impl Strobe {
         root: &DrawingArea<DB, Shift>,
         area: &DrawingArea<DB, Shift>,
     ) -> DrawResult {
-        let panel = area
-            .titled("shapes over one period", (FONT, 18))
-            .map_err(msg)?;
+        let panel = titled(area, "shapes over one period", 18)?;
         let (pw, _) = panel.dim_in_pixel();
         let (plot, bar_area) = panel.split_horizontally(pw as i32 - BAR_WIDTH);
         let (mut chart, [x, y]) = equal_chart(&plot, self.strobe_box)?;
@@ -504,17 +501,27 @@ impl Strobe {
             };
             let (tx, ty) = chart.backend_coord(&tip);
             let (fx, fy) = chart.backend_coord(&from);
+            let style = TextStyle::from((FONT, 15).into_font());
+            let (w, h) = root.estimate_text_size(name, &style).map_err(msg)?;
+            let (w, h) = (w as i32, h as i32);
+            // The top left corner of the name.
             let (dx, dy) = (tx - fx, ty - fy);
-            let (pos, offset) = if dy.abs() >= dx.abs() {
-                let v = if dy < 0 { VPos::Bottom } else { VPos::Top };
-                (Pos::new(HPos::Center, v), (0, 6 * dy.signum()))
+            let corner = if dy.abs() >= dx.abs() {
+                let y = if dy < 0 { ty - 6 - h } else { ty + 6 };
+                (tx - w / 2, y)
             } else {
-                let h = if dx > 0 { HPos::Right } else { HPos::Left };
-                (Pos::new(h, VPos::Bottom), (0, -8))
+                let x = if dx > 0 { tx - w } else { tx };
+                (x, ty - 8 - h)
             };
-            let style = TextStyle::from((FONT, 15).into_font()).pos(pos);
-            root.draw(&Text::new(name, (tx + offset.0, ty + offset.1), style))
-                .map_err(msg)?;
+            // On a light box, over the strokes of the other instants.
+            let (x0, y0) = (corner.0 - 3, corner.1 - 4);
+            let (x1, y1) = (corner.0 + w + 3, corner.1 + h + 1);
+            root.draw(&Rectangle::new(
+                [(x0, y0), (x1, y1)],
+                WHITE.mix(0.8).filled(),
+            ))
+            .map_err(msg)?;
+            root.draw(&Text::new(name, corner, style)).map_err(msg)?;
         }
         Ok(())
     }
@@ -572,7 +579,7 @@ impl Strobe {
         root: &DrawingArea<DB, Shift>,
         area: &DrawingArea<DB, Shift>,
     ) -> DrawResult {
-        let panel = area.titled("trajectory", (FONT, 18)).map_err(msg)?;
+        let panel = titled(area, "trajectory", 18)?;
         let (mut chart, [x, y]) = equal_chart(&panel, self.path_box)?;
         chart
             .draw_series(std::iter::once(PathElement::new(

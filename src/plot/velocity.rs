@@ -4,7 +4,7 @@
 use super::axes::{draw_axes, draw_legend, tick_label};
 use super::colour::{draw_colour_bar, ramp};
 use super::grid::{draw_cells, edges, pixel_edges};
-use super::render::{DrawResult, FONT, Picture, PictureFile, msg, write_picture};
+use super::render::{DrawResult, FONT, Picture, PictureFile, msg, titled, write_picture};
 use crate::error::{Error, Result};
 use crate::sweep::{ReversalRow, Sweep};
 use plotters::coord::Shift;
@@ -322,7 +322,7 @@ impl Picture for Map {
 /// Draws the whole picture on `root` (which must start at pixel (0, 0)).
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, map: &Map) -> DrawResult {
     root.fill(&WHITE).map_err(msg)?;
-    let body = root.titled(map.title.as_str(), (FONT, 22)).map_err(msg)?;
+    let body = titled(root, map.title.as_str(), 22)?;
     // The colour bar keeps its 115 px at the right, the map takes the rest.
     let (width, height) = body.dim_in_pixel();
     let (left, right) = body.split_horizontally(width as i32 - 115);

@@ -278,11 +278,11 @@ pub struct PlotArgs {
 /// The size of the pictures a command draws.
 #[derive(Args, Clone)]
 pub struct SizeArgs {
-    /// Width of the pictures in pixels, in [200, 10000]: a PNG's pixels, an SVG's width (text
+    /// Width of the pictures in pixels, in [400, 10000]: a PNG's pixels, an SVG's width (text
     /// keeps its size) [default: each picture's own, or in its proportions to --height].
     #[arg(long, value_name = "PX")]
     pub width: Option<u32>,
-    /// Height of the pictures in pixels, in [200, 10000] [default: each picture's own, or in
+    /// Height of the pictures in pixels, in [400, 10000] [default: each picture's own, or in
     /// its proportions to --width].
     #[arg(long, value_name = "PX")]
     pub height: Option<u32>,

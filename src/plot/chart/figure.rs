@@ -7,7 +7,7 @@ use super::legend::Sample;
 use super::series::draw_series;
 use super::xy::Series;
 use crate::plot::axes::AXIS_TICKS;
-use crate::plot::render::{DrawResult, FONT, Picture, msg};
+use crate::plot::render::{DrawResult, Picture, msg, titled};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -52,7 +52,7 @@ impl Picture for Figure<'_> {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         root.fill(&WHITE).map_err(msg)?;
-        let body = root.titled(self.title, (FONT, 22)).map_err(msg)?;
+        let body = titled(root, self.title, 22)?;
         let legend = self.legend_size()?;
         let y = match legend {
             Some(size) if self.y_auto => {

@@ -9,7 +9,7 @@ use crate::magnet::map::{FieldMap, Rect};
 use crate::plot::axes::{draw_axes, tick_label};
 use crate::plot::colour::draw_colour_bar;
 use crate::plot::grid::{draw_cells, edges, pixel_edges};
-use crate::plot::render::{DrawResult, FONT, Picture, PictureFile, msg, write_picture};
+use crate::plot::render::{DrawResult, FONT, Picture, PictureFile, msg, titled, write_picture};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -196,7 +196,7 @@ impl Picture for MapPicture {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         root.fill(&WHITE).map_err(msg)?;
-        let body = root.titled(&self.title, (FONT, 22)).map_err(msg)?;
+        let body = titled(root, &self.title, 22)?;
         let (chart_area, bar_area) = self.layout(&body);
         self.draw_map(root, &chart_area)?;
         self.draw_scale(root, &bar_area)

@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::plot::axes::{AXIS_TICKS, decimals, draw_legend};
-use crate::plot::render::{DrawResult, FONT, Picture, PictureFile, msg, write_picture};
+use crate::plot::render::{DrawResult, FONT, Picture, PictureFile, msg, titled, write_picture};
 use nalgebra::Vector3;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::Ranged;
@@ -179,9 +179,7 @@ impl Picture for PeriodPicture {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         root.fill(&WHITE).map_err(msg)?;
-        let body = root
-            .titled("field at the centre over one period", (FONT, 22))
-            .map_err(msg)?;
+        let body = titled(root, "field at the centre over one period", 22)?;
         let (_, bh) = body.dim_in_pixel();
         let (upper, lower) = body.split_vertically((bh as f64 * 0.55) as i32);
         let t = time_range(&self.times);
