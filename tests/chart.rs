@@ -85,6 +85,7 @@ fn sweep_chart() -> Chart {
             },
         ],
         bands: vec![(12.0, 16.0, (255, 160, 0))],
+        band_labels: vec!["window".to_string()],
         hlines: vec![(0.0, String::new()), (5.0, "target 5 um/s".to_string())],
         x_range: None,
         y_range: None,

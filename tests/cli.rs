@@ -1111,7 +1111,7 @@ fn simulate_draws_the_strobe() {
         .assert()
         .success();
     let svg = fs::read_to_string(dir.path().join("s.svg")).unwrap();
-    assert!(svg.contains("<svg") && svg.contains("trajectory") && svg.contains("x (um)"));
+    assert!(svg.contains("<svg") && svg.contains("trajectory") && svg.contains("x (µm)"));
     assert_eq!(listing(dir.path()), names(&["s.svg"]));
     rejected(
         &["simulate", "--freq", "4", "--plot", "s.txt"],

@@ -458,11 +458,11 @@ fn swim_strobe_svg_and_png_are_written() {
     assert!(text.contains("shapes over one period"));
     assert!(text.contains("trajectory"));
     assert!(
-        text.matches("x (um)").count() >= 2,
+        text.matches("x (µm)").count() >= 2,
         "x labels on both panels"
     );
     assert!(
-        text.matches("y (um)").count() >= 2,
+        text.matches("y (µm)").count() >= 2,
         "y labels on both panels"
     );
     assert!(text.contains("time (s)"));
