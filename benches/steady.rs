@@ -104,6 +104,7 @@ fn sweep_to_file(c: &mut Criterion) {
     let files = SweepFiles {
         out: &out,
         picture: None,
+        picture_size: Default::default(),
     };
     let options = RunOptions::whole(dir.path().join("x.parts"));
     let mut group = c.benchmark_group("sweep_to_file");

@@ -150,18 +150,7 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
         curves.push((h, p));
     }
     if let Some(dir) = &args.plot {
-        for ((path, (h, p)), res) in args.curve.iter().zip(&curves).zip(&results) {
-            let stem = path
-                .file_stem()
-                .map_or("curve".into(), |s| s.to_string_lossy().into_owned());
-            let title = format!(
-                "{}: E = {:.4} GPa",
-                path.display(),
-                res.youngs_modulus / 1e9
-            );
-            let file = dir.join(format!("{stem}.svg"));
-            twotail::plot::indentation_curve((file.as_path(), size), h, p, res, &title)?;
-        }
+        draw_curves(&args.curve, &curves, &results, (dir, size))?;
     }
     let names: Vec<String> = args.curve.iter().map(|p| p.display().to_string()).collect();
     print!(
@@ -188,6 +177,29 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
     set.commit()?;
     for path in args.out.iter().chain(&args.robot_out) {
         println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+/// Draws each curve of `paths` with its fitted unloading law into `dir`,
+/// as `<curve name>.svg` of `size`.
+fn draw_curves(
+    paths: &[PathBuf],
+    curves: &[(Vec<f64>, Vec<f64>)],
+    results: &[twotail::indent::IndentResult],
+    (dir, size): (&std::path::Path, twotail::io::PictureSize),
+) -> anyhow::Result<()> {
+    for ((path, (h, p)), res) in paths.iter().zip(curves).zip(results) {
+        let stem = path
+            .file_stem()
+            .map_or("curve".into(), |s| s.to_string_lossy().into_owned());
+        let title = format!(
+            "{}: E = {:.4} GPa",
+            path.display(),
+            res.youngs_modulus / 1e9
+        );
+        let file = dir.join(format!("{stem}.svg"));
+        twotail::plot::indentation_curve((file.as_path(), size), h, p, res, &title)?;
     }
     Ok(())
 }
