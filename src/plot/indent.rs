@@ -34,7 +34,8 @@ const MEASURED: RGBColor = RGBColor(40, 70, 160);
 /// (vertical dotted line), with a legend.
 ///
 /// The format follows the extension: `.png` (any case) gives a PNG bitmap,
-/// anything else an SVG document, both 800 x 600 px. The file is written
+/// anything else an SVG document, both 800 x 600 px unless `file` asks
+/// another size ([`crate::io::PictureSize`]). The file is written
 /// atomically.
 ///
 /// # Errors

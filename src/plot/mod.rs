@@ -10,6 +10,11 @@
 //! is set in DejaVu Sans, embedded in the crate (`data/fonts`), so the
 //! pictures look the same on every machine and need no system fonts.
 //!
+//! Every picture function takes a [`PictureFile`]: a path alone draws the
+//! picture at its own size, `(path, size)` at the [`PictureSize`] asked
+//! (sides in [`PICTURE_PX`]; text keeps its size in pixels). Labels write
+//! µ and ± (`µm/s`, `mean ± sd`).
+//!
 //! The format follows the extension: `.png` (any case) gives a PNG bitmap,
 //! anything else an SVG document. Files are written atomically
 //! ([`crate::io::atomic_write`]): a failed render never leaves a partial

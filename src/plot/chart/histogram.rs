@@ -19,7 +19,8 @@ pub(super) const BAR_EDGE: RGBColor = RGBColor(40, 70, 160);
 /// the legend if empty) and its rgb colour.
 pub type Marker = (f64, String, (u8, u8, u8));
 
-/// Draws a histogram of `values` to `path`, 900 x 600 px: `bins` equal bins
+/// Draws a histogram of `values` to `file`, 900 x 600 px unless `file`
+/// asks another size: `bins` equal bins
 /// (1 to 1000) over [min, max] of the values (the maximum falls in the last
 /// bin; a single distinct value gets one bin of width 1 % of |value|, or 1
 /// for zero), outlined bars, counts on the y axis, and vertical marker

@@ -45,7 +45,8 @@ const BAR_WIDTH: i32 = 150;
 /// weaker fields take the darkest colour.
 ///
 /// The format follows the extension: `.png` (any case) gives a PNG bitmap,
-/// anything else an SVG document, both 900 x 780 px. The file is written
+/// anything else an SVG document, both 900 x 780 px unless `file` asks
+/// another size ([`crate::io::PictureSize`]). The file is written
 /// atomically.
 ///
 /// # Errors

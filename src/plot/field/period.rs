@@ -32,7 +32,8 @@ type Panel<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoor
 /// `Bx = By = 0` have no direction and are left out of the angle line.
 ///
 /// The format follows the extension: `.png` (any case) gives a PNG bitmap,
-/// anything else an SVG document, both 900 x 700 px. The file is written
+/// anything else an SVG document, both 900 x 700 px unless `file` asks
+/// another size ([`crate::io::PictureSize`]). The file is written
 /// atomically.
 ///
 /// # Errors
