@@ -2,14 +2,13 @@
 //! unloading law, the unloading tangent and the contact depth.
 
 use super::axes::{draw_axes, draw_legend};
-use super::render::{DrawResult, FONT, Picture, msg, write_picture};
+use super::render::{DrawResult, Picture, PictureFile, msg, titled, write_picture};
 use crate::error::{Error, Result};
 use crate::indent::IndentResult;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::ops::Range;
-use std::path::Path;
 
 /// Size of the picture in pixels (width, height).
 const SIZE: (u32, u32) = (800, 600);
@@ -35,7 +34,8 @@ const MEASURED: RGBColor = RGBColor(40, 70, 160);
 /// (vertical dotted line), with a legend.
 ///
 /// The format follows the extension: `.png` (any case) gives a PNG bitmap,
-/// anything else an SVG document, both 800 x 600 px. The file is written
+/// anything else an SVG document, both 800 x 600 px unless `file` asks
+/// another size ([`crate::io::PictureSize`]). The file is written
 /// atomically.
 ///
 /// # Errors
@@ -44,15 +44,15 @@ const MEASURED: RGBColor = RGBColor(40, 70, 160);
 /// `depth_m` and `load_n` differ or there are fewer than 2 points, or the
 /// result has no positive maximum load or stiffness; [`Error::Io`] if
 /// rendering or writing fails.
-pub fn indentation_curve(
-    path: &Path,
+pub fn indentation_curve<'a>(
+    file: impl Into<PictureFile<'a>>,
     depth_m: &[f64],
     load_n: &[f64],
     result: &IndentResult,
     title: &str,
 ) -> Result<()> {
     let curve = Curve::new(depth_m, load_n, result, title)?;
-    write_picture(path, &curve)
+    write_picture(file.into(), &curve)
 }
 
 /// A curve and its analysis, checked and converted to nm and uN.
@@ -255,7 +255,7 @@ type Plot<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoord
 /// Draws the whole picture on `root` (which must start at pixel (0, 0)).
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Curve) -> DrawResult {
     root.fill(&WHITE).map_err(msg)?;
-    let body = root.titled(c.title.as_str(), (FONT, 22)).map_err(msg)?;
+    let body = titled(root, c.title.as_str(), 22)?;
     let mut chart = ChartBuilder::on(&body)
         .margin_top(8)
         .margin_right(20)

@@ -9,10 +9,9 @@ use crate::magnet::map::{FieldMap, Rect};
 use crate::plot::axes::{draw_axes, tick_label};
 use crate::plot::colour::draw_colour_bar;
 use crate::plot::grid::{draw_cells, edges, pixel_edges};
-use crate::plot::render::{DrawResult, FONT, Picture, msg, write_picture};
+use crate::plot::render::{DrawResult, FONT, Picture, PictureFile, msg, titled, write_picture};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::Path;
 
 /// Size of the field map in pixels (width, height).
 const MAP_SIZE: (u32, u32) = (900, 780);
@@ -46,7 +45,8 @@ const BAR_WIDTH: i32 = 150;
 /// weaker fields take the darkest colour.
 ///
 /// The format follows the extension: `.png` (any case) gives a PNG bitmap,
-/// anything else an SVG document, both 900 x 780 px. The file is written
+/// anything else an SVG document, both 900 x 780 px unless `file` asks
+/// another size ([`crate::io::PictureSize`]). The file is written
 /// atomically.
 ///
 /// # Errors
@@ -55,8 +55,8 @@ const BAR_WIDTH: i32 = 150;
 /// if a grid is empty or not strictly increasing, the number of field values
 /// is not `u.len() * v.len()`, or a winding's corners are not ordered;
 /// [`Error::Io`] if rendering or writing fails.
-pub fn field_map(path: &Path, map: &FieldMap, title: &str) -> Result<()> {
-    write_picture(path, &MapPicture::new(map, title)?)
+pub fn field_map<'a>(file: impl Into<PictureFile<'a>>, map: &FieldMap, title: &str) -> Result<()> {
+    write_picture(file.into(), &MapPicture::new(map, title)?)
 }
 
 /// A field map checked and reduced to what the picture needs (lengths in
@@ -197,7 +197,7 @@ impl Picture for MapPicture {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         root.fill(&WHITE).map_err(msg)?;
-        let body = root.titled(&self.title, (FONT, 22)).map_err(msg)?;
+        let body = titled(root, &self.title, 22)?;
         let (chart_area, bar_area) = self.layout(&body);
         self.draw_map(root, &chart_area)?;
         self.draw_scale(root, &bar_area)

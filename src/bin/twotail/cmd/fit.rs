@@ -101,6 +101,7 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
         check_output("--robot-out", p)?;
     }
     let plot = args.plot.picture(&args.out)?;
+    let plot_size = args.plot.size.size()?;
     let files = Files::new()
         .input("--config", args.robot.file())
         .input("--reversals", args.reversals.as_deref())
@@ -118,7 +119,7 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     let run = pool.install(|| request.run(&note)).map_err(as_flags)?;
     print!("{}", fit_table(&run.results));
     let outputs = Outputs {
-        plot: plot.as_deref(),
+        plot: plot.as_deref().map(|p| (p, plot_size)),
         sources,
         data: &request.data,
         predictor: &request.predictor,
@@ -150,7 +151,7 @@ fn as_flags(e: twotail::Error) -> anyhow::Error {
 
 /// What the outputs of a fit need besides the arguments and the results.
 struct Outputs<'a> {
-    plot: Option<&'a std::path::Path>,
+    plot: Option<(&'a std::path::Path, twotail::io::PictureSize)>,
     sources: Vec<String>,
     data: &'a FitData,
     predictor: &'a Predictor,
@@ -171,9 +172,9 @@ fn write_outputs(args: &FitArgs, run: &FitRun, o: Outputs) -> anyhow::Result<()>
         &args.out,
         (serde_json::to_string_pretty(&doc)? + "\n").as_bytes(),
     )?;
-    if let Some(p) = o.plot {
+    if let Some((p, size)) = o.plot {
         set.write_with(p, |t| {
-            twotail::study::pictures::fit(t, results, o.data, o.predictor)
+            twotail::study::pictures::fit((t, size), results, o.data, o.predictor)
         })?;
     }
     if let Some(p) = &args.robot_out {

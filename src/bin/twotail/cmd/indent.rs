@@ -80,6 +80,8 @@ pub struct IndentArgs {
     /// Format of the pictures of --plot.
     #[arg(long, value_enum, default_value_t = FormatArg::Svg, requires = "plot")]
     format: FormatArg,
+    #[command(flatten)]
+    size: crate::args::SizeArgs,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -188,6 +190,7 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
     let pictures = args.pictures()?;
     args.check_files(&pictures)?;
     let robot = args.robot.robot()?;
+    let size = args.size.size()?;
     let curves = args
         .curve
         .iter()
@@ -212,7 +215,7 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
         )?),
         None => None,
     };
-    write_outputs(&args, &names, &curves, robot, &pictures)?;
+    write_outputs(&args, &names, &curves, robot, (&pictures, size))?;
     for path in args.out.iter().chain(&args.robot_out) {
         println!("wrote {}", path.display());
     }
@@ -227,7 +230,7 @@ fn write_outputs(
     names: &[String],
     curves: &[Analysed],
     robot: Option<twotail::Robot>,
-    pictures: &[PathBuf],
+    (pictures, size): (&[PathBuf], twotail::io::PictureSize),
 ) -> anyhow::Result<()> {
     let created = args.plot.as_ref().filter(|d| !d.exists());
     if let Some(dir) = created {
@@ -247,7 +250,7 @@ fn write_outputs(
         for ((picture, c), name) in pictures.iter().zip(curves).zip(names) {
             let title = format!("{name}: E = {:.4} GPa", c.result.youngs_modulus / 1e9);
             set.write_with(picture, |p| {
-                twotail::plot::indentation_curve(p, &c.depth, &c.load, &c.result, &title)
+                twotail::plot::indentation_curve((p, size), &c.depth, &c.load, &c.result, &title)
             })?;
         }
         Ok(set.commit()?)
