@@ -138,7 +138,18 @@ impl ModelArgs {
             ModelArg::Steady => "steady",
             ModelArg::Nonlinear => "nonlinear",
         };
-        Model::named(name, self.beam.map(Into::into), self.segments).map_err(flagged)
+        // The library's refusals, with the flag that fixes them.
+        Model::named(name, self.beam.map(Into::into), self.segments).map_err(|e| match e {
+            twotail::Error::InvalidInput { name, .. } if name == "segments" => bad(
+                "--segments",
+                "applies to the time-domain model (--model nonlinear) only".into(),
+            ),
+            twotail::Error::InvalidInput { name, .. } if name == "beam" => bad(
+                "--beam",
+                "the time-domain model's tails are euler-bernoulli; timoshenko-rayleigh needs --model steady".into(),
+            ),
+            other => flagged(other),
+        })
     }
 }
 
