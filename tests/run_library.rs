@@ -394,3 +394,17 @@ fn a_merge_refines_the_reversals_of_the_shards_resumably() {
     let e = merge(&[dirs[0].join("reversals")], &MergeOptions::default()).unwrap_err();
     assert!(e.to_string().contains("'reversals' stage"), "{e}");
 }
+
+#[test]
+fn a_monte_carlo_with_an_empty_group_list_is_refused_as_input() {
+    let spec = MonteCarloSpec {
+        groups: Some(Vec::new()),
+        ..mc_spec()
+    };
+    let e = spec.plan().unwrap_err();
+    assert!(
+        e.is_input_error() && e.to_string().contains("groups"),
+        "{e}"
+    );
+    assert!(JobSpec::MonteCarlo(spec).validate().is_err());
+}

@@ -16,8 +16,11 @@ const POLL: Duration = Duration::from_millis(50);
 /// the global one, one per core), without the GIL. Every [`POLL`] the
 /// calling thread takes the GIL back to look for a signal: on Ctrl-C it
 /// asks the library to stop ([`twotail::cancel`]), waits for the work to
-/// unwind and raises `KeyboardInterrupt` (in a terminal and in Jupyter,
-/// whose interrupt is a SIGINT too). A panic becomes a `RuntimeError`.
+/// unwind, withdraws the request and raises `KeyboardInterrupt` (in a
+/// terminal and in Jupyter, whose interrupt is a SIGINT too). The request
+/// is process-wide: it stops the twotail calls of other Python threads
+/// running at that moment too (each raises `KeyboardInterrupt`). A panic
+/// becomes a `RuntimeError`.
 pub fn compute<T, F>(py: Python<'_>, threads: Option<usize>, work: F) -> PyResult<T>
 where
     T: Send + 'static,
@@ -27,7 +30,6 @@ where
     let (done, finished) = channel::<()>();
     // The receiver is not Sync; the closure that waits off the GIL must be.
     let finished = std::sync::Mutex::new(finished);
-    twotail::cancel::clear();
     let worker = std::thread::Builder::new()
         .name("twotail".into())
         .spawn(move || {

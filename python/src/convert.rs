@@ -26,15 +26,42 @@ pub fn from_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>
     py.import("json")?.call_method1("loads", (text,))
 }
 
-/// Python values as JSON text (`json.dumps`, NaN and infinities refused).
+/// Python values as JSON text (`json.dumps`; numpy scalars and arrays as
+/// their values; NaN and infinities refused: no robot or job takes them).
 pub fn to_json(value: &Bound<'_, PyAny>) -> PyResult<String> {
-    let kwargs = PyDict::new(value.py());
+    let py = value.py();
+    let kwargs = PyDict::new(py);
     kwargs.set_item("allow_nan", false)?;
-    value
-        .py()
-        .import("json")?
-        .call_method("dumps", (value,), Some(&kwargs))?
+    let tolist = py
+        .import("operator")?
+        .call_method1("methodcaller", ("tolist",))?;
+    kwargs.set_item("default", tolist)?;
+    py.import("json")?
+        .call_method("dumps", (value,), Some(&kwargs))
+        .map_err(|e| {
+            if e.is_instance_of::<PyValueError>(py) {
+                PyValueError::new_err(format!(
+                    "{e}: a robot or job takes finite numbers only (a NaN or an infinity is there)"
+                ))
+            } else {
+                e
+            }
+        })?
         .extract()
+}
+
+/// The label of a `robot=` argument as outputs record it (`config`): a
+/// path as given, `NAME (shipped)`, `a dict` or, for the default, `None`.
+pub fn robot_label(value: Option<&Bound<'_, PyAny>>) -> Option<String> {
+    let v = value.filter(|v| !v.is_none())?;
+    if v.is_instance_of::<PyDict>() {
+        return Some("a robot dict".into());
+    }
+    let path: PathBuf = v.extract().ok()?;
+    Some(
+        twotail::data::robots::resolve("robot", &path)
+            .map_or_else(|_| path.display().to_string(), |s| s.label()),
+    )
 }
 
 /// The robot of a `robot=` argument: `None` for the default robot, a

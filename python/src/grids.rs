@@ -10,6 +10,11 @@ use twotail::robot::domain::{FREQUENCY_HZ, RATIO};
 use twotail::run::sweep::SweepSpec;
 use twotail::run::{JobSpec, Output, RunOptions};
 
+/// Most points of a sweep or reversal search from Python: its table is held
+/// in memory (about 350 bytes a point, CSV and arrays), not streamed to a
+/// file as the CLI's; larger grids belong to `twotail sweep`.
+const MAX_POINTS_IN_MEMORY: usize = 5_000_000;
+
 /// Grid defaults: those of the command line.
 const RATIO_DEFAULT: &str = "1:2:101";
 const FREQUENCY_DEFAULT: &str = "1:20:191";
@@ -24,6 +29,16 @@ fn spec(
     let ratios = grid("ratio", ratio, RATIO_DEFAULT, &RATIO)?;
     let freqs = grid("frequency_hz", freq, FREQUENCY_DEFAULT, &FREQUENCY_HZ)?;
     let model = model(name, beam, segments)?;
+    let points = ratios.len().saturating_mul(freqs.len());
+    if points > MAX_POINTS_IN_MEMORY {
+        return Err(to_py(twotail::Error::invalid(
+            "ratio x frequency points",
+            points as f64,
+            format!(
+                "at most {MAX_POINTS_IN_MEMORY} from Python, whose table is held in memory (about 350 bytes a point): run larger grids with `twotail sweep`, which streams them to a file"
+            ),
+        )));
+    }
     SweepSpec::new(robot(robot_arg)?, model, &ratios, &freqs).map_err(to_py)
 }
 

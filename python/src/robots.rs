@@ -6,7 +6,8 @@ use std::path::PathBuf;
 use twotail::Robot;
 
 /// The default robot (the paper's Figure 2a robot) as a dict, as a robot
-/// file holds it: `head`, `tails`, `fluid`, `drive`, `provenance`.
+/// file holds it: `head`, `tails`, `fluid`, `drive` (`named_robot("figure2a")`
+/// is the same robot with its `provenance`).
 #[pyfunction]
 pub fn default_robot(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     from_json(py, &Robot::default().to_json())

@@ -65,14 +65,24 @@ fn schedule(value: &Bound<'_, PyAny>) -> PyResult<DriveSchedule> {
     if let Ok(path) = value.extract::<PathBuf>() {
         return DriveSchedule::from_csv(&path).map_err(to_py);
     }
-    let rows: Vec<(f64, f64, f64)> = value.extract().map_err(|_| {
+    let bad = || {
         PyValueError::new_err(
             "schedule: expected a CSV path or rows (duration_s, frequency_hz, omega_z_rad)",
         )
-    })?;
+    };
+    let array = value
+        .py()
+        .import("numpy")?
+        .call_method1("asarray", (value, "float64"))
+        .map_err(|_| bad())?;
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    if shape.len() != 2 || shape[1] != 3 {
+        return Err(bad());
+    }
+    let rows: Vec<[f64; 3]> = array.call_method0("tolist")?.extract()?;
     let segments = rows
         .into_iter()
-        .map(|(duration, frequency, heading)| ScheduleSegment {
+        .map(|[duration, frequency, heading]| ScheduleSegment {
             duration,
             frequency,
             heading,

@@ -85,13 +85,18 @@ pub fn fit<'py>(
     let mut bound_list = Vec::new();
     for (k, v) in bounds.into_iter().flat_map(|b| b.iter()) {
         let name: String = k.extract()?;
-        let (lo, hi): (f64, f64) = v.extract().map_err(|_| {
-            PyTypeError::new_err(format!("bounds[{name:?}]: expected (lower, upper)"))
-        })?;
+        let pair = crate::convert::numbers(&format!("bounds[{name:?}]"), &v)?;
+        let [lo, hi] = pair[..] else {
+            return Err(PyTypeError::new_err(format!(
+                "bounds[{name:?}]: expected (lower, upper)"
+            )));
+        };
         let text = format!("{name}={lo:?}:{hi:?}");
         bound_list.push(twotail::fit::parse_bound("bounds", &text).map_err(to_py)?);
     }
     let (data, sources) = load_data(reversals.as_deref(), speeds.as_deref()).map_err(to_py)?;
+    let config = crate::convert::robot_label(robot);
+    let started_from = config.clone().unwrap_or_else(|| "the default robot".into());
     let request = FitRequest {
         reference: crate::convert::robot(robot)?,
         speed_robot: speeds_robot
@@ -109,7 +114,7 @@ pub fn fit<'py>(
     request.check().map_err(to_py)?;
     request.unknowns().map_err(to_py)?;
     let labels = FitLabels {
-        config: None,
+        config,
         data: sources,
         fit: fit_text.clone(),
         geometry: geometry_text,
@@ -117,7 +122,7 @@ pub fn fit<'py>(
     let (doc, robot) = compute(py, threads, move || {
         let run = request.run(&|_| {})?;
         let doc = fit_json(&run.results, run.best, &labels);
-        Ok((doc, run.fitted_robot(&fit_text, "the robot given")))
+        Ok((doc, run.fitted_robot(&fit_text, &started_from)))
     })?;
     let out = from_json(py, &doc.to_string())?;
     out.set_item("fitted_robot", from_json(py, &robot.to_json())?)?;
@@ -137,7 +142,7 @@ pub fn fit<'py>(
 #[allow(clippy::too_many_arguments)]
 pub fn uncertainty<'py>(
     py: Python<'py>,
-    vary: Option<Vec<String>>,
+    vary: Option<&Bound<'py, PyAny>>,
     groups: Option<String>,
     robot: Option<&Bound<'py, PyAny>>,
     geometry: &str,
@@ -150,7 +155,13 @@ pub fn uncertainty<'py>(
     segments: Option<usize>,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let vary_text = vary.unwrap_or_default();
+    let vary_text: Vec<String> = match vary.filter(|v| !v.is_none()) {
+        None => Vec::new(),
+        Some(v) if v.is_instance_of::<PyString>() => vec![v.extract()?],
+        Some(v) => v.extract().map_err(|_| {
+            PyTypeError::new_err("vary: expected a string NAME=MEAN:SD or a list of them")
+        })?,
+    };
     let mut inputs: Vec<Uncertain> = vary_text
         .iter()
         .map(|s| Uncertain::parse("vary", s))
@@ -192,8 +203,9 @@ pub fn uncertainty<'py>(
         frequencies,
         bins,
         picture_format: Default::default(),
+        picture_size: Default::default(),
         labels: McLabels {
-            config: None,
+            config: crate::convert::robot_label(robot),
             vary: vary_text,
             groups,
         },
@@ -213,14 +225,18 @@ pub fn monte_carlo<'py>(
     let Output::MonteCarlo(o) = output else {
         return Err(PyRuntimeError::new_err("a Monte Carlo gave another output"));
     };
-    let dir = temp_dir().map_err(to_py)?;
-    let out = dir.path().join("out");
-    write_monte_carlo(&spec, &o, &out).map_err(to_py)?;
+    let (dir, out) = compute(py, threads, move || {
+        let dir = temp_dir()?;
+        let out = dir.path().join("out");
+        write_monte_carlo(&spec, &o, &out)?;
+        Ok((dir, out))
+    })?;
     let doc = from_json(py, &read(&out.join("summary.json"))?)?;
     doc.set_item(
         "samples",
         columns(py, read(&out.join("samples.csv"))?.as_bytes())?,
     )?;
+    drop(dir);
     Ok(doc)
 }
 
@@ -268,7 +284,8 @@ pub fn design_reversal<'py>(
         target_hz,
         max_ratio,
         picture_format: Default::default(),
-        config: None,
+        picture_size: Default::default(),
+        config: crate::convert::robot_label(robot),
     };
     target.validate().map_err(to_py)?;
     let (dir, json) = compute(py, threads, move || {

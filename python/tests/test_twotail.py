@@ -145,7 +145,7 @@ def test_bad_input_raises_value_error_with_the_library_message():
 
 
 def test_a_missing_file_raises_os_error(tmp_path):
-    with pytest.raises(OSError, match="shipped robots"):
+    with pytest.raises(OSError, match="name of a shipped robot"):
         twotail.sweep([1.5], [1.0], robot=str(tmp_path / "absent.json"))
     with pytest.raises(OSError):
         twotail.load_robot(tmp_path / "absent.json")
@@ -330,3 +330,35 @@ def test_a_jupyter_interrupt_stops_a_long_call():
     finally:
         kc.stop_channels()
         km.shutdown_kernel(now=True)
+
+
+def test_hostile_inputs_get_clear_errors_or_work(cli, tmp_path):
+    # numpy values inside dicts are their values.
+    robot = twotail.default_robot()
+    robot["tails"]["radius_um"] = np.float32(2.2)
+    robot["drive"]["band_hz"] = np.array([1.0, 20.0])
+    assert len(twotail.sweep([1.5], [2.0], robot=robot)["ratio"]) == 1
+    robot["tails"]["radius_um"] = float("nan")
+    with pytest.raises(ValueError, match="finite numbers only"):
+        twotail.sweep([1.5], [2.0], robot=robot)
+    # Schedules and bounds as lists or arrays.
+    rows = np.array([[0.2, 5.0, 0.0]])
+    a = twotail.simulate(schedule=rows, segments=4)
+    b = twotail.simulate(schedule=rows.tolist(), segments=4)
+    np.testing.assert_array_equal(a["y_um"], b["y_um"])
+    fitted = twotail.fit(bounds={"radius_um": [1.0, 3.0]}, leave_one_out=False)
+    assert fitted["fitted"]["radius_um"]["bounds"] == [1.0, 3.0]
+    assert "the default robot" in fitted["fitted_robot"]["provenance"]
+    # A Monte Carlo with no groups is refused, not a panic.
+    job = {"job": "monte-carlo"}
+    cli("uncertainty", "--vary", "radius_um=2.2:0.1", "--samples", "5", "--groups", "paper",
+        "--keep-parts", "--out", "u", cwd=tmp_path)
+    job = json.loads((next(tmp_path.glob("u*.parts")) / "manifest.json").read_text())["job"]
+    job["groups"] = []
+    with pytest.raises(ValueError, match="groups"):
+        twotail.run(job)
+    # Grids too large to hold in memory are refused before any work.
+    with pytest.raises(ValueError, match="at most 5000000 from Python"):
+        twotail.sweep("1:2:3000", "1:20:3000")
+    # The robot's label is recorded as the CLI records it.
+    assert twotail.design_reversal(5.0, robot="figure4")["produced_by"]["config"] == "figure4 (shipped)"

@@ -206,12 +206,14 @@ struct CoilPoint {
 
 impl CoilSystem {
     /// The field and its gradient (closed form, in the system's winding
-    /// model) at every point, in parallel.
+    /// model) at every point, in parallel; stops on a requested stop
+    /// ([`crate::cancel`]).
     pub fn samples(&self, points: &[Vector3<f64>]) -> Result<Vec<super::FieldSample>> {
         use rayon::prelude::*;
         points
             .par_iter()
             .map(|p| {
+                crate::cancel::check()?;
                 let (field, gradient) = self.field_and_gradient(p)?;
                 Ok(super::FieldSample { field, gradient })
             })

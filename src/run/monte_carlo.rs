@@ -92,6 +92,13 @@ impl MonteCarloSpec {
     /// of `vary` alone.
     pub fn plan(&self) -> Result<Vec<GroupRun>> {
         self.model.validate()?;
+        if self.groups.as_ref().is_some_and(|g| g.is_empty()) {
+            return Err(Error::InvalidInput {
+                name: "groups".into(),
+                message: "no groups: give at least one, or none at all to vary the reference alone"
+                    .into(),
+            });
+        }
         if self.geometry == Geometry::Explicit {
             return Err(Error::InvalidInput {
                 name: "geometry".into(),
