@@ -7,27 +7,8 @@ use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::path::PathBuf;
-use twotail::magnet::instant::{CoilSource, DriveInstant, pack_tolerance};
-
-/// The drive of the arguments given, over the library's defaults
-/// ([`DriveInstant::default`]); `None` if none is given.
-fn drive(
-    freq: Option<f64>,
-    time_s: Option<f64>,
-    omega_z_rad: Option<f64>,
-    imax_a: Option<f64>,
-    swing_rad: Option<f64>,
-) -> Option<DriveInstant> {
-    let d = DriveInstant::default();
-    let given = [freq, time_s, omega_z_rad, imax_a, swing_rad];
-    given.iter().any(Option::is_some).then(|| DriveInstant {
-        omega_z_rad: omega_z_rad.unwrap_or(d.omega_z_rad),
-        frequency_hz: freq.unwrap_or(d.frequency_hz),
-        time_s: time_s.unwrap_or(d.time_s),
-        imax_a: imax_a.unwrap_or(d.imax_a),
-        swing_rad: swing_rad.unwrap_or(d.swing_rad),
-    })
-}
+use twotail::magnet::instant::{CoilSource, DriveSettings};
+use twotail::study::field::FieldRequest;
 
 /// Points as an (n, 3) array of millimetres, in metres.
 fn points(value: &Bound<'_, PyAny>) -> PyResult<Vec<Vector3<f64>>> {
@@ -42,25 +23,7 @@ fn points(value: &Bound<'_, PyAny>) -> PyResult<Vec<Vector3<f64>>> {
         )));
     }
     let rows: Vec<[f64; 3]> = array.call_method0("tolist")?.extract()?;
-    if rows.len() > twotail::magnet::points::MAX_POINTS {
-        return Err(to_py(twotail::Error::invalid(
-            "points_mm",
-            rows.len() as f64,
-            format!("at most {} points", twotail::magnet::points::MAX_POINTS),
-        )));
-    }
-    for (i, r) in rows.iter().enumerate() {
-        if r.iter().any(|v| !v.is_finite()) {
-            return Err(PyValueError::new_err(format!(
-                "points_mm row {i}: {r:?} is not finite"
-            )));
-        }
-    }
-    // As the command line reads a points file: the vector over 1e3.
-    Ok(rows
-        .iter()
-        .map(|r| Vector3::new(r[0], r[1], r[2]) / 1e3)
-        .collect())
+    twotail::magnet::points::points_from_mm("points_mm", &rows).map_err(to_py)
 }
 
 /// The four-coil electromagnet's field and its gradient at `points_mm`
@@ -90,28 +53,25 @@ pub fn field<'py>(
     swing_rad: Option<f64>,
     tolerance: Option<f64>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let source = CoilSource {
-        coils,
-        layout: layout.map(str::parse).transpose().map_err(to_py)?,
-        winding: winding.map(str::parse).transpose().map_err(to_py)?,
-        drive: drive(freq, time_s, omega_z_rad, imax_a, swing_rad),
+    let settings = DriveSettings {
+        omega_z_rad,
+        frequency_hz: freq,
+        time_s,
+        imax_a,
+        swing_rad,
     };
-    let file = source.file().map_err(to_py)?;
-    let tolerance = pack_tolerance(&file, tolerance).map_err(to_py)?;
-    let system = file.system_with(tolerance).map_err(to_py)?;
-    let at = points(points_mm)?;
-    let n = at.len();
-    let samples = compute(py, None, move || system.samples(&at))?;
-    let mut b = Vec::with_capacity(3 * n);
-    let mut g = Vec::with_capacity(9 * n);
-    for s in &samples {
-        b.extend([s.field.x * 1e3, s.field.y * 1e3, s.field.z * 1e3]);
-        for r in 0..3 {
-            for c in 0..3 {
-                g.push(s.gradient[(r, c)]);
-            }
-        }
-    }
+    let request = FieldRequest {
+        source: CoilSource {
+            coils,
+            layout: layout.map(str::parse).transpose().map_err(to_py)?,
+            winding: winding.map(str::parse).transpose().map_err(to_py)?,
+            drive: settings.given(),
+        },
+        points: points(points_mm)?,
+        tolerance,
+    };
+    let n = request.points.len();
+    let (b, g) = compute(py, None, move || Ok(request.compute()?.flat()))?;
     let b = PyArray1::from_vec(py, b).reshape([n, 3])?.into_any();
     let g = PyArray1::from_vec(py, g).reshape([n, 3, 3])?.into_any();
     Ok((b, g))

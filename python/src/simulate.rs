@@ -7,57 +7,9 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
-use twotail::magnet::file::CoilsFile;
+use twotail::magnet::instant::CoilSource;
 use twotail::magnet::schedule::{DriveSchedule, ScheduleSegment};
-use twotail::model::TimeDomain;
-use twotail::study::simulate::{CoilDrive, Drive, Simulation};
-
-/// The drive of `drive=` (`ideal`, `coils`, `coils-taylor`), the coils
-/// those of a coils file or of a named layout, in a winding model.
-fn drive(
-    name: &str,
-    coils: Option<PathBuf>,
-    layout: Option<&str>,
-    winding: Option<&str>,
-) -> PyResult<Drive> {
-    if name == "ideal" {
-        if coils.is_some() || layout.is_some() || winding.is_some() {
-            return Err(PyValueError::new_err(
-                "coils, layout and winding describe the coils: use them with drive=\"coils\" or \"coils-taylor\"",
-            ));
-        }
-        return Ok(Drive::Ideal);
-    }
-    let mut file = match (coils, layout) {
-        (Some(_), Some(_)) => {
-            return Err(PyValueError::new_err(
-                "coils: give a coils file or a layout, not both",
-            ));
-        }
-        (Some(path), None) => CoilsFile::from_file(&path).map_err(to_py)?,
-        (None, l) => {
-            let layout: twotail::magnet::Layout =
-                l.unwrap_or("iron-core").parse().map_err(to_py)?;
-            CoilsFile::default_driver(&layout.geometry(), [1.0; 4])
-        }
-    };
-    if let Some(w) = winding {
-        file.winding = w.parse().map_err(to_py)?;
-    }
-    let c = CoilDrive {
-        coils: file.coils(),
-        core_gain: file.core_gain,
-        winding: file.winding,
-    };
-    c.driver().map_err(to_py)?;
-    match name {
-        "coils" => Ok(Drive::Coils(c)),
-        "coils-taylor" => Ok(Drive::CoilsTaylor(c)),
-        other => Err(PyValueError::new_err(format!(
-            "drive: '{other}' is not a drive: expected ideal, coils or coils-taylor"
-        ))),
-    }
-}
+use twotail::study::simulate::{SimulateFiles, SimulateRequest};
 
 /// A schedule: a CSV file (`duration_s,frequency_hz,omega_z_rad`) or rows
 /// of those three numbers.
@@ -101,44 +53,6 @@ fn trajectory<'py>(py: Python<'py>, out: &Bound<'py, PyDict>, t: &[[f64; 4]]) ->
     Ok(())
 }
 
-/// Runs `sim` at `freq` (to the periodic state, or `periods` periods) or
-/// along `schedule`, exactly one of the two, off the GIL: the summary's
-/// JSON and the trajectory `[t, x, y, theta]` (SI) at every accepted step.
-fn run(
-    py: Python<'_>,
-    sim: Simulation,
-    freq: Option<f64>,
-    schedule: Option<&Bound<'_, PyAny>>,
-    periods: Option<usize>,
-) -> PyResult<(serde_json::Value, Vec<[f64; 4]>)> {
-    let (summary, path) = match (freq, schedule) {
-        (Some(_), Some(_)) | (None, None) => {
-            return Err(PyValueError::new_err("give either freq or schedule"));
-        }
-        (Some(f), None) => {
-            sim.periodic(f, periods).map_err(to_py)?;
-            let run = compute(py, None, move || {
-                let run = sim.run(f, periods, false)?;
-                Ok((run.summary_json(&sim, f), run.trajectory))
-            })?;
-            (run.0, run.1)
-        }
-        (None, Some(s)) => {
-            if periods.is_some() {
-                return Err(PyValueError::new_err(
-                    "periods: applies to freq, not to a schedule",
-                ));
-            }
-            let s = self::schedule(s)?;
-            compute(py, None, move || {
-                let run = sim.run_schedule(&s)?;
-                Ok((run.summary_json(&s), run.trajectory))
-            })?
-        }
-    };
-    Ok((summary, path))
-}
-
 /// One robot in the time domain, as `twotail simulate`: the summary's
 /// numbers (`mean_velocity_um_s`, `periodic_error_um_s`, ..., or per
 /// segment of a schedule) and the trajectory `time_s`, `x_um`, `y_um`,
@@ -157,7 +71,8 @@ fn run(
 /// Either `freq` (Hz, in (0, 1e4]; run to the periodic state, or
 /// `periods` periods) or `schedule` (a CSV path or rows `(duration_s,
 /// frequency_hz, omega_z_rad)`). `ratio` overrides the robot's;
-/// `segments` per tail (default 32), `rel_tol` of the integration;
+/// `segments` per tail and `rel_tol` of the integration (default the
+/// time-domain model's own);
 /// `drive` `ideal`, `coils` or `coils-taylor` with `coils` (a file) or
 /// `layout`, and `winding`.
 #[pyfunction]
@@ -177,26 +92,25 @@ pub fn simulate<'py>(
     layout: Option<&str>,
     winding: Option<&str>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut r = crate::convert::robot(robot)?;
-    if let Some(ratio) = ratio {
-        r.tails.ratio = ratio;
-        r.validate().map_err(to_py)?;
-    }
-    let d = TimeDomain::default();
-    let sim = Simulation {
-        robot: r,
-        settings: TimeDomain {
-            segments: segments.unwrap_or(d.segments),
-            rel_tol: rel_tol.unwrap_or(d.rel_tol),
-            ..d
+    let request = SimulateRequest {
+        robot: crate::convert::robot(robot)?,
+        ratio,
+        frequency_hz: freq,
+        schedule: schedule.map(self::schedule).transpose()?,
+        periods,
+        segments,
+        rel_tol,
+        drive: drive.parse().map_err(to_py)?,
+        coils: CoilSource {
+            coils,
+            layout: layout.map(str::parse).transpose().map_err(to_py)?,
+            winding: winding.map(str::parse).transpose().map_err(to_py)?,
+            drive: None,
         },
-        drive: self::drive(drive, coils, layout, winding)?,
     };
-    sim.validate().map_err(to_py)?;
-    let out = PyDict::new(py);
-    let (summary, path) = run(py, sim, freq, schedule, periods)?;
-    let doc = from_json(py, &summary.to_string())?;
-    out.update(doc.cast::<PyDict>()?.as_mapping())?;
-    trajectory(py, &out, &path)?;
+    request.simulation().map_err(to_py)?;
+    let done = compute(py, None, move || request.run(&SimulateFiles::default()))?;
+    let out = from_json(py, &done.summary.to_string())?.cast_into::<PyDict>()?;
+    trajectory(py, &out, done.trajectory())?;
     Ok(out)
 }

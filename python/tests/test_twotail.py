@@ -185,7 +185,7 @@ def test_simulate_a_schedule(cli, tmp_path):
     assert ours["segments"] == json.loads((tmp_path / "s.json").read_text())["segments"]
     from_file = twotail.simulate(schedule=tmp_path / "plan.csv", segments=6)
     np.testing.assert_array_equal(from_file["y_um"], ours["y_um"])
-    with pytest.raises(ValueError, match="either freq or schedule"):
+    with pytest.raises(ValueError, match="either a frequency or a schedule"):
         twotail.simulate()
 
 

@@ -22,6 +22,8 @@ pub struct Files {
     outputs: Vec<(String, PathBuf)>,
     /// Output folders.
     out_dirs: Vec<(String, PathBuf)>,
+    /// How a face spells the names in its errors.
+    names: Option<fn(&str) -> String>,
 }
 
 /// The path resolved: its deepest existing ancestor made canonical, the
@@ -102,10 +104,23 @@ impl Files {
         self
     }
 
+    /// The names in the errors of [`Files::check`] spelt by `names` (a
+    /// face's spelling of the library's setting names, `out` as `--out`).
+    pub fn named_by(mut self, names: fn(&str) -> String) -> Files {
+        self.names = Some(names);
+        self
+    }
+
+    /// `name` as the errors spell it.
+    fn name(&self, name: &str) -> String {
+        self.names.map_or_else(|| name.to_string(), |f| f(name))
+    }
+
     /// Refuses an output that is an input or another output (naming both
     /// flags), and an output that is not a regular file.
     pub fn check(&self) -> Result<()> {
         for (flag, dir) in &self.out_dirs {
+            let flag = &self.name(flag);
             if dir.as_os_str() == "-" {
                 return Err(Error::input(
                     flag,
@@ -114,8 +129,10 @@ impl Files {
             }
         }
         for (i, (flag, out)) in self.outputs.iter().enumerate() {
+            let flag = &self.name(flag);
             check_writable(flag, out)?;
             for (other, input) in &self.inputs {
+                let other = self.name(other);
                 if same_file(out, input) {
                     return Err(Error::input(
                         flag,
@@ -128,6 +145,7 @@ impl Files {
                 }
             }
             for (other, dir) in &self.folders {
+                let other = self.name(other);
                 if canonical(out).starts_with(canonical(dir)) {
                     return Err(Error::input(
                         flag,
@@ -140,6 +158,7 @@ impl Files {
                 }
             }
             for (other, o) in &self.outputs[..i] {
+                let other = self.name(other);
                 if same_file(out, o) {
                     return Err(Error::input(
                         flag,

@@ -19,6 +19,20 @@ const RADII: usize = 4;
 const ANGLES: usize = 64;
 const LENGTHS: usize = 32;
 
+/// A warning for every pair of coils whose windings intersect
+/// ([`intersecting_windings`]): a layout that cannot be built, whose field
+/// is computed all the same.
+pub fn winding_warnings(coils: &[Coil]) -> Vec<String> {
+    intersecting_windings(coils)
+        .into_iter()
+        .map(|(a, b)| {
+            format!(
+                "the windings of coils {a} and {b} intersect: this layout cannot be built (its field is computed all the same)"
+            )
+        })
+        .collect()
+}
+
 /// The pairs `(first, second)` of coils, in file order, whose windings
 /// intersect.
 pub fn intersecting_windings(coils: &[Coil]) -> Vec<(String, String)> {

@@ -239,6 +239,12 @@ impl CoilsFile {
         super::clearance::intersecting_windings(&self.coils())
     }
 
+    /// A warning for every pair of coils whose windings intersect
+    /// ([`super::clearance::winding_warnings`]).
+    pub fn warnings(&self) -> Vec<String> {
+        super::clearance::winding_warnings(&self.coils())
+    }
+
     /// The default four-coil driver with the given currents of coils A, B,
     /// C, D.
     pub fn default_driver(geometry: &DriverGeometry, currents: [f64; 4]) -> CoilsFile {

@@ -91,6 +91,50 @@ impl DriveInstant {
     }
 }
 
+/// A drive as a face takes it: each setting given or left to
+/// [`DriveInstant::default`]'s.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DriveSettings {
+    /// Heading `Omega_z` (rad).
+    pub omega_z_rad: Option<f64>,
+    /// Drive frequency (Hz).
+    pub frequency_hz: Option<f64>,
+    /// Time (s).
+    pub time_s: Option<f64>,
+    /// Peak current (A).
+    pub imax_a: Option<f64>,
+    /// Swing of the field direction (rad).
+    pub swing_rad: Option<f64>,
+}
+
+impl DriveSettings {
+    /// The settings given over the defaults, or `None` if none is given
+    /// (a coils file takes no drive, so "none given" differs from "the
+    /// defaults given").
+    pub fn given(&self) -> Option<DriveInstant> {
+        let all = [
+            self.omega_z_rad,
+            self.frequency_hz,
+            self.time_s,
+            self.imax_a,
+            self.swing_rad,
+        ];
+        all.iter().any(Option::is_some).then(|| self.drive())
+    }
+
+    /// The settings given over [`DriveInstant::default`].
+    pub fn drive(&self) -> DriveInstant {
+        let d = DriveInstant::default();
+        DriveInstant {
+            omega_z_rad: self.omega_z_rad.unwrap_or(d.omega_z_rad),
+            frequency_hz: self.frequency_hz.unwrap_or(d.frequency_hz),
+            time_s: self.time_s.unwrap_or(d.time_s),
+            imax_a: self.imax_a.unwrap_or(d.imax_a),
+            swing_rad: self.swing_rad.unwrap_or(d.swing_rad),
+        }
+    }
+}
+
 /// Where the coils of a field come from: a coils file (with its own
 /// currents) or a named layout driven at an instant, and the winding model.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -3,8 +3,7 @@
 
 use super::FieldSample;
 use crate::error::{Error, Result};
-use crate::fs::atomic_write;
-use crate::fs::table::{push, relabel, write_err};
+use crate::fs::table::{push, relabel};
 use std::path::Path;
 
 /// Largest number of points read from a points file.
@@ -41,44 +40,63 @@ pub const FIELD_COLUMNS: [&str; 15] = [
     "dbz_dz_t_m",
 ];
 
-/// Writes field samples at points (m) as CSV with [`FIELD_COLUMNS`].
-pub fn write_field_csv(
+/// Field samples at points (m) as CSV with [`FIELD_COLUMNS`], in mm, mT
+/// and T/m; `path` names the file in errors.
+pub fn field_csv(
     path: &Path,
     points: &[nalgebra::Vector3<f64>],
     samples: &[FieldSample],
-) -> Result<()> {
+) -> Result<Vec<u8>> {
     if points.len() != samples.len() {
         return Err(Error::InvalidInput {
             name: path.display().to_string(),
             message: format!("{} points but {} samples", points.len(), samples.len()),
         });
     }
-    atomic_write(path, |w| {
-        let mut buf = FIELD_COLUMNS.join(",").into_bytes();
-        buf.push(b'\n');
-        for (i, (p, s)) in points.iter().zip(samples).enumerate() {
-            let mut values = vec![
-                p.x * 1e3,
-                p.y * 1e3,
-                p.z * 1e3,
-                s.field.x * 1e3,
-                s.field.y * 1e3,
-                s.field.z * 1e3,
-            ];
-            for r in 0..3 {
-                for c in 0..3 {
-                    values.push(s.gradient[(r, c)]);
-                }
+    let mut buf = FIELD_COLUMNS.join(",").into_bytes();
+    buf.push(b'\n');
+    for (i, (p, s)) in points.iter().zip(samples).enumerate() {
+        // The point in mm and the field in mT, then the gradient in T/m.
+        let mut values: Vec<f64> = p.iter().chain(s.field.iter()).map(|v| v * 1e3).collect();
+        for r in 0..3 {
+            for c in 0..3 {
+                values.push(s.gradient[(r, c)]);
             }
-            for (c, v) in values.into_iter().enumerate() {
-                if c > 0 {
-                    buf.push(b',');
-                }
-                push(&mut buf, FIELD_COLUMNS[c], i, v)?;
-            }
-            buf.push(b'\n');
         }
-        w.write_all(&buf).map_err(write_err)
-    })
-    .map_err(|e| relabel(e, path))
+        for (c, v) in values.into_iter().enumerate() {
+            if c > 0 {
+                buf.push(b',');
+            }
+            push(&mut buf, FIELD_COLUMNS[c], i, v).map_err(|e| relabel(e, path))?;
+        }
+        buf.push(b'\n');
+    }
+    Ok(buf)
+}
+
+/// Points given as rows `[x, y, z]` in mm, in metres, checked as `name`:
+/// at most [`MAX_POINTS`], every value finite.
+pub fn points_from_mm(name: &str, rows: &[[f64; 3]]) -> Result<Vec<nalgebra::Vector3<f64>>> {
+    if rows.len() > MAX_POINTS {
+        return Err(Error::invalid(
+            name,
+            rows.len() as f64,
+            format!("at most {MAX_POINTS} points"),
+        ));
+    }
+    if let Some((i, r)) = rows
+        .iter()
+        .enumerate()
+        .find(|(_, r)| r.iter().any(|v| !v.is_finite()))
+    {
+        return Err(Error::input(
+            format!("{name} row {i}"),
+            format!("{r:?} is not finite"),
+        ));
+    }
+    // As a points file is read: the vector over 1e3.
+    Ok(rows
+        .iter()
+        .map(|r| nalgebra::Vector3::new(r[0], r[1], r[2]) / 1e3)
+        .collect())
 }

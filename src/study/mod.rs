@@ -5,6 +5,7 @@
 
 pub mod compare;
 pub mod design;
+pub mod field;
 pub mod fit;
 pub mod fit_report;
 pub mod indentation;

@@ -733,7 +733,7 @@ fn layouts_warn_of_intersecting_windings_and_winding_models_agree() {
     rejected(
         &["simulate", "--freq", "2", "--layout", "iron-core"],
         &[],
-        &["--layout", "--drive coils"],
+        &["--layout", "the drive coils"],
     );
     let three = r#"{"coils": [{"name": "A", "center_mm": [50, 0, 0], "axis": [1, 0, 0], "inner_radius_mm": 10,
         "outer_radius_mm": 20, "length_mm": 80, "layers": 2, "turns_per_layer": 10, "current_a": 1}]}"#;

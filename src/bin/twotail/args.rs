@@ -365,10 +365,15 @@ fn flag_of(name: &str) -> Option<String> {
     known.contains(&flag).then_some(flag)
 }
 
+/// The library's setting `name` as the flag that sets it, or as it is.
+pub fn flag_name(name: &str) -> String {
+    flag_of(name).unwrap_or_else(|| name.to_string())
+}
+
 /// A library error about a setting, with the setting named by its flag.
 pub fn flagged(e: twotail::Error) -> anyhow::Error {
     use twotail::Error::{InvalidInput, InvalidParameter};
-    let flag = |name: &str| flag_of(name).unwrap_or_else(|| name.to_string());
+    let flag = flag_name;
     match e {
         InvalidParameter {
             name,

@@ -42,7 +42,7 @@ enum Command {
     /// Print a layout of the four-coil driver as a coils file (JSON) to edit.
     Coils(cmd::field::CoilsArgs),
     /// Pictures of the coil field: |B| and its direction over a plane, and the field at the centre over one period.
-    FieldMap(cmd::field::FieldMapArgs),
+    FieldMap(cmd::field_map::FieldMapArgs),
     /// Swim one robot in the time domain (geometrically nonlinear) to its periodic state.
     Simulate(cmd::simulate::SimulateArgs),
     /// The tail modulus from nanoindentation load-displacement curves (Oliver-Pharr, paper Eqs. 4-5).
@@ -98,7 +98,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Reversal(a) => cmd::sweep::reversal(a),
         Command::Field(a) => cmd::field::field(a),
         Command::Coils(a) => cmd::field::coils(a),
-        Command::FieldMap(a) => cmd::field::field_map(a),
+        Command::FieldMap(a) => cmd::field_map::field_map(a),
         Command::Simulate(a) => cmd::simulate::simulate(a),
         Command::Indent(a) => cmd::indent::indent(a),
         Command::Fit(a) => cmd::fit::fit(a),

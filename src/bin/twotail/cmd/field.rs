@@ -1,13 +1,13 @@
-//! `twotail field`, `field-map` and `coils`: the four-coil electromagnet
-//! ([`twotail::magnet::instant`]: the drive and the coils' source).
+//! `twotail field` and `coils`, and the coil and signal flags `field-map`
+//! and `simulate` share: the four-coil electromagnet
+//! ([`twotail::study::field`], [`twotail::magnet::instant`]).
 
-use crate::args::{Files, bad, check_files, check_output, check_picture, flagged};
+use crate::args::{Files, check_files, check_output, flagged};
 use clap::Args;
 use std::path::PathBuf;
-use twotail::magnet::file::CoilsFile;
-use twotail::magnet::instant::{CoilSource, DriveInstant, pack_tolerance};
-use twotail::magnet::map::Plane;
-use twotail::magnet::{FourCoilDriver, Layout, Winding};
+use twotail::magnet::instant::{CoilSource, DriveSettings};
+use twotail::magnet::{Layout, Winding};
+use twotail::study::field::FieldRequest;
 
 #[derive(Args)]
 pub struct CoilsArgs {
@@ -20,9 +20,13 @@ pub struct CoilsArgs {
 
 /// `twotail coils`: a layout at the signal's currents, as JSON.
 pub fn coils(args: CoilsArgs) -> anyhow::Result<()> {
-    let currents = args.signal.drive().currents().map_err(flagged)?;
-    let file = CoilsFile::default_driver(&args.layout.geometry(), currents);
-    warn_intersections(&file);
+    let source = CoilSource {
+        layout: Some(args.layout),
+        drive: Some(args.signal.settings().drive()),
+        ..CoilSource::default()
+    };
+    let file = source.file().map_err(flagged)?;
+    warn(file.warnings());
     println!("{}", file.to_json());
     Ok(())
 }
@@ -43,76 +47,30 @@ pub struct CoilArgs {
 }
 
 impl CoilArgs {
-    /// The library's coil source of these flags and the signal's.
-    pub fn source(&self, signal: &SignalArgs) -> CoilSource {
+    /// The library's coil source of these flags, without a drive.
+    pub fn coils(&self) -> CoilSource {
         CoilSource {
             coils: self.coils.clone(),
             layout: self.layout,
             winding: self.winding,
-            drive: signal.given().then(|| signal.drive()),
+            drive: None,
         }
     }
 
-    /// The coils, with a warning on stderr for every pair of intersecting
-    /// windings.
-    pub fn file(&self, signal: &SignalArgs) -> anyhow::Result<CoilsFile> {
-        let file = self.source(signal).file().map_err(flagged)?;
-        warn_intersections(&file);
-        Ok(file)
-    }
-
-    /// The coils with the layout's at `currents` (A), warned about as
-    /// [`CoilArgs::file`].
-    pub fn file_at(&self, currents: [f64; 4]) -> anyhow::Result<CoilsFile> {
-        let source = CoilSource {
-            coils: self.coils.clone(),
-            layout: self.layout,
-            winding: self.winding,
-            drive: None,
-        };
-        let file = source.file_at(currents).map_err(flagged)?;
-        warn_intersections(&file);
-        Ok(file)
+    /// The coil source of these flags driven by the signal's flags.
+    pub fn driven(&self, signal: &SignalArgs) -> CoilSource {
+        CoilSource {
+            drive: signal.settings().given(),
+            ..self.coils()
+        }
     }
 }
 
 /// Warns on stderr for every pair of coils whose windings intersect.
-pub fn warn_intersections(file: &CoilsFile) {
-    for (a, b) in file.intersecting_windings() {
-        eprintln!(
-            "twotail: warning: the windings of coils {a} and {b} intersect: this layout cannot be built (its field is computed all the same)"
-        );
+pub fn warn(warnings: Vec<String>) {
+    for w in warnings {
+        eprintln!("twotail: warning: {w}");
     }
-}
-
-#[derive(Args)]
-pub struct FieldMapArgs {
-    #[command(flatten)]
-    source: CoilArgs,
-    /// The plane through the centre.
-    #[arg(long, value_enum, default_value_t = Plane::Xy)]
-    plane: Plane,
-    /// Half-width of the mapped square (mm), in (0, 1e4].
-    #[arg(
-        long,
-        value_name = "MM",
-        default_value_t = 100.0,
-        allow_hyphen_values = true
-    )]
-    extent_mm: f64,
-    /// Grid points along each side, in [2, 2000].
-    #[arg(long, value_name = "N", default_value_t = 101)]
-    resolution: usize,
-    /// The map picture, SVG or PNG by extension.
-    #[arg(long, value_name = "FILE", default_value = "field-map.svg")]
-    out: PathBuf,
-    /// The field at the centre over one period of the default driver's signal, SVG or PNG.
-    #[arg(long, value_name = "FILE")]
-    period_plot: Option<PathBuf>,
-    #[command(flatten)]
-    size: crate::args::SizeArgs,
-    #[command(flatten)]
-    signal: SignalArgs,
 }
 
 /// The drive signal of the default four-coil driver (paper Eqs. 11-12):
@@ -140,29 +98,15 @@ pub struct SignalArgs {
 }
 
 impl SignalArgs {
-    /// The drive: the flags given over the library's defaults.
-    fn drive(&self) -> DriveInstant {
-        let d = DriveInstant::default();
-        DriveInstant {
-            omega_z_rad: self.omega_z_rad.unwrap_or(d.omega_z_rad),
-            frequency_hz: self.freq.unwrap_or(d.frequency_hz),
-            time_s: self.time_s.unwrap_or(d.time_s),
-            imax_a: self.imax_a.unwrap_or(d.imax_a),
-            swing_rad: self.swing_rad.unwrap_or(d.swing_rad),
+    /// The library's drive settings of the flags.
+    fn settings(&self) -> DriveSettings {
+        DriveSettings {
+            omega_z_rad: self.omega_z_rad,
+            frequency_hz: self.freq,
+            time_s: self.time_s,
+            imax_a: self.imax_a,
+            swing_rad: self.swing_rad,
         }
-    }
-
-    /// True if any of the flags is given.
-    fn given(&self) -> bool {
-        [
-            self.omega_z_rad,
-            self.freq,
-            self.time_s,
-            self.imax_a,
-            self.swing_rad,
-        ]
-        .iter()
-        .any(Option::is_some)
     }
 }
 
@@ -184,57 +128,6 @@ pub struct FieldArgs {
     signal: SignalArgs,
 }
 
-pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
-    check_picture("--out", &args.out)?;
-    let size = args.size.size()?;
-    let files = Files::new()
-        .input("--coils", args.source.coils.as_deref())
-        .output("--out", Some(&args.out))
-        .output("--period-plot", args.period_plot.as_deref());
-    check_files(files)?;
-    if let Some(p) = &args.period_plot {
-        check_picture("--period-plot", p)?;
-        if args.source.coils.is_some() {
-            let why = "the period plot follows the layout's signal: leave out --coils";
-            return Err(bad("--period-plot", why.into()));
-        }
-    }
-    let coils = args.source.file(&args.signal)?;
-    let (plane, half_width) = (args.plane, args.extent_mm / 1e3);
-    let map = twotail::magnet::map::field_map(
-        &coils.coils(),
-        coils.core_gain,
-        coils.winding,
-        plane,
-        half_width,
-        args.resolution,
-    )
-    .map_err(flagged)?;
-    let (u, v) = plane.names();
-    let drive = args.signal.drive();
-    let title = match &args.source.coils {
-        Some(p) => format!("|B| over the {u}{v} plane, {}", p.display()),
-        None => format!(
-            "|B| over the {u}{v} plane, four-coil driver, I_max = {} A, t = {} s (phi = {:.3} rad)",
-            drive.imax_a,
-            drive.time_s,
-            drive.signal().angle(drive.time_s)
-        ),
-    };
-    twotail::plot::field_map((args.out.as_path(), size), &map, &title)?;
-    println!("wrote {}", args.out.display());
-    if let Some(p) = &args.period_plot {
-        let layout = args.source.source(&args.signal).layout();
-        let driver = FourCoilDriver::new(layout.geometry())?
-            .with_winding(coils.winding, twotail::magnet::pack::DEFAULT_TOLERANCE)?;
-        let (times, fields, commanded) =
-            driver.centre_over_period(&drive.signal(), drive.imax_a, 64)?;
-        twotail::plot::field_period((p.as_path(), size), &times, &fields, &commanded)?;
-        println!("wrote {}", p.display());
-    }
-    Ok(())
-}
-
 pub fn field(args: FieldArgs) -> anyhow::Result<()> {
     check_output("--out", &args.out)?;
     let files = Files::new()
@@ -242,18 +135,14 @@ pub fn field(args: FieldArgs) -> anyhow::Result<()> {
         .input("--coils", args.source.coils.as_deref())
         .output("--out", Some(&args.out));
     check_files(files)?;
-    let coils = args.source.file(&args.signal)?;
-    let tolerance = pack_tolerance(&coils, args.tolerance).map_err(flagged)?;
-    let system = coils.system_with(tolerance).map_err(flagged)?;
-    let points = twotail::magnet::points::read_points(&args.points)?;
-    let samples = system.samples(&points).map_err(flagged)?;
-    twotail::magnet::points::write_field_csv(&args.out, &points, &samples)?;
-    println!(
-        "wrote {} ({} points, {} coils, winding {})",
-        args.out.display(),
-        points.len(),
-        coils.coils.len(),
-        coils.winding.name()
-    );
+    let request = FieldRequest {
+        source: args.source.driven(&args.signal),
+        points: twotail::magnet::points::read_points(&args.points)?,
+        tolerance: args.tolerance,
+    };
+    let done = request.compute().map_err(flagged)?;
+    warn(done.coils.warnings());
+    done.outputs(&args.out)?.commit()?;
+    print!("{}", done.report(&args.out));
     Ok(())
 }

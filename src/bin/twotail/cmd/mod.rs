@@ -4,6 +4,7 @@
 pub mod compare;
 pub mod design;
 pub mod field;
+pub mod field_map;
 pub mod fit;
 pub mod indent;
 pub mod merge;

@@ -1,23 +1,12 @@
 //! `twotail simulate`: one robot in the time domain
 //! ([`twotail::study::simulate`]).
 
-use crate::args::{Files, RobotArgs, SizeArgs, check_files, check_output, check_picture, flagged};
-use clap::{Args, ValueEnum};
+use crate::args::{Files, RobotArgs, SizeArgs, flagged};
+use clap::Args;
 use std::path::PathBuf;
-use twotail::fs::set::OutputSet;
+use twotail::magnet::schedule::DriveSchedule;
 use twotail::model::TimeDomain;
-use twotail::study::simulate::{CoilDrive, Drive, Simulation, write_shapes, write_trajectory};
-
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum DriveArg {
-    /// Uniform field of constant magnitude (docs/model.md section 3).
-    Ideal,
-    /// The four-coil electromagnet: its field and gradient at the head at every evaluation, with the
-    /// gradient force.
-    Coils,
-    /// The four coils expanded to second order about the workspace centre (valid within 2 mm): fast.
-    CoilsTaylor,
-}
+use twotail::study::simulate::{DriveKind, SimulateFiles, SimulateRequest};
 
 #[derive(Args)]
 #[command(mut_arg("config", |a| a.help(crate::args::config_help("The robot to swim"))))]
@@ -38,8 +27,8 @@ pub struct SimulateArgs {
     /// The field: the ideal uniform one, or the four coils (--coils or --layout, --winding), driven
     /// by the currents of paper Eqs. 11-12 (not a coils file's current_a) so that the centre field is the
     /// robot's field_mt.
-    #[arg(long, value_enum, default_value_t = DriveArg::Ideal)]
-    drive: DriveArg,
+    #[arg(long, value_enum, default_value_t = DriveKind::Ideal)]
+    drive: DriveKind,
     #[command(flatten)]
     coils: crate::cmd::field::CoilArgs,
     /// A drive schedule instead: CSV with columns duration_s,frequency_hz,omega_z_rad, run segment after segment.
@@ -89,133 +78,49 @@ pub struct SimulateArgs {
 }
 
 impl SimulateArgs {
-    /// The drive of `--drive`, with the coils of `--coils` or `--layout`.
-    fn drive(&self) -> anyhow::Result<Drive> {
-        let c = &self.coils;
-        if self.drive == DriveArg::Ideal {
-            let given = [
-                ("--coils", c.coils.is_some()),
-                ("--layout", c.layout.is_some()),
-                ("--winding", c.winding.is_some()),
-            ];
-            if let Some((flag, _)) = given.iter().find(|(_, set)| *set) {
-                let why = "it describes the coils: use it with --drive coils or coils-taylor";
-                return Err(crate::args::bad(flag, why.into()));
-            }
-            return Ok(Drive::Ideal);
-        }
-        let file = c.file_at([1.0; 4])?;
-        let coils = CoilDrive {
-            coils: file.coils(),
-            core_gain: file.core_gain,
-            winding: file.winding,
-        };
-        coils.driver().map_err(|e| twotail::Error::InvalidInput {
-            name: c
-                .coils
-                .as_ref()
-                .map_or("--layout".into(), |p| p.display().to_string()),
-            message: e.to_string(),
-        })?;
-        Ok(match self.drive {
-            DriveArg::Coils => Drive::Coils(coils),
-            _ => Drive::CoilsTaylor(coils),
+    /// The library's request of the flags.
+    fn request(&self) -> anyhow::Result<SimulateRequest> {
+        let schedule = self.schedule.as_deref().map(DriveSchedule::from_csv);
+        Ok(SimulateRequest {
+            robot: self.robot.robot()?,
+            ratio: self.ratio,
+            frequency_hz: self.freq,
+            schedule: schedule.transpose()?,
+            periods: self.periods,
+            segments: Some(self.segments),
+            rel_tol: Some(self.rel_tol),
+            drive: self.drive,
+            coils: self.coils.coils(),
         })
     }
 
-    /// The simulation of the flags, validated, and its output paths checked.
-    fn simulation(&self) -> anyhow::Result<Simulation> {
-        let mut robot = self.robot.robot()?;
-        if let Some(r) = self.ratio {
-            robot.tails.ratio = r;
-            robot.validate().map_err(|e| twotail::Error::InvalidInput {
-                name: "--ratio".into(),
-                message: e.to_string(),
-            })?;
-        }
-        let sim = Simulation {
-            robot,
-            settings: TimeDomain {
-                segments: self.segments,
-                rel_tol: self.rel_tol,
-                ..TimeDomain::default()
-            },
-            drive: self.drive()?,
-        };
-        sim.validate().map_err(flagged)?;
-        if let Some(f) = self.freq {
-            sim.periodic(f, self.periods).map_err(flagged)?;
-        }
-        let files = Files::new()
-            .input("--config", self.robot.file())
-            .input("--coils", self.coils.coils.as_deref())
-            .input("--schedule", self.schedule.as_deref())
-            .output("--out", self.out.as_deref())
-            .output("--shapes", self.shapes.as_deref())
-            .output("--summary", self.summary.as_deref())
-            .output("--plot", self.plot.as_deref());
-        check_files(files)?;
-        let outputs = [
-            ("--out", &self.out),
-            ("--shapes", &self.shapes),
-            ("--summary", &self.summary),
-        ];
-        for (flag, p) in outputs {
-            if let Some(p) = p {
-                check_output(flag, p)?;
-            }
-        }
-        if let Some(p) = &self.plot {
-            check_picture("--plot", p)?;
-        }
-        Ok(sim)
+    /// The files of the flags.
+    fn files(&self) -> anyhow::Result<SimulateFiles> {
+        Ok(SimulateFiles {
+            trajectory: self.out.clone(),
+            shapes: self.shapes.clone(),
+            summary: self.summary.clone(),
+            picture: self.plot.clone(),
+            picture_size: self.size.size()?,
+        })
     }
 }
 
 pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
-    let sim = args.simulation()?;
-    if let Some(path) = &args.schedule {
-        return schedule(&args, &sim, path);
+    let request = args.request()?;
+    let sim = request.simulation().map_err(flagged)?;
+    let files = args.files()?;
+    let inputs = Files::new()
+        .named_by(crate::args::flag_name)
+        .input("config", args.robot.file())
+        .input("coils", args.coils.coils.as_deref())
+        .input("schedule", args.schedule.as_deref());
+    files.check(inputs).map_err(flagged)?;
+    for w in sim.warnings() {
+        eprintln!("twotail: warning: {w}");
     }
-    let freq = args.freq.expect("clap requires --freq without --schedule");
-    let size = args.size.size()?;
-    let strobe = args.shapes.is_some() || args.plot.is_some();
-    let run = sim.run(freq, args.periods, strobe).map_err(flagged)?;
-    // One set: the trajectory (the main output) renamed into place last.
-    let mut set = OutputSet::new();
-    if let Some(out) = &args.out {
-        set.write_with(out, |p| write_trajectory(p, &run.trajectory))?;
-    }
-    if let Some(path) = &args.shapes {
-        set.write_with(path, |p| write_shapes(p, &run.strobe))?;
-    }
-    if let Some(path) = &args.plot {
-        set.write_with(path, |p| {
-            twotail::study::simulate::draw_strobe((p, size), &run, &sim.robot, freq)
-        })?;
-    }
-    if let Some(path) = &args.summary {
-        let doc = run.summary_json(&sim, freq);
-        set.write(path, serde_json::to_string_pretty(&doc)?.as_bytes())?;
-    }
-    set.commit()?;
-    print!("{}", run.report());
-    Ok(())
-}
-
-fn schedule(args: &SimulateArgs, sim: &Simulation, path: &std::path::Path) -> anyhow::Result<()> {
-    let schedule = twotail::magnet::schedule::DriveSchedule::from_csv(path)?;
-    let run = sim.run_schedule(&schedule).map_err(flagged)?;
-    let mut set = OutputSet::new();
-    if let Some(out) = &args.out {
-        set.write_with(out, |p| write_trajectory(p, &run.trajectory))?;
-    }
-    if let Some(path) = &args.summary {
-        let doc = run.summary_json(&schedule);
-        set.write(path, serde_json::to_string_pretty(&doc)?.as_bytes())?;
-    }
-    set.commit()?;
-    print!("{}", run.table(&schedule));
-    println!("{} steps in {:.2} s", run.info.steps, run.elapsed_s);
+    let done = request.run(&files).map_err(flagged)?;
+    done.outputs.commit()?;
+    print!("{}", done.report);
     Ok(())
 }

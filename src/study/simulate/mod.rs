@@ -1,6 +1,12 @@
 //! One robot in the time domain: to its periodic state at a fixed
 //! frequency, or along a drive schedule, with its trajectory and the shapes
 //! of its last period ([docs/model.md section 5](crate::model_doc#5-the-time-domain-model)).
+//! A face states what it wants as a [`SimulateRequest`] and gets a
+//! [`Simulated`]: the run, its summary and its files.
+
+mod request;
+
+pub use request::{DriveKind, SimulateFiles, SimulateRequest, Simulated, SimulatedRun};
 
 use crate::error::{Error, Result, require_count};
 use crate::magnet::schedule::{DriveSchedule, ScheduledField};
@@ -17,7 +23,6 @@ use crate::swim::transient::{
 use crate::swim::{SteadyModel, SteadyParams, SteadySolution};
 use crate::swimmer::Swimmer;
 use nalgebra::{DVector, Vector2};
-use std::path::Path;
 
 /// Largest drive frequency of a simulation (Hz).
 pub const MAX_FREQUENCY_HZ: f64 = crate::domain::TIME_DOMAIN_FREQUENCY_HZ.hi;
@@ -249,6 +254,17 @@ impl ScheduleRun {
 }
 
 impl Simulation {
+    /// Warnings about the drive: each pair of coils whose windings
+    /// intersect ([`crate::magnet::clearance::winding_warnings`]).
+    pub fn warnings(&self) -> Vec<String> {
+        match &self.drive {
+            Drive::Ideal => Vec::new(),
+            Drive::Coils(c) | Drive::CoilsTaylor(c) => {
+                crate::magnet::clearance::winding_warnings(&c.coils)
+            }
+        }
+    }
+
     /// Checks the robot and the settings.
     pub fn validate(&self) -> Result<()> {
         self.robot.validate()?;
@@ -405,8 +421,8 @@ fn frame(model: &TransientModel<'_>, time: f64, q: &DVector<f64>) -> StrobeFrame
     }
 }
 
-/// Writes a trajectory CSV `time_s,x_um,y_um,head_angle_rad`.
-pub fn write_trajectory(path: &Path, trajectory: &[[f64; 4]]) -> Result<()> {
+/// The trajectory CSV `time_s,x_um,y_um,head_angle_rad`.
+pub fn trajectory_csv(trajectory: &[[f64; 4]]) -> Result<String> {
     let mut text = String::from("time_s,x_um,y_um,head_angle_rad\n");
     for [t, x, y, th] in trajectory {
         for (i, v) in [*t, x * 1e6, y * 1e6, *th].iter().enumerate() {
@@ -423,11 +439,11 @@ pub fn write_trajectory(path: &Path, trajectory: &[[f64; 4]]) -> Result<()> {
         }
         text.push('\n');
     }
-    crate::fs::write_text(path, &text)
+    Ok(text)
 }
 
-/// Writes the strobe's shapes as CSV `time_s,tail,node,x_um,y_um`.
-pub fn write_shapes(path: &Path, strobe: &[StrobeFrame]) -> Result<()> {
+/// The strobe's shapes as CSV `time_s,tail,node,x_um,y_um`.
+pub fn shapes_csv(strobe: &[StrobeFrame]) -> String {
     let mut text = String::from("time_s,tail,node,x_um,y_um\n");
     let num = |v: f64| ryu::Buffer::new().format_finite(v).to_string();
     for f in strobe {
@@ -442,7 +458,7 @@ pub fn write_shapes(path: &Path, strobe: &[StrobeFrame]) -> Result<()> {
             }
         }
     }
-    crate::fs::write_text(path, &text)
+    text
 }
 
 /// The strobe picture: the shapes of the last period, the head and the

@@ -1,0 +1,62 @@
+//! `twotail field-map`: pictures of the coil field over a plane and over
+//! one period ([`twotail::study::field::FieldMapRequest`]).
+
+use super::field::{CoilArgs, SignalArgs, warn};
+use crate::args::{Files, flagged};
+use clap::Args;
+use std::path::PathBuf;
+use twotail::magnet::map::Plane;
+use twotail::study::field::{FieldMapFiles, FieldMapRequest};
+
+#[derive(Args)]
+pub struct FieldMapArgs {
+    #[command(flatten)]
+    source: CoilArgs,
+    /// The plane through the centre.
+    #[arg(long, value_enum, default_value_t = FieldMapRequest::default().plane)]
+    plane: Plane,
+    /// Half-width of the mapped square (mm), in (0, 1e4].
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value_t = FieldMapRequest::default().extent_mm,
+        allow_hyphen_values = true
+    )]
+    extent_mm: f64,
+    /// Grid points along each side, in [2, 2000].
+    #[arg(long, value_name = "N", default_value_t = FieldMapRequest::default().resolution)]
+    resolution: usize,
+    /// The map picture, SVG or PNG by extension.
+    #[arg(long, value_name = "FILE", default_value = "field-map.svg")]
+    out: PathBuf,
+    /// The field at the centre over one period of the default driver's signal, SVG or PNG.
+    #[arg(long, value_name = "FILE")]
+    period_plot: Option<PathBuf>,
+    #[command(flatten)]
+    size: crate::args::SizeArgs,
+    #[command(flatten)]
+    signal: SignalArgs,
+}
+
+pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
+    let files = FieldMapFiles {
+        map: args.out.clone(),
+        period: args.period_plot.clone(),
+        size: args.size.size()?,
+    };
+    let inputs = Files::new()
+        .named_by(crate::args::flag_name)
+        .input("coils", args.source.coils.as_deref());
+    files.check(inputs).map_err(flagged)?;
+    let request = FieldMapRequest {
+        source: args.source.driven(&args.signal),
+        plane: args.plane,
+        extent_mm: args.extent_mm,
+        resolution: args.resolution,
+    };
+    warn(request.source.file().map_err(flagged)?.warnings());
+    let (outputs, report) = request.outputs(&files).map_err(flagged)?;
+    outputs.commit()?;
+    print!("{report}");
+    Ok(())
+}
