@@ -143,9 +143,11 @@ pub struct ThreadArgs {
 }
 
 impl ThreadArgs {
-    /// The worker pool of `--threads`.
+    /// The worker pool of `--threads`. Its token is never cancelled: Ctrl-C
+    /// ends the command as the signal does.
     pub fn pool(&self) -> anyhow::Result<rayon::ThreadPool> {
-        twotail::run::threads::thread_pool(self.threads).map_err(flagged)
+        twotail::run::threads::thread_pool(self.threads, &twotail::cancel::Token::new())
+            .map_err(flagged)
     }
 }
 
