@@ -56,7 +56,7 @@
 //! | files | atomic writes, a study's files in memory ([`fs::Outputs`]) committed as one set, capped reads, output checks, CSV tables | [`fs`] | |
 //! | | the valid ranges of the inputs | [`domain`] | |
 //! | | pictures (drawing with the feature `plot`), a picture's bytes ([`plot::render`] with `plot`) | [`plot`] | |
-//! | | progress reports; interrupting a long call | [`progress`], [`cancel`] | |
+//! | | progress reports; interrupting a long call, one call at a time ([`cancel::Token`]) | [`progress`], [`cancel`] | |
 //! | | reference problems with known answers | [`mod@reference`] | |
 //!
 //! ## A whole study from Rust

@@ -285,6 +285,66 @@ def test_ctrl_c_interrupts_a_long_call():
     assert time.monotonic() - sent < 10.0
 
 
+def test_ctrl_c_stops_only_the_call_it_interrupts():
+    # Ctrl-C reaches the main thread: its call stops, and a call running at
+    # that moment in a second thread (on its own pool, with its own
+    # cancellation) finishes with the result it has alone.
+    script = textwrap.dedent(
+        """
+        import os, signal, sys, threading, time
+        import numpy as np
+        import twotail
+
+        def other_call():
+            # About 1 s on one core, whatever the number of cores.
+            return twotail.simulate(freq=5.0, segments=32, periods=400)
+
+        caught = []
+        def on_sigint(signum, frame):
+            caught.append(time.monotonic())
+            raise KeyboardInterrupt
+
+        signal.signal(signal.SIGINT, on_sigint)
+        other, span, calling = {}, [], threading.Event()
+        def second_thread():
+            span.append(time.monotonic())
+            calling.set()
+            try:
+                other["result"] = other_call()
+            except BaseException as e:
+                other["error"] = repr(e)
+            span.append(time.monotonic())
+
+        thread = threading.Thread(target=second_thread)
+        thread.start()
+        calling.wait()
+        kill = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+        kill.start()
+        try:
+            # About 2 s of steady points on one worker, in chunks of 4,096:
+            # it stops at a chunk's end, milliseconds after the Ctrl-C, while
+            # the second call checks for a stop at every step.
+            twotail.sweep("1:2:250", "1:20:2000", threads=1)
+            sys.exit("the main thread's call was not interrupted")
+        except KeyboardInterrupt:
+            pass
+        thread.join()
+        assert "error" not in other, other["error"]
+        assert span[0] < caught[0] < span[1], "the second call was not running"
+        alone = other_call()
+        assert list(other["result"]) == list(alone)
+        for key, value in alone.items():
+            assert np.array_equal(other["result"][key], value), key
+        print("ok", flush=True)
+        """
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, timeout=60
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert done.stdout.strip() == "ok"
+
+
 def test_run_takes_monte_carlo_and_steering_jobs(cli, tmp_path):
     cli("uncertainty", "--vary", "radius_um=2.2:0.1", "--samples", "20", "--keep-parts", "--out", "u", cwd=tmp_path)
     job = json.loads((next(tmp_path.glob("u*.parts")) / "manifest.json").read_text())["job"]
