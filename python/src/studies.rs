@@ -13,8 +13,8 @@ use twotail::run::monte_carlo::{McLabels, MonteCarloSpec, mc_inputs, monte_carlo
 use twotail::run::steer::{SteerSpec, steering_outputs};
 use twotail::run::{JobSpec, Output};
 use twotail::study::design::ReversalTarget;
-use twotail::study::fit::{FitRequest, SdMeaning, load_data};
-use twotail::study::fit_report::{FitLabels, fit_json};
+use twotail::study::fit::{FitFiles, FitRequest, SdMeaning, load_data};
+use twotail::study::fit_report::FitLabels;
 use twotail::study::predict::Predictor;
 use twotail::study::uncertainty::Uncertain;
 
@@ -41,7 +41,7 @@ fn member<'a>(files: &'a twotail::fs::Outputs, name: &str) -> PyResult<&'a str> 
 }
 
 /// The bounds of `fit(bounds=...)`, `{name: (lower, upper)}`, in the dict's
-/// order, each parsed as the command line's `--bound NAME=LOWER:UPPER`.
+/// order.
 fn fit_bounds(bounds: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(Parameter, f64, f64)>> {
     let mut bound_list = Vec::new();
     for (k, v) in bounds.into_iter().flat_map(|b| b.iter()) {
@@ -52,8 +52,7 @@ fn fit_bounds(bounds: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(Parameter, f6
                 "bounds[{name:?}]: expected (lower, upper)"
             )));
         };
-        let text = format!("{name}={lo:?}:{hi:?}");
-        bound_list.push(twotail::study::fit::parse_bound("bounds", &text).map_err(to_py)?);
+        bound_list.push(twotail::study::fit::bound("bounds", &name, lo, hi).map_err(to_py)?);
     }
     Ok(bound_list)
 }
@@ -92,8 +91,6 @@ pub fn fit<'py>(
     let geometry_text = list_text("geometry", geometry, "fixed-short")?;
     let bound_list = fit_bounds(bounds)?;
     let (data, sources) = load_data(reversals.as_deref(), speeds.as_deref()).map_err(to_py)?;
-    let config = crate::convert::robot_label(robot);
-    let started_from = config.clone().unwrap_or_else(|| "the default robot".into());
     let request = FitRequest {
         reference: crate::convert::robot(robot)?,
         speed_robot: speeds_robot
@@ -111,18 +108,24 @@ pub fn fit<'py>(
     request.check().map_err(to_py)?;
     request.unknowns().map_err(to_py)?;
     let labels = FitLabels {
-        config,
+        config: crate::convert::robot_label(robot),
         data: sources,
-        fit: fit_text.clone(),
+        fit: fit_text,
         geometry: geometry_text,
     };
-    let (doc, robot) = compute(py, threads, move || {
-        let run = request.run(&|_| {})?;
-        let doc = fit_json(&run.results, run.best, &labels);
-        Ok((doc, run.fitted_robot(&fit_text, &started_from)))
+    let files = FitFiles {
+        out: "fit.json".into(),
+        robot: Some("robot.json".into()),
+        ..FitFiles::default()
+    };
+    let outputs = compute(py, threads, move || {
+        request.run(&|_| {})?.outputs(&request, &labels, &files)
     })?;
-    let out = from_json(py, &doc.to_string())?;
-    out.set_item("fitted_robot", from_json(py, &robot.to_json())?)?;
+    let out = from_json(py, member(&outputs, "fit.json")?)?;
+    out.set_item(
+        "fitted_robot",
+        from_json(py, member(&outputs, "robot.json")?)?,
+    )?;
     Ok(out)
 }
 

@@ -69,6 +69,18 @@ pub enum Source {
     Shipped(&'static str),
 }
 
+/// A robot setting's value as the outputs record it (`produced_by`): the
+/// path as given, or `NAME (shipped)` when it names a shipped robot.
+pub fn label_of(given: &Path) -> String {
+    resolve("", given).map_or_else(|_| given.display().to_string(), |s| s.label())
+}
+
+/// A robot setting's value unless it names a shipped robot: an input file
+/// no output may replace.
+pub fn file_of(given: Option<&Path>) -> Option<&Path> {
+    given.filter(|p| !matches!(resolve("", p), Ok(Source::Shipped(_))))
+}
+
 /// The robot that `given` names, as given by `flag`: the file `given` if
 /// anything but a folder is there (a regular file, or a pipe such as a
 /// shell's `<(...)`), else the shipped robot of that name.

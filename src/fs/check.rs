@@ -2,7 +2,7 @@
 
 use super::write::parent_of;
 use crate::error::{Error, Result};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Fails unless `path`'s directory exists and `path` is not a folder, so
 /// that no work is wasted (`name` labels the error).
@@ -75,4 +75,19 @@ pub fn check_output_dir(name: &str, out: &Path, files: &[String]) -> Result<()> 
         }
     }
     Ok(())
+}
+/// The picture drawn beside the data output `out`: `given`, or `out` with
+/// the extension `.svg`; `None` with `none`. Checked as `plot`
+/// ([`check_picture`]), and never `out` itself.
+pub fn picture_beside(given: Option<&Path>, none: bool, out: &Path) -> Result<Option<PathBuf>> {
+    if none {
+        return Ok(None);
+    }
+    let p = given.map_or_else(|| out.with_extension("svg"), Path::to_path_buf);
+    check_picture("plot", &p)?;
+    if super::same_file(&p, out) {
+        let why = "the picture and the output cannot be the same file";
+        return Err(Error::input("plot", why));
+    }
+    Ok(Some(p))
 }

@@ -116,6 +116,13 @@ impl Files {
         self.names.map_or_else(|| name.to_string(), |f| f(name))
     }
 
+    /// The output folder `dir` of the files `names`, named `name`, checked
+    /// ([`super::check_output_dir`]) with everything else ([`Files::check`]).
+    pub fn check_in_folder(self, name: &str, dir: &Path, names: &[String]) -> Result<()> {
+        super::check_output_dir(name, dir, names)?;
+        self.outputs_in(name, dir, names).check()
+    }
+
     /// Refuses an output that is an input or another output (naming both
     /// flags), and an output that is not a regular file.
     pub fn check(&self) -> Result<()> {

@@ -13,7 +13,7 @@ pub mod set;
 pub mod table;
 pub mod write;
 
-pub use check::{check_output, check_output_dir, check_picture};
+pub use check::{check_output, check_output_dir, check_picture, picture_beside};
 pub use files::{Files, same_file};
 pub use outputs::{Member, Outputs};
 pub use read::{MAX_INPUT_BYTES, read_capped, read_input};

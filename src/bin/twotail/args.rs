@@ -72,19 +72,7 @@ pub fn load_robot(flag: &str, given: &Path) -> anyhow::Result<Robot> {
     Ok(robot_source(flag, given)?.robot()?)
 }
 
-/// A robot flag's value as the outputs record it: the path as given, or
-/// `NAME (shipped)` when it names a shipped robot.
-pub fn robot_label(given: &Path) -> String {
-    twotail::data::robots::resolve("", given)
-        .map_or_else(|_| given.display().to_string(), |s| s.label())
-}
-
-/// A robot flag's value unless it names a shipped robot: an input file no
-/// output may replace.
-pub fn robot_file(given: Option<&Path>) -> Option<&Path> {
-    use twotail::data::robots::{Source, resolve};
-    given.filter(|p| !matches!(resolve("", p), Ok(Source::Shipped(_))))
-}
+pub use twotail::data::robots::{file_of as robot_file, label_of as robot_label};
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ModelArg {
@@ -311,19 +299,7 @@ impl SizeArgs {
 impl PlotArgs {
     /// The picture's path for the output `out` (checked), or `None`.
     pub fn picture(&self, out: &Path) -> anyhow::Result<Option<PathBuf>> {
-        let p = match (&self.plot, self.no_plot) {
-            (_, true) => return Ok(None),
-            (Some(p), false) => p.clone(),
-            (None, false) => out.with_extension("svg"),
-        };
-        check_picture("--plot", &p)?;
-        if same_file(&p, out) {
-            return Err(bad(
-                "--plot",
-                "the picture and --out cannot be the same file".into(),
-            ));
-        }
-        Ok(Some(p))
+        twotail::fs::picture_beside(self.plot.as_deref(), self.no_plot, out).map_err(flagged)
     }
 }
 
@@ -387,29 +363,7 @@ pub fn flagged(e: twotail::Error) -> anyhow::Error {
     }
 }
 
-/// Fails unless `path` can take an output: see [`twotail::fs::check_output`].
-pub fn check_output(flag: &str, path: &Path) -> anyhow::Result<()> {
-    Ok(twotail::fs::check_output(flag, path)?)
-}
-
-/// Fails unless `path` can take a picture: see [`twotail::fs::check_picture`].
-pub fn check_picture(flag: &str, path: &Path) -> anyhow::Result<()> {
-    Ok(twotail::fs::check_picture(flag, path)?)
-}
-
-/// Fails unless the folder `out` can take `files`: see [`twotail::fs::check_output_dir`].
-pub fn check_output_dir(out: &Path, files: &[String]) -> anyhow::Result<()> {
-    Ok(twotail::fs::check_output_dir("--out", out, files)?)
-}
-
 pub use twotail::fs::files::Files;
-pub use twotail::fs::files::same_file;
-
-/// `files` checked ([`Files::check`]): no output replaces an input or
-/// another output, and every output is a regular file.
-pub fn check_files(files: Files) -> anyhow::Result<()> {
-    Ok(files.check()?)
-}
 
 /// `out` and its provenance record, as outputs of `flag`.
 pub fn with_provenance(files: Files, flag: &str, out: &Path) -> Files {

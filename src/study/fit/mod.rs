@@ -37,10 +37,12 @@
 //! `problem`, the result types and the leave-one-out check in `report`;
 //! here the Levenberg-Marquardt runs and the identifiability analysis.
 
+mod outputs;
 mod problem;
 mod report;
 mod request;
 
+pub use outputs::FitFiles;
 pub use problem::{
     FitData, FitSetup, Observation, Predicted, RATIO_STEP, SdMeaning, Unknown, observations,
     positive_sd,
@@ -48,7 +50,7 @@ pub use problem::{
 pub use report::{
     Assessment, Estimate, FitResult, HeldOut, NoReversalCheck, Residual, assess, leave_one_out,
 };
-pub use request::{FitRequest, FitRun, load_data, parse_bound};
+pub use request::{FitRequest, FitRun, bound, load_data, parse_bound};
 
 use crate::error::{Error, Result};
 use crate::numerics::lm::{LmResult, minimise};

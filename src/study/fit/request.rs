@@ -50,13 +50,10 @@ pub struct FitRun {
 
 /// A bound `NAME=LOWER:UPPER` as `flag` gives it.
 pub fn parse_bound(flag: &str, text: &str) -> Result<(Parameter, f64, f64)> {
-    let bad = |message: String| Error::InvalidInput {
-        name: flag.into(),
-        message,
-    };
+    let bad = |message: String| Error::input(flag, message);
     let form = || bad(format!("'{text}': expected NAME=LOWER:UPPER"));
     let (name, range) = text.split_once('=').ok_or_else(form)?;
-    let p = Parameter::parse(flag, name)?;
+    Parameter::parse(flag, name)?;
     let (lo, hi) = range.split_once(':').ok_or_else(form)?;
     let num = |s: &str| {
         s.trim()
@@ -65,7 +62,20 @@ pub fn parse_bound(flag: &str, text: &str) -> Result<(Parameter, f64, f64)> {
             .filter(|v| v.is_finite())
             .ok_or_else(|| bad(format!("'{text}': '{s}' is not a finite number")))
     };
-    Ok((p, num(lo)?, num(hi)?))
+    bound(flag, name, num(lo)?, num(hi)?)
+}
+
+/// The bound `[lower, upper]` of the parameter `name` as `flag` gives it:
+/// the name known, both ends finite.
+pub fn bound(flag: &str, name: &str, lower: f64, upper: f64) -> Result<(Parameter, f64, f64)> {
+    let p = Parameter::parse(flag, name)?;
+    for v in [lower, upper] {
+        if !v.is_finite() {
+            let why = format!("{name}: {v} is not a finite number");
+            return Err(Error::input(flag, why));
+        }
+    }
+    Ok((p, lower, upper))
 }
 
 /// The data of the reversal and speed files, or the paper's Figure 6 if

@@ -1,10 +1,7 @@
 //! `twotail design`: inverse design within the drive's band
 //! ([`twotail::study::design`]); the steering search runs as a library job.
 
-use crate::args::{
-    Files, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, check_files, check_output_dir,
-    flagged, run_job,
-};
+use crate::args::{Files, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, flagged, run_job};
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
@@ -132,9 +129,8 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
     };
     target.validate().map_err(flagged)?;
     let pool = args.base.threads.pool()?;
-    check_output_dir(&args.out, &target.output_files())?;
     let files = Files::new().input("--config", args.base.robot.file());
-    check_files(files.outputs_in("--out", &args.out, &target.output_files()))?;
+    files.check_in_folder("--out", &args.out, &target.output_files())?;
     let designs = pool.install(|| target.designs())?;
     print!("{}", target.table(&designs));
     let band = target.reference.drive.band_hz;
@@ -180,10 +176,9 @@ impl SteerArgs {
 fn steer(args: SteerArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     let pool = args.base.threads.pool()?;
-    check_output_dir(&args.out, &spec.output_files())?;
     let files = Files::new().input("--config", args.base.robot.file());
-    let files = files.outputs_in("--out", &args.out, &spec.output_files());
-    check_files(args.shard.files(files, &args.out)?)?;
+    let files = args.shard.files(files, &args.out)?;
+    files.check_in_folder("--out", &args.out, &spec.output_files())?;
     let started = std::time::Instant::now();
     let job = JobSpec::Steer(spec.clone());
     let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, false)? else {

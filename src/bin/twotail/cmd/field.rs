@@ -2,7 +2,7 @@
 //! and `simulate` share: the four-coil electromagnet
 //! ([`twotail::study::field`], [`twotail::magnet::instant`]).
 
-use crate::args::{Files, check_files, check_output, flagged};
+use crate::args::{Files, flagged};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::magnet::instant::{CoilSource, DriveSettings};
@@ -129,12 +129,12 @@ pub struct FieldArgs {
 }
 
 pub fn field(args: FieldArgs) -> anyhow::Result<()> {
-    check_output("--out", &args.out)?;
+    twotail::fs::check_output("--out", &args.out)?;
     let files = Files::new()
         .input("--points", Some(&args.points))
         .input("--coils", args.source.coils.as_deref())
         .output("--out", Some(&args.out));
-    check_files(files)?;
+    files.check()?;
     let request = FieldRequest {
         source: args.source.driven(&args.signal),
         points: twotail::magnet::points::read_points(&args.points)?,

@@ -2,15 +2,14 @@
 //! ([`twotail::study::fit`]), for one or more geometry hypotheses.
 
 use crate::args::{
-    Files, ModelArgs, PlotArgs, RobotArgs, ThreadArgs, check_files, check_output, load_robot,
-    robot_file,
+    Files, ModelArgs, PlotArgs, RobotArgs, ThreadArgs, flagged, load_robot, robot_file,
 };
 use clap::Args;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
 use twotail::data::parameter;
-use twotail::study::fit::{FitData, FitRequest, FitRun, SdMeaning, load_data};
-use twotail::study::fit_report::{FitLabels, fit_json, fit_table};
+use twotail::study::fit::{FitData, FitFiles, FitRequest, SdMeaning, load_data};
+use twotail::study::fit_report::{FitLabels, fit_table};
 use twotail::study::predict::Predictor;
 
 #[derive(Args)]
@@ -95,107 +94,49 @@ fn request(args: &FitArgs) -> anyhow::Result<FitRequest> {
         geometries: Geometry::parse_list("--geometry", &args.geometry)?,
         leave_one_out: !args.no_loo,
     };
-    request.unknowns().map_err(as_flags)?;
+    request.unknowns().map_err(flagged)?;
     Ok(request)
 }
 
-/// Every output checked against every input and each other.
-fn check_paths(args: &FitArgs, plot: Option<&Path>) -> anyhow::Result<()> {
-    check_output("--out", &args.out)?;
-    if let Some(p) = &args.robot_out {
-        check_output("--robot-out", p)?;
-    }
-    let files = Files::new()
-        .input("--config", args.robot.file())
-        .input("--reversals", args.reversals.as_deref())
-        .input("--speeds", args.speeds.as_deref())
-        .input("--speeds-config", robot_file(args.speeds_config.as_deref()))
-        .output("--out", Some(&args.out))
-        .output("--robot-out", args.robot_out.as_deref())
-        .output("--plot", plot);
-    check_files(files)
+/// The files of the flags, checked against every input and each other.
+fn files(args: &FitArgs) -> anyhow::Result<FitFiles> {
+    let files = FitFiles {
+        out: args.out.clone(),
+        picture: args.plot.picture(&args.out)?,
+        picture_size: args.plot.size.size()?,
+        robot: args.robot_out.clone(),
+    };
+    let inputs = Files::new()
+        .named_by(crate::args::flag_name)
+        .input("config", args.robot.file())
+        .input("reversals", args.reversals.as_deref())
+        .input("speeds", args.speeds.as_deref())
+        .input("speeds_config", robot_file(args.speeds_config.as_deref()));
+    files.check(inputs).map_err(flagged)?;
+    Ok(files)
 }
 
 pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     let request = request(&args)?;
     let pool = args.threads.pool()?;
-    let plot = args.plot.picture(&args.out)?;
-    let plot_size = args.plot.size.size()?;
-    check_paths(&args, plot.as_deref())?;
+    let files = files(&args)?;
     let (data, sources) = load_data(args.reversals.as_deref(), args.speeds.as_deref())?;
     let request = FitRequest { data, ..request };
     request.check()?;
     let started = std::time::Instant::now();
     let note = |m: &str| eprintln!("twotail: {m}");
-    let run = pool.install(|| request.run(&note)).map_err(as_flags)?;
+    let run = pool.install(|| request.run(&note)).map_err(flagged)?;
     print!("{}", fit_table(&run.results));
-    let outputs = Outputs {
-        plot: plot.as_deref().map(|p| (p, plot_size)),
-        sources,
-        data: &request.data,
-        predictor: &request.predictor,
-    };
-    write_outputs(&args, &run, outputs)?;
-    let elapsed = started.elapsed().as_secs_f64();
-    match &plot {
-        Some(p) => {
-            println!(
-                "wrote {} and {} in {elapsed:.1} s",
-                args.out.display(),
-                p.display()
-            );
-        }
-        None => println!("wrote {} in {elapsed:.1} s", args.out.display()),
-    }
-    Ok(())
-}
-
-/// The library's names of the fit's settings as the flags that set them.
-fn as_flags(e: twotail::Error) -> anyhow::Error {
-    match e {
-        twotail::Error::InvalidInput { name, message } if name == "bound" => {
-            crate::args::bad("--bound", message)
-        }
-        other => other.into(),
-    }
-}
-
-/// What the outputs of a fit need besides the arguments and the results.
-struct Outputs<'a> {
-    plot: Option<(&'a std::path::Path, twotail::plot::PictureSize)>,
-    sources: Vec<String>,
-    data: &'a FitData,
-    predictor: &'a Predictor,
-}
-
-/// `fit.json`, the picture and the fitted robot, written as one set.
-fn write_outputs(args: &FitArgs, run: &FitRun, o: Outputs) -> anyhow::Result<()> {
-    let (results, best) = (&run.results[..], run.best);
     let labels = FitLabels {
         config: args.robot.label(),
-        data: o.sources,
+        data: sources,
         fit: args.fit.clone(),
         geometry: args.geometry.clone(),
     };
-    let mut set = twotail::fs::set::OutputSet::new();
-    let doc = fit_json(results, best, &labels);
-    set.write(
-        &args.out,
-        (serde_json::to_string_pretty(&doc)? + "\n").as_bytes(),
-    )?;
-    if let Some((p, size)) = o.plot {
-        set.write_with(p, |t| {
-            twotail::study::pictures::fit((t, size), results, o.data, o.predictor)
-        })?;
-    }
-    if let Some(p) = &args.robot_out {
-        let from = args
-            .robot
-            .label()
-            .unwrap_or_else(|| "the default robot".into());
-        let robot = run.fitted_robot(&args.fit, &from);
-        set.write(p, (robot.to_json() + "\n").as_bytes())?;
-    }
-    set.commit()?;
+    run.outputs(&request, &labels, &files)?.commit()?;
+    let elapsed = started.elapsed().as_secs_f64();
+    let also = files.picture.map(|p| format!(" and {}", p.display()));
+    let (out, also) = (args.out.display(), also.unwrap_or_default());
+    println!("wrote {out}{also} in {elapsed:.1} s");
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `twotail indent`: the tail modulus from nanoindentation curves
 //! (Oliver-Pharr, [`twotail::data::indent`]).
 
-use crate::args::{Files, RobotArgs, check_files, check_output, flagged};
+use crate::args::{Files, RobotArgs, flagged};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::data::indent::{IndentParams, Tip, TipShape};
@@ -103,7 +103,7 @@ impl IndentArgs {
     fn check_files(&self) -> anyhow::Result<()> {
         for (flag, p) in [("--out", &self.out), ("--robot-out", &self.robot_out)] {
             if let Some(p) = p {
-                check_output(flag, p)?;
+                twotail::fs::check_output(flag, p)?;
             }
         }
         let mut files = Files::new().input("--config", self.robot.file());
@@ -116,7 +116,9 @@ impl IndentArgs {
             files = files.outputs_in("--plot", dir, &names);
         }
         let files = files.output("--out", self.out.as_deref());
-        check_files(files.output("--robot-out", self.robot_out.as_deref()))
+        Ok(files
+            .output("--robot-out", self.robot_out.as_deref())
+            .check()?)
     }
 }
 

@@ -1,9 +1,7 @@
 //! `twotail merge`: the parts folders of a sharded run joined into its
 //! output, through the library's [`twotail::run::merge`].
 
-use crate::args::{
-    Bar, Files, PlotArgs, check_files, check_output, check_output_dir, flagged, with_provenance,
-};
+use crate::args::{Bar, Files, PlotArgs, flagged, with_provenance};
 use clap::Args;
 use std::path::{Path, PathBuf};
 use twotail::run::{JobSpec, MergeFiles, MergeOptions, merge_into};
@@ -33,7 +31,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let out = &args.out;
     let picture = match &job {
         JobSpec::Sweep(_) => {
-            check_output("--out", out)?;
+            twotail::fs::check_output("--out", out)?;
             args.plot.picture(out)?
         }
         _ => None,
@@ -43,13 +41,13 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
             with_provenance(files, "--out", out).output("--plot", picture.as_deref())
         }
         JobSpec::Reversal(_) => {
-            check_output("--out", out)?;
+            twotail::fs::check_output("--out", out)?;
             with_provenance(files, "--out", out)
         }
         JobSpec::MonteCarlo(m) => folder(files, out, &m.output_files()?)?,
         JobSpec::Steer(s) => folder(files, out, &s.output_files())?,
     };
-    check_files(files)?;
+    files.check()?;
     // A sweep's picture draws its reversals: the merge refines them, with
     // progress and resumably, in the first parts folder.
     let bar = Bar::new(twotail::run::refine::STAGE);
@@ -72,6 +70,6 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
 
 /// `files` with the output folder `out` of `names`, checked.
 fn folder(files: Files, out: &Path, names: &[String]) -> anyhow::Result<Files> {
-    check_output_dir(out, names)?;
+    twotail::fs::check_output_dir("--out", out, names)?;
     Ok(files.outputs_in("--out", out, names))
 }

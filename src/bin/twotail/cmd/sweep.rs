@@ -2,8 +2,8 @@
 //! sharded or resumed through the library's run layer.
 
 use crate::args::{
-    Bar, Files, GridArgs, ModelArgs, PlotArgs, RobotArgs, ShardArgs, ThreadArgs, check_files,
-    check_output, flagged, run_job, warn_if_long, with_provenance,
+    Bar, Files, GridArgs, ModelArgs, PlotArgs, RobotArgs, ShardArgs, ThreadArgs, flagged, run_job,
+    warn_if_long, with_provenance,
 };
 use clap::Args;
 use std::path::PathBuf;
@@ -71,12 +71,12 @@ pub struct ReversalArgs {
 }
 
 pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
-    check_output("--out", &args.out)?;
+    twotail::fs::check_output("--out", &args.out)?;
     let picture = args.plot.picture(&args.out)?;
     let picture_size = args.plot.size.size()?;
     let files = Files::new().input("--config", args.study.robot.file());
     let files = with_provenance(files, "--out", &args.out).output("--plot", picture.as_deref());
-    check_files(args.shard.files(files, &args.out)?)?;
+    args.shard.files(files, &args.out)?.check()?;
     let (spec, pool) = args.study.spec()?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
     let start = Instant::now();
@@ -127,12 +127,13 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
         print!("{}", spec.reversal_table(&o.rows));
         return Ok(());
     };
-    check_output("--out", out)?;
-    let files = Files::new().input("--config", args.study.robot.file());
-    check_files(
-        args.shard
-            .files(with_provenance(files, "--out", out), out)?,
-    )?;
+    twotail::fs::check_output("--out", out)?;
+    let files = with_provenance(
+        Files::new().input("--config", args.study.robot.file()),
+        "--out",
+        out,
+    );
+    args.shard.files(files, out)?.check()?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
     let job = JobSpec::Reversal(spec);
     let Some((output, manifest)) = run_job(&pool, &job, &args.shard, out, false)? else {

@@ -1,10 +1,7 @@
 //! `twotail uncertainty`: Monte Carlo propagation of measurement spreads,
 //! as a library job ([`twotail::run::monte_carlo`]).
 
-use crate::args::{
-    Files, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, check_files, check_output_dir,
-    flagged, run_job,
-};
+use crate::args::{Files, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, flagged, run_job};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
@@ -113,10 +110,9 @@ impl UncertaintyArgs {
 pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     let pool = args.threads.pool()?;
-    check_output_dir(&args.out, &spec.output_files()?)?;
     let files = Files::new().input("--config", args.robot.file());
-    let files = files.outputs_in("--out", &args.out, &spec.output_files()?);
-    check_files(args.shard.files(files, &args.out)?)?;
+    let files = args.shard.files(files, &args.out)?;
+    files.check_in_folder("--out", &args.out, &spec.output_files()?)?;
     let started = std::time::Instant::now();
     let job = JobSpec::MonteCarlo(spec.clone());
     let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, false)? else {

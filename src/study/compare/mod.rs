@@ -1,10 +1,16 @@
 //! The paper's measurements, the paper's model and this crate's models side
 //! by side: reversal frequencies per measured group (under each geometry
 //! hypothesis), speeds of the speed robot, residuals in measured sds.
+//! A face states a comparison as a [`CompareRequest`].
+
+mod request;
+
+pub use request::{CompareRequest, parse_models};
 
 use crate::data::experiment::{ReversalRecord, SpeedRecord};
 use crate::data::geometry::Geometry;
 use crate::error::Result;
+use crate::fs::Outputs;
 use crate::model::Model;
 use crate::plot::PictureFormat;
 use crate::robot::Robot;
@@ -474,28 +480,34 @@ fn reversal_line(r: &Row, z: &[Option<f64>]) -> String {
     out + "\n"
 }
 
-/// Writes the comparison into the folder `dir` (created if missing):
-/// `compare_reversals.csv`, `compare_speeds.csv`, `compare.json` and, with
-/// the `plot` feature, the two pictures.
-pub fn write_comparison(spec: &CompareSpec, c: &Comparison, out: &Path) -> Result<()> {
-    crate::fs::set::write_folder(out, "compare.json", |dir| {
-        crate::fs::create_dir(dir)?;
-        reversals_csv(c, &dir.join("compare_reversals.csv"))?;
-        speeds_csv(spec, c, &dir.join("compare_speeds.csv"))?;
-        crate::fs::write_json(&dir.join("compare.json"), &comparison_json(spec, c))?;
-        #[cfg(feature = "plot")]
-        {
-            let ext = spec.picture_format.ext();
-            let reversals = dir.join(format!("compare_reversals.{ext}"));
-            crate::study::pictures::compare_reversals(spec, c, (&reversals, spec.picture_size))?;
-            let speeds = dir.join(format!("compare_speeds.{ext}"));
-            crate::study::pictures::compare_speeds(spec, c, (&speeds, spec.picture_size))?;
-        }
-        Ok(())
-    })
+/// The comparison's files in the folder `out`: `compare.json` (the main
+/// output), `compare_reversals.csv`, `compare_speeds.csv` and, with the
+/// `plot` feature, the two pictures.
+pub fn comparison_outputs(spec: &CompareSpec, c: &Comparison, out: &Path) -> Result<Outputs> {
+    let mut files = Outputs::new();
+    files.add_json(out.join("compare.json"), &comparison_json(spec, c));
+    let path = out.join("compare_reversals.csv");
+    files.add(&path, reversals_csv(c, &path)?);
+    let path = out.join("compare_speeds.csv");
+    files.add(&path, speeds_csv(spec, c, &path)?);
+    #[cfg(feature = "plot")]
+    {
+        let ext = spec.picture_format.ext();
+        let path = out.join(format!("compare_reversals.{ext}"));
+        let bytes = crate::plot::render(&path, spec.picture_size, |f| {
+            crate::study::pictures::compare_reversals(spec, c, f)
+        })?;
+        files.add(&path, bytes);
+        let path = out.join(format!("compare_speeds.{ext}"));
+        let bytes = crate::plot::render(&path, spec.picture_size, |f| {
+            crate::study::pictures::compare_speeds(spec, c, f)
+        })?;
+        files.add(&path, bytes);
+    }
+    Ok(files)
 }
 
-fn reversals_csv(c: &Comparison, path: &Path) -> Result<()> {
+fn reversals_csv(c: &Comparison, path: &Path) -> Result<Vec<u8>> {
     let mut head: Vec<String> = [
         "ratio",
         "measured_reversal_hz",
@@ -527,10 +539,10 @@ fn reversals_csv(c: &Comparison, path: &Path) -> Result<()> {
             v
         })
         .collect();
-    crate::fs::table::write_table(path, &head, &table)
+    crate::fs::table::table_bytes(&path.display().to_string(), &head, &table)
 }
 
-fn speeds_csv(spec: &CompareSpec, c: &Comparison, path: &Path) -> Result<()> {
+fn speeds_csv(spec: &CompareSpec, c: &Comparison, path: &Path) -> Result<Vec<u8>> {
     let mut head: Vec<String> = [
         "ratio",
         "frequency_hz",
@@ -562,7 +574,7 @@ fn speeds_csv(spec: &CompareSpec, c: &Comparison, path: &Path) -> Result<()> {
             v
         })
         .collect();
-    crate::fs::table::write_table(path, &head, &table)
+    crate::fs::table::table_bytes(&path.display().to_string(), &head, &table)
 }
 
 fn comparison_json(spec: &CompareSpec, c: &Comparison) -> serde_json::Value {

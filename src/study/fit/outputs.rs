@@ -1,0 +1,81 @@
+//! The files of a calibration, in memory: `fit.json`, the picture of the
+//! data and the fitted models, and the fitted robot as a robot file.
+
+use super::{FitRequest, FitRun};
+use crate::error::Result;
+use crate::fs::Outputs;
+use crate::fs::files::Files;
+use crate::plot::PictureSize;
+use crate::study::fit_report::{FitLabels, fit_json};
+use std::path::PathBuf;
+
+/// The files of a calibration a face asks for.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FitFiles {
+    /// `fit.json`: the best hypothesis, every hypothesis, what produced it.
+    pub out: PathBuf,
+    /// The picture of the data and the fitted models.
+    pub picture: Option<PathBuf>,
+    /// Its size.
+    pub picture_size: PictureSize,
+    /// The best hypothesis's robot as a robot file.
+    pub robot: Option<PathBuf>,
+}
+
+impl FitFiles {
+    /// Fails unless every file can be written and none replaces one of
+    /// `inputs` or another (names `out`, `robot_out`, `plot`).
+    pub fn check(&self, inputs: Files) -> Result<()> {
+        crate::fs::check_output("out", &self.out)?;
+        if let Some(p) = &self.robot {
+            crate::fs::check_output("robot_out", p)?;
+        }
+        if let Some(p) = &self.picture {
+            crate::fs::check_picture("plot", p)?;
+        }
+        self.picture_size.validate()?;
+        inputs
+            .output("out", Some(&self.out))
+            .output("robot_out", self.robot.as_deref())
+            .output("plot", self.picture.as_deref())
+            .check()
+    }
+}
+
+impl FitRun {
+    /// The best hypothesis's robot file, made from what the user typed
+    /// (`labels`: the fitted parameters, the robot it started from).
+    pub fn robot_file(&self, labels: &FitLabels) -> crate::robot::Robot {
+        let from = labels.config.as_deref().unwrap_or("the default robot");
+        self.fitted_robot(&labels.fit, from)
+    }
+
+    /// The files of `files` for this run of `request`, `fit.json` (the
+    /// main output) first.
+    ///
+    /// # Errors
+    /// A failure to draw the picture.
+    pub fn outputs(
+        &self,
+        request: &FitRequest,
+        labels: &FitLabels,
+        files: &FitFiles,
+    ) -> Result<Outputs> {
+        let mut outputs = Outputs::new();
+        outputs.add_json(&files.out, &fit_json(&self.results, self.best, labels));
+        #[cfg(feature = "plot")]
+        if let Some(p) = &files.picture {
+            let bytes = crate::plot::render(p, files.picture_size, |f| {
+                crate::study::pictures::fit(f, &self.results, &request.data, &request.predictor)
+            })?;
+            outputs.add(p, bytes);
+        }
+        #[cfg(not(feature = "plot"))]
+        let _ = request;
+        if let Some(p) = &files.robot {
+            let text = self.robot_file(labels).to_json() + "\n";
+            outputs.add(p, text.into_bytes());
+        }
+        Ok(outputs)
+    }
+}
