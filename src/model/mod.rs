@@ -175,7 +175,7 @@ impl Model {
                 if segments.is_some() {
                     return Err(refuse(
                         "segments",
-                        "applies to the time-domain model (nonlinear) only",
+                        "applies to the time-domain model (model nonlinear) only",
                     ));
                 }
                 Model::Steady(Steady {
@@ -187,7 +187,7 @@ impl Model {
                 if beam == Some(BeamModel::TimoshenkoRayleigh) {
                     return Err(refuse(
                         "beam",
-                        "the time-domain model's tails are euler-bernoulli; timoshenko-rayleigh needs the steady model",
+                        "the time-domain model's tails are euler-bernoulli; timoshenko-rayleigh needs model steady",
                     ));
                 }
                 let d = TimeDomain::default();

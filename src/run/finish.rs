@@ -66,6 +66,37 @@ pub fn finished(
     }
 }
 
+/// How [`run_to_end`] ended.
+#[derive(Debug, Clone)]
+pub enum Ended {
+    /// A share is done; merge the parts folders when all are.
+    Share(super::ShareReport),
+    /// The whole study is done: its files and lines ([`finished`]).
+    Whole(Finished),
+}
+
+/// Runs `spec` as `options` say ([`super::run`]) and, when the whole study
+/// is done, gives its files at `out` and its lines ([`finished`]), timed
+/// from the call, on the threads of the calling pool.
+///
+/// # Errors
+/// [`super::run`]'s and [`finished`]'s.
+pub fn run_to_end(spec: &JobSpec, options: &super::RunOptions, out: &Path) -> Result<Ended> {
+    let started = std::time::Instant::now();
+    match super::run(spec, options)? {
+        super::Outcome::Share(r) => Ok(Ended::Share(r)),
+        super::Outcome::Done(output, manifest) => {
+            let timing = Timing {
+                elapsed_s: started.elapsed().as_secs_f64(),
+                threads: rayon::current_num_threads(),
+            };
+            Ok(Ended::Whole(finished(
+                spec, &output, &manifest, out, timing,
+            )?))
+        }
+    }
+}
+
 /// Where [`merge_into`] writes.
 #[derive(Debug, Clone)]
 pub struct MergeFiles {

@@ -40,7 +40,7 @@ pub mod sweep;
 pub mod threads;
 
 pub use chunk::digest;
-pub use finish::{Finished, MergeFiles, Timing, finished, merge_into};
+pub use finish::{Ended, Finished, MergeFiles, Timing, finished, merge_into, run_to_end};
 pub use manifest::{FORMAT, Manifest};
 pub use memory::{ComputeOptions, compute};
 pub use parts::{MAX_SHARDS, Parts, Shard};
@@ -258,6 +258,34 @@ pub fn check_old_parts(flag: &str, out: &Path) -> Result<()> {
             new.display()
         ),
     })
+}
+
+/// The parts folder of the output `out`: `given` (named `parts`), or the
+/// one beside `out` ([`parts_beside`], refusing an earlier version's
+/// beside it: [`check_old_parts`]). Fails unless it is a folder or can be
+/// made one.
+pub fn parts_dir(given: Option<&Path>, out: &Path) -> Result<PathBuf> {
+    let dir = match given {
+        Some(dir) => dir.to_path_buf(),
+        None => {
+            check_old_parts("parts", out)?;
+            parts_beside(out)
+        }
+    };
+    if dir.exists() && !dir.is_dir() {
+        let why = format!("'{}' exists and is not a folder", dir.display());
+        return Err(Error::input("parts", why));
+    }
+    let parent = crate::fs::parent_of(&dir);
+    if !parent.is_dir() {
+        let why = format!(
+            "the folder '{}' of '{}' does not exist",
+            parent.display(),
+            dir.display()
+        );
+        return Err(Error::input("parts", why));
+    }
+    Ok(dir)
 }
 
 /// Largest number of units per chunk.

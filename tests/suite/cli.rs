@@ -1213,12 +1213,12 @@ fn a_model_flag_the_chosen_model_does_not_use_is_refused() {
             "timoshenko-rayleigh",
         ],
         &[],
-        &["--beam", "euler-bernoulli", "--model steady"],
+        &["--beam", "euler-bernoulli", "model steady"],
     );
     rejected(
         &["reversal", "--segments", "20", "--ratio", "1.5"],
         &[],
-        &["--segments", "--model nonlinear"],
+        &["--segments", "model nonlinear"],
     );
     rejected(
         &[

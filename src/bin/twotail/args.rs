@@ -105,18 +105,7 @@ impl ModelArgs {
             ModelArg::Steady => "steady",
             ModelArg::Nonlinear => "nonlinear",
         };
-        // The library's refusals, with the flag that fixes them.
-        Model::named(name, self.beam, self.segments).map_err(|e| match e {
-            twotail::Error::InvalidInput { name, .. } if name == "segments" => bad(
-                "--segments",
-                "applies to the time-domain model (--model nonlinear) only".into(),
-            ),
-            twotail::Error::InvalidInput { name, .. } if name == "beam" => bad(
-                "--beam",
-                "the time-domain model's tails are euler-bernoulli; timoshenko-rayleigh needs --model steady".into(),
-            ),
-            other => flagged(other),
-        })
+        Model::named(name, self.beam, self.segments).map_err(flagged)
     }
 }
 
@@ -225,31 +214,7 @@ impl ShardArgs {
     }
 
     fn parts_dir(&self, out: &Path) -> anyhow::Result<PathBuf> {
-        let dir = match &self.parts {
-            Some(dir) => dir.clone(),
-            None => {
-                twotail::run::check_old_parts("--parts", out)?;
-                twotail::run::parts_beside(out)
-            }
-        };
-        if dir.exists() && !dir.is_dir() {
-            return Err(bad(
-                "--parts",
-                format!("'{}' exists and is not a folder", dir.display()),
-            ));
-        }
-        let parent = twotail::fs::parent_of(&dir);
-        if !parent.is_dir() {
-            return Err(bad(
-                "--parts",
-                format!(
-                    "the folder '{}' of '{}' does not exist",
-                    parent.display(),
-                    dir.display()
-                ),
-            ));
-        }
-        Ok(dir)
+        twotail::run::parts_dir(self.parts.as_deref(), out).map_err(flagged)
     }
 
     /// True if the user asked for a sharded or resumable run.
@@ -413,30 +378,26 @@ impl twotail::progress::Progress for Bar {
     }
 }
 
-/// Runs `job` on `pool` as the shard flags say, with a progress bar (a
-/// sweep's reversals refined after its points if `refine_reversals`): a
-/// share prints what it did and gives `None`; a whole run gives its output
-/// and manifest text.
-pub fn run_job(
+/// Runs the study `job` on `pool` as the shard flags say, with a progress
+/// bar: a share prints what it did; a whole study commits its files at
+/// `out` and prints its lines.
+pub fn run_study(
     pool: &rayon::ThreadPool,
     job: &twotail::run::JobSpec,
     shard: &ShardArgs,
     out: &Path,
-    refine_reversals: bool,
-) -> anyhow::Result<Option<(twotail::run::Output, String)>> {
+) -> anyhow::Result<()> {
     let bar = Bar::new(job.progress_unit());
-    let mut options = shard.options(out, &bar)?;
-    options.refine_reversals = refine_reversals;
-    match pool
-        .install(|| twotail::run::run(job, &options))
-        .map_err(flagged)?
-    {
-        twotail::run::Outcome::Share(r) => {
-            print!("{}", r.summary(out));
-            Ok(None)
+    let options = shard.options(out, &bar)?;
+    let ended = pool.install(|| twotail::run::run_to_end(job, &options, out));
+    match ended.map_err(flagged)? {
+        twotail::run::Ended::Share(r) => print!("{}", r.summary(out)),
+        twotail::run::Ended::Whole(done) => {
+            done.outputs.commit()?;
+            print!("{}", done.summary);
         }
-        twotail::run::Outcome::Done(output, manifest) => Ok(Some((output, manifest))),
     }
+    Ok(())
 }
 
 /// This process's command line, for the parts folder's log.

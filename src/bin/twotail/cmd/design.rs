@@ -1,12 +1,14 @@
 //! `twotail design`: inverse design within the drive's band
 //! ([`twotail::study::design`]); the steering search runs as a library job.
 
-use crate::args::{Files, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, flagged, run_job};
+use crate::args::{
+    Files, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, flagged, run_study,
+};
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
+use twotail::run::JobSpec;
 use twotail::run::steer::{SteerLabels, SteerSpec};
-use twotail::run::{JobSpec, Output};
 use twotail::study::design::ReversalTarget;
 use twotail::study::predict::Predictor;
 use twotail::study::sweep::Grid;
@@ -179,16 +181,5 @@ fn steer(args: SteerArgs) -> anyhow::Result<()> {
     let files = Files::new().input("--config", args.base.robot.file());
     let files = args.shard.files(files, &args.out)?;
     files.check_in_folder("--out", &args.out, &spec.output_files())?;
-    let started = std::time::Instant::now();
-    let job = JobSpec::Steer(spec.clone());
-    let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, false)? else {
-        return Ok(());
-    };
-    let Output::Steer(o) = output else {
-        unreachable!("a steering job gives pairs")
-    };
-    let summary = o.summary(&spec, &args.out, started.elapsed().as_secs_f64());
-    twotail::run::steer::write_steering(&spec, &o, &args.out)?;
-    print!("{summary}");
-    Ok(())
+    run_study(&pool, &JobSpec::Steer(spec), &args.shard, &args.out)
 }

@@ -2,15 +2,13 @@
 //! sharded or resumed through the library's run layer.
 
 use crate::args::{
-    Bar, Files, GridArgs, ModelArgs, PlotArgs, RobotArgs, ShardArgs, ThreadArgs, flagged, run_job,
-    warn_if_long, with_provenance,
+    Bar, Files, GridArgs, ModelArgs, PlotArgs, RobotArgs, ShardArgs, ThreadArgs, flagged,
+    run_study, warn_if_long, with_provenance,
 };
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
-use twotail::run::sweep::{
-    SweepFiles, SweepRun, SweepSpec, run_to_files, write_reversal, written_with_provenance,
-};
+use twotail::run::sweep::{SweepFiles, SweepRun, SweepSpec, run_to_files};
 use twotail::run::{ComputeOptions, JobSpec, Output, compute};
 
 /// The robot, the model and the grid, shared by `sweep` and `reversal`.
@@ -135,14 +133,5 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
     );
     args.shard.files(files, out)?.check()?;
     warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
-    let job = JobSpec::Reversal(spec);
-    let Some((output, manifest)) = run_job(&pool, &job, &args.shard, out, false)? else {
-        return Ok(());
-    };
-    let Output::Reversal(o) = output else {
-        unreachable!("a reversal job gives reversals")
-    };
-    write_reversal(&o, &manifest, out)?;
-    println!("wrote {}", written_with_provenance(out));
-    Ok(())
+    run_study(&pool, &JobSpec::Reversal(spec), &args.shard, out)
 }

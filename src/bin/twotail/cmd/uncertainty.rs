@@ -1,12 +1,14 @@
 //! `twotail uncertainty`: Monte Carlo propagation of measurement spreads,
 //! as a library job ([`twotail::run::monte_carlo`]).
 
-use crate::args::{Files, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, flagged, run_job};
+use crate::args::{
+    Files, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, flagged, run_study,
+};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
+use twotail::run::JobSpec;
 use twotail::run::monte_carlo::{McLabels, MonteCarloSpec, PAPER_DEFAULT_NOTE, mc_inputs};
-use twotail::run::{JobSpec, Output};
 use twotail::study::uncertainty::Uncertain;
 
 #[derive(Args)]
@@ -113,19 +115,5 @@ pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     let files = Files::new().input("--config", args.robot.file());
     let files = args.shard.files(files, &args.out)?;
     files.check_in_folder("--out", &args.out, &spec.output_files()?)?;
-    let started = std::time::Instant::now();
-    let job = JobSpec::MonteCarlo(spec.clone());
-    let Some((output, _)) = run_job(&pool, &job, &args.shard, &args.out, false)? else {
-        return Ok(());
-    };
-    let Output::MonteCarlo(o) = output else {
-        unreachable!("a Monte Carlo job gives runs")
-    };
-    let timing = twotail::run::Timing {
-        elapsed_s: started.elapsed().as_secs_f64(),
-        threads: pool.current_num_threads(),
-    };
-    twotail::run::monte_carlo::write_monte_carlo(&spec, &o, &args.out)?;
-    print!("{}", o.summary(&spec, &args.out, timing));
-    Ok(())
+    run_study(&pool, &JobSpec::MonteCarlo(spec), &args.shard, &args.out)
 }
