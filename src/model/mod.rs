@@ -139,6 +139,29 @@ impl Default for Model {
     }
 }
 
+/// The two models as a face names them: `steady` and `nonlinear` (the
+/// time-domain model, [`TimeDomain`]; the name its manifests and flags
+/// keep).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+pub enum ModelKind {
+    /// Frequency domain, linear in the beat amplitude (the paper's model), about 2 us a point.
+    #[default]
+    Steady,
+    /// Time domain, geometrically nonlinear (Euler-Bernoulli tails), about 0.5 s a point.
+    Nonlinear,
+}
+
+impl ModelKind {
+    /// Its name, as [`Model::named`] takes it.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::Steady => "steady",
+            ModelKind::Nonlinear => "nonlinear",
+        }
+    }
+}
+
 impl Model {
     /// The steady model with its defaults.
     pub fn steady() -> Model {

@@ -288,6 +288,27 @@ pub fn parts_dir(given: Option<&Path>, out: &Path) -> Result<PathBuf> {
     Ok(dir)
 }
 
+/// The units per chunk of each kind of job ([`JobSpec::name`]) by default,
+/// with the steady model and with the time-domain one: a fraction of a
+/// second of work each.
+pub const DEFAULT_CHUNKS: [(&str, usize, usize); 4] = [
+    ("sweep", 4096, 4),
+    ("reversal", 64, 1),
+    ("monte-carlo", 256, 2),
+    ("steer", 32, 1),
+];
+
+/// The default units per chunk of the kind of job `kind` ([`DEFAULT_CHUNKS`]):
+/// the steady model's if `steady`, else the time-domain one's.
+pub fn default_chunk(kind: &str, steady: bool) -> usize {
+    let (_, s, t) = DEFAULT_CHUNKS
+        .iter()
+        .find(|(k, ..)| *k == kind)
+        .copied()
+        .unwrap_or(("", 1, 1));
+    if steady { s } else { t }
+}
+
 /// Largest number of units per chunk.
 pub const MAX_CHUNK_SIZE: usize = 1_000_000;
 

@@ -310,7 +310,7 @@ impl Job for McJob<'_> {
     }
 
     fn default_chunk_size(&self) -> usize {
-        if self.spec.model.is_steady() { 256 } else { 2 }
+        super::default_chunk("monte-carlo", self.spec.model.is_steady())
     }
 
     fn chunk_count(&self, chunk: usize) -> usize {

@@ -115,7 +115,8 @@ impl Job for RefineJob<'_> {
     }
 
     fn default_chunk_size(&self) -> usize {
-        if self.spec.model.is_steady() { 64 } else { 1 }
+        // A refinement scans a reversal search's ratios again.
+        super::default_chunk("reversal", self.spec.model.is_steady())
     }
 
     fn cost(&self, units: Range<usize>) -> u64 {

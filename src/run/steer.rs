@@ -147,7 +147,7 @@ impl Job for SteerJob<'_> {
     }
 
     fn default_chunk_size(&self) -> usize {
-        if self.spec.model.is_steady() { 32 } else { 1 }
+        super::default_chunk("steer", self.spec.model.is_steady())
     }
 
     fn compute(&self, range: Range<usize>) -> Result<Vec<Candidate>> {

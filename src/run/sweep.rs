@@ -317,7 +317,7 @@ impl Job for SweepJob<'_> {
     }
 
     fn default_chunk_size(&self) -> usize {
-        if self.spec.model.is_steady() { 4096 } else { 4 }
+        super::default_chunk("sweep", self.spec.model.is_steady())
     }
 
     fn compute(&self, range: Range<usize>) -> Result<SweepPart> {
@@ -449,7 +449,7 @@ impl Job for ReversalJob<'_> {
     }
 
     fn default_chunk_size(&self) -> usize {
-        if self.spec.model.is_steady() { 64 } else { 1 }
+        super::default_chunk("reversal", self.spec.model.is_steady())
     }
 
     fn unit_cost(&self) -> u64 {

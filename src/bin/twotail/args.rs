@@ -1,10 +1,10 @@
 //! The flag groups several commands share, defined once, and the checks of
 //! output paths made before any work.
 
-use clap::{Args, ValueEnum};
+use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
-use twotail::model::Model;
+use twotail::model::{Model, ModelKind};
 use twotail::run::{RunOptions, Shard};
 use twotail::{BeamModel, Robot};
 
@@ -29,9 +29,11 @@ pub fn config_help(role: &str) -> String {
 }
 
 /// The help of `--chunk-size` for a command whose chunks hold `units`
-/// (`points (ratio x frequency)`), by default `steady` of them with the
-/// steady model and `nonlinear` with the time-domain one.
-pub fn chunk_help(units: &str, steady: usize, nonlinear: usize) -> String {
+/// (`points (ratio x frequency)`) of the library's job `kind`, with the
+/// library's defaults.
+pub fn chunk_help(units: &str, kind: &str) -> String {
+    let steady = twotail::run::default_chunk(kind, true);
+    let nonlinear = twotail::run::default_chunk(kind, false);
     format!(
         "The {units} per chunk, in [1, {}]: a chunk is what a killed run can lose and the \
          smallest share of the work [default: {steady} with the steady model, {nonlinear} with \
@@ -74,20 +76,12 @@ pub fn load_robot(flag: &str, given: &Path) -> anyhow::Result<Robot> {
 
 pub use twotail::data::robots::{file_of as robot_file, label_of as robot_label};
 
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum ModelArg {
-    /// Frequency domain, linear in the beat amplitude (the paper's model), about 2 us a point.
-    Steady,
-    /// Time domain, geometrically nonlinear (Euler-Bernoulli tails), about 0.5 s a point.
-    Nonlinear,
-}
-
 /// The model and its own settings; each model supplies its defaults.
 #[derive(Args, Clone)]
 pub struct ModelArgs {
     /// The model: steady-periodic (linear) or time-domain (geometrically nonlinear).
-    #[arg(long, value_enum, default_value_t = ModelArg::Steady)]
-    pub model: ModelArg,
+    #[arg(long, value_enum, default_value_t = ModelKind::default())]
+    pub model: ModelKind,
     /// Beam theory of the steady model's tails [default: timoshenko-rayleigh] (the time-domain
     /// tails are euler-bernoulli).
     #[arg(long, value_enum)]
@@ -101,11 +95,7 @@ impl ModelArgs {
     /// The model of the flags, validated; a flag the chosen model does not
     /// use is refused.
     pub fn model(&self) -> anyhow::Result<Model> {
-        let name = match self.model {
-            ModelArg::Steady => "steady",
-            ModelArg::Nonlinear => "nonlinear",
-        };
-        Model::named(name, self.beam, self.segments).map_err(flagged)
+        Model::named(self.model.name(), self.beam, self.segments).map_err(flagged)
     }
 }
 

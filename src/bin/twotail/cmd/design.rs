@@ -75,7 +75,7 @@ struct ReversalDesignArgs {
 
 #[derive(Args)]
 #[command(mut_arg("chunk_size", |a| a.help(crate::args::chunk_help(
-    "candidate robots (ratio x short tail)", 32, 1,
+    "candidate robots (ratio x short tail)", "steer",
 ))))]
 struct SteerArgs {
     #[command(flatten)]

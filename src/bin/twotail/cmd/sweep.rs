@@ -40,7 +40,7 @@ impl StudyArgs {
 
 #[derive(Args)]
 #[command(mut_arg("chunk_size", |a| a.help(crate::args::chunk_help(
-    "points (ratio x frequency)", 4096, 4,
+    "points (ratio x frequency)", "sweep",
 ))))]
 pub struct SweepArgs {
     #[command(flatten)]
@@ -56,7 +56,7 @@ pub struct SweepArgs {
 
 #[derive(Args)]
 #[command(mut_arg("chunk_size", |a| a.help(crate::args::chunk_help(
-    "ratios (each scanned over every --freq)", 64, 1,
+    "ratios (each scanned over every --freq)", "reversal",
 ))))]
 pub struct ReversalArgs {
     #[command(flatten)]

@@ -17,7 +17,7 @@ use twotail::study::uncertainty::Uncertain;
      length that --geometry keeps as a drawn ratio changes",
 ))))]
 #[command(mut_arg("chunk_size", |a| a.help(crate::args::chunk_help(
-    "samples (of one group's run)", 256, 2,
+    "samples (of one group's run)", "monte-carlo",
 ))))]
 pub struct UncertaintyArgs {
     #[command(flatten)]
