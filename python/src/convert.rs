@@ -120,6 +120,20 @@ pub fn numbers(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         .map_err(|_| PyTypeError::new_err(format!("{name}: expected numbers")))
 }
 
+/// An `(n, 3)` array (any sequence of rows numpy takes) as its rows;
+/// `None` if it is not one.
+pub fn rows3(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<[f64; 3]>>> {
+    let numpy = value.py().import("numpy")?;
+    let Ok(array) = numpy.call_method1("asarray", (value, "float64")) else {
+        return Ok(None);
+    };
+    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
+    if shape.len() != 2 || shape[1] != 3 {
+        return Ok(None);
+    }
+    Ok(Some(array.call_method0("tolist")?.extract()?))
+}
+
 /// The model of `model=`, `beam=` and `segments=`, as on the command line.
 pub fn model(name: &str, beam: Option<&str>, segments: Option<usize>) -> PyResult<Model> {
     let beam = beam
@@ -129,32 +143,13 @@ pub fn model(name: &str, beam: Option<&str>, segments: Option<usize>) -> PyResul
     Model::named(name, beam, segments).map_err(to_py)
 }
 
-/// A CSV table (a header, then numbers; an empty cell is NaN, the
-/// documented "none") as a dict of numpy arrays, one per column, in order.
+/// A table the library wrote (CSV bytes) as a dict of numpy arrays, one
+/// per column, in order ([`twotail::fs::table::columns_of`]; an empty
+/// cell, the documented "none", is NaN).
 pub fn columns<'py>(py: Python<'py>, csv: &[u8]) -> PyResult<Bound<'py, PyDict>> {
-    let text = std::str::from_utf8(csv)
-        .map_err(|e| PyRuntimeError::new_err(format!("the table is not UTF-8: {e}")))?;
-    let mut lines = text.lines();
-    let names: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
-    let mut values: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
-    for line in lines.filter(|l| !l.is_empty()) {
-        for (c, cell) in line.split(',').enumerate() {
-            let v = if cell.is_empty() {
-                f64::NAN
-            } else {
-                cell.parse::<f64>().map_err(|_| {
-                    PyRuntimeError::new_err(format!(
-                        "column {}: '{cell}' is not a number",
-                        names[c]
-                    ))
-                })?
-            };
-            values[c].push(v);
-        }
-    }
     let dict = PyDict::new(py);
-    for (name, column) in names.iter().zip(values) {
-        dict.set_item(*name, PyArray1::from_vec(py, column))?;
+    for (name, column) in twotail::fs::table::columns_of("table", csv).map_err(to_py)? {
+        dict.set_item(name, PyArray1::from_vec(py, column))?;
     }
     Ok(dict)
 }

@@ -12,17 +12,9 @@ use twotail::study::field::FieldRequest;
 
 /// Points as an (n, 3) array of millimetres, in metres.
 fn points(value: &Bound<'_, PyAny>) -> PyResult<Vec<Vector3<f64>>> {
-    let array = value
-        .py()
-        .import("numpy")?
-        .call_method1("asarray", (value, "float64"))?;
-    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
-    if shape.len() != 2 || shape[1] != 3 {
-        return Err(PyValueError::new_err(format!(
-            "points_mm: expected an (n, 3) array of x, y, z in mm, got shape {shape:?}"
-        )));
-    }
-    let rows: Vec<[f64; 3]> = array.call_method0("tolist")?.extract()?;
+    let rows = crate::convert::rows3(value)?.ok_or_else(|| {
+        PyValueError::new_err("points_mm: expected an (n, 3) array of x, y, z in mm")
+    })?;
     twotail::magnet::points::points_from_mm("points_mm", &rows).map_err(to_py)
 }
 

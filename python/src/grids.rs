@@ -9,15 +9,12 @@ use pyo3::types::PyDict;
 use twotail::domain::{FREQUENCY_HZ, RATIO};
 use twotail::run::sweep::SweepSpec;
 use twotail::run::{JobSpec, Output};
+use twotail::study::sweep::{DEFAULT_FREQUENCIES, DEFAULT_RATIOS};
 
 /// Most points of a sweep or reversal search from Python: its table is held
 /// in memory (about 350 bytes a point, CSV and arrays), not streamed to a
 /// file as the CLI's; larger grids belong to `twotail sweep`.
 const MAX_POINTS_IN_MEMORY: usize = 5_000_000;
-
-/// Grid defaults: those of the command line.
-const RATIO_DEFAULT: &str = "1:2:101";
-const FREQUENCY_DEFAULT: &str = "1:20:191";
 
 /// The specification of a sweep or reversal search from the arguments.
 fn spec(
@@ -26,8 +23,8 @@ fn spec(
     robot_arg: Option<&Bound<'_, PyAny>>,
     (name, beam, segments): (&str, Option<&str>, Option<usize>),
 ) -> PyResult<SweepSpec> {
-    let ratios = grid("ratio", ratio, RATIO_DEFAULT, &RATIO)?;
-    let freqs = grid("frequency_hz", freq, FREQUENCY_DEFAULT, &FREQUENCY_HZ)?;
+    let ratios = grid("ratio", ratio, DEFAULT_RATIOS, &RATIO)?;
+    let freqs = grid("frequency_hz", freq, DEFAULT_FREQUENCIES, &FREQUENCY_HZ)?;
     let model = model(name, beam, segments)?;
     let points = ratios.len().saturating_mul(freqs.len());
     if points > MAX_POINTS_IN_MEMORY {
@@ -48,6 +45,20 @@ pub fn run_job(py: Python<'_>, job: JobSpec, threads: Option<usize>) -> PyResult
     compute(py, threads, move || {
         twotail::run::compute(&job, &twotail::run::ComputeOptions::default())
     })
+}
+
+/// Computes a sweep or reversal search whole: its CSV's columns and its
+/// manifest text.
+fn grid_job<'py>(
+    py: Python<'py>,
+    job: JobSpec,
+    threads: Option<usize>,
+) -> PyResult<(Bound<'py, PyDict>, String)> {
+    let (output, manifest) = run_job(py, job, threads)?;
+    let csv = output
+        .csv()
+        .ok_or_else(|| PyRuntimeError::new_err("the job gave no table"))?;
+    Ok((columns(py, csv)?, manifest))
 }
 
 /// The mean velocity and the other columns of `twotail sweep`'s CSV over
@@ -74,10 +85,7 @@ pub fn sweep<'py>(
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = spec(ratio, freq, robot, (model, beam, segments))?;
-    match run_job(py, JobSpec::Sweep(s), threads)?.0 {
-        Output::Sweep(o) => columns(py, &o.csv),
-        _ => Err(PyRuntimeError::new_err("a sweep gave another output")),
-    }
+    Ok(grid_job(py, JobSpec::Sweep(s), threads)?.0)
 }
 
 /// The reversal frequencies at each ratio, as `twotail reversal --out`
@@ -99,12 +107,7 @@ pub fn reversal<'py>(
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = spec(ratio, freq, robot, (model, beam, segments))?;
-    match run_job(py, JobSpec::Reversal(s), threads)?.0 {
-        Output::Reversal(o) => columns(py, &o.csv),
-        _ => Err(PyRuntimeError::new_err(
-            "a reversal search gave another output",
-        )),
-    }
+    Ok(grid_job(py, JobSpec::Reversal(s), threads)?.0)
 }
 
 /// Runs any library study specification (`twotail.run({"job": "sweep",
@@ -121,12 +124,8 @@ pub fn run<'py>(
     job: &Bound<'py, PyAny>,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let spec: JobSpec = serde_json::from_str(&to_json(job)?).map_err(|e| {
-        to_py(twotail::Error::InvalidInput {
-            name: "job".into(),
-            message: e.to_string(),
-        })
-    })?;
+    let spec: JobSpec = serde_json::from_str(&to_json(job)?)
+        .map_err(|e| to_py(twotail::Error::input("job", e.to_string())))?;
     let name = spec.name();
     let out = match spec {
         JobSpec::MonteCarlo(m) => {
@@ -134,15 +133,11 @@ pub fn run<'py>(
             crate::studies::monte_carlo(py, m, threads)?
         }
         JobSpec::Steer(s) => crate::studies::steer(py, s, threads)?,
-        grid_job => {
-            let (output, manifest) = run_job(py, grid_job, threads)?;
+        grid => {
+            let (columns, manifest) = grid_job(py, grid, threads)?;
             let out = PyDict::new(py);
             out.set_item("manifest", from_json(py, &manifest)?)?;
-            match output {
-                Output::Sweep(o) => out.set_item("columns", columns(py, &o.csv)?)?,
-                Output::Reversal(o) => out.set_item("columns", columns(py, &o.csv)?)?,
-                _ => return Err(PyRuntimeError::new_err("a grid job gave another output")),
-            }
+            out.set_item("columns", columns)?;
             out.into_any()
         }
     };

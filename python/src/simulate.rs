@@ -8,7 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
 use twotail::magnet::instant::CoilSource;
-use twotail::magnet::schedule::{DriveSchedule, ScheduleSegment};
+use twotail::magnet::schedule::DriveSchedule;
 use twotail::study::simulate::{SimulateFiles, SimulateRequest};
 
 /// A schedule: a CSV file (`duration_s,frequency_hz,omega_z_rad`) or rows
@@ -17,30 +17,12 @@ fn schedule(value: &Bound<'_, PyAny>) -> PyResult<DriveSchedule> {
     if let Ok(path) = value.extract::<PathBuf>() {
         return DriveSchedule::from_csv(&path).map_err(to_py);
     }
-    let bad = || {
+    let rows = crate::convert::rows3(value)?.ok_or_else(|| {
         PyValueError::new_err(
             "schedule: expected a CSV path or rows (duration_s, frequency_hz, omega_z_rad)",
         )
-    };
-    let array = value
-        .py()
-        .import("numpy")?
-        .call_method1("asarray", (value, "float64"))
-        .map_err(|_| bad())?;
-    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
-    if shape.len() != 2 || shape[1] != 3 {
-        return Err(bad());
-    }
-    let rows: Vec<[f64; 3]> = array.call_method0("tolist")?.extract()?;
-    let segments = rows
-        .into_iter()
-        .map(|[duration, frequency, heading]| ScheduleSegment {
-            duration,
-            frequency,
-            heading,
-        })
-        .collect();
-    DriveSchedule::new(segments).map_err(to_py)
+    })?;
+    DriveSchedule::from_rows(&rows).map_err(to_py)
 }
 
 /// The trajectory `[t, x, y, theta]` (SI) as the CSV's columns.

@@ -9,14 +9,14 @@ use pyo3::types::{PyDict, PyString};
 use std::path::{Path, PathBuf};
 use twotail::data::geometry::Geometry;
 use twotail::data::parameter::Parameter;
-use twotail::run::monte_carlo::{McLabels, MonteCarloSpec, mc_inputs, monte_carlo_outputs};
-use twotail::run::steer::{SteerSpec, steering_outputs};
-use twotail::run::{JobSpec, Output};
+use twotail::fs::Outputs;
+use twotail::run::JobSpec;
+use twotail::run::mc_request::McRequest;
+use twotail::run::monte_carlo::MonteCarloSpec;
+use twotail::run::steer::SteerSpec;
 use twotail::study::design::ReversalTarget;
-use twotail::study::fit::{FitFiles, FitRequest, SdMeaning, load_data};
-use twotail::study::fit_report::FitLabels;
+use twotail::study::fit::{FitAsk, FitFiles, SdMeaning};
 use twotail::study::predict::Predictor;
-use twotail::study::uncertainty::Uncertain;
 
 /// A list argument: a comma-separated string or a sequence of strings,
 /// as the command line's comma-separated text; `None` for `default`.
@@ -87,32 +87,24 @@ pub fn fit<'py>(
     leave_one_out: bool,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let fit_text = list_text("fit", fit, "radius_um")?;
-    let geometry_text = list_text("geometry", geometry, "fixed-short")?;
-    let bound_list = fit_bounds(bounds)?;
-    let (data, sources) = load_data(reversals.as_deref(), speeds.as_deref()).map_err(to_py)?;
-    let request = FitRequest {
+    let d = FitAsk::default();
+    let ask = FitAsk {
         reference: crate::convert::robot(robot)?,
+        config: crate::convert::robot_label(robot),
         speed_robot: speeds_robot
             .filter(|r| !r.is_none())
             .map(|r| crate::convert::robot(Some(r)))
             .transpose()?,
-        data,
+        reversals,
+        speeds,
         sd: SdMeaning::parse("sd", sd).map_err(to_py)?,
-        predictor: Predictor::new(self::model(model, beam, segments)?),
-        parameters: twotail::data::parameter::parse_list("fit", &fit_text).map_err(to_py)?,
-        bounds: bound_list,
-        geometries: Geometry::parse_list("geometry", &geometry_text).map_err(to_py)?,
+        model: self::model(model, beam, segments)?,
+        fit: list_text("fit", fit, &d.fit)?,
+        bounds: fit_bounds(bounds)?,
+        geometry: list_text("geometry", geometry, &d.geometry)?,
         leave_one_out,
     };
-    request.check().map_err(to_py)?;
-    request.unknowns().map_err(to_py)?;
-    let labels = FitLabels {
-        config: crate::convert::robot_label(robot),
-        data: sources,
-        fit: fit_text,
-        geometry: geometry_text,
-    };
+    let (request, labels) = ask.request().map_err(to_py)?;
     let files = FitFiles {
         out: "fit.json".into(),
         robot: Some("robot.json".into()),
@@ -162,59 +154,52 @@ pub fn uncertainty<'py>(
             PyTypeError::new_err("vary: expected a string NAME=MEAN:SD or a list of them")
         })?,
     };
-    let vary: Vec<Uncertain> = vary_text
-        .iter()
-        .map(|s| Uncertain::parse("vary", s))
-        .collect::<twotail::Result<_>>()
-        .map_err(to_py)?;
-    let inputs = mc_inputs(vary, groups.as_deref()).map_err(to_py)?;
     let frequencies = match speed_at.filter(|v| !v.is_none()) {
         Some(v) => crate::convert::grid("speed_at", Some(v), "", &twotail::domain::FREQUENCY_HZ)?
             .values()
             .to_vec(),
         None => Vec::new(),
     };
-    let spec = MonteCarloSpec {
+    let request = McRequest {
         reference: crate::convert::robot(robot)?,
+        config: crate::convert::robot_label(robot),
         model: self::model(model, beam, segments)?,
         geometry: Geometry::parse("geometry", geometry).map_err(to_py)?,
-        vary: inputs.vary,
-        groups: inputs.groups,
+        vary: vary_text,
+        groups,
         samples,
         seed,
         frequencies,
         bins,
-        picture_format: Default::default(),
-        picture_size: Default::default(),
-        labels: McLabels {
-            config: crate::convert::robot_label(robot),
-            vary: vary_text,
-            groups,
-        },
+        ..McRequest::default()
     };
-    spec.plan().map_err(to_py)?;
+    let (spec, _) = request.spec().map_err(to_py)?;
     monte_carlo(py, spec, threads)
 }
 
-/// Runs a Monte Carlo whole, in memory: `summary.json` with `samples`
-/// (the columns of `samples.csv`).
+/// Runs `job` whole, in memory: its files ([`twotail::run::finished`]; no
+/// pictures, the module draws none).
+fn job_files(py: Python<'_>, job: JobSpec, threads: Option<usize>) -> PyResult<Outputs> {
+    let (output, manifest) = crate::grids::run_job(py, job.clone(), threads)?;
+    let timing = twotail::run::Timing {
+        elapsed_s: 0.0,
+        threads: 1,
+    };
+    let done = twotail::run::finished(&job, &output, &manifest, Path::new(""), timing);
+    Ok(done.map_err(to_py)?.outputs)
+}
+
+/// Runs a Monte Carlo whole: `summary.json` with `samples` (the columns
+/// of `samples.csv`).
 pub fn monte_carlo<'py>(
     py: Python<'py>,
     spec: MonteCarloSpec,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (output, _) = crate::grids::run_job(py, JobSpec::MonteCarlo(spec.clone()), threads)?;
-    let Output::MonteCarlo(o) = output else {
-        return Err(PyRuntimeError::new_err("a Monte Carlo gave another output"));
-    };
-    let files = compute(py, threads, move || {
-        monte_carlo_outputs(&spec, &o, Path::new("uncertainty"))
-    })?;
+    let files = job_files(py, JobSpec::MonteCarlo(spec), threads)?;
     let doc = from_json(py, member(&files, "summary.json")?)?;
-    doc.set_item(
-        "samples",
-        columns(py, member(&files, "samples.csv")?.as_bytes())?,
-    )?;
+    let samples = member(&files, "samples.csv")?.as_bytes();
+    doc.set_item("samples", columns(py, samples)?)?;
     Ok(doc)
 }
 
@@ -224,14 +209,7 @@ pub fn steer<'py>(
     spec: SteerSpec,
     threads: Option<usize>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    spec.validate().map_err(to_py)?;
-    let (output, _) = crate::grids::run_job(py, JobSpec::Steer(spec.clone()), threads)?;
-    let Output::Steer(o) = output else {
-        return Err(PyRuntimeError::new_err(
-            "a steering search gave another output",
-        ));
-    };
-    let files = steering_outputs(&spec, &o, Path::new("design")).map_err(to_py)?;
+    let files = job_files(py, JobSpec::Steer(spec), threads)?;
     from_json(py, member(&files, "design_steering.json")?)
 }
 

@@ -121,6 +121,25 @@ pub fn parse_table_rows(name: &str, text: &str, columns: usize) -> Result<Vec<Ve
         .collect()
 }
 
+/// A table [`table_bytes`] wrote, as its columns: each header name with
+/// its values, in order, an empty cell (a quantity that does not exist) as
+/// NaN; what a face hands its users as arrays. `name` labels errors.
+pub fn columns_of(name: &str, bytes: &[u8]) -> Result<Vec<(String, Vec<f64>)>> {
+    let text =
+        std::str::from_utf8(bytes).map_err(|e| Error::input(name, format!("not UTF-8: {e}")))?;
+    let (head, body) = text.split_once('\n').unwrap_or((text, ""));
+    let names: Vec<&str> = head.split(',').collect();
+    let rows = parse_table_rows(name, body, names.len())?;
+    Ok(names
+        .iter()
+        .enumerate()
+        .map(|(c, n)| {
+            let column = rows.iter().map(|r| r[c].unwrap_or(f64::NAN)).collect();
+            (n.to_string(), column)
+        })
+        .collect())
+}
+
 /// The first header name that appears more than once: a file with two
 /// columns of one name is ambiguous, whichever of them is read.
 pub fn repeated_column(headers: &csv::StringRecord) -> Option<&str> {

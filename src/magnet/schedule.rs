@@ -46,6 +46,23 @@ impl DriveSchedule {
     /// `simulate --freq`), a positive duration, at most [`MAX_PERIODS`]
     /// drive periods in all (as `simulate --periods`) and a finite heading.
     pub fn new(segments: Vec<ScheduleSegment>) -> Result<Self> {
+        Self::checked(segments)
+    }
+
+    /// The schedule of rows `[duration_s, frequency_hz, omega_z_rad]`, as a
+    /// schedule file's, checked as [`DriveSchedule::new`].
+    pub fn from_rows(rows: &[[f64; 3]]) -> Result<Self> {
+        let segments = rows
+            .iter()
+            .map(|&[duration, frequency, heading]| ScheduleSegment {
+                duration,
+                frequency,
+                heading,
+            });
+        Self::checked(segments.collect())
+    }
+
+    fn checked(segments: Vec<ScheduleSegment>) -> Result<Self> {
         if segments.is_empty() || segments.len() > MAX_SEGMENTS {
             return Err(Error::invalid(
                 "schedule segments",

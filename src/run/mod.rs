@@ -30,6 +30,7 @@ pub mod finish;
 pub mod lock;
 pub mod manifest;
 mod mc_files;
+pub mod mc_request;
 pub mod memory;
 pub mod monte_carlo;
 pub mod parts;
@@ -156,6 +157,17 @@ pub enum Output {
     MonteCarlo(monte_carlo::McOutput),
     /// The candidates and the best pairs of a steering search.
     Steer(steer::SteerOutput),
+}
+
+impl Output {
+    /// The CSV of a sweep or a reversal search, as its file holds it.
+    pub fn csv(&self) -> Option<&[u8]> {
+        match self {
+            Output::Sweep(o) => Some(&o.csv),
+            Output::Reversal(o) => Some(&o.csv),
+            _ => None,
+        }
+    }
 }
 
 /// How to run a study.

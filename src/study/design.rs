@@ -570,6 +570,28 @@ impl ReversalTarget {
         self.outputs(designs, out)?.commit()
     }
 
+    /// Notes for the user before the work: a target outside the robot's
+    /// drive band.
+    pub fn notes(&self) -> Vec<String> {
+        let band = self.reference.drive.band_hz;
+        if (band[0]..=band[1]).contains(&self.target_hz) {
+            return Vec::new();
+        }
+        vec![format!(
+            "{} Hz lies outside the robot's drive band {}-{} Hz",
+            self.target_hz, band[0], band[1]
+        )]
+    }
+
+    /// The line the command line prints once the files are in `out`.
+    pub fn report(&self, out: &std::path::Path) -> String {
+        format!(
+            "wrote {}/design_reversal.csv, .json and .{} (error bars: the ratio error that moves the reversal by 10 %)\n",
+            out.display(),
+            self.picture_format.ext()
+        )
+    }
+
     /// The files of [`ReversalTarget::write`] in the folder `out`, in
     /// memory: `design_reversal.json` (the main output),
     /// `design_reversal.csv` and, with the `plot` feature, the picture of

@@ -126,7 +126,7 @@ pub struct GridArgs {
     #[arg(
         long,
         value_name = "R",
-        default_value = "1:2:101",
+        default_value = twotail::study::sweep::DEFAULT_RATIOS,
         allow_hyphen_values = true
     )]
     pub ratio: String,
@@ -135,7 +135,7 @@ pub struct GridArgs {
     #[arg(
         long,
         value_name = "F",
-        default_value = "1:20:191",
+        default_value = twotail::study::sweep::DEFAULT_FREQUENCIES,
         allow_hyphen_values = true
     )]
     pub freq: String,

@@ -37,11 +37,13 @@
 //! `problem`, the result types and the leave-one-out check in `report`;
 //! here the Levenberg-Marquardt runs and the identifiability analysis.
 
+mod ask;
 mod outputs;
 mod problem;
 mod report;
 mod request;
 
+pub use ask::FitAsk;
 pub use outputs::FitFiles;
 pub use problem::{
     FitData, FitSetup, Observation, Predicted, RATIO_STEP, SdMeaning, Unknown, observations,

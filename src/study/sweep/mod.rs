@@ -27,6 +27,12 @@ pub const MAX_GRID_VALUES: usize = 1_000_000;
 /// Largest number of points in one sweep.
 pub const MAX_SWEEP_POINTS: usize = 50_000_000;
 
+/// The ratios of a sweep by default, as [`Grid::parse`] reads them: the
+/// paper's Figure 2a axis, 1 to 2 in steps of 0.01.
+pub const DEFAULT_RATIOS: &str = "1:2:101";
+/// The frequencies (Hz) of a sweep by default: 1 to 20 Hz in steps of 0.1.
+pub const DEFAULT_FREQUENCIES: &str = "1:20:191";
+
 /// The values of one sweep axis: strictly increasing and finite.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Grid {

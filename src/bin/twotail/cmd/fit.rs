@@ -6,11 +6,8 @@ use crate::args::{
 };
 use clap::Args;
 use std::path::PathBuf;
-use twotail::data::geometry::Geometry;
-use twotail::data::parameter;
-use twotail::study::fit::{FitData, FitFiles, FitRequest, SdMeaning, load_data};
-use twotail::study::fit_report::{FitLabels, fit_table};
-use twotail::study::predict::Predictor;
+use twotail::study::fit::{FitAsk, FitFiles, SdMeaning, parse_bound};
+use twotail::study::fit_report::fit_table;
 
 #[derive(Args)]
 #[command(mut_arg("config", |a| a.help(crate::args::config_help(
@@ -45,7 +42,7 @@ pub struct FitArgs {
     /// The parameters to fit, comma-separated, named as in the robot file: any of radius_um,
     /// long_radius_um, wall_distance_um, magnetic_moment_a_m2, youngs_modulus_pa,
     /// viscosity_pa_s, short_length_um, ... With both radii, radius_um is the short tail's.
-    #[arg(long, value_name = "LIST", default_value = "radius_um")]
+    #[arg(long, value_name = "LIST", default_value_t = FitAsk::default().fit)]
     pub fit: String,
     /// Bounds of a fitted parameter, NAME=LOWER:UPPER (repeatable); default: a factor 10
     /// either way of the robot file's value.
@@ -55,7 +52,7 @@ pub struct FitArgs {
     /// fixed-short, fixed-long, fixed-total (the robot file's short tail, long tail or total
     /// length is kept) or explicit (each row's short_length_um). Several are fitted and
     /// compared side by side.
-    #[arg(long, value_name = "LIST", default_value = "fixed-short")]
+    #[arg(long, value_name = "LIST", default_value_t = FitAsk::default().geometry)]
     pub geometry: String,
     /// Skip the leave-one-out check (one refit per observation).
     #[arg(long)]
@@ -72,30 +69,26 @@ pub struct FitArgs {
     pub plot: PlotArgs,
 }
 
-/// The fit of the flags, without its data yet, its unknowns checked.
-fn request(args: &FitArgs) -> anyhow::Result<FitRequest> {
+/// The calibration the flags ask for.
+fn ask(args: &FitArgs) -> anyhow::Result<FitAsk> {
     let speed_robot = match &args.speeds_config {
         Some(p) => Some(load_robot("--speeds-config", p)?),
         None => None,
     };
-    let bounds = args
-        .bounds
-        .iter()
-        .map(|b| twotail::study::fit::parse_bound("--bound", b))
-        .collect::<twotail::Result<_>>()?;
-    let request = FitRequest {
+    let bounds = args.bounds.iter().map(|b| parse_bound("--bound", b));
+    Ok(FitAsk {
         reference: args.robot.robot()?,
+        config: args.robot.label(),
         speed_robot,
-        data: FitData::default(),
+        reversals: args.reversals.clone(),
+        speeds: args.speeds.clone(),
         sd: SdMeaning::parse("--sd", &args.sd)?,
-        predictor: Predictor::new(args.model.model()?),
-        parameters: parameter::parse_list("--fit", &args.fit)?,
-        bounds,
-        geometries: Geometry::parse_list("--geometry", &args.geometry)?,
+        model: args.model.model()?,
+        fit: args.fit.clone(),
+        bounds: bounds.collect::<twotail::Result<_>>()?,
+        geometry: args.geometry.clone(),
         leave_one_out: !args.no_loo,
-    };
-    request.unknowns().map_err(flagged)?;
-    Ok(request)
+    })
 }
 
 /// The files of the flags, checked against every input and each other.
@@ -117,22 +110,14 @@ fn files(args: &FitArgs) -> anyhow::Result<FitFiles> {
 }
 
 pub fn fit(args: FitArgs) -> anyhow::Result<()> {
-    let request = request(&args)?;
+    let ask = ask(&args)?;
     let pool = args.threads.pool()?;
     let files = files(&args)?;
-    let (data, sources) = load_data(args.reversals.as_deref(), args.speeds.as_deref())?;
-    let request = FitRequest { data, ..request };
-    request.check()?;
+    let (request, labels) = ask.request().map_err(flagged)?;
     let started = std::time::Instant::now();
     let note = |m: &str| eprintln!("twotail: {m}");
     let run = pool.install(|| request.run(&note)).map_err(flagged)?;
     print!("{}", fit_table(&run.results));
-    let labels = FitLabels {
-        config: args.robot.label(),
-        data: sources,
-        fit: args.fit.clone(),
-        geometry: args.geometry.clone(),
-    };
     run.outputs(&request, &labels, &files)?.commit()?;
     let elapsed = started.elapsed().as_secs_f64();
     let also = files.picture.map(|p| format!(" and {}", p.display()));

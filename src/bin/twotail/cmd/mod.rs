@@ -10,5 +10,6 @@ pub mod indent;
 pub mod merge;
 pub mod params;
 pub mod simulate;
+pub mod steer;
 pub mod sweep;
 pub mod uncertainty;

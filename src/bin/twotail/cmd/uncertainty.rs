@@ -7,9 +7,11 @@ use crate::args::{
 use clap::Args;
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
+use twotail::domain::FREQUENCY_HZ;
 use twotail::run::JobSpec;
-use twotail::run::monte_carlo::{McLabels, MonteCarloSpec, PAPER_DEFAULT_NOTE, mc_inputs};
-use twotail::study::uncertainty::Uncertain;
+use twotail::run::mc_request::McRequest;
+use twotail::run::monte_carlo::{MonteCarloSpec, PAPER_DEFAULT_NOTE};
+use twotail::study::sweep::Grid;
 
 #[derive(Args)]
 #[command(mut_arg("config", |a| a.help(crate::args::config_help(
@@ -41,16 +43,16 @@ pub struct UncertaintyArgs {
     #[arg(long, value_name = "G", default_value = "fixed-short")]
     geometry: String,
     /// Samples per run, in [1, 1000000].
-    #[arg(long, value_name = "N", default_value_t = 2000)]
+    #[arg(long, value_name = "N", default_value_t = McRequest::default().samples)]
     samples: usize,
     /// Seed of the random streams: the same seed gives the same bytes on any number of threads.
-    #[arg(long, value_name = "S", default_value_t = 1)]
+    #[arg(long, value_name = "S", default_value_t = McRequest::default().seed)]
     seed: u64,
     /// Frequencies (Hz) at which to report the speed, comma-separated.
     #[arg(long, value_name = "LIST")]
     speed_at: Option<String>,
     /// Histogram bins, in [1, 1000].
-    #[arg(long, value_name = "N", default_value_t = 40)]
+    #[arg(long, value_name = "N", default_value_t = McRequest::default().bins)]
     bins: usize,
     /// Output folder (created if missing): samples.csv, summary.csv, summary.json and histograms.
     #[arg(long, value_name = "DIR", default_value = "uncertainty")]
@@ -67,44 +69,30 @@ pub struct UncertaintyArgs {
 impl UncertaintyArgs {
     /// The Monte Carlo's specification from the flags, validated.
     fn spec(&self) -> anyhow::Result<MonteCarloSpec> {
-        let vary: Vec<Uncertain> = self
-            .vary
-            .iter()
-            .map(|s| Uncertain::parse("--vary", s))
-            .collect::<twotail::Result<_>>()?;
-        let inputs = mc_inputs(vary, self.groups.as_deref()).map_err(flagged)?;
-        if inputs.paper_default {
-            eprintln!("twotail: {PAPER_DEFAULT_NOTE}");
-        }
         let frequencies = match &self.speed_at {
-            Some(text) => twotail::study::sweep::Grid::parse_in(
-                "--speed-at",
-                text,
-                &twotail::domain::FREQUENCY_HZ,
-            )?
-            .values()
-            .to_vec(),
+            Some(text) => Grid::parse_in("--speed-at", text, &FREQUENCY_HZ)?
+                .values()
+                .to_vec(),
             None => Vec::new(),
         };
-        let spec = MonteCarloSpec {
+        let request = McRequest {
             reference: self.robot.robot()?,
+            config: self.robot.label(),
             model: self.model.model()?,
             geometry: Geometry::parse("--geometry", &self.geometry)?,
-            vary: inputs.vary,
-            groups: inputs.groups,
+            vary: self.vary.clone(),
+            groups: self.groups.clone(),
             samples: self.samples,
             seed: self.seed,
             frequencies,
             bins: self.bins,
             picture_format: self.format,
             picture_size: self.size.size()?,
-            labels: McLabels {
-                config: self.robot.label(),
-                vary: self.vary.clone(),
-                groups: self.groups.clone(),
-            },
         };
-        spec.plan().map_err(flagged)?;
+        let (spec, paper_default) = request.spec().map_err(flagged)?;
+        if paper_default {
+            eprintln!("twotail: {PAPER_DEFAULT_NOTE}");
+        }
         Ok(spec)
     }
 }

@@ -1,0 +1,81 @@
+//! `twotail design steer`: two robots steered independently by frequency,
+//! a library job ([`twotail::run::steer`]) run whole or sharded.
+
+use super::design::DesignModel;
+use crate::args::{Files, ShardArgs, SizeArgs, flagged, run_study};
+use clap::Args;
+use std::path::PathBuf;
+use twotail::run::JobSpec;
+use twotail::run::steer::{SteerLabels, SteerSpec};
+use twotail::study::sweep::Grid;
+
+#[derive(Args)]
+#[command(mut_arg("chunk_size", |a| a.help(crate::args::chunk_help(
+    "candidate robots (ratio x short tail)", "steer",
+))))]
+pub struct SteerArgs {
+    #[command(flatten)]
+    base: DesignModel,
+    /// Candidate ratios, each in (1, 100]: a list or START:STOP:COUNT.
+    #[arg(
+        long,
+        value_name = "R",
+        default_value = "1.1:3:20",
+        allow_hyphen_values = true
+    )]
+    ratio: String,
+    /// Candidate short-tail lengths (um), each in (0, 1e4]: a list or START:STOP:COUNT.
+    #[arg(
+        long,
+        value_name = "L",
+        default_value = "100:400:16",
+        allow_hyphen_values = true
+    )]
+    short_um: String,
+    /// How many of the best pairs to report, in [1, 1000].
+    #[arg(long, value_name = "N", default_value_t = 5)]
+    keep: usize,
+    /// Output folder (created if missing): design_steering.csv, .json and a picture.
+    #[arg(long, value_name = "DIR", default_value = "design")]
+    out: PathBuf,
+    /// Format of the picture.
+    #[arg(long, value_enum, default_value_t = twotail::plot::PictureFormat::Svg)]
+    format: twotail::plot::PictureFormat,
+    #[command(flatten)]
+    size: SizeArgs,
+    #[command(flatten)]
+    shard: ShardArgs,
+}
+
+impl SteerArgs {
+    fn spec(&self) -> anyhow::Result<SteerSpec> {
+        use twotail::domain::{RATIO, TAIL_LENGTH_UM};
+        let ratios = Grid::parse_in("--ratio", &self.ratio, &RATIO)?;
+        let shorts = Grid::parse_in("--short-um", &self.short_um, &TAIL_LENGTH_UM)?;
+        let spec = SteerSpec {
+            reference: self.base.robot.robot()?,
+            model: self.base.model.model()?,
+            ratios: ratios.values().to_vec(),
+            short_lengths_um: shorts.values().to_vec(),
+            keep: self.keep,
+            picture_format: self.format,
+            picture_size: self.size.size()?,
+            labels: SteerLabels {
+                config: self.base.robot.label(),
+                ratio: self.ratio.clone(),
+                short_um: self.short_um.clone(),
+            },
+        };
+        spec.validate().map_err(flagged)?;
+        Ok(spec)
+    }
+}
+
+pub fn steer(args: SteerArgs) -> anyhow::Result<()> {
+    let spec = args.spec()?;
+    let pool = args.base.threads.pool()?;
+    let files = Files::new().input("--config", args.base.robot.file());
+    let files = args.shard.files(files, &args.out)?;
+    files.check_in_folder("--out", &args.out, &spec.output_files())?;
+    run_study(&pool, &JobSpec::Steer(spec), &args.shard, &args.out)
+}

@@ -1,0 +1,94 @@
+//! A calibration as a face states it ([`FitAsk`]): the data files (or the
+//! paper's), the lists as typed, the bounds; turned into a [`FitRequest`]
+//! and the record of what was typed ([`FitLabels`]) here once.
+
+use super::{FitRequest, SdMeaning, load_data};
+use crate::data::geometry::Geometry;
+use crate::data::parameter::{self, Parameter};
+use crate::error::Result;
+use crate::model::Model;
+use crate::robot::Robot;
+use crate::study::fit_report::FitLabels;
+use crate::study::predict::Predictor;
+use std::path::PathBuf;
+
+/// A calibration as a face states it.
+#[derive(Debug, Clone)]
+pub struct FitAsk {
+    /// The reference robot.
+    pub reference: Robot,
+    /// How the user named it, for the outputs (`None`: the default robot).
+    pub config: Option<String>,
+    /// The speeds' own robot of a joint fit.
+    pub speed_robot: Option<Robot>,
+    /// Measured reversal frequencies (CSV). With neither file: the
+    /// paper's Figure 6.
+    pub reversals: Option<PathBuf>,
+    /// Measured speeds (CSV).
+    pub speeds: Option<PathBuf>,
+    /// What the data's sds stand for.
+    pub sd: SdMeaning,
+    /// The model.
+    pub model: Model,
+    /// The fitted parameters, comma-separated. Default `radius_um`.
+    pub fit: String,
+    /// Bounds of fitted parameters ([`super::bound`]).
+    pub bounds: Vec<(Parameter, f64, f64)>,
+    /// The geometry hypotheses, comma-separated. Default `fixed-short`.
+    pub geometry: String,
+    /// Refit without each observation in turn. Default true.
+    pub leave_one_out: bool,
+}
+
+impl Default for FitAsk {
+    fn default() -> Self {
+        FitAsk {
+            reference: Robot::default(),
+            config: None,
+            speed_robot: None,
+            reversals: None,
+            speeds: None,
+            sd: SdMeaning::Spread,
+            model: Model::steady(),
+            fit: "radius_um".into(),
+            bounds: Vec::new(),
+            geometry: "fixed-short".into(),
+            leave_one_out: true,
+        }
+    }
+}
+
+impl FitAsk {
+    /// The request, its data read and every row checked against every
+    /// hypothesis, its unknowns bounded; and what was typed, for the
+    /// outputs.
+    ///
+    /// # Errors
+    /// A bad list (named `fit`, `geometry`), bound (`bound`), data file or
+    /// row.
+    pub fn request(&self) -> Result<(FitRequest, FitLabels)> {
+        let parameters = parameter::parse_list("fit", &self.fit)?;
+        let geometries = Geometry::parse_list("geometry", &self.geometry)?;
+        let (data, sources) = load_data(self.reversals.as_deref(), self.speeds.as_deref())?;
+        let request = FitRequest {
+            reference: self.reference.clone(),
+            speed_robot: self.speed_robot.clone(),
+            data,
+            sd: self.sd,
+            predictor: Predictor::new(self.model),
+            parameters,
+            bounds: self.bounds.clone(),
+            geometries,
+            leave_one_out: self.leave_one_out,
+        };
+        request.unknowns()?;
+        request.check()?;
+        let labels = FitLabels {
+            config: self.config.clone(),
+            data: sources,
+            fit: self.fit.clone(),
+            geometry: self.geometry.clone(),
+        };
+        Ok((request, labels))
+    }
+}
