@@ -5,8 +5,8 @@
 
 use std::f64::consts::FRAC_PI_2;
 use twotail::magnet::{DriveSignal, IdealField};
-use twotail::swim::transient::{
-    PeriodicParams, TransientModel, TransientParams, periodic_state, start_from_steady,
+use twotail::swim::time_domain::{
+    PeriodicParams, TimeDomainModel, TimeDomainParams, periodic_state, start_from_steady,
 };
 use twotail::swim::{SteadyModel, SteadyParams};
 use twotail::{BeamModel, Robot};
@@ -37,7 +37,7 @@ fn main() -> twotail::Result<()> {
             heading: 0.0,
         },
     };
-    let model = TransientModel::new(&swimmer, TransientParams::default(), &field)?;
+    let model = TimeDomainModel::new(&swimmer, TimeDomainParams::default(), &field)?;
     let q0 = start_from_steady(&model, &steady, FRAC_PI_2);
     let run = periodic_state(
         &model,

@@ -39,7 +39,7 @@
 //! | | discrete elastica of the time-domain tails | [`beam::elastica`] | [docs/model.md section 5](crate::model_doc#5-the-time-domain-model) |
 //! | | coil field: loops, coils, the four-coil driver, field sources, schedules | [`magnet`] | paper Eqs. 11-17, [docs/model.md section 3](crate::model_doc#3-magnetic-actuation) |
 //! | | force-free steady-periodic swimmer | [`swim::steady`] | [docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model) |
-//! | | time-domain (nonlinear, overdamped) swimmer, periodic state, strobe, schedules | [`swim::transient`] | [docs/model.md section 5](crate::model_doc#5-the-time-domain-model) |
+//! | | time-domain (nonlinear, overdamped) swimmer, periodic state, strobe, schedules | [`swim::time_domain`] | [docs/model.md section 5](crate::model_doc#5-the-time-domain-model) |
 //! | model | [`Model`]: the steady or time-domain model with its settings; prepared for a robot, one [`Point`] a frequency | [`model`] | |
 //! | | the one reversal search: sign-change scan and refinement | [`model::reversal`] | [docs/model.md section 10](crate::model_doc#10-studies-reversal-search-calibration-uncertainty-design) |
 //! | study | grids, parallel sweeps, reversal frequencies | [`study::sweep`] | Figure 2a |

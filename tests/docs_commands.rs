@@ -81,7 +81,7 @@ const SKIP: &[(&str, &str)] = &[
         "a benchmark: minutes of timing runs",
     ),
     (
-        "cargo bench --bench transient",
+        "cargo bench --bench time_domain",
         "a benchmark: minutes of timing runs",
     ),
     (

@@ -4,7 +4,7 @@
 //! A [`Model`] is either the steady-periodic (frequency-domain, linear in
 //! the beat amplitude) model of [`crate::swim::steady`] or the time-domain
 //! (geometrically nonlinear, overdamped) model of
-//! [`crate::swim::transient`], each with its own settings and defaults. It
+//! [`crate::swim::time_domain`], each with its own settings and defaults. It
 //! serialises (into run manifests), parses from its name (`steady`,
 //! `nonlinear`, or `time-domain`), and is checked by [`Model::validate`].
 //!
@@ -55,7 +55,7 @@ impl Default for Steady {
     }
 }
 
-/// Settings of the time-domain model ([`crate::swim::transient`]): the
+/// Settings of the time-domain model ([`crate::swim::time_domain`]): the
 /// tails' discretisation, the integrator's tolerance and the periodic-state
 /// run. Its tails are Euler-Bernoulli (inextensible, no shear).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -68,7 +68,7 @@ pub struct TimeDomain {
     /// Default `1e-6`.
     pub rel_tol: f64,
     /// Relative error of the extrapolated period mean
-    /// ([`crate::swim::transient::extrapolate`]) at which the motion counts
+    /// ([`crate::swim::time_domain::extrapolate`]) at which the motion counts
     /// as periodic, in `[1e-12, 0.1]`. Default `1e-4`.
     pub periodic_tolerance: f64,
     /// Fewest periods run, in `[1, max_periods]`. Default 5 (the
@@ -88,9 +88,9 @@ pub struct TimeDomain {
 impl TimeDomain {
     /// The periodic-state run's parameters at `frequency` (Hz), run until
     /// periodic.
-    pub fn periodic(&self, frequency: f64) -> crate::swim::transient::PeriodicParams {
-        let defaults = crate::swim::transient::PeriodicParams::default();
-        crate::swim::transient::PeriodicParams {
+    pub fn periodic(&self, frequency: f64) -> crate::swim::time_domain::PeriodicParams {
+        let defaults = crate::swim::time_domain::PeriodicParams::default();
+        crate::swim::time_domain::PeriodicParams {
             frequency,
             ode: crate::numerics::ode::OdeParams {
                 rel_tol: self.rel_tol,
@@ -107,9 +107,9 @@ impl TimeDomain {
 
 impl Default for TimeDomain {
     fn default() -> Self {
-        let periodic = crate::swim::transient::PeriodicParams::default();
+        let periodic = crate::swim::time_domain::PeriodicParams::default();
         TimeDomain {
-            segments: crate::swim::transient::TransientParams::default().segments,
+            segments: crate::swim::time_domain::TimeDomainParams::default().segments,
             rel_tol: periodic.ode.rel_tol,
             periodic_tolerance: periodic.tolerance,
             min_periods: periodic.min_periods,
@@ -273,7 +273,7 @@ impl Model {
                 refinement_valid(s.refine_rel_tol, s.zero_tolerance)
             }
             Model::TimeDomain(t) => {
-                let params = crate::swim::transient::TransientParams {
+                let params = crate::swim::time_domain::TimeDomainParams {
                     segments: t.segments,
                 };
                 params.validate()?;
@@ -437,7 +437,7 @@ pub struct Point {
     /// Estimated error of `velocity` against the exactly periodic state
     /// (m/s, >= 0): 0 for the steady model, which solves for the periodic
     /// state itself; the time-domain run's own estimate
-    /// ([`crate::swim::transient::PeriodicResult::periodic_error`]).
+    /// ([`crate::swim::time_domain::PeriodicResult::periodic_error`]).
     pub periodic_error: f64,
 }
 
@@ -553,8 +553,8 @@ mod time_domain {
     use crate::error::Result;
     use crate::magnet::{DriveSignal, IdealField};
     use crate::swim::SteadyModel;
-    use crate::swim::transient::{
-        TransientModel, TransientParams, periodic_state, start_from_steady,
+    use crate::swim::time_domain::{
+        TimeDomainModel, TimeDomainParams, periodic_state, start_from_steady,
     };
     use crate::swimmer::Swimmer;
 
@@ -577,10 +577,10 @@ mod time_domain {
                 heading: 0.0,
             },
         };
-        let params = TransientParams {
+        let params = TimeDomainParams {
             segments: t.segments,
         };
-        let model = TransientModel::new(sw, params, &source)?;
+        let model = TimeDomainModel::new(sw, params, &source)?;
         let heading = std::f64::consts::FRAC_PI_2;
         let start = start_from_steady(&model, &lin, heading);
         let r = periodic_state(&model, start, heading, &t.periodic(frequency))?;

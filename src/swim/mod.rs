@@ -2,10 +2,10 @@
 //!
 //! - [`steady`]: the steady-periodic (frequency-domain) model, linear in the
 //!   beat amplitude, mean velocity at second order ([docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model)).
-//! - [`transient`]: the time-domain model, geometrically nonlinear and
+//! - [`time_domain`]: the time-domain model, geometrically nonlinear and
 //!   overdamped ([docs/model.md section 5](crate::model_doc#5-the-time-domain-model)).
 
 pub mod steady;
-pub mod transient;
+pub mod time_domain;
 
 pub use steady::{SteadyModel, SteadyParams, SteadySolution};

@@ -27,6 +27,6 @@ mod shard;
 mod steady_physics;
 mod steady_properties;
 mod sweep;
-mod transient;
+mod time_domain;
 mod uncertainty;
 mod wall;

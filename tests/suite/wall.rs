@@ -5,8 +5,8 @@
 
 use twotail::hydro::{self, RftCoefficients, SpheroidResistance};
 use twotail::magnet::{DriveSignal, IdealField};
-use twotail::swim::transient::{
-    PeriodicParams, TransientModel, TransientParams, periodic_state, start_from_steady,
+use twotail::swim::time_domain::{
+    PeriodicParams, TimeDomainModel, TimeDomainParams, periodic_state, start_from_steady,
 };
 use twotail::swim::{SteadyModel, SteadyParams};
 use twotail::{BeamModel, Robot, Swimmer};
@@ -157,7 +157,7 @@ fn the_time_domain_model_uses_the_same_wall_at_small_amplitude() {
             heading: 0.0,
         },
     };
-    let model = TransientModel::new(&sw, TransientParams::default(), &src).unwrap();
+    let model = TimeDomainModel::new(&sw, TimeDomainParams::default(), &src).unwrap();
     let heading = std::f64::consts::FRAC_PI_2;
     let q0 = start_from_steady(&model, &steady, heading);
     let params = PeriodicParams {

@@ -16,8 +16,8 @@ use crate::magnet::{
 };
 use crate::model::TimeDomain;
 use crate::robot::Robot;
-use crate::swim::transient::{
-    PeriodicParams, PeriodicResult, SegmentResult, TransientModel, TransientParams,
+use crate::swim::time_domain::{
+    PeriodicParams, PeriodicResult, SegmentResult, TimeDomainModel, TimeDomainParams,
     periodic_state_observed, run_schedule, start_from_steady,
 };
 use crate::swim::{SteadyModel, SteadyParams, SteadySolution};
@@ -308,7 +308,7 @@ impl Simulation {
             signal,
         };
         let source = self.source(Box::new(ideal), DriveAngle::Signal(signal), sw.field)?;
-        let model = TransientModel::new(&sw, self.transient(), source.as_ref())?;
+        let model = TimeDomainModel::new(&sw, self.time_domain_params(), source.as_ref())?;
         let heading = std::f64::consts::FRAC_PI_2;
         let steady = linear(&sw, frequency)?;
         let q0 = start_from_steady(&model, &steady, heading);
@@ -342,7 +342,7 @@ impl Simulation {
         };
         let angle = DriveAngle::Schedule(schedule.clone(), sw.swing);
         let source = self.source(Box::new(ideal), angle, sw.field)?;
-        let model = TransientModel::new(&sw, self.transient(), source.as_ref())?;
+        let model = TimeDomainModel::new(&sw, self.time_domain_params(), source.as_ref())?;
         let first = schedule.segments[0];
         let heading = std::f64::consts::FRAC_PI_2 - first.heading;
         let q0 = start_from_steady(&model, &linear(&sw, first.frequency)?, heading);
@@ -363,8 +363,8 @@ impl Simulation {
         })
     }
 
-    fn transient(&self) -> TransientParams {
-        TransientParams {
+    fn time_domain_params(&self) -> TimeDomainParams {
+        TimeDomainParams {
             segments: self.settings.segments,
         }
     }
@@ -395,9 +395,9 @@ fn linear(sw: &Swimmer, frequency: f64) -> Result<SteadySolution> {
 }
 
 /// One more period from the final state, sampled at [`STROBE_INSTANTS`]
-/// instants ([`crate::swim::transient::strobe`]).
+/// instants ([`crate::swim::time_domain::strobe`]).
 fn strobe_frames(
-    model: &TransientModel<'_>,
+    model: &TimeDomainModel<'_>,
     result: &PeriodicResult,
     frequency: f64,
     params: &PeriodicParams,
@@ -408,12 +408,18 @@ fn strobe_frames(
         abs_tol: Vec::new(),
         ..params.ode.clone()
     };
-    let states =
-        crate::swim::transient::strobe(model, &result.state, t_end, period, STROBE_INSTANTS, &ode)?;
+    let states = crate::swim::time_domain::strobe(
+        model,
+        &result.state,
+        t_end,
+        period,
+        STROBE_INSTANTS,
+        &ode,
+    )?;
     Ok(states.iter().map(|(t, q)| frame(model, *t, q)).collect())
 }
 
-fn frame(model: &TransientModel<'_>, time: f64, q: &DVector<f64>) -> StrobeFrame {
+fn frame(model: &TimeDomainModel<'_>, time: f64, q: &DVector<f64>) -> StrobeFrame {
     StrobeFrame {
         time,
         head: (Vector2::new(q[0], q[1]), q[2]),

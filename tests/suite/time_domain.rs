@@ -3,8 +3,8 @@
 use nalgebra::DVector;
 use twotail::magnet::{DriveSignal, IdealField};
 use twotail::ode::{Method, OdeParams};
-use twotail::swim::transient::{
-    PeriodicParams, TransientModel, TransientParams, periodic_state, start_from_steady,
+use twotail::swim::time_domain::{
+    PeriodicParams, TimeDomainModel, TimeDomainParams, periodic_state, start_from_steady,
 };
 use twotail::swim::{SteadyModel, SteadyParams};
 use twotail::{BeamModel, Robot, Swimmer};
@@ -55,7 +55,7 @@ fn small_amplitude_agrees_with_the_steady_model() {
         .solve(f)
         .unwrap();
         let src = source(&sw, f);
-        let model = TransientModel::new(&sw, TransientParams::default(), &src).unwrap();
+        let model = TimeDomainModel::new(&sw, TimeDomainParams::default(), &src).unwrap();
         let q0 = start_from_steady(&model, &steady, HEADING);
         let r = periodic_state(&model, q0, HEADING, &params(f, 1e-7)).unwrap();
         let ratio = r.mean_velocity / steady.velocity;
@@ -78,7 +78,7 @@ fn identical_tails_do_not_drift_and_no_swing_no_motion() {
     let f = 3.0;
     let sw = swimmer(1.0, 0.3);
     let src = source(&sw, f);
-    let model = TransientModel::new(&sw, TransientParams { segments: 10 }, &src).unwrap();
+    let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: 10 }, &src).unwrap();
     let r = periodic_state(&model, model.straight(HEADING), HEADING, &params(f, 1e-7)).unwrap();
     // Drift per period against the head's lateral beat: zero by symmetry.
     let beat = r.head_angle_amplitude * 40e-6 * 2.0 * std::f64::consts::PI * f;
@@ -97,7 +97,7 @@ fn identical_tails_do_not_drift_and_no_swing_no_motion() {
             heading: 0.0,
         },
     };
-    let model = TransientModel::new(&still, TransientParams { segments: 10 }, &quiet).unwrap();
+    let model = TimeDomainModel::new(&still, TimeDomainParams { segments: 10 }, &quiet).unwrap();
     let q0 = model.straight(HEADING);
     let r = periodic_state(&model, q0.clone(), HEADING, &params(f, 1e-8)).unwrap();
     assert!(
@@ -111,7 +111,7 @@ fn identical_tails_do_not_drift_and_no_swing_no_motion() {
 fn motion_is_force_and_torque_free() {
     let sw = swimmer(1.5, 0.7);
     let src = source(&sw, 4.0);
-    let model = TransientModel::new(&sw, TransientParams::default(), &src).unwrap();
+    let model = TimeDomainModel::new(&sw, TimeDomainParams::default(), &src).unwrap();
     // A bent state: every angle perturbed.
     let mut q = model.straight(HEADING);
     for i in 2..q.len() {
@@ -138,7 +138,7 @@ fn resistance_matches_the_kinematics_of_the_segments() {
     let sw = swimmer(1.3, 0.5);
     let src = source(&sw, 3.0);
     let n = 6;
-    let model = TransientModel::new(&sw, TransientParams { segments: n }, &src).unwrap();
+    let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: n }, &src).unwrap();
     let mut q = model.straight(0.4);
     for i in 0..q.len() {
         q[i] += 0.4 * ((i as f64) * 1.3).cos();
@@ -212,7 +212,7 @@ fn resistance_matches_the_kinematics_of_the_segments() {
 
 /// A bent, moving state of `model`: every coordinate perturbed by a
 /// pseudo-random amount (a linear congruential sequence from `seed`).
-fn random_state(model: &TransientModel<'_>, seed: u64, size: f64) -> DVector<f64> {
+fn random_state(model: &TimeDomainModel<'_>, seed: u64, size: f64) -> DVector<f64> {
     let mut x = seed;
     let mut next = move || {
         x = x
@@ -236,7 +236,7 @@ fn the_chain_solve_is_the_dense_one() {
     for (n, seed) in [(2, 1), (7, 2), (32, 3), (60, 4)] {
         let sw = swimmer(1.3 + 0.1 * seed as f64, 0.7);
         let src = source(&sw, 4.0);
-        let model = TransientModel::new(&sw, TransientParams { segments: n }, &src).unwrap();
+        let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: n }, &src).unwrap();
         let q = random_state(&model, seed, 1.5);
         let (fast, dense) = (
             model.velocity(0.02, &q).unwrap(),
@@ -251,7 +251,7 @@ fn the_chain_solve_is_the_dense_one() {
 /// differences of the dense velocity, column by column: the norm of the
 /// difference at most 1e-6 of the column's norm (or of the Jacobian's
 /// largest column, for a column that is zero).
-fn check_jacobian(model: &TransientModel<'_>, t: f64, q: &DVector<f64>) {
+fn check_jacobian(model: &TimeDomainModel<'_>, t: f64, q: &DVector<f64>) {
     use twotail::ode::OdeSystem;
     let n = model.dim();
     let f = model.velocity(t, q).unwrap();
@@ -288,7 +288,7 @@ fn jacobian_matches_central_differences_of_the_velocity() {
     for (n, seed) in [(3, 11), (7, 12), (20, 13)] {
         let sw = swimmer(1.5, 0.7);
         let src = source(&sw, 4.0);
-        let model = TransientModel::new(&sw, TransientParams { segments: n }, &src).unwrap();
+        let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: n }, &src).unwrap();
         for k in 0..3 {
             let q = random_state(&model, seed * 10 + k, 1.0);
             check_jacobian(&model, 0.03 + 0.01 * k as f64, &q);
@@ -315,7 +315,7 @@ fn jacobian_in_the_coils_field_matches_central_differences() {
     let src = coils
         .source(DriveAngle::Signal(signal), sw.field, false)
         .unwrap();
-    let model = TransientModel::new(&sw, TransientParams { segments: 6 }, src.as_ref()).unwrap();
+    let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: 6 }, src.as_ref()).unwrap();
     for k in 0..3 {
         let mut q = random_state(&model, 40 + k, 1.0);
         q[0] = 3e-4 * (k as f64 - 1.0);
@@ -343,7 +343,7 @@ fn converges_at_second_order_in_the_segment_count() {
     .unwrap();
     let src = source(&sw, f);
     let dev = |n: usize| {
-        let model = TransientModel::new(&sw, TransientParams { segments: n }, &src).unwrap();
+        let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: n }, &src).unwrap();
         let q0 = start_from_steady(&model, &steady, HEADING);
         let mut p = params(f, 1e-9);
         p.tolerance = 1e-6;
@@ -424,7 +424,7 @@ fn a_schedule_swims_forward_then_back_without_a_u_turn() {
         swing: sw.swing,
         schedule: schedule.clone(),
     };
-    let model = TransientModel::new(&sw, TransientParams { segments: 10 }, &field).unwrap();
+    let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: 10 }, &field).unwrap();
     let steady = SteadyModel::new(
         &sw,
         SteadyParams {
@@ -436,7 +436,7 @@ fn a_schedule_swims_forward_then_back_without_a_u_turn() {
     .solve(2.0)
     .unwrap();
     let q0 = start_from_steady(&model, &steady, HEADING);
-    let (segs, _, _) = twotail::swim::transient::run_schedule(
+    let (segs, _, _) = twotail::swim::time_domain::run_schedule(
         &model,
         q0,
         &schedule,
@@ -461,7 +461,7 @@ fn converges_as_the_integration_tolerance_shrinks() {
     let sw = swimmer(1.5, std::f64::consts::FRAC_PI_4);
     let f = 3.0;
     let src = source(&sw, f);
-    let model = TransientModel::new(&sw, TransientParams { segments: 10 }, &src).unwrap();
+    let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: 10 }, &src).unwrap();
     // Measured: 3.5e-10 and 1.3e-11 m/s, order 0.71 (ode23s); 1.0e-10 and
     // 1.7e-12 m/s, order 0.90 (ROS34PW2).
     for (method, exponent) in [(Method::Ode23s, 2.0 / 3.0), (Method::Ros34pw2, 1.0)] {
@@ -515,7 +515,7 @@ fn the_w_iteration_solves_the_elastic_and_magnetic_linearisation() {
     for (n, seed, alpha) in [(2, 5, 1e3), (9, 6, 50.0), (32, 7, 1e5)] {
         let sw = swimmer(1.4, 0.7);
         let src = source(&sw, 4.0);
-        let model = TransientModel::new(&sw, TransientParams { segments: n }, &src).unwrap();
+        let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: n }, &src).unwrap();
         let q = random_state(&model, seed, 1.0);
         let dim = model.dim();
         let t = 0.013;

@@ -1,7 +1,7 @@
 //! Scheduled runs: the time-domain model through a drive schedule, segment
 //! by segment, with each segment's mean velocity and heading deviation.
 
-use super::TransientModel;
+use super::TimeDomainModel;
 use crate::error::Result;
 use crate::magnet::schedule::DriveSchedule;
 use crate::numerics::ode::{Integrator, OdeInfo, OdeParams};
@@ -26,7 +26,7 @@ pub struct SegmentResult {
 /// segment `i` is the body +x axis along the mean field, at `pi/2 - Omega_z,i`
 /// from the lab x axis.
 pub fn run_schedule(
-    model: &TransientModel<'_>,
+    model: &TimeDomainModel<'_>,
     q0: DVector<f64>,
     schedule: &DriveSchedule,
     ode: &OdeParams,

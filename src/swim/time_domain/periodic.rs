@@ -2,7 +2,7 @@
 //! from a start until the mean velocity stops changing, a start close to
 //! that state from the steady model, and the strobe of one more period.
 
-use super::TransientModel;
+use super::TimeDomainModel;
 use crate::error::{Error, Result};
 use crate::numerics::ode::{Integrator, OdeInfo, OdeParams};
 use nalgebra::{DVector, Vector2};
@@ -112,7 +112,7 @@ pub struct PeriodicResult {
 /// body's +x axis from the lab x axis) until the mean velocity over whole
 /// periods has converged.
 pub fn periodic_state(
-    model: &TransientModel<'_>,
+    model: &TimeDomainModel<'_>,
     q0: DVector<f64>,
     heading: f64,
     params: &PeriodicParams,
@@ -122,7 +122,7 @@ pub fn periodic_state(
 
 /// [`periodic_state`], calling `observe(t, q)` after every accepted step.
 pub fn periodic_state_observed(
-    model: &TransientModel<'_>,
+    model: &TimeDomainModel<'_>,
     q0: DVector<f64>,
     heading: f64,
     params: &PeriodicParams,
@@ -173,7 +173,7 @@ pub fn periodic_state_observed(
 /// A periodic run in progress: the integrator, the state and the mean
 /// velocity of every period so far.
 struct PeriodicRun<'m, 'a> {
-    integrator: Integrator<'m, TransientModel<'a>>,
+    integrator: Integrator<'m, TimeDomainModel<'a>>,
     q: DVector<f64>,
     /// The unit mean heading.
     e: Vector2<f64>,
@@ -334,7 +334,7 @@ pub fn extrapolate(u: &[f64]) -> (f64, f64) {
 /// the slow rotational transient (its time scale, the rotational drag over
 /// `m B0`, is seconds).
 pub fn start_from_steady(
-    model: &TransientModel<'_>,
+    model: &TimeDomainModel<'_>,
     steady: &crate::swim::SteadySolution,
     heading: f64,
 ) -> DVector<f64> {
@@ -365,7 +365,7 @@ pub fn start_from_steady(
 /// over the period (s) `period` from `state` at `t_start`, the first being
 /// `state` itself, each found by integrating on from the one before (with
 /// `ode`, its absolute tolerances filled in by
-/// [`TransientModel::tolerances`] if empty). For the shapes file and the
+/// [`TimeDomainModel::tolerances`] if empty). For the shapes file and the
 /// strobe picture of a periodic run: pass its final state and
 /// `t_start = periods / frequency`.
 ///
@@ -373,7 +373,7 @@ pub fn start_from_steady(
 /// [`Error::InvalidParameter`] unless `period` is finite and > 0; any
 /// error of the integration.
 pub fn strobe(
-    model: &TransientModel<'_>,
+    model: &TimeDomainModel<'_>,
     state: &DVector<f64>,
     t_start: f64,
     period: f64,

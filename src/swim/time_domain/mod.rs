@@ -53,23 +53,23 @@ use std::cell::RefCell;
 
 /// Parameters of the time-domain model.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TransientParams {
+pub struct TimeDomainParams {
     /// Segments per tail. Default 32: the mean velocity to 0.1 % (the
     /// discretisation error falls as 1/N^2; at 8 Hz it is 0.16 % for N = 20
     /// and 0.06 % for N = 32).
     pub segments: usize,
 }
 
-impl TransientParams {
+impl TimeDomainParams {
     /// Checks the segments per tail, in `[2, 400]`.
     pub fn validate(&self) -> Result<()> {
         crate::error::require_count("segments", self.segments, 2, 400)
     }
 }
 
-impl Default for TransientParams {
+impl Default for TimeDomainParams {
     fn default() -> Self {
-        TransientParams { segments: 32 }
+        TimeDomainParams { segments: 32 }
     }
 }
 
@@ -83,7 +83,7 @@ struct TailGeom {
 }
 
 /// The robot in the time domain, with a field source.
-pub struct TransientModel<'a> {
+pub struct TimeDomainModel<'a> {
     swimmer: Swimmer,
     head: SpheroidResistance,
     tails: Vec<TailGeom>,
@@ -179,11 +179,11 @@ fn du(a: f64) -> Vector2<f64> {
     Vector2::new(-a.sin(), a.cos())
 }
 
-impl<'a> TransientModel<'a> {
+impl<'a> TimeDomainModel<'a> {
     /// The model of `swimmer` driven by `source`.
     pub fn new(
         swimmer: &Swimmer,
-        params: TransientParams,
+        params: TimeDomainParams,
         source: &'a dyn FieldSource,
     ) -> Result<Self> {
         swimmer.check()?;
@@ -207,7 +207,7 @@ impl<'a> TransientModel<'a> {
             chain::Chain::new(offset, tails.len()),
             iteration::Iteration::new(offset, tails.len()),
         ));
-        Ok(TransientModel {
+        Ok(TimeDomainModel {
             swimmer: *swimmer,
             head,
             tails,
@@ -482,7 +482,7 @@ impl<'a> TransientModel<'a> {
     }
 }
 
-impl OdeSystem for TransientModel<'_> {
+impl OdeSystem for TimeDomainModel<'_> {
     fn dim(&self) -> usize {
         self.dim
     }
@@ -512,9 +512,9 @@ impl OdeSystem for TransientModel<'_> {
     /// is exact in `theta` and centrally differenced in the head position
     /// `X, Y` (exact zeros for a uniform field; for the coils, to about
     /// 1e-8); `(dR/dq) f` comes from
-    /// `TransientModel::sub_drag_derivative` in `O(N^2)`; every column is
+    /// `TimeDomainModel::sub_drag_derivative` in `O(N^2)`; every column is
     /// then solved along the chain, `O(N)` each, all at once
-    /// (`TransientModel::solve_rows`).
+    /// (`TimeDomainModel::solve_rows`).
     fn jacobian(
         &self,
         t: f64,
@@ -537,7 +537,7 @@ impl OdeSystem for TransientModel<'_> {
     }
 }
 
-impl TransientModel<'_> {
+impl TimeDomainModel<'_> {
     /// Adds `dQ/dq` to `jac`: the elastic band of [`Elastica::add_forces`],
     /// the magnetic torque's and force's `theta` derivatives (the moment
     /// turned by a right angle) and, by forward differences, their head

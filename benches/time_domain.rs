@@ -3,7 +3,7 @@
 //! solved once), one drive period at 2 Hz, and whole points of the default
 //! robot at 2, 5 and 10 Hz to their periodic state.
 //!
-//! `cargo bench --bench transient`.
+//! `cargo bench --bench time_domain`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{DMatrix, DVector};
@@ -12,8 +12,8 @@ use std::hint::black_box;
 use twotail::magnet::{DriveSignal, IdealField};
 use twotail::model::{Model, TimeDomain};
 use twotail::ode::OdeSystem;
-use twotail::swim::transient::{
-    PeriodicParams, TransientModel, TransientParams, periodic_state, start_from_steady,
+use twotail::swim::time_domain::{
+    PeriodicParams, TimeDomainModel, TimeDomainParams, periodic_state, start_from_steady,
 };
 use twotail::swim::{SteadyModel, SteadyParams};
 use twotail::{BeamModel, Robot};
@@ -32,7 +32,7 @@ fn field(f: f64) -> IdealField {
 }
 
 /// The default robot's start at 2 Hz: the steady shape.
-fn start(model: &TransientModel<'_>) -> DVector<f64> {
+fn start(model: &TimeDomainModel<'_>) -> DVector<f64> {
     let sw = Robot::default().swimmer().unwrap();
     let params = SteadyParams {
         beam: BeamModel::EulerBernoulli,
@@ -47,7 +47,7 @@ fn pieces(c: &mut Criterion) {
     let source = field(2.0);
     let mut group = c.benchmark_group("time_domain");
     for n in [20, 32] {
-        let model = TransientModel::new(&sw, TransientParams { segments: n }, &source).unwrap();
+        let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: n }, &source).unwrap();
         let q = start(&model);
         let dim = model.dim();
         let mut f = DVector::zeros(dim);
@@ -76,7 +76,7 @@ fn runs(c: &mut Criterion) {
     let mut group = c.benchmark_group("time_domain");
     group.sample_size(10);
     for n in [20, 32] {
-        let model = TransientModel::new(&sw, TransientParams { segments: n }, &source).unwrap();
+        let model = TimeDomainModel::new(&sw, TimeDomainParams { segments: n }, &source).unwrap();
         let q0 = start(&model);
         let p = PeriodicParams {
             frequency: 2.0,

@@ -27,10 +27,10 @@
 //! definite system for `(V, theta')`; a forward pass then gives every `w_k`.
 //! This is the articulated-body recursion (Featherstone, *Rigid Body
 //! Dynamics Algorithms*, 2008, ch. 7) with drag in place of inertia: the
-//! solution of the dense system `R x = Q` of [`TransientModel::resistance`]
+//! solution of the dense system `R x = Q` of [`TimeDomainModel::resistance`]
 //! in `O(N)` operations, without forming `R`.
 
-use super::TransientModel;
+use super::TimeDomainModel;
 use nalgebra::{DMatrix, Matrix2, Matrix3, Vector2, Vector3};
 
 /// One segment at a state: its tangent, its direction of motion, its drag
@@ -98,7 +98,7 @@ impl Chain {
     }
 }
 
-impl TransientModel<'_> {
+impl TimeDomainModel<'_> {
     /// Factorises `R(q)` into `chain` by the backward recursion of the
     /// module docs: one `sin_cos` per segment, no allocation. Returns false
     /// if the head's system is not positive definite.

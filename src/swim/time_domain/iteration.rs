@@ -37,7 +37,7 @@
 //! `(V, x_theta)`, and a forward pass gives every `x_k`: `O(N)` for the
 //! factorisation and for each solve, where a dense LU costs `O(N^3)`.
 
-use super::TransientModel;
+use super::TimeDomainModel;
 use super::chain::Chain;
 use crate::error::Result;
 use nalgebra::{DVector, Matrix3, Vector2, Vector3};
@@ -82,7 +82,7 @@ impl Iteration {
     }
 }
 
-impl TransientModel<'_> {
+impl TimeDomainModel<'_> {
     /// Factorises `alpha R - E - H` at `(t, q)` by the recursion of the
     /// module docs, with `R`'s segments factorised into `chain` (its own:
     /// the stages' evaluations of `f` refactorise the model's).
