@@ -169,7 +169,7 @@ fn line(r: &Row) -> String {
         .estimates
         .iter()
         .map(
-            |e| match twotail::study::fit_report::headline_stderr(e, res) {
+            |e| match twotail::study::fit::render::headline_stderr(e, res) {
                 Some((se, _)) => format!(
                     "{} {} +- {}{}",
                     e.parameter,
@@ -198,7 +198,7 @@ fn line(r: &Row) -> String {
     let loo = r
         .loo
         .as_deref()
-        .and_then(twotail::study::fit_report::loo_rms)
+        .and_then(twotail::study::fit::render::loo_rms)
         .map_or("not run".into(), |v| format!("{v:.2}"));
     let part = |kind: &str| -> f64 {
         res.residuals

@@ -44,7 +44,7 @@
 //! | | the one reversal search: sign-change scan and refinement | [`model::reversal`] | [docs/model.md section 10](crate::model_doc#10-studies-reversal-search-calibration-uncertainty-design) |
 //! | study | grids, parallel sweeps, reversal frequencies | [`study::sweep`] | Figure 2a |
 //! | | speed and reversal frequency of one robot | [`study::predict`] | |
-//! | | calibration: stderrs, identifiability, leave-one-out; its report | [`study::fit`], [`study::fit_report`] | |
+//! | | calibration: stderrs, identifiability, leave-one-out; its report | [`study::fit`], [`study::fit::render`] | |
 //! | | Monte Carlo propagation of measurement spreads | [`study::uncertainty`] | |
 //! | | inverse design: ratio for a reversal, steering pairs | [`study::design`] | |
 //! | | measurements, the paper's model and ours side by side | [`study::compare`] | |
@@ -151,7 +151,7 @@ pub struct ReadmeDoctests;
 
 pub use beam::BeamModel;
 pub use error::{Error, Result};
-pub use model::{Model, Point, Prepared};
+pub use model::{Model, Point, ReadyModel};
 pub use predict::Predictor;
 pub use progress::{Progress, Silent};
 pub use robot::Robot;

@@ -188,7 +188,7 @@ fn undo(placed: Vec<Placed>, error: Error) -> Error {
 /// virtual disk a flush costs about the time to write all the data sent
 /// since the previous one, and the disk is idle while the sweep computes.)
 #[derive(Debug)]
-pub struct Trickle {
+pub struct FlushingFile {
     file: File,
     written: u64,
     flushed: u64,
@@ -198,10 +198,10 @@ pub struct Trickle {
 /// Bytes between two background flushes.
 const TRICKLE_BYTES: u64 = 4 << 20;
 
-impl Trickle {
+impl FlushingFile {
     /// `file`, written from its start.
-    pub fn new(file: File) -> Trickle {
-        Trickle {
+    pub fn new(file: File) -> FlushingFile {
+        FlushingFile {
             file,
             written: 0,
             flushed: 0,
@@ -229,7 +229,7 @@ impl Trickle {
     }
 }
 
-impl Write for Trickle {
+impl Write for FlushingFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
         let n = self.file.write(buf)?;
         self.written += n as u64;
@@ -242,7 +242,7 @@ impl Write for Trickle {
     }
 }
 
-impl Drop for Trickle {
+impl Drop for FlushingFile {
     fn drop(&mut self) {
         if let Some(h) = self.flusher.take() {
             let _ = h.join();

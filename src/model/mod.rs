@@ -8,10 +8,10 @@
 //! serialises (into run manifests), parses from its name (`steady`,
 //! `nonlinear`, or `time-domain`), and is checked by [`Model::validate`].
 //!
-//! [`Model::prepare`] readies it for one robot; the [`Prepared`] model's
-//! [`Prepared::point`] gives everything known at one frequency (a [`Point`]:
+//! [`Model::prepare`] readies it for one robot; the [`ReadyModel`] model's
+//! [`ReadyModel::point`] gives everything known at one frequency (a [`Point`]:
 //! velocity, head amplitudes, per-tail thrusts, residual and the velocity
-//! scale), and [`Prepared::velocity`] the mean velocity alone. Reversal
+//! scale), and [`ReadyModel::velocity`] the mean velocity alone. Reversal
 //! frequencies are searched with [`reversal`], one sign-change scan and one
 //! refinement for every model and every study.
 
@@ -351,7 +351,7 @@ impl Model {
 
     /// Readies the model for `robot` (validated first): drag coefficients,
     /// sections and the steady start of the time-domain runs.
-    pub fn prepare(&self, robot: &Robot) -> Result<Prepared> {
+    pub fn prepare(&self, robot: &Robot) -> Result<ReadyModel> {
         self.validate()?;
         let swimmer = robot.swimmer()?;
         let (params, time_domain) = match self {
@@ -364,7 +364,7 @@ impl Model {
             ),
             Model::TimeDomain(t) => (seed_params(), Some((swimmer, *t))),
         };
-        Ok(Prepared {
+        Ok(ReadyModel {
             ratio: robot.tails.ratio,
             steady: SteadyModel::new(&swimmer, params)?,
             time_domain,
@@ -451,7 +451,7 @@ pub fn velocity_scale(thrusts: [f64; 3], axial_drag: f64) -> f64 {
 
 /// A model readied for one robot: see [`Model::prepare`].
 #[derive(Debug, Clone)]
-pub struct Prepared {
+pub struct ReadyModel {
     ratio: f64,
     /// The steady model, or the time-domain model's steady
     /// (Euler-Bernoulli) start.
@@ -460,7 +460,7 @@ pub struct Prepared {
     time_domain: Option<(Swimmer, TimeDomain)>,
 }
 
-impl Prepared {
+impl ReadyModel {
     /// The robot's length ratio.
     pub fn ratio(&self) -> f64 {
         self.ratio
@@ -482,7 +482,7 @@ impl Prepared {
         Ok(p)
     }
 
-    /// [`Prepared::point`] without the finiteness check (the reversal scan
+    /// [`ReadyModel::point`] without the finiteness check (the reversal scan
     /// checks the velocity itself).
     pub(crate) fn point_unchecked(&self, frequency: f64) -> Result<Point> {
         match &self.time_domain {

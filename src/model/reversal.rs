@@ -10,7 +10,7 @@
 //! ([`crate::numerics::roots`]) to the model's tolerance. Two roots closer together
 //! than the sample spacing can be missed ([docs/model.md section 10](crate::model_doc#10-studies-reversal-search-calibration-uncertainty-design)).
 
-use super::{Point, Prepared};
+use super::{Point, ReadyModel};
 use crate::error::{Error, Result};
 use crate::numerics::roots::{BrentParams, brent};
 
@@ -60,13 +60,13 @@ pub fn sign_changes(
 
 /// The root of `U` in the bracket `(lo, hi)` of a sign change, by Brent's
 /// method with `params`.
-pub fn refine(model: &Prepared, (lo, hi): (f64, f64), params: &BrentParams) -> Result<f64> {
+pub fn refine(model: &ReadyModel, (lo, hi): (f64, f64), params: &BrentParams) -> Result<f64> {
     Ok(brent(|f| model.velocity(f), lo, hi, params)?.root)
 }
 
 /// Every root of `U` bracketed by `samples` of `model`, refined.
 pub fn roots(
-    model: &Prepared,
+    model: &ReadyModel,
     samples: impl IntoIterator<Item = Point>,
     zero_tolerance: f64,
     params: &BrentParams,

@@ -121,7 +121,7 @@ pub fn merge_into(dirs: &[PathBuf], options: &MergeOptions, files: &MergeFiles) 
         name: "parts".into(),
         message: "no parts folder given".into(),
     })?;
-    if let JobSpec::Sweep(s) = super::job_of(first)? {
+    if let JobSpec::Sweep(s) = super::job_in_parts(first)? {
         let sweep_files = super::sweep::SweepFiles {
             out: &files.out,
             picture: files.picture.as_deref(),

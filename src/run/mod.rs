@@ -29,10 +29,10 @@ pub mod chunk;
 pub mod finish;
 pub mod lock;
 pub mod manifest;
-mod mc_files;
-pub mod mc_request;
 pub mod memory;
 pub mod monte_carlo;
+mod monte_carlo_files;
+pub mod monte_carlo_request;
 pub mod parts;
 pub mod provenance;
 pub mod refine;
@@ -709,7 +709,7 @@ impl<J: Job> Iterator for Stream<'_, J> {
 /// run but in the first folder of `dirs` (a killed merge resumes there).
 /// Returns the job, the output and the manifest text.
 pub fn merge(dirs: &[PathBuf], options: &MergeOptions) -> Result<(JobSpec, Output, String)> {
-    let (manifest, merged) = merged(dirs, options)?;
+    let (manifest, merged) = joined_parts(dirs, options)?;
     let spec = manifest.job.clone();
     let output = match &spec {
         JobSpec::Sweep(s) => {
@@ -739,7 +739,10 @@ pub fn merge(dirs: &[PathBuf], options: &MergeOptions) -> Result<(JobSpec, Outpu
 
 /// The parts folders `dirs` joined, and their manifest, parsed and its job
 /// validated.
-pub(crate) fn merged(dirs: &[PathBuf], o: &MergeOptions) -> Result<(Manifest, parts::Merged)> {
+pub(crate) fn joined_parts(
+    dirs: &[PathBuf],
+    o: &MergeOptions,
+) -> Result<(Manifest, parts::Merged)> {
     let merged = parts::merge(dirs)?;
     let name = dirs[0].join(parts::MANIFEST).display().to_string();
     let manifest = Manifest::parse(&name, &merged.manifest)?;
@@ -752,7 +755,7 @@ pub(crate) fn merged(dirs: &[PathBuf], o: &MergeOptions) -> Result<(Manifest, pa
 
 /// The job whose chunks the parts folder `dir` holds, from its manifest
 /// (refused as [`merge`] refuses it: another format or version).
-pub fn job_of(dir: &Path) -> Result<JobSpec> {
+pub fn job_in_parts(dir: &Path) -> Result<JobSpec> {
     let text = parts::read_manifest(dir)?;
     let name = dir.join(parts::MANIFEST).display().to_string();
     Ok(Manifest::parse(&name, &text)?.job)

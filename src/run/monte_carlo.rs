@@ -407,18 +407,24 @@ pub fn monte_carlo_outputs(
     output: &McOutput,
     out: &Path,
 ) -> Result<crate::fs::Outputs> {
-    use super::mc_files;
+    use super::monte_carlo_files;
     let mut files = crate::fs::Outputs::new();
     files.add_json(
         out.join("summary.json"),
-        &mc_files::summary_json(spec, output),
+        &monte_carlo_files::summary_json(spec, output),
     );
     let samples = out.join("samples.csv");
-    files.add(&samples, mc_files::samples_csv(spec, output, &samples)?);
+    files.add(
+        &samples,
+        monte_carlo_files::samples_csv(spec, output, &samples)?,
+    );
     let summary = out.join("summary.csv");
-    files.add(&summary, mc_files::summary_csv(spec, output, &summary)?);
+    files.add(
+        &summary,
+        monte_carlo_files::summary_csv(spec, output, &summary)?,
+    );
     #[cfg(feature = "plot")]
-    mc_files::histograms(spec, output, out, &mut files)?;
+    monte_carlo_files::histograms(spec, output, out, &mut files)?;
     Ok(files)
 }
 
@@ -504,7 +510,7 @@ fn reversal_line(g: &GroupRun, r: &McResult) -> String {
     };
     let s = r.reversal_in_band;
     let n = r.samples.len();
-    let share = |k: usize| format!("{k} ({})", super::mc_files::percent(k, n));
+    let share = |k: usize| format!("{k} ({})", super::monte_carlo_files::percent(k, n));
     format!(
         "{:<10} {:<18} {:>13} {:>13} {:>7} {:>7} {:>7} {:>7} {:>14} {:>14} {:>14} {:>14}\n",
         g.label,

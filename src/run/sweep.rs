@@ -145,7 +145,7 @@ impl SweepSpec {
         path: &Path,
         keep_points: bool,
     ) -> Result<SweepJob<'_>> {
-        let file = crate::fs::set::Trickle::new(set.create(path)?);
+        let file = crate::fs::set::FlushingFile::new(set.create(path)?);
         let out = Box::new(std::io::BufWriter::with_capacity(1 << 20, file));
         Ok(SweepJob {
             sink: Some(Sink {
@@ -646,7 +646,7 @@ pub fn merge_to_files(
     options: &super::MergeOptions,
     files: &SweepFiles,
 ) -> Result<SweepWritten> {
-    let (manifest, merged) = super::merged(dirs, options)?;
+    let (manifest, merged) = super::joined_parts(dirs, options)?;
     let super::JobSpec::Sweep(spec) = &manifest.job else {
         return Err(Error::InvalidInput {
             name: dirs[0].display().to_string(),

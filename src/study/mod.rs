@@ -7,7 +7,6 @@ pub mod compare;
 pub mod design;
 pub mod field;
 pub mod fit;
-pub mod fit_report;
 pub mod indentation;
 #[cfg(feature = "plot")]
 pub mod pictures;

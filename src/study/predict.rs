@@ -21,7 +21,7 @@
 //! paper's range, see the README).
 
 use crate::error::{Error, Result};
-use crate::model::{Model, Prepared, reversal};
+use crate::model::{Model, ReadyModel, reversal};
 use crate::numerics::roots::brent;
 use crate::robot::Robot;
 
@@ -132,7 +132,7 @@ impl Predictor {
     /// The time-domain root near the steady seed `f0`: bracketed by
     /// widening `[f0 / q, f0 q]` (q = 1.05, 1.1, 1.2, 1.4, 1.7), then refined
     /// by Brent's method to the time-domain tolerance.
-    fn refine_near(&self, model: &Prepared, f0: f64) -> Result<f64> {
+    fn refine_near(&self, model: &ReadyModel, f0: f64) -> Result<f64> {
         let u = |f: f64| model.velocity(f);
         for q in [1.05, 1.1, 1.2, 1.4, 1.7] {
             let (a, b) = (f0 / q, f0 * q);

@@ -8,7 +8,7 @@ use crate::data::parameter::{self, Parameter};
 use crate::error::Result;
 use crate::model::Model;
 use crate::robot::Robot;
-use crate::study::fit_report::FitLabels;
+use crate::study::fit::render::FitLabels;
 use crate::study::predict::Predictor;
 use std::path::PathBuf;
 

@@ -40,8 +40,9 @@
 mod ask;
 mod outputs;
 mod problem;
-mod report;
+pub mod render;
 mod request;
+mod result;
 
 pub use ask::FitAsk;
 pub use outputs::FitFiles;
@@ -49,10 +50,10 @@ pub use problem::{
     FitData, FitSetup, Observation, Predicted, RATIO_STEP, SdMeaning, Unknown, observations,
     positive_sd,
 };
-pub use report::{
+pub use request::{FitRequest, FitRun, bound, load_data, parse_bound};
+pub use result::{
     Assessment, Estimate, FitResult, HeldOut, NoReversalCheck, Residual, assess, leave_one_out,
 };
-pub use request::{FitRequest, FitRun, bound, load_data, parse_bound};
 
 use crate::error::{Error, Result};
 use crate::numerics::lm::{LmResult, minimise};
@@ -204,7 +205,7 @@ fn fit_observations(data: &FitData, obs: &[Observation], setup: &FitSetup) -> Re
     check_setup(setup, obs)?;
     check_start(setup, obs)?;
     let fitted = fit_determined(setup, obs)?;
-    report::report(data, obs, setup, fitted)
+    result::report(data, obs, setup, fitted)
 }
 
 /// The start must be evaluable: an error naming the first observation

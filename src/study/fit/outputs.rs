@@ -6,7 +6,7 @@ use crate::error::Result;
 use crate::fs::Outputs;
 use crate::fs::files::Files;
 use crate::plot::PictureSize;
-use crate::study::fit_report::{FitLabels, fit_json};
+use crate::study::fit::render::{FitLabels, fit_json};
 use std::path::PathBuf;
 
 /// The files of a calibration a face asks for.

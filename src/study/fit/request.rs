@@ -9,7 +9,7 @@ use crate::data::geometry::Geometry;
 use crate::data::parameter::Parameter;
 use crate::error::{Error, Result};
 use crate::robot::Robot;
-use crate::study::fit_report::{Fitted, statistics_text};
+use crate::study::fit::render::{Fitted, statistics_text};
 use crate::study::predict::Predictor;
 use std::path::Path;
 

@@ -16,7 +16,7 @@
 //! them.
 
 use crate::error::{Error, Result};
-use crate::model::{Model, Prepared, reversal};
+use crate::model::{Model, ReadyModel, reversal};
 use crate::robot::Robot;
 use rayon::prelude::*;
 
@@ -250,7 +250,7 @@ pub struct ReversalRow {
 }
 
 /// `model` prepared for `robot` at each ratio.
-fn prepared(robot: &Robot, ratios: &[f64], model: &Model) -> Result<Vec<Prepared>> {
+fn prepared(robot: &Robot, ratios: &[f64], model: &Model) -> Result<Vec<ReadyModel>> {
     ratios
         .iter()
         .map(|&r| model.prepare(&robot.with_ratio(r)))

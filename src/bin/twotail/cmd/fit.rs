@@ -6,8 +6,8 @@ use crate::args::{
 };
 use clap::Args;
 use std::path::PathBuf;
+use twotail::study::fit::render::fit_table;
 use twotail::study::fit::{FitAsk, FitFiles, SdMeaning, parse_bound};
-use twotail::study::fit_report::fit_table;
 
 #[derive(Args)]
 #[command(mut_arg("config", |a| a.help(crate::args::config_help(

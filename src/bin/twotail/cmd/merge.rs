@@ -23,7 +23,7 @@ pub struct MergeArgs {
 pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let size = args.plot.size.size()?;
     let first = args.parts.first().expect("clap requires --parts");
-    let job = twotail::run::job_of(first).map_err(flagged)?;
+    let job = twotail::run::job_in_parts(first).map_err(flagged)?;
     let mut files = Files::new();
     for dir in &args.parts {
         files = files.input_folder("--parts", dir);

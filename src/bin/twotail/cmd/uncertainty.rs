@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
 use twotail::domain::FREQUENCY_HZ;
 use twotail::run::JobSpec;
-use twotail::run::mc_request::McRequest;
 use twotail::run::monte_carlo::{MonteCarloSpec, PAPER_DEFAULT_NOTE};
+use twotail::run::monte_carlo_request::McRequest;
 use twotail::study::sweep::Grid;
 
 #[derive(Args)]
