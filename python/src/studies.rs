@@ -239,7 +239,7 @@ pub fn design_reversal<'py>(
         max_ratio,
         picture_format: Default::default(),
         picture_size: Default::default(),
-        config: crate::convert::robot_label(robot),
+        labels: twotail::study::produced_by::ProducedBy::new(crate::convert::robot_label(robot)),
     };
     target.validate().map_err(to_py)?;
     let files = compute(py, threads, move || {

@@ -10,6 +10,7 @@ use crate::model::Model;
 use crate::plot::{PictureFormat, PictureSize};
 use crate::robot::Robot;
 use crate::study::predict::Predictor;
+use crate::study::produced_by::ProducedBy;
 use crate::study::uncertainty::{
     Distribution, McResult, McSetup, Sample, Uncertain, summarize_run,
 };
@@ -17,19 +18,6 @@ use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use std::ops::Range;
 use std::path::Path;
-
-/// How the user named a Monte Carlo's inputs, echoed in `summary.json`
-/// (`produced_by`); not used to compute anything.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct McLabels {
-    /// The robot file, as given.
-    pub config: Option<String>,
-    /// The varied parameters, as given (`NAME=MEAN:SD`).
-    pub vary: Vec<String>,
-    /// The groups, as given (a file or `paper`).
-    pub groups: Option<String>,
-}
 
 /// A Monte Carlo propagation of measurement spreads.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -60,7 +48,7 @@ pub struct MonteCarloSpec {
     #[serde(default, skip_serializing_if = "PictureSize::is_default")]
     pub picture_size: PictureSize,
     /// What the user typed, for the outputs.
-    pub labels: McLabels,
+    pub labels: ProducedBy,
 }
 
 /// One run of a Monte Carlo: its label, the group it stands for, its setup.

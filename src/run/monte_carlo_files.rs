@@ -106,17 +106,12 @@ fn reversal_row(g: &GroupRun, r: &McResult) -> Vec<Option<f64>> {
 /// `summary.json`: what produced it, and every run's inputs and results.
 pub(super) fn summary_json(spec: &MonteCarloSpec, output: &McOutput) -> serde_json::Value {
     json!({
-        "produced_by": {
-            "program": "twotail uncertainty",
-            "version": env!("CARGO_PKG_VERSION"),
-            "config": spec.labels.config,
+        "produced_by": spec.labels.json("twotail uncertainty", json!({
             "model": spec.model.name(),
             "geometry": spec.geometry.name(),
             "samples": spec.samples,
             "seed": spec.seed,
-            "vary": spec.labels.vary,
-            "groups": spec.labels.groups,
-        },
+        })),
         "runs": output.runs.iter().map(|(g, r)| json!({
             "label": g.label,
             "inputs": g.setup.inputs.iter().map(|u| json!({

@@ -2,12 +2,13 @@
 //! inputs and the groups as typed, every other setting with its default;
 //! turned into a [`MonteCarloSpec`] here once, for every face.
 
-use super::monte_carlo::{McLabels, MonteCarloSpec, mc_inputs};
+use super::monte_carlo::{MonteCarloSpec, mc_inputs};
 use crate::data::geometry::Geometry;
 use crate::error::Result;
 use crate::model::Model;
 use crate::plot::{PictureFormat, PictureSize};
 use crate::robot::Robot;
+use crate::study::produced_by::ProducedBy;
 use crate::study::uncertainty::Uncertain;
 
 /// A Monte Carlo propagation as a face states it.
@@ -87,11 +88,9 @@ impl McRequest {
             bins: self.bins,
             picture_format: self.picture_format,
             picture_size: self.picture_size,
-            labels: McLabels {
-                config: self.config.clone(),
-                vary: self.vary.clone(),
-                groups: self.groups.clone(),
-            },
+            labels: ProducedBy::new(self.config.clone())
+                .with("vary", &self.vary)
+                .with("groups", &self.groups),
         };
         spec.plan()?;
         Ok((spec, inputs.paper_default))

@@ -8,6 +8,7 @@ use crate::plot::{PictureFormat, PictureSize};
 use crate::robot::Robot;
 use crate::study::design::{Candidate, SteeringPair, Window};
 use crate::study::predict::Predictor;
+use crate::study::produced_by::ProducedBy;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 use std::borrow::Cow;
@@ -16,18 +17,6 @@ use std::path::Path;
 
 /// Largest steering search: 1000 robots, about 500,000 pairs.
 pub const MAX_CANDIDATES: usize = 1000;
-
-/// How the user named a steering search's grid, echoed in its JSON.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SteerLabels {
-    /// The robot file, as given.
-    pub config: Option<String>,
-    /// The ratios, as given.
-    pub ratio: String,
-    /// The short-tail lengths, as given.
-    pub short_um: String,
-}
 
 /// Two robots to steer independently by frequency: every pair of the
 /// candidates `ratios` x `short_lengths_um` (the rest is `reference`).
@@ -50,7 +39,7 @@ pub struct SteerSpec {
     #[serde(default, skip_serializing_if = "PictureSize::is_default")]
     pub picture_size: PictureSize,
     /// What the user typed, for the outputs.
-    pub labels: SteerLabels,
+    pub labels: ProducedBy,
 }
 
 impl SteerSpec {
@@ -216,9 +205,7 @@ pub fn steering_outputs(
     files.add_json(
         out.join("design_steering.json"),
         &json!({
-            "produced_by": {"program": "twotail design steer", "version": env!("CARGO_PKG_VERSION"),
-                "config": spec.labels.config,
-                "model": spec.model.name(), "ratio": spec.labels.ratio, "short_um": spec.labels.short_um},
+            "produced_by": spec.labels.json("twotail design steer", json!({"model": spec.model.name()})),
             "pairs": output.pairs,
         }),
     );

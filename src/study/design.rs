@@ -524,8 +524,8 @@ pub struct ReversalTarget {
     pub picture_format: crate::plot::PictureFormat,
     /// Size of the picture (default: each picture's own).
     pub picture_size: crate::plot::PictureSize,
-    /// The robot file, as the user gave it (echoed in the JSON).
-    pub config: Option<String>,
+    /// What the user typed (echoed in the JSON).
+    pub labels: crate::study::produced_by::ProducedBy,
 }
 
 impl ReversalTarget {
@@ -612,9 +612,8 @@ impl ReversalTarget {
         files.add_json(
             out.join("design_reversal.json"),
             &serde_json::json!({
-                "produced_by": {"program": "twotail design reversal", "version": env!("CARGO_PKG_VERSION"),
-                    "config": self.config,
-                    "model": self.predictor.model.name(), "geometry": self.geometry.name()},
+                "produced_by": self.labels.json("twotail design reversal", serde_json::json!({
+                    "model": self.predictor.model.name(), "geometry": self.geometry.name()})),
                 "target_hz": self.target_hz,
                 "designs": designs,
                 "robots": robots,

@@ -11,6 +11,7 @@ pub mod indentation;
 #[cfg(feature = "plot")]
 pub mod pictures;
 pub mod predict;
+pub mod produced_by;
 pub mod simulate;
 pub mod sweep;
 pub mod uncertainty;

@@ -4,10 +4,11 @@
 use std::path::Path;
 use std::sync::Mutex;
 use twotail::plot::PictureFormat;
-use twotail::run::monte_carlo::{McLabels, MonteCarloSpec};
-use twotail::run::steer::{SteerLabels, SteerSpec};
+use twotail::run::monte_carlo::MonteCarloSpec;
+use twotail::run::steer::SteerSpec;
 use twotail::run::sweep::{SweepOutput, SweepSpec};
 use twotail::run::{JobSpec, MergeOptions, Outcome, Output, RunOptions, Shard, merge, run};
+use twotail::study::produced_by::ProducedBy;
 use twotail::sweep::{Grid, reversals_from_sweep};
 use twotail::uncertainty::{Distribution, Uncertain};
 use twotail::{Model, Progress, Robot};
@@ -36,7 +37,7 @@ fn mc_spec() -> MonteCarloSpec {
         bins: 10,
         picture_format: PictureFormat::Svg,
         picture_size: Default::default(),
-        labels: McLabels::default(),
+        labels: ProducedBy::default(),
     }
 }
 
@@ -49,7 +50,7 @@ fn steer_spec() -> SteerSpec {
         keep: 3,
         picture_format: PictureFormat::Svg,
         picture_size: Default::default(),
-        labels: SteerLabels::default(),
+        labels: ProducedBy::default(),
     }
 }
 

@@ -20,21 +20,6 @@ use rayon::prelude::*;
 use serde_json::json;
 use std::path::Path;
 
-/// How the user named a comparison's inputs, echoed in `compare.json`.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct CompareLabels {
-    /// The reversal robot's file, as given.
-    pub config: Option<String>,
-    /// The speed robot's file, as given.
-    pub speeds_config: Option<String>,
-    /// The models, as given.
-    pub models: String,
-    /// The geometry hypotheses, as given.
-    pub geometry: String,
-    /// Segments per tail of the time-domain model.
-    pub segments: usize,
-}
-
 /// A comparison to compute.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompareSpec {
@@ -61,7 +46,7 @@ pub struct CompareSpec {
     /// True if the speeds' sds are assumed, not measured.
     pub speed_sd_assumed: bool,
     /// What the user typed.
-    pub labels: CompareLabels,
+    pub labels: crate::study::produced_by::ProducedBy,
 }
 
 /// One model under one geometry hypothesis.
@@ -578,11 +563,8 @@ fn speeds_csv(spec: &CompareSpec, c: &Comparison, path: &Path) -> Result<Vec<u8>
 }
 
 fn comparison_json(spec: &CompareSpec, c: &Comparison) -> serde_json::Value {
-    let l = &spec.labels;
     json!({
-        "produced_by": {"program": "twotail compare", "version": env!("CARGO_PKG_VERSION"),
-            "config": l.config, "speeds_config": l.speeds_config,
-            "models": l.models, "geometry": l.geometry, "segments": l.segments},
+        "produced_by": spec.labels.json("twotail compare", json!({})),
         "reversals": c.rows.iter().map(|r| json!({
             "ratio": r.ratio,
             "measured_reversal_hz": r.measured.as_ref().and_then(|m| m.reversal_hz),

@@ -2,7 +2,7 @@
 //! or the paper's defaults, the lists as typed; turned into a
 //! [`CompareSpec`] here once.
 
-use super::{CompareLabels, CompareSpec};
+use super::CompareSpec;
 use crate::data::experiment::{self, paper};
 use crate::data::geometry::Geometry;
 use crate::data::robots;
@@ -11,6 +11,7 @@ use crate::model::{Model, TimeDomain};
 use crate::plot::{PictureFormat, PictureSize};
 use crate::robot::Robot;
 use crate::study::fit::SdMeaning;
+use crate::study::produced_by::ProducedBy;
 use std::path::PathBuf;
 
 /// A comparison as a face states it: each `None` is the paper's default.
@@ -129,13 +130,11 @@ impl CompareRequest {
             geometries: Geometry::parse_list("geometry", &self.geometry)?,
             picture_format: self.picture_format,
             picture_size: self.picture_size,
-            labels: CompareLabels {
-                config: label(&self.config),
-                speeds_config: label(&self.speeds_config),
-                models: self.models.clone(),
-                geometry: self.geometry.clone(),
-                segments,
-            },
+            labels: ProducedBy::new(label(&self.config))
+                .with("speeds_config", label(&self.speeds_config))
+                .with("models", &self.models)
+                .with("geometry", &self.geometry)
+                .with("segments", segments),
         };
         spec.validate()?;
         Ok(spec)

@@ -1,6 +1,6 @@
 //! A calibration as a face states it ([`FitAsk`]): the data files (or the
 //! paper's), the lists as typed, the bounds; turned into a [`FitRequest`]
-//! and the record of what was typed ([`FitLabels`]) here once.
+//! and the record of what was typed ([`ProducedBy`]) here once.
 
 use super::{FitRequest, SdMeaning, load_data};
 use crate::data::geometry::Geometry;
@@ -8,8 +8,8 @@ use crate::data::parameter::{self, Parameter};
 use crate::error::Result;
 use crate::model::Model;
 use crate::robot::Robot;
-use crate::study::fit::render::FitLabels;
 use crate::study::predict::Predictor;
+use crate::study::produced_by::ProducedBy;
 use std::path::PathBuf;
 
 /// A calibration as a face states it.
@@ -66,7 +66,7 @@ impl FitAsk {
     /// # Errors
     /// A bad list (named `fit`, `geometry`), bound (`bound`), data file or
     /// row.
-    pub fn request(&self) -> Result<(FitRequest, FitLabels)> {
+    pub fn request(&self) -> Result<(FitRequest, ProducedBy)> {
         let parameters = parameter::parse_list("fit", &self.fit)?;
         let geometries = Geometry::parse_list("geometry", &self.geometry)?;
         let (data, sources) = load_data(self.reversals.as_deref(), self.speeds.as_deref())?;
@@ -83,12 +83,10 @@ impl FitAsk {
         };
         request.unknowns()?;
         request.check()?;
-        let labels = FitLabels {
-            config: self.config.clone(),
-            data: sources,
-            fit: self.fit.clone(),
-            geometry: self.geometry.clone(),
-        };
+        let labels = ProducedBy::new(self.config.clone())
+            .with("data", sources)
+            .with("fit", &self.fit)
+            .with("geometry", &self.geometry);
         Ok((request, labels))
     }
 }

@@ -6,7 +6,8 @@ use crate::error::Result;
 use crate::fs::Outputs;
 use crate::fs::files::Files;
 use crate::plot::PictureSize;
-use crate::study::fit::render::{FitLabels, fit_json};
+use crate::study::fit::render::fit_json;
+use crate::study::produced_by::ProducedBy;
 use std::path::PathBuf;
 
 /// The files of a calibration a face asks for.
@@ -45,9 +46,9 @@ impl FitFiles {
 impl FitRun {
     /// The best hypothesis's robot file, made from what the user typed
     /// (`labels`: the fitted parameters, the robot it started from).
-    pub fn robot_file(&self, labels: &FitLabels) -> crate::robot::Robot {
+    pub fn robot_file(&self, labels: &ProducedBy) -> crate::robot::Robot {
         let from = labels.config.as_deref().unwrap_or("the default robot");
-        self.fitted_robot(&labels.fit, from)
+        self.fitted_robot(labels.get("fit").as_str().unwrap_or_default(), from)
     }
 
     /// The files of `files` for this run of `request`, `fit.json` (the
@@ -58,7 +59,7 @@ impl FitRun {
     pub fn outputs(
         &self,
         request: &FitRequest,
-        labels: &FitLabels,
+        labels: &ProducedBy,
         files: &FitFiles,
     ) -> Result<Outputs> {
         let mut outputs = Outputs::new();

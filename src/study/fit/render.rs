@@ -2,23 +2,11 @@
 //! document (`fit.json`), for every geometry hypothesis.
 
 use crate::study::fit::{Estimate, FitResult, HeldOut};
+use crate::study::produced_by::ProducedBy;
 use serde_json::{Value, json};
 
 /// One hypothesis's fit and its leave-one-out check (if run).
 pub type Fitted = (FitResult, Option<Vec<HeldOut>>);
-
-/// What the user typed, echoed in `fit.json` (`produced_by`).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct FitLabels {
-    /// The robot file, as given.
-    pub config: Option<String>,
-    /// Where the data come from.
-    pub data: Vec<String>,
-    /// The fitted parameters, as given.
-    pub fit: String,
-    /// The geometry hypotheses, as given.
-    pub geometry: String,
-}
 
 /// Root mean square of the held-out normalized errors.
 pub fn loo_rms(loo: &[HeldOut]) -> Option<f64> {
@@ -256,20 +244,10 @@ pub fn hypothesis_json(r: &FitResult, loo: &Option<Vec<HeldOut>>) -> Value {
 
 /// The whole `fit.json`: the best hypothesis (`best`) at the top level,
 /// what produced it, and every hypothesis.
-pub fn fit_json(results: &[Fitted], best: usize, labels: &FitLabels) -> Value {
+pub fn fit_json(results: &[Fitted], best: usize, labels: &ProducedBy) -> Value {
     let mut doc = hypothesis_json(&results[best].0, &results[best].1);
     let obj = doc.as_object_mut().expect("an object");
-    obj.insert(
-        "produced_by".into(),
-        json!({
-            "program": "twotail fit",
-            "version": env!("CARGO_PKG_VERSION"),
-            "config": labels.config,
-            "data": labels.data,
-            "fit": labels.fit,
-            "geometry": labels.geometry,
-        }),
-    );
+    obj.insert("produced_by".into(), labels.json("twotail fit", json!({})));
     obj.insert(
         "hypotheses".into(),
         Value::Array(results.iter().map(|(r, l)| hypothesis_json(r, l)).collect()),

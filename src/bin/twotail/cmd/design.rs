@@ -85,7 +85,7 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
         max_ratio: args.max_ratio,
         picture_format: args.format,
         picture_size: args.size.size()?,
-        config: args.base.robot.label(),
+        labels: twotail::study::produced_by::ProducedBy::new(args.base.robot.label()),
     };
     target.validate().map_err(flagged)?;
     let pool = args.base.threads.pool()?;

@@ -6,7 +6,8 @@ use crate::args::{Files, ShardArgs, SizeArgs, flagged, run_study};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::run::JobSpec;
-use twotail::run::steer::{SteerLabels, SteerSpec};
+use twotail::run::steer::SteerSpec;
+use twotail::study::produced_by::ProducedBy;
 use twotail::study::sweep::Grid;
 
 #[derive(Args)]
@@ -60,11 +61,9 @@ impl SteerArgs {
             keep: self.keep,
             picture_format: self.format,
             picture_size: self.size.size()?,
-            labels: SteerLabels {
-                config: self.base.robot.label(),
-                ratio: self.ratio.clone(),
-                short_um: self.short_um.clone(),
-            },
+            labels: ProducedBy::new(self.base.robot.label())
+                .with("ratio", &self.ratio)
+                .with("short_um", &self.short_um),
         };
         spec.validate().map_err(flagged)?;
         Ok(spec)
