@@ -106,10 +106,13 @@ impl IndentParams {
     }
 }
 
+/// The tip radius (um) of the default tip, a sphere ([`IndentParams::default`]).
+pub const DEFAULT_TIP_RADIUS_UM: f64 = 25.0;
+
 impl Default for IndentParams {
     fn default() -> Self {
         IndentParams {
-            tip: Tip::Sphere(25e-6),
+            tip: Tip::Sphere(DEFAULT_TIP_RADIUS_UM / 1e6),
             tip_modulus: 1141e9,
             tip_poisson: 0.07,
             sample_poisson: 0.2,

@@ -747,6 +747,22 @@ pub fn written_with_provenance(out: &Path) -> String {
     format!("{} (what produced it: {})", out.display(), prov.display())
 }
 
+/// A reversal search computed whole in memory ([`super::compute`]): the
+/// same job, and the same rows, as with a parts folder.
+pub fn reversals_in_memory(
+    spec: &SweepSpec,
+    progress: &dyn crate::progress::Progress,
+) -> Result<ReversalOutput> {
+    let options = super::ComputeOptions {
+        progress,
+        ..super::ComputeOptions::default()
+    };
+    match super::compute(&super::JobSpec::Reversal(spec.clone()), &options)?.0 {
+        super::Output::Reversal(o) => Ok(o),
+        _ => unreachable!("a reversal job gives reversals"),
+    }
+}
+
 /// Writes a finished reversal search as one set: the CSV at `out` and its
 /// provenance ([`crate::fs::OutputSet`]).
 pub fn write_reversal(output: &ReversalOutput, manifest: &str, out: &Path) -> Result<()> {

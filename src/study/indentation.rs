@@ -151,6 +151,34 @@ pub struct IndentFiles {
     pub pictures: Option<(PathBuf, PictureFormat, PictureSize)>,
 }
 
+impl IndentFiles {
+    /// Fails unless every file can be written and none replaces one of the
+    /// `curves`, of `inputs` or another (names `out`, `robot_out`, `plot`;
+    /// the pictures' folder is one or can be made).
+    pub fn check(&self, curves: &[PathBuf], inputs: crate::fs::Files) -> Result<()> {
+        let mut files = inputs;
+        for c in curves {
+            files = files.input("curve", Some(c));
+        }
+        if let Some(p) = &self.table {
+            crate::fs::check_output("out", p)?;
+        }
+        if let Some((p, _)) = &self.robot {
+            crate::fs::check_output("robot_out", p)?;
+        }
+        let files = files
+            .output("out", self.table.as_deref())
+            .output("robot_out", self.robot.as_ref().map(|(p, _)| p.as_path()));
+        match &self.pictures {
+            Some((dir, format, size)) => {
+                size.validate()?;
+                files.check_in_folder("plot", dir, &picture_names(curves, *format))
+            }
+            None => files.check(),
+        }
+    }
+}
+
 /// The picture of each curve of `paths`: the file name without its
 /// extension, with `format`'s (`curve` for a path without a name).
 pub fn picture_names(paths: &[PathBuf], format: PictureFormat) -> Vec<String> {

@@ -4,8 +4,9 @@
 use crate::args::{Files, RobotArgs, flagged};
 use clap::Args;
 use std::path::PathBuf;
-use twotail::data::indent::{IndentParams, Tip, TipShape};
-use twotail::study::indentation::{IndentFiles, analyse_curves, picture_names};
+use twotail::Robot;
+use twotail::data::indent::{DEFAULT_TIP_RADIUS_UM, IndentParams, Tip, TipShape};
+use twotail::study::indentation::{IndentFiles, analyse_curves};
 
 #[derive(Args)]
 #[command(mut_arg("config", |a| a.help(crate::args::config_help(
@@ -22,7 +23,7 @@ pub struct IndentArgs {
     #[arg(
         long,
         value_name = "R",
-        default_value_t = 25.0,
+        default_value_t = DEFAULT_TIP_RADIUS_UM,
         allow_hyphen_values = true
     )]
     tip_radius_um: f64,
@@ -30,7 +31,7 @@ pub struct IndentArgs {
     #[arg(
         long,
         value_name = "PA",
-        default_value_t = 1141e9,
+        default_value_t = IndentParams::default().tip_modulus,
         allow_hyphen_values = true
     )]
     tip_modulus_pa: f64,
@@ -38,7 +39,7 @@ pub struct IndentArgs {
     #[arg(
         long,
         value_name = "NU",
-        default_value_t = 0.07,
+        default_value_t = IndentParams::default().tip_poisson,
         allow_hyphen_values = true
     )]
     tip_poisson: f64,
@@ -46,7 +47,7 @@ pub struct IndentArgs {
     #[arg(
         long,
         value_name = "NU",
-        default_value_t = 0.2,
+        default_value_t = IndentParams::default().sample_poisson,
         allow_hyphen_values = true
     )]
     sample_poisson: f64,
@@ -54,7 +55,7 @@ pub struct IndentArgs {
     #[arg(
         long,
         value_name = "EPS",
-        default_value_t = 0.75,
+        default_value_t = IndentParams::default().epsilon,
         allow_hyphen_values = true
     )]
     epsilon: f64,
@@ -62,7 +63,7 @@ pub struct IndentArgs {
     #[arg(
         long,
         value_name = "F",
-        default_value_t = 0.8,
+        default_value_t = IndentParams::default().fit_fraction,
         allow_hyphen_values = true
     )]
     fit_fraction: f64,
@@ -97,46 +98,30 @@ impl IndentArgs {
             fit_fraction: self.fit_fraction,
         }
     }
-
-    /// Every output checked against every input and each other, the
-    /// pictures of `--plot` too (its folder is one or can be made).
-    fn check_files(&self) -> anyhow::Result<()> {
-        for (flag, p) in [("--out", &self.out), ("--robot-out", &self.robot_out)] {
-            if let Some(p) = p {
-                twotail::fs::check_output(flag, p)?;
-            }
-        }
-        let mut files = Files::new().input("--config", self.robot.file());
-        for c in &self.curve {
-            files = files.input("--curve", Some(c));
-        }
-        if let Some(dir) = &self.plot {
-            let names = picture_names(&self.curve, self.format);
-            twotail::fs::check_output_dir("--plot", dir, &names)?;
-            files = files.outputs_in("--plot", dir, &names);
-        }
-        let files = files.output("--out", self.out.as_deref());
-        Ok(files
-            .output("--robot-out", self.robot_out.as_deref())
-            .check()?)
-    }
 }
 
 pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
     let params = args.params();
     params.validate().map_err(flagged)?;
-    args.check_files()?;
-    let robot = args.robot.robot()?;
     let size = args.size.size()?;
+    let files = IndentFiles {
+        table: args.out.clone(),
+        robot: args.robot_out.clone().map(|p| (p, Robot::default())),
+        pictures: args.plot.clone().map(|d| (d, args.format, size)),
+    };
+    let inputs = Files::new()
+        .named_by(crate::args::flag_name)
+        .input("config", args.robot.file());
+    files.check(&args.curve, inputs).map_err(flagged)?;
+    let robot = args.robot.robot()?;
     let set = analyse_curves(&args.curve, &params)?;
     for note in set.notes() {
         eprintln!("twotail: note: {note}");
     }
     print!("{}", set.summary());
     let files = IndentFiles {
-        table: args.out.clone(),
-        robot: args.robot_out.clone().map(|p| (p, robot)),
-        pictures: args.plot.clone().map(|d| (d, args.format, size)),
+        robot: files.robot.map(|(p, _)| (p, robot)),
+        ..files
     };
     set.outputs(&files)?.commit()?;
     for path in args.out.iter().chain(&args.robot_out) {

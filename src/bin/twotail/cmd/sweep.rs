@@ -8,8 +8,8 @@ use crate::args::{
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
-use twotail::run::sweep::{SweepFiles, SweepRun, SweepSpec, run_to_files};
-use twotail::run::{ComputeOptions, JobSpec, Output, compute};
+use twotail::run::JobSpec;
+use twotail::run::sweep::{SweepFiles, SweepRun, SweepSpec, reversals_in_memory, run_to_files};
 
 /// The robot, the model and the grid, shared by `sweep` and `reversal`.
 #[derive(Args)]
@@ -111,17 +111,10 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
             ));
         }
         warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
-        // The same job as with --out, computed in memory.
-        let job = JobSpec::Reversal(spec.clone());
-        let bar = Bar::new(job.progress_unit());
-        let options = ComputeOptions {
-            progress: &bar,
-            ..ComputeOptions::default()
-        };
-        let (output, _) = pool.install(|| compute(&job, &options)).map_err(flagged)?;
-        let Output::Reversal(o) = output else {
-            unreachable!("a reversal job gives reversals")
-        };
+        let bar = Bar::new("points");
+        let o = pool
+            .install(|| reversals_in_memory(&spec, &bar))
+            .map_err(flagged)?;
         print!("{}", spec.reversal_table(&o.rows));
         return Ok(());
     };
