@@ -17,5 +17,5 @@ pub use check::{check_output, check_output_dir, check_picture, picture_beside};
 pub use files::{Files, same_file};
 pub use outputs::{Member, Outputs};
 pub use read::{MAX_INPUT_BYTES, read_capped, read_input};
-pub use set::{OutputSet, write_folder};
+pub use set::OutputSet;
 pub use write::{atomic_write, create_dir, parent_of, write_json, write_text};

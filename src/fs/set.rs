@@ -250,48 +250,6 @@ impl Drop for FlushingFile {
     }
 }
 
-/// Writes the files of the output folder `dir` as one set: `write` fills a
-/// staging folder (a temporary inside `dir`, which is created if missing);
-/// its files are then committed into `dir` as an [`OutputSet`] whose main
-/// output is `main` (renamed last). On any failure the staging folder is
-/// removed, and `dir` too if this call created it and it is empty.
-pub fn write_folder(dir: &Path, main: &str, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let created = !dir.exists();
-    super::write::create_dir(dir)?;
-    let result = stage_and_commit(dir, main, write);
-    if result.is_err() && created {
-        let _ = std::fs::remove_dir(dir);
-    }
-    result
-}
-
-fn stage_and_commit(dir: &Path, main: &str, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let staging = tempfile::Builder::new()
-        .prefix(".twotail-")
-        .suffix(".tmp")
-        .tempdir_in(dir)
-        .map_err(io(dir))?;
-    write(staging.path())?;
-    let mut names: Vec<String> = std::fs::read_dir(staging.path())
-        .map_err(io(dir))?
-        .filter_map(|e| e.ok())
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    // The main output first: the set renames it last.
-    names.sort_by_key(|n| n != main);
-    let mut set = OutputSet::new();
-    for n in &names {
-        let target = dir.join(n);
-        set.files.push(Pending {
-            existed: target.exists(),
-            target,
-            tmp: tempfile::TempPath::try_from_path(staging.path().join(n)).map_err(io(dir))?,
-        });
-    }
-    set.commit()
-}
-
 /// Flushes each distinct folder of `targets`, so that renames into it are
 /// on the disk.
 fn sync_folders<'p>(targets: impl Iterator<Item = &'p Path>) -> Result<()> {
@@ -363,30 +321,5 @@ mod tests {
         assert!(set.commit().is_err());
         assert!(!d.path().join("d.csv").exists());
         assert_eq!(std::fs::read_to_string(&older).unwrap(), "old picture");
-    }
-
-    #[test]
-    fn a_folder_lands_whole_or_not_at_all() {
-        let d = tempfile::tempdir().unwrap();
-        let out = d.path().join("mc");
-        write_folder(&out, "summary.json", |s| {
-            std::fs::write(s.join("samples.csv"), "x")
-                .and_then(|_| std::fs::write(s.join("summary.json"), "{}"))
-                .map_err(io(s))
-        })
-        .unwrap();
-        let mut names: Vec<_> = std::fs::read_dir(&out)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().into_string().unwrap())
-            .collect();
-        names.sort();
-        assert_eq!(names, ["samples.csv", "summary.json"]);
-        // A writer failing half-way leaves no folder and no file.
-        let failed = d.path().join("failed");
-        let e = write_folder(&failed, "summary.json", |s| {
-            std::fs::write(s.join("samples.csv"), "x").map_err(io(s))?;
-            Err(Error::invalid("picture", 0.0, "a test failure"))
-        });
-        assert!(e.is_err() && !failed.exists());
     }
 }
