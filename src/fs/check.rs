@@ -80,14 +80,21 @@ pub fn check_output_dir(name: &str, out: &Path, files: &[String]) -> Result<()> 
 /// the extension `.svg`; `None` with `none`. Checked as `plot`
 /// ([`check_picture`]), and never `out` itself.
 pub fn picture_beside(given: Option<&Path>, none: bool, out: &Path) -> Result<Option<PathBuf>> {
+    check_output("out", out)?;
     if none {
         return Ok(None);
     }
     let p = given.map_or_else(|| out.with_extension("svg"), Path::to_path_buf);
-    check_picture("plot", &p)?;
     if super::same_file(&p, out) {
-        let why = "the picture and the output cannot be the same file";
-        return Err(Error::input("plot", why));
+        let why = format!(
+            "'{}' would be both the output and its picture, the same file (the picture is by default the output path with .svg): give the picture another path, or none",
+            p.display()
+        );
+        return Err(Error::input(
+            if given.is_some() { "plot" } else { "out" },
+            why,
+        ));
     }
+    check_picture("plot", &p)?;
     Ok(Some(p))
 }

@@ -64,6 +64,29 @@ pub fn refine(model: &ReadyModel, (lo, hi): (f64, f64), params: &BrentParams) ->
     Ok(brent(|f| model.velocity(f), lo, hi, params)?.root)
 }
 
+/// The root of `U` near the seed `f0` (the steady model's reversal, for
+/// the time-domain model): bracketed by widening `[f0 / q, f0 q]` (q =
+/// 1.05, 1.1, 1.2, 1.4, 1.7), then refined as [`refine`].
+///
+/// # Errors
+/// [`Error::RootFinding`] if `U` keeps its sign within a factor 1.7.
+pub fn refine_near(model: &ReadyModel, f0: f64, params: &BrentParams) -> Result<f64> {
+    for q in [1.05, 1.1, 1.2, 1.4, 1.7] {
+        let (a, b) = (f0 / q, f0 * q);
+        if model.velocity(a)?.signum() != model.velocity(b)?.signum() {
+            return refine(model, (a, b), params);
+        }
+    }
+    Err(Error::RootFinding {
+        lower: f0 / 1.7,
+        upper: f0 * 1.7,
+        reason: format!(
+            "the time-domain velocity of the ratio-{} robot does not change sign within a factor 1.7 of the steady model's reversal at {f0} Hz",
+            model.ratio()
+        ),
+    })
+}
+
 /// Every root of `U` bracketed by `samples` of `model`, refined.
 pub fn roots(
     model: &ReadyModel,

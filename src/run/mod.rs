@@ -277,11 +277,11 @@ pub fn check_old_parts(flag: &str, out: &Path) -> Result<()> {
 /// beside it: [`check_old_parts`]). Fails unless it is a folder or can be
 /// made one.
 pub fn parts_dir(given: Option<&Path>, out: &Path) -> Result<PathBuf> {
-    let dir = match given {
-        Some(dir) => dir.to_path_buf(),
+    let (dir, name) = match given {
+        Some(dir) => (dir.to_path_buf(), "parts"),
         None => {
             check_old_parts("parts", out)?;
-            parts_beside(out)
+            (parts_beside(out), "out")
         }
     };
     if dir.exists() && !dir.is_dir() {
@@ -295,7 +295,7 @@ pub fn parts_dir(given: Option<&Path>, out: &Path) -> Result<PathBuf> {
             parent.display(),
             dir.display()
         );
-        return Err(Error::input("parts", why));
+        return Err(Error::input(name, why));
     }
     Ok(dir)
 }

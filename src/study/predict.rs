@@ -22,7 +22,6 @@
 
 use crate::error::{Error, Result};
 use crate::model::{Model, ReadyModel, reversal};
-use crate::numerics::roots::brent;
 use crate::robot::Robot;
 
 /// Speeds and reversal frequencies of robots, from one model.
@@ -129,26 +128,10 @@ impl Predictor {
         Ok(roots)
     }
 
-    /// The time-domain root near the steady seed `f0`: bracketed by
-    /// widening `[f0 / q, f0 q]` (q = 1.05, 1.1, 1.2, 1.4, 1.7), then refined
-    /// by Brent's method to the time-domain tolerance.
+    /// The time-domain root near the steady seed `f0`
+    /// ([`reversal::refine_near`]).
     fn refine_near(&self, model: &ReadyModel, f0: f64) -> Result<f64> {
-        let u = |f: f64| model.velocity(f);
-        for q in [1.05, 1.1, 1.2, 1.4, 1.7] {
-            let (a, b) = (f0 / q, f0 * q);
-            let (ua, ub) = (u(a)?, u(b)?);
-            if ua.signum() != ub.signum() {
-                return Ok(brent(u, a, b, &self.model.refinement())?.root);
-            }
-        }
-        Err(Error::RootFinding {
-            lower: f0 / 1.7,
-            upper: f0 * 1.7,
-            reason: format!(
-                "the time-domain velocity of the ratio-{} robot does not change sign within a factor 1.7 of the steady model's reversal at {f0} Hz",
-                model.ratio()
-            ),
-        })
+        reversal::refine_near(model, f0, &self.model.refinement())
     }
 }
 

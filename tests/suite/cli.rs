@@ -473,7 +473,7 @@ fn plot_and_csv_cannot_be_the_same_file() {
     args.extend(SMALL);
     // The default picture of `x.svg` is `x.svg` itself.
     args.extend(["--out", "x.svg"]);
-    rejected(&args, &[], &["--plot", "same file"]);
+    rejected(&args, &[], &["--out", "same file"]);
 }
 
 // Regression: the same-file check compared the paths as spelt, so `--out
@@ -1376,5 +1376,62 @@ fn oversized_grids_and_input_files_are_refused_at_once() {
         &["sweep", "--config", "/dev/zero", "--no-plot"],
         &[],
         &["/dev/zero", "more than 268435456 bytes"],
+    );
+}
+
+#[test]
+fn an_output_never_replaces_a_groups_file_and_errors_name_the_flag_given() {
+    let groups = "ratio,reversal_hz,sd_hz,ratio_sd\n1.5,8,1,0.02\n";
+    rejected(
+        &[
+            "uncertainty",
+            "--samples",
+            "20",
+            "--out",
+            ".",
+            "--groups",
+            "samples.csv",
+        ],
+        &[("samples.csv", groups)],
+        &["--out", "is also the input --groups"],
+    );
+    // The picture beside a missing folder's output: the output is at fault.
+    rejected(
+        &["fit", "--no-loo", "--out", "nodir/r.json"],
+        &[],
+        &["--out", "nodir"],
+    );
+    rejected(
+        &["fit", "--out", "r.svg"],
+        &[],
+        &["--out", "r.svg", "its picture"],
+    );
+    rejected(
+        &["uncertainty", "--samples", "20", "--out", "nodir/u"],
+        &[],
+        &["--out", "nodir"],
+    );
+    for flag in [["--parts", "pp"], ["--keep-parts", ""]] {
+        let args: Vec<&str> = ["reversal", "--ratio", "1.5", "--freq", "1:20:20"]
+            .into_iter()
+            .chain(flag.into_iter().filter(|a| !a.is_empty()))
+            .collect();
+        rejected(&args, &[], &[flag[0], "needs --out"]);
+    }
+    rejected(
+        &["compare", "--models", "steady", "--segments", "1"],
+        &[],
+        &["segments", "1"],
+    );
+    rejected(
+        &[
+            "fit",
+            "--bound",
+            "radius_um=1:3",
+            "--bound",
+            "radius_um=2:3",
+        ],
+        &[],
+        &["--bound", "bounded twice"],
     );
 }

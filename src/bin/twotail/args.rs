@@ -207,9 +207,14 @@ impl ShardArgs {
         twotail::run::parts_dir(self.parts.as_deref(), out).map_err(flagged)
     }
 
-    /// True if the user asked for a sharded or resumable run.
-    pub fn given(&self) -> bool {
-        self.shard.is_some() || self.parts.is_some()
+    /// The flag that asked for a sharded or resumable run, if any.
+    pub fn given(&self) -> Option<&'static str> {
+        let given = [
+            ("--shard", self.shard.is_some()),
+            ("--parts", self.parts.is_some()),
+            ("--keep-parts", self.keep_parts),
+        ];
+        given.iter().find(|(_, set)| *set).map(|(flag, _)| *flag)
     }
 }
 

@@ -107,6 +107,11 @@ impl CompareRequest {
     /// fields.
     pub fn spec(&self) -> Result<CompareSpec> {
         let segments = self.segments.unwrap_or(TimeDomain::default().segments);
+        Model::TimeDomain(TimeDomain {
+            segments,
+            ..TimeDomain::default()
+        })
+        .validate()?;
         let speeds = match &self.speeds {
             Some(p) => experiment::read_speeds(p)?,
             None => paper::figure5_speeds(),

@@ -112,7 +112,10 @@ impl FitRequest {
             .iter()
             .map(|&p| Unknown::around(p, &self.reference))
             .collect::<Result<_>>()?;
-        for &(p, lo, hi) in &self.bounds {
+        for (i, &(p, lo, hi)) in self.bounds.iter().enumerate() {
+            if self.bounds[..i].iter().any(|b| b.0 == p) {
+                return Err(Error::input("bound", format!("'{p}' is bounded twice")));
+            }
             let names: Vec<&str> = self.parameters.iter().map(|p| p.name()).collect();
             let u =
                 out.iter_mut()

@@ -104,11 +104,9 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
 pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
     let (spec, pool) = args.study.spec()?;
     let Some(out) = &args.out else {
-        if args.shard.given() {
-            return Err(crate::args::bad(
-                "--shard",
-                "a sharded or resumable reversal search needs --out FILE".into(),
-            ));
+        if let Some(flag) = args.shard.given() {
+            let why = "a sharded or resumable reversal search needs --out FILE";
+            return Err(crate::args::bad(flag, why.into()));
         }
         warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
         let bar = Bar::new("points");

@@ -100,7 +100,10 @@ impl UncertaintyArgs {
 pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     let pool = args.threads.pool()?;
-    let files = Files::new().input("--config", args.robot.file());
+    let groups = args.groups.as_deref().filter(|g| *g != "paper");
+    let files = Files::new()
+        .input("--config", args.robot.file())
+        .input("--groups", groups.map(std::path::Path::new));
     let files = args.shard.files(files, &args.out)?;
     files.check_in_folder("--out", &args.out, &spec.output_files()?)?;
     run_study(&pool, &JobSpec::MonteCarlo(spec), &args.shard, &args.out)
