@@ -139,7 +139,12 @@ impl JobSpec {
     /// Checks every field; the error names it.
     pub fn validate(&self) -> Result<()> {
         match self {
-            JobSpec::Sweep(s) | JobSpec::Reversal(s) => s.validate(),
+            JobSpec::Sweep(s) => s.validate(),
+            JobSpec::Reversal(s) if s.frequencies.len() < 2 => Err(Error::input(
+                "frequency_hz",
+                "a reversal search scans at least two frequencies, to bracket the reversals between them",
+            )),
+            JobSpec::Reversal(s) => s.validate(),
             JobSpec::MonteCarlo(m) => m.plan().map(|_| ()),
             JobSpec::Steer(s) => s.validate(),
         }

@@ -1435,3 +1435,17 @@ fn an_output_never_replaces_a_groups_file_and_errors_name_the_flag_given() {
         &["--bound", "bounded twice"],
     );
 }
+
+#[test]
+fn a_single_frequency_reversal_search_and_a_fitted_ratio_are_refused() {
+    rejected(
+        &["reversal", "--ratio", "1.2:2:5", "--freq", "5"],
+        &[],
+        &["--freq", "at least two frequencies"],
+    );
+    rejected(
+        &["fit", "--no-loo", "--fit", "ratio"],
+        &[],
+        &["--fit", "ratio cannot be fitted"],
+    );
+}

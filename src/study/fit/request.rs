@@ -107,6 +107,10 @@ impl FitRequest {
     /// The unknowns: each parameter around the reference, with its bound;
     /// a shared wall no closer than the speed robot allows either.
     pub fn unknowns(&self) -> Result<Vec<Unknown>> {
+        if self.parameters.contains(&Parameter::Ratio) {
+            let why = "the ratio cannot be fitted: every row of the data sets its own";
+            return Err(Error::input("fit", why));
+        }
         let mut out: Vec<Unknown> = self
             .parameters
             .iter()

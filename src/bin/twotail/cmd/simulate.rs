@@ -16,8 +16,8 @@ pub struct SimulateArgs {
     /// Length ratio l_long / l_short in [1, 100] (overrides the file's).
     #[arg(long, value_name = "R", allow_hyphen_values = true)]
     ratio: Option<f64>,
-    /// Drive frequency (Hz), in (0, 1e4].
     #[arg(
+        help = format!("Drive frequency (Hz), in {}", twotail::domain::TIME_DOMAIN_FREQUENCY_HZ.text),
         long,
         value_name = "F",
         allow_hyphen_values = true,
