@@ -90,8 +90,10 @@ pub fn simulate<'py>(
             drive: None,
         },
     };
-    request.simulation().map_err(to_py)?;
-    let done = compute(py, None, move || request.run(&SimulateFiles::default()))?;
+    let sim = request.simulation().map_err(to_py)?;
+    let done = compute(py, None, move || {
+        request.run(&sim, &SimulateFiles::default())
+    })?;
     let out = from_json(py, &done.summary.to_string())?.cast_into::<PyDict>()?;
     trajectory(py, &out, done.trajectory())?;
     Ok(out)

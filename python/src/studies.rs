@@ -180,13 +180,18 @@ pub fn uncertainty<'py>(
 /// Runs `job` whole, in memory: its files ([`twotail::run::finished`]; no
 /// pictures, the module draws none).
 fn job_files(py: Python<'_>, job: JobSpec, threads: Option<usize>) -> PyResult<Outputs> {
-    let (output, manifest) = crate::grids::run_job(py, job.clone(), threads)?;
-    let timing = twotail::run::Timing {
-        elapsed_s: 0.0,
-        threads: 1,
-    };
-    let done = twotail::run::finished(&job, &output, &manifest, Path::new(""), timing);
-    Ok(done.map_err(to_py)?.outputs)
+    job.validate().map_err(to_py)?;
+    // Computed and assembled off the GIL, interruptibly.
+    compute(py, threads, move || {
+        let options = twotail::run::ComputeOptions::default();
+        let (output, manifest) = twotail::run::compute(&job, &options)?;
+        let timing = twotail::run::Timing {
+            elapsed_s: 0.0,
+            threads: 1,
+        };
+        let done = twotail::run::finished(&job, &output, &manifest, Path::new(""), timing)?;
+        Ok(done.outputs)
+    })
 }
 
 /// Runs a Monte Carlo whole: `summary.json` with `samples` (the columns

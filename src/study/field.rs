@@ -83,7 +83,7 @@ impl FieldAtPoints {
         let field = self
             .samples
             .iter()
-            .flat_map(|s| s.field.iter().map(|v| v * 1e3).collect::<Vec<_>>())
+            .flat_map(|s| [s.field.x * 1e3, s.field.y * 1e3, s.field.z * 1e3])
             .collect();
         let gradient = self
             .samples
@@ -149,14 +149,14 @@ impl FieldMapFiles {
 }
 
 impl FieldMapRequest {
-    /// The pictures of `files`, in memory, and the lines the command line
-    /// prints.
+    /// The pictures of `files`, in memory, the lines the command line
+    /// prints, and the coils' warnings ([`CoilsFile::warnings`]).
     ///
     /// # Errors
     /// A period picture of a coils file (`period_plot`: it follows the
     /// layout's signal), a bad source or grid, or bad coils.
     #[cfg(feature = "plot")]
-    pub fn outputs(&self, files: &FieldMapFiles) -> Result<(Outputs, String)> {
+    pub fn outputs(&self, files: &FieldMapFiles) -> Result<(Outputs, String, Vec<String>)> {
         if files.period.is_some() && self.source.coils.is_some() {
             let why = "the period plot follows the layout's signal: leave out the coils file";
             return Err(crate::Error::input("period_plot", why));
@@ -180,7 +180,7 @@ impl FieldMapRequest {
             outputs.add(p, self.period_picture(p, &coils, files.size)?);
             report += &format!("wrote {}\n", p.display());
         }
-        Ok((outputs, report))
+        Ok((outputs, report, coils.warnings()))
     }
 
     /// The map's title: the plane and the coils file, or the layout's drive.

@@ -230,13 +230,14 @@ impl SimulateRequest {
         Ok(sim)
     }
 
-    /// Runs the request and assembles the files of `files`.
+    /// Runs `sim`, this request's simulation
+    /// ([`SimulateRequest::simulation`], made once so that a face can check
+    /// it and warn before the run), and assembles the files of `files`.
     ///
     /// # Errors
-    /// [`SimulateRequest::simulation`]'s, a picture with a schedule
-    /// (`plot`), and the run's own failures.
-    pub fn run(&self, files: &SimulateFiles) -> Result<Simulated> {
-        let sim = self.simulation()?;
+    /// Neither a frequency nor a schedule (`frequency_hz`), a picture with
+    /// a schedule (`plot`), and the run's own failures.
+    pub fn run(&self, sim: &Simulation, files: &SimulateFiles) -> Result<Simulated> {
         match (&self.schedule, self.frequency_hz) {
             (Some(schedule), _) => {
                 if files.picture.is_some() || files.shapes.is_some() {
@@ -249,9 +250,12 @@ impl SimulateRequest {
             (None, Some(f)) => {
                 let strobe = files.shapes.is_some() || files.picture.is_some();
                 let run = sim.run(f, self.periods, strobe)?;
-                periodic_outputs(run, &sim, f, files)
+                periodic_outputs(run, sim, f, files)
             }
-            (None, None) => unreachable!("simulation() requires a frequency or a schedule"),
+            (None, None) => Err(Error::input(
+                "frequency_hz",
+                "give either a frequency or a schedule",
+            )),
         }
     }
 }

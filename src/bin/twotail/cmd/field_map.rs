@@ -54,8 +54,8 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
         extent_mm: args.extent_mm,
         resolution: args.resolution,
     };
-    warn(request.source.file().map_err(flagged)?.warnings());
-    let (outputs, report) = request.outputs(&files).map_err(flagged)?;
+    let (outputs, report, warnings) = request.outputs(&files).map_err(flagged)?;
+    warn(warnings);
     outputs.commit()?;
     print!("{report}");
     Ok(())

@@ -119,7 +119,7 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
     for w in sim.warnings() {
         eprintln!("twotail: warning: {w}");
     }
-    let done = request.run(&files).map_err(flagged)?;
+    let done = request.run(&sim, &files).map_err(flagged)?;
     done.outputs.commit()?;
     print!("{}", done.report);
     Ok(())
