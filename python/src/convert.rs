@@ -1,5 +1,5 @@
 //! Between Python's values and the library's: errors, JSON documents,
-//! robots, grids, models and CSV tables.
+//! robots, grids, models and tables.
 
 use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyTypeError, PyValueError};
@@ -21,7 +21,9 @@ pub fn to_py(e: Error) -> PyErr {
     }
 }
 
-/// A JSON text as Python values (`json.loads`).
+/// A JSON text as Python values (`json.loads`): a robot file's text (a
+/// robot dict is that file's content, in its order) or a run's manifest,
+/// the texts that are records themselves.
 pub fn from_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     py.import("json")?.call_method1("loads", (text,))
 }
@@ -34,20 +36,17 @@ pub fn to_json(value: &Bound<'_, PyAny>) -> PyResult<String> {
     kwargs.set_item("allow_nan", false)?;
     let tolist = py
         .import("operator")?
-        .call_method1("methodcaller", ("tolist",))?;
-    kwargs.set_item("default", tolist)?;
-    py.import("json")?
-        .call_method("dumps", (value,), Some(&kwargs))
-        .map_err(|e| {
-            if e.is_instance_of::<PyValueError>(py) {
-                PyValueError::new_err(format!(
-                    "{e}: a robot or job takes finite numbers only (a NaN or an infinity is there)"
-                ))
-            } else {
-                e
-            }
-        })?
-        .extract()
+        .call_method1("methodcaller", ("tolist",));
+    kwargs.set_item("default", tolist?)?;
+    let dumps = py
+        .import("json")?
+        .call_method("dumps", (value,), Some(&kwargs));
+    let finite = "a robot or job takes finite numbers only (a NaN or an infinity is there)";
+    let refused = |e: PyErr| match e.is_instance_of::<PyValueError>(py) {
+        true => PyValueError::new_err(format!("{e}: {finite}")),
+        false => e,
+    };
+    dumps.map_err(refused)?.extract()
 }
 
 /// The label of a `robot=` argument as outputs record it (`config`): a
@@ -58,10 +57,7 @@ pub fn robot_label(value: Option<&Bound<'_, PyAny>>) -> Option<String> {
         return Some("a robot dict".into());
     }
     let path: PathBuf = v.extract().ok()?;
-    Some(
-        twotail::data::robots::resolve("robot", &path)
-            .map_or_else(|_| path.display().to_string(), |s| s.label()),
-    )
+    Some(twotail::data::robots::label_of(&path))
 }
 
 /// The robot of a `robot=` argument: `None` for the default robot, a
@@ -91,16 +87,15 @@ pub fn grid(
     default: &str,
     domain: &twotail::domain::Domain,
 ) -> PyResult<twotail::study::sweep::Grid> {
-    let text = match value.filter(|v| !v.is_none()) {
-        None => default.to_string(),
-        Some(v) if v.is_instance_of::<PyString>() => v.extract()?,
-        Some(v) => numbers(name, v)?
-            .iter()
-            .map(|x| format!("{x:?}"))
-            .collect::<Vec<_>>()
-            .join(","),
-    };
-    twotail::study::sweep::Grid::parse_in(name, &text, domain).map_err(to_py)
+    use twotail::study::sweep::Grid;
+    match value.filter(|v| !v.is_none()) {
+        None => Grid::parse_in(name, default, domain),
+        Some(v) if v.is_instance_of::<PyString>() => {
+            Grid::parse_in(name, &v.extract::<String>()?, domain)
+        }
+        Some(v) => Grid::values_in(name, numbers(name, v)?, domain),
+    }
+    .map_err(to_py)
 }
 
 /// A sequence of numbers (a list, a tuple, a one-dimensional array).
@@ -120,18 +115,34 @@ pub fn numbers(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
         .map_err(|_| PyTypeError::new_err(format!("{name}: expected numbers")))
 }
 
-/// An `(n, 3)` array (any sequence of rows numpy takes) as its rows;
-/// `None` if it is not one.
-pub fn rows3(value: &Bound<'_, PyAny>) -> PyResult<Option<Vec<[f64; 3]>>> {
+/// An `(n, 3)` array (any sequence of rows numpy takes) as its rows; a
+/// `ValueError` saying `expected` if it is not one.
+pub fn rows3(value: &Bound<'_, PyAny>, expected: &str) -> PyResult<Vec<[f64; 3]>> {
     let numpy = value.py().import("numpy")?;
-    let Ok(array) = numpy.call_method1("asarray", (value, "float64")) else {
-        return Ok(None);
-    };
-    let shape: Vec<usize> = array.getattr("shape")?.extract()?;
-    if shape.len() != 2 || shape[1] != 3 {
-        return Ok(None);
+    let array = numpy.call_method1("asarray", (value, "float64"));
+    let shape: Option<Vec<usize>> = array
+        .as_ref()
+        .ok()
+        .and_then(|a| a.getattr("shape").ok()?.extract().ok());
+    match (array, shape.as_deref()) {
+        (Ok(a), Some([_, 3])) => a.call_method0("tolist")?.extract(),
+        _ => Err(PyValueError::new_err(expected.to_string())),
     }
-    Ok(Some(array.call_method0("tolist")?.extract()?))
+}
+
+/// The coils of `coils=` (a coils file), `layout=` and `winding=`, without
+/// a drive.
+pub fn coil_source(
+    coils: Option<PathBuf>,
+    layout: Option<&str>,
+    winding: Option<&str>,
+) -> PyResult<twotail::magnet::instant::CoilSource> {
+    Ok(twotail::magnet::instant::CoilSource {
+        coils,
+        layout: layout.map(str::parse).transpose().map_err(to_py)?,
+        winding: winding.map(str::parse).transpose().map_err(to_py)?,
+        drive: None,
+    })
 }
 
 /// The model of `model=`, `beam=` and `segments=`, as on the command line.
@@ -143,13 +154,22 @@ pub fn model(name: &str, beam: Option<&str>, segments: Option<usize>) -> PyResul
     Model::named(name, beam, segments).map_err(to_py)
 }
 
-/// A table the library wrote (CSV bytes) as a dict of numpy arrays, one
-/// per column, in order ([`twotail::fs::table::columns_of`]; an empty
-/// cell, the documented "none", is NaN).
-pub fn columns<'py>(py: Python<'py>, csv: &[u8]) -> PyResult<Bound<'py, PyDict>> {
+/// A table's columns ([`twotail::fs::table::Columns`]) as a dict of numpy
+/// arrays, one per column, in order (NaN where a quantity does not exist).
+pub fn arrays<'py>(
+    py: Python<'py>,
+    columns: &twotail::fs::table::Columns,
+) -> PyResult<Bound<'py, PyDict>> {
     let dict = PyDict::new(py);
-    for (name, column) in twotail::fs::table::columns_of("table", csv).map_err(to_py)? {
-        dict.set_item(name, PyArray1::from_vec(py, column))?;
+    for (name, column) in columns {
+        dict.set_item(name, PyArray1::from_slice(py, column))?;
     }
     Ok(dict)
+}
+
+/// A library document (a JSON file's data) as Python values: maps as dicts,
+/// arrays as lists, numbers as `int` or `float`, as `json.loads` of the
+/// file gives them, without the text.
+pub fn to_python<'py>(py: Python<'py>, doc: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    pythonize::pythonize(py, doc).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }

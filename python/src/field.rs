@@ -2,21 +2,11 @@
 
 use crate::call::compute;
 use crate::convert::to_py;
-use nalgebra::Vector3;
 use numpy::{PyArray1, PyArrayMethods};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use std::path::PathBuf;
-use twotail::magnet::instant::{CoilSource, DriveSettings};
+use twotail::magnet::instant::DriveSettings;
 use twotail::study::field::FieldRequest;
-
-/// Points as an (n, 3) array of millimetres, in metres.
-fn points(value: &Bound<'_, PyAny>) -> PyResult<Vec<Vector3<f64>>> {
-    let rows = crate::convert::rows3(value)?.ok_or_else(|| {
-        PyValueError::new_err("points_mm: expected an (n, 3) array of x, y, z in mm")
-    })?;
-    twotail::magnet::points::points_from_mm("points_mm", &rows).map_err(to_py)
-}
 
 /// The four-coil electromagnet's field and its gradient at `points_mm`
 /// (an (n, 3) array of x, y, z in mm, the lab frame of the coils):
@@ -30,8 +20,6 @@ fn points(value: &Bound<'_, PyAny>) -> PyResult<Vec<Vector3<f64>>> {
 /// `tolerance`).
 #[pyfunction]
 #[pyo3(signature = (points_mm, coils=None, time_s=None, freq=None, layout=None, winding=None, omega_z_rad=None, imax_a=None, swing_rad=None, tolerance=None))]
-#[allow(clippy::too_many_arguments)]
-#[allow(clippy::type_complexity)]
 pub fn field<'py>(
     py: Python<'py>,
     points_mm: &Bound<'py, PyAny>,
@@ -45,6 +33,8 @@ pub fn field<'py>(
     swing_rad: Option<f64>,
     tolerance: Option<f64>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    let expected = "points_mm: expected an (n, 3) array of x, y, z in mm";
+    let rows = crate::convert::rows3(points_mm, expected)?;
     let settings = DriveSettings {
         omega_z_rad,
         frequency_hz: freq,
@@ -53,13 +43,8 @@ pub fn field<'py>(
         swing_rad,
     };
     let request = FieldRequest {
-        source: CoilSource {
-            coils,
-            layout: layout.map(str::parse).transpose().map_err(to_py)?,
-            winding: winding.map(str::parse).transpose().map_err(to_py)?,
-            drive: settings.given(),
-        },
-        points: points(points_mm)?,
+        source: crate::convert::coil_source(coils, layout, winding)?.driven_by(&settings),
+        points: twotail::magnet::points::points_from_mm("points_mm", &rows).map_err(to_py)?,
         tolerance,
     };
     let n = request.points.len();

@@ -2,19 +2,17 @@
 //! job, through the library's run layer.
 
 use crate::call::compute;
-use crate::convert::{columns, from_json, grid, model, robot, to_json, to_py};
+use crate::convert::{arrays, from_json, grid, model, robot, to_json, to_py, to_python};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::path::Path;
 use twotail::domain::{FREQUENCY_HZ, RATIO};
+use twotail::fs::Outputs;
+use twotail::fs::table::Columns;
+use twotail::run::JobSpec;
 use twotail::run::sweep::SweepSpec;
-use twotail::run::{JobSpec, Output};
 use twotail::study::sweep::{DEFAULT_FREQUENCIES, DEFAULT_RATIOS};
-
-/// Most points of a sweep or reversal search from Python: its table is held
-/// in memory (about 350 bytes a point, CSV and arrays), not streamed to a
-/// file as the CLI's; larger grids belong to `twotail sweep`.
-const MAX_POINTS_IN_MEMORY: usize = 5_000_000;
 
 /// The specification of a sweep or reversal search from the arguments.
 fn spec(
@@ -26,39 +24,68 @@ fn spec(
     let ratios = grid("ratio", ratio, DEFAULT_RATIOS, &RATIO)?;
     let freqs = grid("frequency_hz", freq, DEFAULT_FREQUENCIES, &FREQUENCY_HZ)?;
     let model = model(name, beam, segments)?;
-    let points = ratios.len().saturating_mul(freqs.len());
-    if points > MAX_POINTS_IN_MEMORY {
-        return Err(to_py(twotail::Error::invalid(
-            "ratio x frequency points",
-            points as f64,
-            format!(
-                "at most {MAX_POINTS_IN_MEMORY} from Python, whose table is held in memory (about 350 bytes a point): run larger grids with `twotail sweep`, which streams them to a file"
-            ),
-        )));
-    }
     SweepSpec::new(robot(robot_arg)?, model, &ratios, &freqs).map_err(to_py)
 }
 
-/// Computes `job` whole, in memory: its output and manifest text.
-pub fn run_job(py: Python<'_>, job: JobSpec, threads: Option<usize>) -> PyResult<(Output, String)> {
-    job.validate().map_err(to_py)?;
-    compute(py, threads, move || {
-        twotail::run::compute(&job, &twotail::run::ComputeOptions::default())
-    })
+/// What a whole study computed in memory gives Python.
+enum Computed {
+    /// A sweep's or reversal search's columns and manifest text.
+    Table(Columns, String),
+    /// A Monte Carlo's or steering search's files (no pictures).
+    Files(Outputs),
 }
 
-/// Computes a sweep or reversal search whole: its CSV's columns and its
-/// manifest text.
-fn grid_job<'py>(
+/// Computes `job` whole, in memory, off the GIL and interruptibly
+/// ([`compute`]): for a sweep or reversal search a dict of its `columns`
+/// and `manifest`; for a Monte Carlo the document of `summary.json` with
+/// `samples` (the columns of `samples.csv`); for a steering search the
+/// document of `design_steering.json`.
+pub fn job_result<'py>(
     py: Python<'py>,
     job: JobSpec,
     threads: Option<usize>,
-) -> PyResult<(Bound<'py, PyDict>, String)> {
-    let (output, manifest) = run_job(py, job, threads)?;
-    let csv = output
-        .csv()
-        .ok_or_else(|| PyRuntimeError::new_err("the job gave no table"))?;
-    Ok((columns(py, csv)?, manifest))
+) -> PyResult<Bound<'py, PyAny>> {
+    let result = compute(py, threads, move || {
+        let (output, manifest) = twotail::run::compute(&job, &Default::default())?;
+        if let Some(columns) = output.columns() {
+            return Ok(Computed::Table(columns, manifest));
+        }
+        let untimed = twotail::run::Timing::default();
+        let done = twotail::run::finished(&job, &output, &manifest, Path::new(""), untimed)?;
+        Ok(Computed::Files(done.outputs))
+    })?;
+    match result {
+        Computed::Table(columns, manifest) => {
+            let out = PyDict::new(py);
+            out.set_item("manifest", from_json(py, &manifest)?)?;
+            out.set_item("columns", arrays(py, &columns)?)?;
+            Ok(out.into_any())
+        }
+        Computed::Files(files) => match files.columns("samples.csv") {
+            Some(samples) => {
+                let doc = document(py, &files, "summary.json")?;
+                doc.set_item("samples", arrays(py, samples)?)?;
+                Ok(doc)
+            }
+            None => document(py, &files, "design_steering.json"),
+        },
+    }
+}
+
+/// The document of a study's JSON file `name`, as Python values.
+pub fn document<'py>(py: Python<'py>, files: &Outputs, name: &str) -> PyResult<Bound<'py, PyAny>> {
+    let doc = files.document(name);
+    let missing = || PyRuntimeError::new_err(format!("the study gave no {name}"));
+    to_python(py, doc.ok_or_else(missing)?)
+}
+
+/// The columns of a sweep or reversal search computed whole.
+fn columns<'py>(
+    py: Python<'py>,
+    job: JobSpec,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyAny>> {
+    job_result(py, job, threads)?.get_item("columns")
 }
 
 /// The mean velocity and the other columns of `twotail sweep`'s CSV over
@@ -73,7 +100,6 @@ fn grid_job<'py>(
 /// the workers (default one per core; the numbers do not depend on it).
 #[pyfunction]
 #[pyo3(signature = (ratio=None, freq=None, robot=None, model="steady", beam=None, segments=None, threads=None))]
-#[allow(clippy::too_many_arguments)]
 pub fn sweep<'py>(
     py: Python<'py>,
     ratio: Option<&Bound<'py, PyAny>>,
@@ -83,9 +109,9 @@ pub fn sweep<'py>(
     beam: Option<&str>,
     segments: Option<usize>,
     threads: Option<usize>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<Bound<'py, PyAny>> {
     let s = spec(ratio, freq, robot, (model, beam, segments))?;
-    Ok(grid_job(py, JobSpec::Sweep(s), threads)?.0)
+    columns(py, JobSpec::Sweep(s), threads)
 }
 
 /// The reversal frequencies at each ratio, as `twotail reversal --out`
@@ -95,7 +121,6 @@ pub fn sweep<'py>(
 /// Arguments as `sweep`'s; `freq` is the scan that brackets the reversals.
 #[pyfunction]
 #[pyo3(signature = (ratio=None, freq=None, robot=None, model="steady", beam=None, segments=None, threads=None))]
-#[allow(clippy::too_many_arguments)]
 pub fn reversal<'py>(
     py: Python<'py>,
     ratio: Option<&Bound<'py, PyAny>>,
@@ -105,9 +130,9 @@ pub fn reversal<'py>(
     beam: Option<&str>,
     segments: Option<usize>,
     threads: Option<usize>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<Bound<'py, PyAny>> {
     let s = spec(ratio, freq, robot, (model, beam, segments))?;
-    Ok(grid_job(py, JobSpec::Reversal(s), threads)?.0)
+    columns(py, JobSpec::Reversal(s), threads)
 }
 
 /// Runs any library study specification (`twotail.run({"job": "sweep",
@@ -127,20 +152,7 @@ pub fn run<'py>(
     let spec: JobSpec = serde_json::from_str(&to_json(job)?)
         .map_err(|e| to_py(twotail::Error::input("job", e.to_string())))?;
     let name = spec.name();
-    let out = match spec {
-        JobSpec::MonteCarlo(m) => {
-            m.plan().map_err(to_py)?;
-            crate::studies::monte_carlo(py, m, threads)?
-        }
-        JobSpec::Steer(s) => crate::studies::steer(py, s, threads)?,
-        grid => {
-            let (columns, manifest) = grid_job(py, grid, threads)?;
-            let out = PyDict::new(py);
-            out.set_item("manifest", from_json(py, &manifest)?)?;
-            out.set_item("columns", columns)?;
-            out.into_any()
-        }
-    };
+    let out = job_result(py, spec, threads)?;
     out.set_item("job", name)?;
     Ok(out)
 }

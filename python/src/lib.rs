@@ -9,6 +9,8 @@
 //! interrupted.
 
 #![warn(clippy::too_many_lines)]
+// A Python function's keywords are its signature, however many they are.
+#![allow(clippy::too_many_arguments)]
 
 mod call;
 mod convert;

@@ -418,7 +418,7 @@ def test_hostile_inputs_get_clear_errors_or_work(cli, tmp_path):
     with pytest.raises(ValueError, match="groups"):
         twotail.run(job)
     # Grids too large to hold in memory are refused before any work.
-    with pytest.raises(ValueError, match="at most 5000000 from Python"):
+    with pytest.raises(ValueError, match="at most 5000000 in memory"):
         twotail.sweep("1:2:3000", "1:20:3000")
     # The robot's label is recorded as the CLI records it.
     assert twotail.design_reversal(5.0, robot="figure4")["produced_by"]["config"] == "figure4 (shipped)"

@@ -59,6 +59,37 @@ pub fn provenance(name: &str) -> Option<String> {
     value.get("provenance")?.as_str().map(str::to_string)
 }
 
+/// Longest provenance summary [`listing`] prints, in characters.
+const SUMMARY_CHARS: usize = 100;
+
+/// The first sentence of `provenance`, cut at a word before
+/// [`SUMMARY_CHARS`] characters.
+fn summary(provenance: &str) -> String {
+    let first = provenance
+        .split_once(". ")
+        .map_or(provenance, |(s, _)| s)
+        .trim_end_matches('.');
+    if first.chars().count() <= SUMMARY_CHARS {
+        return format!("{first}.");
+    }
+    let cut: String = first.chars().take(SUMMARY_CHARS).collect();
+    let word = cut.rsplit_once(' ').map_or(cut.as_str(), |(w, _)| w);
+    format!("{}...", word.trim_end_matches([',', ':', ';']))
+}
+
+/// The shipped robots, one a line: name, whether it is the default
+/// (`figure2a`), and the first sentence of its provenance.
+pub fn listing() -> String {
+    let width = names().iter().map(|n| n.len()).max().unwrap_or(0);
+    let mut text = String::new();
+    for name in names() {
+        let tag = if name == "figure2a" { "(default) " } else { "" };
+        let about = provenance(name).map_or(String::new(), |p| summary(&p));
+        text.push_str(&format!("{name:width$}  {tag}{about}\n"));
+    }
+    text
+}
+
 /// Where a robot comes from: a robot file, or a robot shipped with the
 /// crate.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -139,6 +170,15 @@ impl Source {
         }
     }
 
+    /// The robot file to print for it: a shipped robot's file as shipped,
+    /// or a file's robot as read (validated, every field filled in).
+    pub fn text(&self) -> Result<String> {
+        match self {
+            Source::Shipped(name) => Ok(text(name).unwrap_or_default().trim_end().to_string()),
+            Source::File(_) => Ok(self.robot()?.to_json()),
+        }
+    }
+
     /// The file, if it is one (an input that no output may replace).
     pub fn file(&self) -> Option<&Path> {
         match self {
@@ -151,6 +191,17 @@ impl Source {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_summary_is_the_first_sentence_cut_at_a_word() {
+        assert_eq!(summary("Short one. Then more."), "Short one.");
+        let long = "word ".repeat(40);
+        let s = summary(&long);
+        assert!(
+            s.ends_with("word...") && s.chars().count() <= SUMMARY_CHARS + 3,
+            "{s}"
+        );
+    }
 
     #[test]
     fn every_shipped_robot_parses_and_has_a_provenance() {

@@ -116,6 +116,18 @@ impl Files {
         self.names.map_or_else(|| name.to_string(), |f| f(name))
     }
 
+    /// Every output's folder exists and the output is not a folder (an
+    /// output folder's files excepted: their folder may be made).
+    fn check_folders(&self) -> Result<()> {
+        for (flag, out) in &self.outputs {
+            let in_folder = self.out_dirs.iter().any(|(_, d)| out.parent() == Some(d));
+            if !in_folder {
+                super::check_output(&self.name(flag), out)?;
+            }
+        }
+        Ok(())
+    }
+
     /// The output folder `dir` of the files `names`, named `name`, checked
     /// ([`super::check_output_dir`]) with everything else ([`Files::check`]).
     pub fn check_in_folder(self, name: &str, dir: &Path, names: &[String]) -> Result<()> {
@@ -123,9 +135,12 @@ impl Files {
         self.outputs_in(name, dir, names).check()
     }
 
-    /// Refuses an output that is an input or another output (naming both
-    /// flags), and an output that is not a regular file.
+    /// Refuses an output whose folder does not exist or that is a folder
+    /// ([`super::check_output`]; an output folder's files excepted, whose
+    /// folder may be made), an output that is an input or another output
+    /// (naming both flags), and an output that is not a regular file.
     pub fn check(&self) -> Result<()> {
+        self.check_folders()?;
         for (flag, dir) in &self.out_dirs {
             let flag = &self.name(flag);
             if dir.as_os_str() == "-" {

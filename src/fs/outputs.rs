@@ -11,18 +11,23 @@ use super::set::OutputSet;
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
-/// One file of a set: where it goes and what it holds.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// One file of a set: where it goes, what it holds, and, for a JSON
+/// document or a table, the data it was written from.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Member {
     /// Where the file goes.
     pub path: PathBuf,
     /// Its content.
     pub bytes: Vec<u8>,
+    /// The document a JSON file holds ([`Outputs::add_json`]).
+    pub document: Option<serde_json::Value>,
+    /// The columns a table holds ([`Outputs::add_table`]).
+    pub columns: Option<super::table::Columns>,
 }
 
 /// The files of one result, in memory; the first one added is the main
 /// output, renamed into place last.
-#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Outputs {
     members: Vec<Member>,
 }
@@ -38,13 +43,33 @@ impl Outputs {
         self.members.push(Member {
             path: path.into(),
             bytes,
+            document: None,
+            columns: None,
         });
     }
 
     /// Adds the file `path` holding `doc` as pretty JSON and a newline, as
-    /// every JSON file of the crate is written.
+    /// every JSON file of the crate is written; the document stays readable
+    /// ([`Outputs::document`]).
     pub fn add_json(&mut self, path: impl Into<PathBuf>, doc: &serde_json::Value) {
         self.add(path, super::write::json_text(doc).into_bytes());
+        if let Some(m) = self.members.last_mut() {
+            m.document = Some(doc.clone());
+        }
+    }
+
+    /// Adds the table `path` holding `bytes`, the CSV of `columns`, which
+    /// stay readable ([`Outputs::columns`]).
+    pub fn add_table(
+        &mut self,
+        path: impl Into<PathBuf>,
+        bytes: Vec<u8>,
+        columns: super::table::Columns,
+    ) {
+        self.add(path, bytes);
+        if let Some(m) = self.members.last_mut() {
+            m.columns = Some(columns);
+        }
     }
 
     /// The members, the main output first.
@@ -55,13 +80,25 @@ impl Outputs {
     /// The bytes of the member whose path is `path`, or, failing that,
     /// whose file name is `path` (`"summary.json"`).
     pub fn get(&self, path: impl AsRef<Path>) -> Option<&[u8]> {
-        let path = path.as_ref();
+        self.member(path.as_ref()).map(|m| m.bytes.as_slice())
+    }
+
+    /// The document of the JSON member `path` (as [`Outputs::get`] finds
+    /// it), as it was added.
+    pub fn document(&self, path: impl AsRef<Path>) -> Option<&serde_json::Value> {
+        self.member(path.as_ref())?.document.as_ref()
+    }
+
+    /// The columns of the table member `path` (as [`Outputs::get`] finds
+    /// it), as they were added.
+    pub fn columns(&self, path: impl AsRef<Path>) -> Option<&super::table::Columns> {
+        self.member(path.as_ref())?.columns.as_ref()
+    }
+
+    fn member(&self, path: &Path) -> Option<&Member> {
         let named = |m: &&Member| m.path.file_name() == Some(path.as_os_str());
-        self.members
-            .iter()
-            .find(|m| m.path == path)
-            .or_else(|| self.members.iter().find(named))
-            .map(|m| m.bytes.as_slice())
+        let exact = self.members.iter().find(|m| m.path == path);
+        exact.or_else(|| self.members.iter().find(named))
     }
 
     /// The text of [`Outputs::get`], if it is UTF-8.

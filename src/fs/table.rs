@@ -121,23 +121,20 @@ pub fn parse_table_rows(name: &str, text: &str, columns: usize) -> Result<Vec<Ve
         .collect()
 }
 
-/// A table [`table_bytes`] wrote, as its columns: each header name with
-/// its values, in order, an empty cell (a quantity that does not exist) as
-/// NaN; what a face hands its users as arrays. `name` labels errors.
-pub fn columns_of(name: &str, bytes: &[u8]) -> Result<Vec<(String, Vec<f64>)>> {
-    let text =
-        std::str::from_utf8(bytes).map_err(|e| Error::input(name, format!("not UTF-8: {e}")))?;
-    let (head, body) = text.split_once('\n').unwrap_or((text, ""));
-    let names: Vec<&str> = head.split(',').collect();
-    let rows = parse_table_rows(name, body, names.len())?;
-    Ok(names
+/// A table's columns: each header name with its values, in order, a
+/// quantity that does not exist as NaN; what a face hands its users as
+/// arrays, without reading the file's text back.
+pub type Columns = Vec<(String, Vec<f64>)>;
+
+/// The columns of the table [`table_bytes`] writes from `columns` and
+/// `rows`, an empty cell as NaN.
+pub fn columns_of(columns: &[String], rows: &[Vec<Option<f64>>]) -> Columns {
+    let values = |c: usize| rows.iter().map(|r| r[c].unwrap_or(f64::NAN)).collect();
+    columns
         .iter()
         .enumerate()
-        .map(|(c, n)| {
-            let column = rows.iter().map(|r| r[c].unwrap_or(f64::NAN)).collect();
-            (n.to_string(), column)
-        })
-        .collect())
+        .map(|(c, name)| (name.clone(), values(c)))
+        .collect()
 }
 
 /// The first header name that appears more than once: a file with two

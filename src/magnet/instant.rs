@@ -92,18 +92,56 @@ impl DriveInstant {
 }
 
 /// A drive as a face takes it: each setting given or left to
-/// [`DriveInstant::default`]'s.
+/// [`DriveInstant::default`]'s. With the `cli` feature, also the command
+/// line's flags (the help texts quote the defaults and ranges).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
 pub struct DriveSettings {
     /// Heading `Omega_z` (rad).
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long,
+            value_name = "RAD",
+            help = "Heading Omega_z (rad), the mean field direction from +y [default: 0]"
+        )
+    )]
     pub omega_z_rad: Option<f64>,
     /// Drive frequency (Hz).
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long = "freq",
+            value_name = "HZ",
+            help = "Drive frequency f (Hz), in [0, 1e6] (0: a still field) [default: 1]"
+        )
+    )]
     pub frequency_hz: Option<f64>,
     /// Time (s).
+    #[cfg_attr(
+        feature = "cli",
+        arg(long, value_name = "S", help = "Time t (s) [default: 0]")
+    )]
     pub time_s: Option<f64>,
     /// Peak current (A).
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long,
+            value_name = "A",
+            help = "Peak current I_max (A), in (0, 1e6] [default: 1]"
+        )
+    )]
     pub imax_a: Option<f64>,
     /// Swing of the field direction (rad).
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long,
+            value_name = "RAD",
+            help = "Swing of the field direction (rad), in [1e-6, pi/2] as a robot's drive.swing_rad [default: pi/4]"
+        )
+    )]
     pub swing_rad: Option<f64>,
 }
 
@@ -137,21 +175,59 @@ impl DriveSettings {
 
 /// Where the coils of a field come from: a coils file (with its own
 /// currents) or a named layout driven at an instant, and the winding model.
+/// With the `cli` feature, also the command line's flags (but the drive).
 #[derive(Debug, Clone, Default, PartialEq)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
 pub struct CoilSource {
     /// A coils file (JSON, `twotail coils`); `None` for the layout.
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long,
+            value_name = "FILE",
+            conflicts_with = "layout",
+            help = "Coils file (JSON, see `twotail coils`) [default: the four coils of --layout]"
+        )
+    )]
     pub coils: Option<PathBuf>,
     /// The layout of the four coils without a coils file. Default
     /// iron-core.
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long,
+            value_enum,
+            help = "The layout of the four coils, when there is no --coils file [default: iron-core]"
+        )
+    )]
     pub layout: Option<Layout>,
     /// The winding model. Default the coils file's, else turns.
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long,
+            value_enum,
+            help = "The winding model [default: the coils file's, else turns]"
+        )
+    )]
     pub winding: Option<Winding>,
     /// The drive of the layout; a coils file has its own currents, so
     /// this must be `None` with one. Default [`DriveInstant::default`].
+    #[cfg_attr(feature = "cli", arg(skip))]
     pub drive: Option<DriveInstant>,
 }
 
 impl CoilSource {
+    /// These coils driven by `signal`: a layout at the settings given
+    /// ([`DriveSettings::given`]; none given, none set, as a coils file
+    /// needs).
+    pub fn driven_by(&self, signal: &DriveSettings) -> CoilSource {
+        CoilSource {
+            drive: signal.given(),
+            ..self.clone()
+        }
+    }
+
     /// The layout named, or the default one.
     pub fn layout(&self) -> Layout {
         self.layout.unwrap_or_default()

@@ -20,8 +20,8 @@ pub struct Finished {
     pub summary: String,
 }
 
-/// How long a study took, and on how many threads.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How long a study took, and on how many threads (default: untimed).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Timing {
     /// Wall time (s).
     pub elapsed_s: f64,
@@ -107,6 +107,51 @@ pub struct MergeFiles {
     pub picture: Option<PathBuf>,
     /// The pictures' size; the default keeps the run's own.
     pub picture_size: PictureSize,
+}
+
+impl MergeFiles {
+    /// The files of merging the parts folders `dirs` into `out`, checked
+    /// before any work against the folders, `inputs` and each other: a
+    /// sweep's or reversal search's CSV and its provenance record (a
+    /// sweep's picture `plot` beside it, [`crate::fs::picture_beside`]), or
+    /// a Monte Carlo's or steering search's folder. Settings are named
+    /// `out`, `plot` and `parts`.
+    ///
+    /// # Errors
+    /// An input error naming the setting at fault; a parts folder that
+    /// cannot be read.
+    pub fn checked(
+        dirs: &[PathBuf],
+        out: PathBuf,
+        plot: (Option<&Path>, bool),
+        picture_size: PictureSize,
+        inputs: crate::fs::files::Files,
+    ) -> Result<MergeFiles> {
+        picture_size.validate()?;
+        let first = dirs
+            .first()
+            .ok_or_else(|| Error::input("parts", "no parts folder given"))?;
+        let job = super::job_in_parts(first)?;
+        let files = dirs.iter().fold(inputs, |f, d| f.input_folder("parts", d));
+        let with_record = super::provenance::with_record;
+        let mut picture = None;
+        match &job {
+            JobSpec::Sweep(_) => {
+                picture = crate::fs::picture_beside(plot.0, plot.1, &out)?;
+                with_record(files, "out", &out)
+                    .output("plot", picture.as_deref())
+                    .check()?;
+            }
+            JobSpec::Reversal(_) => with_record(files, "out", &out).check()?,
+            JobSpec::MonteCarlo(m) => files.check_in_folder("out", &out, &m.output_files()?)?,
+            JobSpec::Steer(s) => files.check_in_folder("out", &out, &s.output_files())?,
+        }
+        Ok(MergeFiles {
+            out,
+            picture,
+            picture_size,
+        })
+    }
 }
 
 /// Joins the parts folders `dirs` of any kind of sharded run into its

@@ -36,15 +36,39 @@ impl Default for ComputeOptions<'_> {
     }
 }
 
+/// Most points of a sweep computed in memory: its points and CSV are held
+/// (about 350 bytes a point), not streamed to a file as
+/// [`super::sweep::run_to_files`] does.
+pub const MAX_POINTS_IN_MEMORY: usize = 5_000_000;
+
+/// Refuses a sweep of more than [`MAX_POINTS_IN_MEMORY`] points.
+fn check_in_memory(spec: &JobSpec) -> Result<()> {
+    let JobSpec::Sweep(s) = spec else {
+        return Ok(());
+    };
+    if s.points() <= MAX_POINTS_IN_MEMORY {
+        return Ok(());
+    }
+    Err(crate::Error::invalid(
+        "ratio x frequency points",
+        s.points() as f64,
+        format!(
+            "at most {MAX_POINTS_IN_MEMORY} in memory (about 350 bytes a point): run larger grids with `twotail sweep`, which streams them to a file"
+        ),
+    ))
+}
+
 /// Computes the study `spec` whole, in memory: its output and the text of
 /// the manifest a parts folder of the same run would hold (the provenance
 /// of its files). Checks for a cancellation before each chunk.
 ///
 /// # Errors
 /// The specification's refusal ([`JobSpec::validate`]), a bad chunk size,
-/// a numerical failure, or [`crate::Error::Cancelled`].
+/// a numerical failure, or [`crate::Error::Cancelled`]; a sweep of more
+/// than [`MAX_POINTS_IN_MEMORY`] points.
 pub fn compute(spec: &JobSpec, o: &ComputeOptions) -> Result<(Output, String)> {
     spec.validate()?;
+    check_in_memory(spec)?;
     match spec {
         JobSpec::Sweep(s) => {
             let job = s.sweep_job()?;
@@ -78,6 +102,9 @@ fn whole<J: Job>(
 ) -> Result<(J::Output, usize, String)> {
     let chunk = chunk_size(job, o.chunk_size)?;
     let text = Manifest::new(spec.clone(), chunk, job.chunk_count(chunk)).text();
+    if let Some(note) = spec.long_run_note() {
+        o.progress.note(&note);
+    }
     let out = assemble(job, chunk, o.progress)?;
     Ok((out, chunk, text))
 }

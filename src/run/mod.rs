@@ -126,6 +126,18 @@ impl JobSpec {
         }
     }
 
+    /// A note before a long time-domain sweep or reversal search: its
+    /// points and roughly how long they take on the current pool
+    /// ([`crate::model::Model::warning`]).
+    pub fn long_run_note(&self) -> Option<String> {
+        match self {
+            JobSpec::Sweep(s) | JobSpec::Reversal(s) => {
+                s.model.warning(s.points(), rayon::current_num_threads())
+            }
+            _ => None,
+        }
+    }
+
     /// What its progress counts: `points` (sweeps and reversal searches),
     /// `samples` (Monte Carlo) or `robots` (steering searches).
     pub fn progress_unit(&self) -> &'static str {
@@ -170,6 +182,17 @@ impl Output {
         match self {
             Output::Sweep(o) => Some(&o.csv),
             Output::Reversal(o) => Some(&o.csv),
+            _ => None,
+        }
+    }
+
+    /// The columns of that CSV, from the typed rows (the values its cells
+    /// hold, bit for bit; a sweep whose CSV streamed to a file has none).
+    pub fn columns(&self) -> Option<crate::fs::table::Columns> {
+        use crate::study::sweep::csv::{reversal_columns, sweep_columns};
+        match self {
+            Output::Sweep(o) => Some(sweep_columns(&o.sweep.points)),
+            Output::Reversal(o) => Some(reversal_columns(&o.rows)),
             _ => None,
         }
     }
@@ -503,6 +526,9 @@ pub(crate) fn run_job<J: Job>(
     o: &RunOptions,
 ) -> Result<RunResult<J::Output>> {
     let chunk = chunk_size(job, o.chunk_size)?;
+    if let Some(note) = spec.long_run_note() {
+        o.progress.note(&note);
+    }
     let manifest = Manifest::new(spec.clone(), chunk, job.chunk_count(chunk));
     let (parts, computed, output) = run_stage(job, &o.parts, &manifest, o.shard, o.progress)?;
     Ok(match output {

@@ -402,10 +402,8 @@ pub fn monte_carlo_outputs(
         &monte_carlo_files::summary_json(spec, output),
     );
     let samples = out.join("samples.csv");
-    files.add(
-        &samples,
-        monte_carlo_files::samples_csv(spec, output, &samples)?,
-    );
+    let (bytes, columns) = monte_carlo_files::samples_csv(spec, output, &samples)?;
+    files.add_table(&samples, bytes, columns);
     let summary = out.join("summary.csv");
     files.add(
         &summary,

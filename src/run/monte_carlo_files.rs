@@ -6,12 +6,12 @@ use crate::study::uncertainty::McResult;
 use serde_json::json;
 use std::path::Path;
 
-/// `samples.csv`: one row per sample of every run.
+/// `samples.csv`, one row per sample of every run: its bytes and columns.
 pub(super) fn samples_csv(
     spec: &MonteCarloSpec,
     output: &McOutput,
     path: &Path,
-) -> Result<Vec<u8>> {
+) -> Result<(Vec<u8>, crate::fs::table::Columns)> {
     let first = &output.runs[0].0.setup;
     let mut columns = vec!["group_ratio".to_string(), "sample".to_string()];
     columns.extend(first.inputs.iter().map(|u| u.parameter.name().to_string()));
@@ -31,7 +31,8 @@ pub(super) fn samples_csv(
             rows.push(row);
         }
     }
-    crate::fs::table::table_bytes(&path.display().to_string(), &columns, &rows)
+    let bytes = crate::fs::table::table_bytes(&path.display().to_string(), &columns, &rows)?;
+    Ok((bytes, crate::fs::table::columns_of(&columns, &rows)))
 }
 
 /// `summary.csv`: one row per run and quantity.

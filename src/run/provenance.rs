@@ -19,6 +19,18 @@ pub fn provenance_path(out: &Path) -> PathBuf {
     out.with_file_name(name)
 }
 
+/// `files` with the output `out` and its provenance record, named `name`.
+pub fn with_record(
+    files: crate::fs::files::Files,
+    name: &str,
+    out: &Path,
+) -> crate::fs::files::Files {
+    let record = provenance_path(out);
+    files
+        .output(name, Some(out))
+        .output(&format!("{name}'s provenance record"), Some(&record))
+}
+
 /// A provenance record: the build's commit beside the manifest's fields.
 #[derive(Serialize)]
 struct Provenance<'m> {

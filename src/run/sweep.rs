@@ -588,6 +588,21 @@ pub struct SweepFiles<'p> {
     pub picture_size: crate::plot::PictureSize,
 }
 
+impl SweepFiles<'_> {
+    /// Checks the CSV (`out`), its provenance record and the picture
+    /// (`plot`, with its size) against `inputs` and each other, before any
+    /// work.
+    ///
+    /// # Errors
+    /// An input error naming the file's setting.
+    pub fn check(&self, inputs: crate::fs::files::Files) -> Result<()> {
+        self.picture_size.validate()?;
+        super::provenance::with_record(inputs, "out", self.out)
+            .output("plot", self.picture)
+            .check()
+    }
+}
+
 /// How [`run_to_files`] ended.
 #[derive(Debug, Clone)]
 pub enum SweepRun {

@@ -529,6 +529,28 @@ pub struct ReversalTarget {
 }
 
 impl ReversalTarget {
+    /// The search for `target_hz` from `reference` as `geometry` keeps its
+    /// lengths, up to `max_ratio`, with `model`; the picture its own SVG;
+    /// `config` what the user named the robot by (echoed in the JSON).
+    pub fn new(
+        reference: Robot,
+        geometry: Geometry,
+        model: crate::model::Model,
+        (target_hz, max_ratio): (f64, f64),
+        config: Option<String>,
+    ) -> ReversalTarget {
+        ReversalTarget {
+            reference,
+            geometry,
+            predictor: Predictor::new(model),
+            target_hz,
+            max_ratio,
+            picture_format: crate::plot::PictureFormat::default(),
+            picture_size: crate::plot::PictureSize::default(),
+            labels: crate::study::produced_by::ProducedBy::new(config),
+        }
+    }
+
     /// Checks the model, the target in `[1e-6, 1e6]` Hz, the largest ratio in
     /// `(1.02, 100]` and the geometry (not `explicit`).
     pub fn validate(&self) -> Result<()> {

@@ -160,12 +160,6 @@ impl IndentFiles {
         for c in curves {
             files = files.input("curve", Some(c));
         }
-        if let Some(p) = &self.table {
-            crate::fs::check_output("out", p)?;
-        }
-        if let Some((p, _)) = &self.robot {
-            crate::fs::check_output("robot_out", p)?;
-        }
         let files = files
             .output("out", self.table.as_deref())
             .output("robot_out", self.robot.as_ref().map(|(p, _)| p.as_path()));

@@ -1449,3 +1449,19 @@ fn a_single_frequency_reversal_search_and_a_fitted_ratio_are_refused() {
         &["--fit", "ratio cannot be fitted"],
     );
 }
+
+#[test]
+fn a_negative_number_is_a_value_the_library_checks() {
+    // Parsed as the option's value, not as a flag: the range check names it.
+    let files = [("p.csv", "x_mm,y_mm,z_mm\n0,0,0\n")];
+    let field = ["field", "--points", "p.csv", "--out", "f.csv"];
+    let imax = [&field[..], &["--imax-a", "-1"]].concat();
+    rejected(&imax, &files, &["--imax-a", "-1", "(0, 1e6]"]);
+    let tip = ["indent", "--curve", "c.csv", "--tip-poisson", "-2"];
+    rejected(&tip, &[], &["--tip-poisson", "-2", "(-1, 0.5]"]);
+    rejected(
+        &["uncertainty", "--samples", "-3"],
+        &[],
+        &["--samples", "-3"],
+    );
+}

@@ -408,3 +408,57 @@ fn a_monte_carlo_with_an_empty_group_list_is_refused_as_input() {
     );
     assert!(JobSpec::MonteCarlo(spec).validate().is_err());
 }
+
+/// The cells of a CSV the library wrote, column by column (an empty cell
+/// as NaN), read independently of the library's reader.
+fn csv_cells(bytes: &[u8]) -> Vec<(String, Vec<f64>)> {
+    let text = std::str::from_utf8(bytes).unwrap();
+    let mut lines = text.lines();
+    let names: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    for line in lines {
+        for (c, cell) in line.split(',').enumerate() {
+            columns[c].push(if cell.is_empty() {
+                f64::NAN
+            } else {
+                cell.parse().unwrap()
+            });
+        }
+    }
+    names.into_iter().zip(columns).collect()
+}
+
+#[test]
+fn typed_columns_are_the_csv_cells_bit_for_bit() {
+    let same = |typed: &[(String, Vec<f64>)], csv: &[u8]| {
+        let cells = csv_cells(csv);
+        assert_eq!(typed.len(), cells.len());
+        for ((n, a), (m, b)) in typed.iter().zip(&cells) {
+            assert_eq!(n, m);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(a), bits(b), "column {n}");
+        }
+    };
+    let options = twotail::run::ComputeOptions::default();
+    // A sweep, and a reversal search with ratios of one, several and no root.
+    for job in [
+        JobSpec::Sweep(sweep_spec()),
+        JobSpec::Reversal(sweep_spec()),
+    ] {
+        let (output, _) = twotail::run::compute(&job, &options).unwrap();
+        same(&output.columns().unwrap(), output.csv().unwrap());
+    }
+    let (output, manifest) =
+        twotail::run::compute(&JobSpec::MonteCarlo(mc_spec()), &options).unwrap();
+    let timing = twotail::run::Timing::default();
+    let spec = JobSpec::MonteCarlo(mc_spec());
+    let done = twotail::run::finished(&spec, &output, &manifest, Path::new("u"), timing).unwrap();
+    let samples = done.outputs.columns("samples.csv").unwrap();
+    same(samples, done.outputs.get("samples.csv").unwrap());
+    let doc = done.outputs.document("summary.json").unwrap();
+    let text = done.outputs.text("summary.json").unwrap();
+    assert_eq!(
+        doc,
+        &serde_json::from_str::<serde_json::Value>(text).unwrap()
+    );
+}

@@ -8,14 +8,23 @@ use twotail::model::{Model, ModelKind};
 use twotail::run::{RunOptions, Shard};
 use twotail::{BeamModel, Robot};
 
-/// The robot: a robot file or a shipped robot's name.
+/// The robot: a robot file or a shipped robot's name (each command says
+/// what it is to it, [`config_help`]).
 #[derive(Args, Clone)]
 pub struct RobotArgs {
-    /// The robot: a robot file (JSON, see `twotail params`) or a shipped robot's name (`twotail
-    /// params --list`; an existing file of that name wins) [default: the paper's Figure 2a
-    /// robot, figure2a].
     #[arg(long, value_name = "FILE|NAME")]
     pub config: Option<PathBuf>,
+}
+
+/// The robot, the model and the threads of a study.
+#[derive(Args, Clone)]
+pub struct StudyBase {
+    #[command(flatten)]
+    pub robot: RobotArgs,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
 }
 
 /// The help of `--config` for a command that uses the robot as `role`
@@ -46,7 +55,7 @@ impl RobotArgs {
     /// The robot of `--config`, or the default one.
     pub fn robot(&self) -> anyhow::Result<Robot> {
         Ok(match &self.config {
-            Some(given) => robot_source("--config", given)?.robot()?,
+            Some(given) => twotail::data::robots::resolve("--config", given)?.robot()?,
             None => Robot::default(),
         })
     }
@@ -61,17 +70,13 @@ impl RobotArgs {
     pub fn file(&self) -> Option<&Path> {
         robot_file(self.config.as_deref())
     }
-}
 
-/// The robot that the flag `flag` gave as `given`: a file, or a shipped
-/// robot's name ([`twotail::data::robots::resolve`]).
-pub fn robot_source(flag: &str, given: &Path) -> anyhow::Result<twotail::data::robots::Source> {
-    Ok(twotail::data::robots::resolve(flag, given)?)
-}
-
-/// The robot of a flag that takes a robot file or a shipped robot's name.
-pub fn load_robot(flag: &str, given: &Path) -> anyhow::Result<Robot> {
-    Ok(robot_source(flag, given)?.robot()?)
+    /// The command's files, named by flag, with `--config` as an input.
+    pub fn inputs(&self) -> Files {
+        Files::new()
+            .named_by(flag_name)
+            .input("config", self.file())
+    }
 }
 
 pub use twotail::data::robots::{file_of as robot_file, label_of as robot_label};
@@ -200,7 +205,7 @@ impl ShardArgs {
     /// `files` with the parts folder of the output `out`, in which no
     /// output may lie.
     pub fn files(&self, files: Files, out: &Path) -> anyhow::Result<Files> {
-        Ok(files.input_folder("--parts", &self.parts_dir(out)?))
+        Ok(files.input_folder("parts", &self.parts_dir(out)?))
     }
 
     fn parts_dir(&self, out: &Path) -> anyhow::Result<PathBuf> {
@@ -325,14 +330,6 @@ pub fn flagged(e: twotail::Error) -> anyhow::Error {
 
 pub use twotail::fs::files::Files;
 
-/// `out` and its provenance record, as outputs of `flag`.
-pub fn with_provenance(files: Files, flag: &str, out: &Path) -> Files {
-    let prov = twotail::run::provenance::provenance_path(out);
-    files
-        .output(flag, Some(out))
-        .output(&format!("{flag}'s provenance record"), Some(&prov))
-}
-
 /// A progress bar on stderr (hidden when stderr is not a terminal); notes
 /// go to stderr as `twotail: ...`. Each stage of the work (a sweep's points,
 /// then its reversals) runs the bar afresh with its own unit.
@@ -401,11 +398,4 @@ pub fn command_line() -> String {
         .map(|a| a.to_string_lossy().into_owned())
         .collect::<Vec<_>>()
         .join(" ")
-}
-
-/// Warns on stderr before a long run: `points` of `model` on `threads`.
-pub fn warn_if_long(model: &Model, points: usize, threads: usize) {
-    if let Some(w) = model.warning(points, threads) {
-        eprintln!("twotail: {w}");
-    }
 }

@@ -13,7 +13,7 @@
 mod args;
 mod cmd;
 
-use clap::{CommandFactory, Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 /// The command line: one subcommand a study.
@@ -72,8 +72,22 @@ enum Command {
     },
 }
 
+/// The command line in which every option takes a negative number as its
+/// value (`--omega-z-rad -0.5`, `--samples -3`), so that the library's
+/// range check, not the parser, names a bad one.
+fn command() -> clap::Command {
+    fn negatives(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|a| {
+            let takes = a.get_action().takes_values();
+            a.allow_negative_numbers(takes)
+        })
+        .mut_subcommands(negatives)
+    }
+    negatives(Cli::command())
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = Cli::from_arg_matches(&command().get_matches()).unwrap_or_else(|e| e.exit());
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
@@ -107,12 +121,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Compare(a) => cmd::compare::compare(a),
         Command::Merge(a) => cmd::merge::merge(a),
         Command::Completions { shell } => {
-            clap_complete::generate(
-                shell,
-                &mut Cli::command(),
-                "twotail",
-                &mut std::io::stdout(),
-            );
+            clap_complete::generate(shell, &mut command(), "twotail", &mut std::io::stdout());
             Ok(())
         }
     }

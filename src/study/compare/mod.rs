@@ -187,6 +187,24 @@ impl CompareSpec {
         Ok(())
     }
 
+    /// A note before a comparison with the time-domain model, which takes
+    /// about a minute; `None` with the steady model alone.
+    pub fn note(&self) -> Option<&'static str> {
+        let slow = self.models.iter().any(|m| !m.is_steady());
+        slow.then_some("the time-domain model takes about a minute for these tables")
+    }
+
+    /// What a face prints of the comparison `c`, computed in `elapsed_s`
+    /// and written to the folder `out`: both tables and the files.
+    pub fn report(&self, c: &Comparison, out: &std::path::Path, elapsed_s: f64) -> String {
+        format!(
+            "{}{}computed in {elapsed_s:.1} s; wrote {}/compare_reversals.csv, compare_speeds.csv, compare.json and pictures\n",
+            c.reversal_table(self.reference.drive.band_hz),
+            c.speed_table(&self.speeds),
+            out.display()
+        )
+    }
+
     /// Computes every cell, in parallel (on the current rayon pool).
     pub fn compute(&self) -> Result<Comparison> {
         self.validate()?;

@@ -27,10 +27,6 @@ impl FitFiles {
     /// Fails unless every file can be written and none replaces one of
     /// `inputs` or another (names `out`, `robot_out`, `plot`).
     pub fn check(&self, inputs: Files) -> Result<()> {
-        crate::fs::check_output("out", &self.out)?;
-        if let Some(p) = &self.robot {
-            crate::fs::check_output("robot_out", p)?;
-        }
         if let Some(p) = &self.picture {
             crate::fs::check_picture("plot", p)?;
         }

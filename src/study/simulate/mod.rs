@@ -448,6 +448,17 @@ pub fn trajectory_csv(trajectory: &[[f64; 4]]) -> Result<String> {
     Ok(text)
 }
 
+/// The columns of [`trajectory_csv`], `time_s`, `x_um`, `y_um`,
+/// `head_angle_rad`: the values its cells hold, bit for bit.
+pub fn trajectory_columns(trajectory: &[[f64; 4]]) -> crate::fs::table::Columns {
+    let column = |k: usize, scale: f64| trajectory.iter().map(|p| p[k] * scale).collect();
+    let names = ["time_s", "x_um", "y_um", "head_angle_rad"];
+    let scales = [1.0, 1e6, 1e6, 1.0];
+    (0..4)
+        .map(|k| (names[k].to_string(), column(k, scales[k])))
+        .collect()
+}
+
 /// The strobe's shapes as CSV `time_s,tail,node,x_um,y_um`.
 pub fn shapes_csv(strobe: &[StrobeFrame]) -> String {
     let mut text = String::from("time_s,tail,node,x_um,y_um\n");

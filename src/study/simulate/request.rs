@@ -140,9 +140,6 @@ impl SimulateFiles {
         ];
         let mut files = inputs;
         for (name, path) in named {
-            if let Some(p) = path {
-                crate::fs::check_output(name, p)?;
-            }
             files = files.output(name, path.as_deref());
         }
         if let Some(p) = &self.picture {

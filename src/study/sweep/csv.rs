@@ -54,22 +54,7 @@ pub fn sweep_rows(points: &[SweepPoint], first: usize) -> Result<Vec<u8>> {
             let mut buf = Vec::with_capacity(chunk.len() * 256);
             for (j, p) in chunk.iter().enumerate() {
                 let i = first + ci * ROWS_PER_CHUNK + j;
-                let values = [
-                    p.ratio,
-                    p.frequency,
-                    p.velocity * 1e6,
-                    p.head_angle_amplitude,
-                    p.thrust_short,
-                    p.thrust_long,
-                    p.thrust_head,
-                    p.head_lateral_amplitude * 1e6,
-                    p.sperm_short,
-                    p.sperm_long,
-                    p.velocity_scale * 1e6,
-                    p.balance_residual,
-                    p.periodic_error * 1e6,
-                ];
-                for (c, v) in values.into_iter().enumerate() {
+                for (c, v) in row_values(p).into_iter().enumerate() {
                     if c > 0 {
                         buf.push(b',');
                     }
@@ -81,6 +66,54 @@ pub fn sweep_rows(points: &[SweepPoint], first: usize) -> Result<Vec<u8>> {
         })
         .collect::<Result<_>>()?;
     Ok(chunks.concat())
+}
+
+/// The cells of `p`'s row, in the units of [`SWEEP_COLUMNS`].
+fn row_values(p: &SweepPoint) -> [f64; 13] {
+    [
+        p.ratio,
+        p.frequency,
+        p.velocity * 1e6,
+        p.head_angle_amplitude,
+        p.thrust_short,
+        p.thrust_long,
+        p.thrust_head,
+        p.head_lateral_amplitude * 1e6,
+        p.sperm_short,
+        p.sperm_long,
+        p.velocity_scale * 1e6,
+        p.balance_residual,
+        p.periodic_error * 1e6,
+    ]
+}
+
+/// The columns of the sweep CSV of `points` ([`SWEEP_COLUMNS`]), the
+/// values its rows hold, bit for bit.
+pub fn sweep_columns(points: &[SweepPoint]) -> crate::fs::table::Columns {
+    let rows: Vec<[f64; 13]> = points.iter().map(row_values).collect();
+    let column = |c: usize| rows.iter().map(|r| r[c]).collect();
+    (0..SWEEP_COLUMNS.len())
+        .map(|c| (SWEEP_COLUMNS[c].to_string(), column(c)))
+        .collect()
+}
+
+/// The columns of the reversal CSV of `rows`: `ratio` and `reversal_hz`,
+/// one entry per root, NaN for a ratio without one (the empty cell).
+pub fn reversal_columns(rows: &[ReversalRow]) -> crate::fs::table::Columns {
+    let mut ratio = Vec::new();
+    let mut reversal = Vec::new();
+    for r in rows {
+        let roots = if r.roots.is_empty() {
+            &[f64::NAN][..]
+        } else {
+            &r.roots
+        };
+        for &f in roots {
+            ratio.push(r.ratio);
+            reversal.push(f);
+        }
+    }
+    vec![("ratio".into(), ratio), ("reversal_hz".into(), reversal)]
 }
 
 /// Writes a sweep as CSV to any writer: [`sweep_header`], then

@@ -60,6 +60,19 @@ impl Grid {
         Grid::parse_checked(flag, text, &|v| domain.contains(v), domain.text)
     }
 
+    /// The grid of `values` (a face's numbers, as a list's text would give
+    /// them), every one in `domain`; `flag` names the setting in errors.
+    pub fn values_in(flag: &str, values: Vec<f64>, domain: &crate::domain::Domain) -> Result<Grid> {
+        if let Some(&v) = values.iter().find(|&&v| !domain.contains(v)) {
+            return Err(Error::invalid(
+                flag,
+                v,
+                format!("every value in {}", domain.text),
+            ));
+        }
+        Grid::list(flag, values)
+    }
+
     /// [`Grid::parse`] with every value (and a range's START and STOP,
     /// before the range is built) passing `inside`, the valid `range` in
     /// words.

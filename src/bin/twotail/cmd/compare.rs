@@ -74,24 +74,22 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let pool = args.threads.pool()?;
     let spec = args.request()?.spec().map_err(flagged)?;
     let files = Files::new()
-        .input("--config", robot_file(args.config.as_deref()))
-        .input("--speeds-config", robot_file(args.speeds_config.as_deref()))
-        .input("--reversals", args.reversals.as_deref())
-        .input("--speeds", args.speeds.as_deref());
-    files.check_in_folder("--out", &args.out, &spec.output_files())?;
-    if spec.models.iter().any(|m| !m.is_steady()) {
-        eprintln!("twotail: the time-domain model takes about a minute for these tables");
+        .named_by(crate::args::flag_name)
+        .input("config", robot_file(args.config.as_deref()))
+        .input("speeds_config", robot_file(args.speeds_config.as_deref()))
+        .input("reversals", args.reversals.as_deref())
+        .input("speeds", args.speeds.as_deref());
+    files
+        .check_in_folder("out", &args.out, &spec.output_files())
+        .map_err(flagged)?;
+    if let Some(note) = spec.note() {
+        eprintln!("twotail: {note}");
     }
     let started = std::time::Instant::now();
     let c = pool.install(|| spec.compute())?;
     let elapsed = started.elapsed().as_secs_f64();
-    print!("{}", c.reversal_table(spec.reference.drive.band_hz));
-    print!("{}", c.speed_table(&spec.speeds));
     pool.install(|| comparison_outputs(&spec, &c, &args.out))?
         .commit()?;
-    println!(
-        "computed in {elapsed:.1} s; wrote {}/compare_reversals.csv, compare_speeds.csv, compare.json and pictures",
-        args.out.display()
-    );
+    print!("{}", spec.report(&c, &args.out, elapsed));
     Ok(())
 }

@@ -2,12 +2,11 @@
 //! ([`twotail::study::design`]): the ratio for a target reversal here, the
 //! steering search in `steer.rs`.
 
-use crate::args::{Files, ModelArgs, RobotArgs, SizeArgs, ThreadArgs, flagged};
+use crate::args::{SizeArgs, StudyBase, flagged};
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
 use twotail::study::design::ReversalTarget;
-use twotail::study::predict::Predictor;
 
 #[derive(Args)]
 pub struct DesignArgs {
@@ -33,31 +32,22 @@ enum DesignMode {
 ))))]
 pub struct DesignModel {
     #[command(flatten)]
-    pub robot: RobotArgs,
-    #[command(flatten)]
-    pub model: ModelArgs,
-    #[command(flatten)]
-    pub threads: ThreadArgs,
+    pub base: StudyBase,
 }
 
 #[derive(Args)]
 struct ReversalDesignArgs {
     #[command(flatten)]
     base: DesignModel,
-    /// The target reversal frequency (Hz), in (0, 1e6].
-    #[arg(long, value_name = "F", allow_hyphen_values = true)]
+    /// The target reversal frequency (Hz), in [1e-6, 1e6].
+    #[arg(long, value_name = "F")]
     target_hz: f64,
     /// What stays fixed as the ratio changes: fixed-short (the robot file's short tail),
     /// fixed-long or fixed-total.
     #[arg(long, value_name = "G", default_value = "fixed-short")]
     geometry: String,
     /// Largest ratio searched, in (1.02, 100].
-    #[arg(
-        long,
-        value_name = "R",
-        default_value_t = 3.0,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "R", default_value_t = 3.0)]
     max_ratio: f64,
     /// Output folder (created if missing): design_reversal.csv, .json and a picture.
     #[arg(long, value_name = "DIR", default_value = "design")]
@@ -77,20 +67,24 @@ pub fn design(args: DesignArgs) -> anyhow::Result<()> {
 }
 
 fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
+    let base = &args.base.base;
     let target = ReversalTarget {
-        reference: args.base.robot.robot()?,
-        geometry: Geometry::parse("--geometry", &args.geometry)?,
-        predictor: Predictor::new(args.base.model.model()?),
-        target_hz: args.target_hz,
-        max_ratio: args.max_ratio,
         picture_format: args.format,
         picture_size: args.size.size()?,
-        labels: twotail::study::produced_by::ProducedBy::new(args.base.robot.label()),
+        ..ReversalTarget::new(
+            base.robot.robot()?,
+            Geometry::parse("--geometry", &args.geometry)?,
+            base.model.model()?,
+            (args.target_hz, args.max_ratio),
+            base.robot.label(),
+        )
     };
     target.validate().map_err(flagged)?;
-    let pool = args.base.threads.pool()?;
-    let files = Files::new().input("--config", args.base.robot.file());
-    files.check_in_folder("--out", &args.out, &target.output_files())?;
+    let pool = args.base.base.threads.pool()?;
+    let files = args.base.base.robot.inputs();
+    files
+        .check_in_folder("out", &args.out, &target.output_files())
+        .map_err(flagged)?;
     let designs = pool.install(|| target.designs())?;
     print!("{}", target.table(&designs));
     for note in target.notes() {

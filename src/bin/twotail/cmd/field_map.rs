@@ -1,27 +1,23 @@
 //! `twotail field-map`: pictures of the coil field over a plane and over
 //! one period ([`twotail::study::field::FieldMapRequest`]).
 
-use super::field::{CoilArgs, SignalArgs, warn};
+use super::field::warn;
 use crate::args::{Files, flagged};
 use clap::Args;
 use std::path::PathBuf;
+use twotail::magnet::instant::{CoilSource, DriveSettings};
 use twotail::magnet::map::Plane;
 use twotail::study::field::{FieldMapFiles, FieldMapRequest};
 
 #[derive(Args)]
 pub struct FieldMapArgs {
     #[command(flatten)]
-    source: CoilArgs,
+    source: CoilSource,
     /// The plane through the centre.
     #[arg(long, value_enum, default_value_t = FieldMapRequest::default().plane)]
     plane: Plane,
     /// Half-width of the mapped square (mm), in (0, 1e4].
-    #[arg(
-        long,
-        value_name = "MM",
-        default_value_t = FieldMapRequest::default().extent_mm,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "MM", default_value_t = FieldMapRequest::default().extent_mm)]
     extent_mm: f64,
     /// Grid points along each side, in [2, 2000].
     #[arg(long, value_name = "N", default_value_t = FieldMapRequest::default().resolution)]
@@ -35,7 +31,7 @@ pub struct FieldMapArgs {
     #[command(flatten)]
     size: crate::args::SizeArgs,
     #[command(flatten)]
-    signal: SignalArgs,
+    signal: DriveSettings,
 }
 
 pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
@@ -49,7 +45,7 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
         .input("coils", args.source.coils.as_deref());
     files.check(inputs).map_err(flagged)?;
     let request = FieldMapRequest {
-        source: args.source.driven(&args.signal),
+        source: args.source.driven_by(&args.signal),
         plane: args.plane,
         extent_mm: args.extent_mm,
         resolution: args.resolution,

@@ -1,9 +1,7 @@
 //! `twotail fit`: calibration of robot parameters to measurements
 //! ([`twotail::study::fit`]), for one or more geometry hypotheses.
 
-use crate::args::{
-    Files, ModelArgs, PlotArgs, RobotArgs, ThreadArgs, flagged, load_robot, robot_file,
-};
+use crate::args::{PlotArgs, StudyBase, flagged, robot_file};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::study::fit::render::fit_table;
@@ -16,11 +14,7 @@ use twotail::study::fit::{FitAsk, FitFiles, SdMeaning, parse_bound};
 ))))]
 pub struct FitArgs {
     #[command(flatten)]
-    pub robot: RobotArgs,
-    #[command(flatten)]
-    pub model: ModelArgs,
-    #[command(flatten)]
-    pub threads: ThreadArgs,
+    pub base: StudyBase,
     /// Reversal frequencies: CSV with columns ratio,reversal_hz,sd_hz (optional ratio_sd, n,
     /// short_length_um, long_length_um; `none` = no reversal in the band). Default, when
     /// neither --reversals nor --speeds is given: the paper's Figure 6 (data/experiments).
@@ -72,18 +66,18 @@ pub struct FitArgs {
 /// The calibration the flags ask for.
 fn ask(args: &FitArgs) -> anyhow::Result<FitAsk> {
     let speed_robot = match &args.speeds_config {
-        Some(p) => Some(load_robot("--speeds-config", p)?),
+        Some(p) => Some(twotail::data::robots::resolve("--speeds-config", p)?.robot()?),
         None => None,
     };
     let bounds = args.bounds.iter().map(|b| parse_bound("--bound", b));
     Ok(FitAsk {
-        reference: args.robot.robot()?,
-        config: args.robot.label(),
+        reference: args.base.robot.robot()?,
+        config: args.base.robot.label(),
         speed_robot,
         reversals: args.reversals.clone(),
         speeds: args.speeds.clone(),
         sd: SdMeaning::parse("--sd", &args.sd)?,
-        model: args.model.model()?,
+        model: args.base.model.model()?,
         fit: args.fit.clone(),
         bounds: bounds.collect::<twotail::Result<_>>()?,
         geometry: args.geometry.clone(),
@@ -99,9 +93,10 @@ fn files(args: &FitArgs) -> anyhow::Result<FitFiles> {
         picture_size: args.plot.size.size()?,
         robot: args.robot_out.clone(),
     };
-    let inputs = Files::new()
-        .named_by(crate::args::flag_name)
-        .input("config", args.robot.file())
+    let inputs = args
+        .base
+        .robot
+        .inputs()
         .input("reversals", args.reversals.as_deref())
         .input("speeds", args.speeds.as_deref())
         .input("speeds_config", robot_file(args.speeds_config.as_deref()));
@@ -111,7 +106,7 @@ fn files(args: &FitArgs) -> anyhow::Result<FitFiles> {
 
 pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     let ask = ask(&args)?;
-    let pool = args.threads.pool()?;
+    let pool = args.base.threads.pool()?;
     let files = files(&args)?;
     let (request, labels) = ask.request().map_err(flagged)?;
     let started = std::time::Instant::now();

@@ -1,7 +1,7 @@
 //! `twotail indent`: the tail modulus from nanoindentation curves
 //! (Oliver-Pharr, [`twotail::data::indent`]).
 
-use crate::args::{Files, RobotArgs, flagged};
+use crate::args::{RobotArgs, flagged};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::Robot;
@@ -20,52 +20,22 @@ pub struct IndentArgs {
     #[arg(long, value_enum, default_value_t = TipShape::Sphere)]
     tip: TipShape,
     /// Tip radius (um) of a sphere or paraboloid, in (0, 1e4].
-    #[arg(
-        long,
-        value_name = "R",
-        default_value_t = DEFAULT_TIP_RADIUS_UM,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "R", default_value_t = DEFAULT_TIP_RADIUS_UM)]
     tip_radius_um: f64,
     /// Tip Young's modulus (Pa), > 0.
-    #[arg(
-        long,
-        value_name = "PA",
-        default_value_t = IndentParams::default().tip_modulus,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "PA", default_value_t = IndentParams::default().tip_modulus)]
     tip_modulus_pa: f64,
     /// Tip Poisson ratio, in (-1, 0.5].
-    #[arg(
-        long,
-        value_name = "NU",
-        default_value_t = IndentParams::default().tip_poisson,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "NU", default_value_t = IndentParams::default().tip_poisson)]
     tip_poisson: f64,
     /// Sample Poisson ratio, in (-1, 0.5].
-    #[arg(
-        long,
-        value_name = "NU",
-        default_value_t = IndentParams::default().sample_poisson,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "NU", default_value_t = IndentParams::default().sample_poisson)]
     sample_poisson: f64,
     /// Contact-depth geometry factor epsilon, in (0, 1].
-    #[arg(
-        long,
-        value_name = "EPS",
-        default_value_t = IndentParams::default().epsilon,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "EPS", default_value_t = IndentParams::default().epsilon)]
     epsilon: f64,
     /// Fraction of the unloading fitted, from the top, in (0, 1].
-    #[arg(
-        long,
-        value_name = "F",
-        default_value_t = IndentParams::default().fit_fraction,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "F", default_value_t = IndentParams::default().fit_fraction)]
     fit_fraction: f64,
     /// Output CSV, one row per curve.
     #[arg(long, value_name = "FILE")]
@@ -109,10 +79,9 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
         robot: args.robot_out.clone().map(|p| (p, Robot::default())),
         pictures: args.plot.clone().map(|d| (d, args.format, size)),
     };
-    let inputs = Files::new()
-        .named_by(crate::args::flag_name)
-        .input("config", args.robot.file());
-    files.check(&args.curve, inputs).map_err(flagged)?;
+    files
+        .check(&args.curve, args.robot.inputs())
+        .map_err(flagged)?;
     let robot = args.robot.robot()?;
     let set = analyse_curves(&args.curve, &params)?;
     for note in set.notes() {

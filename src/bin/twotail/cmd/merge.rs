@@ -1,10 +1,10 @@
 //! `twotail merge`: the parts folders of a sharded run joined into its
 //! output, through the library's [`twotail::run::merge`].
 
-use crate::args::{Bar, Files, PlotArgs, flagged, with_provenance};
+use crate::args::{Bar, Files, PlotArgs, flagged};
 use clap::Args;
-use std::path::{Path, PathBuf};
-use twotail::run::{JobSpec, MergeFiles, MergeOptions, merge_into};
+use std::path::PathBuf;
+use twotail::run::{MergeFiles, MergeOptions, merge_into};
 
 #[derive(Args)]
 pub struct MergeArgs {
@@ -21,55 +21,19 @@ pub struct MergeArgs {
 }
 
 pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
-    let size = args.plot.size.size()?;
-    let first = args.parts.first().expect("clap requires --parts");
-    let job = twotail::run::job_in_parts(first).map_err(flagged)?;
-    let mut files = Files::new();
-    for dir in &args.parts {
-        files = files.input_folder("--parts", dir);
-    }
-    let out = &args.out;
-    let picture = match &job {
-        JobSpec::Sweep(_) => {
-            twotail::fs::check_output("--out", out)?;
-            args.plot.picture(out)?
-        }
-        _ => None,
-    };
-    let files = match &job {
-        JobSpec::Sweep(_) => {
-            with_provenance(files, "--out", out).output("--plot", picture.as_deref())
-        }
-        JobSpec::Reversal(_) => {
-            twotail::fs::check_output("--out", out)?;
-            with_provenance(files, "--out", out)
-        }
-        JobSpec::MonteCarlo(m) => folder(files, out, &m.output_files()?)?,
-        JobSpec::Steer(s) => folder(files, out, &s.output_files())?,
-    };
-    files.check()?;
+    let plot = (args.plot.plot.as_deref(), args.plot.no_plot);
+    let inputs = Files::new().named_by(crate::args::flag_name);
+    let target = MergeFiles::checked(&args.parts, args.out, plot, args.plot.size.size()?, inputs)
+        .map_err(flagged)?;
     // A sweep's picture draws its reversals: the merge refines them, with
     // progress and resumably, in the first parts folder.
     let bar = Bar::new(twotail::run::refine::STAGE);
     let options = MergeOptions {
-        refine_reversals: picture.is_some(),
+        refine_reversals: target.picture.is_some(),
         progress: &bar,
         command: Some(crate::args::command_line()),
     };
-    let target = MergeFiles {
-        out: out.clone(),
-        picture,
-        picture_size: size,
-    };
-    print!(
-        "{}",
-        merge_into(&args.parts, &options, &target).map_err(flagged)?
-    );
+    let lines = merge_into(&args.parts, &options, &target).map_err(flagged)?;
+    print!("{lines}");
     Ok(())
-}
-
-/// `files` with the output folder `out` of `names`, checked.
-fn folder(files: Files, out: &Path, names: &[String]) -> anyhow::Result<Files> {
-    twotail::fs::check_output_dir("--out", out, names)?;
-    Ok(files.outputs_in("--out", out, names))
 }

@@ -1,10 +1,10 @@
 //! `twotail params`: a robot file to start from, and the shipped robots
 //! ([`twotail::data::robots`]).
 
-use crate::args::{RobotArgs, robot_source};
+use crate::args::RobotArgs;
 use clap::Args;
 use std::path::PathBuf;
-use twotail::data::robots::{self, Source};
+use twotail::data::robots;
 
 #[derive(Args)]
 #[command(mut_arg("config", |a| a.help(
@@ -23,40 +23,9 @@ pub struct ParamsArgs {
     list: bool,
 }
 
-/// Longest provenance summary `--list` prints, in characters.
-const SUMMARY_CHARS: usize = 100;
-
-/// The first sentence of `provenance`, cut at a word before
-/// [`SUMMARY_CHARS`] characters.
-fn summary(provenance: &str) -> String {
-    let first = provenance
-        .split_once(". ")
-        .map_or(provenance, |(s, _)| s)
-        .trim_end_matches('.');
-    if first.chars().count() <= SUMMARY_CHARS {
-        return format!("{first}.");
-    }
-    let cut: String = first.chars().take(SUMMARY_CHARS).collect();
-    let word = cut.rsplit_once(' ').map_or(cut.as_str(), |(w, _)| w);
-    format!("{}...", word.trim_end_matches([',', ':', ';']))
-}
-
-/// The shipped robots, one a line: name, whether it is the default, and
-/// what it is.
-fn list() -> String {
-    let width = robots::names().iter().map(|n| n.len()).max().unwrap_or(0);
-    let mut text = String::new();
-    for name in robots::names() {
-        let tag = if name == "figure2a" { "(default) " } else { "" };
-        let about = robots::provenance(name).map_or(String::new(), |p| summary(&p));
-        text.push_str(&format!("{name:width$}  {tag}{about}\n"));
-    }
-    text
-}
-
 pub fn params(args: ParamsArgs) -> anyhow::Result<()> {
     if args.list {
-        print!("{}", list());
+        print!("{}", robots::listing());
         return Ok(());
     }
     let given = match (&args.robot, &args.config.config) {
@@ -66,30 +35,8 @@ pub fn params(args: ParamsArgs) -> anyhow::Result<()> {
     };
     let text = match given {
         None => twotail::Robot::default().to_json(),
-        Some((flag, p)) => match robot_source(flag, p)? {
-            Source::Shipped(name) => robots::text(name)
-                .expect("a shipped name")
-                .trim_end()
-                .to_string(),
-            file => file.robot()?.to_json(),
-        },
+        Some((flag, p)) => robots::resolve(flag, p)?.text()?,
     };
     println!("{text}");
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_summary_is_the_first_sentence_cut_at_a_word() {
-        assert_eq!(summary("Short one. Then more."), "Short one.");
-        let long = "word ".repeat(40);
-        let s = summary(&long);
-        assert!(
-            s.ends_with("word...") && s.chars().count() <= SUMMARY_CHARS + 3,
-            "{s}"
-        );
-    }
 }

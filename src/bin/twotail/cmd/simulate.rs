@@ -1,7 +1,7 @@
 //! `twotail simulate`: one robot in the time domain
 //! ([`twotail::study::simulate`]).
 
-use crate::args::{Files, RobotArgs, SizeArgs, flagged};
+use crate::args::{RobotArgs, SizeArgs, flagged};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::magnet::schedule::DriveSchedule;
@@ -14,13 +14,12 @@ pub struct SimulateArgs {
     #[command(flatten)]
     robot: RobotArgs,
     /// Length ratio l_long / l_short in [1, 100] (overrides the file's).
-    #[arg(long, value_name = "R", allow_hyphen_values = true)]
+    #[arg(long, value_name = "R")]
     ratio: Option<f64>,
     #[arg(
         help = format!("Drive frequency (Hz), in {}", twotail::domain::TIME_DOMAIN_FREQUENCY_HZ.text),
         long,
         value_name = "F",
-        allow_hyphen_values = true,
         required_unless_present = "schedule"
     )]
     freq: Option<f64>,
@@ -30,7 +29,7 @@ pub struct SimulateArgs {
     #[arg(long, value_enum, default_value_t = DriveKind::Ideal)]
     drive: DriveKind,
     #[command(flatten)]
-    coils: crate::cmd::field::CoilArgs,
+    coils: twotail::magnet::instant::CoilSource,
     /// A drive schedule instead: CSV with columns duration_s,frequency_hz,omega_z_rad, run segment after segment.
     #[arg(long, value_name = "FILE", conflicts_with_all = ["freq", "periods", "shapes"])]
     schedule: Option<PathBuf>,
@@ -46,22 +45,12 @@ pub struct SimulateArgs {
         long,
         value_name = "TOL",
         default_value_t = twotail::numerics::ode::OdeParams::default().rel_tol,
-        allow_hyphen_values = true
     )]
     rel_tol: f64,
     /// Trajectory CSV: time_s,x_um,y_um,head_angle_rad at every step: the head centre and the
-    /// body axis's angle in the coils' lab frame, origin at the workspace centre.
-    ///
-    /// The lab frame is the coils' (docs/model.md section 1): the origin at the workspace
-    /// centre, x along the axis of coils A and C, y along that of B and D, angles
-    /// counter-clockwise from +x. x_um, y_um are the head centre's position. head_angle_rad is
-    /// the angle from lab +x of the body axis, the body frame's +x: the head's magnetic moment,
-    /// pointing from the head to the short tail. The mean field points along +y, so a
-    /// fixed-frequency run starts with the robot along +y (head_angle_rad near pi/2, the head
-    /// centre shifted off the origin by the beat's first harmonic) and a positive mean
-    /// velocity (short tail ahead, below the reversal) moves it toward +y. A schedule row
-    /// turns the mean field to the heading pi/2 - omega_z_rad from +x, and the row's velocity
-    /// is measured along that heading.
+    /// body axis's angle from +x in the coils' lab frame (origin at the workspace centre, x
+    /// along coils A and C). A schedule row turns the mean field to the heading pi/2 - omega_z_rad
+    /// from +x, along which its velocity is measured (docs/guide.md says more).
     #[arg(long, value_name = "FILE")]
     out: Option<PathBuf>,
     /// Tail shapes over the last period, 16 instants: time_s,tail,node,x_um,y_um.
@@ -90,7 +79,7 @@ impl SimulateArgs {
             segments: Some(self.segments),
             rel_tol: Some(self.rel_tol),
             drive: self.drive,
-            coils: self.coils.coils(),
+            coils: self.coils.clone(),
         })
     }
 
@@ -110,9 +99,7 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
     let request = args.request()?;
     let sim = request.simulation().map_err(flagged)?;
     let files = args.files()?;
-    let inputs = Files::new()
-        .named_by(crate::args::flag_name)
-        .input("config", args.robot.file())
+    let inputs = (args.robot.inputs())
         .input("coils", args.coils.coils.as_deref())
         .input("schedule", args.schedule.as_deref());
     files.check(inputs).map_err(flagged)?;

@@ -2,7 +2,7 @@
 //! a library job ([`twotail::run::steer`]) run whole or sharded.
 
 use super::design::DesignModel;
-use crate::args::{Files, ShardArgs, SizeArgs, flagged, run_study};
+use crate::args::{ShardArgs, SizeArgs, flagged, run_study};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::run::JobSpec;
@@ -54,14 +54,14 @@ impl SteerArgs {
         let ratios = Grid::parse_in("--ratio", &self.ratio, &RATIO)?;
         let shorts = Grid::parse_in("--short-um", &self.short_um, &TAIL_LENGTH_UM)?;
         let spec = SteerSpec {
-            reference: self.base.robot.robot()?,
-            model: self.base.model.model()?,
+            reference: self.base.base.robot.robot()?,
+            model: self.base.base.model.model()?,
             ratios: ratios.values().to_vec(),
             short_lengths_um: shorts.values().to_vec(),
             keep: self.keep,
             picture_format: self.format,
             picture_size: self.size.size()?,
-            labels: ProducedBy::new(self.base.robot.label())
+            labels: ProducedBy::new(self.base.base.robot.label())
                 .with("ratio", &self.ratio)
                 .with("short_um", &self.short_um),
         };
@@ -72,9 +72,10 @@ impl SteerArgs {
 
 pub fn steer(args: SteerArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
-    let pool = args.base.threads.pool()?;
-    let files = Files::new().input("--config", args.base.robot.file());
-    let files = args.shard.files(files, &args.out)?;
-    files.check_in_folder("--out", &args.out, &spec.output_files())?;
+    let pool = args.base.base.threads.pool()?;
+    let files = args.shard.files(args.base.base.robot.inputs(), &args.out)?;
+    files
+        .check_in_folder("out", &args.out, &spec.output_files())
+        .map_err(flagged)?;
     run_study(&pool, &JobSpec::Steer(spec), &args.shard, &args.out)
 }

@@ -1,14 +1,12 @@
 //! `twotail sweep` and `twotail reversal`: a grid of the model, whole,
 //! sharded or resumed through the library's run layer.
 
-use crate::args::{
-    Bar, Files, GridArgs, ModelArgs, PlotArgs, RobotArgs, ShardArgs, ThreadArgs, flagged,
-    run_study, warn_if_long, with_provenance,
-};
+use crate::args::{Bar, GridArgs, PlotArgs, ShardArgs, StudyBase, flagged, run_study};
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
 use twotail::run::JobSpec;
+use twotail::run::provenance::with_record;
 use twotail::run::sweep::{SweepFiles, SweepRun, SweepSpec, reversals_in_memory, run_to_files};
 
 /// The robot, the model and the grid, shared by `sweep` and `reversal`.
@@ -18,23 +16,19 @@ use twotail::run::sweep::{SweepFiles, SweepRun, SweepSpec, reversals_in_memory, 
 ))))]
 pub struct StudyArgs {
     #[command(flatten)]
-    robot: RobotArgs,
+    base: StudyBase,
     #[command(flatten)]
     grid: GridArgs,
-    #[command(flatten)]
-    model: ModelArgs,
-    #[command(flatten)]
-    threads: ThreadArgs,
 }
 
 impl StudyArgs {
     /// The specification, validated, and the worker pool.
     fn spec(&self) -> anyhow::Result<(SweepSpec, rayon::ThreadPool)> {
-        let robot = self.robot.robot()?;
+        let robot = self.base.robot.robot()?;
         let (ratios, freqs) = self.grid.grids()?;
-        let model = self.model.model()?;
+        let model = self.base.model.model()?;
         let spec = SweepSpec::new(robot, model, &ratios, &freqs).map_err(flagged)?;
-        Ok((spec, self.threads.pool()?))
+        Ok((spec, self.base.threads.pool()?))
     }
 }
 
@@ -69,25 +63,23 @@ pub struct ReversalArgs {
 }
 
 pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
-    twotail::fs::check_output("--out", &args.out)?;
     let picture = args.plot.picture(&args.out)?;
-    let picture_size = args.plot.size.size()?;
-    let files = Files::new().input("--config", args.study.robot.file());
-    let files = with_provenance(files, "--out", &args.out).output("--plot", picture.as_deref());
-    args.shard.files(files, &args.out)?.check()?;
+    let files = SweepFiles {
+        out: &args.out,
+        picture: picture.as_deref(),
+        picture_size: args.plot.size.size()?,
+    };
+    let inputs = args.study.base.robot.inputs();
+    files
+        .check(args.shard.files(inputs, &args.out)?)
+        .map_err(flagged)?;
     let (spec, pool) = args.study.spec()?;
-    warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
     let start = Instant::now();
     let bar = Bar::new("points");
     let options = args.shard.options(&args.out, &bar)?;
     // The picture draws the refined reversals: the run refines them, with
     // progress and resumably, after the points; without a picture the CSV
     // streams to its file.
-    let files = SweepFiles {
-        out: &args.out,
-        picture: picture.as_deref(),
-        picture_size,
-    };
     match pool
         .install(|| run_to_files(&spec, &options, &files))
         .map_err(flagged)?
@@ -108,7 +100,6 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
             let why = "a sharded or resumable reversal search needs --out FILE";
             return Err(crate::args::bad(flag, why.into()));
         }
-        warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
         let bar = Bar::new("points");
         let o = pool
             .install(|| reversals_in_memory(&spec, &bar))
@@ -116,13 +107,7 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
         print!("{}", spec.reversal_table(&o.rows));
         return Ok(());
     };
-    twotail::fs::check_output("--out", out)?;
-    let files = with_provenance(
-        Files::new().input("--config", args.study.robot.file()),
-        "--out",
-        out,
-    );
-    args.shard.files(files, out)?.check()?;
-    warn_if_long(&spec.model, spec.points(), pool.current_num_threads());
+    let files = with_record(args.study.base.robot.inputs(), "out", out);
+    args.shard.files(files, out)?.check().map_err(flagged)?;
     run_study(&pool, &JobSpec::Reversal(spec), &args.shard, out)
 }

@@ -1,9 +1,7 @@
 //! `twotail uncertainty`: Monte Carlo propagation of measurement spreads,
 //! as a library job ([`twotail::run::monte_carlo`]).
 
-use crate::args::{
-    Files, ModelArgs, RobotArgs, ShardArgs, SizeArgs, ThreadArgs, flagged, run_study,
-};
+use crate::args::{ShardArgs, SizeArgs, StudyBase, flagged, run_study};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
@@ -23,15 +21,11 @@ use twotail::study::sweep::Grid;
 ))))]
 pub struct UncertaintyArgs {
     #[command(flatten)]
-    robot: RobotArgs,
-    #[command(flatten)]
-    model: ModelArgs,
-    #[command(flatten)]
-    threads: ThreadArgs,
+    base: StudyBase,
     /// An uncertain parameter NAME=MEAN:SD, or NAME=MEAN:SD:uniform (uniform on mean +- sqrt(3) sd);
     /// normal by default, truncated to the valid range. Repeatable. NAME as in the robot file
     /// (ratio, radius_um, youngs_modulus_pa, short_length_um, viscosity_pa_s, ...).
-    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
+    #[arg(long, value_name = "SPEC")]
     vary: Vec<String>,
     /// Run once per group of a reversal CSV (ratio, ratio_sd, and optionally reversal_hz,
     /// sd_hz to compare with), drawing each group's ratio from N(ratio, ratio_sd) on top of
@@ -76,9 +70,9 @@ impl UncertaintyArgs {
             None => Vec::new(),
         };
         let request = McRequest {
-            reference: self.robot.robot()?,
-            config: self.robot.label(),
-            model: self.model.model()?,
+            reference: self.base.robot.robot()?,
+            config: self.base.robot.label(),
+            model: self.base.model.model()?,
             geometry: Geometry::parse("--geometry", &self.geometry)?,
             vary: self.vary.clone(),
             groups: self.groups.clone(),
@@ -99,12 +93,14 @@ impl UncertaintyArgs {
 
 pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
-    let pool = args.threads.pool()?;
+    let pool = args.base.threads.pool()?;
     let groups = args.groups.as_deref().filter(|g| *g != "paper");
-    let files = Files::new()
-        .input("--config", args.robot.file())
-        .input("--groups", groups.map(std::path::Path::new));
+    let files = args.base.robot.inputs();
+    let files = files.input("groups", groups.map(std::path::Path::new));
     let files = args.shard.files(files, &args.out)?;
-    files.check_in_folder("--out", &args.out, &spec.output_files()?)?;
+    let names = spec.output_files()?;
+    files
+        .check_in_folder("out", &args.out, &names)
+        .map_err(flagged)?;
     run_study(&pool, &JobSpec::MonteCarlo(spec), &args.shard, &args.out)
 }
