@@ -1,8 +1,9 @@
 //! `twotail design`: inverse design within the drive's band
 //! ([`twotail::study::design`]): the ratio for a target reversal here, the
-//! steering search in `steer.rs`.
+//! steering search and the flags both share in `steer.rs`.
 
-use crate::args::{SizeArgs, StudyBase, flagged};
+use super::steer::DesignModel;
+use crate::args::{SizeArgs, flagged};
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
@@ -21,18 +22,6 @@ enum DesignMode {
     /// Two robots steered independently by frequency alone: ratios and short tails that
     /// maximise the windows where they swim opposite ways.
     Steer(super::steer::SteerArgs),
-}
-
-/// The reference robot, the model and the threads of both designs.
-#[derive(Args)]
-#[command(mut_arg("config", |a| a.help(crate::args::config_help(
-    "The reference robot: its head, tail radii and material, fluid and drive band are kept; \
-     the design chooses the ratio (reversal: with the tail length that --geometry keeps) or the \
-     ratio and the short tail (steer)",
-))))]
-pub struct DesignModel {
-    #[command(flatten)]
-    pub base: StudyBase,
 }
 
 #[derive(Args)]

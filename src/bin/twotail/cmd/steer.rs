@@ -1,14 +1,25 @@
 //! `twotail design steer`: two robots steered independently by frequency,
 //! a library job ([`twotail::run::steer`]) run whole or sharded.
 
-use super::design::DesignModel;
-use crate::args::{ShardArgs, SizeArgs, flagged, run_study};
+use crate::args::{ShardArgs, SizeArgs, StudyBase, flagged, run_study};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::run::JobSpec;
 use twotail::run::steer::SteerSpec;
 use twotail::study::produced_by::ProducedBy;
 use twotail::study::sweep::Grid;
+
+/// The reference robot, the model and the threads of both designs.
+#[derive(Args)]
+#[command(mut_arg("config", |a| a.help(crate::args::config_help(
+    "The reference robot: its head, tail radii and material, fluid and drive band are kept; \
+     the design chooses the ratio (reversal: with the tail length that --geometry keeps) or the \
+     ratio and the short tail (steer)",
+))))]
+pub struct DesignModel {
+    #[command(flatten)]
+    pub base: StudyBase,
+}
 
 #[derive(Args)]
 #[command(mut_arg("chunk_size", |a| a.help(crate::args::chunk_help(
