@@ -82,6 +82,9 @@ pub const VISCOSITY_PA_S: Domain = Domain::closed(1e-5, 1e5, "[1e-5, 1e5]");
 pub const WALL_DISTANCE_UM: Domain = Domain::closed(1e-2, 1e9, "[1e-2, 1e9]");
 /// `drive.field_mt` (mT).
 pub const FIELD_MT: Domain = Domain::closed(1e-3, 1e4, "[1e-3, 1e4]");
+/// A field heading `Omega_z` (rad): any turn is one in `[-pi, pi]`, and
+/// beyond a thousand radians a heading's last digits are lost to its size.
+pub const HEADING_RAD: Domain = Domain::closed(-1e3, 1e3, "[-1e3, 1e3]");
 /// `drive.swing_rad` (rad).
 pub const SWING_RAD: Domain = Domain::closed(1e-6, std::f64::consts::FRAC_PI_2, "[1e-6, pi/2]");
 /// Drive frequencies of the steady model and `drive.band_hz` (Hz).

@@ -130,7 +130,21 @@ pub struct Drive {
     pub swing_rad: f64,
     /// Frequency band of the drive `[low, high]` (Hz): reversal frequencies
     /// are sought in it. Default `[1, 20]` (paper).
+    #[serde(deserialize_with = "two_numbers")]
     pub band_hz: [f64; 2],
+}
+
+/// A pair `[low, high]`, read as a list so that a list of another length
+/// is refused by its length (a fixed-size array would report three
+/// numbers as "trailing characters").
+fn two_numbers<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<[f64; 2], D::Error> {
+    let list = Vec::<f64>::deserialize(d)?;
+    <[f64; 2]>::try_from(list.as_slice()).map_err(|_| {
+        serde::de::Error::custom(format!(
+            "drive.band_hz: expected two numbers [low, high], got {}",
+            list.len()
+        ))
+    })
 }
 
 impl Default for Head {
@@ -217,8 +231,10 @@ impl Robot {
         })
     }
 
-    /// Parses and validates a robot from JSON text.
+    /// Parses and validates a robot from JSON text (a UTF-8 byte-order
+    /// mark before it, as some editors write, is skipped).
     pub fn from_json(text: &str) -> Result<Robot> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let sections = ["head", "tails", "fluid", "drive"];
         crate::fs::json::object("robot", "a robot file", text, &sections, &[])?;
         let robot: Robot = serde_json::from_str(text).map_err(|e| Error::InvalidInput {

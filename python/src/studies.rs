@@ -87,6 +87,7 @@ pub fn fit<'py>(
             .filter(|r| !r.is_none())
             .map(|r| crate::convert::robot(Some(r)))
             .transpose()?,
+        speeds_config: crate::convert::robot_label(speeds_robot),
         reversals,
         speeds,
         sd: SdMeaning::parse("sd", sd).map_err(to_py)?,

@@ -137,7 +137,7 @@ pub fn read_reversals(path: &Path) -> Result<Table<ReversalRecord>> {
 
 /// Parses a reversal-frequency table: required columns `ratio`,
 /// `reversal_hz` (Hz, or `none` for no reversal in the band) and `sd_hz`
-/// (Hz, may be empty); optional `ratio_sd`, `n`, `short_length_um`,
+/// (Hz, > 0, may be empty); optional `ratio_sd`, `n`, `short_length_um`,
 /// `long_length_um` (um). `name` is used in errors in place of a path.
 ///
 /// A row with `reversal_hz = none` must leave `sd_hz` empty.
@@ -149,7 +149,7 @@ pub fn parse_reversals(name: &str, text: &str) -> Result<Table<ReversalRecord>> 
         let reversal_hz = row.reversal("reversal_hz")?;
         row.positive("reversal_hz", reversal_hz)?;
         let sd_hz = row.optional("sd_hz")?;
-        row.at_least("sd_hz", sd_hz, 0.0)?;
+        row.positive("sd_hz", sd_hz)?;
         if let (None, Some(sd)) = (reversal_hz, sd_hz) {
             return Err(row.error(format!(
                 "sd_hz = {sd} is given but reversal_hz is 'none': leave sd_hz empty"
@@ -179,7 +179,7 @@ pub fn read_speeds(path: &Path) -> Result<Table<SpeedRecord>> {
 }
 
 /// Parses a speed table: required columns `ratio`, `frequency_hz` (Hz),
-/// `velocity_um_s` (um/s, signed) and `sd_um_s` (um/s, may be empty);
+/// `velocity_um_s` (um/s, signed) and `sd_um_s` (um/s, > 0, may be empty);
 /// optional `short_length_um`, `long_length_um` (um). `name` is used in
 /// errors in place of a path.
 pub fn parse_speeds(name: &str, text: &str) -> Result<Table<SpeedRecord>> {
@@ -189,7 +189,7 @@ pub fn parse_speeds(name: &str, text: &str) -> Result<Table<SpeedRecord>> {
         row.positive("frequency_hz", Some(frequency_hz))?;
         let velocity_um_s = row.required("velocity_um_s")?;
         let sd_um_s = row.optional("sd_um_s")?;
-        row.at_least("sd_um_s", sd_um_s, 0.0)?;
+        row.positive("sd_um_s", sd_um_s)?;
         let (short_length_um, long_length_um) = row.lengths(ratio)?;
         Ok(SpeedRecord {
             ratio,

@@ -72,6 +72,13 @@ impl Outputs {
         }
     }
 
+    /// A `wrote PATH` line for every member, in order: what a face prints
+    /// once they are committed.
+    pub fn wrote(&self) -> String {
+        let line = |m: &Member| format!("wrote {}\n", m.path.display());
+        self.members.iter().map(line).collect()
+    }
+
     /// The members, the main output first.
     pub fn members(&self) -> &[Member] {
         &self.members

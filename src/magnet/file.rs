@@ -192,8 +192,10 @@ impl CoilsFile {
         self.coils.iter().try_for_each(CoilEntry::validate)
     }
 
-    /// Parses and validates a coils file.
+    /// Parses and validates a coils file (a UTF-8 byte-order mark before
+    /// it is skipped).
     pub fn from_json(name: &str, text: &str) -> Result<CoilsFile> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let map = crate::fs::json::object(name, "a coils file", text, &[], &["coils"])?;
         check_winding(name, map.get("winding"))?;
         let f: CoilsFile = serde_json::from_str(text).map_err(|e| Error::InvalidInput {

@@ -56,13 +56,7 @@ impl DriveInstant {
     /// Checks every setting; the error names it (`omega_z_rad`,
     /// `frequency_hz`, `swing_rad`, `imax_a`, `time_s`).
     pub fn validate(&self) -> Result<()> {
-        if !self.omega_z_rad.is_finite() {
-            return Err(Error::invalid(
-                "omega_z_rad",
-                self.omega_z_rad,
-                "a finite value",
-            ));
-        }
+        crate::domain::HEADING_RAD.check("omega_z_rad", self.omega_z_rad)?;
         self.signal().validate()?;
         PEAK_CURRENT_A.check("imax_a", self.imax_a)?;
         if !self.time_s.is_finite() {
@@ -103,7 +97,7 @@ pub struct DriveSettings {
         arg(
             long,
             value_name = "RAD",
-            help = "Heading Omega_z (rad), the mean field direction from +y [default: 0]"
+            help = "Heading Omega_z (rad), the mean field direction from +y, in [-1e3, 1e3] [default: 0]"
         )
     )]
     pub omega_z_rad: Option<f64>,

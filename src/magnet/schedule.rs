@@ -80,13 +80,8 @@ impl DriveSchedule {
             )?;
             check_duration(i, s, periods)?;
             periods += s.frequency * s.duration;
-            if !s.heading.is_finite() {
-                return Err(Error::invalid(
-                    format!("schedule row {}: omega_z_rad", i + 1),
-                    s.heading,
-                    "a finite value",
-                ));
-            }
+            let heading = format!("schedule row {}: omega_z_rad", i + 1);
+            crate::domain::HEADING_RAD.check(&heading, s.heading)?;
             starts.push((t, psi));
             t += s.duration;
             psi += 2.0 * PI * s.frequency * s.duration;

@@ -102,7 +102,7 @@ fn whole<J: Job>(
 ) -> Result<(J::Output, usize, String)> {
     let chunk = chunk_size(job, o.chunk_size)?;
     let text = Manifest::new(spec.clone(), chunk, job.chunk_count(chunk)).text();
-    if let Some(note) = spec.long_run_note() {
+    if let Some(note) = spec.long_run_note(1.0) {
         o.progress.note(&note);
     }
     let out = assemble(job, chunk, o.progress)?;

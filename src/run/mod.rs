@@ -126,13 +126,15 @@ impl JobSpec {
         }
     }
 
-    /// A note before a long time-domain sweep or reversal search: its
-    /// points and roughly how long they take on the current pool
-    /// ([`crate::model::Model::warning`]).
-    pub fn long_run_note(&self) -> Option<String> {
+    /// A note before a long time-domain sweep or reversal search: the
+    /// points of the `share` of it to compute (1 for a whole run, a shard's
+    /// fraction of the units) and roughly how long they take on the current
+    /// pool ([`crate::model::Model::warning`]).
+    pub fn long_run_note(&self, share: f64) -> Option<String> {
         match self {
             JobSpec::Sweep(s) | JobSpec::Reversal(s) => {
-                s.model.warning(s.points(), rayon::current_num_threads())
+                let points = (s.points() as f64 * share).round() as usize;
+                s.model.warning(points, rayon::current_num_threads())
             }
             _ => None,
         }
@@ -526,7 +528,9 @@ pub(crate) fn run_job<J: Job>(
     o: &RunOptions,
 ) -> Result<RunResult<J::Output>> {
     let chunk = chunk_size(job, o.chunk_size)?;
-    if let Some(note) = spec.long_run_note() {
+    let owned = (0..job.chunk_count(chunk)).filter(|&c| o.shard.owns(c));
+    let units: usize = owned.map(|c| job.chunk_units(c, chunk).len()).sum();
+    if let Some(note) = spec.long_run_note(units as f64 / job.units().max(1) as f64) {
         o.progress.note(&note);
     }
     let manifest = Manifest::new(spec.clone(), chunk, job.chunk_count(chunk));

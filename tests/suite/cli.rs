@@ -1465,3 +1465,88 @@ fn a_negative_number_is_a_value_the_library_checks() {
         &["--samples", "-3"],
     );
 }
+
+#[test]
+fn a_closed_pipe_ends_the_program_quietly() {
+    // `twotail reversal ... | head -1`: the table (about 500 kB) outgrows
+    // the pipe, whose reader has gone after one line.
+    use std::io::BufRead;
+    let dir = tempdir();
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin!("twotail"))
+        .args(["reversal", "--ratio", "1:2:20000", "--freq", "1:20:5"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    let stdout = child.stdout.take().unwrap();
+    std::io::BufReader::new(stdout)
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with("reversal frequencies"), "{first}");
+    let done = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&done.stderr);
+    assert_eq!(done.status.code(), Some(0), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn a_byte_order_mark_before_a_robot_file_is_skipped() {
+    let dir = tempdir();
+    let text = format!("\u{feff}{}", Robot::default().to_json());
+    fs::write(dir.path().join("bom.json"), text).unwrap();
+    let printed = stdout_of(twotail(dir.path()).args(["params", "bom.json"]));
+    assert_eq!(Robot::from_json(&printed).unwrap(), Robot::default());
+}
+
+#[test]
+fn a_standard_deviation_must_be_positive_and_says_so() {
+    let files = [("r.csv", "ratio,reversal_hz,sd_hz\n1.5,5,-1\n")];
+    rejected(
+        &["fit", "--reversals", "r.csv"],
+        &files,
+        &["sd_hz", "a value > 0"],
+    );
+    let zero = [("r.csv", "ratio,reversal_hz,sd_hz\n1.5,5,0\n")];
+    rejected(
+        &["compare", "--reversals", "r.csv"],
+        &zero,
+        &["sd_hz", "a value > 0"],
+    );
+}
+
+#[test]
+fn a_heading_has_a_range() {
+    let files = [("p.csv", "x_mm,y_mm,z_mm\n0,0,0\n")];
+    let field = [
+        "field",
+        "--points",
+        "p.csv",
+        "--out",
+        "f.csv",
+        "--omega-z-rad",
+        "1e300",
+    ];
+    rejected(&field, &files, &["omega-z-rad", "[-1e3, 1e3]"]);
+    let schedule = [("s.csv", "duration_s,frequency_hz,omega_z_rad\n1,5,2e3\n")];
+    let simulate = ["simulate", "--schedule", "s.csv"];
+    rejected(
+        &simulate,
+        &schedule,
+        &["schedule row 1: omega_z_rad", "[-1e3, 1e3]"],
+    );
+}
+
+#[test]
+fn a_band_of_three_numbers_is_refused_by_its_length() {
+    let mut robot: serde_json::Value = serde_json::from_str(&Robot::default().to_json()).unwrap();
+    robot["drive"]["band_hz"] = serde_json::json!([1.0, 20.0, 30.0]);
+    let text = robot.to_string();
+    let files = [("b.json", text.as_str())];
+    rejected(
+        &["params", "b.json"],
+        &files,
+        &["drive.band_hz", "expected two numbers [low, high], got 3"],
+    );
+}

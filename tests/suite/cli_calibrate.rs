@@ -128,6 +128,10 @@ fn a_joint_fit_of_reversals_and_speeds_says_the_speed_sd_is_assumed() {
     assert_eq!(doc["residuals"].as_array().unwrap().len(), 9);
     assert_eq!(doc["assumed_speed_sd_um_s"].as_f64(), Some(2.0));
     assert_eq!(doc["dof"].as_u64(), Some(7));
+    // The speeds' robot is recorded as it was given.
+    let given = repo.join("data/robots/figure5.json");
+    let recorded = doc["produced_by"]["speeds_config"].as_str();
+    assert_eq!(recorded, Some(given.to_str().unwrap()));
 }
 
 #[test]

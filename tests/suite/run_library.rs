@@ -462,3 +462,17 @@ fn typed_columns_are_the_csv_cells_bit_for_bit() {
         &serde_json::from_str::<serde_json::Value>(text).unwrap()
     );
 }
+
+#[test]
+fn a_long_run_note_counts_the_share_it_computes() {
+    let ratios = Grid::parse("r", "1.2:2:30", 1.0, 100.0).unwrap();
+    let freqs = Grid::parse("f", "1:20:20", 0.0, 1e6).unwrap();
+    let model = Model::named("nonlinear", None, None).unwrap();
+    let spec = JobSpec::Sweep(SweepSpec::new(Robot::default(), model, &ratios, &freqs).unwrap());
+    let whole = spec.long_run_note(1.0).unwrap();
+    assert!(whole.starts_with("600 time-domain points"), "{whole}");
+    let half = spec.long_run_note(0.5).unwrap();
+    assert!(half.starts_with("300 time-domain points"), "{half}");
+    // A sixteenth, 38 points, is short enough to need no note.
+    assert_eq!(spec.long_run_note(1.0 / 16.0), None);
+}

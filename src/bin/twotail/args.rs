@@ -383,10 +383,10 @@ pub fn run_study(
     let options = shard.options(out, &bar)?;
     let ended = pool.install(|| twotail::run::run_to_end(job, &options, out));
     match ended.map_err(flagged)? {
-        twotail::run::Ended::Share(r) => print!("{}", r.summary(out)),
+        twotail::run::Ended::Share(r) => crate::out(r.summary(out))?,
         twotail::run::Ended::Whole(done) => {
             done.outputs.commit()?;
-            print!("{}", done.summary);
+            crate::out(done.summary)?;
         }
     }
     Ok(())

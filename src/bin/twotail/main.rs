@@ -86,6 +86,20 @@ fn command() -> clap::Command {
     negatives(Cli::command())
 }
 
+/// Prints `text`. A closed pipe (`twotail ... | head`) ends the program
+/// quietly, with status 0, after what was written.
+fn out(text: impl std::fmt::Display) -> anyhow::Result<()> {
+    use std::io::Write;
+    let written = write!(std::io::stdout(), "{text}").and_then(|()| std::io::stdout().flush());
+    if written
+        .as_ref()
+        .is_err_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+    {
+        std::process::exit(0);
+    }
+    Ok(written?)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::from_arg_matches(&command().get_matches()).unwrap_or_else(|e| e.exit());
     match run(cli) {

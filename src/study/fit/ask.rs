@@ -21,6 +21,8 @@ pub struct FitAsk {
     pub config: Option<String>,
     /// The speeds' own robot of a joint fit.
     pub speed_robot: Option<Robot>,
+    /// How the user named that robot, for the outputs.
+    pub speeds_config: Option<String>,
     /// Measured reversal frequencies (CSV). With neither file: the
     /// paper's Figure 6.
     pub reversals: Option<PathBuf>,
@@ -46,6 +48,7 @@ impl Default for FitAsk {
             reference: Robot::default(),
             config: None,
             speed_robot: None,
+            speeds_config: None,
             reversals: None,
             speeds: None,
             sd: SdMeaning::Spread,
@@ -87,6 +90,10 @@ impl FitAsk {
             .with("data", sources)
             .with("fit", &self.fit)
             .with("geometry", &self.geometry);
+        let labels = match &self.speeds_config {
+            Some(name) => labels.with("speeds_config", name),
+            None => labels,
+        };
         Ok((request, labels))
     }
 }

@@ -24,6 +24,26 @@ pub struct FitFiles {
 }
 
 impl FitFiles {
+    /// The line a face prints once the files are written, `elapsed_s`
+    /// after the fit began: `wrote fit.json, fit.svg and robot.json in 1.2 s`.
+    pub fn wrote(&self, elapsed_s: f64) -> String {
+        let mut paths = vec![self.out.display().to_string()];
+        paths.extend(
+            self.picture
+                .iter()
+                .chain(&self.robot)
+                .map(|p| p.display().to_string()),
+        );
+        let last = paths.pop().unwrap_or_default();
+        let first = paths.join(", ");
+        let all = if first.is_empty() {
+            last
+        } else {
+            format!("{first} and {last}")
+        };
+        format!("wrote {all} in {elapsed_s:.1} s\n")
+    }
+
     /// Fails unless every file can be written and none replaces one of
     /// `inputs` or another (names `out`, `robot_out`, `plot`).
     pub fn check(&self, inputs: Files) -> Result<()> {

@@ -291,7 +291,7 @@ fn periodic_outputs(
         outputs.add(p, summary_bytes(&summary));
     }
     Ok(Simulated {
-        report: run.report(),
+        report: run.report() + &outputs.wrote(),
         run: SimulatedRun::Periodic(Box::new(run)),
         summary,
         outputs,
@@ -313,10 +313,11 @@ fn schedule_outputs(
         outputs.add(p, summary_bytes(&summary));
     }
     let report = format!(
-        "{}{} steps in {:.2} s\n",
+        "{}{} steps in {:.2} s\n{}",
         run.table(schedule),
         run.info.steps,
-        run.elapsed_s
+        run.elapsed_s,
+        outputs.wrote()
     );
     Ok(Simulated {
         run: SimulatedRun::Schedule(run),

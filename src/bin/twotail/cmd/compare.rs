@@ -90,6 +90,6 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let elapsed = started.elapsed().as_secs_f64();
     pool.install(|| comparison_outputs(&spec, &c, &args.out))?
         .commit()?;
-    print!("{}", spec.report(&c, &args.out, elapsed));
+    crate::out(spec.report(&c, &args.out, elapsed))?;
     Ok(())
 }

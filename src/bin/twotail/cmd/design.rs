@@ -75,12 +75,12 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
         .check_in_folder("out", &args.out, &target.output_files())
         .map_err(flagged)?;
     let designs = pool.install(|| target.designs())?;
-    print!("{}", target.table(&designs));
+    crate::out(target.table(&designs))?;
     for note in target.notes() {
         eprintln!("twotail: note: {note}");
     }
     pool.install(|| target.outputs(&designs, &args.out))?
         .commit()?;
-    print!("{}", target.report(&args.out));
+    crate::out(target.report(&args.out))?;
     Ok(())
 }

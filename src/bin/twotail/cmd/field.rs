@@ -27,7 +27,7 @@ pub fn coils(args: CoilsArgs) -> anyhow::Result<()> {
     };
     let file = source.file().map_err(flagged)?;
     warn(file.warnings());
-    println!("{}", file.to_json());
+    crate::out(format!("{}\n", file.to_json()))?;
     Ok(())
 }
 
@@ -71,6 +71,6 @@ pub fn field(args: FieldArgs) -> anyhow::Result<()> {
     let done = request.compute().map_err(flagged)?;
     warn(done.coils.warnings());
     done.outputs(&args.out)?.commit()?;
-    print!("{}", done.report(&args.out));
+    crate::out(done.report(&args.out))?;
     Ok(())
 }

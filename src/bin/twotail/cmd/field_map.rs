@@ -53,6 +53,6 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
     let (outputs, report, warnings) = request.outputs(&files).map_err(flagged)?;
     warn(warnings);
     outputs.commit()?;
-    print!("{report}");
+    crate::out(report)?;
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `twotail fit`: calibration of robot parameters to measurements
 //! ([`twotail::study::fit`]), for one or more geometry hypotheses.
 
-use crate::args::{PlotArgs, StudyBase, flagged, robot_file};
+use crate::args::{PlotArgs, StudyBase, flagged, robot_file, robot_label};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::study::fit::render::fit_table;
@@ -74,6 +74,7 @@ fn ask(args: &FitArgs) -> anyhow::Result<FitAsk> {
         reference: args.base.robot.robot()?,
         config: args.base.robot.label(),
         speed_robot,
+        speeds_config: args.speeds_config.as_deref().map(robot_label),
         reversals: args.reversals.clone(),
         speeds: args.speeds.clone(),
         sd: SdMeaning::parse("--sd", &args.sd)?,
@@ -112,11 +113,7 @@ pub fn fit(args: FitArgs) -> anyhow::Result<()> {
     let started = std::time::Instant::now();
     let note = |m: &str| eprintln!("twotail: {m}");
     let run = pool.install(|| request.run(&note)).map_err(flagged)?;
-    print!("{}", fit_table(&run.results));
+    crate::out(fit_table(&run.results))?;
     run.outputs(&request, &labels, &files)?.commit()?;
-    let elapsed = started.elapsed().as_secs_f64();
-    let also = files.picture.map(|p| format!(" and {}", p.display()));
-    let (out, also) = (args.out.display(), also.unwrap_or_default());
-    println!("wrote {out}{also} in {elapsed:.1} s");
-    Ok(())
+    crate::out(files.wrote(started.elapsed().as_secs_f64()))
 }

@@ -87,14 +87,12 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
     for note in set.notes() {
         eprintln!("twotail: note: {note}");
     }
-    print!("{}", set.summary());
+    crate::out(set.summary())?;
     let files = IndentFiles {
         robot: files.robot.map(|(p, _)| (p, robot)),
         ..files
     };
-    set.outputs(&files)?.commit()?;
-    for path in args.out.iter().chain(&args.robot_out) {
-        println!("wrote {}", path.display());
-    }
-    Ok(())
+    let outputs = set.outputs(&files)?;
+    outputs.commit()?;
+    crate::out(outputs.wrote())
 }

@@ -34,6 +34,6 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
         command: Some(crate::args::command_line()),
     };
     let lines = merge_into(&args.parts, &options, &target).map_err(flagged)?;
-    print!("{lines}");
+    crate::out(lines)?;
     Ok(())
 }

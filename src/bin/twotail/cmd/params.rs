@@ -25,7 +25,7 @@ pub struct ParamsArgs {
 
 pub fn params(args: ParamsArgs) -> anyhow::Result<()> {
     if args.list {
-        print!("{}", robots::listing());
+        crate::out(robots::listing())?;
         return Ok(());
     }
     let given = match (&args.robot, &args.config.config) {
@@ -37,6 +37,6 @@ pub fn params(args: ParamsArgs) -> anyhow::Result<()> {
         None => twotail::Robot::default().to_json(),
         Some((flag, p)) => robots::resolve(flag, p)?.text()?,
     };
-    println!("{text}");
+    crate::out(format!("{text}\n"))?;
     Ok(())
 }

@@ -108,6 +108,6 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
     }
     let done = request.run(&sim, &files).map_err(flagged)?;
     done.outputs.commit()?;
-    print!("{}", done.report);
+    crate::out(done.report)?;
     Ok(())
 }

@@ -84,10 +84,10 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         .install(|| run_to_files(&spec, &options, &files))
         .map_err(flagged)?
     {
-        SweepRun::Share(r) => print!("{}", r.summary(&args.out)),
+        SweepRun::Share(r) => crate::out(r.summary(&args.out))?,
         SweepRun::Written(written) => {
             let timing = (start.elapsed().as_secs_f64(), pool.current_num_threads());
-            print!("{}", written.report(&spec, Some(timing)));
+            crate::out(written.report(&spec, Some(timing)))?;
         }
     }
     Ok(())
@@ -104,7 +104,7 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
         let o = pool
             .install(|| reversals_in_memory(&spec, &bar))
             .map_err(flagged)?;
-        print!("{}", spec.reversal_table(&o.rows));
+        crate::out(spec.reversal_table(&o.rows))?;
         return Ok(());
     };
     let files = with_record(args.study.base.robot.inputs(), "out", out);
