@@ -30,6 +30,8 @@ pub struct Member {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Outputs {
     members: Vec<Member>,
+    /// Files of an earlier run that this one does not write.
+    retired: Vec<PathBuf>,
 }
 
 impl Outputs {
@@ -70,6 +72,14 @@ impl Outputs {
         if let Some(m) = self.members.last_mut() {
             m.columns = Some(columns);
         }
+    }
+
+    /// Marks `path`, a file an earlier run of the same study wrote where
+    /// this one writes none (a picture of a result that has none now), to
+    /// be removed when the set is committed, so that no stale file stays
+    /// beside the new ones. A path that is not there is left alone.
+    pub fn retire(&mut self, path: impl Into<PathBuf>) {
+        self.retired.push(path.into());
     }
 
     /// A `wrote PATH` line for every member, in order: what a face prints
@@ -137,7 +147,14 @@ impl Outputs {
             make_folders(super::write::parent_of(&m.path), created)?;
             set.write(&m.path, &m.bytes)?;
         }
-        set.commit()
+        set.commit()?;
+        for path in self.retired.iter().filter(|p| p.is_file()) {
+            std::fs::remove_file(path).map_err(|source| Error::Io {
+                path: path.clone(),
+                source,
+            })?;
+        }
+        Ok(())
     }
 }
 

@@ -48,10 +48,12 @@ pub fn finished(
             outputs: super::sweep::reversal_outputs(o, manifest, out)?,
             summary: format!("wrote {}\n", super::sweep::written_with_provenance(out)),
         }),
-        (JobSpec::MonteCarlo(m), Output::MonteCarlo(o)) => Ok(Finished {
-            outputs: super::monte_carlo::monte_carlo_outputs(m, o, out)?,
-            summary: o.summary(m, out, timing),
-        }),
+        (JobSpec::MonteCarlo(m), Output::MonteCarlo(o)) => {
+            let outputs = super::monte_carlo::monte_carlo_outputs(m, o, out)?;
+            let pictures = outputs.members().len().saturating_sub(3);
+            let summary = o.summary(m, out, (timing, pictures));
+            Ok(Finished { outputs, summary })
+        }
         (JobSpec::Steer(s), Output::Steer(o)) => Ok(Finished {
             outputs: super::steer::steering_outputs(s, o, out)?,
             summary: o.summary(s, out, timing.elapsed_s),

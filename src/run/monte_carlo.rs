@@ -420,11 +420,24 @@ fn fmt(v: Option<f64>) -> String {
 
 impl McOutput {
     /// What a finished Monte Carlo says: its table and its samples' rate,
-    /// with the folder `out` it was written to.
-    pub fn summary(&self, spec: &MonteCarloSpec, out: &Path, timing: super::Timing) -> String {
+    /// with the folder `out` it was written to and the number of
+    /// histograms drawn there (none without a reversal in the band or a
+    /// speed asked for).
+    pub fn summary(
+        &self,
+        spec: &MonteCarloSpec,
+        out: &Path,
+        (timing, pictures): (super::Timing, usize),
+    ) -> String {
         let total = (self.runs.len() * spec.samples) as u64;
+        let drawn = match pictures {
+            0 => " and summary.json (no histogram: no reversal in the band, no speed asked for)"
+                .into(),
+            1 => ", summary.json and 1 histogram".into(),
+            n => format!(", summary.json and {n} histograms"),
+        };
         format!(
-            "{}{} samples in {:.1} s ({:.0} samples/s on {} threads); wrote {}/samples.csv, summary.csv, summary.json and histograms\n",
+            "{}{} samples in {:.1} s ({:.0} samples/s on {} threads); wrote {}/samples.csv, summary.csv{drawn}\n",
             self.table(&spec.frequencies),
             total,
             timing.elapsed_s,

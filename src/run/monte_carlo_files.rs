@@ -160,6 +160,9 @@ pub(super) fn histograms(
         if r.reversal_in_band.is_some() {
             let bytes = render(&path, size, |file| reversal_histogram(spec, g, r, file))?;
             out.add(path, bytes);
+        } else {
+            // An earlier run's histogram would show reversals this one lacks.
+            out.retire(path);
         }
         for (j, f) in spec.frequencies.iter().enumerate() {
             let v: Vec<f64> = r.samples.iter().map(|s| s.velocities_um_s[j]).collect();

@@ -195,7 +195,8 @@ pub fn write_steering(spec: &SteerSpec, output: &SteerOutput, out: &Path) -> Res
 /// The files of [`write_steering`] in the folder `out`, in memory:
 /// `design_steering.json` (the main output), `design_steering.csv` and,
 /// with the `plot` feature and at least one pair, a picture of the best
-/// pair.
+/// pair; without a pair, an earlier run's picture is removed
+/// ([`crate::fs::Outputs::retire`]).
 pub fn steering_outputs(
     spec: &SteerSpec,
     output: &SteerOutput,
@@ -211,13 +212,19 @@ pub fn steering_outputs(
     );
     let csv = out.join("design_steering.csv");
     files.add(&csv, steering_csv(&output.pairs, &csv)?);
-    #[cfg(feature = "plot")]
-    if let Some(best) = output.pairs.first() {
-        let path = out.join(format!("design_steering.{}", spec.picture_format.ext()));
-        let bytes = crate::plot::render(&path, spec.picture_size, |file| {
-            crate::study::pictures::steering(&spec.reference, best, file)
-        })?;
-        files.add(path, bytes);
+    let path = out.join(format!("design_steering.{}", spec.picture_format.ext()));
+    match output.pairs.first() {
+        #[cfg(feature = "plot")]
+        Some(best) => {
+            let bytes = crate::plot::render(&path, spec.picture_size, |file| {
+                crate::study::pictures::steering(&spec.reference, best, file)
+            })?;
+            files.add(path, bytes);
+        }
+        #[cfg(not(feature = "plot"))]
+        Some(_) => {}
+        // An earlier run's picture would show a pair this run did not find.
+        None => files.retire(path),
     }
     Ok(files)
 }

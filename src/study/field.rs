@@ -154,7 +154,8 @@ impl FieldMapRequest {
     ///
     /// # Errors
     /// A period picture of a coils file (`period_plot`: it follows the
-    /// layout's signal), a bad source or grid, or bad coils.
+    /// layout's signal), a bad source or grid, bad coils, or coils that
+    /// carry no current (`coils`).
     #[cfg(feature = "plot")]
     pub fn outputs(&self, files: &FieldMapFiles) -> Result<(Outputs, String, Vec<String>)> {
         if files.period.is_some() && self.source.coils.is_some() {
@@ -170,6 +171,10 @@ impl FieldMapRequest {
             self.extent_mm / 1e3,
             self.resolution,
         )?;
+        if !map.field.iter().flatten().any(|b| b.norm() > 0.0) {
+            let why = "every coil carries 0 A: the field is zero everywhere, with no colour scale to draw";
+            return Err(crate::Error::input("coils", why));
+        }
         let mut outputs = Outputs::new();
         let bytes = crate::plot::render(&files.map, files.size, |f| {
             crate::plot::field_map(f, &map, &self.title())

@@ -1550,3 +1550,86 @@ fn a_band_of_three_numbers_is_refused_by_its_length() {
         &["drive.band_hz", "expected two numbers [low, high], got 3"],
     );
 }
+
+#[test]
+fn uncertainty_says_which_histograms_it_drew() {
+    let dir = tempdir();
+    let run = |vary: &str| {
+        let args = [
+            "uncertainty",
+            "--vary",
+            vary,
+            "--samples",
+            "10",
+            "--out",
+            "u",
+        ];
+        stdout_of(twotail(dir.path()).args(args))
+    };
+    // A soft tail reverses below the band: no histogram, and none claimed.
+    let none = run("youngs_modulus_pa=1e6:1e5");
+    assert!(
+        none.contains("wrote u/samples.csv, summary.csv and summary.json (no histogram"),
+        "{none}"
+    );
+    let one = run("youngs_modulus_pa=0.58e9:0.05e9");
+    assert!(one.contains("summary.json and 1 histogram\n"), "{one}");
+    assert!(dir.path().join("u/reversal_all.svg").is_file());
+}
+
+#[test]
+fn a_field_map_of_coils_without_current_is_refused() {
+    let dir = tempdir();
+    let text = stdout_of(twotail(dir.path()).arg("coils"));
+    let mut coils: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for c in coils["coils"].as_array_mut().unwrap() {
+        c["current_a"] = serde_json::json!(0.0);
+    }
+    let text = coils.to_string();
+    let files = [("c0.json", text.as_str())];
+    let args = ["field-map", "--coils", "c0.json", "--out", "m.svg"];
+    rejected(&args, &files, &["--coils", "every coil carries 0 A"]);
+}
+
+#[test]
+fn a_rerun_that_draws_no_picture_leaves_no_stale_one() {
+    let dir = tempdir();
+    let steer = |ratio: &str, short: &str| {
+        let args = [
+            "design",
+            "steer",
+            "--ratio",
+            ratio,
+            "--short-um",
+            short,
+            "--out",
+            "d",
+        ];
+        stdout_of(twotail(dir.path()).args(args))
+    };
+    steer("1.2:2:4", "150:250:3");
+    let picture = dir.path().join("d/design_steering.svg");
+    assert!(picture.is_file());
+    // One candidate makes no pair: the earlier pair's picture must go.
+    assert!(steer("1.5", "200").contains("no pair found"));
+    assert!(!picture.exists());
+    assert!(dir.path().join("d/design_steering.json").is_file());
+    // A Monte Carlo whose samples no longer reverse in the band.
+    let unc = |vary: &str| {
+        let args = [
+            "uncertainty",
+            "--vary",
+            vary,
+            "--samples",
+            "10",
+            "--out",
+            "u",
+        ];
+        stdout_of(twotail(dir.path()).args(args))
+    };
+    unc("youngs_modulus_pa=0.58e9:0.05e9");
+    let histogram = dir.path().join("u/reversal_all.svg");
+    assert!(histogram.is_file());
+    unc("youngs_modulus_pa=1e6:1e5");
+    assert!(!histogram.exists());
+}
