@@ -18,7 +18,7 @@ fn fit_on_the_shipped_figure6_data_writes_values_errors_and_a_picture() {
         .args(["fit", "--geometry", "fixed-short,fixed-long"])
         .assert()
         .success()
-        .stdout(predicate::str::contains("radius_um = "))
+        .stdout(predicate::str::is_match(r"radius \d\.\d+ \+- \d\.\d+ um \(").unwrap())
         .stdout(predicate::str::contains("hypotheses side by side"))
         .stdout(predicate::str::contains("leave-one-out"));
     assert_eq!(

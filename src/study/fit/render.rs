@@ -31,12 +31,90 @@ pub fn headline_stderr(e: &Estimate, r: &FitResult) -> Option<(f64, String)> {
     }
 }
 
+/// `v` to `n` significant digits, fixed from 1e-3 to 1e6 (`153.2`), else
+/// scientific (`1.53e-9`).
+fn sig(v: f64, n: usize) -> String {
+    let magnitude = v.abs().log10().floor();
+    if v == 0.0 || !v.is_finite() || !(-3.0..6.0).contains(&magnitude) {
+        return if v == 0.0 {
+            "0".into()
+        } else {
+            format!("{v:.*e}", n.saturating_sub(1))
+        };
+    }
+    let decimals = (n as f64 - 1.0 - magnitude).max(0.0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// A value and its standard error as people read them: the error to two
+/// significant digits, the value to the same decimal place, with a shared
+/// power of ten outside [1e-3, 1e5): `2.93 +- 0.29`, `(5.80 +- 0.54)e8`.
+fn plus_minus(v: f64, se: f64) -> String {
+    if se.is_nan() || se >= v.abs() {
+        // An error as large as the value: each to two digits.
+        return format!("{} +- {}", sig(v, 2), sig(se, 2));
+    }
+    let power = v.abs().log10().floor();
+    let exp = if v == 0.0 || (-3.0..5.0).contains(&power) {
+        0
+    } else {
+        power as i32
+    };
+    let (v, se) = (v / 10f64.powi(exp), se / 10f64.powi(exp));
+    let places = (1.0 - se.abs().log10().floor()).clamp(0.0, 12.0) as usize;
+    let pair = format!("{v:.places$} +- {se:.places$}");
+    if exp == 0 {
+        pair
+    } else {
+        format!("({pair})e{exp}")
+    }
+}
+
+/// A parameter's name as words and its unit: `radius_um` -> (`radius`,
+/// `um`), `magnetic_moment_a_m2` -> (`magnetic moment`, `A m^2`).
+fn name_and_unit(name: &str) -> (String, &'static str) {
+    const UNITS: [(&str, &str); 7] = [
+        ("_a_m2", "A m^2"),
+        ("_pa_s", "Pa s"),
+        ("_pa", "Pa"),
+        ("_um", "um"),
+        ("_mt", "mT"),
+        ("_rad", "rad"),
+        ("_hz", "Hz"),
+    ];
+    let found = UNITS.iter().find(|(suffix, _)| name.ends_with(suffix));
+    let (stem, unit) = found.map_or((name, ""), |(s, u)| (&name[..name.len() - s.len()], *u));
+    (stem.replace('_', " "), unit)
+}
+
+/// An estimate as the table prints it: `radius 2.93 +- 0.29 um (from the
+/// sds as given)`; the files keep every digit.
 fn estimate_text(e: &Estimate, r: &FitResult) -> String {
-    let mut s = match headline_stderr(e, r) {
-        Some((se, basis)) => format!("{} = {:.6e} +- {:.2e} ({basis})", e.parameter, e.value, se),
-        None => format!(
-            "{} = {:.6e} (not identifiable from these data)",
-            e.parameter, e.value
+    let (name, unit) = name_and_unit(&e.parameter.to_string());
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    let basis = |se: f64| match (e.stderr_scaled, r.goodness.reduced_chi_square) {
+        (Some(_), Some(red)) if red > 1.0 => format!(
+            "scaled by sqrt(chi2/dof) = {}; {}{unit} from the sds alone",
+            sig(red.sqrt(), 3),
+            sig(se, 2)
+        ),
+        _ => "from the sds as given".to_string(),
+    };
+    let mut s = match (headline_stderr(e, r), e.stderr) {
+        (Some((shown, _)), Some(se)) => {
+            format!(
+                "{name} {}{unit} ({})",
+                plus_minus(e.value, shown),
+                basis(se)
+            )
+        }
+        _ => format!(
+            "{name} {}{unit} (not identifiable from these data)",
+            sig(e.value, 4)
         ),
     };
     if e.at_bound {
@@ -73,7 +151,7 @@ fn hypothesis_table(r: &FitResult, loo: Option<&[HeldOut]>) -> String {
         "geometry {} ({} model): {}{}\n",
         r.geometry,
         r.model,
-        statistics_text(r),
+        statistics_line(r),
         if r.converged { "" } else { " (NOT converged)" }
     );
     out += &format!("  {}\n", r.sd.describe());
@@ -117,8 +195,24 @@ fn hypothesis_table(r: &FitResult, loo: Option<&[HeldOut]>) -> String {
     out + &checks(r, loo)
 }
 
+/// [`statistics_text`] as the table prints it, to four significant digits
+/// (`chi2 = 153.2`).
+fn statistics_line(r: &FitResult) -> String {
+    let g = &r.goodness;
+    let opt = |v: Option<f64>, n: usize| v.map_or("undefined".into(), |v| sig(v, n));
+    format!(
+        "chi2 = {} with {} dof: chi2/dof = {}, p = {}, AIC = {}, AICc = {}",
+        sig(g.chi_square, 4),
+        g.dof,
+        opt(g.reduced_chi_square, 4),
+        opt(g.p_value, 2),
+        sig(g.aic, 4),
+        opt(g.aicc, 4),
+    )
+}
+
 /// `chi2 = 14.0 with 2 dof: chi2/dof = 7.0, p = 9.1e-4, AIC = 16.0, AICc
-/// undefined`.
+/// undefined`, every digit (a fitted robot's provenance records it).
 pub fn statistics_text(r: &FitResult) -> String {
     let g = &r.goodness;
     let opt = |v: Option<f64>, f: &dyn Fn(f64) -> String| v.map_or("undefined".into(), f);
@@ -253,4 +347,29 @@ pub fn fit_json(results: &[Fitted], best: usize, labels: &ProducedBy) -> Value {
         Value::Array(results.iter().map(|(r, l)| hypothesis_json(r, l)).collect()),
     );
     doc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn summaries_round_to_what_the_error_allows() {
+        assert_eq!(plus_minus(2.933291, 0.2851), "2.93 +- 0.29");
+        assert_eq!(plus_minus(5.8e8, 5.4e7), "(5.80 +- 0.54)e8");
+        assert_eq!(plus_minus(2.78e-9, 4.1e-11), "(2.780 +- 0.041)e-9");
+        assert_eq!(plus_minus(5.0, 1234.0), "5.0 +- 1234");
+        assert_eq!(sig(153.16, 4), "153.2");
+        assert_eq!(sig(9925502423.19, 4), "9.926e9");
+        assert_eq!(sig(6.6e-13, 2), "6.6e-13");
+        assert_eq!(
+            name_and_unit("magnetic_moment_a_m2"),
+            ("magnetic moment".into(), "A m^2")
+        );
+        assert_eq!(
+            name_and_unit("viscosity_pa_s"),
+            ("viscosity".into(), "Pa s")
+        );
+        assert_eq!(name_and_unit("ratio"), ("ratio".into(), ""));
+    }
 }
