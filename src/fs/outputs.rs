@@ -53,10 +53,10 @@ impl Outputs {
     /// Adds the file `path` holding `doc` as pretty JSON and a newline, as
     /// every JSON file of the crate is written; the document stays readable
     /// ([`Outputs::document`]).
-    pub fn add_json(&mut self, path: impl Into<PathBuf>, doc: &serde_json::Value) {
-        self.add(path, super::write::json_text(doc).into_bytes());
+    pub fn add_json(&mut self, path: impl Into<PathBuf>, doc: serde_json::Value) {
+        self.add(path, super::write::json_text(&doc).into_bytes());
         if let Some(m) = self.members.last_mut() {
-            m.document = Some(doc.clone());
+            m.document = Some(doc);
         }
     }
 
@@ -184,7 +184,7 @@ mod tests {
         let dir = d.path().join("new").join("out");
         let mut o = Outputs::new();
         o.add(dir.join("a.csv"), b"x\n1\n".to_vec());
-        o.add_json(dir.join("b.json"), &serde_json::json!({"k": 1}));
+        o.add_json(dir.join("b.json"), serde_json::json!({"k": 1}));
         assert_eq!(o.get("a.csv"), Some(&b"x\n1\n"[..]));
         assert_eq!(o.text(dir.join("b.json")), Some("{\n  \"k\": 1\n}\n"));
         assert_eq!(o.get("c.csv"), None);

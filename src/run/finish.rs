@@ -50,8 +50,12 @@ pub fn finished(
         }),
         (JobSpec::MonteCarlo(m), Output::MonteCarlo(o)) => {
             let outputs = super::monte_carlo::monte_carlo_outputs(m, o, out)?;
-            let pictures = outputs.members().len().saturating_sub(3);
-            let summary = o.summary(m, out, (timing, pictures));
+            let ext = std::ffi::OsStr::new(m.picture_format.ext());
+            let pictures = outputs
+                .members()
+                .iter()
+                .filter(|f| f.path.extension() == Some(ext));
+            let summary = o.summary(m, out, (timing, pictures.count()));
             Ok(Finished { outputs, summary })
         }
         (JobSpec::Steer(s), Output::Steer(o)) => Ok(Finished {

@@ -399,7 +399,7 @@ pub fn monte_carlo_outputs(
     let mut files = crate::fs::Outputs::new();
     files.add_json(
         out.join("summary.json"),
-        &monte_carlo_files::summary_json(spec, output),
+        monte_carlo_files::summary_json(spec, output),
     );
     let samples = out.join("samples.csv");
     let (bytes, columns) = monte_carlo_files::samples_csv(spec, output, &samples)?;

@@ -205,7 +205,7 @@ pub fn steering_outputs(
     let mut files = crate::fs::Outputs::new();
     files.add_json(
         out.join("design_steering.json"),
-        &json!({
+        json!({
             "produced_by": spec.labels.json("twotail design steer", json!({"model": spec.model.name()})),
             "pairs": output.pairs,
         }),

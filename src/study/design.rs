@@ -633,7 +633,7 @@ impl ReversalTarget {
         let mut files = crate::fs::Outputs::new();
         files.add_json(
             out.join("design_reversal.json"),
-            &serde_json::json!({
+            serde_json::json!({
                 "produced_by": self.labels.json("twotail design reversal", serde_json::json!({
                     "model": self.predictor.model.name(), "geometry": self.geometry.name()})),
                 "target_hz": self.target_hz,

@@ -1551,21 +1551,24 @@ fn a_band_of_three_numbers_is_refused_by_its_length() {
     );
 }
 
+/// `twotail uncertainty --vary VARY --samples 10 --out u` in `dir`: what it prints.
+fn ten_samples_into_u(dir: &Path, vary: &str) -> String {
+    let args = [
+        "uncertainty",
+        "--vary",
+        vary,
+        "--samples",
+        "10",
+        "--out",
+        "u",
+    ];
+    stdout_of(twotail(dir).args(args))
+}
+
 #[test]
 fn uncertainty_says_which_histograms_it_drew() {
     let dir = tempdir();
-    let run = |vary: &str| {
-        let args = [
-            "uncertainty",
-            "--vary",
-            vary,
-            "--samples",
-            "10",
-            "--out",
-            "u",
-        ];
-        stdout_of(twotail(dir.path()).args(args))
-    };
+    let run = |vary: &str| ten_samples_into_u(dir.path(), vary);
     // A soft tail reverses below the band: no histogram, and none claimed.
     let none = run("youngs_modulus_pa=1e6:1e5");
     assert!(
@@ -1615,18 +1618,7 @@ fn a_rerun_that_draws_no_picture_leaves_no_stale_one() {
     assert!(!picture.exists());
     assert!(dir.path().join("d/design_steering.json").is_file());
     // A Monte Carlo whose samples no longer reverse in the band.
-    let unc = |vary: &str| {
-        let args = [
-            "uncertainty",
-            "--vary",
-            vary,
-            "--samples",
-            "10",
-            "--out",
-            "u",
-        ];
-        stdout_of(twotail(dir.path()).args(args))
-    };
+    let unc = |vary: &str| ten_samples_into_u(dir.path(), vary);
     unc("youngs_modulus_pa=0.58e9:0.05e9");
     let histogram = dir.path().join("u/reversal_all.svg");
     assert!(histogram.is_file());

@@ -249,6 +249,16 @@ pub struct SizeArgs {
     pub height: Option<u32>,
 }
 
+/// The format and size of the pictures a command draws into its folder.
+#[derive(Args, Clone)]
+pub struct FolderPictures {
+    /// Format of the pictures.
+    #[arg(long, value_enum, default_value_t = twotail::plot::PictureFormat::Svg)]
+    pub format: twotail::plot::PictureFormat,
+    #[command(flatten)]
+    pub size: SizeArgs,
+}
+
 impl SizeArgs {
     /// The size of `--width` and `--height`, checked.
     pub fn size(&self) -> anyhow::Result<twotail::plot::PictureSize> {

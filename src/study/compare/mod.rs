@@ -488,7 +488,7 @@ fn reversal_line(r: &Row, z: &[Option<f64>]) -> String {
 /// `plot` feature, the two pictures.
 pub fn comparison_outputs(spec: &CompareSpec, c: &Comparison, out: &Path) -> Result<Outputs> {
     let mut files = Outputs::new();
-    files.add_json(out.join("compare.json"), &comparison_json(spec, c));
+    files.add_json(out.join("compare.json"), comparison_json(spec, c));
     let path = out.join("compare_reversals.csv");
     files.add(&path, reversals_csv(c, &path)?);
     let path = out.join("compare_speeds.csv");

@@ -79,7 +79,7 @@ impl FitRun {
         files: &FitFiles,
     ) -> Result<Outputs> {
         let mut outputs = Outputs::new();
-        outputs.add_json(&files.out, &fit_json(&self.results, self.best, labels));
+        outputs.add_json(&files.out, fit_json(&self.results, self.best, labels));
         #[cfg(feature = "plot")]
         if let Some(p) = &files.picture {
             let bytes = crate::plot::render(p, files.picture_size, |f| {

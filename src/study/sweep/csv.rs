@@ -90,11 +90,16 @@ fn row_values(p: &SweepPoint) -> [f64; 13] {
 /// The columns of the sweep CSV of `points` ([`SWEEP_COLUMNS`]), the
 /// values its rows hold, bit for bit.
 pub fn sweep_columns(points: &[SweepPoint]) -> crate::fs::table::Columns {
-    let rows: Vec<[f64; 13]> = points.iter().map(row_values).collect();
-    let column = |c: usize| rows.iter().map(|r| r[c]).collect();
-    (0..SWEEP_COLUMNS.len())
-        .map(|c| (SWEEP_COLUMNS[c].to_string(), column(c)))
-        .collect()
+    let mut columns: Vec<(String, Vec<f64>)> = SWEEP_COLUMNS
+        .iter()
+        .map(|name| (name.to_string(), Vec::with_capacity(points.len())))
+        .collect();
+    for p in points {
+        for ((_, column), v) in columns.iter_mut().zip(row_values(p)) {
+            column.push(v);
+        }
+    }
+    columns
 }
 
 /// The columns of the reversal CSV of `rows`: `ratio` and `reversal_hz`,

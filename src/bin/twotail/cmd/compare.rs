@@ -1,7 +1,7 @@
 //! `twotail compare`: measurements, the paper's model and this crate's
 //! models side by side ([`twotail::study::compare`]).
 
-use crate::args::{Files, SizeArgs, ThreadArgs, flagged, robot_file};
+use crate::args::{Files, FolderPictures, ThreadArgs, flagged, robot_file};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::model::TimeDomain;
@@ -41,11 +41,8 @@ pub struct CompareArgs {
     /// Output folder (created if missing): tables (CSV, JSON) and pictures.
     #[arg(long, value_name = "DIR", default_value = "compare")]
     out: PathBuf,
-    /// Format of the pictures.
-    #[arg(long, value_enum, default_value_t = twotail::plot::PictureFormat::Svg)]
-    format: twotail::plot::PictureFormat,
     #[command(flatten)]
-    size: SizeArgs,
+    pictures: FolderPictures,
     /// What the sds of the data stand for: spread (the between-robot spread of a group, as
     /// given) or mean (the error of the group mean, sd / sqrt(n), where the row gives n).
     #[arg(long, value_name = "MEANING", default_value = "spread")]
@@ -64,8 +61,8 @@ impl CompareArgs {
             geometry: self.geometry.clone(),
             segments: Some(self.segments),
             sd: SdMeaning::parse("--sd", &self.sd)?,
-            picture_format: self.format,
-            picture_size: self.size.size()?,
+            picture_format: self.pictures.format,
+            picture_size: self.pictures.size.size()?,
         })
     }
 }

@@ -3,7 +3,7 @@
 //! steering search and the flags both share in `steer.rs`.
 
 use super::steer::DesignModel;
-use crate::args::{SizeArgs, flagged};
+use crate::args::{FolderPictures, flagged};
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
@@ -41,11 +41,8 @@ struct ReversalDesignArgs {
     /// Output folder (created if missing): design_reversal.csv, .json and a picture.
     #[arg(long, value_name = "DIR", default_value = "design")]
     out: PathBuf,
-    /// Format of the picture.
-    #[arg(long, value_enum, default_value_t = twotail::plot::PictureFormat::Svg)]
-    format: twotail::plot::PictureFormat,
     #[command(flatten)]
-    size: SizeArgs,
+    pictures: FolderPictures,
 }
 
 pub fn design(args: DesignArgs) -> anyhow::Result<()> {
@@ -58,8 +55,8 @@ pub fn design(args: DesignArgs) -> anyhow::Result<()> {
 fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
     let base = &args.base.base;
     let target = ReversalTarget {
-        picture_format: args.format,
-        picture_size: args.size.size()?,
+        picture_format: args.pictures.format,
+        picture_size: args.pictures.size.size()?,
         ..ReversalTarget::new(
             base.robot.robot()?,
             Geometry::parse("--geometry", &args.geometry)?,

@@ -1,7 +1,7 @@
 //! `twotail design steer`: two robots steered independently by frequency,
 //! a library job ([`twotail::run::steer`]) run whole or sharded.
 
-use crate::args::{ShardArgs, SizeArgs, StudyBase, flagged, run_study};
+use crate::args::{FolderPictures, ShardArgs, StudyBase, flagged, run_study};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::run::JobSpec;
@@ -50,11 +50,8 @@ pub struct SteerArgs {
     /// Output folder (created if missing): design_steering.csv, .json and a picture.
     #[arg(long, value_name = "DIR", default_value = "design")]
     out: PathBuf,
-    /// Format of the picture.
-    #[arg(long, value_enum, default_value_t = twotail::plot::PictureFormat::Svg)]
-    format: twotail::plot::PictureFormat,
     #[command(flatten)]
-    size: SizeArgs,
+    pictures: FolderPictures,
     #[command(flatten)]
     shard: ShardArgs,
 }
@@ -70,8 +67,8 @@ impl SteerArgs {
             ratios: ratios.values().to_vec(),
             short_lengths_um: shorts.values().to_vec(),
             keep: self.keep,
-            picture_format: self.format,
-            picture_size: self.size.size()?,
+            picture_format: self.pictures.format,
+            picture_size: self.pictures.size.size()?,
             labels: ProducedBy::new(self.base.base.robot.label())
                 .with("ratio", &self.ratio)
                 .with("short_um", &self.short_um),

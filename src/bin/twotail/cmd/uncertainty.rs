@@ -1,7 +1,7 @@
 //! `twotail uncertainty`: Monte Carlo propagation of measurement spreads,
 //! as a library job ([`twotail::run::monte_carlo`]).
 
-use crate::args::{ShardArgs, SizeArgs, StudyBase, flagged, run_study};
+use crate::args::{FolderPictures, ShardArgs, StudyBase, flagged, run_study};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
@@ -51,11 +51,8 @@ pub struct UncertaintyArgs {
     /// Output folder (created if missing): samples.csv, summary.csv, summary.json and histograms.
     #[arg(long, value_name = "DIR", default_value = "uncertainty")]
     out: PathBuf,
-    /// Format of the pictures.
-    #[arg(long, value_enum, default_value_t = twotail::plot::PictureFormat::Svg)]
-    format: twotail::plot::PictureFormat,
     #[command(flatten)]
-    size: SizeArgs,
+    pictures: FolderPictures,
     #[command(flatten)]
     shard: ShardArgs,
 }
@@ -80,8 +77,8 @@ impl UncertaintyArgs {
             seed: self.seed,
             frequencies,
             bins: self.bins,
-            picture_format: self.format,
-            picture_size: self.size.size()?,
+            picture_format: self.pictures.format,
+            picture_size: self.pictures.size.size()?,
         };
         let (spec, paper_default) = request.spec().map_err(flagged)?;
         if paper_default {
