@@ -13,6 +13,9 @@
 use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
+/// How the errors name a provenance record, after its output's setting.
+const RECORD: &str = "'s provenance record";
+
 /// The inputs and outputs of one command.
 #[derive(Debug, Default, Clone)]
 pub struct Files {
@@ -111,9 +114,21 @@ impl Files {
         self
     }
 
-    /// `name` as the errors spell it.
+    /// The provenance record of the output `name`, at `path`: an output
+    /// the errors name after the setting that gave it (`--out's provenance
+    /// record`).
+    pub fn record(self, name: &str, path: &Path) -> Files {
+        self.output(&format!("{name}{RECORD}"), Some(path))
+    }
+
+    /// `name` as the errors spell it (a record's after its setting's
+    /// spelling).
     fn name(&self, name: &str) -> String {
-        self.names.map_or_else(|| name.to_string(), |f| f(name))
+        let spell = |n: &str| self.names.map_or_else(|| n.to_string(), |f| f(n));
+        match name.strip_suffix(RECORD) {
+            Some(setting) => format!("{}{RECORD}", spell(setting)),
+            None => spell(name),
+        }
     }
 
     /// Every output's folder exists and the output is not a folder (an

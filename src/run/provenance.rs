@@ -25,10 +25,9 @@ pub fn with_record(
     name: &str,
     out: &Path,
 ) -> crate::fs::files::Files {
-    let record = provenance_path(out);
     files
         .output(name, Some(out))
-        .output(&format!("{name}'s provenance record"), Some(&record))
+        .record(name, &provenance_path(out))
 }
 
 /// A provenance record: the build's commit beside the manifest's fields.

@@ -1625,3 +1625,23 @@ fn a_rerun_that_draws_no_picture_leaves_no_stale_one() {
     unc("youngs_modulus_pa=1e6:1e5");
     assert!(!histogram.exists());
 }
+
+#[test]
+fn a_provenance_record_is_named_after_its_flag() {
+    let robot = Robot::default().to_json();
+    let files = [("r.csv.provenance.json", robot.as_str())];
+    let args = [
+        "reversal",
+        "--ratio",
+        "1.5",
+        "--config",
+        "r.csv.provenance.json",
+        "--out",
+        "r.csv",
+    ];
+    rejected(
+        &args,
+        &files,
+        &["--out's provenance record", "is also the input --config"],
+    );
+}
