@@ -152,6 +152,102 @@ pub fn resolve(flag: &str, given: &Path) -> Result<Source> {
     })
 }
 
+/// The robot a command starts from, as its flags give it: a robot file or
+/// a shipped robot's name ([`resolve`]; default: the paper's Figure 2a
+/// robot), and settings of its file changed on top
+/// ([`crate::data::setting`]).
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::Args))]
+pub struct RobotChoice {
+    /// A robot file or a shipped robot's name (each command's help says
+    /// what the robot is to it).
+    #[cfg_attr(feature = "cli", arg(long, value_name = "FILE|NAME"))]
+    pub config: Option<PathBuf>,
+    /// Settings of the robot file changed, each `NAME=VALUE`.
+    #[cfg_attr(
+        feature = "cli",
+        arg(
+            long = "set",
+            value_name = "NAME=VALUE",
+            help = "Change one setting of the robot file, NAME=VALUE (repeatable): its path in \
+                    the file (tails.radius_um, fluid.density_kg_m3) or, where only one setting \
+                    has it, its last part (radius_um); drive.band_hz=LOW,HIGH; \
+                    long_radius_um or wall_distance_um =none leaves it out. Checked as the \
+                    edited file would be (`twotail params --set ...` prints that file)"
+        )
+    )]
+    pub set: Vec<String>,
+}
+
+impl RobotChoice {
+    /// The robot: `config`'s (or the default one) with `set` written into
+    /// its file, validated ([`crate::data::setting::apply`]). `taken`
+    /// lists the settings the command sets with flags of its own, which
+    /// `--set` may not give.
+    ///
+    /// # Errors
+    /// The input errors of [`resolve`] (named `--config`) and of
+    /// [`crate::data::setting::apply`] (named `--set`); the robot file's
+    /// own errors.
+    pub fn robot_except(&self, taken: &[(&str, &str)]) -> Result<Robot> {
+        let robot = match &self.config {
+            Some(given) => resolve("--config", given)?.robot()?,
+            None => Robot::default(),
+        };
+        crate::data::setting::apply(&robot, "--set", &self.set, taken)
+    }
+
+    /// [`Self::robot_except`] with nothing taken.
+    ///
+    /// # Errors
+    /// As [`Self::robot_except`].
+    pub fn robot(&self) -> Result<Robot> {
+        self.robot_except(&[])
+    }
+
+    /// What the outputs record as the robot (`produced_by`): the path as
+    /// given or `NAME (shipped)`, and the settings changed
+    /// ([`crate::data::setting::label`]); `None` for the default robot as
+    /// it is.
+    pub fn label(&self) -> Option<String> {
+        let robot = self.config.as_deref().map(label_of);
+        crate::data::setting::label(robot, &self.set)
+    }
+
+    /// The robot file, if `config` names one: an input no output may
+    /// replace.
+    pub fn file(&self) -> Option<&Path> {
+        file_of(self.config.as_deref())
+    }
+
+    /// The command's files with the robot file as an input, given by
+    /// `config`, their settings named by `names` (a face's flags).
+    pub fn inputs(&self, names: fn(&str) -> String) -> crate::fs::files::Files {
+        crate::fs::files::Files::new()
+            .named_by(names)
+            .input("config", self.file())
+    }
+
+    /// The robot's file text as `twotail params` prints it: a shipped
+    /// robot's file as shipped, a file's robot as read (every field filled
+    /// in), and with settings changed, the robot as changed.
+    ///
+    /// # Errors
+    /// As [`Self::robot`].
+    pub fn text(&self, flag: &str) -> Result<String> {
+        let source = self
+            .config
+            .as_deref()
+            .map(|g| resolve(flag, g))
+            .transpose()?;
+        if self.set.is_empty() {
+            return source.map_or_else(|| Ok(Robot::default().to_json()), |s| s.text());
+        }
+        let robot = source.map_or_else(|| Ok(Robot::default()), |s| s.robot())?;
+        Ok(crate::data::setting::apply(&robot, "--set", &self.set, &[])?.to_json())
+    }
+}
+
 impl Source {
     /// The robot, read and validated.
     pub fn robot(&self) -> Result<Robot> {

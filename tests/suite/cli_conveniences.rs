@@ -333,3 +333,153 @@ fn indent_plot_creates_its_folder_and_takes_png() {
         &["--plot"],
     );
 }
+
+// ------------------------------------------------------------- --set
+
+/// Every command that takes a robot, with the smallest run of it and the
+/// files it writes.
+fn set_cases() -> Vec<(Vec<&'static str>, &'static str)> {
+    vec![
+        (REVERSAL.to_vec(), ""),
+        (
+            vec![
+                "sweep",
+                "--ratio",
+                "1.2,1.6",
+                "--freq",
+                "1:20:10",
+                "--no-plot",
+            ],
+            "figure2a.csv",
+        ),
+        (
+            vec![
+                "simulate",
+                "--freq",
+                "3",
+                "--periods",
+                "2",
+                "--out",
+                "t.csv",
+            ],
+            "t.csv",
+        ),
+        (
+            vec!["fit", "--no-loo", "--no-plot", "--out", "fit.json"],
+            "fit.json",
+        ),
+    ]
+}
+
+#[test]
+fn a_set_equals_the_edited_robot_file_byte_for_byte() {
+    let edited = {
+        let mut r = Robot::default();
+        r.head.magnetic_moment_a_m2 = 8.34e-8;
+        r.tails.radius_um = 2.5;
+        r
+    };
+    for (args, out) in set_cases() {
+        let (by_set, by_file) = (tempdir(), tempdir());
+        fs::write(by_file.path().join("edited.json"), edited.to_json()).unwrap();
+        let set = [
+            "--set",
+            "head.magnetic_moment_a_m2=8.34e-8",
+            "--set",
+            "radius_um=2.5",
+        ];
+        // The timing line aside, which differs from run to run.
+        let untimed = |s: String| {
+            let line = |l: &str| match l.ends_with(" s") || l.contains("/s on ") {
+                true => l.replace(|c: char| c.is_ascii_digit(), "#"),
+                false => l.to_string(),
+            };
+            s.lines().map(line).collect::<Vec<_>>().join("\n")
+        };
+        let a = untimed(stdout_of(twotail(by_set.path()).args(&args).args(set)));
+        let b = untimed(stdout_of(
+            twotail(by_file.path())
+                .args(&args)
+                .args(["--config", "edited.json"]),
+        ));
+        assert_eq!(a, b, "{args:?}: stdout differs");
+        if !out.is_empty() && out != "fit.json" {
+            let read = |d: &tempfile::TempDir| fs::read(d.path().join(out)).unwrap();
+            assert_eq!(read(&by_set), read(&by_file), "{args:?}: {out} differs");
+        }
+    }
+}
+
+#[test]
+fn a_set_is_recorded_and_params_prints_the_edited_file() {
+    let dir = tempdir();
+    let printed = stdout_of(twotail(dir.path()).args([
+        "params",
+        "figure5",
+        "--set",
+        "fluid.wall_distance_um=60",
+        "--set",
+        "drive.band_hz=1,30",
+    ]));
+    let mut expected = twotail::data::robots::named("figure5").unwrap();
+    expected.fluid.wall_distance_um = Some(60.0);
+    expected.drive.band_hz = [1.0, 30.0];
+    assert_eq!(Robot::from_json(&printed).unwrap(), expected);
+    let args = ["fit", "--no-loo", "--no-plot", "--out", "fit.json"];
+    twotail(dir.path())
+        .args(args)
+        .args(["--config", "figure5", "--set", "radius_um=2.5"])
+        .assert()
+        .success();
+    let fit = fs::read_to_string(dir.path().join("fit.json")).unwrap();
+    assert!(
+        fit.contains("\"figure5 (shipped) with tails.radius_um=2.5\""),
+        "fit.json does not record the setting:\n{fit}"
+    );
+}
+
+#[test]
+fn a_bad_set_is_refused_by_name_value_and_range_and_leaves_nothing() {
+    let sweep = ["sweep", "--ratio", "1.5", "--freq", "1:20:5"];
+    let with = |set: &'static str| [&sweep[..], &["--set", set]].concat();
+    rejected(
+        &with("tails.radius_um=-1"),
+        &[],
+        &["--set tails.radius_um", "-1", "expected"],
+    );
+    rejected(
+        &with("radius=2"),
+        &[],
+        &["no robot-file setting is named 'radius'"],
+    );
+    rejected(
+        &with("density_kg_m3=2"),
+        &[],
+        &["tails.density_kg_m3 or fluid.density_kg_m3"],
+    );
+    rejected(&with("radius_um"), &[], &["not NAME=VALUE"]);
+    rejected(
+        &with("radius_um=2.x"),
+        &[],
+        &["'2.x' is not a finite number"],
+    );
+    rejected(
+        &with("ratio=2"),
+        &[],
+        &["--set tails.ratio", "sets it from --ratio"],
+    );
+    rejected(
+        &with("tails.radius_um=30"),
+        &[],
+        &[
+            "tails.short_length_um (with --set tails.radius_um=30)",
+            ">= 10 x tails.radius_um",
+        ],
+    );
+    let simulate = [
+        "simulate", "--freq", "3", "--ratio", "2", "--set", "ratio=2",
+    ];
+    rejected(&simulate, &[], &["sets it from --ratio"]);
+    let steer = ["design", "steer", "--set", "tails.short_length_um=200"];
+    rejected(&steer, &[], &["sets it from --short-um"]);
+}

@@ -4,17 +4,13 @@
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
+use twotail::BeamModel;
 use twotail::model::{Model, ModelKind};
 use twotail::run::{RunOptions, Shard};
-use twotail::{BeamModel, Robot};
 
-/// The robot: a robot file or a shipped robot's name (each command says
-/// what it is to it, [`config_help`]).
-#[derive(Args, Clone)]
-pub struct RobotArgs {
-    #[arg(long, value_name = "FILE|NAME")]
-    pub config: Option<PathBuf>,
-}
+/// The robot: `--config` and `--set` (each command says what the robot is
+/// to it, [`config_help`]).
+pub use twotail::data::robots::RobotChoice as RobotArgs;
 
 /// The robot, the model and the threads of a study.
 #[derive(Args, Clone)]
@@ -49,34 +45,6 @@ pub fn chunk_help(units: &str, kind: &str) -> String {
          the time-domain one, a fraction of a second of work]",
         twotail::run::MAX_CHUNK_SIZE
     )
-}
-
-impl RobotArgs {
-    /// The robot of `--config`, or the default one.
-    pub fn robot(&self) -> anyhow::Result<Robot> {
-        Ok(match &self.config {
-            Some(given) => twotail::data::robots::resolve("--config", given)?.robot()?,
-            None => Robot::default(),
-        })
-    }
-
-    /// `--config` for the outputs' `produced_by`: the path as given, or
-    /// `NAME (shipped)`.
-    pub fn label(&self) -> Option<String> {
-        self.config.as_deref().map(robot_label)
-    }
-
-    /// `--config` if it is a file: an input no output may replace.
-    pub fn file(&self) -> Option<&Path> {
-        robot_file(self.config.as_deref())
-    }
-
-    /// The command's files, named by flag, with `--config` as an input.
-    pub fn inputs(&self) -> Files {
-        Files::new()
-            .named_by(flag_name)
-            .input("config", self.file())
-    }
 }
 
 pub use twotail::data::robots::{file_of as robot_file, label_of as robot_label};

@@ -18,8 +18,9 @@ use std::path::PathBuf;
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompareRequest {
     /// The robot of the reversal frequencies, a robot file or a shipped
-    /// robot's name. Default the paper's Figure 2a robot.
-    pub config: Option<PathBuf>,
+    /// robot's name with settings changed. Default the paper's Figure 2a
+    /// robot.
+    pub config: robots::RobotChoice,
     /// The robot of the speeds. Default `figure5`.
     pub speeds_config: Option<PathBuf>,
     /// Measured reversal frequencies (CSV). Default the paper's Figure 6.
@@ -43,7 +44,7 @@ pub struct CompareRequest {
 impl Default for CompareRequest {
     fn default() -> Self {
         CompareRequest {
-            config: None,
+            config: robots::RobotChoice::default(),
             speeds_config: None,
             reversals: None,
             speeds: None,
@@ -122,7 +123,7 @@ impl CompareRequest {
         };
         let label = |p: &Option<PathBuf>| p.as_deref().map(robots::label_of);
         let spec = CompareSpec {
-            reference: robot("config", self.config.as_deref(), || Ok(Robot::default()))?,
+            reference: self.config.robot()?,
             speed_robot: robot("speeds_config", self.speeds_config.as_deref(), || {
                 robots::named("figure5")
             })?,
@@ -135,7 +136,7 @@ impl CompareRequest {
             geometries: Geometry::parse_list("geometry", &self.geometry)?,
             picture_format: self.picture_format,
             picture_size: self.picture_size,
-            labels: ProducedBy::new(label(&self.config))
+            labels: ProducedBy::new(self.config.label())
                 .with("speeds_config", label(&self.speeds_config))
                 .with("models", &self.models)
                 .with("geometry", &self.geometry)

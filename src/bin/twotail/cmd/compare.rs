@@ -1,7 +1,7 @@
 //! `twotail compare`: measurements, the paper's model and this crate's
 //! models side by side ([`twotail::study::compare`]).
 
-use crate::args::{Files, FolderPictures, ThreadArgs, flagged, robot_file};
+use crate::args::{Files, FolderPictures, RobotArgs, ThreadArgs, flagged, robot_file};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::model::TimeDomain;
@@ -9,12 +9,12 @@ use twotail::study::compare::{CompareRequest, comparison_outputs};
 use twotail::study::fit::SdMeaning;
 
 #[derive(Args)]
+#[command(mut_arg("config", |a| a.help(crate::args::config_help(
+    "Robot for the reversal frequencies (its short tail, head, radius...)",
+))))]
 pub struct CompareArgs {
-    /// Robot for the reversal frequencies (its short tail, head, radius...): a robot file or a
-    /// shipped robot's name (`twotail params --list`); default: the paper's Figure 2a robot,
-    /// the one behind the paper's own predictions.
-    #[arg(long, value_name = "FILE|NAME")]
-    config: Option<PathBuf>,
+    #[command(flatten)]
+    config: RobotArgs,
     /// Robot for the speeds: a robot file or a shipped robot's name; default: figure5, the
     /// paper's Figure 5 robot (data/robots/figure5.json).
     #[arg(long, value_name = "FILE|NAME")]
@@ -72,7 +72,7 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let spec = args.request()?.spec().map_err(flagged)?;
     let files = Files::new()
         .named_by(crate::args::flag_name)
-        .input("config", robot_file(args.config.as_deref()))
+        .input("config", args.config.file())
         .input("speeds_config", robot_file(args.speeds_config.as_deref()))
         .input("reversals", args.reversals.as_deref())
         .input("speeds", args.speeds.as_deref());

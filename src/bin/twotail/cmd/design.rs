@@ -3,7 +3,7 @@
 //! steering search and the flags both share in `steer.rs`.
 
 use super::steer::DesignModel;
-use crate::args::{FolderPictures, flagged};
+use crate::args::{FolderPictures, flag_name, flagged};
 use clap::{Args, Subcommand};
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
@@ -58,7 +58,8 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
         picture_format: args.pictures.format,
         picture_size: args.pictures.size.size()?,
         ..ReversalTarget::new(
-            base.robot.robot()?,
+            base.robot
+                .robot_except(&[("tails.ratio", "--target-hz (the ratio found)")])?,
             Geometry::parse("--geometry", &args.geometry)?,
             base.model.model()?,
             (args.target_hz, args.max_ratio),
@@ -67,7 +68,7 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
     };
     target.validate().map_err(flagged)?;
     let pool = args.base.base.threads.pool()?;
-    let files = args.base.base.robot.inputs();
+    let files = args.base.base.robot.inputs(flag_name);
     files
         .check_in_folder("out", &args.out, &target.output_files())
         .map_err(flagged)?;

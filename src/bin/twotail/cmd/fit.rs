@@ -1,7 +1,7 @@
 //! `twotail fit`: calibration of robot parameters to measurements
 //! ([`twotail::study::fit`]), for one or more geometry hypotheses.
 
-use crate::args::{PlotArgs, StudyBase, flagged, robot_file, robot_label};
+use crate::args::{PlotArgs, StudyBase, flag_name, flagged, robot_file, robot_label};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::study::fit::render::fit_table;
@@ -97,7 +97,7 @@ fn files(args: &FitArgs) -> anyhow::Result<FitFiles> {
     let inputs = args
         .base
         .robot
-        .inputs()
+        .inputs(flag_name)
         .input("reversals", args.reversals.as_deref())
         .input("speeds", args.speeds.as_deref())
         .input("speeds_config", robot_file(args.speeds_config.as_deref()));

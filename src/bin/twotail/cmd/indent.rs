@@ -1,7 +1,7 @@
 //! `twotail indent`: the tail modulus from nanoindentation curves
 //! (Oliver-Pharr, [`twotail::data::indent`]).
 
-use crate::args::{RobotArgs, flagged};
+use crate::args::{RobotArgs, flag_name, flagged};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::Robot;
@@ -80,9 +80,9 @@ pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
         pictures: args.plot.clone().map(|d| (d, args.format, size)),
     };
     files
-        .check(&args.curve, args.robot.inputs())
+        .check(&args.curve, args.robot.inputs(flag_name))
         .map_err(flagged)?;
-    let robot = args.robot.robot()?;
+    let robot = (args.robot).robot_except(&[("tails.youngs_modulus_pa", "the indentation")])?;
     let set = analyse_curves(&args.curve, &params)?;
     for note in set.notes() {
         eprintln!("twotail: note: {note}");

@@ -12,14 +12,15 @@ use twotail::data::robots;
 )))]
 pub struct ParamsArgs {
     /// The robot to print: a shipped robot's name (see --list) as shipped, or a robot file as
-    /// read (validated, every field filled in); default: the paper's Figure 2a robot.
+    /// read (validated, every field filled in), with --set's changes; default: the paper's
+    /// Figure 2a robot.
     #[arg(value_name = "FILE|NAME", conflicts_with = "config")]
     robot: Option<PathBuf>,
     #[command(flatten)]
     config: RobotArgs,
     /// List the shipped robots, which every command takes by name as --config NAME (an
     /// existing file of that name wins), with the first sentence of their provenance.
-    #[arg(long, conflicts_with_all = ["robot", "config"])]
+    #[arg(long, conflicts_with_all = ["robot", "config", "set"])]
     list: bool,
 }
 
@@ -28,15 +29,15 @@ pub fn params(args: ParamsArgs) -> anyhow::Result<()> {
         crate::out(robots::listing())?;
         return Ok(());
     }
-    let given = match (&args.robot, &args.config.config) {
-        (Some(p), _) => Some(("<FILE|NAME>", p)),
-        (None, Some(p)) => Some(("--config", p)),
-        (None, None) => None,
+    let (flag, config) = match args.robot {
+        Some(p) => ("<FILE|NAME>", Some(p)),
+        None => ("--config", args.config.config.clone()),
     };
-    let text = match given {
-        None => twotail::Robot::default().to_json(),
-        Some((flag, p)) => robots::resolve(flag, p)?.text()?,
-    };
+    let text = RobotArgs {
+        config,
+        ..args.config
+    }
+    .text(flag)?;
     crate::out(format!("{text}\n"))?;
     Ok(())
 }

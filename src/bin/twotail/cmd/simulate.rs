@@ -1,7 +1,7 @@
 //! `twotail simulate`: one robot in the time domain
 //! ([`twotail::study::simulate`]).
 
-use crate::args::{RobotArgs, SizeArgs, flagged};
+use crate::args::{RobotArgs, SizeArgs, flag_name, flagged};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::magnet::schedule::DriveSchedule;
@@ -71,7 +71,11 @@ impl SimulateArgs {
     fn request(&self) -> anyhow::Result<SimulateRequest> {
         let schedule = self.schedule.as_deref().map(DriveSchedule::from_csv);
         Ok(SimulateRequest {
-            robot: self.robot.robot()?,
+            robot: (self.robot).robot_except(
+                &self
+                    .ratio
+                    .map_or(vec![], |_| vec![("tails.ratio", "--ratio")]),
+            )?,
             ratio: self.ratio,
             frequency_hz: self.freq,
             schedule: schedule.transpose()?,
@@ -99,7 +103,7 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
     let request = args.request()?;
     let sim = request.simulation().map_err(flagged)?;
     let files = args.files()?;
-    let inputs = (args.robot.inputs())
+    let inputs = (args.robot.inputs(flag_name))
         .input("coils", args.coils.coils.as_deref())
         .input("schedule", args.schedule.as_deref());
     files.check(inputs).map_err(flagged)?;

@@ -1,7 +1,7 @@
 //! `twotail design steer`: two robots steered independently by frequency,
 //! a library job ([`twotail::run::steer`]) run whole or sharded.
 
-use crate::args::{FolderPictures, ShardArgs, StudyBase, flagged, run_study};
+use crate::args::{FolderPictures, ShardArgs, StudyBase, flag_name, flagged, run_study};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::run::JobSpec;
@@ -62,7 +62,10 @@ impl SteerArgs {
         let ratios = Grid::parse_in("--ratio", &self.ratio, &RATIO)?;
         let shorts = Grid::parse_in("--short-um", &self.short_um, &TAIL_LENGTH_UM)?;
         let spec = SteerSpec {
-            reference: self.base.base.robot.robot()?,
+            reference: (self.base.base.robot).robot_except(&[
+                ("tails.ratio", "--ratio"),
+                ("tails.short_length_um", "--short-um"),
+            ])?,
             model: self.base.base.model.model()?,
             ratios: ratios.values().to_vec(),
             short_lengths_um: shorts.values().to_vec(),
@@ -81,7 +84,9 @@ impl SteerArgs {
 pub fn steer(args: SteerArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     let pool = args.base.base.threads.pool()?;
-    let files = args.shard.files(args.base.base.robot.inputs(), &args.out)?;
+    let files = args
+        .shard
+        .files(args.base.base.robot.inputs(flag_name), &args.out)?;
     files
         .check_in_folder("out", &args.out, &spec.output_files())
         .map_err(flagged)?;

@@ -1,7 +1,7 @@
 //! `twotail sweep` and `twotail reversal`: a grid of the model, whole,
 //! sharded or resumed through the library's run layer.
 
-use crate::args::{Bar, GridArgs, PlotArgs, ShardArgs, StudyBase, flagged, run_study};
+use crate::args::{Bar, GridArgs, PlotArgs, ShardArgs, StudyBase, flag_name, flagged, run_study};
 use clap::Args;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -24,7 +24,10 @@ pub struct StudyArgs {
 impl StudyArgs {
     /// The specification, validated, and the worker pool.
     fn spec(&self) -> anyhow::Result<(SweepSpec, rayon::ThreadPool)> {
-        let robot = self.base.robot.robot()?;
+        let robot = self
+            .base
+            .robot
+            .robot_except(&[("tails.ratio", "--ratio")])?;
         let (ratios, freqs) = self.grid.grids()?;
         let model = self.base.model.model()?;
         let spec = SweepSpec::new(robot, model, &ratios, &freqs).map_err(flagged)?;
@@ -69,7 +72,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         picture: picture.as_deref(),
         picture_size: args.plot.size.size()?,
     };
-    let inputs = args.study.base.robot.inputs();
+    let inputs = args.study.base.robot.inputs(flag_name);
     files
         .check(args.shard.files(inputs, &args.out)?)
         .map_err(flagged)?;
@@ -107,7 +110,7 @@ pub fn reversal(args: ReversalArgs) -> anyhow::Result<()> {
         crate::out(spec.reversal_table(&o.rows))?;
         return Ok(());
     };
-    let files = with_record(args.study.base.robot.inputs(), "out", out);
+    let files = with_record(args.study.base.robot.inputs(flag_name), "out", out);
     args.shard.files(files, out)?.check().map_err(flagged)?;
     run_study(&pool, &JobSpec::Reversal(spec), &args.shard, out)
 }

@@ -1,7 +1,7 @@
 //! `twotail uncertainty`: Monte Carlo propagation of measurement spreads,
 //! as a library job ([`twotail::run::monte_carlo`]).
 
-use crate::args::{FolderPictures, ShardArgs, StudyBase, flagged, run_study};
+use crate::args::{FolderPictures, ShardArgs, StudyBase, flag_name, flagged, run_study};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::data::geometry::Geometry;
@@ -92,7 +92,7 @@ pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
     let spec = args.spec()?;
     let pool = args.base.threads.pool()?;
     let groups = args.groups.as_deref().filter(|g| *g != "paper");
-    let files = args.base.robot.inputs();
+    let files = args.base.robot.inputs(flag_name);
     let files = files.input("groups", groups.map(std::path::Path::new));
     let files = args.shard.files(files, &args.out)?;
     let names = spec.output_files()?;
