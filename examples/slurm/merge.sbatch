@@ -5,6 +5,8 @@
 # model or version). For the picture it refines the reversal frequencies
 # (a few time-domain runs for every ratio with a sign change), resumably in
 # map.csv.parts/reversals: resubmitted after a time limit, it skips the rows done.
+# As in sweep.sbatch, --cpus-per-task must fit the partition's nodes (pending
+# with reason PartitionConfig otherwise; `sinfo -o '%P %c'` shows them).
 #SBATCH --job-name=twotail-merge
 #SBATCH --cpus-per-task=4
 #SBATCH --time=00:30:00
