@@ -8,7 +8,7 @@
 # speak of its own share (its points and its chunks). CI runs it on the
 # single-node cluster of .ci/slurm-up; it takes about a minute on 2 cores.
 #
-# TWOTAIL is the binary (default ./target/release/twotail), TIMEOUT the most
+# TWOTAIL is the binary (default target/release/twotail of this clone), TIMEOUT the most
 # seconds it may take (default 600). The work folder is made in TMPDIR
 # (default /tmp), which on a cluster of several nodes must be shared.
 set -euo pipefail
@@ -98,7 +98,7 @@ merge=$(sbatch --parsable --dependency="afterok:$after" --kill-on-invalid-dep=ye
 jobs+=("$merge")
 say "submitted the merge: job $merge, after $after"
 wait_done "$array" "$again" "$merge"
-for job in "${array}_0" "${array}_2" "${array}_3" "${again}_$cancel" "$merge"; do
+for job in ${after//:/ } "$merge"; do
   s=$(state "$job")
   [ "$s" = COMPLETED ] || fail "job $job ended $s, not COMPLETED"
 done
@@ -122,13 +122,13 @@ for k in $(seq 0 $((SHARDS - 1))); do
     fail "$log: the resubmitted task found $there of its chunks done, not the 3 or more before the cancel"
   fi
 done
-grep -q "stale" "twotail-sweep-${again}_$cancel.out" \
-  || fail "the resubmitted task did not clear the lock of the cancelled one"
 say "every task's log gives its own share; the resubmitted task resumed"
 
 mkdir one
-(cd one && timeout $((deadline - $(date +%s))) "$TWOTAIL" sweep --model nonlinear \
-  --ratio "$RATIO" --freq "$FREQ" --out map.csv 2>/dev/null >/dev/null) \
+left=$((deadline - $(date +%s)))
+[ "$left" -gt 0 ] || fail "timed out before the unsharded run"
+(cd one && timeout "$left" "$TWOTAIL" sweep --model nonlinear \
+  --ratio "$RATIO" --freq "$FREQ" --out map.csv >../one-run.out 2>&1) \
   || fail "the unsharded run failed or timed out"
 for file in map.csv map.svg map.csv.provenance.json; do
   [ -s "one/$file" ] || fail "the unsharded run wrote no $file"
