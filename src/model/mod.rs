@@ -331,9 +331,18 @@ impl Model {
             return None;
         }
         let s = self.seconds_per_point();
-        let minutes = points as f64 * s / threads.max(1) as f64 / 60.0;
+        let seconds = points as f64 * s / threads.max(1) as f64;
+        let time = if seconds < 90.0 {
+            format!("{:.0} s", seconds.max(1.0))
+        } else {
+            format!("{:.0} min", seconds / 60.0)
+        };
+        let on = match threads {
+            1 => "1 thread".to_string(),
+            n => format!("{n} threads"),
+        };
         Some(format!(
-            "{points} time-domain points take roughly {minutes:.0} min on {threads} threads (about {s:.2} s a point each); a coarser --ratio/--freq grid is quicker"
+            "{points} time-domain points take roughly {time} on {on} (about {s:.2} s a point each); a coarser --ratio/--freq grid is quicker"
         ))
     }
 
