@@ -296,6 +296,22 @@ impl Simulation {
     /// heading along the mean field (+y), from the steady shape; with
     /// `strobe`, samples one more period.
     pub fn run(&self, frequency: f64, periods: Option<usize>, strobe: bool) -> Result<PeriodicRun> {
+        self.run_watched(frequency, periods, strobe, &crate::progress::Silent)
+    }
+
+    /// [`Self::run`], reporting to `progress` the periods done against the
+    /// most the run may take (`periods`, or the cap of
+    /// [`crate::swim::time_domain::PeriodicParams::max_periods`], 400 by
+    /// default, where a run whose mean velocity has not settled stops with
+    /// an error), and, after the first period, a note of how long that cap
+    /// would take when it is over a minute.
+    pub fn run_watched(
+        &self,
+        frequency: f64,
+        periods: Option<usize>,
+        strobe: bool,
+        progress: &dyn crate::progress::Progress,
+    ) -> Result<PeriodicRun> {
         let params = self.periodic(frequency, periods)?;
         let sw = self.swimmer()?;
         let signal = DriveSignal {
@@ -314,9 +330,13 @@ impl Simulation {
         let q0 = start_from_steady(&model, &steady, heading);
         let mut trajectory: Vec<[f64; 4]> = vec![[0.0, q0[0], q0[1], q0[2]]];
         let start = std::time::Instant::now();
+        let mut watch = PeriodWatch::new(&params, progress);
         let result = periodic_state_observed(&model, q0, heading, &params, &mut |t, q| {
-            trajectory.push([t, q[0], q[1], q[2]])
-        })?;
+            trajectory.push([t, q[0], q[1], q[2]]);
+            watch.at(t * frequency, start.elapsed().as_secs_f64());
+        });
+        progress.finish();
+        let result = result?;
         let elapsed_s = start.elapsed().as_secs_f64();
         let strobe = if strobe {
             strobe_frames(&model, &result, frequency, &params)?
@@ -418,6 +438,60 @@ fn strobe_frames(
     )?;
     Ok(states.iter().map(|(t, q)| frame(model, *t, q)).collect())
 }
+/// The periods of a periodic run as it goes, for its progress.
+struct PeriodWatch<'p> {
+    progress: &'p dyn crate::progress::Progress,
+    /// The most periods the run may take.
+    cap: u64,
+    /// Whether the cap is the convergence limit (not `--periods`).
+    converging: bool,
+    done: u64,
+}
+
+impl<'p> PeriodWatch<'p> {
+    /// Starts the progress of a run of `params`.
+    fn new(params: &PeriodicParams, progress: &'p dyn crate::progress::Progress) -> Self {
+        let cap = params.fixed_periods.unwrap_or(params.max_periods) as u64;
+        progress.stage("periods");
+        progress.start(cap);
+        PeriodWatch {
+            progress,
+            cap,
+            converging: params.fixed_periods.is_none(),
+            done: 0,
+        }
+    }
+
+    /// The run has reached `periods` (time x frequency) after `elapsed_s`.
+    fn at(&mut self, periods: f64, elapsed_s: f64) {
+        let now = ((periods + 1e-9).floor() as u64).min(self.cap);
+        if now <= self.done {
+            return;
+        }
+        if self.done == 0 {
+            self.note_cost(elapsed_s / periods);
+        }
+        self.progress.advance(now - self.done);
+        self.done = now;
+    }
+
+    /// After the first period: the time the cap would take, if over a
+    /// minute.
+    fn note_cost(&self, period_s: f64) {
+        let total_min = period_s * self.cap as f64 / 60.0;
+        if total_min < 1.0 {
+            return;
+        }
+        let cap = self.cap;
+        self.progress.note(&if self.converging {
+            format!(
+                "a period takes {period_s:.1} s here: until its mean velocity settles the run may take up to {cap} periods (about {total_min:.0} min), where it stops with an error; --periods N runs exactly N"
+            )
+        } else {
+            format!("a period takes {period_s:.1} s here: {cap} periods take about {total_min:.0} min")
+        });
+    }
+}
 
 fn frame(model: &TimeDomainModel<'_>, time: f64, q: &DVector<f64>) -> StrobeFrame {
     StrobeFrame {
@@ -517,4 +591,72 @@ pub fn draw_strobe<'a>(
         &path_xy,
         &title,
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::Mutex;
+
+    /// A progress sink that keeps what it is told.
+    #[derive(Default)]
+    struct Log(Mutex<Vec<String>>);
+
+    impl crate::progress::Progress for Log {
+        fn stage(&self, unit: &str) {
+            self.0.lock().unwrap().push(format!("stage {unit}"));
+        }
+        fn start(&self, total: u64) {
+            self.0.lock().unwrap().push(format!("start {total}"));
+        }
+        fn advance(&self, n: u64) {
+            self.0.lock().unwrap().push(format!("advance {n}"));
+        }
+        fn note(&self, message: &str) {
+            self.0.lock().unwrap().push(format!("note {message}"));
+        }
+        fn finish(&self) {
+            self.0.lock().unwrap().push("finish".into());
+        }
+    }
+
+    #[test]
+    fn a_periodic_run_counts_its_periods_up_to_its_cap() {
+        let sim = SimulateRequest {
+            robot: Robot::default(),
+            frequency_hz: Some(3.0),
+            periods: Some(3),
+            segments: Some(8),
+            ..SimulateRequest::default()
+        }
+        .simulation()
+        .unwrap();
+        let log = Log::default();
+        let run = sim.run_watched(3.0, Some(3), false, &log).unwrap();
+        assert_eq!(run.result.periods, 3);
+        let log = log.0.into_inner().unwrap();
+        assert_eq!(log[..2], ["stage periods", "start 3"]);
+        assert_eq!(log.last().map(String::as_str), Some("finish"));
+        let advanced: u64 = log
+            .iter()
+            .filter_map(|l| l.strip_prefix("advance ")?.parse::<u64>().ok())
+            .sum();
+        assert_eq!(advanced, 3, "{log:?}");
+        assert!(!log.iter().any(|l| l.starts_with("note")), "{log:?}");
+    }
+
+    #[test]
+    fn a_slow_first_period_is_noted_with_the_time_the_cap_takes() {
+        let params = PeriodicParams::default();
+        let log = Log::default();
+        let mut watch = PeriodWatch::new(&params, &log);
+        watch.at(0.5, 1.0);
+        watch.at(1.0, 3.0);
+        watch.at(2.2, 6.0);
+        let log = log.0.into_inner().unwrap();
+        let note = log.iter().find(|l| l.starts_with("note")).expect("a note");
+        assert!(note.contains("a period takes 3.0 s"), "{note}");
+        assert!(note.contains("up to 400 periods (about 20 min)"), "{note}");
+        assert_eq!(log[2..], [note.as_str(), "advance 1", "advance 1"]);
+    }
 }

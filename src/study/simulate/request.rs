@@ -235,6 +235,20 @@ impl SimulateRequest {
     /// Neither a frequency nor a schedule (`frequency_hz`), a picture with
     /// a schedule (`plot`), and the run's own failures.
     pub fn run(&self, sim: &Simulation, files: &SimulateFiles) -> Result<Simulated> {
+        self.run_watched(sim, files, &crate::progress::Silent)
+    }
+
+    /// [`Self::run`], a fixed-frequency run reporting its periods to
+    /// `progress` ([`Simulation::run_watched`]).
+    ///
+    /// # Errors
+    /// As [`Self::run`].
+    pub fn run_watched(
+        &self,
+        sim: &Simulation,
+        files: &SimulateFiles,
+        progress: &dyn crate::progress::Progress,
+    ) -> Result<Simulated> {
         match (&self.schedule, self.frequency_hz) {
             (Some(schedule), _) => {
                 if files.picture.is_some() || files.shapes.is_some() {
@@ -246,7 +260,7 @@ impl SimulateRequest {
             }
             (None, Some(f)) => {
                 let strobe = files.shapes.is_some() || files.picture.is_some();
-                let run = sim.run(f, self.periods, strobe)?;
+                let run = sim.run_watched(f, self.periods, strobe, progress)?;
                 periodic_outputs(run, sim, f, files)
             }
             (None, None) => Err(Error::input(

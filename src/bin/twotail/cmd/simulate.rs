@@ -110,7 +110,8 @@ pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
     for w in sim.warnings() {
         eprintln!("twotail: warning: {w}");
     }
-    let done = request.run(&sim, &files).map_err(flagged)?;
+    let bar = crate::args::Bar::new("periods");
+    let done = request.run_watched(&sim, &files, &bar).map_err(flagged)?;
     done.outputs.commit()?;
     crate::out(done.report)?;
     Ok(())
