@@ -135,6 +135,20 @@ fn a_joint_fit_of_reversals_and_speeds_says_the_speed_sd_is_assumed() {
 }
 
 #[test]
+fn a_reversal_beyond_the_models_search_is_refused_not_fitted_to_its_edge() {
+    let unreachable = "ratio,reversal_hz,sd_hz\n1.5,100000,1\n1.7,5,1\n";
+    let args = ["fit", "--reversals", "u.csv", "--no-loo", "--no-plot"];
+    crate::common::rejected(
+        &args,
+        &[("u.csv", unreachable)],
+        &[
+            "reversal_hz (reversals line 2) = 100000",
+            "within [0.05, 500] Hz",
+        ],
+    );
+}
+
+#[test]
 fn fit_input_errors_exit_2_and_write_nothing() {
     let d = tempfile::tempdir().unwrap();
     fs::write(d.path().join("r.csv"), "ratio,reversal_hz,sd_hz\n1.3,4,\n").unwrap();

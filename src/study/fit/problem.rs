@@ -678,5 +678,24 @@ pub(super) fn check_setup(setup: &FitSetup, observations: &[Observation]) -> Res
             message: "no observations with a value and an sd to fit".into(),
         });
     }
-    Ok(())
+    check_reach(setup, observations)
+}
+
+/// Every measured reversal within the frequencies the model searches
+/// ([`crate::study::predict::Predictor::search_hz`]): one beyond them can
+/// be neither predicted nor fitted (the fit would push the model's
+/// reversal to the search's edge and report that edge).
+fn check_reach(setup: &FitSetup, observations: &[Observation]) -> Result<()> {
+    let (lo, hi) = setup.predictor.search_hz;
+    let beyond = |o: &&Observation| o.frequency_hz.is_none() && !(lo..=hi).contains(&o.observed);
+    match observations.iter().find(beyond) {
+        None => Ok(()),
+        Some(o) => Err(Error::invalid(
+            format!("reversal_hz ({})", o.what()),
+            o.observed,
+            format!(
+                "within [{lo}, {hi}] Hz, the frequencies the model searches for reversals: one beyond them can be neither predicted nor fitted"
+            ),
+        )),
+    }
 }
