@@ -562,6 +562,12 @@ fn run_stage<J: Job>(
 ) -> Result<(Parts, usize, Option<J::Output>)> {
     let chunk = manifest.chunk_size;
     let parts = Parts::open(dir, &manifest.text())?;
+    if let Some(why) = parts.repaired() {
+        progress.note(&format!(
+            "{}: {why}; wrote it anew for this run, whose identity every chunk is checked against",
+            dir.display()
+        ));
+    }
     let _lock = lock::acquire(dir, shard, progress)?;
     if shard.is_whole() {
         // Alone on the folder: temporaries are of killed runs.

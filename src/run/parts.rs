@@ -121,6 +121,9 @@ pub struct Parts {
     chunks: usize,
     /// The BLAKE3 digest of the manifest text: the run every chunk names.
     run: String,
+    /// Why the manifest was written anew over a folder that held chunks
+    /// (it was missing, or torn), if it was.
+    repaired: Option<&'static str>,
 }
 
 /// What a manifest must hold for [`Parts`] and [`merge`]: the number of
@@ -150,20 +153,28 @@ impl Parts {
     /// The manifest is created race-free (a temporary linked into place
     /// only if none is there); a folder holding the manifest of another run
     /// is refused, naming the field in which they differ.
+    ///
+    /// A folder that holds chunks but no manifest (deleted), or a torn one
+    /// (not JSON: a crash before it reached the disk, as it is not
+    /// flushed), gets the manifest written anew, since it is made from the
+    /// job alone and every chunk carries its own identity;
+    /// [`Parts::repaired`] says why.
     pub fn open(dir: &Path, manifest: &str) -> Result<Parts> {
         let head = head_of("manifest", manifest)?;
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let path = dir.join(MANIFEST);
+        let mut repaired = None;
         if !path.exists() {
+            if holds_chunks(dir)? {
+                repaired = Some("it held chunks but no manifest.json");
+            }
             create_new(&path, manifest.as_bytes())?;
         }
         let mut old = crate::fs::read_input(&path)?;
         if serde_json::from_str::<serde_json::Value>(&old).is_err() {
-            // Torn by a crash before it reached the disk (it is not flushed):
-            // it is made from the job alone, and every chunk carries its
-            // own identity, so it is written again.
             crate::fs::write_text(&path, manifest)?;
             old = manifest.to_string();
+            repaired = Some("its manifest.json was torn (not JSON)");
         }
         if old != manifest {
             super::manifest::check_format(&dir.display().to_string(), &old)?;
@@ -175,7 +186,10 @@ impl Parts {
                 ),
             });
         }
-        Ok(Parts::of(dir, head.chunks, manifest))
+        Ok(Parts {
+            repaired,
+            ..Parts::of(dir, head.chunks, manifest)
+        })
     }
 
     fn of(dir: &Path, chunks: usize, manifest: &str) -> Parts {
@@ -183,7 +197,15 @@ impl Parts {
             dir: dir.to_owned(),
             chunks,
             run: super::chunk::digest(manifest.as_bytes()),
+            repaired: None,
         }
+    }
+
+    /// Why [`Parts::open`] wrote the manifest anew over chunks already
+    /// there, if it did: for a note, as the chunks are then taken on their
+    /// own identity alone.
+    pub fn repaired(&self) -> Option<&'static str> {
+        self.repaired
     }
 
     /// The folder.
@@ -419,16 +441,44 @@ fn short(v: Option<&serde_json::Value>) -> String {
     }
 }
 
-/// The manifest text of the parts folder `dir`.
+/// True if the folder `dir` holds a chunk file.
+fn holds_chunks(dir: &Path) -> Result<bool> {
+    let entries = std::fs::read_dir(dir).map_err(io(dir))?;
+    Ok(entries
+        .filter_map(|e| e.ok())
+        .any(|e| e.file_name().to_string_lossy().starts_with("chunk-")))
+}
+
+/// The manifest text of the parts folder `dir`, checked to be JSON.
+///
+/// # Errors
+/// [`Error::InvalidInput`] naming the folder if it does not exist or has
+/// no manifest, and the manifest if it is not JSON (torn or truncated),
+/// with what to do.
 pub fn read_manifest(dir: &Path) -> Result<String> {
     let p = dir.join(MANIFEST);
+    if !dir.is_dir() {
+        return Err(Error::input(
+            dir.display().to_string(),
+            "no such folder (a parts folder is removed once its output is complete, unless --keep-parts)",
+        ));
+    }
     if !p.is_file() {
         return Err(Error::InvalidInput {
             name: dir.display().to_string(),
             message: format!("not a parts folder of twotail (no file {})", p.display()),
         });
     }
-    crate::fs::read_input(&p)
+    let text = crate::fs::read_input(&p)?;
+    match serde_json::from_str::<serde_json::Value>(&text) {
+        Ok(_) => Ok(text),
+        Err(e) => Err(Error::input(
+            p.display().to_string(),
+            format!(
+                "is torn or truncated, not JSON ({e}): running the same command on this folder again writes it anew (its chunks carry their own identity and are checked)"
+            ),
+        )),
+    }
 }
 
 /// The parts folders of the shards of one run, joined: where each chunk

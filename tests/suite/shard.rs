@@ -479,3 +479,55 @@ fn count_files(dir: &std::path::Path, keep: impl Fn(&str) -> bool) -> usize {
             .count()
     })
 }
+
+#[test]
+fn a_torn_or_deleted_manifest_is_named_by_merge_and_written_anew_with_a_note() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    let shard = |k: usize| {
+        let mut cmd = twotail(p);
+        cmd.args(["sweep", "--out", "m.csv", "--chunk-size", "500"])
+            .args(["--shard", &format!("{k}/2"), "--parts", &format!("p{k}")])
+            .args(GRID);
+        cmd
+    };
+    for k in 0..2 {
+        shard(k).assert().success();
+    }
+    let torn = p.join("p1/manifest.json");
+    let text = fs::read(&torn).unwrap();
+    fs::write(&torn, &text[..text.len() / 3]).unwrap();
+    let merge = ["merge", "--parts", "p0", "p1", "--out", "m.csv"];
+    twotail(p).args(merge).assert().code(2).stderr(
+        predicate::str::contains("p1/manifest.json: is torn or truncated, not JSON")
+            .and(predicate::str::contains("running the same command")),
+    );
+    shard(1).assert().success().stderr(
+        predicate::str::contains("p1: its manifest.json was torn (not JSON); wrote it anew")
+            .and(predicate::str::contains("chunks already done")),
+    );
+    assert_eq!(
+        fs::read(&torn).unwrap(),
+        text,
+        "the manifest is not the run's"
+    );
+    fs::remove_file(p.join("p0/manifest.json")).unwrap();
+    shard(0).assert().success().stderr(predicate::str::contains(
+        "p0: it held chunks but no manifest.json",
+    ));
+    twotail(p).args(merge).assert().success();
+    twotail(p)
+        .args(["sweep", "--out", "one.csv"])
+        .args(GRID)
+        .assert()
+        .success();
+    assert_eq!(
+        fs::read(p.join("one.csv")).unwrap(),
+        fs::read(p.join("m.csv")).unwrap()
+    );
+    twotail(p)
+        .args(["merge", "--parts", "gone", "--out", "again.csv"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("gone: no such folder"));
+}
