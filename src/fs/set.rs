@@ -2,7 +2,7 @@
 //! renames, so that a failure leaves nothing behind.
 //!
 //! Every file of the set is written to a temporary in its target's folder
-//! (`.twotail-XXXXXX.tmp.EXT`, keeping the extension, which decides a
+//! (`.twotail-p{pid}-{host}-XXXXXX.tmp.EXT`, [`super::temporary`], keeping the extension, which decides a
 //! picture's format). [`OutputSet::commit`] then
 //! 1. flushes every temporary to the disk (`fsync`),
 //! 2. renames the companions (provenance, pictures, summaries) into place,
@@ -56,9 +56,11 @@ impl OutputSet {
     pub fn create(&mut self, target: &Path) -> Result<File> {
         let dir = super::write::parent_of(target);
         let ext = target.extension().and_then(|e| e.to_str()).unwrap_or("");
+        super::temporary::clear_stale(dir);
+        let prefix = super::temporary::prefix();
         let mut builder = tempfile::Builder::new();
         let suffix = format!(".tmp.{ext}");
-        builder.prefix(".twotail-").suffix(&suffix);
+        builder.prefix(&prefix).suffix(&suffix);
         // Private (0600) by default; an output is an ordinary file.
         #[cfg(unix)]
         {

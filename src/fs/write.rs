@@ -20,8 +20,10 @@ where
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
+    super::temporary::clear_stale(dir);
+    let prefix = super::temporary::prefix();
     let mut builder = tempfile::Builder::new();
-    builder.prefix(".twotail-").suffix(".tmp");
+    builder.prefix(&prefix).suffix(".tmp");
     // A temporary file is private (0600) by default; the output is an
     // ordinary file, so ask for 0666 and let the umask decide, as `File::create` does.
     #[cfg(unix)]

@@ -40,15 +40,7 @@ pub fn name(shard: Shard) -> String {
     format!("lock-{}-of-{}", shard.index, shard.count)
 }
 
-/// This host's name (`unknown` where it cannot be read).
-pub fn host() -> String {
-    std::fs::read_to_string("/proc/sys/kernel/hostname")
-        .or_else(|_| std::fs::read_to_string("/etc/hostname"))
-        .map(|h| h.trim().to_string())
-        .ok()
-        .filter(|h| !h.is_empty())
-        .unwrap_or_else(|| "unknown".into())
-}
+pub use crate::fs::temporary::host;
 
 /// Takes the lock of `shard` in the parts folder `dir`, refusing, with a
 /// message naming the holder, a shard already held (or, for a whole run,

@@ -531,3 +531,42 @@ fn a_torn_or_deleted_manifest_is_named_by_merge_and_written_anew_with_a_note() {
         .code(2)
         .stderr(predicate::str::contains("gone: no such folder"));
 }
+
+#[test]
+fn a_killed_runs_temporary_is_removed_by_the_next_run_in_its_folder() {
+    let d = tempfile::tempdir().unwrap();
+    let p = d.path();
+    let args = [
+        "sweep",
+        "--model",
+        "nonlinear",
+        "--segments",
+        "8",
+        "--ratio",
+        "1.3,1.6",
+        "--freq",
+        "1:10:40",
+        "--no-plot",
+        "--chunk-size",
+        "2",
+    ];
+    let temporaries = || count_files(p, |name| name.starts_with(".twotail-p"));
+    let chunks = || count_files(&p.join("s.csv.parts"), |name| name.starts_with("chunk"));
+    let mut child = spawn_quiet(p, &args, &["--out", "s.csv"]);
+    let t = Instant::now();
+    while (temporaries() == 0 || chunks() < 3) && t.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL on unix: no cleanup runs
+    child.wait().unwrap();
+    assert_eq!(
+        temporaries(),
+        1,
+        "the streamed CSV's temporary, left by the kill"
+    );
+    twotail(p)
+        .args(["reversal", "--ratio", "1.5", "--out", "r.csv"])
+        .assert()
+        .success();
+    assert_eq!(temporaries(), 0, "the next run in the folder removes it");
+}
