@@ -106,10 +106,11 @@ pub fn label_of(given: &Path) -> String {
     resolve("", given).map_or_else(|_| given.display().to_string(), |s| s.label())
 }
 
-/// A robot setting's value unless it names a shipped robot: an input file
-/// no output may replace.
+/// A robot setting's value if it names a robot file that is there (not a
+/// shipped robot, nor a path [`resolve`] refuses, with its own message):
+/// an input file no output may replace.
 pub fn file_of(given: Option<&Path>) -> Option<&Path> {
-    given.filter(|p| !matches!(resolve("", p), Ok(Source::Shipped(_))))
+    given.filter(|p| matches!(resolve("", p), Ok(Source::File(_))))
 }
 
 /// The robot that `given` names, as given by `flag`: the file `given` if

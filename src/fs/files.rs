@@ -131,6 +131,22 @@ impl Files {
         }
     }
 
+    /// Every input is there and is not a folder, the error naming its
+    /// setting (`--reversals: 'nope.csv': no such file`).
+    fn check_inputs(&self) -> Result<()> {
+        for (flag, input) in &self.inputs {
+            let why = match std::fs::metadata(input) {
+                Ok(m) if m.is_dir() => "is a folder, not a file".to_string(),
+                Ok(_) => continue,
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => "no such file".into(),
+                Err(e) => format!("cannot be read ({e})"),
+            };
+            let message = format!("'{}': {why}", input.display());
+            return Err(Error::input(self.name(flag), message));
+        }
+        Ok(())
+    }
+
     /// Every output's folder exists and the output is not a folder (an
     /// output folder's files excepted: their folder may be made).
     fn check_folders(&self) -> Result<()> {
@@ -150,11 +166,13 @@ impl Files {
         self.outputs_in(name, dir, names).check()
     }
 
-    /// Refuses an output whose folder does not exist or that is a folder
+    /// Refuses an input that is missing or a folder, an output whose
+    /// folder does not exist or that is a folder
     /// ([`super::check_output`]; an output folder's files excepted, whose
     /// folder may be made), an output that is an input or another output
     /// (naming both flags), and an output that is not a regular file.
     pub fn check(&self) -> Result<()> {
+        self.check_inputs()?;
         self.check_folders()?;
         for (flag, dir) in &self.out_dirs {
             let flag = &self.name(flag);

@@ -327,7 +327,7 @@ fn indent_plot_creates_its_folder_and_takes_png() {
     );
     rejected(
         &[
-            "indent", "--curve", "c.csv", "--curve", "d/c.csv", "--plot", "pics",
+            "indent", "--curve", "c.csv", "--curve", "./c.csv", "--plot", "pics",
         ],
         &[("c.csv", "x")],
         &["--plot"],
@@ -482,4 +482,42 @@ fn a_bad_set_is_refused_by_name_value_and_range_and_leaves_nothing() {
     rejected(&simulate, &[], &["sets it from --ratio"]);
     let steer = ["design", "steer", "--set", "tails.short_length_um=200"];
     rejected(&steer, &[], &["sets it from --short-um"]);
+}
+
+#[test]
+fn a_missing_input_file_is_named_by_its_flag_before_any_work() {
+    let cases: [(&[&str], &str); 7] = [
+        (
+            &["fit", "--reversals", "nope.csv"],
+            "--reversals: 'nope.csv': no such file",
+        ),
+        (
+            &["fit", "--speeds", "nope.csv"],
+            "--speeds: 'nope.csv': no such file",
+        ),
+        (
+            &["uncertainty", "--groups", "nope.csv"],
+            "--groups: 'nope.csv': no such file",
+        ),
+        (
+            &["compare", "--models", "steady", "--reversals", "nope.csv"],
+            "--reversals: 'nope.csv': no such file",
+        ),
+        (
+            &["simulate", "--schedule", "nope.csv"],
+            "--schedule: 'nope.csv': no such file",
+        ),
+        (
+            &["indent", "--curve", "nope.csv"],
+            "--curve: 'nope.csv': no such file",
+        ),
+        (
+            &["sweep", "--config", "nope.json"],
+            "--config: 'nope.json' is neither a robot file",
+        ),
+    ];
+    for (args, needle) in cases {
+        rejected(args, &[], &[needle]);
+    }
+    rejected(&["fit", "--reversals", "d"], &[], &["no such file"]);
 }

@@ -69,13 +69,14 @@ impl CompareArgs {
 
 pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let pool = args.threads.pool()?;
-    let spec = args.request()?.spec().map_err(flagged)?;
     let files = Files::new()
         .named_by(crate::args::flag_name)
         .input("config", args.config.file())
         .input("speeds_config", robot_file(args.speeds_config.as_deref()))
         .input("reversals", args.reversals.as_deref())
         .input("speeds", args.speeds.as_deref());
+    files.check().map_err(flagged)?;
+    let spec = args.request()?.spec().map_err(flagged)?;
     files
         .check_in_folder("out", &args.out, &spec.output_files())
         .map_err(flagged)?;

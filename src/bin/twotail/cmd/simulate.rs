@@ -100,12 +100,13 @@ impl SimulateArgs {
 }
 
 pub fn simulate(args: SimulateArgs) -> anyhow::Result<()> {
-    let request = args.request()?;
-    let sim = request.simulation().map_err(flagged)?;
-    let files = args.files()?;
     let inputs = (args.robot.inputs(flag_name))
         .input("coils", args.coils.coils.as_deref())
         .input("schedule", args.schedule.as_deref());
+    inputs.check().map_err(flagged)?;
+    let request = args.request()?;
+    let sim = request.simulation().map_err(flagged)?;
+    let files = args.files()?;
     files.check(inputs).map_err(flagged)?;
     for w in sim.warnings() {
         eprintln!("twotail: warning: {w}");

@@ -89,11 +89,12 @@ impl UncertaintyArgs {
 }
 
 pub fn uncertainty(args: UncertaintyArgs) -> anyhow::Result<()> {
-    let spec = args.spec()?;
-    let pool = args.base.threads.pool()?;
     let groups = args.groups.as_deref().filter(|g| *g != "paper");
     let files = args.base.robot.inputs(flag_name);
     let files = files.input("groups", groups.map(std::path::Path::new));
+    files.check().map_err(flagged)?;
+    let spec = args.spec()?;
+    let pool = args.base.threads.pool()?;
     let files = args.shard.files(files, &args.out)?;
     let names = spec.output_files()?;
     files
