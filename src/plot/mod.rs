@@ -35,15 +35,13 @@
 //! | `indent`    | a load-displacement curve with its fitted unloading law     |
 //! | `chart`     | x-y charts and histograms                                   |
 //! | `render`    | the `Picture` trait, the font, SVG and PNG files           |
-//! | `bitmap`    | the PNG drawing surface, its text on one baseline           |
+//! | `raster`    | the PNG: the SVG rasterised, anti-aliased, at a scale       |
 //! | `axes`      | tick labels and framed axes of every chart                  |
 //! | `grid`      | heatmap cell edges and cells                                |
 //! | `colour`    | colour scales and colour bars                               |
 
 #[cfg(feature = "plot")]
 mod axes;
-#[cfg(feature = "plot")]
-mod bitmap;
 #[cfg(feature = "plot")]
 mod chart;
 #[cfg(feature = "plot")]
@@ -54,6 +52,8 @@ mod field;
 mod grid;
 #[cfg(feature = "plot")]
 mod indent;
+#[cfg(feature = "plot")]
+mod raster;
 #[cfg(feature = "plot")]
 mod render;
 #[cfg(feature = "plot")]
@@ -71,7 +71,7 @@ pub use field::{field_map, field_period};
 pub use indent::indentation_curve;
 #[cfg(feature = "plot")]
 pub use render::{PictureFile, render};
-pub use settings::{PICTURE_PX, PictureFormat, PictureSize};
+pub use settings::{DEFAULT_PNG_SCALE, PICTURE_PX, PICTURE_SCALE, PictureFormat, PictureSize};
 #[cfg(feature = "plot")]
 pub use swim::swim_strobe;
 #[cfg(feature = "plot")]

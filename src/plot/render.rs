@@ -1,9 +1,8 @@
 //! Rendering a picture to a file: the embedded font, the [`Picture`]
 //! trait every picture implements, and the SVG and PNG encoders behind
 //! [`write_picture`], which picks the format from the extension and writes
-//! the file atomically.
+//! the file atomically. A PNG is the SVG rasterised ([`super::raster`]).
 
-use super::bitmap::Baseline;
 use crate::error::{Error, Result};
 use crate::plot::PictureSize;
 use plotters::coord::Shift;
@@ -122,10 +121,11 @@ pub(super) fn write_picture(file: PictureFile<'_>, picture: &impl Picture) -> Re
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let svg = render_svg(path, size, picture)?;
     let bytes = if png {
-        render_png(path, size, picture)?
+        super::raster::png(&svg, file.size.png_scale()).map_err(|m| plot_error(path, m))?
     } else {
-        render_svg(path, size, picture)?.into_bytes()
+        svg.into_bytes()
     };
     if let Some(memory) = file.memory {
         *memory.borrow_mut() = bytes;
@@ -198,25 +198,4 @@ fn render_svg(path: &Path, size: (u32, u32), picture: &impl Picture) -> Result<S
         root.present().map_err(|e| plot_error(path, msg(e)))?;
     }
     Ok(svg)
-}
-
-/// Renders into an RGB buffer in memory and encodes it as PNG.
-fn render_png(path: &Path, (w, h): (u32, u32), picture: &impl Picture) -> Result<Vec<u8>> {
-    let mut rgb = vec![0u8; (w * h * 3) as usize];
-    {
-        let root = Baseline(BitMapBackend::with_buffer(&mut rgb, (w, h))).into_drawing_area();
-        picture.draw(&root).map_err(|m| plot_error(path, m))?;
-        root.present().map_err(|e| plot_error(path, msg(e)))?;
-    }
-    let mut bytes = Vec::new();
-    {
-        let mut enc = png::Encoder::new(&mut bytes, w, h);
-        enc.set_color(png::ColorType::Rgb);
-        enc.set_depth(png::BitDepth::Eight);
-        let mut writer = enc.write_header().map_err(|e| plot_error(path, msg(e)))?;
-        writer
-            .write_image_data(&rgb)
-            .map_err(|e| plot_error(path, msg(e)))?;
-    }
-    Ok(bytes)
 }

@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 use twotail::Error;
 use twotail::plot::{Chart, Histogram, Series, SeriesStyle, histogram, xy_chart};
 
-/// Checks that `path` is a PNG of 900 x 600 px that decodes completely.
+/// Checks that `path` is a PNG of 900 x 600 layout px (at the default
+/// scale, 2: 1800 x 1200 pixels) that decodes completely.
 fn assert_png_900_by_600(path: &Path) {
     let bytes = std::fs::read(path).unwrap();
     assert!(
@@ -20,13 +21,8 @@ fn assert_png_900_by_600(path: &Path) {
         "{}",
         path.display()
     );
-    let mut reader = png::Decoder::new(std::io::Cursor::new(bytes))
-        .read_info()
-        .unwrap();
-    let info = reader.info();
-    assert_eq!((info.width, info.height), (900, 600));
-    let mut pixels = vec![0; reader.output_buffer_size()];
-    reader.next_frame(&mut pixels).unwrap();
+    let pixmap = resvg::tiny_skia::Pixmap::decode_png(&bytes).unwrap();
+    assert_eq!((pixmap.width(), pixmap.height()), (1800, 1200));
 }
 
 /// Copies `path` to the demo folder as `name`, if one is set.

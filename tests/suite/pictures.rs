@@ -126,6 +126,9 @@ fn the_svg_and_the_png_have_the_size_asked() {
     assert!(text.contains("viewBox=\"0 0 1234 567\""), "user units = px");
     let png = dir.path().join("map.png");
     velocity_map(PictureFile::new(&png, size), &s, &r).unwrap();
+    assert_eq!(png_size(&png), (2468, 1134), "twice the layout by default");
+    let file = PictureFile::new(&png, size.scaled(1));
+    velocity_map(file, &s, &r).unwrap();
     assert_eq!(png_size(&png), (1234, 567));
 }
 
@@ -134,11 +137,13 @@ fn one_side_given_keeps_the_pictures_proportions() {
     let wide = PictureSize {
         width_px: Some(1800),
         height_px: None,
+        scale: None,
     };
     assert_eq!(wide.resolve((900, 650)), (1800, 1300));
     let tall = PictureSize {
         width_px: None,
         height_px: Some(600),
+        scale: None,
     };
     assert_eq!(tall.resolve((1200, 600)), (1200, 600));
     assert_eq!(tall.resolve((900, 780)), (692, 600));
@@ -146,6 +151,7 @@ fn one_side_given_keeps_the_pictures_proportions() {
     let narrow = PictureSize {
         width_px: Some(400),
         height_px: None,
+        scale: None,
     };
     assert_eq!(narrow.resolve((1200, 300)), (400, 400));
     assert_eq!(PictureSize::default().resolve((800, 600)), (800, 600));
@@ -170,7 +176,7 @@ fn a_size_out_of_range_is_refused_and_nothing_is_written() {
     for (w, h) in [(400, 400), (3000, 2000)] {
         let png = dir.path().join(format!("map_{w}.png"));
         velocity_map((png.as_path(), PictureSize::new(w, h)), &s, &r).unwrap();
-        assert_eq!(png_size(&png), (w, h));
+        assert_eq!(png_size(&png), (2 * w, 2 * h));
     }
 }
 
@@ -291,6 +297,115 @@ fn labelled_bands_are_in_the_legend() {
     assert!(texts.iter().any(|t| t == "speed"), "{texts:?}");
 }
 
+// ------------------------------------------------------------ PNG
+
+/// A chart of one pure red diagonal line, unlabelled.
+fn diagonal() -> Chart {
+    Chart {
+        series: vec![Series {
+            label: String::new(),
+            points: (0..50)
+                .map(|i| (f64::from(i), f64::from(i) * 0.7))
+                .collect(),
+            x_err: vec![],
+            y_err: vec![],
+            style: SeriesStyle::Line,
+            colour: (255, 0, 0),
+        }],
+        ..Chart::default()
+    }
+}
+
+/// Regression: the PNG's lines were not anti-aliased (stepped curves in
+/// the strobe). The edge of a red line on white blends, (255, g, g) with
+/// g between the two; text is grey and never has that colour.
+#[test]
+fn png_lines_are_anti_aliased() {
+    let dir = tempdir();
+    let png = dir.path().join("line.png");
+    xy_chart(
+        PictureFile::new(&png, PictureSize::default().scaled(1)),
+        &diagonal(),
+    )
+    .unwrap();
+    let pixmap = resvg::tiny_skia::Pixmap::decode_png(&std::fs::read(&png).unwrap()).unwrap();
+    let blended = pixmap
+        .pixels()
+        .iter()
+        .filter(|p| p.red() == 255 && p.green() == p.blue() && (40..=215).contains(&p.green()))
+        .count();
+    assert!(
+        blended > 100,
+        "{blended} blended pixels on the line's edges"
+    );
+}
+
+#[test]
+fn the_same_picture_gives_the_same_png_bytes() {
+    let dir = tempdir();
+    let (s, r) = sweep(1.8);
+    let bytes = |name: &str| {
+        let png = dir.path().join(name);
+        velocity_map(&png, &s, &r).unwrap();
+        std::fs::read(png).unwrap()
+    };
+    assert_eq!(bytes("a.png"), bytes("b.png"));
+}
+
+#[test]
+fn a_png_is_the_layout_times_the_scale_and_an_svg_is_the_same_at_every_scale() {
+    let dir = tempdir();
+    let d = dir.path();
+    let small = ["sweep", "--ratio", "1.2,1.6", "--freq", "1:20:20"];
+    let run = |args: &[&str]| {
+        twotail(d)
+            .args([&small[..], args].concat())
+            .assert()
+            .success();
+    };
+    run(&[
+        "--out", "a.csv", "--plot", "a.png", "--width", "600", "--height", "500", "--scale", "3",
+    ]);
+    assert_eq!(png_size(&d.join("a.png")), (1800, 1500));
+    run(&[
+        "--out", "b.csv", "--plot", "b.png", "--width", "600", "--height", "500", "--scale", "1",
+    ]);
+    assert_eq!(png_size(&d.join("b.png")), (600, 500));
+    run(&["--out", "c.csv", "--plot", "c.png", "--width", "600"]);
+    assert_eq!(
+        png_size(&d.join("c.png")),
+        (1200, 866),
+        "scale 2 by default"
+    );
+    run(&["--out", "d.csv", "--plot", "d.svg", "--scale", "4"]);
+    run(&["--out", "e.csv", "--plot", "e.svg"]);
+    let svg = |name: &str| std::fs::read(d.join(name)).unwrap();
+    assert_eq!(svg("d.svg"), svg("e.svg"));
+}
+
+#[test]
+fn a_scale_out_of_range_exits_2_naming_it_and_writes_nothing() {
+    let small = [
+        "sweep", "--ratio", "1.2,1.6", "--freq", "1:20:20", "--out", "s.csv", "--plot", "s.png",
+    ];
+    for bad in ["0", "9"] {
+        let args = [&small[..], &["--scale", bad]].concat();
+        rejected(&args, &[], &["--scale", bad, "[1, 8]"]);
+    }
+    rejected(
+        &["field-map", "--out", "f.png", "--scale", "12"],
+        &[],
+        &["--scale", "12", "[1, 8]"],
+    );
+    rejected(
+        &[
+            "design", "steer", "--out", "steer", "--format", "png", "--scale", "0",
+        ],
+        &[],
+        &["--scale", "0", "[1, 8]"],
+    );
+}
+
 // ------------------------------------------------------------ the CLI
 
 #[test]
@@ -318,7 +433,7 @@ fn every_command_that_draws_takes_width_and_height() {
         "--width",
         "640",
     ]);
-    assert_eq!(png_size(&d.join("f.png")), (640, 555));
+    assert_eq!(png_size(&d.join("f.png")), (1280, 1110));
     assert_eq!(svg_size(&d.join("p.svg")), (640, 498));
     run(&[
         "simulate",
@@ -336,7 +451,7 @@ fn every_command_that_draws_takes_width_and_height() {
         "design", "steer", "--out", "steer", "--format", "png", "--width", "1100", "--height",
         "700",
     ]);
-    assert_eq!(png_size(&d.join("steer/design_steering.png")), (1100, 700));
+    assert_eq!(png_size(&d.join("steer/design_steering.png")), (2200, 1400));
     run(&[
         "design",
         "steer",

@@ -233,20 +233,7 @@ pub struct PlotArgs {
     #[arg(long)]
     pub no_plot: bool,
     #[command(flatten)]
-    pub size: SizeArgs,
-}
-
-/// The size of the pictures a command draws.
-#[derive(Args, Clone)]
-pub struct SizeArgs {
-    /// Width of the pictures in pixels, in [400, 10000]: a PNG's pixels, an SVG's width (text
-    /// keeps its size) [default: each picture's own, or in its proportions to --height].
-    #[arg(long, value_name = "PX")]
-    pub width: Option<u32>,
-    /// Height of the pictures in pixels, in [400, 10000] [default: each picture's own, or in
-    /// its proportions to --width].
-    #[arg(long, value_name = "PX")]
-    pub height: Option<u32>,
+    pub size: twotail::plot::PictureSize,
 }
 
 /// The format and size of the pictures a command draws into its folder.
@@ -256,19 +243,7 @@ pub struct FolderPictures {
     #[arg(long, value_enum, default_value_t = twotail::plot::PictureFormat::Svg)]
     pub format: twotail::plot::PictureFormat,
     #[command(flatten)]
-    pub size: SizeArgs,
-}
-
-impl SizeArgs {
-    /// The size of `--width` and `--height`, checked.
-    pub fn size(&self) -> anyhow::Result<twotail::plot::PictureSize> {
-        let size = twotail::plot::PictureSize {
-            width_px: self.width,
-            height_px: self.height,
-        };
-        size.validate().map_err(flagged)?;
-        Ok(size)
-    }
+    pub size: twotail::plot::PictureSize,
 }
 
 impl PlotArgs {

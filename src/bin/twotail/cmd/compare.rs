@@ -62,7 +62,7 @@ impl CompareArgs {
             segments: Some(self.segments),
             sd: SdMeaning::parse("--sd", &self.sd)?,
             picture_format: self.pictures.format,
-            picture_size: self.pictures.size.size()?,
+            picture_size: self.pictures.size,
         })
     }
 }

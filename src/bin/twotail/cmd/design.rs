@@ -56,7 +56,7 @@ fn reversal(args: ReversalDesignArgs) -> anyhow::Result<()> {
     let base = &args.base.base;
     let target = ReversalTarget {
         picture_format: args.pictures.format,
-        picture_size: args.pictures.size.size()?,
+        picture_size: args.pictures.size,
         ..ReversalTarget::new(
             base.robot.robot()?,
             Geometry::parse("--geometry", &args.geometry)?,

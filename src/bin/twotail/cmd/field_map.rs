@@ -29,7 +29,7 @@ pub struct FieldMapArgs {
     #[arg(long, value_name = "FILE")]
     period_plot: Option<PathBuf>,
     #[command(flatten)]
-    size: crate::args::SizeArgs,
+    size: twotail::plot::PictureSize,
     #[command(flatten)]
     signal: DriveSettings,
 }
@@ -38,7 +38,7 @@ pub fn field_map(args: FieldMapArgs) -> anyhow::Result<()> {
     let files = FieldMapFiles {
         map: args.out.clone(),
         period: args.period_plot.clone(),
-        size: args.size.size()?,
+        size: args.size,
     };
     let inputs = Files::new()
         .named_by(crate::args::flag_name)

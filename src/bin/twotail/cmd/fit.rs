@@ -91,7 +91,7 @@ fn files(args: &FitArgs) -> anyhow::Result<FitFiles> {
     let files = FitFiles {
         out: args.out.clone(),
         picture: args.plot.picture(&args.out)?,
-        picture_size: args.plot.size.size()?,
+        picture_size: args.plot.size,
         robot: args.robot_out.clone(),
     };
     let inputs = args

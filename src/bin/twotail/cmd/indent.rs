@@ -53,7 +53,7 @@ pub struct IndentArgs {
     #[arg(long, value_enum, default_value_t = twotail::plot::PictureFormat::Svg, requires = "plot")]
     format: twotail::plot::PictureFormat,
     #[command(flatten)]
-    size: crate::args::SizeArgs,
+    size: twotail::plot::PictureSize,
 }
 
 impl IndentArgs {
@@ -73,7 +73,7 @@ impl IndentArgs {
 pub fn indent(args: IndentArgs) -> anyhow::Result<()> {
     let params = args.params();
     params.validate().map_err(flagged)?;
-    let size = args.size.size()?;
+    let size = args.size;
     let files = IndentFiles {
         table: args.out.clone(),
         robot: args.robot_out.clone().map(|p| (p, Robot::default())),

@@ -23,7 +23,7 @@ pub struct MergeArgs {
 pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
     let plot = (args.plot.plot.as_deref(), args.plot.no_plot);
     let inputs = Files::new().named_by(crate::args::flag_name);
-    let target = MergeFiles::checked(&args.parts, args.out, plot, args.plot.size.size()?, inputs)
+    let target = MergeFiles::checked(&args.parts, args.out, plot, args.plot.size, inputs)
         .map_err(flagged)?;
     // A sweep's picture draws its reversals: the merge refines them, with
     // progress and resumably, in the first parts folder.

@@ -1,7 +1,7 @@
 //! `twotail simulate`: one robot in the time domain
 //! ([`twotail::study::simulate`]).
 
-use crate::args::{RobotArgs, SizeArgs, flagged};
+use crate::args::{RobotArgs, flagged};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::magnet::schedule::DriveSchedule;
@@ -63,7 +63,7 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE", conflicts_with = "schedule")]
     plot: Option<PathBuf>,
     #[command(flatten)]
-    size: SizeArgs,
+    size: twotail::plot::PictureSize,
 }
 
 impl SimulateArgs {
@@ -90,7 +90,7 @@ impl SimulateArgs {
             shapes: self.shapes.clone(),
             summary: self.summary.clone(),
             picture: self.plot.clone(),
-            picture_size: self.size.size()?,
+            picture_size: self.size,
         })
     }
 }

@@ -68,7 +68,7 @@ impl SteerArgs {
             short_lengths_um: shorts.values().to_vec(),
             keep: self.keep,
             picture_format: self.pictures.format,
-            picture_size: self.pictures.size.size()?,
+            picture_size: self.pictures.size,
             labels: ProducedBy::new(self.base.base.robot.label())
                 .with("ratio", &self.ratio)
                 .with("short_um", &self.short_um),

@@ -67,7 +67,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let files = SweepFiles {
         out: &args.out,
         picture: picture.as_deref(),
-        picture_size: args.plot.size.size()?,
+        picture_size: args.plot.size,
     };
     let inputs = args.study.base.robot.inputs();
     files

@@ -78,7 +78,7 @@ impl UncertaintyArgs {
             frequencies,
             bins: self.bins,
             picture_format: self.pictures.format,
-            picture_size: self.pictures.size.size()?,
+            picture_size: self.pictures.size,
         };
         let (spec, paper_default) = request.spec().map_err(flagged)?;
         if paper_default {
