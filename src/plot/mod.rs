@@ -64,7 +64,7 @@ mod velocity;
 pub mod settings;
 
 #[cfg(feature = "plot")]
-pub use chart::{Chart, Histogram, Marker, Series, SeriesStyle, histogram, xy_chart};
+pub use chart::{Chart, Histogram, Marker, Series, SeriesStyle, Spread, histogram, xy_chart};
 #[cfg(feature = "plot")]
 pub use field::{field_map, field_period};
 #[cfg(feature = "plot")]

@@ -177,7 +177,7 @@ pub(super) fn histograms(
                     spec.bins,
                     &[(
                         s.mean,
-                        format!("mean {:.3}, sd {:.3}", s.mean, s.sd),
+                        format!("mean {:.3} µm/s, sd {:.3} µm/s", s.mean, s.sd),
                         crate::study::pictures::PALETTE[0],
                     )],
                 )
@@ -208,16 +208,27 @@ fn reversal_histogram(
     let mut markers = vec![
         (
             s.mean,
-            format!("model mean {:.3} Hz, sd {:.3}", s.mean, s.sd),
+            format!("model mean {:.3} Hz, sd {:.3} Hz", s.mean, s.sd),
             PALETTE[0],
         ),
-        (s.q05, "model 5 % / 95 %".to_string(), PALETTE[1]),
+        (
+            s.q05,
+            format!("model 5 % / 95 %: {:.3} / {:.3} Hz", s.q05, s.q95),
+            PALETTE[1],
+        ),
         (s.q95, String::new(), PALETTE[1]),
     ];
-    if let Some(f) = g.group.as_ref().and_then(|x| x.reversal_hz) {
-        let sd = g.group.as_ref().and_then(|x| x.sd_hz).unwrap_or(0.0);
-        markers.push((f, format!("measured {f} ± {sd} Hz"), MEASURED));
-    }
+    let spreads = g.group.as_ref().and_then(|x| {
+        let (value, sd) = (x.reversal_hz?, x.sd_hz.unwrap_or(0.0));
+        let label = format!("measured {value} ± {sd} Hz");
+        let colour = MEASURED;
+        Some(crate::plot::Spread {
+            value,
+            sd,
+            label,
+            colour,
+        })
+    });
     markers.push((
         band[1],
         format!("top of the drive band, {} Hz", band[1]),
@@ -229,6 +240,7 @@ fn reversal_histogram(
         x_label: "reversal frequency (Hz)".into(),
         bins: spec.bins,
         markers,
+        spreads: spreads.into_iter().collect(),
         edges: vec![(band[0], bottom, BAND_EDGE)],
         notes: band_notes(r),
     }
@@ -243,25 +255,22 @@ fn reversal_histogram(
 #[cfg(feature = "plot")]
 fn band_notes(r: &McResult) -> Vec<String> {
     let n = r.samples.len();
-    let mut none = format!(
-        "{} none in band ({})",
-        r.outside_band,
-        percent(r.outside_band, n)
-    );
+    let mut notes = vec![format!(
+        "{} of {n} reverse in the band ({})",
+        r.in_band,
+        percent(r.in_band, n)
+    )];
     if r.outside_band > 0 {
-        none += &format!(
-            ": {} above, {} below, {} no reversal",
-            r.above_band, r.below_band, r.without_reversal
-        );
+        notes.push(format!(
+            "{} not in the band ({}): {} above, {} below, {} no reversal",
+            r.outside_band,
+            percent(r.outside_band, n),
+            r.above_band,
+            r.below_band,
+            r.without_reversal
+        ));
     }
-    vec![
-        format!(
-            "{} of {n} reverse in the band ({})",
-            r.in_band,
-            percent(r.in_band, n)
-        ),
-        none,
-    ]
+    notes
 }
 
 /// `part` as a percentage of `whole`, one decimal: `21.0 %`.

@@ -293,6 +293,7 @@ fn histogram_edges_do_not_widen_the_range_and_notes_are_listed() {
         x_label: "f (Hz)".into(),
         bins: 20,
         markers: vec![(20.0, "top of the band, 20 Hz".into(), (128, 128, 128))],
+        spreads: vec![],
         edges: vec![
             (-50.0, "far below".into(), (128, 128, 128)),
             (4.0, "inside".into(), (128, 128, 128)),

@@ -274,7 +274,7 @@ fn uncertainty_counts_reversals_in_the_band_and_states_the_rest() {
     for words in [
         "top of the drive band, 4.5 Hz".to_string(),
         format!("{inside} of 40 reverse in the band"),
-        format!("{outside} none in band"),
+        format!("{outside} not in the band"),
         format!("{above} above"),
     ] {
         assert!(svg.contains(&words), "{words} missing from the histogram");

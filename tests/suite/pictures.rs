@@ -406,6 +406,56 @@ fn a_scale_out_of_range_exits_2_naming_it_and_writes_nothing() {
     );
 }
 
+/// Regression: the uncertainty histogram drew the measurement as a bare
+/// line, and its legend covered the 20 Hz line.
+#[test]
+fn a_histogram_draws_a_spread_with_its_band_and_its_legend_below_the_plot() {
+    let dir = tempdir();
+    let svg = dir.path().join("h.svg");
+    let h = twotail::plot::Histogram {
+        bins: 10,
+        markers: vec![(20.0, "top, 20 Hz".into(), (128, 128, 128))],
+        spreads: vec![twotail::plot::Spread {
+            value: 5.4,
+            sd: 0.7,
+            label: "measured 5.4 ± 0.7 Hz".into(),
+            colour: (0, 0, 0),
+        }],
+        ..Default::default()
+    };
+    let values: Vec<f64> = (0..100).map(|i| 2.0 + f64::from(i % 17) * 0.1).collect();
+    h.write(&svg, &values).unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    // The band: a translucent black rectangle over the plot's height.
+    let band = text.split("<rect").skip(1).any(|r| {
+        let tall = r
+            .split("height=\"")
+            .nth(1)
+            .and_then(|h| h.split('"').next());
+        let tall = tall
+            .and_then(|h| h.parse::<f64>().ok())
+            .is_some_and(|h| h > 100.0);
+        tall && r.contains("opacity=\"0.2\" fill=\"#000000\"")
+    });
+    assert!(band, "no band");
+    // The legend's labels sit below the plot's x axis label.
+    let y_of = |needle: &str| {
+        let chunk = text.split("<text").find(|t| t.contains(needle)).unwrap();
+        let y = chunk
+            .split("y=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        y.parse::<f64>().unwrap()
+    };
+    let axis = y_of("count");
+    for label in ["top, 20 Hz", "measured 5.4 ± 0.7 Hz", "100 values"] {
+        assert!(y_of(label) > 480.0 && y_of(label) > axis, "{label}");
+    }
+}
+
 // ------------------------------------------------------------ the CLI
 
 #[test]
@@ -521,6 +571,13 @@ fn uncertainty_histograms_take_the_size_and_say_plus_minus() {
     let texts: Vec<String> = pictures.iter().flat_map(|p| svg_texts(p)).collect();
     assert!(texts.iter().any(|t| t.contains(" ± ")), "{texts:?}");
     assert!(!texts.iter().any(|t| t.contains("+-")), "{texts:?}");
+    // Regression: "sd 0.421" without its unit, and "0 none in band".
+    let sds: Vec<&String> = texts.iter().filter(|t| t.contains(" sd ")).collect();
+    assert!(!sds.is_empty(), "{texts:?}");
+    for t in sds {
+        assert!(t.ends_with(" Hz") || t.ends_with(" µm/s"), "{t}");
+    }
+    assert!(!texts.iter().any(|t| t.starts_with("0 ")), "{texts:?}");
     // The data stay ASCII.
     let summary = std::fs::read_to_string(mc.join("summary.csv")).unwrap();
     assert!(summary.is_ascii());

@@ -40,6 +40,9 @@ pub(super) struct Figure<'a> {
     pub(super) y_auto: bool,
     /// Whether y is a count (integer ticks only).
     pub(super) y_counts: bool,
+    /// Whether the legend goes below the plot (else in its upper right
+    /// corner).
+    pub(super) legend_below: bool,
     /// Legend entries, in order.
     pub(super) legend: Vec<(String, Sample)>,
 }
@@ -51,8 +54,16 @@ impl Picture for Figure<'_> {
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
         root.fill(&WHITE).map_err(msg)?;
-        let body = titled(root, self.title, 22)?;
-        let legend = self.legend_size()?;
+        let titled_body = titled(root, self.title, 22)?;
+        let (body, legend) = if self.legend_below {
+            let (h, rows) = self.legend_below_height(&titled_body)?;
+            let split = titled_body.dim_in_pixel().1 as i32 - h;
+            let (top, bottom) = titled_body.split_vertically(split.max(0));
+            self.draw_legend_below(&bottom, rows)?;
+            (top, None)
+        } else {
+            (titled_body, self.legend_size()?)
+        };
         let y = match legend {
             Some(size) if self.y_auto => {
                 // Building a chart draws nothing: this one only measures

@@ -19,14 +19,29 @@ pub(super) const BAR_EDGE: RGBColor = RGBColor(40, 70, 160);
 /// the legend if empty) and its rgb colour.
 pub type Marker = (f64, String, (u8, u8, u8));
 
+/// A value with its spread on a histogram, e.g. a measurement: a line at
+/// `value` over a band shaded from `value - sd` to `value + sd`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spread {
+    /// The value, in the units of the x axis.
+    pub value: f64,
+    /// Its standard deviation, >= 0, in the units of the x axis.
+    pub sd: f64,
+    /// Its legend label (e.g. `measured 5.4 ± 0.7 Hz`).
+    pub label: String,
+    /// Its rgb colour.
+    pub colour: (u8, u8, u8),
+}
+
 /// Draws a histogram of `values` to `file`, 900 x 600 px unless `file`
 /// asks another size: `bins` equal bins
 /// (1 to 1000) over [min, max] of the values (the maximum falls in the last
 /// bin; a single distinct value gets one bin of width 1 % of |value|, or 1
 /// for zero), outlined bars, counts on the y axis, and vertical marker
 /// lines `markers` (x, label, rgb), e.g. mean, 5 % and 95 % quantiles, a
-/// measured value. The legend in the upper right corner gives the number of
-/// values and bins and the markers with a non-empty label.
+/// measured value. The legend, below the plot so that it covers no data,
+/// gives the number of values and bins and the markers with a non-empty
+/// label.
 ///
 /// The format follows the extension: `.png` (any case) gives a PNG bitmap,
 /// anything else an SVG document. The file is written atomically.
@@ -55,9 +70,9 @@ pub fn histogram<'a>(
     h.write(file, values)
 }
 
-/// A histogram as [`histogram`] draws it, with two additions: `edges`,
-/// marker lines that do not widen the x range, and `notes`, lines of text
-/// at the end of the legend.
+/// A histogram as [`histogram`] draws it, with three additions: `spreads`,
+/// values drawn with their ± sd band, `edges`, marker lines that do not
+/// widen the x range, and `notes`, lines of text at the end of the legend.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Histogram {
     /// Title above the plot.
@@ -68,6 +83,9 @@ pub struct Histogram {
     pub bins: usize,
     /// Vertical marker lines; the x range holds the values and all of them.
     pub markers: Vec<Marker>,
+    /// Values with their ± sd bands (listed after the markers); the x
+    /// range holds the bands.
+    pub spreads: Vec<Spread>,
     /// Vertical lines drawn, and listed in the legend, only if they fall
     /// inside the x range that the values and `markers` set (e.g. the lower
     /// edge of a band that reaches far below the values).
@@ -100,26 +118,43 @@ impl<'a> Figure<'a> {
     /// Checks the input of a histogram and bins the values.
     pub(super) fn histogram(h: &'a Histogram, values: &[f64]) -> Result<Figure<'a>> {
         check_histogram(values, h.bins, h.markers.iter().chain(&h.edges))?;
+        check_spreads(&h.spreads)?;
         let bars = bin(values, h.bins)?;
         let edges = [bars[0].lo, bars[bars.len() - 1].hi];
+        let spread_ends = h
+            .spreads
+            .iter()
+            .flat_map(|s| [s.value - s.sd, s.value + s.sd]);
         let x_span = extent(
             edges
                 .into_iter()
                 .chain(h.markers.iter().map(|m| m.0))
+                .chain(spread_ends)
                 .map(|x| (x, 0.0)),
         )
         .expect("two edges");
         let x = padded("x", x_span)?;
         let mut vlines = h.markers.clone();
-        vlines.extend(h.edges.iter().filter(|m| x.contains(&m.0)).cloned());
+        vlines.extend(h.spreads.iter().map(|s| (s.value, String::new(), s.colour)));
+        let edges: Vec<Marker> = h
+            .edges
+            .iter()
+            .filter(|m| x.contains(&m.0))
+            .cloned()
+            .collect();
+        vlines.extend(edges.iter().cloned());
         let top = bars.iter().map(|b| b.count).max().unwrap_or(0) as f64;
-        let legend = histogram_legend(values.len(), bars.len(), &vlines, &h.notes);
+        let legend = histogram_legend(values.len(), bars.len(), h, &edges);
         Ok(Figure {
             title: &h.title,
             x_label: &h.x_label,
             y_label: "count",
             series: &[],
-            bands: Vec::new(),
+            bands: h
+                .spreads
+                .iter()
+                .map(|s| (s.value - s.sd, s.value + s.sd, rgb(s.colour)))
+                .collect(),
             hlines: &[],
             bars,
             vlines,
@@ -127,6 +162,7 @@ impl<'a> Figure<'a> {
             y: 0.0..top * (1.0 + MARGIN),
             y_auto: true,
             y_counts: true,
+            legend_below: true,
             legend,
         })
     }
@@ -204,6 +240,27 @@ fn check_histogram<'m>(
     Ok(())
 }
 
+/// Checks that every spread has a finite value and a finite sd >= 0.
+fn check_spreads(spreads: &[Spread]) -> Result<()> {
+    for (k, s) in spreads.iter().enumerate() {
+        if !(s.value.is_finite() && s.sd.is_finite()) {
+            return Err(Error::NonFinite {
+                quantity: "histogram spread".to_string(),
+                context: format!("spread {} ('{}'): {} ± {}", k + 1, s.label, s.value, s.sd),
+            });
+        }
+        if s.sd < 0.0 {
+            return Err(invalid(format!(
+                "spread {} ('{}') has sd {} < 0",
+                k + 1,
+                s.label,
+                s.sd
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// The bars of a histogram of the (finite, at least one) `values`: `bins`
 /// equal bins over [min, max], the maximum in the last one; a single
 /// distinct value gets one bin of width 1 % of |value|, or 1 for zero.
@@ -249,25 +306,29 @@ fn bin(values: &[f64], bins: usize) -> Result<Vec<Bar>> {
         .collect())
 }
 
-/// The legend of a histogram of `n_values` values in `n_bins` bins: the
-/// counts, the markers with a non-empty label, then the notes.
+/// The legend of a histogram `h` of `n_values` values in `n_bins` bins:
+/// the counts, the markers with a non-empty label, the spreads, the
+/// `edges` inside the x range, then the notes.
 fn histogram_legend(
     n_values: usize,
     n_bins: usize,
-    markers: &[Marker],
-    notes: &[String],
+    h: &Histogram,
+    edges: &[Marker],
 ) -> Vec<(String, Sample)> {
     let plural = |n: usize, word: &str| format!("{n} {word}{}", if n == 1 { "" } else { "s" });
     let mut legend = vec![(
         format!("{} in {}", plural(n_values, "value"), plural(n_bins, "bin")),
         Sample::Bar,
     )];
+    let labelled = |m: &&Marker| !m.1.is_empty();
+    let rule = |m: &Marker| (m.1.clone(), Sample::Rule(rgb(m.2)));
+    legend.extend(h.markers.iter().filter(labelled).map(rule));
     legend.extend(
-        markers
+        h.spreads
             .iter()
-            .filter(|m| !m.1.is_empty())
-            .map(|m| (m.1.clone(), Sample::Rule(rgb(m.2)))),
+            .map(|s| (s.label.clone(), Sample::Spread(rgb(s.colour)))),
     );
-    legend.extend(notes.iter().map(|n| (n.clone(), Sample::Text)));
+    legend.extend(edges.iter().filter(labelled).map(rule));
+    legend.extend(h.notes.iter().map(|n| (n.clone(), Sample::Text)));
     legend
 }

@@ -8,7 +8,9 @@ use super::series::{BAND_ALPHA, CAP, MARKER_RADIUS};
 use super::xy::{SeriesStyle, half_width};
 use crate::plot::render::{DrawResult, FONT, msg};
 use plotters::chart::SeriesAnno;
+use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::ops::Range;
 
 /// Font size of the legend (px).
@@ -39,6 +41,8 @@ pub(super) enum Sample {
     Shade(RGBColor),
     /// A marker line of a histogram (drawn horizontally in the legend).
     Rule(RGBColor),
+    /// A value with its ± sd band on a histogram: a rule on a shade.
+    Spread(RGBColor),
     /// Nothing: a line of text.
     Text,
 }
@@ -145,6 +149,103 @@ impl Figure<'_> {
     }
 }
 
+/// Height of a row of the legend below a plot (px).
+const ROW: i32 = 20;
+/// Space between the columns of the legend below a plot (px).
+const COLUMN_GAP: i32 = 24;
+
+impl Figure<'_> {
+    /// The height (px) of the legend below a plot on `area`, and its rows:
+    /// the entries in as many columns (one or two) as fit the width.
+    pub(super) fn legend_below_height<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(i32, usize), String> {
+        if self.legend.is_empty() {
+            return Ok((0, 0));
+        }
+        let n = self.legend.len();
+        let column = self.legend_column(area)?;
+        let room = area.dim_in_pixel().0 as i32 - 2 * LEGEND_MARGIN;
+        let columns = if 2 * column + COLUMN_GAP <= room && n > 1 {
+            2
+        } else {
+            1
+        };
+        let rows = n.div_ceil(columns);
+        Ok((rows as i32 * ROW + 2 * LEGEND_MARGIN, rows))
+    }
+
+    /// The width (px) of a column of the legend: sample and longest label.
+    fn legend_column<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<i32, String> {
+        let font: TextStyle = (FONT, LEGEND_FONT).into_font().into();
+        let mut widest = 0;
+        for (label, _) in &self.legend {
+            widest = widest.max(area.estimate_text_size(label, &font).map_err(msg)?.0 as i32);
+        }
+        Ok(LEGEND_SAMPLE + widest)
+    }
+
+    /// The legend in `rows` rows on `area` (below the plot), column by
+    /// column, left-aligned with the plot's y axis.
+    pub(super) fn draw_legend_below<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        rows: usize,
+    ) -> DrawResult {
+        let column = self.legend_column(area)? + COLUMN_GAP;
+        // The plot area starts after the y label area (80 px) and margin.
+        let left = 86;
+        let font = TextStyle::from((FONT, LEGEND_FONT).into_font())
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        for (i, (label, sample)) in self.legend.iter().enumerate() {
+            let x = left + column * (i / rows.max(1)) as i32;
+            let y = LEGEND_MARGIN + ROW * (i % rows.max(1)) as i32 + ROW / 2;
+            draw_sample(area, (x, y), sample)?;
+            area.draw(&Text::new(
+                label.as_str(),
+                (x + LEGEND_SAMPLE, y),
+                font.clone(),
+            ))
+            .map_err(msg)?;
+        }
+        Ok(())
+    }
+}
+
+/// Draws `sample` with its left end at `(x, y)` on `area`.
+fn draw_sample<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (x, y): (i32, i32),
+    sample: &Sample,
+) -> DrawResult {
+    let swatch = [(x + 2, y - 6), (x + 22, y + 6)];
+    let rule = |c: RGBColor| PathElement::new([(x, y), (x + 24, y)], c.stroke_width(2));
+    match *sample {
+        Sample::Bar => {
+            area.draw(&Rectangle::new(swatch, BAR_FILL.filled()))
+                .map_err(msg)?;
+            area.draw(&Rectangle::new(swatch, BAR_EDGE.stroke_width(1)))
+                .map_err(msg)
+        }
+        Sample::Spread(c) => {
+            area.draw(&Rectangle::new(swatch, c.mix(BAND_ALPHA).filled()))
+                .map_err(msg)?;
+            area.draw(&rule(c)).map_err(msg)
+        }
+        Sample::Shade(c) => area
+            .draw(&Rectangle::new(swatch, c.mix(BAND_ALPHA).filled()))
+            .map_err(msg),
+        Sample::Line(c) | Sample::Rule(c) | Sample::Dashed(c) | Sample::Marker(c, _) => {
+            area.draw(&rule(c)).map_err(msg)
+        }
+        Sample::Text => Ok(()),
+    }
+}
+
 /// Sets what the legend entry `entry` shows before its label.
 fn show_sample<'b, DB: DrawingBackend + 'b>(entry: &mut SeriesAnno<'b, DB>, sample: &Sample) {
     let line =
@@ -152,6 +253,13 @@ fn show_sample<'b, DB: DrawingBackend + 'b>(entry: &mut SeriesAnno<'b, DB>, samp
     match *sample {
         Sample::Line(c) | Sample::Rule(c) => {
             entry.legend(line(c));
+        }
+        Sample::Spread(c) => {
+            entry.legend(move |(x, y)| {
+                EmptyElement::at((x, y))
+                    + Rectangle::new([(2, -6), (22, 6)], c.mix(BAND_ALPHA).filled())
+                    + PathElement::new([(0, 0), (24, 0)], c.stroke_width(2))
+            });
         }
         Sample::Dashed(c) => {
             entry.legend(move |(x, y)| {

@@ -2,8 +2,10 @@
 //! ([`xy_chart`]) with lines, dashed lines or markers with error bars,
 //! shaded x-bands and horizontal reference lines; and histograms
 //! ([`histogram()`]) with vertical marker lines (mean, quantiles, a measured
-//! value). Both are 900 x 600 px unless the file asks another size
-//! ([`crate::plot::PictureSize`]), with the legend in the upper right corner.
+//! value, a measurement with its ± sd band). Both are 900 x 600 px unless
+//! the file asks another size ([`crate::plot::PictureSize`]); a chart's
+//! legend is in the upper right corner, a histogram's below the plot (its
+//! marker lines span the full height, so no corner is free).
 //!
 //! When the y range comes from the data, its top is raised just enough that
 //! nothing under the legend is covered by it. With fixed ranges the data
@@ -29,5 +31,5 @@ mod range;
 mod series;
 mod xy;
 
-pub use histogram::{Histogram, Marker, histogram};
+pub use histogram::{Histogram, Marker, Spread, histogram};
 pub use xy::{Chart, Series, SeriesStyle, xy_chart};

@@ -125,6 +125,7 @@ impl<'a> Figure<'a> {
             y,
             y_auto: c.y_range.is_none(),
             y_counts: false,
+            legend_below: false,
             legend: chart_legend(c),
         })
     }
