@@ -21,6 +21,8 @@ pub const PALETTE: [(u8, u8, u8); 6] = [
 ];
 /// The measurements' colour.
 pub const MEASURED: (u8, u8, u8) = (0, 0, 0);
+/// Colour of a measured group without a reversal in the band (grey).
+pub const NO_REVERSAL: (u8, u8, u8) = (150, 150, 150);
 /// Colour of the edges of the drive band in histograms (grey).
 pub const BAND_EDGE: (u8, u8, u8) = (128, 128, 128);
 
@@ -155,20 +157,52 @@ fn fit_reversals(
         } else {
             SeriesStyle::Markers
         };
-        let label = format!("{} fit, {}", r.model, r.geometry);
-        chart
-            .series
-            .push(series(label, points, style, PALETTE[k % PALETTE.len()]));
+        chart.series.push(series(
+            fitted_label(r),
+            points,
+            style,
+            PALETTE[k % PALETTE.len()],
+        ));
     }
     chart.series.push(measured);
+    let band = results[0].0.robot.drive.band_hz;
+    no_reversal_groups(&mut chart, data, band);
     chart.title = "reversal frequency: measured and fitted".into();
     chart.x_label = "length ratio l_long / l_short".into();
     chart.y_label = "reversal frequency (Hz)".into();
-    let band = results[0].0.robot.drive.band_hz;
     chart
         .hlines
         .push((band[1], format!("drive band top, {} Hz", band[1])));
     chart
+}
+
+/// A hypothesis's legend label with its fitted values:
+/// `steady fit, fixed-long: radius 2.59 ± 0.25 µm`.
+fn fitted_label(r: &FitResult) -> String {
+    let values = crate::study::fit::render::estimates_label(r);
+    format!("{} fit, {}: {values}", r.model, r.geometry)
+}
+
+/// The measured groups without a reversal in the drive band (the
+/// ratio-2.14 group of Figure 6), as grey markers with their ratio's sd at
+/// the band's top: no reversal below it.
+fn no_reversal_groups(chart: &mut Chart, data: &FitData, band: [f64; 2]) {
+    let none: Vec<_> = data
+        .reversals
+        .iter()
+        .filter(|r| r.reversal_hz.is_none())
+        .collect();
+    if none.is_empty() {
+        return;
+    }
+    chart.series.push(Series {
+        label: "measured: no reversal in the band".into(),
+        points: none.iter().map(|m| (m.ratio, band[1])).collect(),
+        x_err: none.iter().map(|m| m.ratio_sd.unwrap_or(0.0)).collect(),
+        y_err: vec![],
+        style: SeriesStyle::Markers,
+        colour: NO_REVERSAL,
+    });
 }
 
 fn fit_speeds(results: &[(FitResult, Option<Vec<HeldOut>>)], data: &FitData) -> Chart {
@@ -179,7 +213,7 @@ fn fit_speeds(results: &[(FitResult, Option<Vec<HeldOut>>)], data: &FitData) -> 
             .iter()
             .filter_map(|x| Some((x.observation.frequency_hz?, x.predicted?)))
             .collect();
-        let label = format!("{} fit, {}", r.model, r.geometry);
+        let label = fitted_label(r);
         let colour = PALETTE[k % PALETTE.len()];
         chart
             .series
@@ -414,7 +448,7 @@ fn measured_groups(chart: &mut Chart, rows: &[crate::study::compare::Row], band:
             x_err: none.iter().map(|m| m.ratio_sd.unwrap_or(0.0)).collect(),
             y_err: vec![],
             style: SeriesStyle::Markers,
-            colour: (150, 150, 150),
+            colour: NO_REVERSAL,
         });
     }
 }

@@ -41,6 +41,21 @@ fn fit_on_the_shipped_figure6_data_writes_values_errors_and_a_picture() {
         .fold(f64::INFINITY, f64::min);
     assert_eq!(chi(&doc), best);
     assert_eq!(doc["no_reversal"][0]["ratio"].as_f64(), Some(2.14));
+    // Regression: the picture left out the ratio-2.14 group and did not
+    // state the fitted values.
+    let svg = fs::read_to_string(d.path().join("fit.svg")).unwrap();
+    assert!(
+        svg.contains("measured: no reversal in the band"),
+        "no 2.14 group"
+    );
+    let stated = regex_like_radius(&svg);
+    assert_eq!(stated, 2, "one radius ± error in µm per hypothesis");
+}
+
+/// How many labels state `radius N.NN ± N.NN µm`.
+fn regex_like_radius(svg: &str) -> usize {
+    let re = predicates::str::is_match(r"radius \d\.\d+ ± \d\.\d+ µm").unwrap();
+    svg.split("<text").filter(|t| re.eval(t)).count()
 }
 
 #[test]

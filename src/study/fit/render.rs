@@ -123,6 +123,28 @@ fn estimate_text(e: &Estimate, r: &FitResult) -> String {
     s
 }
 
+/// The fitted values of `r` as a picture states them, with µ and ±:
+/// `radius 2.59 ± 0.25 µm`, the error as the table gives it (`radius 2.4
+/// µm, not identifiable` without one).
+pub fn estimates_label(r: &FitResult) -> String {
+    let one = |e: &Estimate| {
+        let (name, unit) = name_and_unit(&e.parameter.to_string());
+        let unit = match unit {
+            "" => String::new(),
+            "um" => " µm".to_string(),
+            u => format!(" {u}"),
+        };
+        match headline_stderr(e, r) {
+            Some((se, _)) => format!(
+                "{name} {}{unit}",
+                plus_minus(e.value, se).replace("+-", "±")
+            ),
+            None => format!("{name} {}{unit}, not identifiable", sig(e.value, 3)),
+        }
+    };
+    r.estimates.iter().map(one).collect::<Vec<_>>().join(", ")
+}
+
 /// The table of every hypothesis: estimates, residuals, checks, and the
 /// hypotheses side by side.
 pub fn fit_table(results: &[Fitted]) -> String {
