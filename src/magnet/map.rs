@@ -80,6 +80,31 @@ pub struct FieldMap {
     pub windings: Vec<(String, Rect)>,
 }
 
+/// Columns of a field map's table, in order: the point (mm), the field
+/// (mT) and its magnitude `|B|` (mT).
+pub const MAP_COLUMNS: [&str; 7] = ["x_mm", "y_mm", "z_mm", "bx_mt", "by_mt", "bz_mt", "b_mt"];
+
+impl FieldMap {
+    /// The map as table rows with [`MAP_COLUMNS`], row `j * u.len() + i`
+    /// at `(u[i], v[j])`: the point in mm, the field and `|B|` in mT, the
+    /// field's cells empty inside a winding (where the map has none).
+    pub fn rows(&self) -> Vec<Vec<Option<f64>>> {
+        let n = self.u.len();
+        self.field
+            .iter()
+            .enumerate()
+            .map(|(k, b)| {
+                let p = self.plane.point(self.u[k % n], self.v[k / n]) * 1e3;
+                let mut row: Vec<Option<f64>> = p.iter().map(|&x| Some(x)).collect();
+                let b_mt = b.map(|b| b * 1e3);
+                row.extend((0..3).map(|i| b_mt.map(|b| b[i])));
+                row.push(b_mt.map(|b| b.norm()));
+                row
+            })
+            .collect()
+    }
+}
+
 /// The winding cross-sections of `coil` in `plane`, if its axis lies in the
 /// plane (the others are not cut through their windings by a coordinate
 /// plane through the origin in the paper's layout).

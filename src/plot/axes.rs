@@ -18,6 +18,22 @@ pub(super) fn tick_label(v: f64) -> String {
     if s.len() <= 8 { s } else { format!("{v:.3e}") }
 }
 
+/// `v` with `digits` significant digits, without trailing zeros
+/// (`1.82`, `-0.5`, `1230`).
+pub(super) fn significant(v: f64, digits: i32) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (digits - 1 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    tick_label(s.parse().unwrap_or(v))
+}
+
 /// The number of decimals that shows every tick of an axis exactly (up to
 /// float noise), so that all labels of an axis have the same form.
 pub(super) fn decimals(ticks: &[f64]) -> usize {

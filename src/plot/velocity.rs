@@ -252,7 +252,7 @@ impl SqrtAxis {
     /// digits, a round value as it is.
     fn label(&self, v: f64) -> String {
         if (v.abs() - self.u_max).abs() <= 1e-9 * self.u_max {
-            significant(v, 3)
+            super::axes::significant(v, 3)
         } else {
             tick_label(v)
         }
@@ -264,22 +264,6 @@ impl SqrtAxis {
 /// more where 22 px between labels would be closer.
 fn tick_gap(height: i32) -> f64 {
     0.13f64.max(2.0 * 22.0 / f64::from(height.max(1)))
-}
-
-/// `v` with `digits` significant digits, without trailing zeros
-/// (`1.82`, `-0.5`, `1230`).
-fn significant(v: f64, digits: i32) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let decimals = (digits - 1 - v.abs().log10().floor() as i32).max(0) as usize;
-    let s = format!("{v:.decimals$}");
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    };
-    tick_label(s.parse().unwrap_or(v))
 }
 
 impl Ranged for SqrtAxis {

@@ -123,7 +123,8 @@ impl Default for FieldMapRequest {
     }
 }
 
-/// The pictures of a field map a face asks for.
+/// The pictures of a field map a face asks for, and the map's data beside
+/// its picture ([`FieldMapFiles::data`]).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FieldMapFiles {
     /// The map, SVG or PNG.
@@ -135,15 +136,25 @@ pub struct FieldMapFiles {
 }
 
 impl FieldMapFiles {
-    /// Fails unless both pictures can be written and neither replaces one
-    /// of `inputs` or the other (names `out`, `period_plot`).
+    /// The map's data, beside its picture: the picture's path with `.csv`
+    /// (`field-map.svg` -> `field-map.csv`), columns
+    /// [`crate::magnet::map::MAP_COLUMNS`].
+    pub fn data(&self) -> PathBuf {
+        self.map.with_extension("csv")
+    }
+
+    /// Fails unless both pictures and the data can be written and none
+    /// replaces one of `inputs` or another (names `out`, `period_plot`).
     pub fn check(&self, inputs: Files) -> Result<()> {
         crate::fs::check_picture("out", &self.map)?;
         if let Some(p) = &self.period {
             crate::fs::check_picture("period_plot", p)?;
         }
         self.size.validate()?;
-        let files = inputs.output("out", Some(&self.map));
+        let data = self.data();
+        let files = inputs
+            .output("out", Some(&data))
+            .output("out", Some(&self.map));
         files.output("period_plot", self.period.as_deref()).check()
     }
 }
@@ -180,7 +191,13 @@ impl FieldMapRequest {
             crate::plot::field_map(f, &map, &self.title())
         })?;
         outputs.add(&files.map, bytes);
-        let mut report = format!("wrote {}\n", files.map.display());
+        let data = files.data();
+        let columns = crate::magnet::map::MAP_COLUMNS.map(String::from);
+        let table =
+            crate::fs::table::table_bytes(&data.display().to_string(), &columns, &map.rows())?;
+        outputs.add(&data, table);
+        let (m, d) = (files.map.display(), data.display());
+        let mut report = format!("wrote {m} and its data {d}\n");
         if let Some(p) = &files.period {
             outputs.add(p, self.period_picture(p, &coils, files.size)?);
             report += &format!("wrote {}\n", p.display());

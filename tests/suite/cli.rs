@@ -874,7 +874,7 @@ fn field_map_draws_both_pictures() {
             .unwrap()
             .starts_with(b"\x89PNG\r\n\x1a\n")
     );
-    assert_eq!(listing(dir.path()), names(&["m.svg", "p.png"]));
+    assert_eq!(listing(dir.path()), names(&["m.csv", "m.svg", "p.png"]));
     rejected(
         &["field-map", "--out", "m.txt"],
         &[],
@@ -1592,6 +1592,52 @@ fn a_field_map_of_coils_without_current_is_refused() {
     let files = [("c0.json", text.as_str())];
     let args = ["field-map", "--coils", "c0.json", "--out", "m.svg"];
     rejected(&args, &files, &["--coils", "every coil carries 0 A"]);
+}
+
+/// `field-map` writes its data beside its picture, and each row is the
+/// library's field at that point.
+#[test]
+fn a_field_map_writes_its_data_the_field_at_each_point() {
+    use twotail::magnet::instant::{CoilSource, DriveSettings};
+    let dir = tempdir();
+    let args = ["field-map", "--resolution", "7", "--out", "m.png"];
+    let wrote = stdout_of(twotail(dir.path()).args(args));
+    assert_eq!(wrote, "wrote m.png and its data m.csv\n");
+    let text = fs::read_to_string(dir.path().join("m.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("x_mm,y_mm,z_mm,bx_mt,by_mt,bz_mt,b_mt"));
+    let rows: Vec<Vec<Option<f64>>> = lines
+        .map(|l| l.split(',').map(|c| c.parse().ok()).collect())
+        .collect();
+    assert_eq!(rows.len(), 49);
+    let with_field: Vec<&Vec<Option<f64>>> = rows.iter().filter(|r| r[3].is_some()).collect();
+    assert!(
+        with_field.len() > 30,
+        "{} points with a field",
+        with_field.len()
+    );
+    let points = with_field
+        .iter()
+        .map(|r| nalgebra::Vector3::new(r[0].unwrap(), r[1].unwrap(), r[2].unwrap()) / 1e3)
+        .collect();
+    let request = twotail::study::field::FieldRequest {
+        source: CoilSource::default().driven_by(&DriveSettings::default()),
+        points,
+        tolerance: None,
+    };
+    let (field, _) = request.compute().unwrap().flat();
+    for (k, r) in with_field.iter().enumerate() {
+        let b: Vec<f64> = (0..3).map(|i| r[3 + i].unwrap()).collect();
+        for i in 0..3 {
+            let want = field[3 * k + i];
+            assert!(
+                (b[i] - want).abs() <= 1e-12 * want.abs().max(1e-3),
+                "{r:?} vs {want}"
+            );
+        }
+        let norm = (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
+        assert!((r[6].unwrap() - norm).abs() <= 1e-12 * norm, "{r:?}");
+    }
 }
 
 #[test]

@@ -6,7 +6,7 @@ use super::scale::{LEVELS, LogAxis, NO_FIELD, level_colour};
 use super::windings::clip_windings;
 use crate::error::{Error, Result};
 use crate::magnet::map::{FieldMap, Rect};
-use crate::plot::axes::{AXIS_TICKS, TickLabels, draw_axes, tick_label};
+use crate::plot::axes::{AXIS_TICKS, TickLabels, draw_axes};
 use crate::plot::colour::draw_colour_bar;
 use crate::plot::grid::{draw_cells, edges, pixel_edges};
 use crate::plot::render::{DrawResult, FONT, Picture, PictureFile, msg, titled, write_picture};
@@ -30,7 +30,8 @@ const BAR_WIDTH: i32 = 150;
 
 /// Draws the field over a plane to `path`: `|B|` (mT) as a heatmap on a
 /// logarithmic colour scale (viridis, with a colour bar labelled
-/// "|B| (mT), log scale" at round values), the in-plane direction of the
+/// "|B| (mT), log scale" at both ends, three significant digits, and at
+/// round values between), the in-plane direction of the
 /// field as arrows of one length on a subgrid of about 15 x 15 points
 /// (a small circle where the field is normal to the plane), and the winding
 /// cross-sections outlined in black with their coil names beside them.
@@ -288,7 +289,7 @@ impl MapPicture {
         draw_colour_bar(root, (bx0, by0), (bx1, by1), |t| {
             level_colour((t * LEVELS).round() as u8)
         })?;
-        let fmt = |b: &f64| tick_label(*b);
+        let fmt = |b: &f64| self.scale.label(*b);
         bar.configure_mesh()
             .disable_mesh()
             .disable_x_axis()

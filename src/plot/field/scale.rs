@@ -33,8 +33,12 @@ pub(super) fn level_colour(level: u8) -> RGBColor {
     ramp(&VIRIDIS, f64::from(level) / LEVELS)
 }
 
+/// Least distance of a round tick from an end of the colour axis, as a
+/// fraction of its length: closer ones would crowd the end's label.
+const END_GAP: f64 = 0.07;
+
 /// The colour axis of the field map: `|B|` (mT), logarithmic, from
-/// `10^lo` to `10^hi`, with ticks at round values.
+/// `10^lo` to `10^hi`, with ticks at both ends and at round values.
 #[derive(Debug, Clone)]
 pub(super) struct LogAxis {
     lo: f64,
@@ -60,10 +64,27 @@ impl LogAxis {
             // No field at all: an arbitrary decade.
             (0.0, 1.0)
         };
-        LogAxis {
-            lo,
-            hi,
-            ticks: log_ticks(lo, hi),
+        let span = hi - lo;
+        let inside = |t: &f64| {
+            let l = t.log10();
+            l - lo >= END_GAP * span && hi - l >= END_GAP * span
+        };
+        let mut ticks = vec![10f64.powf(lo)];
+        ticks.extend(log_ticks(lo, hi).into_iter().filter(inside));
+        ticks.push(10f64.powf(hi));
+        LogAxis { lo, hi, ticks }
+    }
+
+    /// The label of tick `b` (mT): an end of the axis with three
+    /// significant digits, a round value as it is.
+    pub(super) fn label(&self, b: f64) -> String {
+        let end = [self.b_lo(), self.b_hi()]
+            .iter()
+            .any(|e| (b - e).abs() <= 1e-9 * e);
+        if end {
+            crate::plot::axes::significant(b, 3)
+        } else {
+            crate::plot::axes::tick_label(b)
         }
     }
 
@@ -160,5 +181,17 @@ mod tests {
         assert_eq!(log_ticks(-3.2, 1.9), [0.001, 0.01, 0.1, 1.0, 10.0]);
         assert_eq!(log_ticks(1.0, 1.4), [10.0, 20.0]);
         assert_eq!(log_ticks(0.05, 0.4), [2.0]);
+    }
+
+    /// Regression: the log colour bar had no labels at its ends.
+    #[test]
+    fn the_log_axis_labels_both_ends_and_keeps_round_ticks_off_them() {
+        let axis = LogAxis::new(1e-6, 57.9);
+        let labels: Vec<String> = axis.ticks.iter().map(|&t| axis.label(t)).collect();
+        assert_eq!(labels.first().map(String::as_str), Some("0.0579"));
+        assert_eq!(labels.last().map(String::as_str), Some("57.9"));
+        // 50 is within 7 % of the axis of 57.9: left out; 0.1 and 20 stay.
+        assert!(!labels.contains(&"50".to_string()), "{labels:?}");
+        assert!(labels.contains(&"0.1".to_string()) && labels.contains(&"20".to_string()));
     }
 }
