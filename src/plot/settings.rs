@@ -26,9 +26,11 @@ impl PictureFormat {
     }
 }
 
-/// Smallest and largest accepted side of a picture, in pixels (below 400 px
-/// the labels of the pictures no longer fit).
-pub const PICTURE_PX: std::ops::RangeInclusive<u32> = 400..=10000;
+/// Smallest and largest accepted side of a picture's layout, in pixels
+/// (below 600 px the legends and tick labels of the strobe, the steering
+/// picture and the field map crowd; a small PNG is a 600 px layout at
+/// scale 1).
+pub const PICTURE_PX: std::ops::RangeInclusive<u32> = 600..=10000;
 
 /// Smallest and largest accepted scale of a PNG: its pixels per pixel of
 /// the layout.
@@ -60,7 +62,7 @@ pub struct PictureSize {
         arg(
             long = "width",
             value_name = "PX",
-            help = "Width of the pictures' layout in pixels, in [400, 10000]: an SVG's width, a \
+            help = "Width of the pictures' layout in pixels, in [600, 10000]: an SVG's width, a \
                     PNG's width before --scale (text keeps its size) [default: each picture's \
                     own, or in its proportions to --height]"
         )
@@ -72,7 +74,7 @@ pub struct PictureSize {
         arg(
             long = "height",
             value_name = "PX",
-            help = "Height of the pictures' layout in pixels, in [400, 10000] [default: each \
+            help = "Height of the pictures' layout in pixels, in [600, 10000] [default: each \
                     picture's own, or in its proportions to --width]"
         )
     )]

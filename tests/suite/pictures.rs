@@ -119,17 +119,17 @@ fn the_svg_and_the_png_have_the_size_asked() {
     let svg = dir.path().join("map.svg");
     velocity_map(&svg, &s, &r).unwrap();
     assert_eq!(svg_size(&svg), (900, 650), "the picture's own size");
-    let size = PictureSize::new(1234, 567);
+    let size = PictureSize::new(1234, 667);
     velocity_map((svg.as_path(), size), &s, &r).unwrap();
-    assert_eq!(svg_size(&svg), (1234, 567));
+    assert_eq!(svg_size(&svg), (1234, 667));
     let text = std::fs::read_to_string(&svg).unwrap();
-    assert!(text.contains("viewBox=\"0 0 1234 567\""), "user units = px");
+    assert!(text.contains("viewBox=\"0 0 1234 667\""), "user units = px");
     let png = dir.path().join("map.png");
     velocity_map(PictureFile::new(&png, size), &s, &r).unwrap();
-    assert_eq!(png_size(&png), (2468, 1134), "twice the layout by default");
+    assert_eq!(png_size(&png), (2468, 1334), "twice the layout by default");
     let file = PictureFile::new(&png, size.scaled(1));
     velocity_map(file, &s, &r).unwrap();
-    assert_eq!(png_size(&png), (1234, 567));
+    assert_eq!(png_size(&png), (1234, 667));
 }
 
 #[test]
@@ -149,11 +149,11 @@ fn one_side_given_keeps_the_pictures_proportions() {
     assert_eq!(tall.resolve((900, 780)), (692, 600));
     // The side that follows stays in range.
     let narrow = PictureSize {
-        width_px: Some(400),
+        width_px: Some(600),
         height_px: None,
         scale: None,
     };
-    assert_eq!(narrow.resolve((1200, 300)), (400, 400));
+    assert_eq!(narrow.resolve((1200, 300)), (600, 600));
     assert_eq!(PictureSize::default().resolve((800, 600)), (800, 600));
 }
 
@@ -165,7 +165,7 @@ fn a_size_out_of_range_is_refused_and_nothing_is_written() {
     for (w, h) in [(399, 500), (500, 10001), (0, 0)] {
         let err = velocity_map((svg.as_path(), PictureSize::new(w, h)), &s, &r).unwrap_err();
         let text = err.to_string();
-        assert!(text.contains("[400, 10000]"), "{text}");
+        assert!(text.contains("[600, 10000]"), "{text}");
         assert!(
             text.contains("width_px") || text.contains("height_px"),
             "{text}"
@@ -173,7 +173,7 @@ fn a_size_out_of_range_is_refused_and_nothing_is_written() {
         assert!(!svg.exists(), "{w} x {h} wrote a picture");
     }
     // Large and small pictures in range render.
-    for (w, h) in [(400, 400), (3000, 2000)] {
+    for (w, h) in [(600, 600), (3000, 2000)] {
         let png = dir.path().join(format!("map_{w}.png"));
         velocity_map((png.as_path(), PictureSize::new(w, h)), &s, &r).unwrap();
         assert_eq!(png_size(&png), (2 * w, 2 * h));
@@ -364,17 +364,17 @@ fn a_png_is_the_layout_times_the_scale_and_an_svg_is_the_same_at_every_scale() {
             .success();
     };
     run(&[
-        "--out", "a.csv", "--plot", "a.png", "--width", "600", "--height", "500", "--scale", "3",
+        "--out", "a.csv", "--plot", "a.png", "--width", "600", "--height", "600", "--scale", "3",
     ]);
-    assert_eq!(png_size(&d.join("a.png")), (1800, 1500));
+    assert_eq!(png_size(&d.join("a.png")), (1800, 1800));
     run(&[
-        "--out", "b.csv", "--plot", "b.png", "--width", "600", "--height", "500", "--scale", "1",
+        "--out", "b.csv", "--plot", "b.png", "--width", "600", "--height", "600", "--scale", "1",
     ]);
-    assert_eq!(png_size(&d.join("b.png")), (600, 500));
-    run(&["--out", "c.csv", "--plot", "c.png", "--width", "600"]);
+    assert_eq!(png_size(&d.join("b.png")), (600, 600));
+    run(&["--out", "c.csv", "--plot", "c.png", "--width", "1200"]);
     assert_eq!(
         png_size(&d.join("c.png")),
-        (1200, 866),
+        (2400, 1734),
         "scale 2 by default"
     );
     run(&["--out", "d.csv", "--plot", "d.svg", "--scale", "4"]);
@@ -468,10 +468,10 @@ fn every_command_that_draws_takes_width_and_height() {
     let small = ["sweep", "--ratio", "1.2,1.6", "--freq", "1:20:20"];
     run(&[
         &small[..],
-        &["--out", "s.csv", "--width", "1000", "--height", "500"],
+        &["--out", "s.csv", "--width", "1000", "--height", "600"],
     ]
     .concat());
-    assert_eq!(svg_size(&d.join("s.svg")), (1000, 500));
+    assert_eq!(svg_size(&d.join("s.svg")), (1000, 600));
     run(&[
         "field-map",
         "--resolution",
@@ -483,8 +483,8 @@ fn every_command_that_draws_takes_width_and_height() {
         "--width",
         "640",
     ]);
-    assert_eq!(png_size(&d.join("f.png")), (1280, 1110));
-    assert_eq!(svg_size(&d.join("p.svg")), (640, 498));
+    assert_eq!(png_size(&d.join("f.png")), (1280, 1200));
+    assert_eq!(svg_size(&d.join("p.svg")), (640, 600));
     run(&[
         "simulate",
         "--freq",
@@ -492,9 +492,9 @@ fn every_command_that_draws_takes_width_and_height() {
         "--plot",
         "strobe.svg",
         "--height",
-        "450",
+        "600",
     ]);
-    assert_eq!(svg_size(&d.join("strobe.svg")), (900, 450));
+    assert_eq!(svg_size(&d.join("strobe.svg")), (1200, 600));
     let texts = svg_texts(&d.join("strobe.svg"));
     assert!(texts.iter().any(|t| t == "long tail"), "{texts:?}");
     run(&[
@@ -533,9 +533,9 @@ fn every_command_that_draws_takes_width_and_height() {
         "--width",
         "700",
         "--height",
-        "500",
+        "600",
     ]);
-    assert_eq!(svg_size(&d.join("rev/design_reversal.svg")), (700, 500));
+    assert_eq!(svg_size(&d.join("rev/design_reversal.svg")), (700, 600));
     run(&[
         "compare", "--models", "steady", "--out", "cmp", "--width", "800", "--height", "800",
     ]);
@@ -555,7 +555,7 @@ fn uncertainty_histograms_take_the_size_and_say_plus_minus() {
         "--width",
         "1000",
         "--height",
-        "400",
+        "600",
     ];
     twotail(dir.path()).args(args).assert().success();
     let mc = dir.path().join("mc");
@@ -566,7 +566,7 @@ fn uncertainty_histograms_take_the_size_and_say_plus_minus() {
         .collect();
     assert!(!pictures.is_empty());
     for p in &pictures {
-        assert_eq!(svg_size(p), (1000, 400), "{p:?}");
+        assert_eq!(svg_size(p), (1000, 600), "{p:?}");
     }
     let texts: Vec<String> = pictures.iter().flat_map(|p| svg_texts(p)).collect();
     assert!(texts.iter().any(|t| t.contains(" ± ")), "{texts:?}");
@@ -591,12 +591,12 @@ fn a_bad_width_or_height_exits_2_naming_the_flag_and_writes_nothing() {
     rejected(
         &[&small[..], &["--width", "50"]].concat(),
         &[],
-        &["--width", "50", "[400, 10000]"],
+        &["--width", "50", "[600, 10000]"],
     );
     rejected(
         &["field-map", "--out", "f.png", "--height", "20000"],
         &[],
-        &["--height", "20000", "[400, 10000]"],
+        &["--height", "20000", "[600, 10000]"],
     );
     rejected(
         &["design", "steer", "--out", "steer", "--width", "399"],
