@@ -391,7 +391,12 @@ fn a_set_equals_the_edited_robot_file_byte_for_byte() {
         // The timing line aside, which differs from run to run.
         let untimed = |s: String| {
             let line = |l: &str| match l.ends_with(" s") || l.contains("/s on ") {
-                true => l.replace(|c: char| c.is_ascii_digit(), "#"),
+                // Every number as one `#`, whatever its digits.
+                true => l
+                    .split(|c: char| c.is_ascii_digit() || c == '.')
+                    .filter(|w| !w.is_empty())
+                    .collect::<Vec<_>>()
+                    .join("#"),
                 false => l.to_string(),
             };
             s.lines().map(line).collect::<Vec<_>>().join("\n")

@@ -119,14 +119,17 @@ fn the_svg_and_the_png_have_the_size_asked() {
     let svg = dir.path().join("map.svg");
     velocity_map(&svg, &s, &r).unwrap();
     assert_eq!(svg_size(&svg), (900, 650), "the picture's own size");
-    let size = PictureSize::new(1234, 567);
+    let size = PictureSize::new(1234, 667);
     velocity_map((svg.as_path(), size), &s, &r).unwrap();
-    assert_eq!(svg_size(&svg), (1234, 567));
+    assert_eq!(svg_size(&svg), (1234, 667));
     let text = std::fs::read_to_string(&svg).unwrap();
-    assert!(text.contains("viewBox=\"0 0 1234 567\""), "user units = px");
+    assert!(text.contains("viewBox=\"0 0 1234 667\""), "user units = px");
     let png = dir.path().join("map.png");
     velocity_map(PictureFile::new(&png, size), &s, &r).unwrap();
-    assert_eq!(png_size(&png), (1234, 567));
+    assert_eq!(png_size(&png), (2468, 1334), "twice the layout by default");
+    let file = PictureFile::new(&png, size.scaled(1));
+    velocity_map(file, &s, &r).unwrap();
+    assert_eq!(png_size(&png), (1234, 667));
 }
 
 #[test]
@@ -134,20 +137,23 @@ fn one_side_given_keeps_the_pictures_proportions() {
     let wide = PictureSize {
         width_px: Some(1800),
         height_px: None,
+        scale: None,
     };
     assert_eq!(wide.resolve((900, 650)), (1800, 1300));
     let tall = PictureSize {
         width_px: None,
         height_px: Some(600),
+        scale: None,
     };
     assert_eq!(tall.resolve((1200, 600)), (1200, 600));
     assert_eq!(tall.resolve((900, 780)), (692, 600));
     // The side that follows stays in range.
     let narrow = PictureSize {
-        width_px: Some(400),
+        width_px: Some(600),
         height_px: None,
+        scale: None,
     };
-    assert_eq!(narrow.resolve((1200, 300)), (400, 400));
+    assert_eq!(narrow.resolve((1200, 300)), (600, 600));
     assert_eq!(PictureSize::default().resolve((800, 600)), (800, 600));
 }
 
@@ -159,7 +165,7 @@ fn a_size_out_of_range_is_refused_and_nothing_is_written() {
     for (w, h) in [(399, 500), (500, 10001), (0, 0)] {
         let err = velocity_map((svg.as_path(), PictureSize::new(w, h)), &s, &r).unwrap_err();
         let text = err.to_string();
-        assert!(text.contains("[400, 10000]"), "{text}");
+        assert!(text.contains("[600, 10000]"), "{text}");
         assert!(
             text.contains("width_px") || text.contains("height_px"),
             "{text}"
@@ -167,10 +173,10 @@ fn a_size_out_of_range_is_refused_and_nothing_is_written() {
         assert!(!svg.exists(), "{w} x {h} wrote a picture");
     }
     // Large and small pictures in range render.
-    for (w, h) in [(400, 400), (3000, 2000)] {
+    for (w, h) in [(600, 600), (3000, 2000)] {
         let png = dir.path().join(format!("map_{w}.png"));
         velocity_map((png.as_path(), PictureSize::new(w, h)), &s, &r).unwrap();
-        assert_eq!(png_size(&png), (w, h));
+        assert_eq!(png_size(&png), (2 * w, 2 * h));
     }
 }
 
@@ -291,6 +297,165 @@ fn labelled_bands_are_in_the_legend() {
     assert!(texts.iter().any(|t| t == "speed"), "{texts:?}");
 }
 
+// ------------------------------------------------------------ PNG
+
+/// A chart of one pure red diagonal line, unlabelled.
+fn diagonal() -> Chart {
+    Chart {
+        series: vec![Series {
+            label: String::new(),
+            points: (0..50)
+                .map(|i| (f64::from(i), f64::from(i) * 0.7))
+                .collect(),
+            x_err: vec![],
+            y_err: vec![],
+            style: SeriesStyle::Line,
+            colour: (255, 0, 0),
+        }],
+        ..Chart::default()
+    }
+}
+
+/// Regression: the PNG's lines were not anti-aliased (stepped curves in
+/// the strobe). The edge of a red line on white blends, (255, g, g) with
+/// g between the two; text is grey and never has that colour.
+#[test]
+fn png_lines_are_anti_aliased() {
+    let dir = tempdir();
+    let png = dir.path().join("line.png");
+    xy_chart(
+        PictureFile::new(&png, PictureSize::default().scaled(1)),
+        &diagonal(),
+    )
+    .unwrap();
+    let pixmap = resvg::tiny_skia::Pixmap::decode_png(&std::fs::read(&png).unwrap()).unwrap();
+    let blended = pixmap
+        .pixels()
+        .iter()
+        .filter(|p| p.red() == 255 && p.green() == p.blue() && (40..=215).contains(&p.green()))
+        .count();
+    assert!(
+        blended > 100,
+        "{blended} blended pixels on the line's edges"
+    );
+}
+
+#[test]
+fn the_same_picture_gives_the_same_png_bytes() {
+    let dir = tempdir();
+    let (s, r) = sweep(1.8);
+    let bytes = |name: &str| {
+        let png = dir.path().join(name);
+        velocity_map(&png, &s, &r).unwrap();
+        std::fs::read(png).unwrap()
+    };
+    assert_eq!(bytes("a.png"), bytes("b.png"));
+}
+
+#[test]
+fn a_png_is_the_layout_times_the_scale_and_an_svg_is_the_same_at_every_scale() {
+    let dir = tempdir();
+    let d = dir.path();
+    let small = ["sweep", "--ratio", "1.2,1.6", "--freq", "1:20:20"];
+    let run = |args: &[&str]| {
+        twotail(d)
+            .args([&small[..], args].concat())
+            .assert()
+            .success();
+    };
+    run(&[
+        "--out", "a.csv", "--plot", "a.png", "--width", "600", "--height", "600", "--scale", "3",
+    ]);
+    assert_eq!(png_size(&d.join("a.png")), (1800, 1800));
+    run(&[
+        "--out", "b.csv", "--plot", "b.png", "--width", "600", "--height", "600", "--scale", "1",
+    ]);
+    assert_eq!(png_size(&d.join("b.png")), (600, 600));
+    run(&["--out", "c.csv", "--plot", "c.png", "--width", "1200"]);
+    assert_eq!(
+        png_size(&d.join("c.png")),
+        (2400, 1734),
+        "scale 2 by default"
+    );
+    run(&["--out", "d.csv", "--plot", "d.svg", "--scale", "4"]);
+    run(&["--out", "e.csv", "--plot", "e.svg"]);
+    let svg = |name: &str| std::fs::read(d.join(name)).unwrap();
+    assert_eq!(svg("d.svg"), svg("e.svg"));
+}
+
+#[test]
+fn a_scale_out_of_range_exits_2_naming_it_and_writes_nothing() {
+    let small = [
+        "sweep", "--ratio", "1.2,1.6", "--freq", "1:20:20", "--out", "s.csv", "--plot", "s.png",
+    ];
+    for bad in ["0", "9"] {
+        let args = [&small[..], &["--scale", bad]].concat();
+        rejected(&args, &[], &["--scale", bad, "[1, 8]"]);
+    }
+    rejected(
+        &["field-map", "--out", "f.png", "--scale", "12"],
+        &[],
+        &["--scale", "12", "[1, 8]"],
+    );
+    rejected(
+        &[
+            "design", "steer", "--out", "steer", "--format", "png", "--scale", "0",
+        ],
+        &[],
+        &["--scale", "0", "[1, 8]"],
+    );
+}
+
+/// Regression: the uncertainty histogram drew the measurement as a bare
+/// line, and its legend covered the 20 Hz line.
+#[test]
+fn a_histogram_draws_a_spread_with_its_band_and_its_legend_below_the_plot() {
+    let dir = tempdir();
+    let svg = dir.path().join("h.svg");
+    let h = twotail::plot::Histogram {
+        bins: 10,
+        markers: vec![(20.0, "top, 20 Hz".into(), (128, 128, 128))],
+        spreads: vec![twotail::plot::Spread {
+            value: 5.4,
+            sd: 0.7,
+            label: "measured 5.4 ± 0.7 Hz".into(),
+            colour: (0, 0, 0),
+        }],
+        ..Default::default()
+    };
+    let values: Vec<f64> = (0..100).map(|i| 2.0 + f64::from(i % 17) * 0.1).collect();
+    h.write(&svg, &values).unwrap();
+    let text = std::fs::read_to_string(&svg).unwrap();
+    // The band: a translucent black rectangle over the plot's height.
+    let band = text.split("<rect").skip(1).any(|r| {
+        let tall = r
+            .split("height=\"")
+            .nth(1)
+            .and_then(|h| h.split('"').next());
+        let tall = tall
+            .and_then(|h| h.parse::<f64>().ok())
+            .is_some_and(|h| h > 100.0);
+        tall && r.contains("opacity=\"0.2\" fill=\"#000000\"")
+    });
+    assert!(band, "no band");
+    // The legend's labels sit below the plot's x axis label.
+    let y_of = |needle: &str| {
+        let chunk = text.split("<text").find(|t| t.contains(needle)).unwrap();
+        let y = chunk
+            .split("y=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        y.parse::<f64>().unwrap()
+    };
+    let axis = y_of("count");
+    for label in ["top, 20 Hz", "measured 5.4 ± 0.7 Hz", "100 values"] {
+        assert!(y_of(label) > 480.0 && y_of(label) > axis, "{label}");
+    }
+}
+
 // ------------------------------------------------------------ the CLI
 
 #[test]
@@ -303,10 +468,10 @@ fn every_command_that_draws_takes_width_and_height() {
     let small = ["sweep", "--ratio", "1.2,1.6", "--freq", "1:20:20"];
     run(&[
         &small[..],
-        &["--out", "s.csv", "--width", "1000", "--height", "500"],
+        &["--out", "s.csv", "--width", "1000", "--height", "600"],
     ]
     .concat());
-    assert_eq!(svg_size(&d.join("s.svg")), (1000, 500));
+    assert_eq!(svg_size(&d.join("s.svg")), (1000, 600));
     run(&[
         "field-map",
         "--resolution",
@@ -318,8 +483,8 @@ fn every_command_that_draws_takes_width_and_height() {
         "--width",
         "640",
     ]);
-    assert_eq!(png_size(&d.join("f.png")), (640, 555));
-    assert_eq!(svg_size(&d.join("p.svg")), (640, 498));
+    assert_eq!(png_size(&d.join("f.png")), (1280, 1200));
+    assert_eq!(svg_size(&d.join("p.svg")), (640, 600));
     run(&[
         "simulate",
         "--freq",
@@ -327,16 +492,16 @@ fn every_command_that_draws_takes_width_and_height() {
         "--plot",
         "strobe.svg",
         "--height",
-        "450",
+        "600",
     ]);
-    assert_eq!(svg_size(&d.join("strobe.svg")), (900, 450));
+    assert_eq!(svg_size(&d.join("strobe.svg")), (1200, 600));
     let texts = svg_texts(&d.join("strobe.svg"));
     assert!(texts.iter().any(|t| t == "long tail"), "{texts:?}");
     run(&[
         "design", "steer", "--out", "steer", "--format", "png", "--width", "1100", "--height",
         "700",
     ]);
-    assert_eq!(png_size(&d.join("steer/design_steering.png")), (1100, 700));
+    assert_eq!(png_size(&d.join("steer/design_steering.png")), (2200, 1400));
     run(&[
         "design",
         "steer",
@@ -368,9 +533,9 @@ fn every_command_that_draws_takes_width_and_height() {
         "--width",
         "700",
         "--height",
-        "500",
+        "600",
     ]);
-    assert_eq!(svg_size(&d.join("rev/design_reversal.svg")), (700, 500));
+    assert_eq!(svg_size(&d.join("rev/design_reversal.svg")), (700, 600));
     run(&[
         "compare", "--models", "steady", "--out", "cmp", "--width", "800", "--height", "800",
     ]);
@@ -390,7 +555,7 @@ fn uncertainty_histograms_take_the_size_and_say_plus_minus() {
         "--width",
         "1000",
         "--height",
-        "400",
+        "600",
     ];
     twotail(dir.path()).args(args).assert().success();
     let mc = dir.path().join("mc");
@@ -401,11 +566,18 @@ fn uncertainty_histograms_take_the_size_and_say_plus_minus() {
         .collect();
     assert!(!pictures.is_empty());
     for p in &pictures {
-        assert_eq!(svg_size(p), (1000, 400), "{p:?}");
+        assert_eq!(svg_size(p), (1000, 600), "{p:?}");
     }
     let texts: Vec<String> = pictures.iter().flat_map(|p| svg_texts(p)).collect();
     assert!(texts.iter().any(|t| t.contains(" ± ")), "{texts:?}");
     assert!(!texts.iter().any(|t| t.contains("+-")), "{texts:?}");
+    // Regression: "sd 0.421" without its unit, and "0 none in band".
+    let sds: Vec<&String> = texts.iter().filter(|t| t.contains(" sd ")).collect();
+    assert!(!sds.is_empty(), "{texts:?}");
+    for t in sds {
+        assert!(t.ends_with(" Hz") || t.ends_with(" µm/s"), "{t}");
+    }
+    assert!(!texts.iter().any(|t| t.starts_with("0 ")), "{texts:?}");
     // The data stay ASCII.
     let summary = std::fs::read_to_string(mc.join("summary.csv")).unwrap();
     assert!(summary.is_ascii());
@@ -419,12 +591,12 @@ fn a_bad_width_or_height_exits_2_naming_the_flag_and_writes_nothing() {
     rejected(
         &[&small[..], &["--width", "50"]].concat(),
         &[],
-        &["--width", "50", "[400, 10000]"],
+        &["--width", "50", "[600, 10000]"],
     );
     rejected(
         &["field-map", "--out", "f.png", "--height", "20000"],
         &[],
-        &["--height", "20000", "[400, 10000]"],
+        &["--height", "20000", "[600, 10000]"],
     );
     rejected(
         &["design", "steer", "--out", "steer", "--width", "399"],

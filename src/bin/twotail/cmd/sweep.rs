@@ -70,7 +70,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let files = SweepFiles {
         out: &args.out,
         picture: picture.as_deref(),
-        picture_size: args.plot.size.size()?,
+        picture_size: args.plot.size,
     };
     let inputs = args.study.base.robot.inputs(flag_name);
     files
