@@ -101,15 +101,19 @@ pub(super) fn draw_axes<DB: DrawingBackend>(
     y_ticks: usize,
     labels: TickLabels,
 ) -> DrawResult {
+    // About 50 px a tick label, so that a narrow panel's do not run
+    // together ("-150-100-50").
+    let width_px = chart.plotting_area().dim_in_pixel().0 as usize;
+    let x_ticks = AXIS_TICKS.min((width_px / 50).max(3));
     let x_fmt = tick_format(
-        &RangedCoordf64::from(x.clone()).key_points(AXIS_TICKS),
+        &RangedCoordf64::from(x.clone()).key_points(x_ticks),
         labels,
     );
     let y_fmt = tick_format(&RangedCoordf64::from(y.clone()).key_points(y_ticks), labels);
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_labels(AXIS_TICKS)
+        .x_labels(x_ticks)
         .y_labels(y_ticks)
         .x_label_formatter(&x_fmt)
         .y_label_formatter(&y_fmt)

@@ -624,7 +624,13 @@ impl Strobe {
             .map_err(msg)?
             .label(format!("end, t = {t_end:.t_dec$} s"))
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 8, BLACK.filled()));
-        let corner = self.legend_corner(&x, &y);
+        // The legend's share of the panel: about 200 x 60 px.
+        let (w_px, h_px) = chart.plotting_area().dim_in_pixel();
+        let share = (
+            (200.0 / f64::from(w_px.max(1))).min(0.9),
+            (60.0 / f64::from(h_px.max(1))).min(0.5),
+        );
+        let corner = self.legend_corner(&x, &y, share);
         draw_axes(
             root,
             &mut chart,
@@ -640,10 +646,15 @@ impl Strobe {
 
 impl Strobe {
     /// The corner of the trajectory panel over `x` x `y` for the legend:
-    /// the one whose corner region (45% of the width, 20% of the height,
-    /// about the legend's size) holds the fewest points of the path, the
-    /// upper right on a tie.
-    fn legend_corner(&self, x: &Range<f64>, y: &Range<f64>) -> SeriesLabelPosition {
+    /// the one whose corner region (the legend's `share` of the width and
+    /// of the height) holds the fewest points of the path, the upper right
+    /// on a tie.
+    fn legend_corner(
+        &self,
+        x: &Range<f64>,
+        y: &Range<f64>,
+        (fw, fh): (f64, f64),
+    ) -> SeriesLabelPosition {
         let (w, h) = (x.end - x.start, y.end - y.start);
         let corners = [
             (SeriesLabelPosition::UpperRight, true, true),
@@ -656,14 +667,14 @@ impl Strobe {
                 .iter()
                 .filter(|&&(_, px, py)| {
                     let in_x = if right {
-                        px >= x.end - 0.45 * w
+                        px >= x.end - fw * w
                     } else {
-                        px <= x.start + 0.45 * w
+                        px <= x.start + fw * w
                     };
                     let in_y = if upper {
-                        py >= y.end - 0.2 * h
+                        py >= y.end - fh * h
                     } else {
-                        py <= y.start + 0.2 * h
+                        py <= y.start + fh * h
                     };
                     in_x && in_y
                 })
