@@ -45,7 +45,7 @@ fn is_stale(name: &str, host: &str) -> bool {
     ours && proc_fs && pid.parse::<u32>().is_ok() && !Path::new("/proc").join(pid).exists()
 }
 
-/// Removes the stale temporaries ([`is_stale`]) of the folder `dir`, once
+/// Removes the stale temporaries (of this host, their process gone) of the folder `dir`, once
 /// per folder and process; returns the files removed. Errors (a folder
 /// that cannot be read, a file already gone) are passed over: the
 /// temporaries are litter, not data.

@@ -105,10 +105,7 @@ pub(super) fn draw_axes<DB: DrawingBackend>(
     // together ("-150-100-50").
     let width_px = chart.plotting_area().dim_in_pixel().0 as usize;
     let x_ticks = AXIS_TICKS.min((width_px / 50).max(3));
-    let x_fmt = tick_format(
-        &RangedCoordf64::from(x.clone()).key_points(x_ticks),
-        labels,
-    );
+    let x_fmt = tick_format(&RangedCoordf64::from(x.clone()).key_points(x_ticks), labels);
     let y_fmt = tick_format(&RangedCoordf64::from(y.clone()).key_points(y_ticks), labels);
     chart
         .configure_mesh()
