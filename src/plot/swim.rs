@@ -394,14 +394,20 @@ fn equal_ranges((x0, x1, y0, y1): Bounds, (w, h): (u32, u32)) -> [Range<f64>; 2]
     [cx - hx..cx + hx, cy - hy..cy + hy]
 }
 
+/// The size of the trajectory's legend (px, about): the room kept free
+/// above the path for it.
+const LEGEND_PX: (f64, f64) = (200.0, 60.0);
+
 /// A chart with linear axes in um.
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// A chart on `area` at equal scales on x and y holding the box `b` (see
-/// [`equal_ranges`]), with room for the axis labels of [`draw_axes`].
+/// [`equal_ranges`]) and `room_px` pixels free above it (for a legend),
+/// with room for the axis labels of [`draw_axes`].
 fn equal_chart<'a, DB: DrawingBackend>(
     area: &'a DrawingArea<DB, Shift>,
     b: Bounds,
+    room_px: f64,
 ) -> std::result::Result<(Chart<'a, DB>, [Range<f64>; 2]), String> {
     let build = |x: Range<f64>, y: Range<f64>| {
         ChartBuilder::on(area)
@@ -416,7 +422,11 @@ fn equal_chart<'a, DB: DrawingBackend>(
     // The plot area's size does not depend on the ranges: build once to
     // measure it, then with the ranges that fill it at equal scales.
     let probe = build(0.0..1.0, 0.0..1.0)?;
-    let [x, y] = equal_ranges(b, probe.plotting_area().dim_in_pixel());
+    let dims = probe.plotting_area().dim_in_pixel();
+    let [_, y] = equal_ranges(b, dims);
+    let um_per_px = (y.end - y.start) / f64::from(dims.1.max(1));
+    let (x0, x1, y0, y1) = b;
+    let [x, y] = equal_ranges((x0, x1, y0, y1 + room_px * um_per_px), dims);
     let chart = build(x.clone(), y.clone())?;
     Ok((chart, [x, y]))
 }
@@ -446,7 +456,7 @@ impl Strobe {
         let panel = titled(area, "shapes over one period", 18)?;
         let (pw, _) = panel.dim_in_pixel();
         let (plot, bar_area) = panel.split_horizontally(pw as i32 - BAR_WIDTH);
-        let (mut chart, [x, y]) = equal_chart(&plot, self.strobe_box)?;
+        let (mut chart, [x, y]) = equal_chart(&plot, self.strobe_box, 0.0)?;
         for instant in &self.instants {
             let c = self.colour(instant.time);
             chart
@@ -593,7 +603,7 @@ impl Strobe {
         area: &DrawingArea<DB, Shift>,
     ) -> DrawResult {
         let panel = titled(area, "trajectory", 18)?;
-        let (mut chart, [x, y]) = equal_chart(&panel, self.path_box)?;
+        let (mut chart, [x, y]) = equal_chart(&panel, self.path_box, LEGEND_PX.1)?;
         chart
             .draw_series(std::iter::once(PathElement::new(
                 self.path
@@ -624,11 +634,10 @@ impl Strobe {
             .map_err(msg)?
             .label(format!("end, t = {t_end:.t_dec$} s"))
             .legend(|(x, y)| TriangleMarker::new((x + 10, y), 8, BLACK.filled()));
-        // The legend's share of the panel: about 200 x 60 px.
         let (w_px, h_px) = chart.plotting_area().dim_in_pixel();
         let share = (
-            (200.0 / f64::from(w_px.max(1))).min(0.9),
-            (60.0 / f64::from(h_px.max(1))).min(0.5),
+            (LEGEND_PX.0 / f64::from(w_px.max(1))).min(0.9),
+            (LEGEND_PX.1 / f64::from(h_px.max(1))).min(0.5),
         );
         let corner = self.legend_corner(&x, &y, share);
         draw_axes(
