@@ -147,7 +147,7 @@ pub fn parse_reversals(name: &str, text: &str) -> Result<Table<ReversalRecord>> 
         let ratio_sd = row.optional("ratio_sd")?;
         row.at_least("ratio_sd", ratio_sd, 0.0)?;
         let reversal_hz = row.reversal("reversal_hz")?;
-        row.positive("reversal_hz", reversal_hz)?;
+        row.within("reversal_hz", reversal_hz, &crate::domain::FREQUENCY_HZ)?;
         let sd_hz = row.optional("sd_hz")?;
         row.positive("sd_hz", sd_hz)?;
         if let (None, Some(sd)) = (reversal_hz, sd_hz) {
@@ -186,7 +186,11 @@ pub fn parse_speeds(name: &str, text: &str) -> Result<Table<SpeedRecord>> {
     parse_table(name, text, SPEED_REQUIRED, SPEED_OPTIONAL, |row| {
         let ratio = row.ratio("ratio")?;
         let frequency_hz = row.required("frequency_hz")?;
-        row.positive("frequency_hz", Some(frequency_hz))?;
+        row.within(
+            "frequency_hz",
+            Some(frequency_hz),
+            &crate::domain::FREQUENCY_HZ,
+        )?;
         let velocity_um_s = row.required("velocity_um_s")?;
         let sd_um_s = row.optional("sd_um_s")?;
         row.positive("sd_um_s", sd_um_s)?;
@@ -529,6 +533,7 @@ impl Row<'_> {
 
     /// An out-of-range error for `column = value`.
     fn out_of_range(&self, column: &str, value: f64, expected: &str) -> Error {
+        let value = crate::error::readable(value);
         self.error(format!(
             "{column} = {value} is out of range: expected {expected}"
         ))
@@ -556,6 +561,21 @@ impl Row<'_> {
     fn positive(&self, column: &str, value: Option<f64>) -> Result<()> {
         match value {
             Some(v) if v <= 0.0 => Err(self.out_of_range(column, v, "a value > 0")),
+            _ => Ok(()),
+        }
+    }
+
+    /// Checks `value`, when present, is in `domain` (Hz for a frequency).
+    fn within(
+        &self,
+        column: &str,
+        value: Option<f64>,
+        domain: &crate::domain::Domain,
+    ) -> Result<()> {
+        match value {
+            Some(v) if !domain.contains(v) => {
+                Err(self.out_of_range(column, v, &format!("a frequency in {} Hz", domain.text)))
+            }
             _ => Ok(()),
         }
     }

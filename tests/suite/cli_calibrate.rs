@@ -164,6 +164,32 @@ fn a_reversal_beyond_the_models_search_is_refused_not_fitted_to_its_edge() {
 }
 
 #[test]
+fn a_bad_row_or_bound_is_named_as_the_user_wrote_it() {
+    let huge = "ratio,reversal_hz,sd_hz\n1.5,1e308,1\n1.7,5,1\n";
+    let args = ["fit", "--reversals", "h.csv", "--no-loo", "--no-plot"];
+    crate::common::rejected(
+        &args,
+        &[("h.csv", huge)],
+        &[
+            "h.csv: line 2: reversal_hz = 1e308 is out of range: expected a frequency in [1e-6, 1e6] Hz",
+        ],
+    );
+    let bound = [
+        "fit",
+        "--fit",
+        "radius_um",
+        "--bound",
+        "radius_um=3:1",
+        "--no-plot",
+    ];
+    crate::common::rejected(
+        &bound,
+        &[],
+        &["--bound: radius_um [3, 1]: expected finite lower < upper"],
+    );
+}
+
+#[test]
 fn fit_input_errors_exit_2_and_write_nothing() {
     let d = tempfile::tempdir().unwrap();
     fs::write(d.path().join("r.csv"), "ratio,reversal_hz,sd_hz\n1.3,4,\n").unwrap();

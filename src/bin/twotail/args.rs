@@ -228,7 +228,8 @@ pub fn bad(flag: &str, message: String) -> anyhow::Error {
 
 /// The library's setting names whose flag is not the name with `-` for
 /// `_`, and their flags.
-const RENAMED: [(&str, &str); 4] = [
+const RENAMED: [(&str, &str); 5] = [
+    ("bounds", "--bound"),
     ("frequency_hz", "--freq"),
     ("max_periods", "--periods"),
     ("width_px", "--width"),

@@ -298,8 +298,9 @@ pub fn positive_sd(
         other => Err(Error::InvalidInput {
             name: format!("{file} line {line}: {column}"),
             message: format!(
-                "{} cannot weight a residual: expected a standard deviation > 0 and at least 1e-9 of the value {value}",
-                other.map_or("an empty cell".to_string(), |v| v.to_string())
+                "{} cannot weight a residual: expected a standard deviation > 0 and at least 1e-9 of the value {}",
+                other.map_or("an empty cell".to_string(), crate::error::readable),
+                crate::error::readable(value)
             ),
         }),
     }
@@ -634,24 +635,24 @@ pub(super) fn check_setup(setup: &FitSetup, observations: &[Observation]) -> Res
         });
     }
     for u in &setup.unknowns {
-        let name = format!("bounds of {}", u.parameter);
+        let (name, p) = ("bounds", u.parameter);
         let start = u.parameter.get(&setup.reference);
         let positive = !u.parameter.is_positive() || u.lower > 0.0;
         let domain = u.parameter.domain();
         if !(domain.contains(u.lower) && domain.contains(u.upper)) {
             return Err(Error::InvalidInput {
-                name,
+                name: name.into(),
                 message: format!(
-                    "[{}, {}] leaves the valid range {} of {}",
-                    u.lower, u.upper, domain.text, u.parameter
+                    "{p} [{}, {}] leaves the valid range {} of {p}",
+                    u.lower, u.upper, domain.text
                 ),
             });
         }
         if !(u.lower.is_finite() && u.upper.is_finite() && u.lower < u.upper && positive) {
             return Err(Error::InvalidInput {
-                name,
+                name: name.into(),
                 message: format!(
-                    "[{}, {}]: expected finite lower < upper{}",
+                    "{p} [{}, {}]: expected finite lower < upper{}",
                     u.lower,
                     u.upper,
                     if u.parameter.is_positive() {
@@ -664,9 +665,9 @@ pub(super) fn check_setup(setup: &FitSetup, observations: &[Observation]) -> Res
         }
         if !(u.lower..=u.upper).contains(&start) {
             return Err(Error::InvalidInput {
-                name,
+                name: name.into(),
                 message: format!(
-                    "the starting value {start} (from the robot file) lies outside [{}, {}]",
+                    "{p} [{}, {}]: the starting value {start} (from the robot file) lies outside it",
                     u.lower, u.upper
                 ),
             });
