@@ -245,6 +245,21 @@ impl Robot {
         Ok(robot)
     }
 
+    /// Parses and validates a robot from a robot file's document held in
+    /// memory (a face's dict), named `name` in errors; unlike
+    /// [`Robot::from_json`], no message points at a line and column of a
+    /// text nobody wrote.
+    ///
+    /// # Errors
+    /// A document that is not a robot file, or a robot out of range.
+    pub fn from_document(name: &str, doc: &serde_json::Value) -> Result<Robot> {
+        let sections = ["head", "tails", "fluid", "drive"];
+        crate::fs::json::object(name, "a robot", &doc.to_string(), &sections, &[])?;
+        let robot = Robot::deserialize(doc).map_err(|e| Error::input(name, e.to_string()))?;
+        robot.validate()?;
+        Ok(robot)
+    }
+
     /// The robot as pretty JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a Robot always serialises")
@@ -493,6 +508,21 @@ mod tests {
         assert_eq!(Robot::from_json(text).unwrap(), Robot::default());
         let round = Robot::from_json(&Robot::default().to_json()).unwrap();
         assert_eq!(round, Robot::default());
+    }
+
+    #[test]
+    fn a_document_in_memory_is_read_with_messages_without_positions() {
+        let doc = serde_json::to_value(Robot::default()).unwrap();
+        assert_eq!(
+            Robot::from_document("robot", &doc).unwrap(),
+            Robot::default()
+        );
+        let bad = serde_json::json!({"tails": {"radius_mm": 2.0}});
+        let e = Robot::from_document("robot", &bad).unwrap_err().to_string();
+        assert!(
+            e.contains("unknown field `radius_mm`") && !e.contains("line"),
+            "{e}"
+        );
     }
 
     #[test]

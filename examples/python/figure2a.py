@@ -17,14 +17,14 @@ import twotail
 
 ratios = np.linspace(1.0, 2.0, 101)
 freqs = np.linspace(1.0, 20.0, 191)
-sweep = twotail.sweep(ratios, freqs)  # one array per CSV column
-velocity = sweep["velocity_um_s"].reshape(len(ratios), len(freqs))
+sweep = twotail.sweep(ratios, freqs)  # the CSV's columns, and their grid
+velocity = sweep.grid("velocity_um_s")  # (ratio, frequency)
 reversal = twotail.reversal(ratios, freqs)  # NaN where there is none
 
 fig, ax = plt.subplots(figsize=(6.4, 4.4), dpi=150)
 limit = np.abs(velocity).max()
 mesh = ax.pcolormesh(
-    ratios, freqs, velocity.T, cmap="RdBu_r", vmin=-limit, vmax=limit, shading="nearest"
+    sweep.ratio, sweep.freq, velocity.T, cmap="RdBu_r", vmin=-limit, vmax=limit, shading="nearest"
 )
 ax.plot(reversal["ratio"], reversal["reversal_hz"], "k.", markersize=3, label="reversal")
 ax.set_xlabel("length ratio $l_{long}/l_{short}$")

@@ -1,60 +1,76 @@
-//! Running the library's work off the GIL, interruptibly.
+//! Running the library's work off the GIL, interruptibly, with progress.
 
-use crate::convert::to_py;
+use crate::convert::{Kw, to_py};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use std::sync::mpsc::{RecvTimeoutError, channel};
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 use twotail::cancel::Token;
+use twotail::progress::Counter;
+use twotail::run::threads::PoolCache;
 
-/// How often a running call looks for Ctrl-C.
+/// How often a running call looks for Ctrl-C and reports progress.
 const POLL: Duration = Duration::from_millis(50);
 
-/// Runs `work` on a thread of its own, without the GIL, on a pool of its
-/// own (`threads` workers, or one per core) that carries a [`Token`] made
-/// for this call alone. Every [`POLL`] the calling thread takes the GIL
-/// back to look for a signal: on Ctrl-C it cancels that token
-/// ([`twotail::cancel`]), waits for the work to unwind and raises
-/// `KeyboardInterrupt` (in a terminal and in Jupyter, whose interrupt is a
-/// SIGINT too). Only this call stops: the twotail calls of other Python
-/// threads, each with its own token, run on. A panic becomes a
-/// `RuntimeError`.
-pub fn compute<T, F>(py: Python<'_>, threads: Option<usize>, work: F) -> PyResult<T>
+/// The pools of every call, one per thread count, reused.
+pub static POOLS: PoolCache = PoolCache::new();
+
+/// Runs `work` on a thread of its own, without the GIL, on a reused pool
+/// of the call's `threads=` workers ([`POOLS`]) carrying a [`Token`] of this call
+/// alone; every [`POLL`] it takes the GIL back, calls `progress=(done,
+/// total)` when the count moved, and on Ctrl-C cancels the token, waits
+/// for the work to unwind and raises `KeyboardInterrupt`. A panic becomes
+/// a `RuntimeError`.
+pub fn compute<T, F>(py: Python<'_>, kw: &Kw<'_, '_>, work: F) -> PyResult<T>
 where
     T: Send + 'static,
-    F: FnOnce() -> twotail::Result<T> + Send + 'static,
+    F: FnOnce(&Counter) -> twotail::Result<T> + Send + 'static,
 {
-    let token = Token::new();
-    let pool = twotail::run::threads::thread_pool(threads, &token).map_err(to_py)?;
+    let (threads, progress) = (kw.get("threads")?, kw.any("progress"));
+    let (token, counter) = (Token::new(), Arc::new(Counter::default()));
     let (done, finished) = channel::<()>();
-    // The receiver is not Sync; the closure that waits off the GIL must be.
-    let finished = std::sync::Mutex::new(finished);
+    let finished = Mutex::new(finished);
+    let (t, c) = (token.clone(), counter.clone());
     let worker = std::thread::Builder::new()
         .name("twotail".into())
         .spawn(move || {
-            let result = pool.install(work);
+            let result = POOLS.install(threads, &t, || work(&c)).and_then(|r| r);
             let _ = done.send(());
             result
         })
         .map_err(|e| PyRuntimeError::new_err(format!("could not start a thread: {e}")))?;
-    let wait = || match finished.lock() {
-        Ok(rx) => rx.recv_timeout(POLL),
-        Err(_) => Err(RecvTimeoutError::Disconnected),
+    let wait = || {
+        finished
+            .lock()
+            .map_or(Err(RecvTimeoutError::Disconnected), |rx| {
+                rx.recv_timeout(POLL)
+            })
+    };
+    let mut shown = (0, 0);
+    let mut report = || -> PyResult<()> {
+        let now = counter.get();
+        match progress.as_ref().filter(|_| now != shown && now.1 > 0) {
+            Some(f) => f.call1((now.0.min(now.1), now.1)).map(|_| shown = now),
+            None => Ok(()),
+        }
     };
     while let Err(RecvTimeoutError::Timeout) = py.detach(wait) {
-        if let Err(interrupt) = py.check_signals() {
+        if let Err(e) = py.check_signals().and_then(|()| report()) {
             token.cancel();
             let _ = py.detach(|| worker.join());
-            return Err(interrupt);
+            return Err(e);
         }
     }
-    match py.detach(|| worker.join()) {
+    let result = match py.detach(|| worker.join()) {
         Ok(result) => result.map_err(to_py),
         Err(panic) => Err(PyRuntimeError::new_err(format!(
             "internal error in twotail: {}",
             panic_message(&panic)
         ))),
-    }
+    }?;
+    report()?;
+    Ok(result)
 }
 
 /// The text of a panic's payload.

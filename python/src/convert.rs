@@ -1,11 +1,16 @@
-//! Between Python's values and the library's: errors, JSON documents,
-//! robots, grids, models and tables.
+//! Between Python's values and the library's: errors, documents, robots,
+//! grids, measurements, models and a study's files. The Python package
+//! (`python/twotail`) has already checked the kinds of the values.
 
 use numpy::PyArray1;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use std::path::PathBuf;
+use twotail::data::measured::Measured;
+use twotail::domain::Domain;
+use twotail::magnet::instant::{CoilSource, DriveSettings};
+use twotail::study::sweep::Grid;
 use twotail::{BeamModel, Error, Model, Robot};
 
 /// The library's error as a Python exception: `ValueError` for bad input,
@@ -21,141 +26,170 @@ pub fn to_py(e: Error) -> PyErr {
     }
 }
 
-/// A JSON text as Python values (`json.loads`): a robot file's text (a
-/// robot dict is that file's content, in its order) or a run's manifest,
-/// the texts that are records themselves.
+/// A JSON text as Python values (`json.loads`).
 pub fn from_json<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     py.import("json")?.call_method1("loads", (text,))
 }
 
-/// Python values as JSON text (`json.dumps`; numpy scalars and arrays as
-/// their values; NaN and infinities refused: no robot or job takes them).
-pub fn to_json(value: &Bound<'_, PyAny>) -> PyResult<String> {
-    let py = value.py();
-    let kwargs = PyDict::new(py);
-    kwargs.set_item("allow_nan", false)?;
-    let tolist = py
-        .import("operator")?
-        .call_method1("methodcaller", ("tolist",));
-    kwargs.set_item("default", tolist?)?;
-    let dumps = py
-        .import("json")?
-        .call_method("dumps", (value,), Some(&kwargs));
-    let finite = "a robot or job takes finite numbers only (a NaN or an infinity is there)";
-    let refused = |e: PyErr| match e.is_instance_of::<PyValueError>(py) {
-        true => PyValueError::new_err(format!("{e}: {finite}")),
-        false => e,
-    };
-    dumps.map_err(refused)?.extract()
-}
+/// A call's keyword arguments, as the Python package passes them (each
+/// of the kind its signature states; a missing or `None` one is `None`).
+pub struct Kw<'a, 'py>(pub &'a Bound<'py, PyDict>);
 
-/// The label of a `robot=` argument as outputs record it (`config`): a
-/// path as given, `NAME (shipped)`, `a dict` or, for the default, `None`.
-pub fn robot_label(value: Option<&Bound<'_, PyAny>>) -> Option<String> {
-    let v = value.filter(|v| !v.is_none())?;
-    if v.is_instance_of::<PyDict>() {
-        return Some("a robot dict".into());
+impl<'py> Kw<'_, 'py> {
+    /// The argument `name`, unless missing or `None`.
+    pub fn any(&self, name: &str) -> Option<Bound<'py, PyAny>> {
+        self.0
+            .get_item(name)
+            .ok()
+            .flatten()
+            .filter(|v| !v.is_none())
     }
-    let path: PathBuf = v.extract().ok()?;
-    Some(twotail::data::robots::label_of(&path))
-}
 
-/// The robot of a `robot=` argument: `None` for the default robot, a
-/// dict as a robot file holds, or a path or a shipped robot's name (an
-/// existing file of that name wins).
-pub fn robot(value: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
-    let Some(v) = value.filter(|v| !v.is_none()) else {
-        return Ok(Robot::default());
-    };
-    if v.is_instance_of::<PyDict>() {
-        return Robot::from_json(&to_json(v)?).map_err(to_py);
-    }
-    let path: PathBuf = v.extract().map_err(|_| {
-        PyTypeError::new_err(
-            "robot: expected None, a dict (a robot file's content), a path or a shipped robot's name",
-        )
-    })?;
-    twotail::data::robots::load(&path).map_err(to_py)
-}
-
-/// A grid argument: `None` for `default` (the command line's), a string
-/// in the command line's syntax (`1.25,1.5` or `START:STOP:COUNT`), or
-/// numbers (a list, a tuple, a numpy array), checked as `name` in `domain`.
-pub fn grid(
-    name: &str,
-    value: Option<&Bound<'_, PyAny>>,
-    default: &str,
-    domain: &twotail::domain::Domain,
-) -> PyResult<twotail::study::sweep::Grid> {
-    use twotail::study::sweep::Grid;
-    match value.filter(|v| !v.is_none()) {
-        None => Grid::parse_in(name, default, domain),
-        Some(v) if v.is_instance_of::<PyString>() => {
-            Grid::parse_in(name, &v.extract::<String>()?, domain)
-        }
-        Some(v) => Grid::values_in(name, numbers(name, v)?, domain),
-    }
-    .map_err(to_py)
-}
-
-/// A sequence of numbers (a list, a tuple, a one-dimensional array).
-pub fn numbers(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
-    let list = value
-        .py()
-        .import("numpy")?
-        .call_method1("asarray", (value, "float64"))?;
-    if list.getattr("ndim")?.extract::<usize>()? > 1 {
-        return Err(PyValueError::new_err(format!(
-            "{name}: expected a one-dimensional sequence of numbers"
-        )));
-    }
-    list.call_method0("ravel")?
-        .call_method0("tolist")?
-        .extract()
-        .map_err(|_| PyTypeError::new_err(format!("{name}: expected numbers")))
-}
-
-/// An `(n, 3)` array (any sequence of rows numpy takes) as its rows; a
-/// `ValueError` saying `expected` if it is not one.
-pub fn rows3(value: &Bound<'_, PyAny>, expected: &str) -> PyResult<Vec<[f64; 3]>> {
-    let numpy = value.py().import("numpy")?;
-    let array = numpy.call_method1("asarray", (value, "float64"));
-    let shape: Option<Vec<usize>> = array
-        .as_ref()
-        .ok()
-        .and_then(|a| a.getattr("shape").ok()?.extract().ok());
-    match (array, shape.as_deref()) {
-        (Ok(a), Some([_, 3])) => a.call_method0("tolist")?.extract(),
-        _ => Err(PyValueError::new_err(expected.to_string())),
-    }
-}
-
-/// The coils of `coils=` (a coils file), `layout=` and `winding=`, without
-/// a drive.
-pub fn coil_source(
-    coils: Option<PathBuf>,
-    layout: Option<&str>,
-    winding: Option<&str>,
-) -> PyResult<twotail::magnet::instant::CoilSource> {
-    Ok(twotail::magnet::instant::CoilSource {
-        coils,
-        layout: layout.map(str::parse).transpose().map_err(to_py)?,
-        winding: winding.map(str::parse).transpose().map_err(to_py)?,
-        drive: None,
-    })
-}
-
-/// The model of `model=`, `beam=` and `segments=`, as on the command line.
-pub fn model(name: &str, beam: Option<&str>, segments: Option<usize>) -> PyResult<Model> {
-    let beam = beam
-        .map(|b| b.parse::<BeamModel>())
+    /// The argument `name` as a `T`; a `TypeError` naming it otherwise.
+    pub fn get<T: for<'a> FromPyObject<'a, 'py>>(&self, name: &str) -> PyResult<Option<T>> {
+        let bad = |e: String| PyTypeError::new_err(format!("{name}: {e}"));
+        let v = self.any(name);
+        v.map(|v| {
+            v.extract::<T>()
+                .map_err(|e| bad(Into::<PyErr>::into(e).to_string()))
+        })
         .transpose()
-        .map_err(to_py)?;
-    Model::named(name, beam, segments).map_err(to_py)
+    }
+
+    /// The argument `name` as a string, or `default`.
+    pub fn text(&self, name: &str, default: &str) -> PyResult<String> {
+        Ok(self.get::<String>(name)?.unwrap_or_else(|| default.into()))
+    }
+
+    /// The argument `name` parsed by the library, if given.
+    pub fn maybe<T: std::str::FromStr<Err = Error>>(&self, name: &str) -> PyResult<Option<T>> {
+        let text = self.get::<String>(name)?;
+        text.map(|t| t.parse().map_err(to_py)).transpose()
+    }
+
+    /// The argument `name` parsed by the library, or `default`.
+    pub fn parsed<T: std::str::FromStr<Err = Error>>(&self, name: &str, default: T) -> PyResult<T> {
+        Ok(self.maybe(name)?.unwrap_or(default))
+    }
+
+    /// The argument `name` parsed by `parse` (the library's, which names
+    /// it), or `default`.
+    pub fn parsed_with<T>(
+        &self,
+        name: &str,
+        default: T,
+        parse: fn(&str, &str) -> twotail::Result<T>,
+    ) -> PyResult<T> {
+        let text = self.get::<String>(name)?;
+        text.map_or(Ok(default), |t| parse(name, &t).map_err(to_py))
+    }
+
+    /// The robot of `robot=` (`None` the default robot, a path or a
+    /// shipped robot's name) or `robot_json=` (a robot file's text) with the settings
+    /// `set=` (`NAME=VALUE`) changed, and its label for the outputs;
+    /// `taken` the settings the function sets itself.
+    pub fn robot(&self, taken: &[(&str, &str)]) -> PyResult<(Robot, Option<String>)> {
+        let (base, label) = robot_of(self.any("robot").as_ref(), self.get("robot_json")?)?;
+        let set: Vec<String> = self.get("set")?.unwrap_or_default();
+        let robot = twotail::data::setting::apply(&base, "set", &set, taken).map_err(to_py)?;
+        Ok((robot, twotail::data::setting::label(label, &set)))
+    }
+
+    /// The model of `model=`, `beam=` and `segments=`.
+    pub fn model(&self) -> PyResult<Model> {
+        let beam = self
+            .get::<String>("beam")?
+            .map(|b| b.parse::<BeamModel>())
+            .transpose();
+        let segments = self.get("segments")?;
+        Model::named(
+            &self.text("model", "steady")?,
+            beam.map_err(to_py)?,
+            segments,
+        )
+        .map_err(to_py)
+    }
+
+    /// The grid `name`: `default` (the command line's) for none, a string
+    /// in the command line's syntax, or numbers, checked in `domain`.
+    pub fn grid(&self, name: &str, default: &str, domain: &Domain) -> PyResult<Grid> {
+        match self.any(name) {
+            None => Grid::parse_in(name, default, domain),
+            Some(v) if v.is_instance_of::<PyString>() => {
+                Grid::parse_in(name, &v.extract::<String>()?, domain)
+            }
+            Some(_) => Grid::values_in(name, self.get(name)?.unwrap_or_default(), domain),
+        }
+        .map_err(to_py)
+    }
+
+    /// The measurement table `name`: a path, or columns `{name: [number
+    /// or None]}`.
+    pub fn measured(&self, name: &str) -> PyResult<Option<Measured>> {
+        let Some(v) = self.any(name) else {
+            return Ok(None);
+        };
+        let Ok(dict) = v.cast::<PyDict>() else {
+            return Ok(Some(Measured::File(v.extract()?)));
+        };
+        let columns = dict.iter().map(|(k, c)| Ok((k.extract()?, c.extract()?)));
+        Ok(Some(Measured::Columns {
+            name: name.into(),
+            columns: columns.collect::<PyResult<_>>()?,
+        }))
+    }
+
+    /// The drive's settings (`omega_z_rad`, `freq`, `time_s`, `imax_a`,
+    /// `swing_rad`), each `None` for the library's default.
+    pub fn signal(&self) -> PyResult<DriveSettings> {
+        Ok(DriveSettings {
+            omega_z_rad: self.get("omega_z_rad")?,
+            frequency_hz: self.get("freq")?,
+            time_s: self.get("time_s")?,
+            imax_a: self.get("imax_a")?,
+            swing_rad: self.get("swing_rad")?,
+        })
+    }
+
+    /// The coils of `coils=` (a coils file), `layout=` and `winding=`.
+    pub fn coil_source(&self) -> PyResult<CoilSource> {
+        Ok(CoilSource {
+            coils: self.get("coils")?,
+            layout: self.maybe("layout")?,
+            winding: self.maybe("winding")?,
+            drive: None,
+        })
+    }
 }
 
-/// A table's columns ([`twotail::fs::table::Columns`]) as a dict of numpy
-/// arrays, one per column, in order (NaN where a quantity does not exist).
+/// A robot given as a robot file's text (a dict's JSON) or as a path or a
+/// shipped robot's name, and its label for the outputs.
+pub fn robot_of(
+    value: Option<&Bound<'_, PyAny>>,
+    text: Option<String>,
+) -> PyResult<(Robot, Option<String>)> {
+    if let Some(text) = text {
+        let doc =
+            serde_json::from_str(&text).map_err(|e| PyValueError::new_err(format!("robot: {e}")));
+        let robot = Robot::from_document("robot", &doc?).map_err(to_py)?;
+        return Ok((robot, Some("a robot dict".into())));
+    }
+    let Some(path) = value.map(|v| v.extract::<PathBuf>()).transpose()? else {
+        return Ok((Robot::default(), None));
+    };
+    let robot = twotail::data::robots::resolve("robot", &path).and_then(|s| s.robot());
+    Ok((
+        robot.map_err(to_py)?,
+        Some(twotail::data::robots::label_of(&path)),
+    ))
+}
+
+/// A robot as its file's document in Python values.
+pub fn robot_doc<'py>(py: Python<'py>, robot: &Robot) -> PyResult<Bound<'py, PyAny>> {
+    from_json(py, &robot.to_json())
+}
+
+/// A table's columns as a dict of numpy arrays, in order.
 pub fn arrays<'py>(
     py: Python<'py>,
     columns: &twotail::fs::table::Columns,
@@ -167,9 +201,30 @@ pub fn arrays<'py>(
     Ok(dict)
 }
 
-/// A library document (a JSON file's data) as Python values: maps as dicts,
-/// arrays as lists, numbers as `int` or `float`, as `json.loads` of the
-/// file gives them, without the text.
+/// A library document as Python values, as `json.loads` of its file.
 pub fn to_python<'py>(py: Python<'py>, doc: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
     pythonize::pythonize(py, doc).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// A study's files as a dict by file name: a table's columns as arrays, a
+/// JSON document as Python values; pictures and other text left out.
+pub fn files<'py>(py: Python<'py>, files: &twotail::fs::Outputs) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for m in files.members() {
+        let name = m
+            .path
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        let text = std::str::from_utf8(&m.bytes)
+            .ok()
+            .filter(|_| name.ends_with(".json"));
+        let value = match (&m.columns, &m.document, text) {
+            (Some(c), _, _) => arrays(py, c)?.into_any(),
+            (_, Some(d), _) => to_python(py, d)?,
+            (_, _, Some(t)) => from_json(py, t)?,
+            _ => continue,
+        };
+        out.set_item(name, value)?;
+    }
+    Ok(out)
 }

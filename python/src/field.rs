@@ -1,55 +1,61 @@
-//! The four-coil electromagnet's field at points: `twotail field`.
+//! The four-coil electromagnet: `twotail field`, `coils` and `field-map`.
 
 use crate::call::compute;
-use crate::convert::to_py;
+use crate::convert::{Kw, from_json, to_py};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
-use std::path::PathBuf;
-use twotail::magnet::instant::DriveSettings;
-use twotail::study::field::FieldRequest;
+use pyo3::types::PyDict;
+use twotail::magnet::instant::CoilSource;
 
-/// The four-coil electromagnet's field and its gradient at `points_mm`
-/// (an (n, 3) array of x, y, z in mm, the lab frame of the coils):
-/// `(b_mt, grad_t_m)`, numpy arrays of shape (n, 3) (mT) and (n, 3, 3)
-/// (T/m, `grad[k, i, j] = dB_i/dx_j`), as `twotail field` writes them.
-///
-/// The coils: a coils file (`coils`, its own currents) or a `layout`
-/// (`iron-core`, the default, or `air-core-compact`) driven by paper
-/// Eqs. 11-12 at `time_s` with `freq`, `omega_z_rad`, `imax_a` and
-/// `swing_rad`; `winding` `turns` or `pack` (with its quadrature
-/// `tolerance`).
-#[pyfunction]
-#[pyo3(signature = (points_mm, coils=None, time_s=None, freq=None, layout=None, winding=None, omega_z_rad=None, imax_a=None, swing_rad=None, tolerance=None))]
-pub fn field<'py>(
-    py: Python<'py>,
-    points_mm: &Bound<'py, PyAny>,
-    coils: Option<PathBuf>,
-    time_s: Option<f64>,
-    freq: Option<f64>,
-    layout: Option<&str>,
-    winding: Option<&str>,
-    omega_z_rad: Option<f64>,
-    imax_a: Option<f64>,
-    swing_rad: Option<f64>,
-    tolerance: Option<f64>,
-) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-    let expected = "points_mm: expected an (n, 3) array of x, y, z in mm";
-    let rows = crate::convert::rows3(points_mm, expected)?;
-    let settings = DriveSettings {
-        omega_z_rad,
-        frequency_hz: freq,
-        time_s,
-        imax_a,
-        swing_rad,
-    };
-    let request = FieldRequest {
-        source: crate::convert::coil_source(coils, layout, winding)?.driven_by(&settings),
+/// `numbers` (row-major) as a numpy array of `shape`.
+fn shaped<'py>(py: Python<'py>, numbers: Vec<f64>, shape: &[usize]) -> PyResult<Bound<'py, PyAny>> {
+    Ok(PyArray1::from_vec(py, numbers).reshape(shape)?.into_any())
+}
+
+/// The field (mT) and its gradient (T/m) at `points_mm=` (rows of x, y, z
+/// in mm), as `twotail field`: `(b, grad)` of shapes (n, 3), (n, 3, 3).
+pub fn field<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> PyResult<Bound<'py, PyAny>> {
+    let rows: Vec<[f64; 3]> = kw.get("points_mm")?.unwrap_or_default();
+    let request = twotail::study::field::FieldRequest {
+        source: kw.coil_source()?.driven_by(&kw.signal()?),
         points: twotail::magnet::points::points_from_mm("points_mm", &rows).map_err(to_py)?,
-        tolerance,
+        tolerance: kw.get("tolerance")?,
     };
     let n = request.points.len();
-    let (b, g) = compute(py, None, move || Ok(request.compute()?.flat()))?;
-    let b = PyArray1::from_vec(py, b).reshape([n, 3])?.into_any();
-    let g = PyArray1::from_vec(py, g).reshape([n, 3, 3])?.into_any();
-    Ok((b, g))
+    let (b, g) = compute(py, kw, move |_| Ok(request.compute()?.flat()))?;
+    Ok((shaped(py, b, &[n, 3])?, shaped(py, g, &[n, 3, 3])?)
+        .into_pyobject(py)?
+        .into_any())
+}
+
+/// A layout of the four coils at the signal's currents, as `twotail
+/// coils` prints it: the coils file as a dict.
+pub fn coils<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> PyResult<Bound<'py, PyAny>> {
+    let source = CoilSource {
+        layout: Some(kw.parsed("layout", Default::default())?),
+        drive: Some(kw.signal()?.drive()),
+        ..CoilSource::default()
+    };
+    from_json(py, &source.file().map_err(to_py)?.to_json())
+}
+
+/// The field over a plane, as `twotail field-map` draws it: the axes
+/// (`x_mm`, `y_mm` for the xy plane) and `b_mt` of shape (v, u, 3), NaN
+/// inside a winding.
+pub fn field_map<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> PyResult<Bound<'py, PyAny>> {
+    let d = twotail::study::field::FieldMapRequest::default();
+    let request = twotail::study::field::FieldMapRequest {
+        source: kw.coil_source()?.driven_by(&kw.signal()?),
+        plane: kw.parsed("plane", d.plane)?,
+        extent_mm: kw.get("extent_mm")?.unwrap_or(d.extent_mm),
+        resolution: kw.get("resolution")?.unwrap_or(d.resolution),
+    };
+    let map = compute(py, kw, move |_| Ok(request.map()?.0))?;
+    let ((u, v), (nu, nv)) = (map.axes_mm(), (map.u.len(), map.v.len()));
+    let (un, vn) = map.plane.names();
+    let out = PyDict::new(py);
+    out.set_item(format!("{un}_mm"), PyArray1::from_vec(py, u))?;
+    out.set_item(format!("{vn}_mm"), PyArray1::from_vec(py, v))?;
+    out.set_item("b_mt", shaped(py, map.field_mt(), &[nv, nu, 3])?)?;
+    Ok(out.into_any())
 }

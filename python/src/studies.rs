@@ -1,192 +1,174 @@
-//! Calibration, uncertainty and inverse design: `twotail fit`,
-//! `uncertainty` and `design reversal`, returning what their JSON holds.
+//! Calibration, uncertainty, inverse design, comparison and indentation:
+//! `twotail fit`, `uncertainty`, `design reversal`, `compare`, `indent`,
+//! each returning its files by name ([`files`]). Every argument left out
+//! takes the library's default.
 
 use crate::call::compute;
-use crate::convert::{from_json, model, robot, to_py};
-use crate::grids::document;
-use pyo3::exceptions::PyTypeError;
+use crate::convert::{Kw, files, to_py};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyString};
+use pyo3::types::PyDict;
 use std::path::{Path, PathBuf};
 use twotail::data::geometry::Geometry;
-use twotail::data::parameter::Parameter;
 use twotail::run::JobSpec;
 use twotail::run::monte_carlo_request::McRequest;
 use twotail::study::design::ReversalTarget;
 use twotail::study::fit::{FitAsk, FitFiles, SdMeaning};
 
-/// A list argument: a string or a sequence of strings; `None` for none.
-fn strings(name: &str, value: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
-    match value.filter(|v| !v.is_none()) {
-        None => Ok(Vec::new()),
-        Some(v) if v.is_instance_of::<PyString>() => Ok(vec![v.extract()?]),
-        Some(v) => v.extract().map_err(|_| {
-            PyTypeError::new_err(format!("{name}: expected a string or a list of strings"))
-        }),
-    }
+/// The result of a call: a dict.
+type Out<'py> = PyResult<Bound<'py, PyDict>>;
+
+/// `sd=` as the library takes it, or `default`.
+fn sd(kw: &Kw<'_, '_>, default: SdMeaning) -> PyResult<SdMeaning> {
+    let given = kw.get::<String>("sd")?;
+    given.map_or(Ok(default), |s| SdMeaning::parse("sd", &s).map_err(to_py))
 }
 
-/// A comma-separated list argument as the library takes it (the command
-/// line's text): a string, or strings joined by commas; `None` for `default`.
-fn list_text(name: &str, value: Option<&Bound<'_, PyAny>>, default: &str) -> PyResult<String> {
-    let items = Some(strings(name, value)?).filter(|i| !i.is_empty());
-    Ok(items.map_or_else(|| default.into(), |i| i.join(",")))
-}
-
-/// The bounds of `fit(bounds=...)`, `{name: (lower, upper)}`, in the dict's
-/// order.
-fn fit_bounds(bounds: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(Parameter, f64, f64)>> {
-    let pairs = bounds.into_iter().flat_map(|b| b.iter());
-    let bound = |(k, v): (Bound<'_, PyAny>, Bound<'_, PyAny>)| {
-        let name: String = k.extract()?;
-        let at = format!("bounds[{name:?}]");
-        match crate::convert::numbers(&at, &v)?[..] {
-            [lo, hi] => twotail::study::fit::bound("bounds", &name, lo, hi).map_err(to_py),
-            _ => Err(PyTypeError::new_err(format!(
-                "{at}: expected (lower, upper)"
-            ))),
-        }
-    };
-    pairs.map(bound).collect()
-}
-
-/// Calibrates robot parameters to measurements, as `twotail fit`: the
-/// content of `fit.json` (the best hypothesis, every hypothesis under
-/// `hypotheses`, statistics, leave-one-out), plus `fitted_robot`, the best
-/// hypothesis's robot as a robot-file dict (`fit --robot-out`).
-///
-/// `reversals`, `speeds`: CSV paths (default, neither given: the paper's
-/// Figure 6); `speeds_robot` the speeds' own robot for a joint fit; `fit`
-/// the parameters (default `"radius_um"`, or a list); `bounds` a dict
-/// `{name: (lower, upper)}`; `geometry` one or more of fixed-short (the
-/// default), fixed-long, fixed-total, explicit; `sd` `spread` or `mean`;
-/// `leave_one_out` one refit per observation.
-#[pyfunction]
-#[pyo3(signature = (robot=None, reversals=None, speeds=None, speeds_robot=None, fit=None, bounds=None, geometry=None, sd="spread", model="steady", beam=None, segments=None, leave_one_out=true, threads=None))]
-pub fn fit<'py>(
-    py: Python<'py>,
-    robot: Option<&Bound<'py, PyAny>>,
-    reversals: Option<PathBuf>,
-    speeds: Option<PathBuf>,
-    speeds_robot: Option<&Bound<'py, PyAny>>,
-    fit: Option<&Bound<'py, PyAny>>,
-    bounds: Option<&Bound<'py, PyDict>>,
-    geometry: Option<&Bound<'py, PyAny>>,
-    sd: &str,
-    model: &str,
-    beam: Option<&str>,
-    segments: Option<usize>,
-    leave_one_out: bool,
-    threads: Option<usize>,
-) -> PyResult<Bound<'py, PyAny>> {
+/// Calibrates robot parameters, as `twotail fit` (`fit.json`, and
+/// `robot.json` the best hypothesis's robot).
+pub fn fit<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> Out<'py> {
     let d = FitAsk::default();
+    let (reference, config) = kw.robot(&[])?;
+    let (given, text) = (kw.any("speeds_robot"), kw.get("speeds_robot_json")?);
+    let some = given.is_some() || text.is_some();
+    let speeds = some.then(|| crate::convert::robot_of(given.as_ref(), text));
+    let speeds = speeds.transpose()?;
+    let bounds: Vec<(String, (f64, f64))> = kw.get("bounds")?.unwrap_or_default();
+    let bound = |(name, (lo, hi)): (String, (f64, f64))| {
+        twotail::study::fit::bound("bounds", &name, lo, hi)
+    };
     let ask = FitAsk {
-        reference: crate::convert::robot(robot)?,
-        config: crate::convert::robot_label(robot),
-        speed_robot: speeds_robot
-            .filter(|r| !r.is_none())
-            .map(|r| crate::convert::robot(Some(r)))
-            .transpose()?,
-        speeds_config: crate::convert::robot_label(speeds_robot),
-        reversals,
-        speeds,
-        sd: SdMeaning::parse("sd", sd).map_err(to_py)?,
-        model: self::model(model, beam, segments)?,
-        fit: list_text("fit", fit, &d.fit)?,
-        bounds: fit_bounds(bounds)?,
-        geometry: list_text("geometry", geometry, &d.geometry)?,
-        leave_one_out,
+        reference,
+        config,
+        speeds_config: speeds.as_ref().and_then(|r| r.1.clone()),
+        speed_robot: speeds.map(|r| r.0),
+        reversals: kw.measured("reversals")?,
+        speeds: kw.measured("speeds")?,
+        sd: sd(kw, d.sd)?,
+        model: kw.model()?,
+        fit: kw.text("fit", &d.fit)?,
+        bounds: bounds
+            .into_iter()
+            .map(bound)
+            .collect::<twotail::Result<_>>()
+            .map_err(to_py)?,
+        geometry: kw.text("geometry", &d.geometry)?,
+        leave_one_out: kw.get("leave_one_out")?.unwrap_or(d.leave_one_out),
     };
     let (request, labels) = ask.request().map_err(to_py)?;
-    let files = FitFiles {
+    let f = FitFiles {
         out: "fit.json".into(),
+        robot: Some("robot.json".into()),
         ..FitFiles::default()
     };
-    let (outputs, robot) = compute(py, threads, move || {
-        let run = request.run(&|_| {})?;
-        Ok((
-            run.outputs(&request, &labels, &files)?,
-            run.robot_file(&labels),
-        ))
+    let outputs = compute(py, kw, move |_| {
+        request.run(&|_| {})?.outputs(&request, &labels, &f)
     })?;
-    let out = document(py, &outputs, "fit.json")?;
-    out.set_item("fitted_robot", from_json(py, &robot.to_json())?)?;
-    Ok(out)
+    files(py, &outputs)
 }
 
 /// Propagates measurement spreads by Monte Carlo, as `twotail
-/// uncertainty`: the content of `summary.json` (`produced_by`, `runs`),
-/// plus `samples`, the columns of `samples.csv` as numpy arrays.
-///
-/// `vary`: uncertain parameters `"NAME=MEAN:SD"` or `"NAME=MEAN:SD:uniform"`
-/// (a list); `groups`: `"paper"` (the Figure 6 groups) or a reversal CSV
-/// path; with neither, the paper's own spreads on the Figure 6 groups.
-/// `speed_at`: frequencies (Hz) at which to report the speed.
-#[pyfunction]
-#[pyo3(signature = (vary=None, groups=None, robot=None, geometry="fixed-short", samples=2000, seed=1, speed_at=None, bins=40, model="steady", beam=None, segments=None, threads=None))]
-pub fn uncertainty<'py>(
-    py: Python<'py>,
-    vary: Option<&Bound<'py, PyAny>>,
-    groups: Option<String>,
-    robot: Option<&Bound<'py, PyAny>>,
-    geometry: &str,
-    samples: usize,
-    seed: u64,
-    speed_at: Option<&Bound<'py, PyAny>>,
-    bins: usize,
-    model: &str,
-    beam: Option<&str>,
-    segments: Option<usize>,
-    threads: Option<usize>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let speed_at = speed_at.filter(|v| !v.is_none());
-    let grid = |v| crate::convert::grid("speed_at", Some(v), "", &twotail::domain::FREQUENCY_HZ);
-    let frequencies = speed_at.map(grid).transpose()?;
+/// uncertainty` (`summary.json`, `samples.csv`).
+pub fn uncertainty<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> Out<'py> {
+    let d = McRequest::default();
+    let frequencies = match kw.any("speed_at") {
+        Some(_) => kw
+            .grid("speed_at", "", &twotail::domain::FREQUENCY_HZ)?
+            .values()
+            .to_vec(),
+        None => Vec::new(),
+    };
+    let paper = kw
+        .get::<String>("groups")
+        .is_ok_and(|g| g.as_deref() == Some("paper"));
+    let group_table = if paper { None } else { kw.measured("groups")? };
+    let (reference, config) = kw.robot(&[])?;
     let request = McRequest {
-        reference: crate::convert::robot(robot)?,
-        config: crate::convert::robot_label(robot),
-        model: self::model(model, beam, segments)?,
-        geometry: Geometry::parse("geometry", geometry).map_err(to_py)?,
-        vary: strings("vary", vary)?,
-        groups,
-        samples,
-        seed,
-        frequencies: frequencies.map_or_else(Vec::new, |g| g.values().to_vec()),
-        bins,
-        ..McRequest::default()
+        reference,
+        config,
+        model: kw.model()?,
+        geometry: kw.parsed_with("geometry", d.geometry, Geometry::parse)?,
+        vary: kw.get("vary")?.unwrap_or_default(),
+        groups: if paper {
+            Some("paper".into())
+        } else {
+            group_table.as_ref().map(|t| t.label())
+        },
+        group_table,
+        samples: kw.get("samples")?.unwrap_or(d.samples),
+        seed: kw.get("seed")?.unwrap_or(d.seed),
+        frequencies,
+        bins: kw.get("bins")?.unwrap_or(d.bins),
+        ..d
     };
     let (spec, _) = request.spec().map_err(to_py)?;
-    crate::grids::job_result(py, JobSpec::MonteCarlo(spec), threads)
+    crate::grids::job_result(py, kw, JobSpec::MonteCarlo(spec))
 }
 
-/// The length ratio that puts the reversal at `target_hz`, with its
-/// sensitivities, as `twotail design reversal`: the content of
-/// `design_reversal.json`. `geometry`: what stays fixed as the ratio
-/// changes; `max_ratio`: the largest ratio searched, in (1.02, 100].
-#[pyfunction]
-#[pyo3(signature = (target_hz, robot=None, geometry="fixed-short", max_ratio=3.0, model="steady", beam=None, segments=None, threads=None))]
-pub fn design_reversal<'py>(
-    py: Python<'py>,
-    target_hz: f64,
-    robot: Option<&Bound<'py, PyAny>>,
-    geometry: &str,
-    max_ratio: f64,
-    model: &str,
-    beam: Option<&str>,
-    segments: Option<usize>,
-    threads: Option<usize>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let target = ReversalTarget::new(
-        self::robot(robot)?,
-        Geometry::parse("geometry", geometry).map_err(to_py)?,
-        self::model(model, beam, segments)?,
-        (target_hz, max_ratio),
-        crate::convert::robot_label(robot),
-    );
+/// The ratio for a target reversal frequency, as `twotail design
+/// reversal` (`design_reversal.json`, `.csv`).
+pub fn design_reversal<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> Out<'py> {
+    let (reference, label) = kw.robot(&[("tails.ratio", "target_hz (the ratio found)")])?;
+    let geometry = kw.parsed_with("geometry", Geometry::FixedShort, Geometry::parse)?;
+    let target_hz = kw.get("target_hz")?.unwrap_or(f64::NAN);
+    let search = (target_hz, kw.get("max_ratio")?.unwrap_or(f64::NAN));
+    let target = ReversalTarget::new(reference, geometry, kw.model()?, search, label);
     target.validate().map_err(to_py)?;
-    let files = compute(py, threads, move || {
-        let designs = target.designs()?;
-        target.outputs(&designs, Path::new("design"))
+    let design = Path::new("design");
+    let outputs = compute(py, kw, move |_| target.outputs(&target.designs()?, design))?;
+    files(py, &outputs)
+}
+
+/// Measurements beside the paper's model and this crate's, as `twotail
+/// compare`.
+pub fn compare<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> Out<'py> {
+    use twotail::study::compare::{CompareRequest, comparison_outputs};
+    let d = CompareRequest::default();
+    let request = CompareRequest {
+        speeds_config: kw.get("speeds_robot")?,
+        reversals: kw.measured("reversals")?,
+        speeds: kw.measured("speeds")?,
+        models: kw.text("models", &d.models)?,
+        geometry: kw.text("geometry", &d.geometry)?,
+        segments: kw.get("segments")?,
+        sd: sd(kw, d.sd)?,
+        ..d
+    };
+    let (reference, label) = kw.robot(&[])?;
+    let spec = request.spec_with(reference, label).map_err(to_py)?;
+    let out = Path::new("compare");
+    let outputs = compute(py, kw, move |_| {
+        comparison_outputs(&spec, &spec.compute()?, out)
     })?;
-    document(py, &files, "design_reversal.json")
+    files(py, &outputs)
+}
+
+/// The tail modulus from indentation curves `curves=`, as `twotail
+/// indent` (`indent.csv`, `robot.json` with the mean modulus, and `file`
+/// the curves' names).
+pub fn indent<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> Out<'py> {
+    use twotail::data::indent::{DEFAULT_TIP_RADIUS_UM, IndentParams, Tip};
+    let d = IndentParams::default();
+    let radius_um = kw.get("tip_radius_um")?.unwrap_or(DEFAULT_TIP_RADIUS_UM);
+    let params = IndentParams {
+        tip: Tip::new(kw.parsed("tip", Default::default())?, radius_um / 1e6),
+        tip_modulus: kw.get("tip_modulus_pa")?.unwrap_or(d.tip_modulus),
+        tip_poisson: kw.get("tip_poisson")?.unwrap_or(d.tip_poisson),
+        sample_poisson: kw.get("sample_poisson")?.unwrap_or(d.sample_poisson),
+        epsilon: kw.get("epsilon")?.unwrap_or(d.epsilon),
+        fit_fraction: kw.get("fit_fraction")?.unwrap_or(d.fit_fraction),
+    };
+    let base = kw
+        .robot(&[("tails.youngs_modulus_pa", "the indentation")])?
+        .0;
+    let curves: Vec<PathBuf> = kw.get("curves")?.unwrap_or_default();
+    let analyse = twotail::study::indentation::analyse_curves;
+    let set = compute(py, kw, move |_| analyse(&curves, &params))?;
+    let f = twotail::study::indentation::IndentFiles {
+        table: Some("indent.csv".into()),
+        robot: Some(("robot.json".into(), base)),
+        pictures: None,
+    };
+    let out = files(py, &set.outputs(&f).map_err(to_py)?)?;
+    out.set_item("file", set.names())?;
+    Ok(out)
 }

@@ -145,7 +145,9 @@ def test_bad_input_raises_value_error_with_the_library_message():
 
 
 def test_a_missing_file_raises_os_error(tmp_path):
-    with pytest.raises(OSError, match="name of a shipped robot"):
+    # A robot that is neither a file nor a shipped name is bad input, named
+    # as the argument (the CLI's exit status 2), not a file error.
+    with pytest.raises(ValueError, match="robot: .*name of a shipped robot"):
         twotail.sweep([1.5], [1.0], robot=str(tmp_path / "absent.json"))
     with pytest.raises(OSError):
         twotail.load_robot(tmp_path / "absent.json")

@@ -122,6 +122,29 @@ impl<T> Table<T> {
     }
 }
 
+/// The columns of a reversal table in the order of the shipped file
+/// (`figure6_reversals.csv`): a face that takes rows without names (Python
+/// tuples) names a row's cells by this order, up to the row's length.
+pub const REVERSAL_ROW: &[&str] = &[
+    "ratio",
+    "ratio_sd",
+    "reversal_hz",
+    "sd_hz",
+    "n",
+    "short_length_um",
+    "long_length_um",
+];
+/// The columns of a speed table in the order of the shipped file
+/// (`figure5_speeds.csv`), as [`REVERSAL_ROW`].
+pub const SPEED_ROW: &[&str] = &[
+    "ratio",
+    "frequency_hz",
+    "velocity_um_s",
+    "sd_um_s",
+    "short_length_um",
+    "long_length_um",
+];
+
 const REVERSAL_REQUIRED: &[&str] = &["ratio", "reversal_hz", "sd_hz"];
 const REVERSAL_OPTIONAL: &[&str] = &["ratio_sd", "n", "short_length_um", "long_length_um"];
 const SPEED_REQUIRED: &[&str] = &["ratio", "frequency_hz", "velocity_um_s", "sd_um_s"];

@@ -46,6 +46,23 @@ pub enum TipShape {
     Berkovich,
 }
 
+impl std::str::FromStr for TipShape {
+    type Err = crate::error::Error;
+
+    /// `sphere`, `paraboloid` or `berkovich`, as the command line's `--tip`.
+    fn from_str(s: &str) -> crate::error::Result<TipShape> {
+        match s {
+            "sphere" => Ok(TipShape::Sphere),
+            "paraboloid" => Ok(TipShape::Paraboloid),
+            "berkovich" => Ok(TipShape::Berkovich),
+            _ => Err(crate::error::Error::input(
+                "tip",
+                format!("'{s}' is not a tip: expected sphere, paraboloid or berkovich"),
+            )),
+        }
+    }
+}
+
 impl Tip {
     /// The tip of `shape` with radius `radius_m` (m; a Berkovich tip has
     /// none and ignores it).
@@ -510,4 +527,20 @@ fn solve3(a: [[f64; 3]; 3], b: [f64; 3]) -> Option<[f64; 3]> {
         *o = det(&m) / d;
     }
     Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tip_shapes_parse_by_the_command_line_names() {
+        assert_eq!("sphere".parse::<TipShape>().unwrap(), TipShape::Sphere);
+        assert_eq!(
+            "berkovich".parse::<TipShape>().unwrap(),
+            TipShape::Berkovich
+        );
+        let e = "cone".parse::<TipShape>().unwrap_err();
+        assert!(e.is_input_error() && e.to_string().contains("tip"), "{e}");
+    }
 }

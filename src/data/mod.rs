@@ -5,6 +5,7 @@
 pub mod experiment;
 pub mod geometry;
 pub mod indent;
+pub mod measured;
 pub mod parameter;
 pub mod robots;
 pub mod setting;

@@ -80,6 +80,23 @@ pub struct FieldMap {
     pub windings: Vec<(String, Rect)>,
 }
 
+impl FieldMap {
+    /// The picture coordinates of the columns and of the rows, in mm.
+    pub fn axes_mm(&self) -> (Vec<f64>, Vec<f64>) {
+        let mm = |x: &Vec<f64>| x.iter().map(|x| x * 1e3).collect();
+        (mm(&self.u), mm(&self.v))
+    }
+
+    /// The field in mT, point by point in the order of [`FieldMap::field`]
+    /// (`v` slowest), three components each; NaN inside a winding. A face
+    /// reshapes it to `(v.len(), u.len(), 3)`.
+    pub fn field_mt(&self) -> Vec<f64> {
+        let nan = Vector3::from_element(f64::NAN);
+        let point = |b: &Option<Vector3<f64>>| b.map_or(nan, |b| b * 1e3);
+        self.field.iter().flat_map(|b| point(b).data.0[0]).collect()
+    }
+}
+
 /// The winding cross-sections of `coil` in `plane`, if its axis lies in the
 /// plane (the others are not cut through their windings by a coordinate
 /// plane through the origin in the paper's layout).
@@ -163,4 +180,24 @@ pub fn field_map(
         field,
         windings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_map_in_mm_and_mt_keeps_its_order_and_marks_windings_nan() {
+        let map = FieldMap {
+            plane: Plane::Xy,
+            u: vec![-0.001, 0.001],
+            v: vec![0.0],
+            field: vec![Some(Vector3::new(1e-3, 0.0, -2e-3)), None],
+            windings: Vec::new(),
+        };
+        assert_eq!(map.axes_mm(), (vec![-1.0, 1.0], vec![0.0]));
+        let b = map.field_mt();
+        assert_eq!(&b[..3], &[1.0, 0.0, -2.0]);
+        assert!(b[3..].iter().all(|x| x.is_nan()));
+    }
 }

@@ -4,6 +4,7 @@
 
 use super::monte_carlo::{MonteCarloSpec, mc_inputs};
 use crate::data::geometry::Geometry;
+use crate::data::measured::Measured;
 use crate::error::Result;
 use crate::model::Model;
 use crate::plot::{PictureFormat, PictureSize};
@@ -28,6 +29,9 @@ pub struct McRequest {
     /// neither groups nor `vary`: the paper's spreads on the Figure 6
     /// groups ([`super::monte_carlo::paper_spreads`]).
     pub groups: Option<String>,
+    /// The groups as a table a face holds (a CSV file or columns), in
+    /// place of `groups`; `groups` then only labels them in the outputs.
+    pub group_table: Option<Measured>,
     /// Samples per run. Default 2000.
     pub samples: usize,
     /// Seed of the random streams. Default 1.
@@ -51,6 +55,7 @@ impl Default for McRequest {
             geometry: Geometry::FixedShort,
             vary: Vec::new(),
             groups: None,
+            group_table: None,
             samples: 2000,
             seed: 1,
             frequencies: Vec::new(),
@@ -75,7 +80,15 @@ impl McRequest {
             .iter()
             .map(|s| Uncertain::parse("vary", s))
             .collect::<Result<Vec<_>>>()?;
-        let inputs = mc_inputs(vary, self.groups.as_deref())?;
+        // A table given takes the place of a groups file.
+        let groups = match &self.group_table {
+            Some(_) => Some("paper"),
+            None => self.groups.as_deref(),
+        };
+        let mut inputs = mc_inputs(vary, groups)?;
+        if let Some(table) = &self.group_table {
+            inputs.groups = Some(table.reversals()?.rows);
+        }
         let spec = MonteCarloSpec {
             reference: self.reference.clone(),
             model: self.model,

@@ -46,9 +46,95 @@ pub fn thread_pool(threads: Option<usize>, cancel: &Token) -> Result<rayon::Thre
         })
 }
 
+/// Pools kept between calls, one kind per number of threads (`None`: one
+/// per core), for a face that makes many calls (Python): a pool is built
+/// once per thread count and reused by the calls that follow, instead of
+/// starting `threads` new threads every call. A pool serves one call at a
+/// time: a call made while every pool of its count is busy (another
+/// thread's) builds one more, which is kept too.
+#[derive(Debug, Default)]
+pub struct PoolCache {
+    idle: std::sync::Mutex<Vec<(Option<usize>, rayon::ThreadPool)>>,
+    built: std::sync::atomic::AtomicUsize,
+}
+
+impl PoolCache {
+    /// An empty cache (usable as a `static`).
+    pub const fn new() -> Self {
+        PoolCache {
+            idle: std::sync::Mutex::new(Vec::new()),
+            built: std::sync::atomic::AtomicUsize::new(0),
+        }
+    }
+
+    /// Runs `work` on a pool of `threads` workers (checked as by
+    /// [`thread_pool`]) whose workers all carry `cancel` for this call,
+    /// an idle pool of that count if there is one, then keeps the pool.
+    ///
+    /// # Errors
+    /// As [`thread_pool`]; `work`'s own result is returned as it is.
+    pub fn install<T: Send>(
+        &self,
+        threads: Option<usize>,
+        cancel: &Token,
+        work: impl FnOnce() -> T + Send,
+    ) -> Result<T> {
+        let taken = self.take(threads);
+        let pool = match taken {
+            Some(pool) => pool,
+            None => {
+                let pool = thread_pool(threads, cancel)?;
+                self.built
+                    .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                pool
+            }
+        };
+        // Every worker takes this call's token before the work starts.
+        pool.broadcast(|_| cancel.adopt());
+        let out = pool.install(work);
+        if let Ok(mut idle) = self.idle.lock() {
+            idle.push((threads, pool));
+        }
+        Ok(out)
+    }
+
+    /// An idle pool of `threads` workers, taken out of the cache.
+    fn take(&self, threads: Option<usize>) -> Option<rayon::ThreadPool> {
+        let mut idle = self.idle.lock().ok()?;
+        let at = idle.iter().position(|(n, _)| *n == threads)?;
+        Some(idle.swap_remove(at).1)
+    }
+
+    /// How many pools this cache has built: one per thread count for calls
+    /// made one after another.
+    pub fn built(&self) -> usize {
+        self.built.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_cache_builds_one_pool_per_count_and_each_call_has_its_token() {
+        let cache = PoolCache::new();
+        let stopped = Token::new();
+        stopped.cancel();
+        let failed = cache
+            .install(Some(2), &stopped, nested_checks_pass)
+            .unwrap();
+        let passed = cache
+            .install(Some(2), &Token::new(), nested_checks_pass)
+            .unwrap();
+        assert!(!failed && passed);
+        assert_eq!(cache.built(), 1);
+        cache.install(Some(3), &Token::new(), || ()).unwrap();
+        cache.install(None, &Token::new(), || ()).unwrap();
+        assert_eq!(cache.built(), 3);
+        assert!(cache.install(Some(0), &Token::new(), || ()).is_err());
+        assert_eq!(cache.built(), 3);
+    }
 
     #[test]
     fn threads_are_checked_and_pooled() {

@@ -162,15 +162,7 @@ impl FieldMapRequest {
             let why = "the period plot follows the layout's signal: leave out the coils file";
             return Err(crate::Error::input("period_plot", why));
         }
-        let coils = self.source.file()?;
-        let map = crate::magnet::map::field_map(
-            &coils.coils(),
-            coils.core_gain,
-            coils.winding,
-            self.plane,
-            self.extent_mm / 1e3,
-            self.resolution,
-        )?;
+        let (map, coils) = self.map()?;
         if !map.field.iter().flatten().any(|b| b.norm() > 0.0) {
             let why = "every coil carries 0 A: the field is zero everywhere, with no colour scale to draw";
             return Err(crate::Error::input("coils", why));
@@ -186,6 +178,24 @@ impl FieldMapRequest {
             report += &format!("wrote {}\n", p.display());
         }
         Ok((outputs, report, coils.warnings()))
+    }
+
+    /// The field over the plane, as the pictures draw it, and the coils
+    /// file of the source (its warnings: [`CoilsFile::warnings`]).
+    ///
+    /// # Errors
+    /// A bad source, grid or coils.
+    pub fn map(&self) -> Result<(crate::magnet::map::FieldMap, CoilsFile)> {
+        let coils = self.source.file()?;
+        let map = crate::magnet::map::field_map(
+            &coils.coils(),
+            coils.core_gain,
+            coils.winding,
+            self.plane,
+            self.extent_mm / 1e3,
+            self.resolution,
+        )?;
+        Ok((map, coils))
     }
 
     /// The map's title: the plane and the coils file, or the layout's drive.

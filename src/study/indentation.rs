@@ -68,6 +68,24 @@ pub fn results_csv(names: &[String], results: &[IndentResult]) -> String {
     text
 }
 
+/// The numeric columns of [`results_csv`] (every column but `file`), in
+/// its order and units, for a face that returns arrays.
+pub fn results_columns(results: &[IndentResult]) -> crate::fs::table::Columns {
+    let column = |name: &str, f: fn(&IndentResult) -> f64| {
+        (name.to_string(), results.iter().map(f).collect())
+    };
+    vec![
+        column("stiffness_n_m", |r| r.stiffness),
+        column("contact_depth_nm", |r| r.contact_depth * 1e9),
+        column("contact_area_um2", |r| r.contact_area * 1e12),
+        column("reduced_modulus_pa", |r| r.reduced_modulus),
+        column("youngs_modulus_pa", |r| r.youngs_modulus),
+        column("hardness_pa", |r| r.hardness),
+        column("fit_exponent", |r| r.fit.2),
+        column("fit_rms_relative", |r| r.fit_rms),
+    ]
+}
+
 /// `robot` with the mean modulus of `results` as its tails' modulus, and a
 /// provenance that says where it comes from; validated.
 pub fn robot_with_modulus(
@@ -259,7 +277,8 @@ impl IndentationSet {
         let (names, results) = (self.names(), self.results());
         let mut out = Outputs::new();
         if let Some(path) = &files.table {
-            out.add(path, results_csv(&names, &results).into_bytes());
+            let bytes = results_csv(&names, &results).into_bytes();
+            out.add_table(path, bytes, results_columns(&results));
         }
         if let Some((path, robot)) = &files.robot {
             let robot = robot_with_modulus(robot.clone(), &names, &results)?;
@@ -282,5 +301,39 @@ impl IndentationSet {
             }
         }
         Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_columns_are_the_csv_numbers() {
+        let r = IndentResult {
+            max_load: 1e-6,
+            max_depth: 2e-7,
+            fit: (1.0, 1e-7, 1.4),
+            fit_rms: 1e-3,
+            fit_points: 10,
+            stiffness: 12.5,
+            contact_depth: 1.5e-7,
+            contact_area: 3e-12,
+            reduced_modulus: 6e8,
+            youngs_modulus: 5.8e8,
+            hardness: 3e5,
+            negative_loads: 0,
+        };
+        let text = results_csv(&["a.csv".into()], std::slice::from_ref(&r));
+        let columns = results_columns(&[r]);
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').skip(1).collect();
+        let row: Vec<f64> = (lines.next().unwrap().split(',').skip(1))
+            .map(|v| v.parse().unwrap())
+            .collect();
+        let names: Vec<&str> = columns.iter().map(|c| c.0.as_str()).collect();
+        assert_eq!(names, header);
+        let values: Vec<f64> = columns.iter().map(|c| c.1[0]).collect();
+        assert_eq!(values, row);
     }
 }

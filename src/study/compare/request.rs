@@ -3,8 +3,9 @@
 //! [`CompareSpec`] here once.
 
 use super::CompareSpec;
-use crate::data::experiment::{self, paper};
+use crate::data::experiment::paper;
 use crate::data::geometry::Geometry;
+use crate::data::measured::Measured;
 use crate::data::robots;
 use crate::error::{Error, Result};
 use crate::model::{Model, TimeDomain};
@@ -23,10 +24,12 @@ pub struct CompareRequest {
     pub config: robots::RobotChoice,
     /// The robot of the speeds. Default `figure5`.
     pub speeds_config: Option<PathBuf>,
-    /// Measured reversal frequencies (CSV). Default the paper's Figure 6.
-    pub reversals: Option<PathBuf>,
-    /// Measured speeds (CSV). Default the paper's Figure 5.
-    pub speeds: Option<PathBuf>,
+    /// Measured reversal frequencies (a CSV file or columns). Default
+    /// the paper's Figure 6.
+    pub reversals: Option<Measured>,
+    /// Measured speeds (a CSV file or columns). Default the paper's
+    /// Figure 5.
+    pub speeds: Option<Measured>,
     /// The models, comma-separated. Default `steady,nonlinear`.
     pub models: String,
     /// The geometry hypotheses, comma-separated. Default `fixed-short`.
@@ -107,6 +110,16 @@ impl CompareRequest {
     /// A bad robot, data file, list or setting, named as the request's
     /// fields.
     pub fn spec(&self) -> Result<CompareSpec> {
+        self.spec_with(self.config.robot()?, self.config.label())
+    }
+
+    /// [`Self::spec`] with the reference robot given (a face that holds
+    /// it, not its file), `config` ignored; `label` is what the outputs
+    /// record as the robot (`None`: the default robot).
+    ///
+    /// # Errors
+    /// As [`Self::spec`].
+    pub fn spec_with(&self, reference: Robot, robot_label: Option<String>) -> Result<CompareSpec> {
         let segments = self.segments.unwrap_or(TimeDomain::default().segments);
         Model::TimeDomain(TimeDomain {
             segments,
@@ -114,16 +127,16 @@ impl CompareRequest {
         })
         .validate()?;
         let speeds = match &self.speeds {
-            Some(p) => experiment::read_speeds(p)?,
+            Some(m) => m.speeds()?,
             None => paper::figure5_speeds(),
         };
         let measured = match &self.reversals {
-            Some(p) => experiment::read_reversals(p)?.rows,
+            Some(m) => m.reversals()?.rows,
             None => paper::figure6_reversals().rows,
         };
         let label = |p: &Option<PathBuf>| p.as_deref().map(robots::label_of);
         let spec = CompareSpec {
-            reference: self.config.robot()?,
+            reference,
             speed_robot: robot("speeds_config", self.speeds_config.as_deref(), || {
                 robots::named("figure5")
             })?,
@@ -136,7 +149,7 @@ impl CompareRequest {
             geometries: Geometry::parse_list("geometry", &self.geometry)?,
             picture_format: self.picture_format,
             picture_size: self.picture_size,
-            labels: ProducedBy::new(self.config.label())
+            labels: ProducedBy::new(robot_label)
                 .with("speeds_config", label(&self.speeds_config))
                 .with("models", &self.models)
                 .with("geometry", &self.geometry)

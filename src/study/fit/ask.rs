@@ -4,13 +4,13 @@
 
 use super::{FitRequest, SdMeaning, load_data};
 use crate::data::geometry::Geometry;
+use crate::data::measured::Measured;
 use crate::data::parameter::{self, Parameter};
 use crate::error::Result;
 use crate::model::Model;
 use crate::robot::Robot;
 use crate::study::predict::Predictor;
 use crate::study::produced_by::ProducedBy;
-use std::path::PathBuf;
 
 /// A calibration as a face states it.
 #[derive(Debug, Clone)]
@@ -23,11 +23,11 @@ pub struct FitAsk {
     pub speed_robot: Option<Robot>,
     /// How the user named that robot, for the outputs.
     pub speeds_config: Option<String>,
-    /// Measured reversal frequencies (CSV). With neither file: the
-    /// paper's Figure 6.
-    pub reversals: Option<PathBuf>,
-    /// Measured speeds (CSV).
-    pub speeds: Option<PathBuf>,
+    /// Measured reversal frequencies (a CSV file or columns). With
+    /// neither table: the paper's Figure 6.
+    pub reversals: Option<Measured>,
+    /// Measured speeds (a CSV file or columns).
+    pub speeds: Option<Measured>,
     /// What the data's sds stand for.
     pub sd: SdMeaning,
     /// The model.
@@ -72,7 +72,7 @@ impl FitAsk {
     pub fn request(&self) -> Result<(FitRequest, ProducedBy)> {
         let parameters = parameter::parse_list("fit", &self.fit)?;
         let geometries = Geometry::parse_list("geometry", &self.geometry)?;
-        let (data, sources) = load_data(self.reversals.as_deref(), self.speeds.as_deref())?;
+        let (data, sources) = load_data(self.reversals.as_ref(), self.speeds.as_ref())?;
         let request = FitRequest {
             reference: self.reference.clone(),
             speed_robot: self.speed_robot.clone(),

@@ -6,12 +6,12 @@
 use super::{FitData, FitSetup, SdMeaning, Unknown, fit, leave_one_out, observations};
 use crate::data::experiment;
 use crate::data::geometry::Geometry;
+use crate::data::measured::Measured;
 use crate::data::parameter::Parameter;
 use crate::error::{Error, Result};
 use crate::robot::Robot;
 use crate::study::fit::render::{Fitted, statistics_text};
 use crate::study::predict::Predictor;
-use std::path::Path;
 
 /// Everything a calibration depends on.
 #[derive(Debug, Clone)]
@@ -81,8 +81,8 @@ pub fn bound(flag: &str, name: &str, lower: f64, upper: f64) -> Result<(Paramete
 /// The data of the reversal and speed files, or the paper's Figure 6 if
 /// neither is given, and where they came from.
 pub fn load_data(
-    reversals: Option<&Path>,
-    speeds: Option<&Path>,
+    reversals: Option<&Measured>,
+    speeds: Option<&Measured>,
 ) -> Result<(FitData, Vec<String>)> {
     let mut sources = Vec::new();
     let mut data = FitData::default();
@@ -90,15 +90,15 @@ pub fn load_data(
         data.reversals = experiment::paper::figure6_reversals().rows;
         sources.push("the paper's Figure 6 (data/experiments/figure6_reversals.csv)".to_string());
     }
-    if let Some(p) = reversals {
-        data.reversals = experiment::read_reversals(p)?.rows;
-        sources.push(p.display().to_string());
+    if let Some(m) = reversals {
+        data.reversals = m.reversals()?.rows;
+        sources.push(m.label());
     }
-    if let Some(p) = speeds {
-        let table = experiment::read_speeds(p)?;
+    if let Some(m) = speeds {
+        let table = m.speeds()?;
         data.speed_sd_assumed = table.sd_assumed();
         data.speeds = table.rows;
-        sources.push(p.display().to_string());
+        sources.push(m.label());
     }
     Ok((data, sources))
 }

@@ -4,6 +4,7 @@
 use crate::args::{Files, FolderPictures, RobotArgs, ThreadArgs, flagged, robot_file};
 use clap::Args;
 use std::path::PathBuf;
+use twotail::data::measured::Measured;
 use twotail::model::TimeDomain;
 use twotail::study::compare::{CompareRequest, comparison_outputs};
 use twotail::study::fit::SdMeaning;
@@ -55,8 +56,8 @@ impl CompareArgs {
         Ok(CompareRequest {
             config: self.config.clone(),
             speeds_config: self.speeds_config.clone(),
-            reversals: self.reversals.clone(),
-            speeds: self.speeds.clone(),
+            reversals: self.reversals.clone().map(Measured::File),
+            speeds: self.speeds.clone().map(Measured::File),
             models: self.models.clone(),
             geometry: self.geometry.clone(),
             segments: Some(self.segments),

@@ -4,6 +4,7 @@
 use crate::args::{PlotArgs, StudyBase, flag_name, flagged, robot_file, robot_label};
 use clap::Args;
 use std::path::PathBuf;
+use twotail::data::measured::Measured;
 use twotail::study::fit::render::fit_table;
 use twotail::study::fit::{FitAsk, FitFiles, SdMeaning, parse_bound};
 
@@ -75,8 +76,8 @@ fn ask(args: &FitArgs) -> anyhow::Result<FitAsk> {
         config: args.base.robot.label(),
         speed_robot,
         speeds_config: args.speeds_config.as_deref().map(robot_label),
-        reversals: args.reversals.clone(),
-        speeds: args.speeds.clone(),
+        reversals: args.reversals.clone().map(Measured::File),
+        speeds: args.speeds.clone().map(Measured::File),
         sd: SdMeaning::parse("--sd", &args.sd)?,
         model: args.base.model.model()?,
         fit: args.fit.clone(),

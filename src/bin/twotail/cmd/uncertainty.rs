@@ -73,6 +73,7 @@ impl UncertaintyArgs {
             geometry: Geometry::parse("--geometry", &self.geometry)?,
             vary: self.vary.clone(),
             groups: self.groups.clone(),
+            group_table: None,
             samples: self.samples,
             seed: self.seed,
             frequencies,
