@@ -189,6 +189,36 @@ def test_progress_counts_up_to_the_total():
     assert {t for _, t in calls} == {12000}
 
 
+def test_a_notebook_gets_a_tqdm_bar_by_default(monkeypatch):
+    import sys
+    import types
+
+    bars = []
+
+    class FakeBar:
+        def __init__(self, total, **_):
+            self.total, self.n, self.closed = total, 0, False
+            bars.append(self)
+
+        def update(self, n):
+            self.n += n
+
+        def close(self):
+            self.closed = True
+
+    monkeypatch.setitem(sys.modules, "tqdm.auto", types.SimpleNamespace(tqdm=FakeBar))
+    monkeypatch.setattr(twotail._convert, "_in_notebook", lambda: True)
+    twotail.sweep("1:2:40", "1:20:300", threads=1)
+    assert len(bars) == 1 and bars[0].n == bars[0].total == 12000 and bars[0].closed
+    twotail.sweep([1.5], [2.0], progress=False)
+    assert len(bars) == 1
+    monkeypatch.setattr(twotail._convert, "_in_notebook", lambda: False)
+    twotail.sweep("1:2:40", "1:20:300", threads=1)
+    assert len(bars) == 1  # outside a notebook, no bar unless asked
+    twotail.sweep("1:2:40", "1:20:300", threads=1, progress=True)
+    assert len(bars) == 2
+
+
 def test_a_progress_error_stops_the_call():
     def broken(done, total):
         raise RuntimeError("from the callback")
@@ -244,6 +274,8 @@ def test_errors_speak_of_the_arguments_given():
     with pytest.raises(ValueError, match="radius_mm") as e:
         twotail.sweep([1.5], [2.0], robot=bad)
     assert "line 1" not in str(e.value) and "column" not in str(e.value)
+    with pytest.raises(ValueError, match=r"\(60, 15, 0\) mm lies in \(or on\) the winding of coil A"):
+        twotail.field([[60.0, 15.0, 0.0]], winding="pack")
     with pytest.raises(ValueError, match="robot.*figure6.*shipped"):
         twotail.sweep([1.5], [2.0], robot="figure6")
 

@@ -150,12 +150,12 @@ def robot_names() -> List[str]:
     return _native.study("robot_names", {})
 
 
-def load_robot(path: Union[str, "os.PathLike[str]"]) -> Dict[str, Any]:
+def load_robot(path: PathArg) -> Dict[str, Any]:
     """The robot file at ``path``, validated, as a dict (every field filled in)."""
     return _native.study("load_robot", {"path": _c.path("path", path)})
 
 
-def robot(robot: Any = None, set: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
+def robot(robot: RobotArg = None, set: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
     """A robot as every study takes it, with settings changed, as a dict
     (what ``twotail params --set`` prints).
 
@@ -193,16 +193,16 @@ def _map_kw(ratio, freq, robot, set, model, beam, segments, threads) -> Dict[str
 
 
 def sweep(
-    ratio: Any = None,
-    freq: Any = None,
-    robot: Any = None,
+    ratio: GridArg = None,
+    freq: GridArg = None,
+    robot: RobotArg = None,
     model: str = "steady",
     beam: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
     *,
     set: Optional[Mapping[str, Any]] = None,
-    progress: Any = None,
+    progress: ProgressArg = None,
 ) -> SweepResult:
     """The mean velocity over length ratio x frequency, as ``twotail sweep``.
 
@@ -251,16 +251,16 @@ def sweep(
 
 
 def reversal(
-    ratio: Any = None,
-    freq: Any = None,
-    robot: Any = None,
+    ratio: GridArg = None,
+    freq: GridArg = None,
+    robot: RobotArg = None,
     model: str = "steady",
     beam: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
     *,
     set: Optional[Mapping[str, Any]] = None,
-    progress: Any = None,
+    progress: ProgressArg = None,
 ) -> Table:
     """The reversal frequencies at each ratio, as ``twotail reversal --out``.
 
@@ -279,7 +279,7 @@ def reversal(
     return Table(out["columns"], out["manifest"])
 
 
-def run(job: Mapping[str, Any], threads: Optional[int] = None, *, progress: Any = None) -> Dict[str, Any]:
+def run(job: Mapping[str, Any], threads: Optional[int] = None, *, progress: ProgressArg = None) -> Dict[str, Any]:
     """Runs any library job: the JSON of the library's ``JobSpec``, as a
     parts folder's ``manifest.json`` records it under ``job``.
 
@@ -311,14 +311,14 @@ def run(job: Mapping[str, Any], threads: Optional[int] = None, *, progress: Any 
 
 def simulate(
     freq: Optional[float] = None,
-    robot: Any = None,
+    robot: RobotArg = None,
     ratio: Optional[float] = None,
-    schedule: Any = None,
+    schedule: Union[PathArg, ArrayLike, None] = None,
     periods: Optional[int] = None,
     segments: Optional[int] = None,
     rel_tol: Optional[float] = None,
     drive: Optional[str] = None,
-    coils: Optional[Union[str, "os.PathLike[str]"]] = None,
+    coils: Optional[PathArg] = None,
     layout: Optional[str] = None,
     winding: Optional[str] = None,
     *,
@@ -412,8 +412,8 @@ _SIGNAL_DOC = """omega_z_rad : float, optional
 
 
 def field(
-    points_mm: Any,
-    coils: Optional[Union[str, "os.PathLike[str]"]] = None,
+    points_mm: ArrayLike,
+    coils: Optional[PathArg] = None,
     time_s: Optional[float] = None,
     freq: Optional[float] = None,
     layout: Optional[str] = None,
@@ -488,7 +488,7 @@ def coils(
 
 
 def field_map(
-    coils: Optional[Union[str, "os.PathLike[str]"]] = None,
+    coils: Optional[PathArg] = None,
     layout: Optional[str] = None,
     winding: Optional[str] = None,
     plane: Optional[str] = None,
@@ -548,10 +548,10 @@ _TABLE_DOC = """a CSV path, a dict of columns, a sequence of rows (cells in
 
 
 def fit(
-    robot: Any = None,
-    reversals: Any = None,
-    speeds: Any = None,
-    speeds_robot: Any = None,
+    robot: RobotArg = None,
+    reversals: Measurements = None,
+    speeds: Measurements = None,
+    speeds_robot: RobotArg = None,
     fit: Union[str, Sequence[str], None] = None,
     bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
     geometry: Union[str, Sequence[str], None] = None,
@@ -640,12 +640,12 @@ def fit(
 
 def uncertainty(
     vary: Union[str, Sequence[str], None] = None,
-    groups: Any = None,
-    robot: Any = None,
+    groups: Measurements = None,
+    robot: RobotArg = None,
     geometry: Optional[str] = None,
     samples: Optional[int] = None,
     seed: Optional[int] = None,
-    speed_at: Any = None,
+    speed_at: GridArg = None,
     bins: Optional[int] = None,
     model: str = "steady",
     beam: Optional[str] = None,
@@ -653,7 +653,7 @@ def uncertainty(
     threads: Optional[int] = None,
     *,
     set: Optional[Mapping[str, Any]] = None,
-    progress: Any = None,
+    progress: ProgressArg = None,
 ) -> Dict[str, Any]:
     """Propagates measurement spreads by Monte Carlo, as ``twotail
     uncertainty``.
@@ -709,10 +709,10 @@ def uncertainty(
 
 
 def compare(
-    robot: Any = None,
-    reversals: Any = None,
-    speeds: Any = None,
-    speeds_robot: Optional[Union[str, "os.PathLike[str]"]] = None,
+    robot: RobotArg = None,
+    reversals: Measurements = None,
+    speeds: Measurements = None,
+    speeds_robot: Optional[PathArg] = None,
     models: Union[str, Sequence[str], None] = None,
     geometry: Union[str, Sequence[str], None] = None,
     segments: Optional[int] = None,
@@ -768,7 +768,7 @@ def compare(
 
 
 def indent(
-    curves: Union[str, "os.PathLike[str]", Sequence[Union[str, "os.PathLike[str]"]]],
+    curves: Union[PathArg, Sequence[PathArg]],
     tip: Optional[str] = None,
     tip_radius_um: Optional[float] = None,
     tip_modulus_pa: Optional[float] = None,
@@ -776,7 +776,7 @@ def indent(
     sample_poisson: Optional[float] = None,
     epsilon: Optional[float] = None,
     fit_fraction: Optional[float] = None,
-    robot: Any = None,
+    robot: RobotArg = None,
     *,
     set: Optional[Mapping[str, Any]] = None,
 ) -> Dict[str, Any]:
@@ -836,7 +836,7 @@ def indent(
 
 def design_reversal(
     target_hz: float,
-    robot: Any = None,
+    robot: RobotArg = None,
     geometry: str = "fixed-short",
     max_ratio: float = 3.0,
     model: str = "steady",
@@ -883,17 +883,17 @@ def design_reversal(
 
 
 def design_steer(
-    ratio: Any = "1.1:3:20",
-    short_um: Any = "100:400:16",
+    ratio: GridArg = "1.1:3:20",
+    short_um: GridArg = "100:400:16",
     keep: int = 5,
-    robot: Any = None,
+    robot: RobotArg = None,
     model: str = "steady",
     beam: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
     *,
     set: Optional[Mapping[str, Any]] = None,
-    progress: Any = None,
+    progress: ProgressArg = None,
 ) -> Dict[str, Any]:
     """Two robots steered independently by frequency alone, as ``twotail
     design steer``: the ratios and short tails that maximise the windows
@@ -935,11 +935,11 @@ def design_steer(
 
 
 def merge(
-    parts: Union[str, "os.PathLike[str]", Sequence[Union[str, "os.PathLike[str]"]]],
-    out: Union[str, "os.PathLike[str]"],
-    plot: Optional[Union[str, "os.PathLike[str]"]] = None,
+    parts: Union[PathArg, Sequence[PathArg]],
+    out: PathArg,
+    plot: Optional[PathArg] = None,
     *,
-    progress: Any = None,
+    progress: ProgressArg = None,
 ) -> str:
     """Joins the parts folders of a sharded ``sweep``, ``reversal``,
     ``uncertainty`` or ``design steer`` into its output, byte for byte that

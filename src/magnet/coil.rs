@@ -485,8 +485,11 @@ impl PreparedCoil {
             return Err(Error::InvalidInput {
                 name: "field point".into(),
                 message: format!(
-                    "({:e}, {:e}, {:e}) m lies in (or on) the winding of coil {}: the winding pack's current density is not integrated there (--winding turns sums the turns)",
-                    p.x, p.y, p.z, self.name
+                    "({}, {}, {}) mm lies in (or on) the winding of coil {}: the winding pack's current density is not integrated there (the winding model turns sums the turns)",
+                    p.x * 1e3,
+                    p.y * 1e3,
+                    p.z * 1e3,
+                    self.name
                 ),
             });
         }
