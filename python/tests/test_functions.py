@@ -144,6 +144,8 @@ def test_uncertainty_takes_groups_as_rows(cli, tmp_path, repo):
 
 
 def test_bad_measurements_name_their_argument():
+    with pytest.raises(ValueError, match=r"^reversals: row 2: reversal_hz = -1 is out of range"):
+        twotail.fit(reversals={"ratio": [1.5, 1.6], "reversal_hz": [4.0, -1.0], "sd_hz": [0.5, 0.5]})
     with pytest.raises(ValueError, match="reversals"):
         twotail.fit(reversals={"ratio": [1.5], "sd_hz": [0.5]})
     with pytest.raises(TypeError, match="reversals"):

@@ -14,6 +14,7 @@ import math
 import numbers
 import operator
 import os
+import sys
 from typing import Any, Callable, Mapping, Optional
 
 import numpy as np
@@ -234,13 +235,12 @@ def progress(value: Any) -> Optional[Callable[[int, int], Any]]:
 
 
 def _in_notebook() -> bool:
-    """True in a Jupyter kernel (where a bar is drawn as a widget)."""
-    try:
-        from IPython import get_ipython  # type: ignore[import-untyped, import-not-found, unused-ignore]
-    except ImportError:
-        return False
-    shell = get_ipython()
-    return shell is not None and type(shell).__name__ == "ZMQInteractiveShell"
+    """True in a Jupyter kernel (where a bar is drawn as a widget). IPython
+    is not imported here: a kernel has it already, and importing it at
+    every call would cost a quarter of a second."""
+    ipython = sys.modules.get("IPython")
+    shell = getattr(ipython, "get_ipython", lambda: None)()
+    return type(shell).__name__ == "ZMQInteractiveShell"
 
 
 class _Bar:

@@ -15,8 +15,7 @@ pub enum Measured {
     /// Columns in memory: each a name (a CSV column's, units included) and
     /// its values, `None` for an empty cell (in `reversal_hz`: no reversal,
     /// the file's `none`). `name` stands for the table in messages (the
-    /// argument it came from); a row's message says `line N`, the header
-    /// being line 1 (the first row is line 2).
+    /// argument it came from); a row's message says `row N`, from 1.
     Columns {
         /// The argument the table came from (`reversals`).
         name: String,
@@ -34,7 +33,8 @@ impl Measured {
         match self {
             Measured::File(p) => experiment::read_reversals(p),
             Measured::Columns { name, columns } => {
-                experiment::parse_reversals(name, &csv_text(name, columns, "reversal_hz")?)
+                let text = csv_text(name, columns, "reversal_hz")?;
+                experiment::parse_reversals(name, &text).map_err(by_row)
             }
         }
     }
@@ -47,7 +47,7 @@ impl Measured {
         match self {
             Measured::File(p) => experiment::read_speeds(p),
             Measured::Columns { name, columns } => {
-                experiment::parse_speeds(name, &csv_text(name, columns, "")?)
+                experiment::parse_speeds(name, &csv_text(name, columns, "")?).map_err(by_row)
             }
         }
     }
@@ -63,6 +63,20 @@ impl Measured {
             }
         }
     }
+}
+
+/// A parser's error of the CSV text of columns, its `line N` (the header
+/// being line 1) said as the row it is, `row N - 1`.
+fn by_row(e: Error) -> Error {
+    let Error::InvalidInput { name, message } = e else {
+        return e;
+    };
+    let line = message
+        .strip_prefix("line ")
+        .and_then(|m| m.split_once(": "));
+    let row = line.and_then(|(n, rest)| Some((n.parse::<usize>().ok()?.checked_sub(1)?, rest)));
+    let message = row.map_or(message.clone(), |(n, rest)| format!("row {n}: {rest}"));
+    Error::InvalidInput { name, message }
 }
 
 /// The CSV text of `columns`: every number written to round-trip exactly,
@@ -182,5 +196,13 @@ mod tests {
         let e = bad(vec![column("ratio", &[Some(1.5)])]).unwrap_err();
         assert!(e.to_string().contains("frequency_hz"), "{e}");
         assert!(e.is_input_error());
+        let e = bad(vec![
+            column("ratio", &[Some(1.5), Some(1.5)]),
+            column("frequency_hz", &[Some(2.0), Some(-2.0)]),
+            column("velocity_um_s", &[Some(1.0), Some(1.0)]),
+            column("sd_um_s", &[None, None]),
+        ]);
+        let e = e.unwrap_err().to_string();
+        assert!(e.starts_with("speeds: row 2: frequency_hz = -2"), "{e}");
     }
 }
