@@ -264,6 +264,10 @@ def test_booleans_and_strings_are_not_numbers():
         twotail.design_reversal(True)
     with pytest.raises(TypeError, match="leave_one_out"):
         twotail.fit(leave_one_out=1)
+    with pytest.raises(TypeError, match="vary"):
+        twotail.uncertainty(vary=3)
+    with pytest.raises(TypeError, match="segments"):
+        twotail.sweep([1.5], [2.0], segments=2.0)
     with pytest.raises(TypeError, match="points_mm"):
         twotail.field([["0", "0", "0"]])
 

@@ -690,9 +690,8 @@ def uncertainty(
         The content of ``summary.json`` (``produced_by``, ``runs``) and
         ``samples``, the columns of ``samples.csv`` as numpy arrays.
     """
-    vary_list = [vary] if isinstance(vary, str) else vary
     kw = {
-        "vary": None if vary_list is None else [_c.text("vary", v) for v in vary_list],
+        "vary": _c.text_list("vary", vary),
         "groups": _c.table("groups", groups, _native.REVERSAL_ROW),
         "geometry": _c.text("geometry", geometry),
         "samples": _c.whole("samples", samples),

@@ -79,12 +79,17 @@ def path(name: str, value: Any) -> Optional[str]:
 def texts(name: str, value: Any) -> Optional[str]:
     """A list of names (a string, or strings) as the command line's
     comma-separated text."""
+    items = text_list(name, value)
+    return None if items is None else ",".join(items)
+
+
+def text_list(name: str, value: Any) -> Optional[list]:
+    """Strings (one string, or a sequence of them) as a list."""
     if value is None or isinstance(value, str):
-        return value
-    items = list(value)
-    for item in items:
-        text(name, item)
-    return ",".join(items)
+        return None if value is None else [value]
+    if not isinstance(value, (list, tuple)):
+        raise TypeError(f"{name}: expected a string or a list of strings, not {type(value).__name__} {value!r}")
+    return [text(name, v) for v in value]
 
 
 def number_list(name: str, value: Any) -> list:
