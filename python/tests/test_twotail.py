@@ -262,7 +262,10 @@ def test_run_takes_a_manifest_job(cli, tmp_path):
 def test_ctrl_c_interrupts_a_long_call():
     script = textwrap.dedent(
         """
-        import sys, time, twotail
+        import signal, sys, time, twotail
+        # Python's own handler, even where the test runs with SIGINT
+        # ignored (a background job of a shell inherits that).
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         print("started", flush=True)
         t = time.time()
         try:
