@@ -192,17 +192,24 @@ fn no_reversal_groups(chart: &mut Chart, data: &FitData, band: [f64; 2]) {
         .iter()
         .filter(|r| r.reversal_hz.is_none())
         .collect();
-    if none.is_empty() {
-        return;
-    }
-    chart.series.push(Series {
+    chart.series.extend(no_reversal_series(&none, band));
+}
+
+/// The groups `none`, measured without a reversal in the band, as grey
+/// markers with their ratio's sd at the band's top; `None` if there are
+/// none.
+fn no_reversal_series(
+    none: &[&crate::data::experiment::ReversalRecord],
+    band: [f64; 2],
+) -> Option<Series> {
+    (!none.is_empty()).then(|| Series {
         label: "measured: no reversal in the band".into(),
         points: none.iter().map(|m| (m.ratio, band[1])).collect(),
         x_err: none.iter().map(|m| m.ratio_sd.unwrap_or(0.0)).collect(),
         y_err: vec![],
         style: SeriesStyle::Markers,
         colour: NO_REVERSAL,
-    });
+    })
 }
 
 fn fit_speeds(results: &[(FitResult, Option<Vec<HeldOut>>)], data: &FitData) -> Chart {
@@ -440,17 +447,7 @@ fn measured_groups(chart: &mut Chart, rows: &[crate::study::compare::Row], band:
         style: SeriesStyle::Markers,
         colour: MEASURED,
     });
-    let none = groups(false);
-    if !none.is_empty() {
-        chart.series.push(Series {
-            label: "measured: no reversal in the band".into(),
-            points: none.iter().map(|m| (m.ratio, band[1])).collect(),
-            x_err: none.iter().map(|m| m.ratio_sd.unwrap_or(0.0)).collect(),
-            y_err: vec![],
-            style: SeriesStyle::Markers,
-            colour: NO_REVERSAL,
-        });
-    }
+    chart.series.extend(no_reversal_series(&groups(false), band));
 }
 
 /// The comparison's speed picture: the steady model's curve for the speed
