@@ -447,7 +447,9 @@ fn measured_groups(chart: &mut Chart, rows: &[crate::study::compare::Row], band:
         style: SeriesStyle::Markers,
         colour: MEASURED,
     });
-    chart.series.extend(no_reversal_series(&groups(false), band));
+    chart
+        .series
+        .extend(no_reversal_series(&groups(false), band));
 }
 
 /// The comparison's speed picture: the steady model's curve for the speed
