@@ -28,6 +28,19 @@ pub enum Geometry {
     Explicit,
 }
 
+/// Refuses a comma-separated list with an empty item (`radius_um,`,
+/// `a,,b`), as a grid refuses one; a list empty as a whole is the caller's
+/// to refuse with what it expects.
+pub(crate) fn no_empty_item(flag: &str, text: &str) -> Result<()> {
+    if text.trim().is_empty() || !text.split(',').any(|s| s.trim().is_empty()) {
+        return Ok(());
+    }
+    Err(Error::InvalidInput {
+        name: flag.into(),
+        message: format!("'{text}' has an empty item: give the names separated by single commas"),
+    })
+}
+
 impl Geometry {
     /// Every hypothesis, in a fixed order.
     pub const ALL: [Geometry; 4] = [
@@ -65,6 +78,7 @@ impl Geometry {
     /// Parses a comma-separated list of names, refusing repeats.
     pub fn parse_list(flag: &str, text: &str) -> Result<Vec<Geometry>> {
         let mut out: Vec<Geometry> = Vec::new();
+        no_empty_item(flag, text)?;
         for part in text.split(',').filter(|s| !s.trim().is_empty()) {
             let g = Geometry::parse(flag, part)?;
             if out.contains(&g) {

@@ -240,6 +240,7 @@ impl std::fmt::Display for Parameter {
 /// magnetic_moment_a_m2`), refusing repeats.
 pub fn parse_list(flag: &str, text: &str) -> Result<Vec<Parameter>> {
     let mut out: Vec<Parameter> = Vec::new();
+    crate::data::geometry::no_empty_item(flag, text)?;
     for name in text.split(',').filter(|s| !s.trim().is_empty()) {
         let p = Parameter::parse(flag, name)?;
         if out.contains(&p) {

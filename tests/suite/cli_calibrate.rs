@@ -187,6 +187,14 @@ fn a_bad_row_or_bound_is_named_as_the_user_wrote_it() {
         &[],
         &["--bound: radius_um [3, 1]: expected finite lower < upper"],
     );
+    let empty = ["fit", "--fit", "radius_um,", "--no-plot"];
+    crate::common::rejected(&empty, &[], &["--fit: 'radius_um,' has an empty item"]);
+    let empty = ["fit", "--geometry", "fixed-short,,fixed-long", "--no-plot"];
+    crate::common::rejected(
+        &empty,
+        &[],
+        &["--geometry: 'fixed-short,,fixed-long' has an empty item"],
+    );
 }
 
 #[test]
