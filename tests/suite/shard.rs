@@ -11,6 +11,23 @@ use std::time::{Duration, Instant};
 
 const GRID: [&str; 4] = ["--ratio", "1:2:41", "--freq", "1:20:96"];
 
+/// A time-domain sweep slow enough to be killed midway (a chunk of 2
+/// points at a time, streaming its CSV).
+const KILLED_SWEEP: [&str; 12] = [
+    "sweep",
+    "--model",
+    "nonlinear",
+    "--segments",
+    "8",
+    "--ratio",
+    "1.3,1.6",
+    "--freq",
+    "1:10:40",
+    "--no-plot",
+    "--chunk-size",
+    "2",
+];
+
 #[test]
 fn shards_merge_into_the_bytes_of_one_run() {
     let d = tempfile::tempdir().unwrap();
@@ -204,20 +221,7 @@ fn mismatched_or_incomplete_sets_are_refused() {
 fn a_killed_sweep_resumes_to_the_same_bytes() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path();
-    let args = [
-        "sweep",
-        "--model",
-        "nonlinear",
-        "--segments",
-        "8",
-        "--ratio",
-        "1.3,1.6",
-        "--freq",
-        "1:10:40",
-        "--no-plot",
-        "--chunk-size",
-        "2",
-    ];
+    let args = KILLED_SWEEP;
     let mut child = spawn_quiet(p, &args, &["--out", "k.csv"]);
     let parts = p.join("k.csv.parts");
     let chunks = || count_files(&parts, |name| name.starts_with("chunk"));
@@ -536,20 +540,7 @@ fn a_torn_or_deleted_manifest_is_named_by_merge_and_written_anew_with_a_note() {
 fn a_killed_runs_temporary_is_removed_by_the_next_run_in_its_folder() {
     let d = tempfile::tempdir().unwrap();
     let p = d.path();
-    let args = [
-        "sweep",
-        "--model",
-        "nonlinear",
-        "--segments",
-        "8",
-        "--ratio",
-        "1.3,1.6",
-        "--freq",
-        "1:10:40",
-        "--no-plot",
-        "--chunk-size",
-        "2",
-    ];
+    let args = KILLED_SWEEP;
     let temporaries = || count_files(p, |name| name.starts_with(".twotail-p"));
     let chunks = || count_files(&p.join("s.csv.parts"), |name| name.starts_with("chunk"));
     let mut child = spawn_quiet(p, &args, &["--out", "s.csv"]);
