@@ -62,7 +62,15 @@ const SKIP: &[(&str, &str)] = &[
     ),
     (
         "python -m pytest python/tests",
-        "needs the module that the install `pip install \"./python[test]\"` puts in place (CI runs both, in that order)",
+        "needs the module that the install `pip install \"./python[test]\"` puts in place (CI runs the tests against the wheel, installed with the same extra)",
+    ),
+    (
+        "(cd python && maturin build --release --out dist)",
+        "a build of the wheel (minutes, and maturin): CI builds it",
+    ),
+    (
+        "pip install python/dist/twotail-*.whl",
+        "an install: the wheel the build before it writes",
     ),
     (
         "python examples/python/figure2a.py docs/figure2a_python.png",

@@ -103,7 +103,7 @@ impl<'py> Kw<'_, 'py> {
             .transpose();
         let segments = self.get("segments")?;
         Model::named(
-            &self.text("model", "steady")?,
+            &self.text("model", twotail::model::ModelKind::default().name())?,
             beam.map_err(to_py)?,
             segments,
         )

@@ -84,8 +84,9 @@ pub fn run<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> PyResult<Bound<'py, PyDict
 
 /// Two robots to steer by frequency, as `twotail design steer`.
 pub fn design_steer<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> PyResult<Bound<'py, PyDict>> {
-    use twotail::domain::TAIL_LENGTH_UM;
-    let (ratio, short_um) = (kw.text("ratio", "")?, kw.text("short_um", "")?);
+    use twotail::{domain::TAIL_LENGTH_UM, run::steer as d};
+    let ratio = kw.text("ratio", d::DEFAULT_RATIOS)?;
+    let short_um = kw.text("short_um", d::DEFAULT_SHORT_UM)?;
     let ratios = Grid::parse_in("ratio", &ratio, &RATIO).map_err(to_py)?;
     let shorts = Grid::parse_in("short_um", &short_um, &TAIL_LENGTH_UM).map_err(to_py)?;
     let taken = [
@@ -98,7 +99,7 @@ pub fn design_steer<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> PyResult<Bound<'p
         model: kw.model()?,
         ratios: ratios.values().to_vec(),
         short_lengths_um: shorts.values().to_vec(),
-        keep: kw.get("keep")?.unwrap_or_default(),
+        keep: kw.get("keep")?.unwrap_or(d::DEFAULT_KEEP),
         picture_format: Default::default(),
         picture_size: Default::default(),
         labels: ProducedBy::new(label)

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use twotail::data::geometry::Geometry;
 use twotail::run::JobSpec;
 use twotail::run::monte_carlo_request::McRequest;
-use twotail::study::design::ReversalTarget;
+use twotail::study::design::{DEFAULT_MAX_RATIO, ReversalTarget};
 use twotail::study::fit::{FitAsk, FitFiles, SdMeaning};
 
 /// The result of a call: a dict.
@@ -109,8 +109,8 @@ pub fn uncertainty<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> Out<'py> {
 pub fn design_reversal<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> Out<'py> {
     let (reference, label) = kw.robot(&[("tails.ratio", "target_hz (the ratio found)")])?;
     let geometry = kw.parsed_with("geometry", Geometry::FixedShort, Geometry::parse)?;
-    let target_hz = kw.get("target_hz")?.unwrap_or(f64::NAN);
-    let search = (target_hz, kw.get("max_ratio")?.unwrap_or(f64::NAN));
+    let max = kw.get("max_ratio")?.unwrap_or(DEFAULT_MAX_RATIO);
+    let search = (kw.get("target_hz")?.unwrap_or(f64::NAN), max);
     let target = ReversalTarget::new(reference, geometry, kw.model()?, search, label);
     target.validate().map_err(to_py)?;
     let design = Path::new("design");

@@ -24,7 +24,10 @@ def test_compare_equals_the_cli(cli, tmp_path):
     done = cli("compare", "--models", "steady", "--out", "c", cwd=tmp_path)
     theirs = json.loads((tmp_path / "c" / "compare.json").read_text())
     ours = twotail.compare(models="steady")
+    tables = {n: ours.pop(n) for n in ("compare_reversals", "compare_speeds")}
     assert without_produced_by(ours) == without_produced_by(theirs), done.stdout
+    for name, table in tables.items():
+        assert_same_columns(table, read_csv(tmp_path / "c" / f"{name}.csv"))
 
 
 def test_indent_equals_the_cli(cli, tmp_path, repo):
@@ -70,6 +73,7 @@ def test_design_steer_equals_the_cli(cli, tmp_path):
     theirs = json.loads((tmp_path / "d" / "design_steering.json").read_text())
     ours = twotail.design_steer("1.2:2:4", [150.0, 200.0, 250.0])
     assert ours["pairs"] == theirs["pairs"]
+    assert_same_columns(ours["design_steering"], read_csv(tmp_path / "d" / "design_steering.csv"))
     assert ours["job"] == "steer"
 
 

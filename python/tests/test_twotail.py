@@ -241,7 +241,10 @@ def test_design_reversal_equals_the_cli(cli, tmp_path):
     cli("design", "reversal", "--target-hz", "5", "--out", "d", cwd=tmp_path)
     theirs = json.loads((tmp_path / "d" / "design_reversal.json").read_text())
     ours = twotail.design_reversal(5.0)
+    table = ours.pop("design_reversal")
     assert without_produced_by(ours) == without_produced_by(theirs)
+    assert_same_columns(table, read_csv(tmp_path / "d" / "design_reversal.csv"))
+    assert len(table["ratio"]) >= 1
 
 
 def test_run_takes_a_manifest_job(cli, tmp_path):

@@ -196,7 +196,7 @@ def sweep(
     ratio: GridArg = None,
     freq: GridArg = None,
     robot: RobotArg = None,
-    model: str = "steady",
+    model: Optional[str] = None,
     beam: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
@@ -218,8 +218,8 @@ def sweep(
     robot : dict, str or path, optional
         A robot file's dict, a path or a shipped robot's name (see
         :func:`robot_names`). Default the paper's Figure 2a robot.
-    model : {"steady", "nonlinear"}
-        The frequency-domain model or the time-domain one.
+    model : {"steady", "nonlinear"}, optional
+        The frequency-domain model or the time-domain one; default steady.
     beam : {"timoshenko-rayleigh", "euler-bernoulli"}, optional
         The steady model's beam; default the model's own
         (Timoshenko-Rayleigh).
@@ -254,7 +254,7 @@ def reversal(
     ratio: GridArg = None,
     freq: GridArg = None,
     robot: RobotArg = None,
-    model: str = "steady",
+    model: Optional[str] = None,
     beam: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
@@ -556,7 +556,7 @@ def fit(
     bounds: Optional[Mapping[str, Tuple[float, float]]] = None,
     geometry: Union[str, Sequence[str], None] = None,
     sd: Optional[str] = None,
-    model: str = "steady",
+    model: Optional[str] = None,
     beam: Optional[str] = None,
     segments: Optional[int] = None,
     leave_one_out: Optional[bool] = None,
@@ -647,7 +647,7 @@ def uncertainty(
     seed: Optional[int] = None,
     speed_at: GridArg = None,
     bins: Optional[int] = None,
-    model: str = "steady",
+    model: Optional[str] = None,
     beam: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
@@ -750,7 +750,9 @@ def compare(
     Returns
     -------
     dict
-        The content of ``compare.json``.
+        The content of ``compare.json``, and its tables as
+        :class:`Table` columns: ``compare_reversals`` and
+        ``compare_speeds``.
     """
     kw = {
         "reversals": _c.table("reversals", reversals, _native.REVERSAL_ROW),
@@ -763,7 +765,7 @@ def compare(
         "threads": _c.threads(threads),
     }
     _c.robot(kw, robot, set)
-    return _call("compare", kw)["compare.json"]
+    return _document(_call("compare", kw))
 
 
 def indent(
@@ -836,9 +838,9 @@ def indent(
 def design_reversal(
     target_hz: float,
     robot: RobotArg = None,
-    geometry: str = "fixed-short",
-    max_ratio: float = 3.0,
-    model: str = "steady",
+    geometry: Optional[str] = None,
+    max_ratio: Optional[float] = None,
+    model: Optional[str] = None,
     beam: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
@@ -854,10 +856,10 @@ def design_reversal(
         The target reversal frequency (Hz), in [1e-6, 1e6].
     robot : dict, str or path, optional
         The reference robot (its ratio is the one found); default Figure 2a.
-    geometry : {"fixed-short", "fixed-long", "fixed-total"}
-        What stays fixed as the ratio changes.
-    max_ratio : float
-        The largest ratio searched, in (1.02, 100].
+    geometry : {"fixed-short", "fixed-long", "fixed-total"}, optional
+        What stays fixed as the ratio changes; default fixed-short.
+    max_ratio : float, optional
+        The largest ratio searched, in (1.02, 100]; default 3.
     model, beam, segments, threads
         As :func:`sweep`'s.
     set : dict, optional
@@ -866,7 +868,9 @@ def design_reversal(
     Returns
     -------
     dict
-        The content of ``design_reversal.json``.
+        The content of ``design_reversal.json``, and its table as
+        :class:`Table` columns under ``design_reversal`` (one row per
+        design; empty when no ratio reverses at the target).
     """
     kw = {
         "target_hz": _c.real("target_hz", target_hz),
@@ -878,15 +882,15 @@ def design_reversal(
         "threads": _c.threads(threads),
     }
     _c.robot(kw, robot, set)
-    return _call("design_reversal", kw)["design_reversal.json"]
+    return _document(_call("design_reversal", kw))
 
 
 def design_steer(
-    ratio: GridArg = "1.1:3:20",
-    short_um: GridArg = "100:400:16",
-    keep: int = 5,
+    ratio: GridArg = None,
+    short_um: GridArg = None,
+    keep: Optional[int] = None,
     robot: RobotArg = None,
-    model: str = "steady",
+    model: Optional[str] = None,
     beam: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
@@ -900,13 +904,14 @@ def design_steer(
 
     Parameters
     ----------
-    ratio : sequence of float or str
+    ratio : sequence of float or str, optional
         Candidate ratios, each in (1, 100]: numbers or the command line's
-        text (``START:STOP:COUNT``).
-    short_um : sequence of float or str
-        Candidate short-tail lengths (um), each in (0, 1e4], as ``ratio``.
-    keep : int
-        How many of the best pairs to report, in [1, 1000].
+        text (``START:STOP:COUNT``); default ``"1.1:3:20"``.
+    short_um : sequence of float or str, optional
+        Candidate short-tail lengths (um), each in (0, 1e4], as ``ratio``;
+        default ``"100:400:16"``.
+    keep : int, optional
+        How many of the best pairs to report, in [1, 1000]; default 5.
     robot : dict, str or path, optional
         The reference robot (its head, radii, material, fluid and band are
         kept); default Figure 2a.
@@ -918,7 +923,9 @@ def design_steer(
     Returns
     -------
     dict
-        The content of ``design_steering.json`` (``pairs``, ...).
+        The content of ``design_steering.json`` (``pairs``, ...), its
+        table as :class:`Table` columns under ``design_steering``, and
+        ``job``.
     """
     kw = {
         "ratio": _c.grid_text("ratio", ratio),
@@ -937,6 +944,7 @@ def merge(
     parts: Union[PathArg, Sequence[PathArg]],
     out: PathArg,
     plot: Optional[PathArg] = None,
+    threads: Optional[int] = None,
     *,
     progress: ProgressArg = None,
 ) -> str:
@@ -954,6 +962,9 @@ def merge(
         uncertainty's or design's folder.
     plot : path, optional
         A merged sweep's picture (SVG or PNG); default none.
+    threads : int, optional
+        Worker threads of a sweep's reversal refinement, in [1, 1024];
+        default one per core.
     progress : callable, bool or None, optional
         As :func:`sweep`'s (the refinement of a sweep's reversals).
 
@@ -963,7 +974,12 @@ def merge(
         The lines the command prints (``wrote ...``).
     """
     given = [parts] if isinstance(parts, (str, os.PathLike)) else list(parts)
-    kw = {"parts": [_c.path("parts", p) for p in given], "out": _c.path("out", out), "plot": _c.path("plot", plot)}
+    kw = {
+        "parts": [_c.path("parts", p) for p in given],
+        "out": _c.path("out", out),
+        "plot": _c.path("plot", plot),
+        "threads": _c.threads(threads),
+    }
     return _call("merge", kw, progress)
 
 

@@ -112,9 +112,10 @@ def grid(name: str, value: Any) -> Any:
     return number_list(name, value)
 
 
-def grid_text(name: str, value: Any) -> str:
-    """A grid as the command line's text (numbers written exactly)."""
-    if isinstance(value, str):
+def grid_text(name: str, value: Any) -> Optional[str]:
+    """A grid as the command line's text (numbers written exactly), or
+    None (the library's default)."""
+    if value is None or isinstance(value, str):
         return value
     return ",".join(repr(v) for v in number_list(name, value))
 

@@ -556,6 +556,16 @@ impl BeamSolution {
         self.beam.anchor(k, self.x0, self.x1)
     }
 
+    /// [`BeamSolution::thrust_integral`] and
+    /// [`BeamSolution::load_integrals`] together, with the series shape
+    /// propagated once to each quadrature node.
+    pub fn thrust_and_load_integrals(&self) -> (f64, (C, C)) {
+        match &self.shape {
+            Shape::Series { tail, joint_state } => tail.integrals(joint_state),
+            Shape::Modal { .. } => (self.thrust_integral(), self.load_integrals()),
+        }
+    }
+
     /// The mean-thrust integral `int <dY/dt dY/dx> dx` over the tail
     /// (m^2/s), where `<a b> = Re(a conj(b)) / 2`. Multiplied by
     /// `zeta_n - zeta_t` it is the mean x force of the fluid on the tail
@@ -570,7 +580,7 @@ impl BeamSolution {
     pub fn thrust_integral(&self) -> f64 {
         let (e, c) = match &self.shape {
             Shape::Modal { ends, coef } => (ends, coef),
-            Shape::Series { tail, joint_state } => return tail.thrust_integral(joint_state),
+            Shape::Series { tail, joint_state } => return tail.integrals(joint_state).0,
         };
         let len = self.x1 - self.x0;
         let lam = &self.beam.lambda;
@@ -604,7 +614,7 @@ impl BeamSolution {
     pub fn load_integrals(&self) -> (C, C) {
         let (ends, coef) = match &self.shape {
             Shape::Modal { ends, coef } => (ends, coef),
-            Shape::Series { tail, joint_state } => return tail.load_integrals(joint_state),
+            Shape::Series { tail, joint_state } => return tail.integrals(joint_state).1,
         };
         let len = self.x1 - self.x0;
         let (mut int_y, mut int_xy, mut int_psi) = (C::default(), C::default(), C::default());

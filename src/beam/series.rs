@@ -185,31 +185,27 @@ impl SeriesTail {
         self.apply(&self.propagate(*js, self.xi(x) - self.xi_joint))[0]
     }
 
-    /// `int <dY/dt dY/dx> dx = (w / 2) Re(i l^2 int_0^1 y conj(y') dxi)`.
-    pub(crate) fn thrust_integral(&self, js: &[C; 4]) -> f64 {
+    /// The thrust integral `int <dY/dt dY/dx> dx = (w / 2) Re(i l^2
+    /// int_0^1 y conj(y') dxi)` and the volume integrals of
+    /// [`super::BeamSolution::load_integrals`], from one propagation of the
+    /// joint state `js` to each node of the 16-point Gauss-Legendre rule.
+    pub(crate) fn integrals(&self, js: &[C; 4]) -> (f64, (C, C)) {
         let mut total = C::default();
-        for &(xi, w) in gauss_legendre() {
-            let s = self.propagate(*js, xi - self.xi_joint);
-            let slope = self.apply(&s)[0];
-            total += s[0] * slope.conj() * w;
-        }
-        (C::i() * total).re * self.omega / 2.0 * self.len * self.len
-    }
-
-    /// The volume integrals of [`super::BeamSolution::load_integrals`].
-    pub(crate) fn load_integrals(&self, js: &[C; 4]) -> (C, C) {
         let (mut iy, mut ixy, mut ipsi) = (C::default(), C::default(), C::default());
         let l = self.len;
         for &(xi, w) in gauss_legendre() {
             let s = self.propagate(*js, xi - self.xi_joint);
+            let slope = self.apply(&s)[0];
+            total += s[0] * slope.conj() * w;
             let y = s[0] * l;
             iy += y * (w * l);
             ixy += y * (w * l * (self.x0 + xi * l));
             ipsi += s[1] * (w * l);
         }
+        let thrust = (C::i() * total).re * self.omega / 2.0 * self.len * self.len;
         let force = -self.beta * iy;
         let torque = -self.beta * ixy + ipsi * (self.omega * self.omega * self.rho_i);
-        (force, torque)
+        (thrust, (force, torque))
     }
 }
 

@@ -324,9 +324,9 @@ fn fitted_part(
     let fit_idx: Vec<usize> = (0..hu.len()).filter(|&i| pu[i] >= floor).collect();
     if fit_idx.len() < MIN_FIT_POINTS {
         return Err(format!(
-            "only {} unloading points above {:.0} % of the maximum load, at least {MIN_FIT_POINTS} needed",
+            "only {} unloading point(s) with a load in the top fraction {} of the maximum load (the fit fraction), at least {MIN_FIT_POINTS} needed: raise the fit fraction",
             fit_idx.len(),
-            100.0 * (1.0 - fit_fraction)
+            crate::error::readable(fit_fraction),
         ));
     }
     let xs: Vec<f64> = fit_idx.iter().map(|&i| hu[i]).collect();
@@ -542,5 +542,18 @@ mod tests {
         );
         let e = "cone".parse::<TipShape>().unwrap_err();
         assert!(e.is_input_error() && e.to_string().contains("tip"), "{e}");
+    }
+
+    #[test]
+    fn too_few_fitted_points_states_the_fraction_as_given() {
+        let pu: Vec<f64> = (0..20).map(|i| 1.0 - i as f64 / 20.0).collect();
+        let hu: Vec<f64> = (0..20).map(|i| 1.0 - i as f64 / 40.0).collect();
+        let e = fitted_part(&hu, &pu, 1e-9).unwrap_err();
+        assert!(
+            e.contains("only 1 unloading point(s)") && e.contains("fraction 1e-9"),
+            "{e}"
+        );
+        assert!(!e.contains("100 %"), "{e}");
+        assert_eq!(fitted_part(&hu, &pu, 0.5).unwrap().0.len(), 11);
     }
 }

@@ -74,6 +74,19 @@ impl Outputs {
         }
     }
 
+    /// Adds the CSV table `path` with the header `columns` and `rows`, as
+    /// [`super::table::table_bytes`] writes it, its columns kept readable.
+    pub fn add_rows(
+        &mut self,
+        path: impl Into<PathBuf>,
+        (columns, rows): super::table::Rows,
+    ) -> Result<()> {
+        let path = path.into();
+        let bytes = super::table::table_bytes(&path.display().to_string(), &columns, &rows)?;
+        self.add_table(path, bytes, super::table::columns_of(&columns, &rows));
+        Ok(())
+    }
+
     /// Marks `path`, a file an earlier run of the same study wrote where
     /// this one writes none (a picture of a result that has none now), to
     /// be removed when the set is committed, so that no stale file stays

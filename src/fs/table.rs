@@ -121,6 +121,10 @@ pub fn parse_table_rows(name: &str, text: &str, columns: usize) -> Result<Vec<Ve
         .collect()
 }
 
+/// A table before it is written: its header names and its rows, a
+/// quantity that does not exist as an empty cell (`None`).
+pub type Rows = (Vec<String>, Vec<Vec<Option<f64>>>);
+
 /// A table's columns: each header name with its values, in order, a
 /// quantity that does not exist as NaN; what a face hands its users as
 /// arrays, without reading the file's text back.

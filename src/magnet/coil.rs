@@ -197,9 +197,13 @@ struct PreparedCoil {
     loops: Vec<CurrentLoop>,
 }
 
+/// One coil's summed loop terms at a point ([`CoilSystem::coil_terms`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CoilTerms(LoopTerms);
+
 /// A point in a coil's frame: distance from the axis, position along it,
 /// and the unit vector toward it from the axis (zero on the axis).
-struct CoilPoint {
+pub(crate) struct CoilPoint {
     rho: f64,
     z: f64,
     radial: Vector3<f64>,
@@ -289,14 +293,44 @@ impl CoilSystem {
 
     /// The field (T) at `p` (m), closed form, in the system's winding model.
     pub fn field(&self, p: &Vector3<f64>) -> Result<Vector3<f64>> {
+        self.field_from(p, |k, at| {
+            self.terms(&self.coils[k], at, p, false).map(CoilTerms)
+        })
+    }
+
+    /// Coil `k`'s field terms at `p` (m): its axial and radial field per
+    /// unit of its current, which depend on `p` only through its distance
+    /// from the coil's axis and its position along it (each coil's axial
+    /// symmetry), so a point with the same two has the same terms.
+    pub(crate) fn coil_terms(&self, k: usize, p: &Vector3<f64>) -> Result<CoilTerms> {
+        check_point(p)?;
+        let c = &self.coils[k];
+        self.terms(c, &c.point(p), p, false).map(CoilTerms)
+    }
+
+    /// The field (T) at `p` (m) from each coil's terms `terms(k, at)`, `at`
+    /// being `p` in coil `k`'s frame ([`CoilSystem::coil_terms`] at `p`, or
+    /// at a point with the same distance from coil `k`'s axis and position
+    /// along it): the coils' fields along their axes and toward `p`, summed
+    /// as [`CoilSystem::field`] sums them.
+    pub(crate) fn field_from(
+        &self,
+        p: &Vector3<f64>,
+        terms: impl Fn(usize, &CoilPoint) -> Result<CoilTerms>,
+    ) -> Result<Vector3<f64>> {
         check_point(p)?;
         let mut b = Vector3::zeros();
-        for c in &self.coils {
+        for (k, c) in self.coils.iter().enumerate() {
             let at = c.point(p);
-            let t = self.terms(c, &at, p, false)?;
+            let CoilTerms(t) = terms(k, &at)?;
             b += (c.axis * t.bz + at.radial * t.brho) * (MU0 * c.current / PI);
         }
         finite(p, b * self.core_gain, Matrix3::zeros()).map(|(b, _)| b)
+    }
+
+    /// Each coil's centre (m) and unit axis, in order.
+    pub(crate) fn axes(&self) -> impl Iterator<Item = (Vector3<f64>, Vector3<f64>)> + '_ {
+        self.coils.iter().map(|c| (c.center, c.axis))
     }
 
     /// The field (T) and its gradient `dB_i/dx_j` (T/m) at `p` (m), closed

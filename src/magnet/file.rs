@@ -184,6 +184,27 @@ impl CoilEntry {
     }
 }
 
+/// `e`, an error of a setting of the file `file`, with the file named
+/// before the setting (`coils.json: coil B: axis length = 0 ...`).
+fn in_file(file: &str, e: Error) -> Error {
+    match e {
+        Error::InvalidParameter {
+            name,
+            value,
+            expected,
+        } => Error::InvalidParameter {
+            name: format!("{file}: {name}"),
+            value,
+            expected,
+        },
+        Error::InvalidInput { name, message } => Error::InvalidInput {
+            name: format!("{file}: {name}"),
+            message,
+        },
+        other => other,
+    }
+}
+
 impl CoilsFile {
     /// Checks the core gain (in `(0, 1e6]`) and every coil
     /// ([`CoilEntry::validate`]) in the file's own names and units.
@@ -202,8 +223,8 @@ impl CoilsFile {
             name: name.to_string(),
             message: e.to_string(),
         })?;
-        f.validate()?;
-        f.system()?;
+        let checked = f.validate().and_then(|()| f.system().map(|_| ()));
+        checked.map_err(|e| in_file(name, e))?;
         Ok(f)
     }
 

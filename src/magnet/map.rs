@@ -184,18 +184,14 @@ pub fn field_map(
             .iter()
             .any(|(_, r)| u >= r.0 && u <= r.2 && v >= r.1 && v <= r.3)
     };
-    let field = (0..n * n)
-        .into_par_iter()
-        .map(|k| {
-            let (u, v) = (grid[k % n], grid[k / n]);
-            let p = plane.point(u, v);
-            if inside(u, v) || (winding == Winding::Pack && system.winding_at(&p).is_some()) {
-                Ok(None)
-            } else {
-                system.field(&p).map(Some)
-            }
-        })
-        .collect::<Result<Vec<_>>>()?;
+    let open = |k: usize| {
+        let (u, v) = (grid[k % n], grid[k / n]);
+        let p = plane.point(u, v);
+        let blocked = inside(u, v) || (winding == Winding::Pack && system.winding_at(&p).is_some());
+        (!blocked).then_some(p)
+    };
+    let points: Vec<Option<Vector3<f64>>> = (0..n * n).into_par_iter().map(open).collect();
+    let field = mirrored_field(&system, plane, n, &points)?;
     Ok(FieldMap {
         plane,
         u: grid.clone(),
@@ -203,6 +199,91 @@ pub fn field_map(
         field,
         windings,
     })
+}
+
+/// How a coil's terms repeat over an `n x n` grid of `plane`: the grid is
+/// symmetric about zero on both axes, so a coil whose axis lies in the
+/// plane along one picture axis, through zero on the other, sees the point
+/// `(u, -v)` (or `(-u, v)`) at the same distance from its axis and the same
+/// place along it as `(u, v)`: each coil's axial symmetry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Mirror {
+    /// No symmetry the grid shares.
+    None,
+    /// Axis along u through v = 0: row `j` repeats row `n - 1 - j`.
+    Rows,
+    /// Axis along v through u = 0: column `i` repeats column `n - 1 - i`.
+    Columns,
+}
+
+/// The mirror of a coil at `center` with unit `axis` over `plane`.
+fn mirror_of(plane: Plane, center: &Vector3<f64>, axis: &Vector3<f64>) -> Mirror {
+    let (iu, iv) = plane.axes();
+    let normal = 3 - iu - iv;
+    if center[normal] != 0.0 || axis[normal] != 0.0 {
+        Mirror::None
+    } else if center[iv] == 0.0 && axis[iv] == 0.0 {
+        Mirror::Rows
+    } else if center[iu] == 0.0 && axis[iu] == 0.0 {
+        Mirror::Columns
+    } else {
+        Mirror::None
+    }
+}
+
+/// The point of the grid whose terms point `k` (`i + n j`) reuses for a
+/// coil of `mirror`: itself, or its mirror image in the half computed.
+fn source(mirror: Mirror, n: usize, k: usize) -> usize {
+    let (i, j) = (k % n, k / n);
+    match mirror {
+        Mirror::Rows if j > (n - 1) / 2 => i + n * (n - 1 - j),
+        Mirror::Columns if i > (n - 1) / 2 => (n - 1 - i) + n * j,
+        _ => k,
+    }
+}
+
+/// The field at each open point of the grid (`None` in a winding): each
+/// coil's terms computed on the half of the grid its mirror leaves, and
+/// reused at the mirror images. The grid's coordinates are symmetric to
+/// rounding, so a reused value differs from the point's own by rounding of
+/// the distances (within 1e-12 of [`CoilSystem::field`]); a coil without a
+/// mirror, and every point of the computed half, is exactly that.
+fn mirrored_field(
+    system: &CoilSystem,
+    plane: Plane,
+    n: usize,
+    points: &[Option<Vector3<f64>>],
+) -> Result<Vec<Option<Vector3<f64>>>> {
+    let mirrors: Vec<Mirror> = system
+        .axes()
+        .map(|(c, a)| mirror_of(plane, &c, &a))
+        .collect();
+    let terms: Vec<Vec<Option<_>>> = mirrors
+        .iter()
+        .enumerate()
+        .map(|(c, &m)| {
+            (0..points.len())
+                .into_par_iter()
+                .map(|k| match (points[k], source(m, n, k) == k) {
+                    (Some(p), true) => system.coil_terms(c, &p).map(Some),
+                    _ => Ok(None),
+                })
+                .collect::<Result<Vec<_>>>()
+        })
+        .collect::<Result<_>>()?;
+    // A point whose mirror image is in a winding (to rounding) has its own.
+    let at = |c: usize, k: usize, p: &Vector3<f64>| match terms[c][source(mirrors[c], n, k)] {
+        Some(t) => Ok(t),
+        None => system.coil_terms(c, p),
+    };
+    (0..points.len())
+        .into_par_iter()
+        .map(|k| {
+            points[k]
+                .map(|p| system.field_from(&p, |c, _| at(c, k, &p)))
+                .transpose()
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -222,5 +303,96 @@ mod tests {
         let b = map.field_mt();
         assert_eq!(&b[..3], &[1.0, 0.0, -2.0]);
         assert!(b[3..].iter().all(|x| x.is_nan()));
+    }
+
+    /// Small coils (few turns) of the driver's layout, and one tilted coil
+    /// that no grid mirror serves.
+    fn small_coils(tilted: bool) -> Vec<Coil> {
+        use super::super::driver::{FourCoilDriver, Layout};
+        let g = Layout::AirCoreCompact.geometry();
+        let mut coils: Vec<Coil> = FourCoilDriver::coils_at(&g, [0.3, 0.8, -0.2, 0.5])
+            .into_iter()
+            .map(|c| Coil {
+                layers: 3,
+                turns_per_layer: 7,
+                ..c
+            })
+            .collect();
+        if tilted {
+            coils[1].axis = Vector3::new(0.3, 1.0, 0.2);
+        }
+        coils
+    }
+
+    /// The map's field is the field at each of its points: bit for bit
+    /// where no mirror is used (a tilted coil's own terms, the computed
+    /// half), and within 1e-12 of it where a coil's terms are its mirror
+    /// image's; the xy plane of the driver mirrors every coil.
+    #[test]
+    fn the_mirrored_map_is_the_field_at_its_points() {
+        for (tilted, plane, n) in [
+            (false, Plane::Xy, 12),
+            (false, Plane::Xy, 13),
+            (false, Plane::Xz, 9),
+            (true, Plane::Xy, 10),
+        ] {
+            let coils = small_coils(tilted);
+            let system = CoilSystem::new(&coils, 1.0).unwrap();
+            let map = field_map(&coils, 1.0, Winding::Turns, plane, 0.05, n).unwrap();
+            let mirrors: Vec<Mirror> = system
+                .axes()
+                .map(|(c, a)| mirror_of(plane, &c, &a))
+                .collect();
+            assert_eq!(
+                mirrors.iter().filter(|m| **m == Mirror::None).count(),
+                usize::from(tilted) + usize::from(plane == Plane::Xz) * 2
+            );
+            let mut open = 0;
+            for (k, b) in map.field.iter().enumerate() {
+                let Some(b) = b else { continue };
+                open += 1;
+                let p = plane.point(map.u[k % n], map.v[k / n]);
+                let want = system.field(&p).unwrap();
+                let own = (0..coils.len()).all(|c| source(mirrors[c], n, k) == k);
+                if own {
+                    assert_eq!(*b, want, "{plane:?} n {n}: point {k}");
+                } else {
+                    assert!(
+                        (b - want).norm() <= 1e-12 * want.norm(),
+                        "{plane:?} n {n}: point {k}"
+                    );
+                }
+            }
+            assert!(open > n * n / 2, "{plane:?}: {open} open points");
+        }
+    }
+
+    #[test]
+    fn a_coil_is_mirrored_only_along_its_own_axis_line() {
+        let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
+        let at = |v: [f64; 3]| Vector3::from(v);
+        assert_eq!(
+            mirror_of(Plane::Xy, &at([0.06, 0.0, 0.0]), &x),
+            Mirror::Rows
+        );
+        assert_eq!(
+            mirror_of(Plane::Xy, &at([0.0, -0.06, 0.0]), &y),
+            Mirror::Columns
+        );
+        assert_eq!(
+            mirror_of(Plane::Xy, &at([0.06, 0.01, 0.0]), &x),
+            Mirror::None
+        );
+        assert_eq!(
+            mirror_of(Plane::Xy, &at([0.0, 0.0, 0.06]), &z),
+            Mirror::None
+        );
+        assert_eq!(
+            mirror_of(Plane::Xz, &at([0.0, 0.06, 0.0]), &y),
+            Mirror::None
+        );
+        assert_eq!(source(Mirror::Rows, 4, 4 * 3 + 1), 1);
+        assert_eq!(source(Mirror::Columns, 5, 5 + 4), 5);
+        assert_eq!(source(Mirror::Rows, 5, 2 * 5 + 3), 2 * 5 + 3);
     }
 }

@@ -21,7 +21,7 @@ use crate::beam::BeamModel;
 use crate::error::{Error, Result, require_within};
 use crate::numerics::roots::BrentParams;
 use crate::robot::Robot;
-use crate::swim::{SteadyModel, SteadyParams, SteadySolution};
+use crate::swim::{SteadyModel, SteadyParams, SteadySolution, TailResponse};
 use crate::swimmer::Swimmer;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -148,7 +148,7 @@ pub enum ModelKind {
     /// Frequency domain, linear in the beat amplitude (the paper's model), about 2 us a point.
     #[default]
     Steady,
-    /// Time domain, geometrically nonlinear (Euler-Bernoulli tails), about 0.5 s a point.
+    /// Time domain, geometrically nonlinear (Euler-Bernoulli tails), about 20 ms a point.
     Nonlinear,
 }
 
@@ -314,13 +314,14 @@ impl Model {
         }
     }
 
-    /// Rough cost of one point on one core (s): about 2 us steady, 2 ms
-    /// per tail segment time-domain (60 ms at the default 32). For
-    /// warnings and default chunk sizes.
+    /// Rough cost of one point on one core (s): about 2 us steady, 0.65 ms
+    /// per tail segment time-domain (21 ms at the default 32), as measured
+    /// on the 2-core test machine over 1-20 Hz (16, 32 and 64 segments:
+    /// 11, 21 and 38 ms a point). For warnings and the size limit's message.
     pub fn seconds_per_point(&self) -> f64 {
         match self {
             Model::Steady(_) => 2e-6,
-            Model::TimeDomain(t) => 2e-3 * t.segments as f64,
+            Model::TimeDomain(t) => 6.5e-4 * t.segments as f64,
         }
     }
 
@@ -478,7 +479,7 @@ impl ReadyModel {
     /// The mean velocity (m/s) at `frequency` (Hz).
     pub fn velocity(&self, frequency: f64) -> Result<f64> {
         match &self.time_domain {
-            None => Ok(self.steady.solve(frequency)?.velocity),
+            None => Ok(self.steady.solve_with(frequency, &[None, None])?.velocity),
             Some(_) => Ok(self.point(frequency)?.velocity),
         }
     }
@@ -486,18 +487,64 @@ impl ReadyModel {
     /// Everything known at `frequency` (Hz); an error if a value is not
     /// finite.
     pub fn point(&self, frequency: f64) -> Result<Point> {
-        let p = self.point_unchecked(frequency)?;
-        check_finite(&p, self.time_domain.is_none())?;
-        Ok(p)
+        self.point_with(frequency, &[None, None])
     }
 
     /// [`ReadyModel::point`] without the finiteness check (the reversal scan
     /// checks the velocity itself).
     pub(crate) fn point_unchecked(&self, frequency: f64) -> Result<Point> {
+        self.solved(frequency, &[None, None])
+    }
+
+    /// [`ReadyModel::point`] reusing the steady model's tail responses
+    /// `known` ([`SteadyModel::solve_with`]; the time-domain model does not
+    /// use them): the same point, bit for bit, and the same check.
+    pub(crate) fn point_with(
+        &self,
+        frequency: f64,
+        known: &[Option<TailResponse>; 2],
+    ) -> Result<Point> {
+        let p = self.solved(frequency, known)?;
+        check_finite(&p, self.time_domain.is_none())?;
+        Ok(p)
+    }
+
+    /// The point at `frequency` (Hz), unchecked, reusing `known`.
+    fn solved(&self, frequency: f64, known: &[Option<TailResponse>; 2]) -> Result<Point> {
         match &self.time_domain {
-            None => Ok(steady_point(self.ratio, &self.steady.solve(frequency)?)),
+            None => Ok(steady_point(
+                self.ratio,
+                &self.steady.solve_with(frequency, known)?,
+            )),
             Some((sw, t)) => time_domain::point(sw, &self.steady, t, self.ratio, frequency),
         }
+    }
+
+    /// Which tails (A, B) every model of `models` shares, in the steady
+    /// model ([`SteadyModel::same_tail`]): none for fewer than two models or
+    /// for the time-domain model.
+    pub(crate) fn shared_tails(models: &[ReadyModel]) -> [bool; 2] {
+        let first = models.first().filter(|m| m.time_domain.is_none());
+        std::array::from_fn(|k| {
+            first.is_some_and(|f| {
+                models.len() > 1 && models.iter().all(|m| m.steady.same_tail(&f.steady, k))
+            })
+        })
+    }
+
+    /// The responses at `frequency` (Hz) of this model's tails marked in
+    /// `tails` ([`ReadyModel::shared_tails`]), for
+    /// [`ReadyModel::point_with`] of every model that shares them.
+    pub(crate) fn tail_responses(
+        &self,
+        tails: [bool; 2],
+        frequency: f64,
+    ) -> [Option<TailResponse>; 2] {
+        std::array::from_fn(|k| {
+            tails[k]
+                .then(|| self.steady.tail_response(k, frequency))
+                .flatten()
+        })
     }
 }
 

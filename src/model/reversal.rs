@@ -33,29 +33,69 @@ pub fn sign_changes(
     samples: impl IntoIterator<Item = Point>,
     zero_tolerance: f64,
 ) -> Result<SignChanges> {
+    let mut scan = Scan::new(zero_tolerance);
     let mut brackets = Vec::new();
-    let mut last: Option<(f64, f64)> = None;
     for p in samples {
+        brackets.extend(scan.push(&p)?);
+    }
+    Ok(SignChanges {
+        brackets,
+        balanced: scan.last.is_none(),
+    })
+}
+
+/// The scan of [`sign_changes`], one sample at a time.
+struct Scan {
+    zero_tolerance: f64,
+    /// The last nonzero sample: frequency and velocity.
+    last: Option<(f64, f64)>,
+}
+
+impl Scan {
+    fn new(zero_tolerance: f64) -> Scan {
+        Scan {
+            zero_tolerance,
+            last: None,
+        }
+    }
+
+    /// The bracket of a sign change that the sample `p` closes, if any.
+    fn push(&mut self, p: &Point) -> Result<Option<(f64, f64)>> {
         if !p.velocity.is_finite() {
             return Err(Error::NonFinite {
                 quantity: "velocity".into(),
                 context: format!("ratio {}, {} Hz", p.ratio, p.frequency),
             });
         }
-        if p.velocity.abs() <= zero_tolerance * p.velocity_scale {
-            continue;
+        if p.velocity.abs() <= self.zero_tolerance * p.velocity_scale {
+            return Ok(None);
         }
-        if let Some((f, u)) = last
-            && u.signum() != p.velocity.signum()
-        {
-            brackets.push((f, p.frequency));
-        }
-        last = Some((p.frequency, p.velocity));
+        let bracket = match self.last {
+            Some((f, u)) if u.signum() != p.velocity.signum() => Some((f, p.frequency)),
+            _ => None,
+        };
+        self.last = Some((p.frequency, p.velocity));
+        Ok(bracket)
     }
-    Ok(SignChanges {
-        brackets,
-        balanced: last.is_none(),
-    })
+}
+
+/// The lowest root of `U` bracketed by `samples` of `model` (in increasing
+/// frequency), refined: the first of [`roots`], bit for bit, with no
+/// sample after its bracket drawn from the iterator (so neither computed
+/// nor able to fail the search).
+pub fn first_root(
+    model: &ReadyModel,
+    samples: impl IntoIterator<Item = Result<Point>>,
+    zero_tolerance: f64,
+    params: &BrentParams,
+) -> Result<Option<f64>> {
+    let mut scan = Scan::new(zero_tolerance);
+    for p in samples {
+        if let Some(b) = scan.push(&p?)? {
+            return refine(model, b, params).map(Some);
+        }
+    }
+    Ok(None)
 }
 
 /// The root of `U` in the bracket `(lo, hi)` of a sign change, by Brent's
@@ -142,5 +182,39 @@ mod tests {
         let scan = sign_changes(noise, 1e-9).unwrap();
         assert!(scan.brackets.is_empty() && scan.balanced);
         assert!(sign_changes([at(1.0, f64::NAN)], 1e-9).is_err());
+    }
+
+    /// The first root is the first of all the roots, bit for bit, and the
+    /// samples after its bracket are never drawn (an error there is never
+    /// seen).
+    #[test]
+    fn the_first_root_stops_at_its_bracket() {
+        use crate::model::Model;
+        let robot = crate::robot::Robot::default().with_ratio(1.5);
+        let model = Model::steady();
+        let ready = model.prepare(&robot).unwrap();
+        let grid: Vec<f64> = log_grid(0.05, 500.0, 192).collect();
+        let points: Vec<Point> = grid.iter().map(|&f| ready.point(f).unwrap()).collect();
+        let (tol, params) = (model.zero_tolerance(), model.refinement());
+        let (all, _) = roots(&ready, points.iter().copied(), tol, &params).unwrap();
+        assert!(!all.is_empty());
+        let mut drawn = 0;
+        let samples = points.iter().map(|&p| {
+            drawn += 1;
+            if p.frequency > 2.0 * all[0] {
+                Err(Error::input(
+                    "test",
+                    "a sample past the first bracket was drawn",
+                ))
+            } else {
+                Ok(p)
+            }
+        });
+        let first = first_root(&ready, samples, tol, &params).unwrap();
+        assert_eq!(first.map(f64::to_bits), Some(all[0].to_bits()));
+        let upto = grid.iter().filter(|&&f| f <= all[0]).count();
+        assert_eq!(drawn, upto + 1, "drawn up to the bracket's upper sample");
+        let flat = [at(1.0, 1.0), at(2.0, 2.0)].map(Ok);
+        assert_eq!(first_root(&ready, flat, tol, &params).unwrap(), None);
     }
 }

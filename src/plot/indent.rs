@@ -268,7 +268,7 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, c: &Curve) -> DrawRes
         root,
         &mut chart,
         (c.x.clone(), c.y.clone()),
-        ("depth (nm)", "load (uN)"),
+        ("depth (nm)", "load (µN)"),
         AXIS_TICKS,
         TickLabels::Decimals,
     )?;
@@ -327,7 +327,7 @@ fn draw_tangent<'a, DB: DrawingBackend + 'a>(chart: &mut Plot<'a, DB>, c: &Curve
             BLACK.stroke_width(2),
         ))
         .map_err(msg)?
-        .label(format!("unloading stiffness S = {:.4} uN/nm", c.stiffness))
+        .label(format!("unloading stiffness S = {:.4} µN/nm", c.stiffness))
         .legend(|(x, y)| {
             EmptyElement::at((x, y))
                 + PathElement::new(vec![(0, 0), (9, 0)], BLACK.stroke_width(2))

@@ -35,6 +35,31 @@ pub struct Shard {
 /// Largest number of shards.
 pub const MAX_SHARDS: usize = 100_000;
 
+/// Refuses a job array whose tasks are not the shards `0..count` of one
+/// run: an array of one task (a task resubmitted by its index, `sbatch
+/// --array=K`, is one, and would run as the whole run) or one with a step
+/// or a list (`SLURM_ARRAY_TASK_MAX - MIN + 1` not the count).
+fn check_whole_array(
+    bad: &dyn Fn(String) -> Error,
+    count: usize,
+    min: usize,
+    max: Option<String>,
+) -> Result<()> {
+    let remedy = "give the shard as --shard K/N (as examples/slurm/sweep.sbatch does)";
+    if count == 1 {
+        return Err(bad(format!(
+            "SLURM_ARRAY_TASK_COUNT = 1: an array of one task (such as a task resubmitted by its index, sbatch --array=K) does not say how many shards the run has; {remedy}"
+        )));
+    }
+    let max: Option<usize> = max.and_then(|m| m.trim().parse().ok());
+    match max {
+        Some(max) if max.checked_sub(min).map(|d| d + 1) != Some(count) => Err(bad(format!(
+            "SLURM_ARRAY_TASK_MIN = {min}, MAX = {max} and COUNT = {count}: not an array of consecutive tasks (a step or a list in --array); {remedy}"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 impl Shard {
     /// The whole run.
     pub const WHOLE: Shard = Shard { index: 0, count: 1 };
@@ -69,6 +94,7 @@ impl Shard {
                     "SLURM_ARRAY_TASK_ID = {id} is below SLURM_ARRAY_TASK_MIN = {min}"
                 )));
             }
+            check_whole_array(&bad, count, min, env("SLURM_ARRAY_TASK_MAX"))?;
             return Shard::new(flag, id - min, count);
         }
         let (k, n) = text
@@ -641,6 +667,28 @@ mod tests {
         );
         let e = Shard::parse("--shard", "slurm", &no_env).unwrap_err();
         assert!(e.to_string().contains("SLURM_ARRAY_TASK_ID"), "{e}");
+    }
+
+    #[test]
+    fn slurm_arrays_of_one_task_or_with_gaps_are_refused() {
+        let array =
+            |id: &'static str, count: &'static str, min: &'static str, max: &'static str| {
+                move |k: &str| match k {
+                    "SLURM_ARRAY_TASK_ID" => Some(id.to_string()),
+                    "SLURM_ARRAY_TASK_COUNT" => Some(count.to_string()),
+                    "SLURM_ARRAY_TASK_MIN" => Some(min.to_string()),
+                    "SLURM_ARRAY_TASK_MAX" => Some(max.to_string()),
+                    _ => None,
+                }
+            };
+        // A task resubmitted by its index is an array of its own.
+        let e = Shard::parse("--shard", "slurm", &array("1", "1", "1", "1")).unwrap_err();
+        assert!(e.to_string().contains("--shard K/N"), "{e}");
+        // --array=0-14:2 (8 tasks over 0..14) is not 8 consecutive shards.
+        let e = Shard::parse("--shard", "slurm", &array("4", "8", "0", "14")).unwrap_err();
+        assert!(e.to_string().contains("consecutive"), "{e}");
+        let whole = Shard::parse("--shard", "slurm", &array("3", "4", "0", "3")).unwrap();
+        assert_eq!(whole, Shard { index: 3, count: 4 });
     }
 
     #[test]

@@ -18,6 +18,13 @@ use std::path::Path;
 /// Largest steering search: 1000 robots, about 500,000 pairs.
 pub const MAX_CANDIDATES: usize = 1000;
 
+/// The candidate ratios searched when none are given (20 from 1.1 to 3).
+pub const DEFAULT_RATIOS: &str = "1.1:3:20";
+/// The candidate short-tail lengths (um) searched when none are given.
+pub const DEFAULT_SHORT_UM: &str = "100:400:16";
+/// How many of the best pairs are reported when not said.
+pub const DEFAULT_KEEP: usize = 5;
+
 /// Two robots to steer independently by frequency: every pair of the
 /// candidates `ratios` x `short_lengths_um` (the rest is `reference`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -211,7 +218,7 @@ pub fn steering_outputs(
         }),
     );
     let csv = out.join("design_steering.csv");
-    files.add(&csv, steering_csv(&output.pairs, &csv)?);
+    files.add_rows(&csv, steering_table(&output.pairs))?;
     let path = out.join(format!("design_steering.{}", spec.picture_format.ext()));
     match output.pairs.first() {
         #[cfg(feature = "plot")]
@@ -230,7 +237,7 @@ pub fn steering_outputs(
 }
 
 /// The CSV of the pairs, one row per pair.
-fn steering_csv(pairs: &[SteeringPair], path: &Path) -> Result<Vec<u8>> {
+fn steering_table(pairs: &[SteeringPair]) -> crate::fs::table::Rows {
     let columns: Vec<String> = [
         "rank",
         "ratio_1",
@@ -270,7 +277,7 @@ fn steering_csv(pairs: &[SteeringPair], path: &Path) -> Result<Vec<u8>> {
             row
         })
         .collect();
-    crate::fs::table::table_bytes(&path.display().to_string(), &columns, &rows)
+    (columns, rows)
 }
 
 impl SteerOutput {

@@ -506,6 +506,9 @@ fn evaluate(
     })
 }
 
+/// The largest ratio a reversal design searches when not said.
+pub const DEFAULT_MAX_RATIO: f64 = 3.0;
+
 /// A design for a target reversal frequency, as a study: what to compute
 /// and where its files go.
 #[derive(Debug, Clone, PartialEq)]
@@ -642,7 +645,7 @@ impl ReversalTarget {
             }),
         );
         let csv = out.join("design_reversal.csv");
-        files.add(&csv, design_csv(designs, &csv)?);
+        files.add_rows(&csv, design_table(designs))?;
         #[cfg(feature = "plot")]
         {
             let path = out.join(format!("design_reversal.{}", self.picture_format.ext()));
@@ -655,7 +658,7 @@ impl ReversalTarget {
     }
 }
 
-fn design_csv(designs: &[RatioDesign], path: &std::path::Path) -> Result<Vec<u8>> {
+fn design_table(designs: &[RatioDesign]) -> crate::fs::table::Rows {
     let columns: Vec<String> = [
         "ratio",
         "short_length_um",
@@ -673,7 +676,7 @@ fn design_csv(designs: &[RatioDesign], path: &std::path::Path) -> Result<Vec<u8>
         .iter()
         .map(|d| d.values().map(Some).to_vec())
         .collect();
-    crate::fs::table::table_bytes(&path.display().to_string(), &columns, &rows)
+    (columns, rows)
 }
 
 impl ReversalTarget {

@@ -99,23 +99,51 @@ impl Predictor {
     }
 
     /// The lowest reversal frequency (Hz) in [`Predictor::search_hz`], or
-    /// `None` if there is none.
+    /// `None` if there is none: the scan stops at the first sign change, so
+    /// the grid above it is never evaluated.
     pub fn first_reversal(&self, robot: &Robot) -> Result<Option<f64>> {
         let (lo, hi) = self.search_hz;
         let seed = self.model.linear_seed();
-        match self.scan(&seed, robot, lo, hi)?.first() {
+        match self.first_scanned(&seed, robot, lo, hi)? {
             None => Ok(None),
-            Some(&f) if self.model.is_steady() => Ok(Some(f)),
-            Some(&f0) => Ok(Some(self.refine_near(&self.model.prepare(robot)?, f0)?)),
+            Some(f) if self.model.is_steady() => Ok(Some(f)),
+            Some(f0) => Ok(Some(self.refine_near(&self.model.prepare(robot)?, f0)?)),
         }
+    }
+
+    /// The first of [`Predictor::scan`]'s roots, bit for bit, with the grid
+    /// evaluated only up to its bracket ([`reversal::first_root`]).
+    fn first_scanned(
+        &self,
+        model: &Model,
+        robot: &Robot,
+        lower: f64,
+        upper: f64,
+    ) -> Result<Option<f64>> {
+        let prepared = model.prepare(robot)?;
+        let samples = reversal::log_grid(lower, upper, self.grid_intervals(lower, upper))
+            .map(|f| prepared.point_unchecked(f));
+        reversal::first_root(
+            &prepared,
+            samples,
+            model.zero_tolerance(),
+            &model.refinement(),
+        )
+    }
+
+    /// The intervals of the log grid of [`Predictor::scan`] over `[lower,
+    /// upper]`: [`Predictor::points_per_decade`] (at least 4) a decade, and
+    /// at least 2.
+    fn grid_intervals(&self, lower: f64, upper: f64) -> usize {
+        let decades = (upper / lower).log10();
+        ((decades * self.points_per_decade.max(4) as f64).ceil() as usize).max(2)
     }
 
     /// The roots of the steady `model`'s `U` found on a log grid over
     /// `[lower, upper]` ([`Predictor::points_per_decade`]) and refined.
     fn scan(&self, model: &Model, robot: &Robot, lower: f64, upper: f64) -> Result<Vec<f64>> {
         let prepared = model.prepare(robot)?;
-        let decades = (upper / lower).log10();
-        let n = ((decades * self.points_per_decade.max(4) as f64).ceil() as usize).max(2);
+        let n = self.grid_intervals(lower, upper);
         let samples = reversal::log_grid(lower, upper, n)
             .map(|f| prepared.point_unchecked(f))
             .collect::<Result<Vec<_>>>()?;

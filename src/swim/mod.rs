@@ -8,4 +8,4 @@
 pub mod steady;
 pub mod time_domain;
 
-pub use steady::{SteadyModel, SteadyParams, SteadySolution};
+pub use steady::{SteadyModel, SteadyParams, SteadySolution, TailResponse};

@@ -87,7 +87,7 @@ impl Default for SteadyParams {
 }
 
 /// One tail, prepared for repeated solves.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct TailModel {
     tail: Tail,
     rft: RftCoefficients,
@@ -99,6 +99,19 @@ struct TailModel {
     xj: f64,
     /// `+1` for tail A, `-1` for tail B.
     sign: f64,
+}
+
+/// A tail's first-order response at one frequency (its dynamic stiffness
+/// at the joint and its shape basis), which depends on that tail, its place
+/// on the head and the frequency alone: the same for every robot that
+/// shares the tail, so a map over the other tail's length computes it once
+/// per frequency ([`SteadyModel::tail_response`],
+/// [`SteadyModel::solve_with`]).
+#[derive(Debug, Clone, Copy)]
+pub struct TailResponse {
+    tail: TailModel,
+    omega: f64,
+    response: JointResponse,
 }
 
 /// A swimmer prepared for steady solves at any frequency: drag coefficients
@@ -138,9 +151,9 @@ pub struct SteadySolution {
     /// Sperm numbers of tails A and B at this frequency (0 where absent).
     pub sperm_numbers: [f64; 2],
     /// Shape of tail A, if present.
-    pub shape_a: Option<BeamSolution>,
+    pub shape_a: Option<Box<BeamSolution>>,
     /// Shape of tail B, if present.
-    pub shape_b: Option<BeamSolution>,
+    pub shape_b: Option<Box<BeamSolution>>,
 }
 
 impl SteadyModel {
@@ -213,12 +226,22 @@ impl SteadyModel {
     /// order, then the mean thrusts and velocity at second order, with the
     /// balance check from volume integrals ([docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model)).
     pub fn solve(&self, frequency: f64) -> Result<SteadySolution> {
-        self.check_frequency(frequency)?;
-        let omega = 2.0 * PI * frequency;
+        self.solve_inner(frequency, &[None, None], true)
+    }
+
+    /// The solution at `frequency` (Hz, `omega` rad/s) from the first-order
+    /// body balance `body`: the head motion, then the second-order thrusts
+    /// and the velocity, with the balance check.
+    fn finish(
+        &self,
+        frequency: f64,
+        omega: f64,
+        body: &BodyBalance<'_>,
+        shapes: bool,
+    ) -> Result<SteadySolution> {
         let iw = C::new(0.0, omega);
-        let body = self.body_balance(omega)?;
         let (head_lateral, theta) = body.solve(frequency)?;
-        let tails = self.tail_loads(omega, &body.responses, head_lateral, theta);
+        let tails = self.tail_loads(omega, &body.responses, shapes, head_lateral, theta);
         let residual = tails.residual;
         if residual.is_nan() || residual > self.params.max_residual {
             return Err(Error::Numerical {
@@ -256,6 +279,58 @@ impl SteadyModel {
         })
     }
 
+    /// The first-order response of tail `k` (0 for A, 1 for B) at
+    /// `frequency` (Hz), to be reused by [`SteadyModel::solve_with`] of
+    /// this model or of any other with the same tail; `None` if the robot
+    /// has no such tail or the response cannot be formed there (a solve
+    /// then forms it itself, and reports why).
+    pub fn tail_response(&self, k: usize, frequency: f64) -> Option<TailResponse> {
+        let tm = self.tails.get(k).copied().flatten()?;
+        let omega = 2.0 * PI * frequency;
+        let response = tail_joint_response(&tm, omega).ok()?;
+        Some(TailResponse {
+            tail: tm,
+            omega,
+            response,
+        })
+    }
+
+    /// True if this model and `other` have the same tail `k` (0 for A, 1
+    /// for B), in the same place: their [`TailResponse`]s are the same.
+    pub fn same_tail(&self, other: &SteadyModel, k: usize) -> bool {
+        match (self.tails.get(k), other.tails.get(k)) {
+            (Some(Some(a)), Some(Some(b))) => a == b,
+            _ => false,
+        }
+    }
+
+    /// [`SteadyModel::solve`] with the responses `known` reused where one is
+    /// that of this model's tail at `frequency` (and formed otherwise), and
+    /// without the tails' shapes (`shape_a` and `shape_b` are `None`): the
+    /// rest of the solution bit for bit, with less work, for a map's point.
+    pub fn solve_with(
+        &self,
+        frequency: f64,
+        known: &[Option<TailResponse>; 2],
+    ) -> Result<SteadySolution> {
+        self.solve_inner(frequency, known, false)
+    }
+
+    /// The solve at `frequency` (Hz) reusing `known`, with the tails'
+    /// shapes if `shapes`.
+    fn solve_inner(
+        &self,
+        frequency: f64,
+        known: &[Option<TailResponse>; 2],
+        shapes: bool,
+    ) -> Result<SteadySolution> {
+        self.check_frequency(frequency)?;
+        let omega = 2.0 * PI * frequency;
+        let mut formed = [None, None];
+        let body = self.body_balance(omega, known, &mut formed)?;
+        self.finish(frequency, omega, &body, shapes)
+    }
+
     /// Checks that `frequency` (Hz) lies in
     /// [`crate::domain::FREQUENCY_HZ`] and that every tail's sperm
     /// number there is at least [`MIN_SPERM_NUMBER`]; the error gives the
@@ -288,7 +363,14 @@ impl SteadyModel {
 
     /// The first-order balances of the whole robot at `omega` (rad/s), a
     /// 2x2 system for `(Y_h, theta)`, with each tail's dynamic stiffness.
-    fn body_balance(&self, omega: f64) -> Result<BodyBalance> {
+    /// A response of `known` is used where it is the tail's at `omega`; the
+    /// others are formed into `formed`.
+    fn body_balance<'r>(
+        &self,
+        omega: f64,
+        known: &'r [Option<TailResponse>; 2],
+        formed: &'r mut [Option<JointResponse>; 2],
+    ) -> Result<BodyBalance<'r>> {
         let iw = C::new(0.0, omega);
         let mb = self.swimmer.head.magnetic_moment * self.swimmer.field;
         let mut a11 = -iw * self.head.transverse;
@@ -296,11 +378,20 @@ impl SteadyModel {
         let mut a21 = C::default();
         let mut a22 = -iw * self.head.rotation - mb;
         let rhs2 = C::from(-mb * self.swimmer.swing);
-        let mut responses = [None, None];
-        for (slot, tm) in responses.iter_mut().zip(&self.tails) {
+        for ((slot, tm), known) in formed.iter_mut().zip(&self.tails).zip(known) {
             let Some(tm) = tm else { continue };
-            let beam = HarmonicBeam::new(tm.section, tm.rft.normal, omega)?;
-            let r = beam.clamped_free(tm.x0, tm.x1, tm.joint)?;
+            if !known.is_some_and(|k| k.tail == *tm && k.omega == omega) {
+                *slot = Some(tail_joint_response(tm, omega)?);
+            }
+        }
+        let formed: &'r [Option<JointResponse>; 2] = formed;
+        let mut responses = [None, None];
+        for (k, tm) in self.tails.iter().enumerate() {
+            let Some(tm) = tm else { continue };
+            let reused = known[k].as_ref().map(|k| &k.response);
+            let Some(r) = formed[k].as_ref().or(reused) else {
+                continue;
+            };
             // Joint deflection Y_h + theta x_j and rotation theta.
             let (q_y, q_t) = (r.shear[0], r.shear[0] * tm.xj + r.shear[1]);
             let (m_y, m_t) = (r.moment[0], r.moment[0] * tm.xj + r.moment[1]);
@@ -308,7 +399,7 @@ impl SteadyModel {
             a12 += q_t * tm.sign;
             a21 += (q_y * tm.xj + m_y) * tm.sign;
             a22 += (q_t * tm.xj + m_t) * tm.sign;
-            *slot = Some(r);
+            responses[k] = Some(r);
         }
         Ok(BodyBalance {
             a: [[a11, a12], [a21, a22]],
@@ -317,13 +408,14 @@ impl SteadyModel {
         })
     }
 
-    /// The tails' shapes for the head motion `(Y_h, theta)`, their mean
+    /// The tails' shapes (if `shapes`) for the head motion `(Y_h, theta)`, their mean
     /// thrusts and sperm numbers, and the relative residual of the lateral
     /// force and torque balances recomputed from volume integrals.
     fn tail_loads(
         &self,
         omega: f64,
-        responses: &[Option<JointResponse>; 2],
+        responses: &[Option<&JointResponse>; 2],
+        shapes: bool,
         head_lateral: C,
         theta: C,
     ) -> TailLoads {
@@ -350,14 +442,16 @@ impl SteadyModel {
                 continue;
             };
             let sol = r.solution(head_lateral + theta * tm.xj, theta);
-            out.thrust[i] = (tm.rft.normal - tm.rft.tangential) * sol.thrust_integral();
-            let (f, t) = sol.load_integrals();
+            let (thrust, (f, t)) = sol.thrust_and_load_integrals();
+            out.thrust[i] = (tm.rft.normal - tm.rft.tangential) * thrust;
             force_sum += f;
             force_scale += f.l1_norm();
             torque_sum += t;
             torque_scale += t.l1_norm();
             out.sperm[i] = tm.tail.sperm_number(tm.rft.normal, omega);
-            out.shapes[i] = Some(sol);
+            if shapes {
+                out.shapes[i] = Some(Box::new(sol));
+            }
         }
         let rel = |sum: C, scale: f64| {
             if scale > 0.0 {
@@ -371,16 +465,23 @@ impl SteadyModel {
     }
 }
 
+/// The clamped-free response of the tail `tm` at `omega` (rad/s), for unit
+/// joint deflection and rotation.
+fn tail_joint_response(tm: &TailModel, omega: f64) -> Result<JointResponse> {
+    let beam = HarmonicBeam::new(tm.section, tm.rft.normal, omega)?;
+    beam.clamped_free(tm.x0, tm.x1, tm.joint)
+}
+
 /// The first-order body balance `a (Y_h, theta) = (0, rhs2)` and the
 /// tails' joint responses behind it.
-struct BodyBalance {
+struct BodyBalance<'r> {
     a: [[C; 2]; 2],
     /// The drive, `-m B0 swing`.
     rhs2: C,
-    responses: [Option<JointResponse>; 2],
+    responses: [Option<&'r JointResponse>; 2],
 }
 
-impl BodyBalance {
+impl BodyBalance<'_> {
     /// `(Y_h, theta)` by Cramer's rule; an error if the system is singular
     /// at `frequency` (Hz).
     fn solve(&self, frequency: f64) -> Result<(C, C)> {
@@ -403,7 +504,7 @@ impl BodyBalance {
 struct TailLoads {
     /// Mean x forces on tails A and B (N).
     thrust: [f64; 2],
-    shapes: [Option<BeamSolution>; 2],
+    shapes: [Option<Box<BeamSolution>>; 2],
     sperm: [f64; 2],
     /// Largest relative residual of the lateral force and torque balances.
     residual: f64,

@@ -1180,7 +1180,7 @@ fn indent_recovers_the_synthetic_moduli() {
         .assert()
         .success();
     let svg = fs::read_to_string(dir.path().join("pics/synthetic_01.svg")).unwrap();
-    assert!(svg.contains("depth (nm)") && svg.contains("load (uN)"));
+    assert!(svg.contains("depth (nm)") && svg.contains("load (µN)"));
     let robot = Robot::from_file(&dir.path().join("r.json")).unwrap();
     assert!((robot.tails.youngs_modulus_pa / 0.58e9 - 1.0).abs() < 0.03);
     rejected(

@@ -299,7 +299,7 @@ fn indent_plot_creates_its_folder_and_takes_png() {
         .assert()
         .success();
     let svg = fs::read_to_string(p.join("pics/synthetic_01.svg")).unwrap();
-    assert!(svg.contains("load (uN)"), "{svg}");
+    assert!(svg.contains("load (µN)"), "{svg}");
 
     let bad_curve = [("c.csv", "depth_nm,load_un\n0,0\n10,5\n20,9\n")];
     rejected(

@@ -516,3 +516,23 @@ fn system_gradient_is_the_sum_of_its_loops() {
     let (_, q) = sys.field_and_gradient_quadrature(&on_axis, 1e-14).unwrap();
     assert!((g - q).norm() < 1e-10 * q.norm(), "{g} vs {q}");
 }
+
+#[test]
+fn a_bad_coil_in_a_coils_file_is_named_with_the_file() {
+    let file = CoilsFile::default_driver(&Layout::AirCoreCompact.geometry(), [0.3, 0.8, -0.2, 0.5]);
+    let mut doc = serde_json::to_value(&file).unwrap();
+    doc["coils"][1]["inner_radius_mm"] = serde_json::json!(1e3);
+    let e = CoilsFile::from_json("rig.json", &doc.to_string()).unwrap_err();
+    let text = e.to_string();
+    assert!(e.is_input_error(), "{text}");
+    assert!(
+        text.starts_with("rig.json: coil B: outer_radius_mm"),
+        "{text}"
+    );
+    doc["coils"][1]["inner_radius_mm"] = serde_json::json!(10.0);
+    doc["coils"][2]["axis"] = serde_json::json!([0.0, 0.0, 0.0]);
+    let text = CoilsFile::from_json("rig.json", &doc.to_string())
+        .unwrap_err()
+        .to_string();
+    assert!(text.starts_with("rig.json: coil C: axis"), "{text}");
+}

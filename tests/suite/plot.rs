@@ -569,7 +569,7 @@ fn indentation_curve_svg_and_png_are_written() {
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("<svg"));
     assert!(text.contains("depth (nm)"));
-    assert!(text.contains("load (uN)"));
+    assert!(text.contains("load (µN)"));
     assert!(text.contains("sample c"));
     assert!(text.contains("measured"));
     assert!(text.contains(&format!("m = {:.3}", result.fit.2)));

@@ -533,3 +533,42 @@ fn a_balance_residual_above_the_tolerance_is_an_error() {
     assert!(matches!(e, twotail::Error::Numerical { .. }), "{e}");
     assert!(e.to_string().contains("balance"), "{e}");
 }
+
+/// The lean solve of a map's point (reused tail responses, no shapes) is
+/// the full solve bit for bit in every number, on both the series path (low
+/// frequencies, stiff short tails) and the modal one, with a reused
+/// response of the right tail and with one of another frequency (ignored).
+#[test]
+fn the_lean_solve_is_the_full_solve_without_its_shapes() {
+    let sw = default_at(1.5);
+    let model = SteadyModel::new(&sw, SteadyParams::default()).unwrap();
+    for f in [0.05, 0.3, 2.0, 7.5, 40.0] {
+        let full = model.solve(f).unwrap();
+        assert!(full.shape_a.is_some() && full.shape_b.is_some());
+        let here = [model.tail_response(0, f), None];
+        let elsewhere = [
+            model.tail_response(0, 2.0 * f),
+            model.tail_response(1, 3.0 * f),
+        ];
+        for known in [[None, None], here, elsewhere] {
+            let lean = model.solve_with(f, &known).unwrap();
+            assert!(lean.shape_a.is_none() && lean.shape_b.is_none());
+            let numbers = |s: &SteadySolution| {
+                [
+                    s.velocity,
+                    s.head_angle.re,
+                    s.head_angle.im,
+                    s.head_lateral.re,
+                    s.thrust_head,
+                    s.thrust_a,
+                    s.thrust_b,
+                    s.balance_residual,
+                    s.sperm_numbers[0],
+                    s.sperm_numbers[1],
+                ]
+                .map(f64::to_bits)
+            };
+            assert_eq!(numbers(&lean), numbers(&full), "{f} Hz");
+        }
+    }
+}

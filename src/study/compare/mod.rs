@@ -490,9 +490,9 @@ pub fn comparison_outputs(spec: &CompareSpec, c: &Comparison, out: &Path) -> Res
     let mut files = Outputs::new();
     files.add_json(out.join("compare.json"), comparison_json(spec, c));
     let path = out.join("compare_reversals.csv");
-    files.add(&path, reversals_csv(c, &path)?);
+    files.add_rows(&path, reversals_table(c))?;
     let path = out.join("compare_speeds.csv");
-    files.add(&path, speeds_csv(spec, c, &path)?);
+    files.add_rows(&path, speeds_table(spec, c))?;
     #[cfg(feature = "plot")]
     {
         let ext = spec.picture_format.ext();
@@ -510,7 +510,7 @@ pub fn comparison_outputs(spec: &CompareSpec, c: &Comparison, out: &Path) -> Res
     Ok(files)
 }
 
-fn reversals_csv(c: &Comparison, path: &Path) -> Result<Vec<u8>> {
+fn reversals_table(c: &Comparison) -> crate::fs::table::Rows {
     let mut head: Vec<String> = [
         "ratio",
         "measured_reversal_hz",
@@ -542,10 +542,10 @@ fn reversals_csv(c: &Comparison, path: &Path) -> Result<Vec<u8>> {
             v
         })
         .collect();
-    crate::fs::table::table_bytes(&path.display().to_string(), &head, &table)
+    (head, table)
 }
 
-fn speeds_csv(spec: &CompareSpec, c: &Comparison, path: &Path) -> Result<Vec<u8>> {
+fn speeds_table(spec: &CompareSpec, c: &Comparison) -> crate::fs::table::Rows {
     let mut head: Vec<String> = [
         "ratio",
         "frequency_hz",
@@ -577,7 +577,7 @@ fn speeds_csv(spec: &CompareSpec, c: &Comparison, path: &Path) -> Result<Vec<u8>
             v
         })
         .collect();
-    crate::fs::table::table_bytes(&path.display().to_string(), &head, &table)
+    (head, table)
 }
 
 fn comparison_json(spec: &CompareSpec, c: &Comparison) -> serde_json::Value {

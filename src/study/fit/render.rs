@@ -132,6 +132,7 @@ pub fn estimates_label(r: &FitResult) -> String {
         let unit = match unit {
             "" => String::new(),
             "um" => " µm".to_string(),
+            "A m^2" => " A m²".to_string(),
             u => format!(" {u}"),
         };
         match headline_stderr(e, r) {

@@ -337,7 +337,9 @@ pub fn sweep_points(
     )
 }
 
-/// The points `range` of the grid, in parallel blocks.
+/// The points `range` of the grid, in parallel: by frequency columns
+/// where the ratios' robots share a tail ([`by_columns`]), else in blocks
+/// of consecutive points.
 fn points_in(
     robot: &Robot,
     ratios: &Grid,
@@ -352,21 +354,88 @@ fn points_in(
     let nf = frequencies.len();
     let (r0, r1) = (range.start / nf, (range.end - 1) / nf);
     let models = prepared(robot, &ratios.values()[r0..=r1], model)?;
-    let freqs = frequencies.values();
+    let shared = ReadyModel::shared_tails(&models);
+    let grid = Chunk {
+        models: &models,
+        first_row: r0,
+        freqs: frequencies.values(),
+        range,
+    };
+    if shared.contains(&true) {
+        return by_columns(&grid, shared, progress);
+    }
     let b = block(model);
-    let blocks: Vec<Vec<SweepPoint>> = (0..range.len().div_ceil(b))
+    let (start, n) = (grid.range.start, grid.range.len());
+    let blocks: Vec<Vec<Result<SweepPoint>>> = (0..n.div_ceil(b))
         .into_par_iter()
         .map(|k| {
-            let lo = range.start + k * b;
-            let hi = (lo + b).min(range.end);
-            let out = (lo..hi)
-                .map(|i| models[i / nf - r0].point(freqs[i % nf]))
-                .collect::<Result<Vec<_>>>();
+            let (lo, hi) = (start + k * b, (start + (k + 1) * b).min(grid.range.end));
+            let out = (lo..hi).map(|i| grid.point(i, &[None, None])).collect();
             progress.advance((hi - lo) as u64);
             out
         })
-        .collect::<Result<_>>()?;
-    Ok(blocks.into_iter().flatten().collect())
+        .collect();
+    blocks.into_iter().flatten().collect()
+}
+
+/// The prepared models of the rows of the points `range` of a grid with
+/// the frequencies `freqs` (point `i` is row `i / nf`, frequency `i % nf`).
+struct Chunk<'a> {
+    models: &'a [ReadyModel],
+    first_row: usize,
+    freqs: &'a [f64],
+    range: std::ops::Range<usize>,
+}
+
+impl Chunk<'_> {
+    /// The point `i` of the grid, with the tail responses `known`.
+    fn point(
+        &self,
+        i: usize,
+        known: &[Option<crate::swim::TailResponse>; 2],
+    ) -> Result<SweepPoint> {
+        let nf = self.freqs.len();
+        self.models[i / nf - self.first_row].point_with(self.freqs[i % nf], known)
+    }
+}
+
+/// The points of `grid` column by column, in parallel: at each frequency
+/// the responses of the tails every row shares (`shared`: the short tail
+/// of a fixed-short map, whose length the ratio leaves alone) are formed
+/// once and reused by every row, so the points are those of a point by
+/// point solve, bit for bit, with about half the beam solutions. The first
+/// error in the order of the points is the one returned.
+fn by_columns(
+    grid: &Chunk<'_>,
+    shared: [bool; 2],
+    progress: &dyn crate::progress::Progress,
+) -> Result<Vec<SweepPoint>> {
+    let nf = grid.freqs.len();
+    let columns: Vec<Vec<Result<SweepPoint>>> = (0..nf)
+        .into_par_iter()
+        .map(|j| {
+            let known = grid.models[0].tail_responses(shared, grid.freqs[j]);
+            let rows = (0..grid.models.len()).map(|r| (grid.first_row + r) * nf + j);
+            let column: Vec<_> = rows
+                .filter(|i| grid.range.contains(i))
+                .map(|i| grid.point(i, &known))
+                .collect();
+            progress.advance(column.len() as u64);
+            column
+        })
+        .collect();
+    let mut columns: Vec<_> = columns.into_iter().map(Vec::into_iter).collect();
+    grid.range
+        .clone()
+        .map(|i| {
+            columns[i % nf].next().unwrap_or_else(|| {
+                Err(Error::input(
+                    "sweep points",
+                    format!("point {i} missing from its column"),
+                ))
+            })
+        })
+        .collect()
 }
 
 /// Finds the reversal frequencies at every ratio of a finished sweep: each
@@ -438,4 +507,49 @@ pub fn sign_changes_by_row(sweep: &Sweep, model: &Model) -> Result<Vec<reversal:
 pub fn ratios_with_sign_change(sweep: &Sweep, model: &Model) -> Result<usize> {
     let scans = sign_changes_by_row(sweep, model)?;
     Ok(scans.iter().filter(|s| !s.brackets.is_empty()).count())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each point of a map whose rows share the short tail (formed once per
+    /// frequency) is bit for bit the point solved on its own, and a chunk
+    /// that starts and ends inside rows is the same points of the map.
+    #[test]
+    fn reused_tail_responses_give_the_points_of_single_solves() {
+        for name in ["figure2a", "figure5"] {
+            let robot = crate::data::robots::named(name).unwrap();
+            let ratios = Grid::parse("ratio", "1:2.5:7", 1.0, 100.0).unwrap();
+            let freqs = Grid::parse("freq", "0.5:30:13", 1e-6, 1e6).unwrap();
+            let model = Model::steady();
+            let models = prepared(&robot, ratios.values(), &model).unwrap();
+            assert_eq!(ReadyModel::shared_tails(&models), [true, false], "{name}");
+            let all = sweep_points(&robot, &ratios, &freqs, &model, 0..91).unwrap();
+            for (i, p) in all.iter().enumerate() {
+                let alone = models[i / 13].point(freqs.values()[i % 13]).unwrap();
+                assert_eq!(*p, alone, "{name}: point {i}");
+            }
+            let part = sweep_points(&robot, &ratios, &freqs, &model, 20..61).unwrap();
+            assert_eq!(part, all[20..61], "{name}");
+        }
+    }
+
+    /// Robots whose rows share no tail (each row its own short tail) are
+    /// solved point by point, and a single row shares nothing.
+    #[test]
+    fn rows_without_a_common_tail_share_nothing() {
+        let robot = crate::data::robots::named("figure2a").unwrap();
+        let m = Model::steady();
+        let short = |l: f64| {
+            let mut r = robot.clone();
+            r.tails.short_length_um = l;
+            m.prepare(&r).unwrap()
+        };
+        assert_eq!(
+            ReadyModel::shared_tails(&[short(200.0), short(210.0)]),
+            [false, false]
+        );
+        assert_eq!(ReadyModel::shared_tails(&[short(200.0)]), [false, false]);
+    }
 }

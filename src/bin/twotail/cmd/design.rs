@@ -36,7 +36,7 @@ struct ReversalDesignArgs {
     #[arg(long, value_name = "G", default_value = "fixed-short")]
     geometry: String,
     /// Largest ratio searched, in (1.02, 100].
-    #[arg(long, value_name = "R", default_value_t = 3.0)]
+    #[arg(long, value_name = "R", default_value_t = twotail::study::design::DEFAULT_MAX_RATIO)]
     max_ratio: f64,
     /// Output folder (created if missing): design_reversal.csv, .json and a picture.
     #[arg(long, value_name = "DIR", default_value = "design")]

@@ -1,7 +1,7 @@
 //! `twotail merge`: the parts folders of a sharded run joined into its
 //! output, through the library's [`twotail::run::merge`].
 
-use crate::args::{Bar, Files, PlotArgs, flagged};
+use crate::args::{Bar, Files, PlotArgs, ThreadArgs, flagged};
 use clap::Args;
 use std::path::PathBuf;
 use twotail::run::{MergeFiles, MergeOptions, merge_into};
@@ -18,9 +18,13 @@ pub struct MergeArgs {
     /// Picture of a merged sweep (its --plot and --no-plot).
     #[command(flatten)]
     plot: PlotArgs,
+    /// Threads of a sweep's reversal refinement (the merge itself reads and joins).
+    #[command(flatten)]
+    threads: ThreadArgs,
 }
 
 pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
+    let pool = args.threads.pool()?;
     let plot = (args.plot.plot.as_deref(), args.plot.no_plot);
     let inputs = Files::new().named_by(crate::args::flag_name);
     let target = MergeFiles::checked(&args.parts, args.out, plot, args.plot.size, inputs)
@@ -33,7 +37,9 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<()> {
         progress: &bar,
         command: Some(crate::args::command_line()),
     };
-    let lines = merge_into(&args.parts, &options, &target).map_err(flagged)?;
+    let lines = pool
+        .install(|| merge_into(&args.parts, &options, &target))
+        .map_err(flagged)?;
     crate::out(lines)?;
     Ok(())
 }

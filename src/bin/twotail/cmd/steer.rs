@@ -32,7 +32,7 @@ pub struct SteerArgs {
     #[arg(
         long,
         value_name = "R",
-        default_value = "1.1:3:20",
+        default_value = twotail::run::steer::DEFAULT_RATIOS,
         allow_hyphen_values = true
     )]
     ratio: String,
@@ -40,12 +40,12 @@ pub struct SteerArgs {
     #[arg(
         long,
         value_name = "L",
-        default_value = "100:400:16",
+        default_value = twotail::run::steer::DEFAULT_SHORT_UM,
         allow_hyphen_values = true
     )]
     short_um: String,
     /// How many of the best pairs to report, in [1, 1000].
-    #[arg(long, value_name = "N", default_value_t = 5)]
+    #[arg(long, value_name = "N", default_value_t = twotail::run::steer::DEFAULT_KEEP)]
     keep: usize,
     /// Output folder (created if missing): design_steering.csv, .json and a picture.
     #[arg(long, value_name = "DIR", default_value = "design")]
