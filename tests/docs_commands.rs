@@ -97,12 +97,20 @@ const SKIP: &[(&str, &str)] = &[
         "a benchmark: minutes of timing runs",
     ),
     (
-        "cargo run --release --example discrimination",
-        "the joint fits of every variant: about 9 minutes",
+        "twotail discriminate",
+        "the full discrimination study, 249 variants x 5 fits with leave-one-out: about 20 minutes on two cores",
     ),
     (
-        "cargo run --release --example discrimination -- nonlinear fixed-long 1,3",
-        "the time-domain joint fits: about 10 minutes",
+        "twotail discriminate --sets paper",
+        "21 variants x 5 fits with leave-one-out: about 2 minutes on two cores",
+    ),
+    (
+        "twotail discriminate --sets paper --out paper",
+        "21 variants x 5 fits with leave-one-out: about 2 minutes on two cores",
+    ),
+    (
+        "twotail discriminate --model nonlinear --sets paper --geometry fixed-long --no-loo",
+        "the time-domain fits: tens of minutes",
     ),
     (
         "twotail sweep --model nonlinear --ratio 1:2:41 --freq 1:20:96 --plot docs/figure2a-nonlinear.png",

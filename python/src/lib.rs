@@ -42,6 +42,7 @@ fn study<'py>(py: Python<'py>, name: &str, kw: &Bound<'py, PyDict>) -> PyResult<
         "uncertainty" => Ok(studies::uncertainty(py, kw)?.into_any()),
         "design_reversal" => Ok(studies::design_reversal(py, kw)?.into_any()),
         "compare" => Ok(studies::compare(py, kw)?.into_any()),
+        "discriminate" => Ok(studies::discriminate(py, kw)?.into_any()),
         "indent" => Ok(studies::indent(py, kw)?.into_any()),
         "robot" => convert::robot_doc(py, &kw.robot(&[])?.0),
         "named_robot" => convert::robot_doc(py, &named(&kw.text("name", "")?).map_err(to_py)?),

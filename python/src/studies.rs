@@ -1,5 +1,6 @@
-//! Calibration, uncertainty, inverse design, comparison and indentation:
-//! `twotail fit`, `uncertainty`, `design reversal`, `compare`, `indent`,
+//! Calibration, uncertainty, inverse design, comparison, discrimination
+//! and indentation: `twotail fit`, `uncertainty`, `design reversal`,
+//! `compare`, `discriminate`, `indent`,
 //! each returning its files by name ([`files`]). Every argument left out
 //! takes the library's default.
 
@@ -138,6 +139,35 @@ pub fn compare<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> Out<'py> {
     let out = Path::new("compare");
     let outputs = compute(py, kw, move |_| {
         comparison_outputs(&spec, &spec.compute()?, out)
+    })?;
+    files(py, &outputs)
+}
+
+/// Which model explains the measurements, as `twotail discriminate`
+/// (`discriminate.json`; `progress` counts the variants).
+pub fn discriminate<'py>(py: Python<'py>, kw: &Kw<'_, 'py>) -> Out<'py> {
+    use twotail::study::discriminate::{DiscriminateRequest, discrimination_outputs};
+    let d = DiscriminateRequest::default();
+    let request = DiscriminateRequest {
+        speeds_config: kw.get("speeds_robot")?,
+        reversals: kw.measured("reversals")?,
+        speeds: kw.measured("speeds")?,
+        model: kw.text("model", &d.model)?,
+        segments: kw.get("segments")?,
+        geometry: kw.text("geometry", &d.geometry)?,
+        sets: kw.text("sets", &d.sets)?,
+        fluids: kw.text("fluid", &d.fluids)?,
+        wall_start_um: kw.get("wall_start_um")?.unwrap_or(d.wall_start_um),
+        speed_sds_um_s: kw.get("speed_sd_um_s")?,
+        leave_one_out: kw.get("leave_one_out")?.unwrap_or(d.leave_one_out),
+        sd: sd(kw, d.sd)?,
+        ..d
+    };
+    let (reference, label) = kw.robot(&[])?;
+    let spec = request.spec_with(reference, label).map_err(to_py)?;
+    let out = Path::new("discriminate");
+    let outputs = compute(py, kw, move |c| {
+        discrimination_outputs(&spec, &spec.compute(c)?, out)
     })?;
     files(py, &outputs)
 }

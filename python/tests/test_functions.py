@@ -30,6 +30,25 @@ def test_compare_equals_the_cli(cli, tmp_path):
         assert_same_columns(table, read_csv(tmp_path / "c" / f"{name}.csv"))
 
 
+def test_discriminate_equals_the_cli(cli, tmp_path):
+    quick = ("--sets", "quick", "--geometry", "fixed-long", "--fluid", "unbounded", "--no-loo")
+    done = cli("discriminate", *quick, "--out", "d", cwd=tmp_path)
+    theirs = json.loads((tmp_path / "d" / "discriminate.json").read_text())
+    seen = []
+    ours = twotail.discriminate(
+        sets=["radius_um", ["radius_um", "magnetic_moment_a_m2"]],
+        geometry=["fixed-long"],
+        fluid="unbounded",
+        leave_one_out=False,
+        progress=lambda done, total: seen.append((done, total)),
+    )
+    assert without_produced_by(ours) == without_produced_by(theirs), done.stdout
+    assert [f["data"] for f in ours["variants"][0]["fits"]] == ["reversals", "speeds"] + ["joint"] * 3
+    assert seen[-1] == (2, 2)
+    with pytest.raises(ValueError, match="sets"):
+        twotail.discriminate(sets="radius_um+ratio")
+
+
 def test_indent_equals_the_cli(cli, tmp_path, repo):
     curves = [repo / c for c in INDENT_CURVES]
     cli("indent", "--curve", *curves, "--out", "m.csv", "--robot-out", "r.json", cwd=tmp_path)

@@ -63,6 +63,7 @@ __all__ = [
     "default_robot",
     "design_reversal",
     "design_steer",
+    "discriminate",
     "field",
     "field_map",
     "fit",
@@ -766,6 +767,94 @@ def compare(
     }
     _c.robot(kw, robot, set)
     return _document(_call("compare", kw))
+
+
+def discriminate(
+    robot: RobotArg = None,
+    reversals: Measurements = None,
+    speeds: Measurements = None,
+    speeds_robot: Optional[PathArg] = None,
+    model: Optional[str] = None,
+    segments: Optional[int] = None,
+    geometry: Union[str, Sequence[str], None] = None,
+    sets: Union[str, Sequence[Union[str, Sequence[str]]], None] = None,
+    fluid: Union[str, Sequence[str], None] = None,
+    wall_start_um: Optional[float] = None,
+    speed_sd_um_s: Optional[Sequence[float]] = None,
+    leave_one_out: Optional[bool] = None,
+    sd: Optional[str] = None,
+    threads: Optional[int] = None,
+    *,
+    set: Optional[Mapping[str, Any]] = None,
+    progress: ProgressArg = None,
+) -> Dict[str, Any]:
+    """Which model explains the measurements, as ``twotail discriminate``:
+    every variant (geometry x fluid x fitted set) fitted to the reversal
+    frequencies alone, the speeds alone and jointly at each assumed speed
+    sd, with chi2, dof, p, AIC, leave-one-out and the verdict on the groups
+    measured without a reversal.
+
+    Parameters
+    ----------
+    robot : dict, str or path, optional
+        The robot of the reversal frequencies; default Figure 2a.
+    reversals, speeds : as :func:`compare`'s, optional
+        Default Figure 6 and Figure 5.
+    speeds_robot : str or path, optional
+        The robot of the speeds, a file or a shipped name; default figure5.
+    model : {"steady", "nonlinear"}, optional
+        Default steady (the time-domain model takes hours for all sets).
+    segments : int, optional
+        Segments per tail of the time-domain model, in [2, 400]; default 24.
+    geometry : str or list of str, optional
+        Hypotheses as :func:`fit`'s; default all three.
+    sets : str or list, optional
+        ``"all"`` (the default: the radius and every pair of the fittable
+        parameters), ``"paper"``, ``"quick"``, or sets, each a string
+        ``"radius_um+viscosity_pa_s"`` or a list of names.
+    fluid : str or list of str, optional
+        ``"unbounded"``, ``"near-wall"`` or both (the default).
+    wall_start_um : float, optional
+        Where the near-wall fits start, um above the wall; default 40.
+    speed_sd_um_s : list of float, optional
+        The speeds' sds of the joint fits; default 2, 5 and 10 um/s when
+        the data's are assumed (the paper's), else the data's own.
+    leave_one_out : bool, optional
+        Refit without each observation in turn; default True.
+    sd : {"spread", "mean"}, optional
+        As :func:`fit`'s; default spread.
+    threads : int, optional
+        Worker threads, in [1, 1024]; default one per core.
+    set : dict, optional
+        Settings of ``robot`` to change (see :func:`robot`).
+    progress : callable, bool or None, optional
+        ``progress(done, total)`` as variants finish.
+
+    Returns
+    -------
+    dict
+        The content of ``discriminate.json``: ``variants`` (each with its
+        ``fits``), ``best`` per data set, ``produced_by``.
+    """
+    if sets is not None and not isinstance(sets, str):
+        sets = [s if isinstance(s, str) else "+".join(_c.text_list("sets", s) or []) for s in sets]
+    kw = {
+        "reversals": _c.table("reversals", reversals, _native.REVERSAL_ROW),
+        "speeds": _c.table("speeds", speeds, _native.SPEED_ROW),
+        "speeds_robot": _c.path("speeds_robot", speeds_robot),
+        "model": _c.text("model", model),
+        "segments": _c.whole("segments", segments),
+        "geometry": _c.texts("geometry", geometry),
+        "sets": _c.texts("sets", sets),
+        "fluid": _c.texts("fluid", fluid),
+        "wall_start_um": _c.real("wall_start_um", wall_start_um),
+        "speed_sd_um_s": None if speed_sd_um_s is None else _c.number_list("speed_sd_um_s", speed_sd_um_s),
+        "leave_one_out": _c.flag("leave_one_out", leave_one_out),
+        "sd": _c.text("sd", sd),
+        "threads": _c.threads(threads),
+    }
+    _c.robot(kw, robot, set)
+    return _document(_call("discriminate", kw, progress))
 
 
 def indent(

@@ -17,6 +17,7 @@ __all__ = [
     "default_robot",
     "design_reversal",
     "design_steer",
+    "discriminate",
     "field",
     "field_map",
     "fit",
@@ -72,6 +73,8 @@ def fit(robot: RobotArg = None, reversals: Measurements = None, speeds: Measurem
 def uncertainty(vary: Union[str, Sequence[str], None] = None, groups: Measurements = None, robot: RobotArg = None, geometry: Optional[str] = None, samples: Optional[int] = None, seed: Optional[int] = None, speed_at: GridArg = None, bins: Optional[int] = None, model: Optional[str] = None, beam: Optional[str] = None, segments: Optional[int] = None, threads: Optional[int] = None, *, set: Optional[Mapping[str, Any]] = None, progress: ProgressArg = None) -> Dict[str, Any]: ...
 
 def compare(robot: RobotArg = None, reversals: Measurements = None, speeds: Measurements = None, speeds_robot: Optional[PathArg] = None, models: Union[str, Sequence[str], None] = None, geometry: Union[str, Sequence[str], None] = None, segments: Optional[int] = None, sd: Optional[str] = None, threads: Optional[int] = None, *, set: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]: ...
+
+def discriminate(robot: RobotArg = None, reversals: Measurements = None, speeds: Measurements = None, speeds_robot: Optional[PathArg] = None, model: Optional[str] = None, segments: Optional[int] = None, geometry: Union[str, Sequence[str], None] = None, sets: Union[str, Sequence[Union[str, Sequence[str]]], None] = None, fluid: Union[str, Sequence[str], None] = None, wall_start_um: Optional[float] = None, speed_sd_um_s: Optional[Sequence[float]] = None, leave_one_out: Optional[bool] = None, sd: Optional[str] = None, threads: Optional[int] = None, *, set: Optional[Mapping[str, Any]] = None, progress: ProgressArg = None) -> Dict[str, Any]: ...
 
 def indent(curves: Union[PathArg, Sequence[PathArg]], tip: Optional[str] = None, tip_radius_um: Optional[float] = None, tip_modulus_pa: Optional[float] = None, tip_poisson: Optional[float] = None, sample_poisson: Optional[float] = None, epsilon: Optional[float] = None, fit_fraction: Optional[float] = None, robot: RobotArg = None, *, set: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]: ...
 

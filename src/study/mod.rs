@@ -5,6 +5,7 @@
 
 pub mod compare;
 pub mod design;
+pub mod discriminate;
 pub mod field;
 pub mod fit;
 pub mod indentation;

@@ -130,6 +130,20 @@ fn fit_reversals(
     predictor: &Predictor,
     measured: Series,
 ) -> Chart {
+    let curves: Vec<(String, &FitResult)> =
+        results.iter().map(|(r, _)| (fitted_label(r), r)).collect();
+    reversal_chart(&curves, data, predictor, measured)
+}
+
+/// The measured reversal frequencies (`measured`, and the groups without
+/// one at the band's top) and each labelled fit's model: a curve along the
+/// ratio for the steady model, the fitted points for the time-domain one.
+pub fn reversal_chart(
+    curves: &[(String, &FitResult)],
+    data: &FitData,
+    predictor: &Predictor,
+    measured: Series,
+) -> Chart {
     let mut chart = Chart::default();
     let (lo, hi) = data
         .reversals
@@ -139,7 +153,7 @@ fn fit_reversals(
         });
     let ratios = ratio_grid((lo - 0.1).max(1.0), hi + 0.1, 61);
     let steady = predictor.model.is_steady();
-    for (k, (r, _)) in results.iter().enumerate() {
+    for (k, (label, r)) in curves.iter().enumerate() {
         let points = if steady {
             steady_reversal_curve(&r.robot, r.geometry, &ratios)
         } else {
@@ -158,14 +172,16 @@ fn fit_reversals(
             SeriesStyle::Markers
         };
         chart.series.push(series(
-            fitted_label(r),
+            label.clone(),
             points,
             style,
             PALETTE[k % PALETTE.len()],
         ));
     }
     chart.series.push(measured);
-    let band = results[0].0.robot.drive.band_hz;
+    let band = curves
+        .first()
+        .map_or([1.0, 20.0], |c| c.1.robot.drive.band_hz);
     no_reversal_groups(&mut chart, data, band);
     chart.title = "reversal frequency: measured and fitted".into();
     chart.x_label = "length ratio l_long / l_short".into();
@@ -213,14 +229,21 @@ fn no_reversal_series(
 }
 
 fn fit_speeds(results: &[(FitResult, Option<Vec<HeldOut>>)], data: &FitData) -> Chart {
+    let curves: Vec<(String, &FitResult)> =
+        results.iter().map(|(r, _)| (fitted_label(r), r)).collect();
+    speed_chart(&curves, data)
+}
+
+/// The measured speeds and each labelled fit's predicted speeds.
+pub fn speed_chart(curves: &[(String, &FitResult)], data: &FitData) -> Chart {
     let mut chart = Chart::default();
-    for (k, (r, _)) in results.iter().enumerate() {
+    for (k, (label, r)) in curves.iter().enumerate() {
         let points: Vec<(f64, f64)> = r
             .residuals
             .iter()
             .filter_map(|x| Some((x.observation.frequency_hz?, x.predicted?)))
             .collect();
-        let label = fitted_label(r);
+        let label = label.clone();
         let colour = PALETTE[k % PALETTE.len()];
         chart
             .series

@@ -483,3 +483,75 @@ fn compare_writes_tables_with_residuals_and_pictures() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn discriminate_refuses_bad_input_by_name_value_and_range_and_leaves_nothing() {
+    use crate::common::rejected;
+    let quick = [
+        "discriminate",
+        "--sets",
+        "quick",
+        "--geometry",
+        "fixed-long",
+    ];
+    let with = |more: &[&'static str]| -> Vec<&'static str> {
+        quick.iter().chain(more).copied().collect()
+    };
+    rejected(
+        &with(&["--speed-sd-um-s", "0"]),
+        &[],
+        &["--speed-sd-um-s", "0", "> 0"],
+    );
+    rejected(
+        &with(&["--speed-sd-um-s", "2,2"]),
+        &[],
+        &["--speed-sd-um-s", "listed twice"],
+    );
+    rejected(
+        &with(&["--wall-start-um", "-3"]),
+        &[],
+        &["--wall-start-um", "-3", "> 0"],
+    );
+    rejected(
+        &with(&["--fluid", "honey"]),
+        &[],
+        &["--fluid", "honey", "unbounded, near-wall"],
+    );
+    rejected(&with(&["--model", "exact"]), &[], &["--model", "exact"]);
+    rejected(
+        &with(&["--model", "steady,nonlinear"]),
+        &[],
+        &["--model", "one model"],
+    );
+    rejected(
+        &["discriminate", "--sets", "radius_um+ratio"],
+        &[],
+        &["--sets", "'ratio' cannot be fitted"],
+    );
+    rejected(
+        &["discriminate", "--sets", "radius_um,radius_um"],
+        &[],
+        &["--sets", "listed twice"],
+    );
+    rejected(
+        &["discriminate", "--sets", "radius_um+radius_um"],
+        &[],
+        &["--sets", "twice"],
+    );
+    rejected(
+        &["discriminate", "--sets", "radius_um,,viscosity_pa_s"],
+        &[],
+        &["--sets", "empty item"],
+    );
+    rejected(
+        &["discriminate", "--reversals", "none.csv"],
+        &[],
+        &["--reversals", "none.csv"],
+    );
+    // A near-wall start closer than the heads allow, named by its setting.
+    rejected(
+        &with(&["--fluid", "near-wall", "--wall-start-um", "10"]),
+        &[],
+        &["wall_distance_um", "10"],
+    );
+}

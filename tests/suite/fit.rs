@@ -286,8 +286,11 @@ fn reversals_of(truth: &Robot, geometry: Geometry, ratio_sd: Option<f64>) -> Fit
 
 #[test]
 fn the_ratio_sd_widens_each_residual_by_the_models_slope() {
-    // sd_eff^2 = sd_f^2 + (df/dr)^2 sd_r^2, the slope by an independent
-    // central difference of the fitted robot's reversal frequency.
+    // sd_eff^2 = sd_f^2 + (df/dr)^2 sd_r^2. The fit takes the slope from
+    // the implicit-function theorem, -(dU/dr)/(dU/df) at the root; the
+    // reference here is independent: central differences of the fitted
+    // robot's reversal frequency itself (root searches), Richardson-
+    // extrapolated from the steps h and h/2 (error O(h^4)).
     let mut data = reversals_of(&truth(), Geometry::FixedShort, Some(0.1));
     for (k, r) in data.reversals.iter_mut().enumerate() {
         *r.reversal_hz.as_mut().unwrap() += [0.3, -0.2, 0.25, -0.1][k];
@@ -298,13 +301,14 @@ fn the_ratio_sd_widens_each_residual_by_the_models_slope() {
         let ratio = res.observation.ratio;
         let h = twotail::fit::RATIO_STEP;
         let f = |x: f64| p.first_reversal(&r.robot.with_ratio(x)).unwrap().unwrap();
-        let slope = (f(ratio + h) - f(ratio - h)) / (2.0 * h);
+        let d = |h: f64| (f(ratio + h) - f(ratio - h)) / (2.0 * h);
+        let slope = (4.0 * d(h / 2.0) - d(h)) / 3.0;
         let want = SD_HZ.hypot(slope * 0.1);
         let got = res.sd_effective.unwrap();
-        assert!((got / want - 1.0).abs() < 1e-9, "{ratio}: {got} vs {want}");
+        assert!((got / want - 1.0).abs() < 1e-6, "{ratio}: {got} vs {want}");
         assert!(got > SD_HZ * 1.01, "the slope must matter: {got}");
-        let z = (res.predicted.unwrap() - res.observation.observed) / want;
-        assert!((res.normalized.unwrap() - z).abs() < 1e-9);
+        let z = (res.predicted.unwrap() - res.observation.observed) / got;
+        assert!((res.normalized.unwrap() - z).abs() < 1e-12);
     }
     // chi2 is the sum of the widened residuals, and the fit's p-value is
     // the chi-square tail with 3 dof: Q(3/2, x/2) = erfc(sqrt(x/2)) +

@@ -816,6 +816,27 @@ fn compare_models() {
     case.check();
 }
 
+// ---------------------------------------------------------- discriminate
+
+#[test]
+fn discriminate_quick() {
+    // The named quick subset: two sets, one geometry, unbounded fluid, with
+    // leave-one-out; every output and the printed verdicts.
+    let mut case = Case::new("discriminate_quick");
+    case.run_recording_stdout(&[
+        "discriminate",
+        "--sets",
+        "quick",
+        "--geometry",
+        "fixed-long",
+        "--fluid",
+        "unbounded",
+        "--out",
+        "d",
+    ]);
+    case.check();
+}
+
 // ----------------------------------------------------------------- merge
 
 #[test]

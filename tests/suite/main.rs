@@ -12,6 +12,7 @@ mod cli_calibrate;
 mod cli_conveniences;
 mod coil_models;
 mod design;
+mod discriminate;
 mod domains;
 mod experiments;
 mod fit;

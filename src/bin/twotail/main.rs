@@ -59,6 +59,9 @@ enum Command {
     /// The paper's measurements, the paper's model and this project's models side by side:
     /// reversal frequencies and speeds, residuals, pictures.
     Compare(cmd::compare::CompareArgs),
+    /// Which model explains the measurements: every variant fitted to the reversals alone, the
+    /// speeds alone and jointly (at several assumed speed sds), with AIC and leave-one-out.
+    Discriminate(cmd::discriminate::DiscriminateArgs),
     /// Join the parts folders of a sharded `sweep`, `reversal`, `uncertainty` or `design steer`
     /// into its output, byte for byte that of one unsharded run; refuses incomplete or
     /// mismatched sets.
@@ -133,6 +136,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Uncertainty(a) => cmd::uncertainty::uncertainty(a),
         Command::Design(a) => cmd::design::design(a),
         Command::Compare(a) => cmd::compare::compare(a),
+        Command::Discriminate(a) => cmd::discriminate::discriminate(a),
         Command::Merge(a) => cmd::merge::merge(a),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut command(), "twotail", &mut std::io::stdout());

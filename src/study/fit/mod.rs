@@ -38,6 +38,7 @@
 //! here the Levenberg-Marquardt runs and the identifiability analysis.
 
 mod ask;
+mod implicit;
 mod outputs;
 mod problem;
 pub mod render;

@@ -375,7 +375,7 @@ impl Problem<'_> {
 
     /// [`Self::predict`], the residual weighted by `weight` if given (no
     /// slope computed) or by the effective sd at `robot`.
-    fn predict_weighted(
+    pub(super) fn predict_weighted(
         &self,
         robot: &Robot,
         o: &Observation,
@@ -416,9 +416,10 @@ impl Problem<'_> {
     /// The reversal frequency `value` of `o` with its effective sd:
     /// `sd_eff^2 = sd_f^2 + (df/dr)^2 sd_r^2` (effective variance; Orear
     /// 1982), the slope `df/dr` of the model's reversal frequency in the
-    /// ratio by central differences over `RATIO_STEP` (one-sided at the
-    /// ratio's domain edge or where one side has no reversal; the sd alone
-    /// where neither has one).
+    /// ratio by the implicit-function theorem, `-(dU/dr) / (dU/df)` at the
+    /// root, `dU/dr` by central differences over the fit's step times the
+    /// ratio, at most `RATIO_STEP` (one-sided at the ratio's domain edge or
+    /// where one side cannot be built; the sd alone where neither can).
     fn weighted(&self, robot: &Robot, o: &Observation, value: f64) -> Result<Predicted> {
         let Some(sd_r) = o.ratio_sd else {
             return Ok(Predicted {
@@ -427,28 +428,10 @@ impl Problem<'_> {
                 slope_per_ratio: None,
             });
         };
-        // A side whose robot cannot be built (outside the ratio's domain, a
-        // wall too close for its tails) or evaluated has no value.
-        let at = |ratio: f64| -> Result<Option<f64>> {
-            if !crate::domain::RATIO.contains(ratio) {
-                return Ok(None);
-            }
-            let Ok(r) = self
-                .setup
-                .geometry
-                .robot(robot, ratio, o.short_length_um, &o.what())
-            else {
-                return Ok(None);
-            };
-            Ok(self.setup.predictor.first_reversal(&r).ok().flatten())
-        };
-        let h = RATIO_STEP;
-        let slope = match (at(o.ratio + h)?, at(o.ratio - h)?) {
-            (Some(up), Some(down)) => Some((up - down) / (2.0 * h)),
-            (Some(up), None) => Some((up - value) / h),
-            (None, Some(down)) => Some((value - down) / h),
-            (None, None) => None,
-        };
+        // The velocity is smooth (no root tolerance in it): a step as small
+        // as the model's accuracy allows, at most `RATIO_STEP`.
+        let h = RATIO_STEP.min(self.step() * o.ratio);
+        let slope = self.implicit_ratio_slope(robot, o, value, h)?;
         let spread = slope.map_or(0.0, |s| s * sd_r);
         Ok(Predicted {
             value,
@@ -507,23 +490,47 @@ impl LeastSquares for Problem<'_> {
             .collect())
     }
 
-    /// The Jacobian by finite differences in internal coordinates, every
-    /// perturbed point evaluated in parallel: central for the steady model
-    /// where the box allows, else one-sided inside the box, and a side that
-    /// cannot be evaluated replaced by the other one.
+    /// The Jacobian in internal coordinates: by the implicit-function
+    /// theorem for the reversal rows where the weights are fixed
+    /// ([`Problem::implicit_jacobian`]), else by finite differences of the
+    /// residuals.
     fn jacobian(&self, x: &[f64], r: &[f64]) -> Result<DMatrix<f64>> {
+        if let Some(w) = self.weights
+            && let Some(jac) = self.implicit_jacobian(x, r, w)?
+        {
+            return Ok(jac);
+        }
+        self.differences(x, r, &|xp| self.residuals(xp))
+    }
+}
+
+/// Values of every row at a point, `None` where they cannot be computed.
+pub(super) type RowValues<'a> = dyn Fn(&[f64]) -> Result<Option<Vec<f64>>> + Sync + 'a;
+
+impl Problem<'_> {
+    /// The Jacobian of the values `eval` gives (`base` at `x`) by finite
+    /// differences in internal coordinates, every perturbed point
+    /// evaluated in parallel: central for the steady model where the box
+    /// allows, else one-sided inside the box, and a side that cannot be
+    /// evaluated (`None`) replaced by the other one.
+    pub(super) fn differences(
+        &self,
+        x: &[f64],
+        base: &[f64],
+        eval: &RowValues,
+    ) -> Result<DMatrix<f64>> {
         let (lo, hi) = bounds_internal(self);
         let points = self.perturbations(x, &lo, &hi);
-        // Every perturbed point, evaluated in parallel.
+        let shifted = |j: usize, d: f64| {
+            let mut xp = x.to_vec();
+            xp[j] += d;
+            xp
+        };
         let values: Vec<Option<Vec<f64>>> = points
             .par_iter()
-            .map(|&(j, d, _)| {
-                let mut xp = x.to_vec();
-                xp[j] += d;
-                self.residuals(&xp)
-            })
+            .map(|&(j, d, _)| eval(&shifted(j, d)))
             .collect::<Result<_>>()?;
-        let mut jac = DMatrix::zeros(r.len(), x.len());
+        let mut jac = DMatrix::zeros(base.len(), x.len());
         let mut k = 0;
         while k < points.len() {
             let (j, d, central) = points[k];
@@ -531,13 +538,13 @@ impl LeastSquares for Problem<'_> {
             let opposite;
             let minus = if central {
                 values[k + 1].as_deref()
-            } else if plus.is_none() {
-                opposite = self.opposite(x, j, d, (&lo, &hi))?;
+            } else if plus.is_none() && (lo[j]..=hi[j]).contains(&(x[j] - d)) {
+                opposite = eval(&shifted(j, -d))?;
                 opposite.as_deref()
             } else {
                 None
             };
-            let column = difference(r, d, plus, minus).ok_or_else(|| Error::Numerical {
+            let column = difference(base, d, plus, minus).ok_or_else(|| Error::Numerical {
                 what: format!(
                     "the Jacobian of the fit: the model cannot be evaluated next to {}",
                     self.setup.unknowns[j].parameter
@@ -580,23 +587,6 @@ impl Problem<'_> {
             }
         }
         points
-    }
-
-    /// The residuals at `x - d e_j`, `None` outside the box `(lo, hi)` or
-    /// where they cannot be evaluated.
-    fn opposite(
-        &self,
-        x: &[f64],
-        j: usize,
-        d: f64,
-        (lo, hi): (&[f64], &[f64]),
-    ) -> Result<Option<Vec<f64>>> {
-        let mut xp = x.to_vec();
-        xp[j] -= d;
-        if xp[j] < lo[j] || xp[j] > hi[j] {
-            return Ok(None);
-        }
-        self.residuals(&xp)
     }
 }
 

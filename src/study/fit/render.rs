@@ -33,7 +33,7 @@ pub fn headline_stderr(e: &Estimate, r: &FitResult) -> Option<(f64, String)> {
 
 /// `v` to `n` significant digits, fixed from 1e-3 to 1e6 (`153.2`), else
 /// scientific (`1.53e-9`).
-fn sig(v: f64, n: usize) -> String {
+pub(crate) fn sig(v: f64, n: usize) -> String {
     let magnitude = v.abs().log10().floor();
     if v == 0.0 || !v.is_finite() || !(-3.0..6.0).contains(&magnitude) {
         return if v == 0.0 {

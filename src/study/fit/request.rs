@@ -12,6 +12,7 @@ use crate::error::{Error, Result};
 use crate::robot::Robot;
 use crate::study::fit::render::{Fitted, statistics_text};
 use crate::study::predict::Predictor;
+use rayon::prelude::*;
 
 /// Everything a calibration depends on.
 #[derive(Debug, Clone)]
@@ -221,22 +222,31 @@ impl FitRequest {
         }
         self.check()?;
         let names: Vec<&str> = self.parameters.iter().map(|p| p.name()).collect();
-        let mut results = Vec::new();
-        for setup in self.setups()? {
+        let setups = self.setups()?;
+        for setup in &setups {
             let (geometry, model) = (setup.geometry, setup.predictor.model.name());
             note(&format!(
-                "fitting {} ({model} model, geometry {geometry})",
-                names.join(",")
+                "fitting {} ({model} model, geometry {geometry}){}",
+                names.join(","),
+                if self.leave_one_out {
+                    ", with leave-one-out"
+                } else {
+                    ""
+                }
             ));
-            let r = fit(&self.data, &setup)?;
-            let loo = if self.leave_one_out {
-                note(&format!("leave-one-out, geometry {geometry}"));
-                Some(leave_one_out(&self.data, &setup)?)
-            } else {
-                None
-            };
-            results.push((r, loo));
         }
+        // The hypotheses in parallel, each fit parallel inside.
+        let results: Vec<Fitted> = setups
+            .par_iter()
+            .map(|setup| {
+                let r = fit(&self.data, setup)?;
+                let loo = self
+                    .leave_one_out
+                    .then(|| leave_one_out(&self.data, setup))
+                    .transpose()?;
+                Ok((r, loo))
+            })
+            .collect::<Result<_>>()?;
         let best = (0..results.len())
             .min_by(|&a, &b| results[a].0.chi_square.total_cmp(&results[b].0.chi_square))
             .unwrap_or(0);

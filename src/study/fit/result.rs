@@ -9,6 +9,7 @@ use crate::data::parameter::Parameter;
 use crate::error::{Error, Result};
 use crate::numerics::stats::GoodnessOfFit;
 use crate::robot::Robot;
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// A fitted parameter.
@@ -387,8 +388,9 @@ pub fn leave_one_out(data: &FitData, setup: &FitSetup) -> Result<Vec<HeldOut>> {
             message: "needs at least 2 observations (with one, skip it: --no-loo)".into(),
         });
     }
-    // Rounds run one after the other; each fit is parallel inside.
+    // Rounds run in parallel, and each fit is parallel inside.
     (0..obs.len())
+        .into_par_iter()
         .map(|k| {
             let rest: Vec<Observation> = obs
                 .iter()

@@ -3,6 +3,7 @@
 
 pub mod compare;
 pub mod design;
+pub mod discriminate;
 pub mod field;
 pub mod field_map;
 pub mod fit;
