@@ -144,7 +144,8 @@ pub struct DiscriminateRequest {
     /// Robot for the speeds: a robot file or a shipped robot's name; default: figure5.
     #[cfg_attr(feature = "cli", arg(long, value_name = "FILE|NAME"))]
     pub speeds_config: Option<PathBuf>,
-    /// Measured reversal frequencies (ratio,reversal_hz,sd_hz[,ratio_sd]); default: Figure 6.
+    /// Measured reversal frequencies (ratio,reversal_hz,sd_hz, optionally ratio_sd); default:
+    /// Figure 6.
     #[cfg_attr(feature = "cli", arg(long, value_name = "FILE", value_parser = measured_file))]
     pub reversals: Option<Measured>,
     /// Measured speeds (ratio,frequency_hz,velocity_um_s,sd_um_s); default: Figure 5.
