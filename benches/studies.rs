@@ -1,6 +1,6 @@
 //! The studies researchers wait on, each as the library runs it for its
 //! command: a three-hypothesis fit, a small uncertainty run, the field map
-//! of the turns, and one robot's first reversal (the scan that fit,
+//! of the turns, the quick discrimination subset, and one robot's first reversal (the scan that fit,
 //! uncertainty and design repeat per robot).
 //!
 //! `cargo bench --bench studies`. Whole-process figures for the commands
@@ -62,6 +62,25 @@ fn field_map_turns(c: &mut Criterion) {
     group.finish();
 }
 
+fn discriminate_quick(c: &mut Criterion) {
+    use twotail::study::discriminate::DiscriminateRequest;
+    let spec = DiscriminateRequest {
+        sets: "quick".into(),
+        geometry: "fixed-long".into(),
+        fluids: "unbounded".into(),
+        leave_one_out: false,
+        ..DiscriminateRequest::default()
+    }
+    .spec()
+    .unwrap();
+    let mut group = c.benchmark_group("studies");
+    group.sample_size(10);
+    group.bench_function("discriminate_quick_without_loo", |b| {
+        b.iter(|| black_box(spec.compute(&twotail::Silent).unwrap()))
+    });
+    group.finish();
+}
+
 fn first_reversal(c: &mut Criterion) {
     let (p, robot) = (Predictor::steady(), Robot::default().with_ratio(1.5));
     c.bench_function("studies/first_reversal_steady", |b| {
@@ -74,6 +93,7 @@ criterion_group!(
     first_reversal,
     fit_three_geometries,
     uncertainty_200_samples,
-    field_map_turns
+    field_map_turns,
+    discriminate_quick
 );
 criterion_main!(benches);

@@ -422,8 +422,11 @@ pub(crate) enum Method {
     Series,
 }
 
-/// The two unit solutions behind a joint response.
+/// The two unit solutions behind a joint response. (Kept unboxed, the
+/// series variant larger: one is built per tail and point, and a box
+/// would cost an allocation each.)
 #[derive(Debug, Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
 enum Repr {
     /// Mode coefficients, and the modes' values `E_k(x0)`, `E_k(x1)`.
     Modal {
@@ -439,8 +442,10 @@ enum Repr {
     },
 }
 
-/// One solution, in the representation it was solved in.
+/// One solution, in the representation it was solved in (unboxed, as
+/// [`Repr`]).
 #[derive(Debug, Clone, Copy)]
+#[allow(clippy::large_enum_variant)]
 enum Shape {
     Modal {
         ends: [[C; 2]; 4],

@@ -49,6 +49,9 @@ pub(crate) struct SeriesResponse {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct SeriesTail {
     a: [[C; 4]; 4],
+    /// The columns of the nonzero entries of each row of `a`, in order,
+    /// and how many there are.
+    nonzero: [([u8; 4], u8); 4],
     len: f64,
     x0: f64,
     /// `xi` of the joint: 0 or 1.
@@ -85,6 +88,7 @@ impl SeriesTail {
         ];
         SeriesTail {
             a,
+            nonzero: nonzero_of(&a),
             len,
             x0,
             xi_joint: if joint == End::Lower { 0.0 } else { 1.0 },
@@ -95,8 +99,12 @@ impl SeriesTail {
         }
     }
 
+    /// `A s`, each row summed from 0 over its nonzero entries in column
+    /// order: the same bits as the dense sum over all four (a product with
+    /// a zero entry is a signed zero, and a sum started at +0 never becomes
+    /// -0, so adding one changes nothing), in a third of the work.
     fn apply(&self, s: &[C; 4]) -> [C; 4] {
-        std::array::from_fn(|i| (0..4).map(|k| self.a[i][k] * s[k]).sum())
+        product(&self.a, &self.nonzero, s)
     }
 
     /// `exp(A d) s` by its Taylor series, `|d| <= 1`.
@@ -209,6 +217,33 @@ impl SeriesTail {
     }
 }
 
+/// The columns of the nonzero entries of each row of `a`, and their count.
+fn nonzero_of(a: &[[C; 4]; 4]) -> [([u8; 4], u8); 4] {
+    std::array::from_fn(|i| {
+        let mut cols = [0u8; 4];
+        let mut n = 0u8;
+        for (k, entry) in (0u8..).zip(&a[i]) {
+            if *entry != C::default() {
+                cols[usize::from(n)] = k;
+                n += 1;
+            }
+        }
+        (cols, n)
+    })
+}
+
+/// `a s` over the nonzero entries `nonzero` of `a` ([`SeriesTail::apply`]).
+fn product(a: &[[C; 4]; 4], nonzero: &[([u8; 4], u8); 4], s: &[C; 4]) -> [C; 4] {
+    std::array::from_fn(|i| {
+        let (cols, n) = &nonzero[i];
+        let mut sum = C::default();
+        for &k in &cols[..usize::from(*n)] {
+            sum += a[i][usize::from(k)] * s[usize::from(k)];
+        }
+        sum
+    })
+}
+
 /// 16-point Gauss-Legendre nodes and weights on `[0, 1]`, increasing:
 /// [`quadrature::gauss_legendre`] with `P_n'` of the weights at the last
 /// Newton iterate, mapped by `xi = (1 - x) / 2`.
@@ -223,6 +258,33 @@ fn gauss_legendre() -> &'static [(f64, f64); 16] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_sparse_product_has_the_bits_of_the_dense_sum() {
+        // Signed zeros, ones and ordinary values in the state, and matrices
+        // with and without their optional entries (eps, r).
+        let zero = C::default();
+        let values = [0.0, -0.0, 1.0, -2.5, 3.0e-7, -1.0e5];
+        let pick = |i: usize| C::new(values[i % 6], values[(i / 6) % 6]);
+        for (eps, r) in [(0.0, 0.0), (1e-3, 0.2), (0.0, -0.5), (2.0, 0.0)] {
+            let a = [
+                [zero, C::from(1.0), zero, C::from(eps)],
+                [zero, zero, C::from(1.0), zero],
+                [zero, C::from(-r), zero, -C::from(1.0)],
+                [C::new(-0.3, 0.7), zero, zero, zero],
+            ];
+            let nonzero = nonzero_of(&a);
+            for seed in 0..1296 {
+                let s: [C; 4] = std::array::from_fn(|k| pick(seed * 7 + k * 13));
+                let dense: [C; 4] = std::array::from_fn(|i| (0..4).map(|k| a[i][k] * s[k]).sum());
+                let sparse = product(&a, &nonzero, &s);
+                for i in 0..4 {
+                    let bits = |c: C| (c.re.to_bits(), c.im.to_bits());
+                    assert_eq!(bits(dense[i]), bits(sparse[i]), "eps {eps}, r {r}, {s:?}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn gauss_legendre_integrates_polynomials_exactly() {

@@ -85,46 +85,82 @@ fn consistent(fits: &[(&super::Variant, &crate::study::fit::render::Fitted)]) ->
     }
 }
 
-/// The parameters that the fits of `data` (at `sd`) set aside, each with
-/// the number of variants that fit it and set it aside.
-fn set_aside(d: &Discrimination, data: DataSet, sd: Option<f64>) -> Vec<(Parameter, usize, usize)> {
-    let fits = fitted(d, data, sd);
-    let mut out: Vec<(Parameter, usize, usize)> = Vec::new();
-    for (v, (r, _)) in &fits {
-        for p in &v.parameters {
+/// A parameter some fits of one data set set aside: how many variants fit
+/// it, how many set it aside, and the other parameters of those.
+struct SetAside {
+    parameter: Parameter,
+    fitted: usize,
+    aside: usize,
+    beside: Vec<Parameter>,
+}
+
+/// The parameters that the fits of `data` (at `sd`) set aside.
+fn set_aside(d: &Discrimination, data: DataSet, sd: Option<f64>) -> Vec<SetAside> {
+    let mut out: Vec<SetAside> = Vec::new();
+    for (v, (r, _)) in fitted(d, data, sd) {
+        for &p in &v.parameters {
             let aside = r
                 .estimates
                 .iter()
-                .any(|e| e.parameter == *p && !e.identifiable);
-            match out.iter_mut().find(|x| x.0 == *p) {
-                Some(x) => {
-                    x.1 += usize::from(aside);
-                    x.2 += 1;
+                .any(|e| e.parameter == p && !e.identifiable);
+            let i = match out.iter().position(|x| x.parameter == p) {
+                Some(i) => i,
+                None => {
+                    let fresh = SetAside {
+                        parameter: p,
+                        fitted: 0,
+                        aside: 0,
+                        beside: Vec::new(),
+                    };
+                    out.push(fresh);
+                    out.len() - 1
                 }
-                None => out.push((*p, usize::from(aside), 1)),
+            };
+            let x = &mut out[i];
+            x.fitted += 1;
+            if aside {
+                x.aside += 1;
+                let others = v.parameters.iter().filter(|&&q| q != p);
+                for &q in others {
+                    if !x.beside.contains(&q) {
+                        x.beside.push(q);
+                    }
+                }
             }
         }
     }
-    out.retain(|x| x.1 > 0);
+    out.retain(|x| x.aside > 0);
     out
+}
+
+/// Why a parameter was set aside, from where it was: in every variant that
+/// fits it (the data do not depend on it), or only beside some partners
+/// (the data see it and them through one combination).
+fn why(x: &SetAside) -> String {
+    let p = x.parameter;
+    if x.aside == x.fitted {
+        let n = x.fitted;
+        return format!("{p} in every variant that fits it ({n}: the data do not determine it)");
+    }
+    let names: Vec<&str> = x.beside.iter().map(|q| q.name()).collect();
+    format!(
+        "{p} in {} of the {} variants that fit it, only beside {} (the data see them through one combination)",
+        x.aside,
+        x.fitted,
+        names.join(", ")
+    )
 }
 
 /// The sentence on what `data` cannot identify.
 fn identifiability(d: &Discrimination, data: DataSet, sd: Option<f64>) -> String {
     let aside = set_aside(d, data, sd);
+    let label = data_label(data, sd);
     if aside.is_empty() {
-        return format!(
-            "- **{}**: every fitted parameter is identified in every variant.\n",
-            data_label(data, sd)
-        );
+        return format!("- **{label}**: every fitted parameter is identified in every variant.\n");
     }
-    let parts: Vec<String> = aside
-        .iter()
-        .map(|(p, n, of)| format!("{p} in {n} of the {of} variants that fit it"))
-        .collect();
+    let parts: Vec<String> = aside.iter().map(why).collect();
     format!(
-        "- **{}**: set aside as not identifiable: {}.\n",
-        data_label(data, sd),
+        "- **{label}**: set aside as not identifiable: {}.\n",
         parts.join("; ")
     )
 }

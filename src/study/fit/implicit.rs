@@ -42,15 +42,9 @@ impl Problem<'_> {
     /// of the unperturbed point; `None` where the robots are not valid or
     /// a value cannot be computed.
     fn row_values(&self, x: &[f64], roots: &[Option<f64>], w: &[f64]) -> Result<Option<Vec<f64>>> {
-        let robot = self.robot(x);
-        if robot.validate().is_err() {
+        let Some(robot) = self.valid_robot(x) else {
             return Ok(None);
-        }
-        if let Some(s) = self.setup.speed_robot_for(&robot)
-            && s.validate().is_err()
-        {
-            return Ok(None);
-        }
+        };
         let value = |i: usize| -> Result<Option<f64>> {
             let o = &self.observations[i];
             match roots[i] {

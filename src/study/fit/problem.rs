@@ -467,15 +467,20 @@ impl Problem<'_> {
     }
 }
 
+impl Problem<'_> {
+    /// The reference robot at `x`, `None` unless it and the speed robot
+    /// made from it are valid (a trial point a fit refuses).
+    pub(super) fn valid_robot(&self, x: &[f64]) -> Option<Robot> {
+        let robot = self.robot(x);
+        let speed_robot = self.setup.speed_robot_for(&robot);
+        let valid = robot.validate().is_ok() && speed_robot.is_none_or(|s| s.validate().is_ok());
+        valid.then_some(robot)
+    }
+}
+
 impl LeastSquares for Problem<'_> {
     fn residuals(&self, x: &[f64]) -> Result<Option<Vec<f64>>> {
-        let robot = self.robot(x);
-        if robot.validate().is_err() {
-            return Ok(None);
-        }
-        if let Some(s) = self.setup.speed_robot_for(&robot)
-            && s.validate().is_err()
-        {
+        if self.valid_robot(x).is_none() {
             return Ok(None);
         }
         // A trial point where a row's robot is not valid (a tail too short
