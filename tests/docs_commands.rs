@@ -98,7 +98,7 @@ const SKIP: &[(&str, &str)] = &[
     ),
     (
         "twotail discriminate",
-        "the full discrimination study, 249 variants x 5 fits with leave-one-out: about 20 minutes on two cores",
+        "the full discrimination study, 249 variants x 5 fits with leave-one-out: 49 minutes on a busy two-core machine",
     ),
     (
         "twotail discriminate --sets paper",
