@@ -194,6 +194,28 @@ impl DiscriminateSpec {
             .flatten()
     }
 
+    /// The speed sd override of the first joint fit (`None`: the data's
+    /// own), the fit the pictures draw.
+    pub fn first_joint_sd(&self) -> Option<f64> {
+        let joint = self.fits().into_iter().find(|f| f.0 == DataSet::Joint);
+        joint.and_then(|f| f.1)
+    }
+
+    /// What a face prints once the study `d`, computed in `elapsed_s`, has
+    /// written `outputs`: the verdicts, the files, the time.
+    pub fn report(
+        &self,
+        d: &Discrimination,
+        outputs: &crate::fs::Outputs,
+        elapsed_s: f64,
+    ) -> String {
+        let wrote = outputs.wrote();
+        format!(
+            "{}\n{wrote}computed in {elapsed_s:.1} s\n",
+            summary(self, d)
+        )
+    }
+
     /// How many fits the study runs (each leave-one-out round counted).
     pub fn fit_count(&self) -> usize {
         let checks = usize::from(self.leave_one_out);
@@ -360,17 +382,10 @@ impl DiscriminateSpec {
 
 impl Discrimination {
     /// The variant of lowest AIC among the fits of `data` at the speed sd
-    /// `speed_sd` (any sd if `None`), and its cell.
+    /// `speed_sd` (`None` for the reversals alone), and its fit.
     pub fn best(&self, data: DataSet, speed_sd: Option<f64>) -> Option<(&Variant, &Fitted)> {
-        self.variants
-            .iter()
-            .zip(&self.cells)
-            .filter_map(|(v, cells)| {
-                let c = cells.iter().find(|c| {
-                    c.data == data && (speed_sd.is_none() || c.speed_sd_um_s == speed_sd)
-                })?;
-                Some((v, c.outcome.as_ref().ok()?))
-            })
+        report::fitted(self, data, speed_sd)
+            .into_iter()
             .min_by(|a, b| a.1.0.goodness.aic.total_cmp(&b.1.0.goodness.aic))
     }
 }

@@ -22,11 +22,7 @@ pub const LOO_SHOWN: f64 = 10.0;
 /// The joint fits of lowest AIC (at most [`DRAWN`]), labelled
 /// `#12 fixed-long, near wall: radius 2.75 ± 0.11 µm`.
 fn best_joint<'a>(spec: &DiscriminateSpec, d: &'a Discrimination) -> Vec<(String, &'a FitResult)> {
-    let sd = spec
-        .fits()
-        .iter()
-        .find(|f| f.0 == DataSet::Joint)
-        .and_then(|f| spec.effective_sd(DataSet::Joint, f.1));
+    let sd = spec.effective_sd(DataSet::Joint, spec.first_joint_sd());
     let mut fits = fitted(d, DataSet::Joint, sd);
     fits.sort_by(|a, b| a.1.0.goodness.aic.total_cmp(&b.1.0.goodness.aic));
     fits.iter()
@@ -98,8 +94,7 @@ pub fn add_pictures(
 ) -> Result<()> {
     let ext = spec.picture_format.ext();
     let best = best_joint(spec, d);
-    let first = spec.fits().into_iter().find(|f| f.0 == DataSet::Joint);
-    let data = spec.data(DataSet::Joint, first.and_then(|f| f.1));
+    let data = spec.data(DataSet::Joint, spec.first_joint_sd());
     let mut charts = Vec::new();
     if let Some(measured) = measured_reversals(&data).filter(|_| !best.is_empty()) {
         let mut c = reversal_chart(&best, &data, &spec.predictor, measured);

@@ -32,11 +32,6 @@ pub fn discriminate(args: DiscriminateArgs) -> anyhow::Result<()> {
     let d = pool.install(|| spec.compute(&Bar::new("variants")))?;
     let outputs = pool.install(|| discrimination_outputs(&spec, &d, &args.out))?;
     outputs.commit()?;
-    crate::out(format!(
-        "{}\n{}computed in {:.1} s\n",
-        twotail::study::discriminate::summary(&spec, &d),
-        outputs.wrote(),
-        started.elapsed().as_secs_f64()
-    ))?;
+    crate::out(spec.report(&d, &outputs, started.elapsed().as_secs_f64()))?;
     Ok(())
 }
