@@ -47,6 +47,11 @@ impl Token {
         self.0.load(Ordering::Relaxed)
     }
 
+    /// True if `other` is this token or a clone of it (the same switch).
+    pub fn is_same(&self, other: &Token) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
+
     /// [`Error::Cancelled`] once this token is cancelled.
     ///
     /// # Errors

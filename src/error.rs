@@ -116,6 +116,16 @@ impl Error {
         }
     }
 
+    /// The setting or field an input error names (`tails.radius_um`,
+    /// `ratio`), for a face that shows the message beside its control;
+    /// `None` for other errors.
+    pub fn setting(&self) -> Option<&str> {
+        match self {
+            Error::InvalidParameter { name, .. } | Error::InvalidInput { name, .. } => Some(name),
+            _ => None,
+        }
+    }
+
     /// True for errors caused by the user's input (the CLI exits with 2 on
     /// these), false for numerical failures.
     pub fn is_input_error(&self) -> bool {

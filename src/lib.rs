@@ -50,6 +50,8 @@
 //! | | measurements, the paper's model and ours side by side | [`study::compare`] | |
 //! | | one robot in the time domain; indentation sets | [`study::simulate`], [`study::indentation`] | paper Eqs. 4-5 |
 //! | run | whole, sharded, resumed and merged studies: [`JobSpec`], [`run()`], [`merge()`]; in memory: [`run::compute`]; a finished study's files and summary: [`run::finished`], [`run::merge_into`] | [`mod@run`] | |
+//! | | the explorer's view: map, point, design, exports and the command that reproduces them | [`run::explore`] | |
+//! | face | the explorer's server, `twotail serve` (feature `serve`) | `serve` | docs/explorer.md |
 //! | data | the paper's measurements as files, typed readers | [`data::experiment`] | [docs/model.md section 7](crate::model_doc#7-measurements-in-the-paper) |
 //! | | parameters by name, tail-length hypotheses, tables, Oliver-Pharr | [`data`] | |
 //! | numerics | Rosenbrock integrator, Brent, Levenberg-Marquardt, random streams | [`numerics`] | Shampine & Reichelt 1997, Brent 1973, Moré 1978 |
@@ -101,7 +103,8 @@
 //!
 //! ## Features
 //! `cli` (default) builds the `twotail` binary and pulls in clap, indicatif,
-//! anyhow and plotters (through `plot`). With `default-features = false` the
+//! anyhow and plotters (through `plot`); `serve` (default) adds the
+//! explorer, `twotail serve` (axum and tokio). With `default-features = false` the
 //! library needs only nalgebra, num-complex, rayon, serde, serde_json, csv,
 //! tempfile and thiserror.
 
@@ -123,6 +126,8 @@ pub mod progress;
 pub mod reference;
 pub mod robot;
 pub mod run;
+#[cfg(feature = "serve")]
+pub mod serve;
 pub mod study;
 pub mod swim;
 pub mod swimmer;

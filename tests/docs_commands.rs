@@ -37,6 +37,7 @@ const DOCS: &[&str] = &[
     "README.md",
     "docs/guide.md",
     "docs/cluster.md",
+    "docs/explorer.md",
     "docs/verification.md",
     "python/README.md",
 ];
@@ -44,6 +45,22 @@ const DOCS: &[&str] = &[
 /// Commands of the documents that are not run, each with the reason. Only
 /// installs, commands that never exit and runs over a minute belong here.
 const SKIP: &[(&str, &str)] = &[
+    (
+        "twotail serve",
+        "a server: runs until Ctrl-C (tests/suite/serve.rs runs it)",
+    ),
+    (
+        "twotail serve --host 0.0.0.0 --allow-host lab-pc --allow-host 10.0.0.7",
+        "a server on every interface: runs until Ctrl-C",
+    ),
+    (
+        "cargo bench --bench serve",
+        "a benchmark: minutes of timing runs",
+    ),
+    (
+        "python tests/browser/bench_redraw.py",
+        "a benchmark in a browser: needs Playwright and Chromium (CI runs the browser test)",
+    ),
     (
         "cargo install --path .",
         "an install: puts the twotail binary into ~/.cargo/bin",

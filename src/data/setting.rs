@@ -45,6 +45,11 @@ pub const SETTINGS: [&str; 16] = [
 /// The settings a robot file may leave out, which `none` removes.
 const OPTIONAL: [&str; 2] = ["tails.long_radius_um", "fluid.wall_distance_um"];
 
+/// True for a setting a robot file may leave out (`none` removes it).
+pub fn is_optional(path: &str) -> bool {
+    OPTIONAL.contains(&path)
+}
+
 /// One `NAME=VALUE`, parsed: the setting's path and its new value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Assignment {

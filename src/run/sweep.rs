@@ -565,7 +565,7 @@ fn finish_set(
     let prov = super::provenance::text(manifest)?;
     set.write(&super::provenance::provenance_path(out), prov.as_bytes())?;
     if let (Some((p, size)), Some(rows)) = (picture, &reversals) {
-        set.write_with(p, |tmp| draw_sweep(spec, output, rows, (tmp, size)))?;
+        set.write_with(p, |tmp| draw_sweep(spec, output, rows, (tmp, size).into()))?;
     }
     set.commit()?;
     Ok(SweepWritten {
@@ -699,7 +699,7 @@ fn draw_sweep(
     spec: &SweepSpec,
     output: &SweepOutput,
     rows: &[ReversalRow],
-    p: (&Path, crate::plot::PictureSize),
+    p: crate::plot::PictureFile<'_>,
 ) -> Result<()> {
     let title = if spec.model.is_steady() {
         "mean velocity, steady model (+: long tail pushes)"
@@ -709,15 +709,31 @@ fn draw_sweep(
     crate::study::pictures::velocity_map(p, &output.sweep, rows, title)
 }
 
+/// The bytes of the sweep's picture as `twotail sweep` draws it (the
+/// velocity map with the reversal curve `rows`, SVG or PNG by the
+/// extension of `name`, its own size), rendered in memory.
+///
+/// # Errors
+/// A failed picture; without the `plot` feature, always.
+pub fn sweep_picture(
+    spec: &SweepSpec,
+    output: &SweepOutput,
+    rows: &[ReversalRow],
+    name: &Path,
+) -> Result<Vec<u8>> {
+    let size = crate::plot::PictureSize::default();
+    crate::plot::render(name, size, |file| draw_sweep(spec, output, rows, file))
+}
+
 #[cfg(not(feature = "plot"))]
 fn draw_sweep(
     _: &SweepSpec,
     _: &SweepOutput,
     _: &[ReversalRow],
-    (p, _): (&Path, crate::plot::PictureSize),
+    p: crate::plot::PictureFile<'_>,
 ) -> Result<()> {
     Err(Error::InvalidInput {
-        name: p.display().to_string(),
+        name: p.path.display().to_string(),
         message: "pictures need the crate's `plot` feature".into(),
     })
 }

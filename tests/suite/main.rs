@@ -24,6 +24,7 @@ mod magnet;
 mod pictures;
 mod plot;
 mod run_library;
+mod serve;
 mod shard;
 mod steady_physics;
 mod steady_properties;

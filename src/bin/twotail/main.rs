@@ -62,6 +62,10 @@ enum Command {
     /// Which model explains the measurements: every variant fitted to the reversals alone, the
     /// speeds alone and jointly (at several assumed speed sds), with AIC and leave-one-out.
     Discriminate(cmd::discriminate::DiscriminateArgs),
+    /// The explorer: a local web page over the model (the velocity map, its reversal curve, a
+    /// point's shapes, the time-domain model, the inverse design, exports), until Ctrl-C.
+    #[cfg(feature = "serve")]
+    Serve(twotail::serve::ServeOptions),
     /// Join the parts folders of a sharded `sweep`, `reversal`, `uncertainty` or `design steer`
     /// into its output, byte for byte that of one unsharded run; refuses incomplete or
     /// mismatched sets.
@@ -138,6 +142,8 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Compare(a) => cmd::compare::compare(a),
         Command::Discriminate(a) => cmd::discriminate::discriminate(a),
         Command::Merge(a) => cmd::merge::merge(a),
+        #[cfg(feature = "serve")]
+        Command::Serve(a) => cmd::serve(&a),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut command(), "twotail", &mut std::io::stdout());
             Ok(())

@@ -5,6 +5,7 @@
 //! [`Simulated`]: the run, its summary and its files.
 
 mod request;
+pub mod steady_strobe;
 
 pub use request::{DriveKind, SimulateFiles, SimulateRequest, Simulated, SimulatedRun};
 
