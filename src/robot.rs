@@ -255,6 +255,7 @@ impl Robot {
     pub fn from_document(name: &str, doc: &serde_json::Value) -> Result<Robot> {
         let sections = ["head", "tails", "fluid", "drive"];
         crate::fs::json::object(name, "a robot", &doc.to_string(), &sections, &[])?;
+        check_setting_types(doc)?;
         let robot = Robot::deserialize(doc).map_err(|e| Error::input(name, e.to_string()))?;
         robot.validate()?;
         Ok(robot)
@@ -482,6 +483,39 @@ impl Robot {
             swing: self.drive.swing_rad,
         })
     }
+}
+
+/// Refuses a setting of a robot document that is not a number (two for
+/// `drive.band_hz`), naming it (`tails.radius_um: expected a number, not
+/// "2.2"`); the optional `tails.long_radius_um` and
+/// `fluid.wall_distance_um` may be `null`. Unknown keys are left to the
+/// reader, which refuses them.
+fn check_setting_types(doc: &serde_json::Value) -> Result<()> {
+    let optional = ["tails.long_radius_um", "fluid.wall_distance_um"];
+    let sections = doc.as_object().into_iter().flatten();
+    for (section, fields) in sections.filter(|(k, _)| *k != "provenance") {
+        for (key, v) in fields.as_object().into_iter().flatten() {
+            let path = format!("{section}.{key}");
+            let number = |v: &serde_json::Value| v.as_f64().is_some();
+            let band = path == "drive.band_hz";
+            let ok = match v {
+                serde_json::Value::Array(pair) if band => {
+                    pair.len() == 2 && pair.iter().all(number)
+                }
+                serde_json::Value::Null => optional.contains(&path.as_str()),
+                v => !band && number(v),
+            };
+            if !ok {
+                let want = if band {
+                    "two numbers [LOW, HIGH]"
+                } else {
+                    "a number"
+                };
+                return Err(Error::input(path, format!("expected {want}, not {v}")));
+            }
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -26,6 +26,7 @@
 //! [`Model`]: crate::model::Model
 
 pub mod chunk;
+#[cfg(feature = "plot")]
 pub mod explore;
 pub mod finish;
 pub mod lock;

@@ -714,7 +714,8 @@ fn draw_sweep(
 /// extension of `name`, its own size), rendered in memory.
 ///
 /// # Errors
-/// A failed picture; without the `plot` feature, always.
+/// A failed picture.
+#[cfg(feature = "plot")]
 pub fn sweep_picture(
     spec: &SweepSpec,
     output: &SweepOutput,
@@ -730,10 +731,10 @@ fn draw_sweep(
     _: &SweepSpec,
     _: &SweepOutput,
     _: &[ReversalRow],
-    p: crate::plot::PictureFile<'_>,
+    (p, _): (&Path, crate::plot::PictureSize),
 ) -> Result<()> {
     Err(Error::InvalidInput {
-        name: p.path.display().to_string(),
+        name: p.display().to_string(),
         message: "pictures need the crate's `plot` feature".into(),
     })
 }

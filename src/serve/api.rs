@@ -37,7 +37,7 @@ static POOLS: PoolCache = PoolCache::new();
 pub struct Server {
     calls: Arc<Calls>,
     jobs: Jobs,
-    running: tokio::sync::Semaphore,
+    running: Arc<tokio::sync::Semaphore>,
     allowed: Arc<Allowed>,
 }
 
@@ -47,7 +47,7 @@ impl Server {
         Server {
             calls: Arc::new(Calls::default()),
             jobs: Jobs::default(),
-            running: tokio::sync::Semaphore::new(super::MAX_RUNNING),
+            running: Arc::new(tokio::sync::Semaphore::new(super::MAX_RUNNING)),
             allowed: Arc::new(allowed),
         }
     }
@@ -111,8 +111,7 @@ fn answer<T: serde::Serialize>(result: Result<T>) -> (u16, Vec<u8>) {
             e if e.is_input_error() => 400,
             _ => 422,
         };
-        let body = serde_json::json!({"error": {"setting": e.setting(), "message": e.to_string()}});
-        (status, body.to_string().into_bytes())
+        (status, error_body(e.setting(), &e.to_string()))
     };
     match result
         .and_then(|v| serde_json::to_vec(&v).map_err(|e| Error::input("answer", e.to_string())))
@@ -122,18 +121,52 @@ fn answer<T: serde::Serialize>(result: Result<T>) -> (u16, Vec<u8>) {
     }
 }
 
+/// `{"error": {"setting", "message"}}`.
+pub fn error_body(setting: Option<&str>, message: &str) -> Vec<u8> {
+    let body = serde_json::json!({"error": {"setting": setting, "message": message}});
+    body.to_string().into_bytes()
+}
+
+/// The answer of a call run on a blocking thread: a panic is an internal
+/// error (500), not the user's.
+fn answer_joined<T: serde::Serialize>(
+    joined: std::result::Result<Result<T>, tokio::task::JoinError>,
+) -> (u16, Vec<u8>) {
+    match joined {
+        Ok(result) => answer(result),
+        Err(e) => (
+            500,
+            error_body(None, &format!("internal error in twotail: {e}")),
+        ),
+    }
+}
+
 /// [`answer`] as a response.
 fn respond<T: serde::Serialize>(result: Result<T>) -> Response {
     let (status, body) = answer(result);
+    json_status(status, body)
+}
+
+/// A JSON body with `status`.
+fn json_status(status: u16, body: Vec<u8>) -> Response {
     json(
         StatusCode::from_u16(status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR),
         body,
     )
 }
 
-/// The body parsed as `T` (its errors as input errors of `request`).
+/// The body parsed as `T`; an error names the field it is in
+/// (`view.ratio`, as the setting `ratio`), or `request`.
 fn parse<T: DeserializeOwned>(body: &[u8]) -> Result<T> {
-    serde_json::from_slice(body).map_err(|e| Error::input("request", e.to_string()))
+    let mut json = serde_json::Deserializer::from_slice(body);
+    serde_path_to_error::deserialize(&mut json).map_err(|e| {
+        let path = e.path().to_string();
+        let name = match path.as_str() {
+            "." | "" => "request",
+            p => p.strip_prefix("view.").unwrap_or(p),
+        };
+        Error::input(name, e.inner().to_string())
+    })
 }
 
 /// A call about a view.
@@ -160,25 +193,42 @@ impl Call {
 }
 
 /// Runs `work` on a call of its own (superseding the client's previous one
-/// of `kind`), off the async threads, when a turn is free.
-async fn compute<T, F>(server: &Server, client: &str, kind: &'static str, work: F) -> Result<T>
+/// of `kind`), off the async threads, when a turn is free; the turn is
+/// held until the work ends, also when the request is dropped first.
+async fn compute<T, F>(server: &Server, client: &str, kind: &'static str, work: F) -> Response
+where
+    T: serde::Serialize + Send + 'static,
+    F: FnOnce() -> Result<T> + Send + 'static,
+{
+    if let Err(e) = check_client(client) {
+        return respond::<()>(Err(e));
+    }
+    let running: Running = server.calls.start(client, kind);
+    let token = running.token.clone();
+    let (status, body) = answer_joined(blocking(server, token, work).await);
+    json_status(status, body)
+}
+
+/// `work` on a blocking thread and a pool carrying `token`, once a turn
+/// is free (the turn moves with the work).
+async fn blocking<T, F>(
+    server: &Server,
+    token: crate::cancel::Token,
+    work: F,
+) -> std::result::Result<Result<T>, tokio::task::JoinError>
 where
     T: Send + 'static,
     F: FnOnce() -> Result<T> + Send + 'static,
 {
-    check_client(client)?;
-    let running: Running = server.calls.start(client, kind);
-    let _turn = server
-        .running
-        .acquire()
-        .await
-        .map_err(|_| Error::Cancelled)?;
-    running.token.check()?;
-    let token = running.token.clone();
-    let done =
-        tokio::task::spawn_blocking(move || POOLS.install(None, &token, work).and_then(|r| r))
-            .await;
-    done.unwrap_or_else(|e| Err(Error::input("call", format!("the call failed: {e}"))))
+    let Ok(turn) = server.running.clone().acquire_owned().await else {
+        return Ok(Err(Error::Cancelled));
+    };
+    tokio::task::spawn_blocking(move || {
+        let _turn = turn;
+        token.check()?;
+        POOLS.install(None, &token, work).and_then(|r| r)
+    })
+    .await
 }
 
 /// Parses a [`Call`] and runs `work` on its view as [`compute`] does.
@@ -192,7 +242,7 @@ where
         Err(e) => return respond::<()>(Err(e)),
     };
     let client = call.client.clone();
-    respond(compute(&server, &client, kind, move || work(call)).await)
+    compute(&server, &client, kind, move || work(call)).await
 }
 
 /// What the page needs first: the shipped robots, the settings, the
@@ -259,8 +309,13 @@ async fn export(State(s): State<Arc<Server>>, body: Bytes) -> Response {
         Export::Png => "export-png",
         Export::Robot => "export-robot",
     };
-    match compute(&s, &client, kind, move || call.view.export(what)).await {
-        Ok(d) => {
+    if let Err(e) = check_client(&client) {
+        return respond::<()>(Err(e));
+    }
+    let running = s.calls.start(&client, kind);
+    let done = blocking(&s, running.token.clone(), move || call.view.export(what)).await;
+    match done {
+        Ok(Ok(d)) => {
             let disposition = format!("attachment; filename=\"{}\"", d.name);
             let headers = [
                 (header::CONTENT_TYPE, d.media_type.to_string()),
@@ -268,12 +323,16 @@ async fn export(State(s): State<Arc<Server>>, body: Bytes) -> Response {
             ];
             (headers, d.bytes).into_response()
         }
-        Err(e) => respond::<()>(Err(e)),
+        failed => {
+            let (status, body) = answer_joined(failed.map(|r| r.map(|_| ())));
+            json_status(status, body)
+        }
     }
 }
 
-/// Starts a time-domain run as a job: `{job}` at once, the run on its
-/// own token (a newer run of the client cancels it).
+/// Starts a time-domain run as a job: checks the point, then answers
+/// `{job}` at once and runs it on the job's own token (a newer run of the
+/// client cancels it).
 async fn time_domain(State(s): State<Arc<Server>>, body: Bytes) -> Response {
     let started = parse::<Call>(&body).and_then(|c| {
         check_client(&c.client)?;
@@ -281,6 +340,7 @@ async fn time_domain(State(s): State<Arc<Server>>, body: Bytes) -> Response {
             Call::needs(c.ratio, "ratio")?,
             Call::needs(c.frequency_hz, "frequency_hz")?,
         );
+        c.view.check_time_domain(ratio, f)?;
         let (id, job) = s.jobs.add(&c.client)?;
         Ok((id, job, c.view, ratio, f))
     });
@@ -290,25 +350,10 @@ async fn time_domain(State(s): State<Arc<Server>>, body: Bytes) -> Response {
     };
     let server = s.clone();
     tokio::spawn(async move {
-        let turn = server.running.acquire().await;
         let j = job.clone();
-        let run = move || {
-            j.token.check()?;
-            POOLS
-                .install(None, &j.token, || {
-                    view.time_domain(ratio, f, j.counter.as_ref())
-                })
-                .and_then(|r| r)
-        };
-        let result = match turn {
-            Ok(_turn) => tokio::task::spawn_blocking(run)
-                .await
-                .unwrap_or(Err(Error::Cancelled)),
-            Err(_) => Err(Error::Cancelled),
-        };
-        if let Ok(mut a) = job.answer.lock() {
-            *a = Some(answer(result));
-        }
+        let run = move || view.time_domain(ratio, f, j.counter.as_ref());
+        let (status, body) = answer_joined(blocking(&server, job.token.clone(), run).await);
+        job.end(status, body);
     });
     respond(Ok(serde_json::json!({"job": id})))
 }
@@ -339,11 +384,9 @@ async fn job(State(s): State<Arc<Server>>, body: Bytes) -> Response {
     if asked.cancel {
         job.token.cancel();
     }
-    if let Some((status, body)) = job.answer.lock().ok().and_then(|a| a.clone()) {
-        return json(
-            StatusCode::from_u16(status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR),
-            body,
-        );
+    let ended = job.answer.lock().ok().and_then(|a| a.clone());
+    if let Some((status, body, _)) = ended {
+        return json_status(status, body);
     }
     let (done, total) = job.counter.get();
     respond(Ok(

@@ -9,9 +9,12 @@ use crate::progress::Counter;
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
 
 /// Most time-domain jobs held at once (running or not yet collected).
 pub const MAX_JOBS: usize = 32;
+/// How long an ended job's answer waits for its client to collect it.
+pub const KEEP_ENDED: Duration = Duration::from_secs(600);
 
 /// A client's name for itself: 1 to 64 letters, digits or `-`.
 ///
@@ -89,8 +92,23 @@ pub struct Job {
     pub counter: Arc<Counter>,
     /// The run's token.
     pub token: Token,
-    /// The answer (HTTP status and JSON body) once the run ended.
-    pub answer: Mutex<Option<(u16, Vec<u8>)>>,
+    /// The answer (HTTP status and JSON body) once the run ended, and
+    /// when it ended.
+    pub answer: Mutex<Option<(u16, Vec<u8>, Instant)>>,
+}
+
+impl Job {
+    /// Keeps the run's answer (`status`, `body`).
+    pub fn end(&self, status: u16, body: Vec<u8>) {
+        if let Ok(mut a) = self.answer.lock() {
+            *a = Some((status, body, Instant::now()));
+        }
+    }
+
+    /// When the run ended, if it has.
+    fn ended(&self) -> Option<Instant> {
+        self.answer.lock().ok()?.as_ref().map(|a| a.2)
+    }
 }
 
 /// The time-domain jobs, by number.
@@ -116,13 +134,25 @@ impl Jobs {
             if mine {
                 j.token.cancel();
             }
-            !mine
+            let stale = j.ended().is_some_and(|t| t.elapsed() > KEEP_ENDED);
+            !mine && !stale
         });
         if jobs.len() >= MAX_JOBS {
-            return Err(Error::input(
-                "job",
-                format!("{MAX_JOBS} time-domain runs are already held: wait for one to end"),
-            ));
+            // Full: the answer ended longest ago goes, uncollected.
+            let oldest = jobs
+                .iter()
+                .filter_map(|(id, j)| Some((j.ended()?, *id)))
+                .min()
+                .map(|(_, id)| id);
+            match oldest {
+                Some(id) => jobs.remove(&id),
+                None => {
+                    return Err(Error::input(
+                        "job",
+                        format!("{MAX_JOBS} time-domain runs are running: wait for one to end"),
+                    ));
+                }
+            };
         }
         let id = self.next.fetch_add(1, Ordering::Relaxed) + 1;
         let job = Arc::new(Job {
@@ -140,8 +170,7 @@ impl Jobs {
     pub fn get(&self, id: u64, client: &str, collect: bool) -> Option<Arc<Job>> {
         let mut jobs = self.jobs.lock().ok()?;
         let job = jobs.get(&id).filter(|j| j.client == client)?.clone();
-        let ended = job.answer.lock().is_ok_and(|a| a.is_some());
-        if collect && ended {
+        if collect && job.ended().is_some() {
             jobs.remove(&id);
         }
         Some(job)
@@ -186,10 +215,15 @@ mod tests {
         let (_, again) = jobs.add("a").unwrap();
         assert!(job.token.is_cancelled() && !again.token.is_cancelled());
         assert_eq!(jobs.len(), 1);
+        let mut held = vec![again];
         for k in 1..MAX_JOBS {
-            jobs.add(&format!("c{k}")).unwrap();
+            held.push(jobs.add(&format!("c{k}")).unwrap().1);
         }
-        assert!(jobs.add("d").is_err());
+        assert!(jobs.add("d").is_err(), "every one running");
+        // An ended one makes room, uncollected.
+        held[5].end(200, Vec::new());
+        jobs.add("d").unwrap();
+        assert_eq!(jobs.len(), MAX_JOBS);
         assert!(
             check_client("ok-1").is_ok()
                 && check_client("").is_err()

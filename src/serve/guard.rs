@@ -83,8 +83,20 @@ fn split_port(host: &str) -> (&str, Option<&str>) {
 
 /// Refuses what the module's doc says, and adds its headers to the rest.
 pub async fn check(State(allowed): State<Arc<Allowed>>, request: Request, next: Next) -> Response {
-    let mut response = match refusal(&allowed, request.method(), request.headers()) {
-        Some((status, why)) => (status, why).into_response(),
+    let authority = request.uri().authority().map(|a| a.as_str().to_owned());
+    let refused = refusal(&allowed, request.method(), request.headers()).or_else(|| {
+        // An absolute-form target (`GET http://host/`) names a host too.
+        let a = authority.filter(|a| !allowed.host(a))?;
+        Some((
+            StatusCode::FORBIDDEN,
+            format!("refused: '{a}' is not this server"),
+        ))
+    });
+    let mut response = match refused {
+        Some((status, why)) => {
+            let body = super::api::error_body(None, &why);
+            (status, [(header::CONTENT_TYPE, "application/json")], body).into_response()
+        }
         None => next.run(request).await,
     };
     let headers = response.headers_mut();
@@ -108,6 +120,12 @@ fn refusal(
     headers: &HeaderMap,
 ) -> Option<(StatusCode, String)> {
     let text = |name: header::HeaderName| headers.get(name).and_then(|v| v.to_str().ok());
+    if headers.get_all(header::HOST).iter().count() > 1 {
+        return Some((
+            StatusCode::BAD_REQUEST,
+            "refused: more than one Host".into(),
+        ));
+    }
     let host = text(header::HOST).unwrap_or("");
     if !allowed.host(host) {
         let why =
@@ -132,7 +150,14 @@ fn refusal(
             "refused: a cross-site request".into(),
         ));
     }
-    let json = text(header::CONTENT_TYPE).is_some_and(|t| t.starts_with("application/json"));
+    let media_type = |t: &str| {
+        t.split(';')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase()
+    };
+    let json = text(header::CONTENT_TYPE).is_some_and(|t| media_type(t) == "application/json");
     if !json {
         let why = "a request body must be JSON (Content-Type: application/json)";
         return Some((StatusCode::UNSUPPORTED_MEDIA_TYPE, why.into()));

@@ -82,20 +82,7 @@ impl ServeOptions {
     /// A host that is neither an IP address nor `localhost` (named `host`),
     /// an empty or malformed `allow-host`.
     pub fn address(&self) -> Result<SocketAddr> {
-        for name in &self.allow_hosts {
-            let ok = !name.is_empty()
-                && name
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || ".-:[]".contains(c));
-            if !ok {
-                return Err(Error::input(
-                    "allow-host",
-                    format!(
-                        "'{name}' is not a host name or address (letters, digits, '.', '-', ':')"
-                    ),
-                ));
-            }
-        }
+        self.allowed_names()?;
         let ip: IpAddr = match self.host.as_str() {
             "localhost" => IpAddr::from([127, 0, 0, 1]),
             h => h.parse().map_err(|_| {
@@ -106,6 +93,42 @@ impl ServeOptions {
             })?,
         };
         Ok(SocketAddr::new(ip, self.port))
+    }
+
+    /// The `--allow-host` names as a `Host` header gives them: lower case,
+    /// an IPv6 address in brackets.
+    ///
+    /// # Errors
+    /// A name with a port, or not a host name or address (named
+    /// `allow-host`).
+    pub fn allowed_names(&self) -> Result<Vec<String>> {
+        let refuse = |name: &str, why: &str| Error::input("allow-host", format!("'{name}' {why}"));
+        self.allow_hosts
+            .iter()
+            .map(|name| {
+                let bare = name.trim_start_matches('[').trim_end_matches(']');
+                if let Ok(v6) = bare.parse::<std::net::Ipv6Addr>() {
+                    return Ok(format!("[{v6}]"));
+                }
+                let ok = !name.is_empty()
+                    && name
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || ".-".contains(c));
+                if name.contains(':') {
+                    Err(refuse(
+                        name,
+                        "has a port: give the name alone (the port is the bound one)",
+                    ))
+                } else if ok {
+                    Ok(name.to_ascii_lowercase())
+                } else {
+                    Err(refuse(
+                        name,
+                        "is not a host name or address (letters, digits, '.', '-')",
+                    ))
+                }
+            })
+            .collect()
     }
 
     /// What to warn of before serving: a page without authentication on
@@ -143,7 +166,7 @@ pub fn serve(options: &ServeOptions, ready: impl FnOnce(&str)) -> Result<()> {
             .await
             .map_err(|e| io(&format!("address {address}"), e))?;
         let bound = listener.local_addr().map_err(|e| io("address", e))?;
-        let allowed = guard::Allowed::new(bound, &options.allow_hosts);
+        let allowed = guard::Allowed::new(bound, &options.allowed_names()?);
         ready(&url(bound));
         let app = api::router(Arc::new(api::Server::new(allowed)));
         let stop = async {
@@ -208,6 +231,10 @@ mod tests {
         o.host = "example.org".into();
         assert!(o.address().unwrap_err().to_string().starts_with("host:"));
         o.host = "::1".into();
+        o.allow_hosts = vec!["lab-pc:5555".into()];
+        assert!(o.address().unwrap_err().to_string().contains("has a port"));
+        o.allow_hosts = vec!["::1".into(), "Lab-PC".into()];
+        assert_eq!(o.allowed_names().unwrap(), ["[::1]", "lab-pc"]);
         o.allow_hosts = vec!["bad host".into()];
         assert!(
             o.address()

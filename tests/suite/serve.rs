@@ -171,6 +171,29 @@ fn foreign_hosts_origins_and_non_json_bodies_are_refused() {
     assert_eq!(s.post_with("/api/map", &body, form).0, 415);
     let own = format!("{json_type}Origin: http://localhost:{port}\r\n");
     assert_eq!(s.post_with("/api/map", &body, &own).0, 200);
+    let typed = "Content-Type: Application/JSON; charset=utf-8\r\n";
+    assert_eq!(s.post_with("/api/map", &body, typed).0, 200);
+    let lookalike = "Content-Type: application/jsonfoo\r\n";
+    assert_eq!(s.post_with("/api/map", &body, lookalike).0, 415);
+    let host = s.host();
+    let two = format!(
+        "GET / HTTP/1.1\r\nHost: {host}\r\nHost: evil.example\r\nConnection: close\r\n\r\n"
+    );
+    assert_eq!(s.raw(two.as_bytes()).0, 400);
+    let absolute =
+        format!("GET http://evil.example/ HTTP/1.1\r\nHost: {host}\r\nConnection: close\r\n\r\n");
+    let (status, head, body) = s.raw(absolute.as_bytes());
+    assert_eq!(status, 403);
+    assert!(
+        head.to_ascii_lowercase()
+            .contains("content-security-policy")
+    );
+    assert!(
+        json(&body)["error"]["message"]
+            .as_str()
+            .unwrap()
+            .contains("evil.example")
+    );
 }
 
 #[test]
@@ -219,10 +242,34 @@ fn bad_values_come_back_as_400_with_the_librarys_message_and_setting() {
     );
     assert_eq!(
         (status, json(&answer)["error"]["setting"].as_str()),
-        (400, Some("request"))
+        (400, Some("extra"))
     );
     let (status, _, _) = s.post("/api/map", &call("bad client", ("1:2:3", "1:20:3"), ""));
     assert_eq!(status, 400);
+    // Wrong types name their field.
+    let typed = robot().replace("\"radius_um\": 2.2", "\"radius_um\": \"2.2\"");
+    let body = format!(r#"{{"client":"b1","view":{{"robot":{typed}}}}}"#);
+    let (status, _, answer) = s.post("/api/map", &body);
+    assert_eq!(
+        (status, json(&answer)["error"]["setting"].as_str()),
+        (400, Some("tails.radius_um"))
+    );
+    let body = format!(
+        r#"{{"client":"b1","view":{{"robot":{},"ratio":1.5}}}}"#,
+        robot()
+    );
+    let (status, _, answer) = s.post("/api/map", &body);
+    assert_eq!(
+        (status, json(&answer)["error"]["setting"].as_str()),
+        (400, Some("ratio"))
+    );
+    // A time-domain point is checked before it is given a job.
+    let more = r#","ratio":1.5,"frequency_hz":1e5"#;
+    let (status, _, answer) = s.post("/api/time-domain", &call("b1", ("1:2:3", "1:20:3"), more));
+    assert_eq!(
+        (status, json(&answer)["error"]["setting"].as_str()),
+        (400, Some("frequency_hz"))
+    );
 }
 
 #[test]

@@ -8,7 +8,8 @@
 //! ([`crate::study::simulate::SimulateRequest`]), the inverse design
 //! ([`crate::study::design::ReversalTarget`]), the files of the view
 //! (the sweep's CSV and picture, the robot file) and the command line and
-//! Python call that reproduce them ([`View::reproduce`]).
+//! Python call that reproduce them ([`View::reproduce`]). Feature `plot`
+//! (the points' strobes and the map's picture are pictures).
 
 use super::sweep::{SweepOutput, SweepSpec};
 use super::{JobSpec, Output};
@@ -285,6 +286,21 @@ impl View {
         })
     }
 
+    /// Checks a time-domain point before it runs: the ratio, the frequency
+    /// and the robot there, as [`View::time_domain`] would refuse them.
+    ///
+    /// # Errors
+    /// The refusal, naming `ratio`, `frequency_hz` or the setting.
+    pub fn check_time_domain(&self, ratio: f64, frequency_hz: f64) -> Result<()> {
+        let request = crate::study::simulate::SimulateRequest {
+            robot: self.robot_at(ratio)?,
+            frequency_hz: Some(frequency_hz),
+            ..Default::default()
+        };
+        request.simulation()?.periodic(frequency_hz, None)?;
+        Ok(())
+    }
+
     /// The time-domain model at (`ratio`, `frequency_hz`) to its periodic
     /// state, as `twotail simulate --freq F --ratio R` runs it, reporting
     /// the periods to `progress`; cancellable at each step.
@@ -388,20 +404,10 @@ fn reversal_view(r: &ReversalRow) -> ReversalView {
     }
 }
 
-/// The SVG text that `draw` draws (`plot` feature).
-#[cfg(feature = "plot")]
+/// The SVG text that `draw` draws.
 fn picture(draw: impl FnOnce(crate::plot::PictureFile<'_>) -> Result<()>) -> Result<String> {
     let bytes = crate::plot::render("strobe.svg".as_ref(), Default::default(), draw)?;
     String::from_utf8(bytes).map_err(|e| Error::input("strobe", e.to_string()))
-}
-
-/// Without the `plot` feature there is no picture.
-#[cfg(not(feature = "plot"))]
-fn picture(_: impl FnOnce(crate::plot::PictureFile<'_>) -> Result<()>) -> Result<String> {
-    Err(Error::input(
-        "strobe",
-        "pictures need the crate's `plot` feature",
-    ))
 }
 
 /// The robot file of the shipped robot `name`, as JSON.

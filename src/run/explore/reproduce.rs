@@ -18,14 +18,17 @@ impl View {
     /// [`super::Export::Robot`] saved as [`ROBOT_FILE`].
     ///
     /// # Errors
-    /// A robot the file's checks refuse.
+    /// A view the sweep refuses ([`View::spec`]).
     pub fn reproduce(&self) -> Result<Reproduction> {
-        let robot = self.robot()?;
+        // Only a view the sweep accepts is reproduced, its grid as one word.
+        let robot = self.spec()?.robot;
+        let word = |text: &str| text.split_whitespace().collect::<String>();
+        let (ratio, freq) = (word(&self.ratio), word(&self.freq));
         let beam = match self.beam {
             BeamModel::TimoshenkoRayleigh => String::new(),
             b => format!(" --beam {}", b.name()),
         };
-        let grid = format!("--ratio {} --freq {}", self.ratio, self.freq);
+        let grid = format!("--ratio {ratio} --freq {freq}");
         let command = format!("twotail sweep --config {ROBOT_FILE} {grid}{beam} --out {MAP_FILE}");
         let command_with_set = closest_shipped(&robot).map(|(name, sets)| {
             let sets: String = sets.iter().map(|s| format!(" --set {s}")).collect();
@@ -36,8 +39,7 @@ impl View {
             b => format!(", beam=\"{}\"", b.name()),
         };
         let python = format!(
-            "twotail.sweep(ratio=\"{}\", freq=\"{}\", robot=\"{ROBOT_FILE}\"{py_beam})",
-            self.ratio, self.freq
+            "twotail.sweep(ratio=\"{ratio}\", freq=\"{freq}\", robot=\"{ROBOT_FILE}\"{py_beam})"
         );
         Ok(Reproduction {
             command,
@@ -135,6 +137,21 @@ mod tests {
             r.command,
             "twotail sweep --config robot.json --ratio 1:2:101 --freq 1:20:191 --out map.csv"
         );
+    }
+
+    #[test]
+    fn only_a_valid_grid_is_reproduced_and_as_one_word() {
+        let mut view = View::shipped("figure2a").unwrap();
+        view.ratio = "1.2, 1.5".into();
+        let r = view.reproduce().unwrap();
+        assert!(
+            r.command.contains("--ratio 1.2,1.5 --freq"),
+            "{}",
+            r.command
+        );
+        assert!(r.python.contains("ratio=\"1.2,1.5\""), "{}", r.python);
+        view.ratio = "$(touch /tmp/x)".into();
+        assert_eq!(view.reproduce().unwrap_err().setting(), Some("ratio"));
     }
 
     #[test]

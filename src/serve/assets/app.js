@@ -26,8 +26,13 @@ async function post(path, body, kind) {
 }
 
 async function answer(r) {
-  const body = await r.json();
-  if (!r.ok) { const e = new Error(body.error.message); e.setting = body.error.setting; e.status = r.status; throw e; }
+  const text = await r.text();
+  let body = null;
+  try { body = JSON.parse(text); } catch (_) { body = null; }
+  if (!r.ok || body === null) {
+    const error = body && body.error ? body.error : { message: text || `HTTP ${r.status}`, setting: null };
+    const e = new Error(error.message); e.setting = error.setting; e.status = r.status; throw e;
+  }
   return body;
 }
 
@@ -44,7 +49,11 @@ function clearErrors(scope) {
 
 function showError(e, fallback) {
   if (e.name === "AbortError" || e.status === 409) return;
-  const setting = (e.setting || "").replace(/^--/, "").split(" ")[0];
+  // The library names a map's frequency `frequency_hz` where its sperm
+  // number is too small: that is the grid's `freq`.
+  const aliases = { frequency_hz: fallback === "point" ? "point" : "freq" };
+  let setting = (e.setting || "").replace(/^--/, "").split(" ")[0];
+  setting = aliases[setting] || setting;
   let slot = document.querySelector(`.error[data-for="${CSS.escape(setting)}"]`);
   if (!slot && /point|ratio x frequency|grid/.test(setting)) slot = document.querySelector('.error[data-for="grid"]');
   if (!slot) slot = document.querySelector(`.error[data-for="${fallback}"]`);
