@@ -201,6 +201,22 @@ struct PreparedCoil {
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct CoilTerms(LoopTerms);
 
+impl CoilTerms {
+    /// The terms at the reflected place `(rho, -z)` of a coil whose turns
+    /// are symmetric about its centre ([`CoilSystem::symmetric`]): `B_z`
+    /// and `dB_z/drho` are even in `z`, `B_rho`, `B_rho / rho` and
+    /// `dB_rho/drho` odd.
+    pub(crate) fn reflected(self) -> CoilTerms {
+        let t = self.0;
+        CoilTerms(LoopTerms {
+            brho: -t.brho,
+            brho_over_rho: -t.brho_over_rho,
+            dbrho_drho: -t.dbrho_drho,
+            ..t
+        })
+    }
+}
+
 /// A point in a coil's frame: distance from the axis, position along it,
 /// and the unit vector toward it from the axis (zero on the axis).
 pub(crate) struct CoilPoint {
@@ -328,9 +344,49 @@ impl CoilSystem {
         finite(p, b * self.core_gain, Matrix3::zeros()).map(|(b, _)| b)
     }
 
-    /// Each coil's centre (m) and unit axis, in order.
-    pub(crate) fn axes(&self) -> impl Iterator<Item = (Vector3<f64>, Vector3<f64>)> + '_ {
-        self.coils.iter().map(|c| (c.center, c.axis))
+    /// Coil `k`'s frame at `p` (m): the distance from its axis and the
+    /// position along it from its centre, on which its terms depend.
+    pub(crate) fn coil_frame(&self, k: usize, p: &Vector3<f64>) -> (f64, f64) {
+        let at = self.coils[k].point(p);
+        (at.rho, at.z)
+    }
+
+    /// A class of each coil, the same for coils of the same shape (turns,
+    /// radii, length): their terms at the same place in their frames are
+    /// the same, whatever their centres, axes and currents.
+    pub(crate) fn shape_classes(&self) -> Vec<usize> {
+        let mut firsts: Vec<usize> = Vec::new();
+        let mut classes = Vec::with_capacity(self.coils.len());
+        for (k, c) in self.coils.iter().enumerate() {
+            match firsts.iter().position(|&f| self.coils[f].same_shape(c)) {
+                Some(class) => classes.push(class),
+                None => {
+                    firsts.push(k);
+                    classes.push(firsts.len() - 1);
+                }
+            }
+        }
+        classes
+    }
+
+    /// True if coil `k`'s turns are symmetric about its centre (each turn's
+    /// radius and place along the axis mirrored by another's, to 1e-12 of
+    /// the coil's size): its terms at `(rho, -z)` are
+    /// [`CoilTerms::reflected`] those at `(rho, z)`.
+    pub(crate) fn symmetric(&self, k: usize) -> bool {
+        let c = &self.coils[k];
+        let size = c.outer_radius.max(c.length);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * size;
+        let sorted = |flip: f64| {
+            let mut t: Vec<(f64, f64)> = c.turns.iter().map(|&(a, z)| (a, flip * z)).collect();
+            t.sort_by(|x, y| x.partial_cmp(y).unwrap_or(std::cmp::Ordering::Equal));
+            t
+        };
+        let (turns, mirrored) = (sorted(1.0), sorted(-1.0));
+        turns
+            .iter()
+            .zip(&mirrored)
+            .all(|(x, y)| close(x.0, y.0) && close(x.1, y.1))
     }
 
     /// The field (T) and its gradient `dB_i/dx_j` (T/m) at `p` (m), closed
@@ -459,6 +515,24 @@ fn one_loop(a: f64, rho: f64, z: f64, alpha2: f64, beta2: f64, gradient: bool) -
 }
 
 impl PreparedCoil {
+    /// The same turns (radii and places along the axis, to 1e-12 of the
+    /// coil's size: a turn's place is computed from its centre, so coils
+    /// placed and turned differently round it differently) and winding.
+    fn same_shape(&self, other: &PreparedCoil) -> bool {
+        let size = self.outer_radius.max(self.length);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * size;
+        self.turns.len() == other.turns.len()
+            && [self.inner_radius, self.outer_radius, self.length]
+                .iter()
+                .zip([other.inner_radius, other.outer_radius, other.length])
+                .all(|(a, b)| *a == b)
+            && self
+                .turns
+                .iter()
+                .zip(&other.turns)
+                .all(|(a, b)| close(a.0, b.0) && close(a.1, b.1))
+    }
+
     fn point(&self, p: &Vector3<f64>) -> CoilPoint {
         let (z, radial) = super::current_loop::split(&(p - self.center), &self.axis);
         let rho = radial.norm();

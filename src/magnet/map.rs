@@ -191,7 +191,7 @@ pub fn field_map(
         (!blocked).then_some(p)
     };
     let points: Vec<Option<Vector3<f64>>> = (0..n * n).into_par_iter().map(open).collect();
-    let field = mirrored_field(&system, plane, n, &points)?;
+    let field = shared_field(&system, &points)?;
     Ok(FieldMap {
         plane,
         u: grid.clone(),
@@ -201,86 +201,78 @@ pub fn field_map(
     })
 }
 
-/// How a coil's terms repeat over an `n x n` grid of `plane`: the grid is
-/// symmetric about zero on both axes, so a coil whose axis lies in the
-/// plane along one picture axis, through zero on the other, sees the point
-/// `(u, -v)` (or `(-u, v)`) at the same distance from its axis and the same
-/// place along it as `(u, v)`: each coil's axial symmetry.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Mirror {
-    /// No symmetry the grid shares.
-    None,
-    /// Axis along u through v = 0: row `j` repeats row `n - 1 - j`.
-    Rows,
-    /// Axis along v through u = 0: column `i` repeats column `n - 1 - i`.
-    Columns,
+/// The grid of [`shared_field`]'s keys (m): two places of coils of one
+/// shape closer than this in both their distances from the axis and their
+/// positions along it share their terms. At the 1e-3 to 1e-1 m of a
+/// driver's field points the field moves by less than 1e-13 of itself
+/// across it; the same place reached by rounding different coordinates
+/// (a point and its mirror or rotation image) differs by a few 1e-18 m.
+const SHARED_QUANTUM_M: f64 = 1e-16;
+
+/// The key of the place `(rho, z)` in a coil of shape `class`, and
+/// whether it is the reflection `(rho, -z)` of the key's place (`z < 0` in
+/// a symmetric coil, whose terms there are the key's reflected).
+fn key(class: usize, (rho, z): (f64, f64), symmetric: bool) -> ((usize, i64, i64), bool) {
+    let q = |x: f64| (x / SHARED_QUANTUM_M).round() as i64;
+    let reflected = symmetric && q(z) < 0;
+    let z = if reflected { -z } else { z };
+    ((class, q(rho), q(z)), reflected)
 }
 
-/// The mirror of a coil at `center` with unit `axis` over `plane`.
-fn mirror_of(plane: Plane, center: &Vector3<f64>, axis: &Vector3<f64>) -> Mirror {
-    let (iu, iv) = plane.axes();
-    let normal = 3 - iu - iv;
-    if center[normal] != 0.0 || axis[normal] != 0.0 {
-        Mirror::None
-    } else if center[iv] == 0.0 && axis[iv] == 0.0 {
-        Mirror::Rows
-    } else if center[iu] == 0.0 && axis[iu] == 0.0 {
-        Mirror::Columns
-    } else {
-        Mirror::None
-    }
-}
-
-/// The point of the grid whose terms point `k` (`i + n j`) reuses for a
-/// coil of `mirror`: itself, or its mirror image in the half computed.
-fn source(mirror: Mirror, n: usize, k: usize) -> usize {
-    let (i, j) = (k % n, k / n);
-    match mirror {
-        Mirror::Rows if j > (n - 1) / 2 => i + n * (n - 1 - j),
-        Mirror::Columns if i > (n - 1) / 2 => (n - 1 - i) + n * j,
-        _ => k,
-    }
-}
-
-/// The field at each open point of the grid (`None` in a winding): each
-/// coil's terms computed on the half of the grid its mirror leaves, and
-/// reused at the mirror images. The grid's coordinates are symmetric to
-/// rounding, so a reused value differs from the point's own by rounding of
-/// the distances (within 1e-12 of [`CoilSystem::field`]); a coil without a
-/// mirror, and every point of the computed half, is exactly that.
-fn mirrored_field(
+/// The field at each open point of the grid (`None` in a winding), each
+/// coil's terms computed once per place in its frame and shape class
+/// ([`CoilSystem::shape_classes`]), a place and its reflection along the
+/// axis once for a coil symmetric about its centre
+/// ([`CoilSystem::symmetric`]): on a grid symmetric about zero the coils of
+/// a driver see the same places at the mirror and rotation images of a
+/// point (each coil's axial symmetry, and the coils' own symmetry), so the
+/// four coils of the default driver in the plane of their axes need about
+/// an eighth of the terms (a half per coil before). The terms of a place are those of its first point,
+/// in the order of coils then points, so the map does not depend on the
+/// threads; the field at any point is within 1e-12 of
+/// [`CoilSystem::field`] there, and that field bit for bit at each place's
+/// first point.
+fn shared_field(
     system: &CoilSystem,
-    plane: Plane,
-    n: usize,
     points: &[Option<Vector3<f64>>],
 ) -> Result<Vec<Option<Vector3<f64>>>> {
-    let mirrors: Vec<Mirror> = system
-        .axes()
-        .map(|(c, a)| mirror_of(plane, &c, &a))
-        .collect();
-    let terms: Vec<Vec<Option<_>>> = mirrors
-        .iter()
-        .enumerate()
-        .map(|(c, &m)| {
-            (0..points.len())
-                .into_par_iter()
-                .map(|k| match (points[k], source(m, n, k) == k) {
-                    (Some(p), true) => system.coil_terms(c, &p).map(Some),
-                    _ => Ok(None),
-                })
-                .collect::<Result<Vec<_>>>()
-        })
+    use std::collections::HashMap;
+    let classes = system.shape_classes();
+    let mut first: HashMap<(usize, i64, i64), usize> = HashMap::new();
+    // Each place computed: its coil, its point and whether that point is
+    // the reflection of the key's place.
+    let mut places: Vec<(usize, Vector3<f64>, bool)> = Vec::new();
+    let mut slot: Vec<Vec<(usize, bool)>> =
+        vec![vec![(usize::MAX, false); points.len()]; classes.len()];
+    for (c, &class) in classes.iter().enumerate() {
+        let symmetric = system.symmetric(c);
+        for (k, p) in points.iter().enumerate() {
+            let Some(p) = p else { continue };
+            let (place, reflected) = key(class, system.coil_frame(c, p), symmetric);
+            let at = *first.entry(place).or_insert_with(|| {
+                places.push((c, *p, reflected));
+                places.len() - 1
+            });
+            slot[c][k] = (at, reflected != places[at].2);
+        }
+    }
+    let terms: Vec<_> = places
+        .par_iter()
+        .map(|(c, p, _)| system.coil_terms(*c, p))
         .collect::<Result<_>>()?;
-    // A point whose mirror image is in a winding (to rounding) has its own.
-    let at = |c: usize, k: usize, p: &Vector3<f64>| match terms[c][source(mirrors[c], n, k)] {
-        Some(t) => Ok(t),
-        None => system.coil_terms(c, p),
+    let term = |c: usize, k: usize| {
+        let (at, flip) = slot[c][k];
+        if flip {
+            terms[at].reflected()
+        } else {
+            terms[at]
+        }
     };
     (0..points.len())
         .into_par_iter()
         .map(|k| {
             points[k]
-                .map(|p| system.field_from(&p, |c, _| at(c, k, &p)))
+                .map(|p| system.field_from(&p, |c, _| Ok(term(c, k))))
                 .transpose()
         })
         .collect()
@@ -324,12 +316,15 @@ mod tests {
         coils
     }
 
-    /// The map's field is the field at each of its points: bit for bit
-    /// where no mirror is used (a tilted coil's own terms, the computed
-    /// half), and within 1e-12 of it where a coil's terms are its mirror
-    /// image's; the xy plane of the driver mirrors every coil.
+    /// The map's field is the field at each of its points, within 1e-12
+    /// (bit for bit where every coil's terms are the point's own), and the
+    /// driver's four coils, of one shape, share their terms: in the xy
+    /// plane of their axes, on a grid symmetric about zero, about an eighth
+    /// of their places are computed (each coil's mirror, its reflection
+    /// onto the opposite coil, and the driver's rotations); a tilted coil
+    /// shares fewer.
     #[test]
-    fn the_mirrored_map_is_the_field_at_its_points() {
+    fn the_shared_map_is_the_field_at_its_points() {
         for (tilted, plane, n) in [
             (false, Plane::Xy, 12),
             (false, Plane::Xy, 13),
@@ -339,60 +334,33 @@ mod tests {
             let coils = small_coils(tilted);
             let system = CoilSystem::new(&coils, 1.0).unwrap();
             let map = field_map(&coils, 1.0, Winding::Turns, plane, 0.05, n).unwrap();
-            let mirrors: Vec<Mirror> = system
-                .axes()
-                .map(|(c, a)| mirror_of(plane, &c, &a))
-                .collect();
-            assert_eq!(
-                mirrors.iter().filter(|m| **m == Mirror::None).count(),
-                usize::from(tilted) + usize::from(plane == Plane::Xz) * 2
-            );
             let mut open = 0;
             for (k, b) in map.field.iter().enumerate() {
                 let Some(b) = b else { continue };
                 open += 1;
                 let p = plane.point(map.u[k % n], map.v[k / n]);
                 let want = system.field(&p).unwrap();
-                let own = (0..coils.len()).all(|c| source(mirrors[c], n, k) == k);
-                if own {
-                    assert_eq!(*b, want, "{plane:?} n {n}: point {k}");
-                } else {
-                    assert!(
-                        (b - want).norm() <= 1e-12 * want.norm(),
-                        "{plane:?} n {n}: point {k}"
-                    );
-                }
+                assert!(
+                    (b - want).norm() <= 1e-12 * want.norm(),
+                    "{plane:?} n {n}: point {k}"
+                );
             }
             assert!(open > n * n / 2, "{plane:?}: {open} open points");
+            let classes = system.shape_classes();
+            assert_eq!(classes, [0; 4], "the driver's coils have one shape");
+            let mut keys = std::collections::HashSet::new();
+            for (c, &class) in classes.iter().enumerate() {
+                for k in 0..n * n {
+                    let p = plane.point(map.u[k % n], map.v[k / n]);
+                    keys.insert(key(class, system.coil_frame(c, &p), true).0);
+                }
+            }
+            let share = keys.len() as f64 / (4 * n * n) as f64;
+            let most = match (tilted, plane) {
+                (false, Plane::Xy) => 0.15,
+                _ => 0.6,
+            };
+            assert!(share <= most, "{plane:?} n {n} tilted {tilted}: {share}");
         }
-    }
-
-    #[test]
-    fn a_coil_is_mirrored_only_along_its_own_axis_line() {
-        let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
-        let at = |v: [f64; 3]| Vector3::from(v);
-        assert_eq!(
-            mirror_of(Plane::Xy, &at([0.06, 0.0, 0.0]), &x),
-            Mirror::Rows
-        );
-        assert_eq!(
-            mirror_of(Plane::Xy, &at([0.0, -0.06, 0.0]), &y),
-            Mirror::Columns
-        );
-        assert_eq!(
-            mirror_of(Plane::Xy, &at([0.06, 0.01, 0.0]), &x),
-            Mirror::None
-        );
-        assert_eq!(
-            mirror_of(Plane::Xy, &at([0.0, 0.0, 0.06]), &z),
-            Mirror::None
-        );
-        assert_eq!(
-            mirror_of(Plane::Xz, &at([0.0, 0.06, 0.0]), &y),
-            Mirror::None
-        );
-        assert_eq!(source(Mirror::Rows, 4, 4 * 3 + 1), 1);
-        assert_eq!(source(Mirror::Columns, 5, 5 + 4), 5);
-        assert_eq!(source(Mirror::Rows, 5, 2 * 5 + 3), 2 * 5 + 3);
     }
 }

@@ -563,16 +563,6 @@ pub fn draw_strobe<'a>(
     frequency: f64,
 ) -> Result<()> {
     let sw = sw.swimmer()?;
-    let shapes: Vec<(f64, Vec<Vec<Vector2<f64>>>)> = run
-        .strobe
-        .iter()
-        .map(|f| (f.time, f.tails.iter().map(|(_, n)| n.clone()).collect()))
-        .collect();
-    let head: Vec<(f64, Vector2<f64>, f64)> = run
-        .strobe
-        .iter()
-        .map(|f| (f.time, f.head.0, f.head.1))
-        .collect();
     let path_xy: Vec<(f64, Vector2<f64>)> = run
         .trajectory
         .iter()
@@ -584,14 +574,29 @@ pub fn draw_strobe<'a>(
         run.result.mean_velocity * 1e6,
         run.result.head_angle_amplitude
     );
-    crate::plot::swim_strobe(
-        file,
-        &shapes,
-        &head,
-        (sw.head.semi_major, sw.head.semi_minor),
-        &path_xy,
-        &title,
-    )
+    let semi_axes = (sw.head.semi_major, sw.head.semi_minor);
+    strobe_picture(file, &run.strobe, semi_axes, &path_xy, &title)
+}
+
+/// The strobe picture of `frames` ([`crate::plot::swim_strobe`]): the
+/// tails and the head (semi-axes in m) at each frame, the head's `path`.
+#[cfg(feature = "plot")]
+pub fn strobe_picture<'a>(
+    file: impl Into<crate::plot::PictureFile<'a>>,
+    frames: &[StrobeFrame],
+    head_semi_axes_m: (f64, f64),
+    path: &[(f64, Vector2<f64>)],
+    title: &str,
+) -> Result<()> {
+    let shapes: Vec<(f64, Vec<Vec<Vector2<f64>>>)> = frames
+        .iter()
+        .map(|f| (f.time, f.tails.iter().map(|(_, n)| n.clone()).collect()))
+        .collect();
+    let head: Vec<(f64, Vector2<f64>, f64)> = frames
+        .iter()
+        .map(|f| (f.time, f.head.0, f.head.1))
+        .collect();
+    crate::plot::swim_strobe(file, &shapes, &head, head_semi_axes_m, path, title)
 }
 
 #[cfg(test)]

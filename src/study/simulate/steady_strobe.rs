@@ -147,16 +147,6 @@ pub fn draw_steady_strobe<'a>(
     file: impl Into<crate::plot::PictureFile<'a>>,
     strobe: &SteadyStrobe,
 ) -> Result<()> {
-    let shapes: Vec<(f64, Vec<Vec<Vector2<f64>>>)> = strobe
-        .frames
-        .iter()
-        .map(|f| (f.time, f.tails.iter().map(|(_, n)| n.clone()).collect()))
-        .collect();
-    let head: Vec<(f64, Vector2<f64>, f64)> = strobe
-        .frames
-        .iter()
-        .map(|f| (f.time, f.head.0, f.head.1))
-        .collect();
     let s = &strobe.solution;
     let title = format!(
         "steady model (first order), {} Hz: {:.3} µm/s, head angle amplitude {:.3} rad",
@@ -164,14 +154,8 @@ pub fn draw_steady_strobe<'a>(
         s.velocity * 1e6,
         s.head_angle.norm()
     );
-    crate::plot::swim_strobe(
-        file,
-        &shapes,
-        &head,
-        strobe.head_semi_axes_m,
-        &strobe.path,
-        &title,
-    )
+    let axes = strobe.head_semi_axes_m;
+    super::strobe_picture(file, &strobe.frames, axes, &strobe.path, &title)
 }
 
 #[cfg(test)]
