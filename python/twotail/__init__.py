@@ -736,7 +736,7 @@ def compare(
         The robot of the speeds, a file or a shipped name; default figure5.
     models : str or list of str, optional
         ``"steady"``, ``"nonlinear"`` or both (the default; the time-domain
-        model takes about a minute).
+        model takes about 2 s on two cores for the paper's data).
     geometry : str or list of str, optional
         Hypotheses as :func:`fit`'s; default fixed-short.
     segments : int, optional
@@ -803,7 +803,8 @@ def discriminate(
     speeds_robot : str or path, optional
         The robot of the speeds, a file or a shipped name; default figure5.
     model : {"steady", "nonlinear"}, optional
-        Default steady (the time-domain model takes hours for all sets).
+        Default steady (the time-domain model takes minutes a fit: give a
+        few sets).
     segments : int, optional
         Segments per tail of the time-domain model, in [2, 400]; default 24.
     geometry : str or list of str, optional

@@ -187,11 +187,28 @@ impl CompareSpec {
         Ok(())
     }
 
-    /// A note before a comparison with the time-domain model, which takes
-    /// about a minute; `None` with the steady model alone.
-    pub fn note(&self) -> Option<&'static str> {
-        let slow = self.models.iter().any(|m| !m.is_steady());
-        slow.then_some("the time-domain model takes about a minute for these tables")
+    /// A note before a comparison with the time-domain model on `threads`
+    /// threads: roughly how long it takes; `None` with the steady model
+    /// alone. The estimate counts the model's points at the cost of
+    /// [`Model::seconds_per_point`]: about 15 a reversal row (its bracket
+    /// and Brent's steps) for each geometry, and 8 a speed (a slower
+    /// periodic state at the higher frequencies), as measured on the
+    /// two-core test machine (the paper's data, one geometry: 3.5 s of
+    /// one thread; three geometries: 8.6 s).
+    pub fn note(&self, threads: usize) -> Option<String> {
+        let slow = self.models.iter().find(|m| !m.is_steady())?;
+        let rows = (self.measured.len() + self.paper.len()) * self.geometries.len();
+        let points = 15 * rows + 8 * self.speeds.len();
+        let seconds = points as f64 * slow.seconds_per_point() / threads.max(1) as f64;
+        let time = if seconds < 90.0 {
+            format!("{:.0} s", seconds.max(1.0))
+        } else {
+            format!("{:.0} min", seconds / 60.0)
+        };
+        Some(format!(
+            "the time-domain model takes roughly {time} for these tables on {threads} thread{}",
+            if threads == 1 { "" } else { "s" }
+        ))
     }
 
     /// What a face prints of the comparison `c`, computed in `elapsed_s`
@@ -620,4 +637,39 @@ fn statistics_json(name: &str, a: &Assessment) -> serde_json::Value {
         "undefined": g.undefined,
         "residuals": a.residuals,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::study::compare::request::CompareRequest;
+
+    /// The note's estimate follows the work: none with the steady model
+    /// alone, longer with more geometries, shorter on more threads (its
+    /// figures are measured: the paper's data, one geometry, 2.0 s on two
+    /// threads, 3.5 s on one; three geometries 5.1 s on two).
+    #[test]
+    fn the_time_domain_note_scales_with_the_work() {
+        let spec = |models: &str, geometry: &str| {
+            let r = CompareRequest {
+                models: models.into(),
+                geometry: geometry.into(),
+                ..CompareRequest::default()
+            };
+            r.spec().unwrap()
+        };
+        assert!(spec("steady", "fixed-short").note(2).is_none());
+        let one = spec("steady,nonlinear", "fixed-short");
+        assert_eq!(
+            one.note(2).as_deref(),
+            Some("the time-domain model takes roughly 2 s for these tables on 2 threads")
+        );
+        assert!(
+            one.note(1)
+                .unwrap()
+                .contains("roughly 3 s for these tables on 1 thread")
+        );
+        let three = spec("nonlinear", "fixed-short,fixed-long,fixed-total");
+        assert!(three.note(2).unwrap().contains("roughly 4 s"));
+    }
 }

@@ -81,7 +81,7 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     files
         .check_in_folder("out", &args.out, &spec.output_files())
         .map_err(flagged)?;
-    if let Some(note) = spec.note() {
+    if let Some(note) = spec.note(pool.current_num_threads()) {
         eprintln!("twotail: {note}");
     }
     let started = std::time::Instant::now();
