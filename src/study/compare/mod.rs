@@ -641,7 +641,6 @@ fn statistics_json(name: &str, a: &Assessment) -> serde_json::Value {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::study::compare::request::CompareRequest;
 
     /// The note's estimate follows the work: none with the steady model
