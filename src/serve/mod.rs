@@ -144,6 +144,29 @@ impl ServeOptions {
     }
 }
 
+/// `twotail serve`: warns on stderr of an address other machines reach,
+/// prints the page's URL on stdout, opens it with `open`, and serves until
+/// Ctrl-C ([`serve`]).
+///
+/// # Errors
+/// As [`serve`].
+pub fn run(options: &ServeOptions) -> Result<()> {
+    for w in options.warnings() {
+        eprintln!("twotail: {w}");
+    }
+    serve(options, |url| {
+        use std::io::Write;
+        let mut out = std::io::stdout();
+        let _ =
+            writeln!(out, "twotail explorer at {url} (Ctrl-C stops it)").and_then(|()| out.flush());
+        if options.open
+            && let Err(e) = open_in_browser(url)
+        {
+            eprintln!("twotail: could not open a browser: {e}");
+        }
+    })
+}
+
 /// Serves the explorer until Ctrl-C (or `stop` resolves), then stops
 /// cleanly: binds, calls `ready` with the page's URL, and answers requests.
 ///

@@ -143,7 +143,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Discriminate(a) => cmd::discriminate::discriminate(a),
         Command::Merge(a) => cmd::merge::merge(a),
         #[cfg(feature = "serve")]
-        Command::Serve(a) => cmd::serve(&a),
+        Command::Serve(a) => twotail::serve::run(&a).map_err(args::flagged),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut command(), "twotail", &mut std::io::stdout());
             Ok(())
