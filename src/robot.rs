@@ -36,6 +36,10 @@ fn rounded_up(x: f64) -> f64 {
 /// Magnetisation of iron at saturation (A/m), behind the default moment.
 pub const IRON_SATURATION_MAGNETISATION: f64 = 1.7e6;
 
+/// The settings a robot file may leave out (the long tail as thick as the
+/// short one; no wall), by their paths in the file.
+pub const OPTIONAL_SETTINGS: [&str; 2] = ["tails.long_radius_um", "fluid.wall_distance_um"];
+
 /// A two-tailed robot, as written in a robot file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
@@ -491,7 +495,7 @@ impl Robot {
 /// `fluid.wall_distance_um` may be `null`. Unknown keys are left to the
 /// reader, which refuses them.
 fn check_setting_types(doc: &serde_json::Value) -> Result<()> {
-    let optional = ["tails.long_radius_um", "fluid.wall_distance_um"];
+    let optional = OPTIONAL_SETTINGS;
     let sections = doc.as_object().into_iter().flatten();
     for (section, fields) in sections.filter(|(k, _)| *k != "provenance") {
         for (key, v) in fields.as_object().into_iter().flatten() {

@@ -43,7 +43,7 @@ pub const SETTINGS: [&str; 16] = [
 ];
 
 /// The settings a robot file may leave out, which `none` removes.
-const OPTIONAL: [&str; 2] = ["tails.long_radius_um", "fluid.wall_distance_um"];
+const OPTIONAL: [&str; 2] = crate::robot::OPTIONAL_SETTINGS;
 
 /// True for a setting a robot file may leave out (`none` removes it).
 pub fn is_optional(path: &str) -> bool {

@@ -325,14 +325,11 @@ impl Model {
         }
     }
 
-    /// A warning before `points` time-domain points on `threads` threads
-    /// (more than 200 of them), with a rough time estimate.
-    pub fn warning(&self, points: usize, threads: usize) -> Option<String> {
-        if self.is_steady() || points <= 200 {
-            return None;
-        }
-        let s = self.seconds_per_point();
-        let seconds = points as f64 * s / threads.max(1) as f64;
+    /// Roughly how long `points` points of this model take on `threads`
+    /// threads ([`Model::seconds_per_point`]), as a face says it: the time
+    /// (`41 s`, `3 min`) and the threads (`2 threads`, `1 thread`).
+    pub fn rough_time(&self, points: usize, threads: usize) -> (String, String) {
+        let seconds = points as f64 * self.seconds_per_point() / threads.max(1) as f64;
         let time = if seconds < 90.0 {
             format!("{:.0} s", seconds.max(1.0))
         } else {
@@ -342,6 +339,17 @@ impl Model {
             1 => "1 thread".to_string(),
             n => format!("{n} threads"),
         };
+        (time, on)
+    }
+
+    /// A warning before `points` time-domain points on `threads` threads
+    /// (more than 200 of them), with a rough time estimate.
+    pub fn warning(&self, points: usize, threads: usize) -> Option<String> {
+        if self.is_steady() || points <= 200 {
+            return None;
+        }
+        let s = self.seconds_per_point();
+        let (time, on) = self.rough_time(points, threads);
         Some(format!(
             "{points} time-domain points take roughly {time} on {on} (about {s:.2} s a point each); a coarser --ratio/--freq grid is quicker"
         ))

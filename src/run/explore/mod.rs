@@ -211,7 +211,7 @@ impl View {
 
     /// The sweep computed in memory, its reversals refined, reporting to
     /// `progress` (cancellable as [`super::compute`]).
-    fn sweep(&self, progress: &dyn Progress) -> Result<(SweepSpec, SweepOutput, String)> {
+    fn sweep(&self, progress: &dyn Progress) -> Result<(SweepSpec, SweepOutput)> {
         let spec = self.spec()?;
         let options = super::ComputeOptions {
             refine_reversals: true,
@@ -219,11 +219,11 @@ impl View {
             ..Default::default()
         };
         let job = JobSpec::Sweep(spec);
-        let (output, manifest) = super::compute(&job, &options)?;
+        let (output, _manifest) = super::compute(&job, &options)?;
         let (JobSpec::Sweep(spec), Output::Sweep(out)) = (job, output) else {
             unreachable!("a sweep job gives a sweep output")
         };
-        Ok((spec, out, manifest))
+        Ok((spec, out))
     }
 
     /// The velocity map and its reversal frequencies.
@@ -231,7 +231,7 @@ impl View {
     /// # Errors
     /// As [`View::spec`], a cancellation, a numerical failure.
     pub fn map(&self, progress: &dyn Progress) -> Result<MapView> {
-        let (_, out, _) = self.sweep(progress)?;
+        let (_, out) = self.sweep(progress)?;
         let rows = out.reversals.as_deref().unwrap_or_default();
         Ok(MapView {
             ratios: out.sweep.ratios.clone(),
@@ -292,13 +292,25 @@ impl View {
     /// # Errors
     /// The refusal, naming `ratio`, `frequency_hz` or the setting.
     pub fn check_time_domain(&self, ratio: f64, frequency_hz: f64) -> Result<()> {
+        let (_, sim) = self.simulation_at(ratio, frequency_hz)?;
+        sim.periodic(frequency_hz, None)?;
+        Ok(())
+    }
+
+    /// The robot at `ratio` and its time-domain simulation at
+    /// `frequency_hz`, as `twotail simulate --freq F --ratio R` makes it.
+    fn simulation_at(
+        &self,
+        ratio: f64,
+        frequency_hz: f64,
+    ) -> Result<(Robot, crate::study::simulate::Simulation)> {
+        let robot = self.robot_at(ratio)?;
         let request = crate::study::simulate::SimulateRequest {
-            robot: self.robot_at(ratio)?,
+            robot: robot.clone(),
             frequency_hz: Some(frequency_hz),
             ..Default::default()
         };
-        request.simulation()?.periodic(frequency_hz, None)?;
-        Ok(())
+        Ok((robot, request.simulation()?))
     }
 
     /// The time-domain model at (`ratio`, `frequency_hz`) to its periodic
@@ -314,13 +326,7 @@ impl View {
         frequency_hz: f64,
         progress: &dyn Progress,
     ) -> Result<TimeDomainView> {
-        let robot = self.robot_at(ratio)?;
-        let request = crate::study::simulate::SimulateRequest {
-            robot: robot.clone(),
-            frequency_hz: Some(frequency_hz),
-            ..Default::default()
-        };
-        let sim = request.simulation()?;
+        let (robot, sim) = self.simulation_at(ratio, frequency_hz)?;
         let run = sim.run_watched(frequency_hz, None, true, progress)?;
         let svg =
             picture(|file| crate::study::simulate::draw_strobe(file, &run, &robot, frequency_hz))?;
@@ -370,7 +376,7 @@ impl View {
             let text = self.robot()?.to_json();
             return Ok(download(ROBOT_FILE, "application/json", text.into_bytes()));
         }
-        let (spec, out, _) = self.sweep(&crate::progress::Silent)?;
+        let (spec, out) = self.sweep(&crate::progress::Silent)?;
         let rows = out.reversals.clone().unwrap_or_default();
         Ok(match what {
             Export::Csv => download(MAP_FILE, "text/csv", out.csv),

@@ -198,16 +198,9 @@ impl CompareSpec {
     pub fn note(&self, threads: usize) -> Option<String> {
         let slow = self.models.iter().find(|m| !m.is_steady())?;
         let rows = (self.measured.len() + self.paper.len()) * self.geometries.len();
-        let points = 15 * rows + 8 * self.speeds.len();
-        let seconds = points as f64 * slow.seconds_per_point() / threads.max(1) as f64;
-        let time = if seconds < 90.0 {
-            format!("{:.0} s", seconds.max(1.0))
-        } else {
-            format!("{:.0} min", seconds / 60.0)
-        };
+        let (time, on) = slow.rough_time(15 * rows + 8 * self.speeds.len(), threads);
         Some(format!(
-            "the time-domain model takes roughly {time} for these tables on {threads} thread{}",
-            if threads == 1 { "" } else { "s" }
+            "the time-domain model takes roughly {time} for these tables on {on}"
         ))
     }
 
