@@ -48,10 +48,10 @@ pub(crate) struct SeriesResponse {
 /// A tail on `[x0, x0 + l]` in dimensionless form.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct SeriesTail {
-    a: [[C; 4]; 4],
-    /// The columns of the nonzero entries of each row of `a`, in order,
-    /// and how many there are.
-    nonzero: [([u8; 4], u8); 4],
+    /// The entries of `A` other than its constant ones: `eps`, `-r`, `b`.
+    eps: f64,
+    minus_r: f64,
+    b: C,
     len: f64,
     x0: f64,
     /// `xi` of the joint: 0 or 1.
@@ -79,16 +79,10 @@ impl SeriesTail {
     pub(crate) fn new(beam: &HarmonicBeam, x0: f64, x1: f64, joint: End) -> SeriesTail {
         let len = x1 - x0;
         let (eps, r, b) = coefficients(beam, len);
-        let (one, zero) = (C::from(1.0), C::default());
-        let a = [
-            [zero, one, zero, C::from(eps)],
-            [zero, zero, one, zero],
-            [zero, C::from(-r), zero, -one],
-            [b, zero, zero, zero],
-        ];
         SeriesTail {
-            a,
-            nonzero: nonzero_of(&a),
+            eps,
+            minus_r: -r,
+            b,
             len,
             x0,
             xi_joint: if joint == End::Lower { 0.0 } else { 1.0 },
@@ -99,19 +93,24 @@ impl SeriesTail {
         }
     }
 
-    /// `A s`, each row summed from 0 over its nonzero entries in column
-    /// order: the same bits as the dense sum over all four (a product with
-    /// a zero entry is a signed zero, and a sum started at +0 never becomes
-    /// -0, so adding one changes nothing), in a third of the work.
+    /// `A s` ([`product`]).
     fn apply(&self, s: &[C; 4]) -> [C; 4] {
-        product(&self.a, &self.nonzero, s)
+        product(self.eps, self.minus_r, self.b, s)
     }
 
-    /// `exp(A d) s` by its Taylor series, `|d| <= 1`.
+    /// `exp(A d) s` by its Taylor series, `|d| <= 1`, summed until a term's
+    /// size is at most `1e-18` of the sum's.
+    ///
+    /// The sum's size is computed only once the term is within `1.1e-18`
+    /// of `size(s) + sum of the terms' sizes`, a bound on it (the triangle
+    /// inequality, with rounding below `1e-13` relative): before that the
+    /// test cannot pass, so the terms and the sum are those of testing at
+    /// every term.
     fn propagate(&self, s: [C; 4], d: f64) -> [C; 4] {
         let mut term = s;
         let mut sum = s;
         let size = |v: &[C; 4]| v.iter().map(|c| c.l1_norm()).sum::<f64>();
+        let mut bound = size(&s);
         for k in 1..MAX_TERMS {
             let next = self.apply(&term);
             let f = d / k as f64;
@@ -119,7 +118,9 @@ impl SeriesTail {
             for (x, t) in sum.iter_mut().zip(&term) {
                 *x += t;
             }
-            if size(&term) <= 1e-18 * size(&sum) {
+            let term_size = size(&term);
+            bound += term_size;
+            if term_size <= 1.1e-18 * bound && term_size <= 1e-18 * size(&sum) {
                 break;
             }
         }
@@ -217,31 +218,21 @@ impl SeriesTail {
     }
 }
 
-/// The columns of the nonzero entries of each row of `a`, and their count.
-fn nonzero_of(a: &[[C; 4]; 4]) -> [([u8; 4], u8); 4] {
-    std::array::from_fn(|i| {
-        let mut cols = [0u8; 4];
-        let mut n = 0u8;
-        for (k, entry) in (0u8..).zip(&a[i]) {
-            if *entry != C::default() {
-                cols[usize::from(n)] = k;
-                n += 1;
-            }
-        }
-        (cols, n)
-    })
-}
-
-/// `a s` over the nonzero entries `nonzero` of `a` ([`SeriesTail::apply`]).
-fn product(a: &[[C; 4]; 4], nonzero: &[([u8; 4], u8); 4], s: &[C; 4]) -> [C; 4] {
-    std::array::from_fn(|i| {
-        let (cols, n) = &nonzero[i];
-        let mut sum = C::default();
-        for &k in &cols[..usize::from(*n)] {
-            sum += a[i][usize::from(k)] * s[usize::from(k)];
-        }
-        sum
-    })
+/// `A s` for the matrix `A` of the module docs, rows `(0, 1, 0, eps)`,
+/// `(0, 0, 1, 0)`, `(0, -r, 0, -1)` and `(b, 0, 0, 0)`, each row summed from
+/// +0 in column order. These are the bits of the dense complex product
+/// `sum_k A_ik s_k`: a product with a zero entry is a signed zero, which
+/// changes no sum started at +0; a product with the real entry `a` is
+/// `(a x - 0 y, a y + 0 x)`, whose value is `(a x, a y)`; and `1 x`, `-1 x`
+/// are exact.
+fn product(eps: f64, minus_r: f64, b: C, s: &[C; 4]) -> [C; 4] {
+    let zero = C::default();
+    [
+        (zero + s[1]) + s[3] * eps,
+        zero + s[2],
+        (zero + s[1] * minus_r) + -s[3],
+        zero + b * s[0],
+    ]
 }
 
 /// 16-point Gauss-Legendre nodes and weights on `[0, 1]`, increasing:
@@ -259,29 +250,82 @@ fn gauss_legendre() -> &'static [(f64, f64); 16] {
 mod tests {
     use super::*;
 
-    #[test]
-    fn the_sparse_product_has_the_bits_of_the_dense_sum() {
-        // Signed zeros, ones and ordinary values in the state, and matrices
-        // with and without their optional entries (eps, r).
+    /// The dense matrix of [`product`].
+    fn dense(eps: f64, r: f64, b: C) -> [[C; 4]; 4] {
         let zero = C::default();
-        let values = [0.0, -0.0, 1.0, -2.5, 3.0e-7, -1.0e5];
-        let pick = |i: usize| C::new(values[i % 6], values[(i / 6) % 6]);
+        [
+            [zero, C::from(1.0), zero, C::from(eps)],
+            [zero, zero, C::from(1.0), zero],
+            [zero, C::from(-r), zero, -C::from(1.0)],
+            [b, zero, zero, zero],
+        ]
+    }
+
+    fn bits(c: C) -> (u64, u64) {
+        (c.re.to_bits(), c.im.to_bits())
+    }
+
+    #[test]
+    fn the_product_has_the_bits_of_the_dense_sum() {
+        // Signed zeros, ones, tiny and ordinary values in the state, and
+        // matrices with and without their optional entries (eps, r).
+        let values = [0.0, -0.0, 1.0, -2.5, 3.0e-7, -1.0e5, 5e-310, -0.1];
+        let pick = |i: usize| C::new(values[i % 8], values[(i / 8) % 8]);
         for (eps, r) in [(0.0, 0.0), (1e-3, 0.2), (0.0, -0.5), (2.0, 0.0)] {
-            let a = [
-                [zero, C::from(1.0), zero, C::from(eps)],
-                [zero, zero, C::from(1.0), zero],
-                [zero, C::from(-r), zero, -C::from(1.0)],
-                [C::new(-0.3, 0.7), zero, zero, zero],
-            ];
-            let nonzero = nonzero_of(&a);
-            for seed in 0..1296 {
+            let b = C::new(-0.3, 0.7);
+            let a = dense(eps, r, b);
+            for seed in 0..4096 {
                 let s: [C; 4] = std::array::from_fn(|k| pick(seed * 7 + k * 13));
-                let dense: [C; 4] = std::array::from_fn(|i| (0..4).map(|k| a[i][k] * s[k]).sum());
-                let sparse = product(&a, &nonzero, &s);
+                let want: [C; 4] = std::array::from_fn(|i| (0..4).map(|k| a[i][k] * s[k]).sum());
+                let got = product(eps, -r, b, &s);
                 for i in 0..4 {
-                    let bits = |c: C| (c.re.to_bits(), c.im.to_bits());
-                    assert_eq!(bits(dense[i]), bits(sparse[i]), "eps {eps}, r {r}, {s:?}");
+                    assert_eq!(bits(want[i]), bits(got[i]), "eps {eps}, r {r}, {s:?}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_propagation_has_the_bits_of_testing_every_term() {
+        // The loop that tests the sum's size at every term, with the dense
+        // product, over steps of both signs and sizes up to 1.
+        let reference = |a: &[[C; 4]; 4], s: [C; 4], d: f64| {
+            let size = |v: &[C; 4]| v.iter().map(|c| c.l1_norm()).sum::<f64>();
+            let (mut term, mut sum) = (s, s);
+            for k in 1..MAX_TERMS {
+                let next: [C; 4] = std::array::from_fn(|i| (0..4).map(|j| a[i][j] * term[j]).sum());
+                term = std::array::from_fn(|i| next[i] * (d / k as f64));
+                for (x, t) in sum.iter_mut().zip(&term) {
+                    *x += t;
+                }
+                if size(&term) <= 1e-18 * size(&sum) {
+                    break;
+                }
+            }
+            sum
+        };
+        let mut stream = crate::numerics::random::Stream::new(7, 0);
+        for case in 0..2000 {
+            let mut u = || 2.0 * stream.uniform() - 1.0;
+            let (eps, r, b) = (u().abs() * 0.5, u().abs(), C::new(u(), u()));
+            let tail = SeriesTail {
+                eps,
+                minus_r: -r,
+                b,
+                len: 1.0,
+                x0: 0.0,
+                xi_joint: 0.0,
+                ei: 1.0,
+                omega: 1.0,
+                beta: b,
+                rho_i: 0.0,
+            };
+            let s: [C; 4] = std::array::from_fn(|_| C::new(u(), u()));
+            let d = [1.0, -1.0, u(), 1e-3 * u()][case % 4];
+            let want = reference(&dense(eps, r, b), s, d);
+            let got = tail.propagate(s, d);
+            for i in 0..4 {
+                assert_eq!(bits(want[i]), bits(got[i]), "case {case}");
             }
         }
     }

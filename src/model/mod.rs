@@ -517,6 +517,22 @@ impl ReadyModel {
         Ok(p)
     }
 
+    /// The steady point at `frequency` (Hz) with every tail in the modal
+    /// basis ([`SteadyModel::solve_modal`]), if this is the steady model
+    /// and every tail's sperm number there is at least
+    /// [`crate::swim::steady::MODAL_SPERM_NUMBER`]; unchecked.
+    pub(crate) fn modal_point(&self, frequency: f64) -> Option<Point> {
+        if self.time_domain.is_some() {
+            return None;
+        }
+        let s = self.steady.solve_modal(frequency).ok()?;
+        let floor = crate::swim::steady::MODAL_SPERM_NUMBER;
+        let mut tails = s.sperm_numbers.iter().filter(|&&sp| sp > 0.0);
+        tails
+            .all(|&sp| sp >= floor)
+            .then(|| steady_point(self.ratio, &s))
+    }
+
     /// The point at `frequency` (Hz), unchecked, reusing `known`.
     fn solved(&self, frequency: f64, known: &[Option<TailResponse>; 2]) -> Result<Point> {
         match &self.time_domain {

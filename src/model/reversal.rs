@@ -79,6 +79,36 @@ impl Scan {
     }
 }
 
+/// How far from zero, and from the zero tolerance, a sample of the modal
+/// basis must lie, in units of its velocity scale, for the scan to take
+/// its class (zero, positive or negative): `1e-8`, where the modal and the
+/// full solves differ by at most about `4e-12` of the scale
+/// ([`crate::swim::steady::MODAL_SPERM_NUMBER`]; tested below).
+const SCAN_MARGIN: f64 = 1e-8;
+
+/// The sample of `model` at `frequency` (Hz) for a scan with
+/// `zero_tolerance`: the modal basis's ([`ReadyModel::modal_point`]) where
+/// its velocity lies farther than [`SCAN_MARGIN`] of its scale from zero
+/// and from the zero tolerance, so that the full solve's sample is of the
+/// same class; the full solve's otherwise (and where the modal one fails).
+/// The brackets of a scan of these samples are those of the full
+/// solve's, and the roots refined in them the same bits; below a sperm
+/// number of about 1 the sample costs a fraction of the full solve's.
+pub(crate) fn scan_point(model: &ReadyModel, frequency: f64, zero_tolerance: f64) -> Result<Point> {
+    if let Some(p) = model.modal_point(frequency) {
+        let (u, s) = (p.velocity.abs(), p.velocity_scale);
+        let margin = SCAN_MARGIN * s;
+        if u.is_finite()
+            && margin.is_finite()
+            && u > margin
+            && (u - zero_tolerance * s).abs() > margin
+        {
+            return Ok(p);
+        }
+    }
+    model.point_unchecked(frequency)
+}
+
 /// The lowest root of `U` bracketed by `samples` of `model` (in increasing
 /// frequency), refined: the first of [`roots`], bit for bit, with no
 /// sample after its bracket drawn from the iterator (so neither computed

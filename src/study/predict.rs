@@ -14,7 +14,10 @@
 //! move a reversal across the band's edge continuously). The steady model
 //! scans `U` on a logarithmic grid (48 points a decade) and refines each
 //! sign change by Brent's method; two roots closer than 5 % in frequency
-//! can be missed. The time-domain model starts from the steady model's
+//! can be missed. The scan's samples come from the modal basis wherever
+//! that settles their sign ([`reversal::scan_point`]), so the brackets and
+//! roots are those of the full solve's samples, at a fraction of the cost
+//! below a sperm number of about 1. The time-domain model starts from the steady model's
 //! (Euler-Bernoulli) roots, brackets each within a factor of about 1.7 and
 //! refines it to the periodic tolerance; a root the steady model lacks is
 //! not searched for (the two models' roots differ by at most 5 % over the
@@ -121,8 +124,9 @@ impl Predictor {
         upper: f64,
     ) -> Result<Option<f64>> {
         let prepared = model.prepare(robot)?;
+        let tol = model.zero_tolerance();
         let samples = reversal::log_grid(lower, upper, self.grid_intervals(lower, upper))
-            .map(|f| prepared.point_unchecked(f));
+            .map(|f| reversal::scan_point(&prepared, f, tol));
         reversal::first_root(
             &prepared,
             samples,
@@ -144,8 +148,9 @@ impl Predictor {
     fn scan(&self, model: &Model, robot: &Robot, lower: f64, upper: f64) -> Result<Vec<f64>> {
         let prepared = model.prepare(robot)?;
         let n = self.grid_intervals(lower, upper);
+        let tol = model.zero_tolerance();
         let samples = reversal::log_grid(lower, upper, n)
-            .map(|f| prepared.point_unchecked(f))
+            .map(|f| reversal::scan_point(&prepared, f, tol))
             .collect::<Result<Vec<_>>>()?;
         let (roots, _) = reversal::roots(
             &prepared,
@@ -166,6 +171,7 @@ impl Predictor {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::beam::BeamModel;
 
     #[test]
     fn the_steady_first_reversal_is_the_sweep_root() {
@@ -181,5 +187,62 @@ mod tests {
             p.first_reversal(&Robot::default().with_ratio(1.0)).unwrap(),
             None
         );
+    }
+
+    /// The shipped robots at ratios from 1.05 to 6 with either beam
+    /// theory, prepared for the steady model.
+    fn prepared_robots() -> Vec<(String, Robot, Model, ReadyModel)> {
+        let mut out = Vec::new();
+        for name in crate::data::robots::names() {
+            let robot = crate::data::robots::named(name).unwrap();
+            for ratio in [1.05, 1.24, 1.5, 2.14, 3.0, 6.0] {
+                for beam in [BeamModel::TimoshenkoRayleigh, BeamModel::EulerBernoulli] {
+                    let model = Model::Steady(crate::model::Steady {
+                        beam,
+                        ..Default::default()
+                    });
+                    let robot = robot.with_ratio(ratio);
+                    let ready = model.prepare(&robot).unwrap();
+                    out.push((format!("{name} ratio {ratio} {beam}"), robot, model, ready));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_modal_scan_samples_keep_close_to_the_full_solve() {
+        // Over the scan's grid, 0.05-500 Hz at 48 a decade: the velocity
+        // and its scale within 1e-11 of the scale, a thousandth of the
+        // scan's margin (reversal::SCAN_MARGIN, 1e-8).
+        let (mut worst, mut modal) = (0.0f64, 0);
+        for (label, _, _, ready) in prepared_robots() {
+            for f in reversal::log_grid(0.05, 500.0, 192) {
+                let (Some(m), Ok(p)) = (ready.modal_point(f), ready.point_unchecked(f)) else {
+                    continue;
+                };
+                modal += 1;
+                let du = (m.velocity - p.velocity).abs() / p.velocity_scale;
+                let ds = (m.velocity_scale - p.velocity_scale).abs() / p.velocity_scale;
+                assert!(du.max(ds) < 1e-11, "{label}, {f} Hz: {du:e}, {ds:e}");
+                worst = worst.max(du).max(ds);
+            }
+        }
+        assert!(modal > 5_000, "{modal} modal samples");
+        eprintln!("largest difference {worst:e} of the scale over {modal} samples");
+    }
+
+    #[test]
+    fn the_first_reversal_is_that_of_the_full_solves_scan() {
+        let mut found = 0;
+        for (label, robot, model, ready) in prepared_robots() {
+            let full = reversal::log_grid(0.05, 500.0, 192).map(|f| ready.point_unchecked(f));
+            let want = reversal::first_root(&ready, full, 1e-9, &model.refinement());
+            let got = Predictor::new(model).first_reversal(&robot);
+            let (got, want) = (got.unwrap(), want.unwrap());
+            assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{label}");
+            found += usize::from(got.is_some());
+        }
+        assert_eq!(found, 36, "every robot reverses in the band");
     }
 }

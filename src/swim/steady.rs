@@ -47,6 +47,7 @@
 //! relative residual of both balances; a solve whose residual exceeds
 //! [`SteadyParams::max_residual`] is an error.
 
+use crate::beam::harmonic::Method;
 use crate::beam::{BeamModel, BeamSolution, End, HarmonicBeam, JointResponse, Section};
 use crate::error::{Error, Result};
 use crate::hydro::{RftCoefficients, SpheroidResistance};
@@ -59,6 +60,10 @@ use std::f64::consts::PI;
 /// velocity to rounding (measured on the paper's robot: 4e-6 at
 /// `Sp = 1.3e-4`, 1.5e-10 at `1.3e-3`); at 0.01 that is below 1e-13.
 pub const MIN_SPERM_NUMBER: f64 = 1e-2;
+
+/// Above this sperm number (every tail's) [`SteadyModel::solve_modal`]
+/// keeps within about `4e-12` of the velocity scale of the solve.
+pub(crate) const MODAL_SPERM_NUMBER: f64 = 0.2;
 
 /// `x` rounded up to three significant digits (for a bound quoted in an
 /// error, which must still hold when read back).
@@ -327,8 +332,24 @@ impl SteadyModel {
         self.check_frequency(frequency)?;
         let omega = 2.0 * PI * frequency;
         let mut formed = [None, None];
-        let body = self.body_balance(omega, known, &mut formed)?;
+        let body = self.body_balance(omega, known, &mut formed, None)?;
         self.finish(frequency, omega, &body, shapes)
+    }
+
+    /// [`SteadyModel::solve_with`] with no response known and every tail
+    /// in the bounded exponential basis, also where its sperm number is
+    /// below about 1 and the Taylor-series basis is used: within about
+    /// `4e-12` of the velocity scale of the solve for sperm numbers above
+    /// [`MODAL_SPERM_NUMBER`] (the basis loses about `6 log10(1 / Sp)`
+    /// digits in the thrust), and several times cheaper there. The
+    /// reversal scan takes its signs from it
+    /// ([`crate::model::reversal::scan_point`]).
+    pub(crate) fn solve_modal(&self, frequency: f64) -> Result<SteadySolution> {
+        self.check_frequency(frequency)?;
+        let omega = 2.0 * PI * frequency;
+        let mut formed = [None, None];
+        let body = self.body_balance(omega, &[None, None], &mut formed, Some(Method::Modal))?;
+        self.finish(frequency, omega, &body, false)
     }
 
     /// Checks that `frequency` (Hz) lies in
@@ -370,6 +391,7 @@ impl SteadyModel {
         omega: f64,
         known: &'r [Option<TailResponse>; 2],
         formed: &'r mut [Option<JointResponse>; 2],
+        method: Option<Method>,
     ) -> Result<BodyBalance<'r>> {
         let iw = C::new(0.0, omega);
         let mb = self.swimmer.head.magnetic_moment * self.swimmer.field;
@@ -381,7 +403,12 @@ impl SteadyModel {
         for ((slot, tm), known) in formed.iter_mut().zip(&self.tails).zip(known) {
             let Some(tm) = tm else { continue };
             if !known.is_some_and(|k| k.tail == *tm && k.omega == omega) {
-                *slot = Some(tail_joint_response(tm, omega)?);
+                *slot = Some(match method {
+                    None => tail_joint_response(tm, omega)?,
+                    Some(m) => {
+                        tail_beam(tm, omega)?.clamped_free_with(tm.x0, tm.x1, tm.joint, m)?
+                    }
+                });
             }
         }
         let formed: &'r [Option<JointResponse>; 2] = formed;
@@ -468,8 +495,12 @@ impl SteadyModel {
 /// The clamped-free response of the tail `tm` at `omega` (rad/s), for unit
 /// joint deflection and rotation.
 fn tail_joint_response(tm: &TailModel, omega: f64) -> Result<JointResponse> {
-    let beam = HarmonicBeam::new(tm.section, tm.rft.normal, omega)?;
-    beam.clamped_free(tm.x0, tm.x1, tm.joint)
+    tail_beam(tm, omega)?.clamped_free(tm.x0, tm.x1, tm.joint)
+}
+
+/// The beam operator of the tail `tm` at `omega` (rad/s).
+fn tail_beam(tm: &TailModel, omega: f64) -> Result<HarmonicBeam> {
+    HarmonicBeam::new(tm.section, tm.rft.normal, omega)
 }
 
 /// The first-order body balance `a (Y_h, theta) = (0, rhs2)` and the
