@@ -15,7 +15,7 @@
 //! scans `U` on a logarithmic grid (48 points a decade) and refines each
 //! sign change by Brent's method; two roots closer than 5 % in frequency
 //! can be missed. The scan's samples come from the modal basis wherever
-//! that settles their sign ([`reversal::scan_point`]), so the brackets and
+//! that settles their sign (`reversal::scan_point`), so the brackets and
 //! roots are those of the full solve's samples, at a fraction of the cost
 //! below a sperm number of about 1. The time-domain model starts from the steady model's
 //! (Euler-Bernoulli) roots, brackets each within a factor of about 1.7 and
