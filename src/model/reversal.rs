@@ -12,15 +12,29 @@
 
 use super::{Point, ReadyModel};
 use crate::error::{Error, Result};
-use crate::numerics::roots::{BrentParams, brent};
+use crate::numerics::roots::{BrentParams, brent_from};
+
+/// A sign change of `U` between two consecutive nonzero samples: their
+/// frequencies (Hz) and velocities (m/s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bracket {
+    /// The lower sample's frequency.
+    pub lower: f64,
+    /// The upper sample's frequency.
+    pub upper: f64,
+    /// `U` at `lower`.
+    pub velocity_lower: f64,
+    /// `U` at `upper`, of the other sign.
+    pub velocity_upper: f64,
+}
 
 /// The brackets of the sign changes of `U` over `samples` (in increasing
 /// frequency), and whether every sample counted as zero.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SignChanges {
-    /// `(f_lo, f_hi)` of each sign change between consecutive nonzero
-    /// samples, in increasing frequency.
-    pub brackets: Vec<(f64, f64)>,
+    /// Each sign change between consecutive nonzero samples, in increasing
+    /// frequency.
+    pub brackets: Vec<Bracket>,
     /// True if `|U|` is within the zero tolerance at every sample (as for
     /// identical tails): no direction, so no reversal.
     pub balanced: bool,
@@ -60,7 +74,7 @@ impl Scan {
     }
 
     /// The bracket of a sign change that the sample `p` closes, if any.
-    fn push(&mut self, p: &Point) -> Result<Option<(f64, f64)>> {
+    fn push(&mut self, p: &Point) -> Result<Option<Bracket>> {
         if !p.velocity.is_finite() {
             return Err(Error::NonFinite {
                 quantity: "velocity".into(),
@@ -71,7 +85,12 @@ impl Scan {
             return Ok(None);
         }
         let bracket = match self.last {
-            Some((f, u)) if u.signum() != p.velocity.signum() => Some((f, p.frequency)),
+            Some((f, u)) if u.signum() != p.velocity.signum() => Some(Bracket {
+                lower: f,
+                upper: p.frequency,
+                velocity_lower: u,
+                velocity_upper: p.velocity,
+            }),
             _ => None,
         };
         self.last = Some((p.frequency, p.velocity));
@@ -122,16 +141,20 @@ pub fn first_root(
     let mut scan = Scan::new(zero_tolerance);
     for p in samples {
         if let Some(b) = scan.push(&p?)? {
-            return refine(model, b, params).map(Some);
+            return refine(model, &b, params).map(Some);
         }
     }
     Ok(None)
 }
 
-/// The root of `U` in the bracket `(lo, hi)` of a sign change, by Brent's
-/// method with `params`.
-pub fn refine(model: &ReadyModel, (lo, hi): (f64, f64), params: &BrentParams) -> Result<f64> {
-    Ok(brent(|f| model.velocity(f), lo, hi, params)?.root)
+/// The root of `U` in the bracket `b` of a sign change, by Brent's method
+/// with `params` from the bracket's own samples (its secant and inverse
+/// quadratic steps, about 4.5 evaluations a root; the ends are not
+/// evaluated again). Where the samples are the full solve's, the root is
+/// the bits of Brent's method evaluating the ends itself.
+pub fn refine(model: &ReadyModel, b: &Bracket, params: &BrentParams) -> Result<f64> {
+    let ends = ((b.lower, b.velocity_lower), (b.upper, b.velocity_upper));
+    Ok(brent_from(|f| model.velocity(f), ends.0, ends.1, params)?.root)
 }
 
 /// The root of `U` near the seed `f0` (the steady model's reversal, for
@@ -142,9 +165,16 @@ pub fn refine(model: &ReadyModel, (lo, hi): (f64, f64), params: &BrentParams) ->
 /// [`Error::RootFinding`] if `U` keeps its sign within a factor 1.7.
 pub fn refine_near(model: &ReadyModel, f0: f64, params: &BrentParams) -> Result<f64> {
     for q in [1.05, 1.1, 1.2, 1.4, 1.7] {
-        let (a, b) = (f0 / q, f0 * q);
-        if model.velocity(a)?.signum() != model.velocity(b)?.signum() {
-            return refine(model, (a, b), params);
+        let (lower, upper) = (f0 / q, f0 * q);
+        let (velocity_lower, velocity_upper) = (model.velocity(lower)?, model.velocity(upper)?);
+        if velocity_lower.signum() != velocity_upper.signum() {
+            let b = Bracket {
+                lower,
+                upper,
+                velocity_lower,
+                velocity_upper,
+            };
+            return refine(model, &b, params);
         }
     }
     Err(Error::RootFinding {
@@ -168,7 +198,7 @@ pub fn roots(
     let roots = scan
         .brackets
         .iter()
-        .map(|&b| refine(model, b, params))
+        .map(|b| refine(model, b, params))
         .collect::<Result<Vec<f64>>>()?;
     Ok((roots, scan.balanced))
 }
@@ -205,7 +235,15 @@ mod tests {
     fn zeros_are_skipped_and_every_sign_change_is_bracketed() {
         let s = [at(1.0, 2.0), at(2.0, 1e-12), at(3.0, -1.0), at(4.0, 3.0)];
         let scan = sign_changes(s, 1e-9).unwrap();
-        assert_eq!(scan.brackets, vec![(1.0, 3.0), (3.0, 4.0)]);
+        let ends: Vec<(f64, f64)> = scan.brackets.iter().map(|b| (b.lower, b.upper)).collect();
+        assert_eq!(ends, vec![(1.0, 3.0), (3.0, 4.0)]);
+        assert_eq!(
+            (
+                scan.brackets[0].velocity_lower,
+                scan.brackets[0].velocity_upper
+            ),
+            (2.0, -1.0)
+        );
         assert!(!scan.balanced);
         // Noise of either sign below the tolerance is no reversal.
         let noise = [at(1.0, 1e-12), at(2.0, -1e-12)];

@@ -36,7 +36,8 @@ pub struct RootInfo {
     pub root: f64,
     /// `f` at the root estimate.
     pub value: f64,
-    /// Function evaluations, the two end points included.
+    /// Function evaluations: [`brent`]'s include the two ends,
+    /// [`brent_from`]'s do not.
     pub evaluations: usize,
 }
 
@@ -47,19 +48,48 @@ pub fn brent<F>(mut f: F, lower: f64, upper: f64, params: &BrentParams) -> Resul
 where
     F: FnMut(f64) -> Result<f64>,
 {
+    if !(lower.is_finite() && upper.is_finite()) {
+        return Err(Error::RootFinding {
+            lower,
+            upper,
+            reason: "the bracket is not finite".into(),
+        });
+    }
+    let (fa, fb) = (f(lower)?, f(upper)?);
+    let r = brent_from(f, (lower, fa), (upper, fb), params)?;
+    Ok(RootInfo {
+        evaluations: r.evaluations + 2,
+        ..r
+    })
+}
+
+/// [`brent`] from the bracket `[a, b]` with its end values `fa = f(a)` and
+/// `fb = f(b)` already known (as a scan of `f` found them): the same
+/// steps, without evaluating the ends again. Its evaluations count only
+/// those it makes.
+pub fn brent_from<F>(
+    mut f: F,
+    (a, fa): (f64, f64),
+    (b, fb): (f64, f64),
+    params: &BrentParams,
+) -> Result<RootInfo>
+where
+    F: FnMut(f64) -> Result<f64>,
+{
     let fail = |reason: String| Error::RootFinding {
-        lower,
-        upper,
+        lower: a,
+        upper: b,
         reason,
     };
-    if !(lower.is_finite() && upper.is_finite()) {
+    if !(a.is_finite() && b.is_finite()) {
         return Err(fail("the bracket is not finite".into()));
     }
-    let (a, b) = (lower, upper);
-    let (fa, fb) = (f(a)?, f(b)?);
-    let mut evaluations: usize = 2;
+    let mut evaluations: usize = 0;
     if let Some(root) = end_root(a, b, fa, fb).map_err(fail)? {
-        return Ok(root);
+        return Ok(RootInfo {
+            evaluations,
+            ..root
+        });
     }
     let mut s = Bracket {
         a,
@@ -71,7 +101,7 @@ where
         d: b - a,
         e: b - a,
     };
-    while evaluations < params.max_iterations + 2 {
+    while evaluations < params.max_iterations {
         s.arrange();
         let tol = 2.0 * f64::EPSILON * s.b.abs() + params.rel_tol * s.b.abs() + params.abs_tol;
         let m = 0.5 * (s.c - s.b);
@@ -114,7 +144,7 @@ fn end_root(a: f64, b: f64, fa: f64, fb: f64) -> std::result::Result<Option<Root
         Some(RootInfo {
             root,
             value: 0.0,
-            evaluations: 2,
+            evaluations: 0,
         })
     };
     if fa == 0.0 {

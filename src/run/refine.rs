@@ -90,7 +90,7 @@ impl<'a> RefineJob<'a> {
                 .roots
                 .iter()
                 .zip(brackets)
-                .all(|(&f, &(lo, hi))| (lo..=hi).contains(&f));
+                .all(|(&f, b)| (b.lower..=b.upper).contains(&f));
         if fits {
             return Ok(());
         }
