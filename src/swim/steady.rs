@@ -236,12 +236,14 @@ impl SteadyModel {
 
     /// The solution at `frequency` (Hz, `omega` rad/s) from the first-order
     /// body balance `body`: the head motion, then the second-order thrusts
-    /// and the velocity, with the balance check.
+    /// and the velocity, with the balance check; `sperm` are the tails'
+    /// sperm numbers there.
     fn finish(
         &self,
         frequency: f64,
         omega: f64,
         body: &BodyBalance<'_>,
+        sperm: [f64; 2],
         shapes: bool,
     ) -> Result<SteadySolution> {
         let iw = C::new(0.0, omega);
@@ -278,7 +280,7 @@ impl SteadyModel {
             thrust_b: tails.thrust[1],
             axial_drag,
             balance_residual: residual,
-            sperm_numbers: tails.sperm,
+            sperm_numbers: sperm,
             shape_a,
             shape_b,
         })
@@ -329,11 +331,11 @@ impl SteadyModel {
         known: &[Option<TailResponse>; 2],
         shapes: bool,
     ) -> Result<SteadySolution> {
-        self.check_frequency(frequency)?;
+        let sperm = self.checked_sperm_numbers(frequency)?;
         let omega = 2.0 * PI * frequency;
         let mut formed = [None, None];
         let body = self.body_balance(omega, known, &mut formed, None)?;
-        self.finish(frequency, omega, &body, shapes)
+        self.finish(frequency, omega, &body, sperm, shapes)
     }
 
     /// [`SteadyModel::solve_with`] with no response known and every tail
@@ -345,11 +347,11 @@ impl SteadyModel {
     /// reversal scan takes its signs from it
     /// ([`crate::model::reversal::scan_point`]).
     pub(crate) fn solve_modal(&self, frequency: f64) -> Result<SteadySolution> {
-        self.check_frequency(frequency)?;
+        let sperm = self.checked_sperm_numbers(frequency)?;
         let omega = 2.0 * PI * frequency;
         let mut formed = [None, None];
         let body = self.body_balance(omega, &[None, None], &mut formed, Some(Method::Modal))?;
-        self.finish(frequency, omega, &body, false)
+        self.finish(frequency, omega, &body, sperm, false)
     }
 
     /// Checks that `frequency` (Hz) lies in
@@ -357,13 +359,22 @@ impl SteadyModel {
     /// number there is at least [`MIN_SPERM_NUMBER`]; the error gives the
     /// lowest frequency this robot allows.
     pub fn check_frequency(&self, frequency: f64) -> Result<()> {
+        self.checked_sperm_numbers(frequency).map(drop)
+    }
+
+    /// Each tail's sperm number at `frequency` (Hz; 0 where the robot has
+    /// no such tail), once [`SteadyModel::check_frequency`]'s checks pass.
+    fn checked_sperm_numbers(&self, frequency: f64) -> Result<[f64; 2]> {
         crate::domain::FREQUENCY_HZ.check("frequency_hz", frequency)?;
         let omega = 2.0 * PI * frequency;
-        let sperm = self
-            .tails
+        let numbers: [Option<f64>; 2] = std::array::from_fn(|k| {
+            let tm = self.tails[k].as_ref()?;
+            Some(tm.tail.sperm_number(tm.rft.normal, omega))
+        });
+        let sperm = numbers
             .iter()
             .flatten()
-            .map(|tm| tm.tail.sperm_number(tm.rft.normal, omega))
+            .copied()
             .fold(f64::INFINITY, f64::min);
         if sperm < MIN_SPERM_NUMBER {
             // Sp grows as f^(1/4).
@@ -379,7 +390,7 @@ impl SteadyModel {
                 ),
             ));
         }
-        Ok(())
+        Ok(numbers.map(|n| n.unwrap_or(0.0)))
     }
 
     /// The first-order balances of the whole robot at `omega` (rad/s), a
@@ -436,7 +447,7 @@ impl SteadyModel {
     }
 
     /// The tails' shapes (if `shapes`) for the head motion `(Y_h, theta)`, their mean
-    /// thrusts and sperm numbers, and the relative residual of the lateral
+    /// thrusts, and the relative residual of the lateral
     /// force and torque balances recomputed from volume integrals.
     fn tail_loads(
         &self,
@@ -461,7 +472,6 @@ impl SteadyModel {
         let mut out = TailLoads {
             thrust: [0.0; 2],
             shapes: [None, None],
-            sperm: [0.0; 2],
             residual: 0.0,
         };
         for (i, pair) in self.tails.iter().zip(responses).enumerate() {
@@ -475,7 +485,6 @@ impl SteadyModel {
             force_scale += f.l1_norm();
             torque_sum += t;
             torque_scale += t.l1_norm();
-            out.sperm[i] = tm.tail.sperm_number(tm.rft.normal, omega);
             if shapes {
                 out.shapes[i] = Some(Box::new(sol));
             }
@@ -536,7 +545,6 @@ struct TailLoads {
     /// Mean x forces on tails A and B (N).
     thrust: [f64; 2],
     shapes: [Option<Box<BeamSolution>>; 2],
-    sperm: [f64; 2],
     /// Largest relative residual of the lateral force and torque balances.
     residual: f64,
 }
