@@ -115,19 +115,23 @@ const SKIP: &[(&str, &str)] = &[
     ),
     (
         "twotail discriminate",
-        "the full discrimination study, 249 variants x 5 fits with leave-one-out: 49 minutes on a busy two-core machine",
+        "the full discrimination study, 249 variants x 5 fits with leave-one-out: 9.5 minutes on two cores",
     ),
     (
         "twotail discriminate --sets paper",
-        "21 variants x 5 fits with leave-one-out: about 2 minutes on two cores",
+        "21 variants x 5 fits with leave-one-out: about 33 s on two cores",
     ),
     (
         "twotail discriminate --sets paper --out paper",
-        "21 variants x 5 fits with leave-one-out: about 2 minutes on two cores",
+        "21 variants x 5 fits with leave-one-out: about 33 s on two cores",
     ),
     (
         "twotail discriminate --model nonlinear --sets paper --geometry fixed-long --no-loo",
         "the time-domain fits: tens of minutes",
+    ),
+    (
+        "twotail discriminate --sets paper --geometry fixed-long --model nonlinear --segments 20 --no-loo --speed-sd-um-s 2",
+        "21 time-domain fits: about 6 minutes on two cores",
     ),
     (
         "twotail sweep --model nonlinear --ratio 1:2:41 --freq 1:20:96 --plot docs/figure2a-nonlinear.png",

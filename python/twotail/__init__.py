@@ -803,8 +803,8 @@ def discriminate(
     speeds_robot : str or path, optional
         The robot of the speeds, a file or a shipped name; default figure5.
     model : {"steady", "nonlinear"}, optional
-        Default steady (the time-domain model takes minutes a fit: give a
-        few sets).
+        Default steady (the time-domain model takes about 20 s a fit at 20
+        segments, the steady one 0.06 s: give a few sets).
     segments : int, optional
         Segments per tail of the time-domain model, in [2, 400]; default 24.
     geometry : str or list of str, optional

@@ -91,16 +91,7 @@ where
             ..root
         });
     }
-    let mut s = Bracket {
-        a,
-        b,
-        c: a,
-        fa,
-        fb,
-        fc: fa,
-        d: b - a,
-        e: b - a,
-    };
+    let mut s = Bracket::new((a, fa), (b, fb));
     while evaluations < params.max_iterations {
         s.arrange();
         let tol = 2.0 * f64::EPSILON * s.b.abs() + params.rel_tol * s.b.abs() + params.abs_tol;
@@ -174,6 +165,20 @@ struct Bracket {
 }
 
 impl Bracket {
+    /// The start: `b` the upper end, `a` and the contrapoint `c` the lower.
+    fn new((a, fa): (f64, f64), (b, fb): (f64, f64)) -> Bracket {
+        Bracket {
+            a,
+            b,
+            c: a,
+            fa,
+            fb,
+            fc: fa,
+            d: b - a,
+            e: b - a,
+        }
+    }
+
     /// Keeps the root between `b` and `c`, and `b` the better of the two.
     fn arrange(&mut self) {
         if self.fb.signum() == self.fc.signum() {

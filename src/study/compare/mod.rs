@@ -194,7 +194,10 @@ impl CompareSpec {
     /// and Brent's steps) for each geometry, and 8 a speed (a slower
     /// periodic state at the higher frequencies), as measured on the
     /// two-core test machine (the paper's data, one geometry: 3.5 s of
-    /// one thread; three geometries: 8.6 s).
+    /// one thread; three geometries: 8.6 s). Since Brent starts from the
+    /// bracket's two evaluations it is an upper bound: the paper's data
+    /// take 1.4 s on two threads against "roughly 2 s", three geometries
+    /// 3.8 s against "roughly 4 s".
     pub fn note(&self, threads: usize) -> Option<String> {
         let slow = self.models.iter().find(|m| !m.is_steady())?;
         let rows = (self.measured.len() + self.paper.len()) * self.geometries.len();
@@ -638,8 +641,8 @@ mod tests {
 
     /// The note's estimate follows the work: none with the steady model
     /// alone, longer with more geometries, shorter on more threads (its
-    /// figures are measured: the paper's data, one geometry, 2.0 s on two
-    /// threads, 3.5 s on one; three geometries 5.1 s on two).
+    /// figures are measured: the paper's data, one geometry, 1.4 s on two
+    /// threads; three geometries 3.8 s on two).
     #[test]
     fn the_time_domain_note_scales_with_the_work() {
         let spec = |models: &str, geometry: &str| {

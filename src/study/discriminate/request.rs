@@ -151,8 +151,8 @@ pub struct DiscriminateRequest {
     /// Measured speeds (ratio,frequency_hz,velocity_um_s,sd_um_s); default: Figure 5.
     #[cfg_attr(feature = "cli", arg(long, value_name = "FILE", value_parser = measured_file))]
     pub speeds: Option<Measured>,
-    /// The model: steady, or nonlinear (the time-domain one: minutes a fit, where the steady
-    /// model's full study takes 0.29 s a fit on two cores: give a few --sets).
+    /// The model: steady, or nonlinear (the time-domain one: about 20 s a fit at 20 segments,
+    /// where the steady model's full study takes 0.06 s a fit on two cores: give a few --sets).
     #[cfg_attr(
         feature = "cli",
         arg(long, value_name = "MODEL", default_value = "steady")
