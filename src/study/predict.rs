@@ -232,6 +232,72 @@ mod tests {
         eprintln!("largest difference {worst:e} of the scale over {modal} samples");
     }
 
+    /// Random robots about the default one: every root of the modal scan
+    /// is the full solve's scan's, bit for bit, and so is the first.
+    #[test]
+    fn random_robots_keep_the_roots_of_the_full_solves_scan() {
+        use crate::data::parameter::Parameter as P;
+        let mut stream = crate::numerics::random::Stream::new(26, 0);
+        let (mut robots, mut roots) = (0, 0);
+        for case in 0..400 {
+            let mut u = |lo: f64, hi: f64| lo + (hi - lo) * stream.uniform();
+            let base = Robot::default();
+            let mut params = vec![P::Ratio, P::ShortLengthUm, P::RadiusUm, P::YoungsModulusPa];
+            let mut values = vec![
+                u(1.02, 8.0),
+                base.tails.short_length_um * u(0.5, 2.0),
+                u(1.0, 6.0),
+                base.tails.youngs_modulus_pa * 10f64.powf(u(-0.7, 0.7)),
+            ];
+            params.extend([P::ViscosityPaS, P::MagneticMomentAM2]);
+            values.push(base.fluid.viscosity_pa_s * 10f64.powf(u(-0.5, 1.5)));
+            values.push(base.head.magnetic_moment_a_m2 * u(0.3, 3.0));
+            if case % 3 == 0 {
+                params.push(P::LongRadiusUm);
+                values.push(u(1.0, 6.0));
+            }
+            if case % 4 == 1 {
+                params.push(P::WallDistanceUm);
+                values.push(u(40.0, 200.0));
+            }
+            let mut robot = base.clone();
+            P::set_all(&params, &values, &mut robot);
+            let beam = [BeamModel::TimoshenkoRayleigh, BeamModel::EulerBernoulli][case % 2];
+            let model = Model::Steady(crate::model::Steady {
+                beam,
+                ..Default::default()
+            });
+            let Ok(ready) = model.prepare(&robot) else {
+                continue;
+            };
+            let grid = reversal::log_grid(0.05, 500.0, 192);
+            let Ok(full) = grid
+                .map(|f| ready.point_unchecked(f))
+                .collect::<Result<Vec<_>>>()
+            else {
+                continue;
+            };
+            let refine = model.refinement();
+            let (want, _) = reversal::roots(&ready, full, 1e-9, &refine).unwrap();
+            let p = Predictor::new(model);
+            let got = p.reversals(&robot, 0.05, 500.0).unwrap();
+            let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&got), bits(&want), "case {case}: {robot:?}");
+            let first = p.first_reversal(&robot).unwrap();
+            assert_eq!(
+                first.map(f64::to_bits),
+                want.first().map(|f| f.to_bits()),
+                "case {case}"
+            );
+            robots += 1;
+            roots += want.len();
+        }
+        assert!(
+            robots > 300 && roots > 300,
+            "{robots} robots, {roots} roots"
+        );
+    }
+
     #[test]
     fn the_first_reversal_is_that_of_the_full_solves_scan() {
         let mut found = 0;
