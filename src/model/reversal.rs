@@ -111,8 +111,10 @@ const SCAN_MARGIN: f64 = 1e-8;
 /// and from the zero tolerance, so that the full solve's sample is of the
 /// same class; the full solve's otherwise (and where the modal one fails).
 /// The brackets of a scan of these samples are those of the full
-/// solve's, and the roots refined in them the same bits; below a sperm
-/// number of about 1 the sample costs a fraction of the full solve's.
+/// solve's. Where every tail's sperm number is above about 1 the modal
+/// basis is the full solve's own, so a root refined there has the same
+/// bits; below, Brent starts from values within `4e-12` of the scale of
+/// the full solve's, and the sample costs a fraction of the full solve's.
 pub(crate) fn scan_point(model: &ReadyModel, frequency: f64, zero_tolerance: f64) -> Result<Point> {
     if let Some(p) = model.modal_point(frequency) {
         let (u, s) = (p.velocity.abs(), p.velocity_scale);
@@ -150,8 +152,11 @@ pub fn first_root(
 /// The root of `U` in the bracket `b` of a sign change, by Brent's method
 /// with `params` from the bracket's own samples (its secant and inverse
 /// quadratic steps, about 4.5 evaluations a root; the ends are not
-/// evaluated again). Where the samples are the full solve's, the root is
-/// the bits of Brent's method evaluating the ends itself.
+/// evaluated again). Where the samples are the full solve's own values, the
+/// root has the bits of Brent's method evaluating the ends itself; a
+/// sweep's samples are its CSV's values read back (the same to within the
+/// last bit of the um/s column), so that a refinement from read-back
+/// chunks and one from computed chunks have the same bits.
 pub fn refine(model: &ReadyModel, b: &Bracket, params: &BrentParams) -> Result<f64> {
     let ends = ((b.lower, b.velocity_lower), (b.upper, b.velocity_upper));
     Ok(brent_from(|f| model.velocity(f), ends.0, ends.1, params)?.root)
