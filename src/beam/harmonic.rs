@@ -194,8 +194,9 @@ impl HarmonicBeam {
         self.clamped_free_with(x0, x1, joint, method)
     }
 
-    /// True where the series path is accurate and the modal one is not.
-    fn series_suits(&self, len: f64) -> bool {
+    /// True where the series path is accurate and the modal one is not:
+    /// [`Self::clamped_free`] of a tail of length `len` takes it.
+    pub(crate) fn series_suits(&self, len: f64) -> bool {
         let (eps, r, b) = super::series::coefficients(self, len);
         self.lambda.iter().all(|l| l.norm_sqr() * len * len < 1.0)
             && eps <= 1.0

@@ -525,12 +525,16 @@ impl ReadyModel {
         if self.time_domain.is_some() {
             return None;
         }
-        let s = self.steady.solve_modal(frequency).ok()?;
-        let floor = crate::swim::steady::MODAL_SPERM_NUMBER;
-        let mut tails = s.sperm_numbers.iter().filter(|&&sp| sp > 0.0);
-        tails
-            .all(|&sp| sp >= floor)
-            .then(|| steady_point(self.ratio, &s))
+        let s = self.steady.solve_modal(frequency).ok()??;
+        Some(steady_point(self.ratio, &s))
+    }
+
+    /// True if a sample of [`crate::model::reversal::scan_point`] at
+    /// `frequency` (Hz) is the full solve's own, bit for bit: always with
+    /// the time-domain model, and with the steady one where no tail takes
+    /// the Taylor-series path.
+    pub(crate) fn scan_sample_is_full(&self, frequency: f64) -> bool {
+        self.time_domain.is_some() || self.steady.all_modal(frequency)
     }
 
     /// The point at `frequency` (Hz), unchecked, reusing `known`.

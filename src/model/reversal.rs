@@ -111,10 +111,10 @@ const SCAN_MARGIN: f64 = 1e-8;
 /// and from the zero tolerance, so that the full solve's sample is of the
 /// same class; the full solve's otherwise (and where the modal one fails).
 /// The brackets of a scan of these samples are those of the full
-/// solve's. Where every tail's sperm number is above about 1 the modal
-/// basis is the full solve's own, so a root refined there has the same
-/// bits; below, Brent starts from values within `4e-12` of the scale of
-/// the full solve's, and the sample costs a fraction of the full solve's.
+/// solve's, and refined from [`Ends::Scanned`] their roots are the full
+/// solve's scan's, bit for bit. Where a tail takes the Taylor-series path
+/// (sperm numbers below about 1) the sample costs a fraction of the full
+/// solve's; elsewhere it is the full solve.
 pub(crate) fn scan_point(model: &ReadyModel, frequency: f64, zero_tolerance: f64) -> Result<Point> {
     if let Some(p) = model.modal_point(frequency) {
         let (u, s) = (p.velocity.abs(), p.velocity_scale);
@@ -130,6 +130,19 @@ pub(crate) fn scan_point(model: &ReadyModel, frequency: f64, zero_tolerance: f64
     model.point_unchecked(frequency)
 }
 
+/// Where the refinement of a bracket takes its end values from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Ends {
+    /// Evaluated again: the samples may be rounded (a sweep's are its
+    /// CSV's values read back, so that computed and read-back chunks give
+    /// the same roots).
+    Evaluated,
+    /// `scan_point`'s samples: their own values where they are the full
+    /// solve's (`ReadyModel::scan_sample_is_full`), evaluated again where
+    /// they are the modal basis's.
+    Scanned,
+}
+
 /// The lowest root of `U` bracketed by `samples` of `model` (in increasing
 /// frequency), refined: the first of [`roots`], bit for bit, with no
 /// sample after its bracket drawn from the iterator (so neither computed
@@ -138,33 +151,37 @@ pub fn first_root(
     model: &ReadyModel,
     samples: impl IntoIterator<Item = Result<Point>>,
     zero_tolerance: f64,
+    ends: Ends,
     params: &BrentParams,
 ) -> Result<Option<f64>> {
     let mut scan = Scan::new(zero_tolerance);
     for p in samples {
         if let Some(b) = scan.push(&p?)? {
-            return refine(model, &b, params).map(Some);
+            return refine(model, &b, ends, params).map(Some);
         }
     }
     Ok(None)
 }
 
 /// The root of `U` in the bracket `b` of a sign change, by Brent's method
-/// with `params` from the bracket's own samples (its secant and inverse
-/// quadratic steps, about 4.5 evaluations a root; the ends are not
-/// evaluated again). Where the samples are the full solve's own values, the
-/// root has the bits of Brent's method evaluating the ends itself; a
-/// sweep's samples are its CSV's values read back (the same to within the
-/// last bit of the um/s column), so that a refinement from read-back
-/// chunks and one from computed chunks have the same bits.
-pub fn refine(model: &ReadyModel, b: &Bracket, params: &BrentParams) -> Result<f64> {
-    let ends = ((b.lower, b.velocity_lower), (b.upper, b.velocity_upper));
-    Ok(brent_from(|f| model.velocity(f), ends.0, ends.1, params)?.root)
+/// with `params` (its secant and inverse quadratic steps), from the end
+/// values `ends` gives: the same bits as Brent's method evaluating the
+/// ends itself. A scan's bracket whose samples are the full solve's costs
+/// about 4.5 evaluations a root instead of 6.45.
+pub fn refine(model: &ReadyModel, b: &Bracket, ends: Ends, params: &BrentParams) -> Result<f64> {
+    let value = |f: f64, u: f64| match ends {
+        Ends::Scanned if model.scan_sample_is_full(f) => Ok(u),
+        _ => model.velocity(f),
+    };
+    let lower = (b.lower, value(b.lower, b.velocity_lower)?);
+    let upper = (b.upper, value(b.upper, b.velocity_upper)?);
+    Ok(brent_from(|f| model.velocity(f), lower, upper, params)?.root)
 }
 
 /// The root of `U` near the seed `f0` (the steady model's reversal, for
 /// the time-domain model): bracketed by widening `[f0 / q, f0 q]` (q =
-/// 1.05, 1.1, 1.2, 1.4, 1.7), then refined as [`refine`].
+/// 1.05, 1.1, 1.2, 1.4, 1.7), then refined as [`refine`] from the two
+/// evaluations that found the bracket.
 ///
 /// # Errors
 /// [`Error::RootFinding`] if `U` keeps its sign within a factor 1.7.
@@ -179,7 +196,7 @@ pub fn refine_near(model: &ReadyModel, f0: f64, params: &BrentParams) -> Result<
                 velocity_lower,
                 velocity_upper,
             };
-            return refine(model, &b, params);
+            return refine(model, &b, Ends::Scanned, params);
         }
     }
     Err(Error::RootFinding {
@@ -192,18 +209,20 @@ pub fn refine_near(model: &ReadyModel, f0: f64, params: &BrentParams) -> Result<
     })
 }
 
-/// Every root of `U` bracketed by `samples` of `model`, refined.
+/// Every root of `U` bracketed by `samples` of `model`, refined from the
+/// end values `ends` gives.
 pub fn roots(
     model: &ReadyModel,
     samples: impl IntoIterator<Item = Point>,
     zero_tolerance: f64,
+    ends: Ends,
     params: &BrentParams,
 ) -> Result<(Vec<f64>, bool)> {
     let scan = sign_changes(samples, zero_tolerance)?;
     let roots = scan
         .brackets
         .iter()
-        .map(|b| refine(model, b, params))
+        .map(|b| refine(model, b, ends, params))
         .collect::<Result<Vec<f64>>>()?;
     Ok((roots, scan.balanced))
 }
@@ -269,7 +288,14 @@ mod tests {
         let grid: Vec<f64> = log_grid(0.05, 500.0, 192).collect();
         let points: Vec<Point> = grid.iter().map(|&f| ready.point(f).unwrap()).collect();
         let (tol, params) = (model.zero_tolerance(), model.refinement());
-        let (all, _) = roots(&ready, points.iter().copied(), tol, &params).unwrap();
+        let (all, _) = roots(
+            &ready,
+            points.iter().copied(),
+            tol,
+            Ends::Evaluated,
+            &params,
+        )
+        .unwrap();
         assert!(!all.is_empty());
         let mut drawn = 0;
         let samples = points.iter().map(|&p| {
@@ -283,11 +309,14 @@ mod tests {
                 Ok(p)
             }
         });
-        let first = first_root(&ready, samples, tol, &params).unwrap();
+        let first = first_root(&ready, samples, tol, Ends::Evaluated, &params).unwrap();
         assert_eq!(first.map(f64::to_bits), Some(all[0].to_bits()));
         let upto = grid.iter().filter(|&&f| f <= all[0]).count();
         assert_eq!(drawn, upto + 1, "drawn up to the bracket's upper sample");
         let flat = [at(1.0, 1.0), at(2.0, 2.0)].map(Ok);
-        assert_eq!(first_root(&ready, flat, tol, &params).unwrap(), None);
+        assert_eq!(
+            first_root(&ready, flat, tol, Ends::Evaluated, &params).unwrap(),
+            None
+        );
     }
 }

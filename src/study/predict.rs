@@ -131,6 +131,7 @@ impl Predictor {
             &prepared,
             samples,
             model.zero_tolerance(),
+            reversal::Ends::Scanned,
             &model.refinement(),
         )
     }
@@ -156,6 +157,7 @@ impl Predictor {
             &prepared,
             samples,
             model.zero_tolerance(),
+            reversal::Ends::Scanned,
             &model.refinement(),
         )?;
         Ok(roots)
@@ -232,41 +234,50 @@ mod tests {
         eprintln!("largest difference {worst:e} of the scale over {modal} samples");
     }
 
-    /// Random robots about the default one: every root of the modal scan
-    /// is the full solve's scan's, bit for bit, and so is the first.
+    /// A random robot about the default one (lengths, radii, the long
+    /// tail's own radius, modulus, viscosity, moment, a wall) and a steady
+    /// model of either beam theory.
+    fn random_robot(stream: &mut crate::numerics::random::Stream, case: usize) -> (Robot, Model) {
+        use crate::data::parameter::Parameter as P;
+        let mut u = |lo: f64, hi: f64| lo + (hi - lo) * stream.uniform();
+        let base = Robot::default();
+        let mut params = vec![P::Ratio, P::ShortLengthUm, P::RadiusUm, P::YoungsModulusPa];
+        let mut values = vec![
+            u(1.02, 8.0),
+            base.tails.short_length_um * u(0.5, 2.0),
+            u(1.0, 6.0),
+            base.tails.youngs_modulus_pa * 10f64.powf(u(-0.7, 0.7)),
+        ];
+        params.extend([P::ViscosityPaS, P::MagneticMomentAM2]);
+        values.push(base.fluid.viscosity_pa_s * 10f64.powf(u(-0.5, 1.5)));
+        values.push(base.head.magnetic_moment_a_m2 * u(0.3, 3.0));
+        if case.is_multiple_of(3) {
+            params.push(P::LongRadiusUm);
+            values.push(u(1.0, 6.0));
+        }
+        if case % 4 == 1 {
+            params.push(P::WallDistanceUm);
+            values.push(u(40.0, 200.0));
+        }
+        let mut robot = base;
+        P::set_all(&params, &values, &mut robot);
+        let beam = [BeamModel::TimoshenkoRayleigh, BeamModel::EulerBernoulli][case % 2];
+        let model = Model::Steady(crate::model::Steady {
+            beam,
+            ..Default::default()
+        });
+        (robot, model)
+    }
+
+    /// Random robots: every root of the scan of modal samples is the full
+    /// solve's scan's (each end evaluated again), bit for bit, and so is
+    /// the first.
     #[test]
     fn random_robots_keep_the_roots_of_the_full_solves_scan() {
-        use crate::data::parameter::Parameter as P;
         let mut stream = crate::numerics::random::Stream::new(26, 0);
         let (mut robots, mut roots) = (0, 0);
         for case in 0..400 {
-            let mut u = |lo: f64, hi: f64| lo + (hi - lo) * stream.uniform();
-            let base = Robot::default();
-            let mut params = vec![P::Ratio, P::ShortLengthUm, P::RadiusUm, P::YoungsModulusPa];
-            let mut values = vec![
-                u(1.02, 8.0),
-                base.tails.short_length_um * u(0.5, 2.0),
-                u(1.0, 6.0),
-                base.tails.youngs_modulus_pa * 10f64.powf(u(-0.7, 0.7)),
-            ];
-            params.extend([P::ViscosityPaS, P::MagneticMomentAM2]);
-            values.push(base.fluid.viscosity_pa_s * 10f64.powf(u(-0.5, 1.5)));
-            values.push(base.head.magnetic_moment_a_m2 * u(0.3, 3.0));
-            if case % 3 == 0 {
-                params.push(P::LongRadiusUm);
-                values.push(u(1.0, 6.0));
-            }
-            if case % 4 == 1 {
-                params.push(P::WallDistanceUm);
-                values.push(u(40.0, 200.0));
-            }
-            let mut robot = base.clone();
-            P::set_all(&params, &values, &mut robot);
-            let beam = [BeamModel::TimoshenkoRayleigh, BeamModel::EulerBernoulli][case % 2];
-            let model = Model::Steady(crate::model::Steady {
-                beam,
-                ..Default::default()
-            });
+            let (robot, model) = random_robot(&mut stream, case);
             let Ok(ready) = model.prepare(&robot) else {
                 continue;
             };
@@ -278,7 +289,8 @@ mod tests {
                 continue;
             };
             let refine = model.refinement();
-            let (want, _) = reversal::roots(&ready, full, 1e-9, &refine).unwrap();
+            let ends = reversal::Ends::Evaluated;
+            let (want, _) = reversal::roots(&ready, full, 1e-9, ends, &refine).unwrap();
             let p = Predictor::new(model);
             let got = p.reversals(&robot, 0.05, 500.0).unwrap();
             let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
@@ -303,7 +315,8 @@ mod tests {
         let mut found = 0;
         for (label, robot, model, ready) in prepared_robots() {
             let full = reversal::log_grid(0.05, 500.0, 192).map(|f| ready.point_unchecked(f));
-            let want = reversal::first_root(&ready, full, 1e-9, &model.refinement());
+            let ends = reversal::Ends::Evaluated;
+            let want = reversal::first_root(&ready, full, 1e-9, ends, &model.refinement());
             let got = Predictor::new(model).first_reversal(&robot);
             let (got, want) = (got.unwrap(), want.unwrap());
             assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{label}");

@@ -341,17 +341,31 @@ impl SteadyModel {
     /// [`SteadyModel::solve_with`] with no response known and every tail
     /// in the bounded exponential basis, also where its sperm number is
     /// below about 1 and the Taylor-series basis is used: within about
-    /// `4e-12` of the velocity scale of the solve for sperm numbers above
-    /// [`MODAL_SPERM_NUMBER`] (the basis loses about `6 log10(1 / Sp)`
-    /// digits in the thrust), and several times cheaper there. The
-    /// reversal scan takes its signs from it
+    /// `4e-12` of the velocity scale of the solve where every tail's sperm
+    /// number is at least [`MODAL_SPERM_NUMBER`] (the basis loses about
+    /// `6 log10(1 / Sp)` digits in the thrust), and several times cheaper
+    /// there; `None` below that. The reversal scan takes its signs from it
     /// ([`crate::model::reversal::scan_point`]).
-    pub(crate) fn solve_modal(&self, frequency: f64) -> Result<SteadySolution> {
+    pub(crate) fn solve_modal(&self, frequency: f64) -> Result<Option<SteadySolution>> {
         let sperm = self.checked_sperm_numbers(frequency)?;
+        let present = self.tails.iter().zip(&sperm).filter(|(t, _)| t.is_some());
+        if present.map(|(_, &sp)| sp).any(|sp| sp < MODAL_SPERM_NUMBER) {
+            return Ok(None);
+        }
         let omega = 2.0 * PI * frequency;
         let mut formed = [None, None];
         let body = self.body_balance(omega, &[None, None], &mut formed, Some(Method::Modal))?;
-        self.finish(frequency, omega, &body, sperm, false)
+        self.finish(frequency, omega, &body, sperm, false).map(Some)
+    }
+
+    /// True if no tail takes the Taylor-series path at `frequency` (Hz):
+    /// there [`SteadyModel::solve_modal`] is the solve itself, bit for bit.
+    pub(crate) fn all_modal(&self, frequency: f64) -> bool {
+        let omega = 2.0 * PI * frequency;
+        self.tails
+            .iter()
+            .flatten()
+            .all(|tm| tail_beam(tm, omega).is_ok_and(|b| !b.series_suits(tm.x1 - tm.x0)))
     }
 
     /// Checks that `frequency` (Hz) lies in

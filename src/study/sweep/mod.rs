@@ -471,6 +471,7 @@ pub fn refine_rows(
                 &prepared,
                 sweep.row(r).iter().copied(),
                 model.zero_tolerance(),
+                reversal::Ends::Evaluated,
                 &model.refinement(),
             )?;
             Ok(ReversalRow {
