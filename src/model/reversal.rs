@@ -114,7 +114,9 @@ const SCAN_MARGIN: f64 = 1e-8;
 /// solve's, and refined from [`Ends::Scanned`] their roots are the full
 /// solve's scan's, bit for bit. Where a tail takes the Taylor-series path
 /// (sperm numbers below about 1) the sample costs a fraction of the full
-/// solve's; elsewhere it is the full solve.
+/// solve's; elsewhere it is the full solve. There, a failure of the full
+/// solve alone (the Taylor path's singular tip block) is not seen where
+/// the modal basis succeeds; the sample's class is the same.
 pub(crate) fn scan_point(model: &ReadyModel, frequency: f64, zero_tolerance: f64) -> Result<Point> {
     if let Some(p) = model.modal_point(frequency) {
         let (u, s) = (p.velocity.abs(), p.velocity_scale);
