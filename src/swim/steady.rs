@@ -348,8 +348,8 @@ impl SteadyModel {
     /// ([`crate::model::reversal::scan_point`]).
     pub(crate) fn solve_modal(&self, frequency: f64) -> Result<Option<SteadySolution>> {
         let sperm = self.checked_sperm_numbers(frequency)?;
-        let present = self.tails.iter().zip(&sperm).filter(|(t, _)| t.is_some());
-        if present.map(|(_, &sp)| sp).any(|sp| sp < MODAL_SPERM_NUMBER) {
+        // A missing tail's 0 is no sperm number.
+        if sperm.iter().any(|&sp| sp > 0.0 && sp < MODAL_SPERM_NUMBER) {
             return Ok(None);
         }
         let omega = 2.0 * PI * frequency;
