@@ -182,7 +182,7 @@ pub fn refine(model: &ReadyModel, b: &Bracket, ends: Ends, params: &BrentParams)
 
 /// The root of `U` near the seed `f0` (the steady model's reversal, for
 /// the time-domain model): bracketed by widening `[f0 / q, f0 q]` (q =
-/// 1.05, 1.1, 1.2, 1.4, 1.7), then refined as [`refine`] from the two
+/// 1.05, 1.1, 1.2, 1.4, 1.7), then refined by Brent's method from the two
 /// evaluations that found the bracket.
 ///
 /// # Errors
@@ -190,15 +190,10 @@ pub fn refine(model: &ReadyModel, b: &Bracket, ends: Ends, params: &BrentParams)
 pub fn refine_near(model: &ReadyModel, f0: f64, params: &BrentParams) -> Result<f64> {
     for q in [1.05, 1.1, 1.2, 1.4, 1.7] {
         let (lower, upper) = (f0 / q, f0 * q);
-        let (velocity_lower, velocity_upper) = (model.velocity(lower)?, model.velocity(upper)?);
-        if velocity_lower.signum() != velocity_upper.signum() {
-            let b = Bracket {
-                lower,
-                upper,
-                velocity_lower,
-                velocity_upper,
-            };
-            return refine(model, &b, Ends::Scanned, params);
+        let (u_lower, u_upper) = (model.velocity(lower)?, model.velocity(upper)?);
+        if u_lower.signum() != u_upper.signum() {
+            let ends = ((lower, u_lower), (upper, u_upper));
+            return Ok(brent_from(|f| model.velocity(f), ends.0, ends.1, params)?.root);
         }
     }
     Err(Error::RootFinding {
