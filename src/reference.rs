@@ -114,3 +114,33 @@ pub fn synthetic_indentation_curve(
     }
     (hs, ps)
 }
+
+/// Brenner's (1961) exact wall factor of a sphere of radius `a` translating
+/// toward a plane wall, its centre at height `h > a`: the drag over
+/// `6 pi mu a U`,
+///
+/// ```text
+/// lambda = (4/3) sinh(al) sum_{n>=1} n (n+1) / ((2n-1)(2n+3))
+///          [ (2 sinh((2n+1) al) + (2n+1) sinh(2 al)) / (4 sinh^2((n+1/2) al) - (2n+1)^2 sinh^2(al)) - 1 ],
+/// cosh(al) = h / a,
+/// ```
+///
+/// summed until a term is below `1e-16` of the sum. 1 far away, about
+/// `1 + 9/8 (a / h)` at first order (Lorentz), 3.036 at `h / a = 1.5431`.
+pub fn brenner_normal_factor(height_over_radius: f64) -> f64 {
+    let alpha = height_over_radius.acosh();
+    let mut sum = 0.0;
+    for n in 1..100_000 {
+        let n = n as f64;
+        let k = 2.0 * n + 1.0;
+        let numerator = 2.0 * (k * alpha).sinh() + k * (2.0 * alpha).sinh();
+        let denominator = 4.0 * ((n + 0.5) * alpha).sinh().powi(2) - k * k * alpha.sinh().powi(2);
+        let term =
+            n * (n + 1.0) / ((2.0 * n - 1.0) * (2.0 * n + 3.0)) * (numerator / denominator - 1.0);
+        sum += term;
+        if term.abs() < 1e-16 * sum.abs() {
+            break;
+        }
+    }
+    4.0 / 3.0 * alpha.sinh() * sum
+}

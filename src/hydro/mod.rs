@@ -19,6 +19,7 @@
 //! viscosity, a wall distance), never a robot: the robot's types build on
 //! these, not the other way round.
 
+pub mod nonlocal;
 pub mod resistance;
 pub mod rft;
 pub mod spheroid;

@@ -21,6 +21,7 @@ mod hardening;
 mod hydro_properties;
 mod indent;
 mod magnet;
+mod nonlocal;
 mod pictures;
 mod plot;
 mod run_library;

@@ -1,0 +1,270 @@
+//! Verification of the nonlocal hydrodynamics (`hydro::nonlocal`) against
+//! exact resistances: the prolate spheroid (Chwang & Wu 1975), the sphere,
+//! the sphere near a wall (Faxen; Brenner 1961), distant bodies and the
+//! slender-body limit of a filament (paper Eq. 3). `docs/verification.md`
+//! gives the table; the heavy cases are ignored tests, run for releases.
+
+use nalgebra::{Matrix6, Vector3};
+use std::f64::consts::PI;
+use twotail::hydro::nonlocal::{
+    Body, Filament, Fluid, Geometry, HeadResolution, Mobility, Spheroid,
+};
+use twotail::hydro::{RftCoefficients, SpheroidResistance, wall};
+use twotail::reference::brenner_normal_factor;
+
+const MU: f64 = 0.95;
+
+fn spheroid(a: f64, b: f64, height: f64) -> Body {
+    Body::Spheroid(Spheroid {
+        center: Vector3::new(0.0, 0.0, height),
+        axis: Vector3::x(),
+        semi_major: a,
+        semi_minor: b,
+    })
+}
+
+fn resistance(
+    bodies: Vec<Body>,
+    wall: bool,
+    reference: Vector3<f64>,
+    head: &HeadResolution,
+) -> Matrix6<f64> {
+    let fluid = Fluid {
+        viscosity: MU,
+        wall,
+    };
+    let mobility = Mobility::new(&Geometry { bodies }, &fluid, head).unwrap();
+    mobility.rigid_resistance(&reference, None)
+}
+
+/// Largest relative error of `(along, across, rotation about z)` against
+/// Chwang and Wu, with the resolution `head`.
+fn spheroid_error(aspect: f64, head: &HeadResolution) -> f64 {
+    let (a, b) = (40e-6, 40e-6 / aspect);
+    let z = resistance(vec![spheroid(a, b, 0.0)], false, Vector3::zeros(), head);
+    let exact = SpheroidResistance::new(a, b, MU).unwrap();
+    let errors = [
+        z[(0, 0)] / exact.axial - 1.0,
+        z[(1, 1)] / exact.transverse - 1.0,
+        z[(2, 2)] / exact.transverse - 1.0,
+        z[(5, 5)] / exact.rotation - 1.0,
+        z[(4, 4)] / exact.rotation - 1.0,
+    ];
+    errors.iter().fold(0.0_f64, |m, e| m.max(e.abs()))
+}
+
+#[test]
+fn the_sphere_has_stokes_drag_and_torque() {
+    let a = 12.5e-6;
+    let z = resistance(
+        vec![spheroid(a, a, 0.0)],
+        false,
+        Vector3::zeros(),
+        &HeadResolution::default(),
+    );
+    for i in 0..3 {
+        assert!(
+            (z[(i, i)] / (6.0 * PI * MU * a) - 1.0).abs() < 1e-4,
+            "{i}: {}",
+            z[(i, i)]
+        );
+        let rotation = z[(i + 3, i + 3)] / (8.0 * PI * MU * a.powi(3));
+        assert!((rotation - 1.0).abs() < 1e-4, "{i}: {rotation}");
+    }
+    // No coupling of translation and rotation for a body centred at the origin.
+    let coupling = z.fixed_view::<3, 3>(0, 3).abs().max() / (6.0 * PI * MU * a * a);
+    assert!(coupling < 1e-6, "{coupling}");
+}
+
+#[test]
+fn spheroids_of_aspect_3_and_10_match_chwang_and_wu() {
+    for (aspect, bound) in [(3.2, 1e-3), (10.0, 1e-3)] {
+        let error = spheroid_error(aspect, &HeadResolution::default());
+        assert!(error < bound, "aspect {aspect}: {error}");
+    }
+}
+
+#[test]
+fn the_head_converges_with_its_rings() {
+    // Coarser heads are worse: the error falls with resolution.
+    let coarse = HeadResolution {
+        rings_per_aspect: 4.0,
+        ..HeadResolution::default()
+    };
+    let (e4, e8) = (
+        spheroid_error(3.2, &coarse),
+        spheroid_error(3.2, &HeadResolution::default()),
+    );
+    assert!(e8 < e4 / 5.0, "{e4} {e8}");
+}
+
+#[test]
+#[ignore = "heavy: a 9,600-unknown system; run for the closing note"]
+fn spheroids_of_aspect_30_and_100_match_chwang_and_wu() {
+    let head = HeadResolution {
+        points_per_ring: 4,
+        ..HeadResolution::default()
+    };
+    for aspect in [30.0, 100.0] {
+        let error = spheroid_error(aspect, &head);
+        eprintln!("aspect {aspect}: largest relative error {error:.2e}");
+        assert!(error < 0.01, "aspect {aspect}: {error}");
+    }
+}
+
+/// The sphere's wall factors `(parallel, normal, rotation about the normal)`
+/// at `h / a`.
+fn sphere_wall_factors(gap_ratio: f64, head: &HeadResolution) -> [f64; 3] {
+    let a = 10e-6;
+    let center = Vector3::new(0.0, 0.0, gap_ratio * a);
+    let z = resistance(vec![spheroid(a, a, gap_ratio * a)], true, center, head);
+    [
+        z[(0, 0)] / (6.0 * PI * MU * a),
+        z[(2, 2)] / (6.0 * PI * MU * a),
+        z[(5, 5)] / (8.0 * PI * MU * a.powi(3)),
+    ]
+}
+
+#[test]
+fn a_sphere_near_a_wall_matches_faxen_and_brenner() {
+    for ratio in [3.0, 5.0, 10.0] {
+        let [parallel, normal, _] = sphere_wall_factors(ratio, &HeadResolution::default());
+        let faxen = wall::translation_factor(1.0 / ratio);
+        let brenner = brenner_normal_factor(ratio);
+        assert!(
+            (parallel / faxen - 1.0).abs() < 0.01,
+            "h/a {ratio}: {parallel} vs {faxen}"
+        );
+        assert!(
+            (normal / brenner - 1.0).abs() < 0.01,
+            "h/a {ratio}: {normal} vs {brenner}"
+        );
+    }
+}
+
+#[test]
+#[ignore = "heavy: the closest gaps need the finest heads; run for the closing note"]
+fn a_sphere_close_to_a_wall_matches_faxen_and_brenner() {
+    let fine = HeadResolution {
+        min_rings: 32,
+        points_per_ring: 12,
+        ..HeadResolution::default()
+    };
+    for ratio in [2.0, 1.5431] {
+        let [parallel, normal, rotation] = sphere_wall_factors(ratio, &fine);
+        let faxen = wall::translation_factor(1.0 / ratio);
+        let brenner = brenner_normal_factor(ratio);
+        eprintln!(
+            "h/a {ratio}: parallel {parallel} (Faxen {faxen}), normal {normal} (Brenner {brenner}), rotation {rotation}"
+        );
+        assert!(
+            (normal / brenner - 1.0).abs() < 0.01,
+            "h/a {ratio}: {normal} vs {brenner}"
+        );
+        if ratio >= 2.0 {
+            assert!(
+                (parallel / faxen - 1.0).abs() < 0.01,
+                "h/a {ratio}: {parallel} vs {faxen}"
+            );
+        }
+    }
+}
+
+/// A straight filament of `L / a` along x, `segments` pieces: its drag per
+/// length along and across itself, over Eq. 3's.
+fn filament_over_eq3(aspect: f64, segments: usize) -> (f64, f64) {
+    let a = 2.2e-6;
+    let length = aspect * a;
+    let points = (0..=segments)
+        .map(|k| Vector3::new(length * k as f64 / segments as f64, 0.0, 0.0))
+        .collect();
+    let body = Body::Filament(Filament { points, radius: a });
+    let z = resistance(
+        vec![body],
+        false,
+        Vector3::zeros(),
+        &HeadResolution::default(),
+    );
+    let rft = RftCoefficients::new(length, a, MU).unwrap();
+    (
+        z[(0, 0)] / (rft.tangential * length),
+        z[(1, 1)] / (rft.normal * length),
+    )
+}
+
+#[test]
+fn a_lone_filament_tends_to_resistive_force_theory() {
+    let mut previous = f64::INFINITY;
+    for aspect in [50.0, 100.0, 1000.0] {
+        let (along, across) = filament_over_eq3(aspect, (aspect as usize).min(400));
+        let difference = (along - 1.0).abs().max((across - 1.0).abs());
+        eprintln!("L/a {aspect}: along {along:.5}, across {across:.5}");
+        assert!(
+            difference < previous,
+            "L/a {aspect}: {difference} after {previous}"
+        );
+        previous = difference;
+    }
+    assert!(previous < 0.05, "{previous}");
+}
+
+#[test]
+fn a_filament_converges_with_its_segments() {
+    let values: Vec<f64> = [25, 50, 100]
+        .iter()
+        .map(|&n| filament_over_eq3(100.0, n).1)
+        .collect();
+    let order = ((values[0] - values[1]) / (values[1] - values[2])).log2();
+    eprintln!("normal drag at 25, 50, 100 segments: {values:?}, observed order {order:.2}");
+    assert!(order > 0.8, "{order}");
+}
+
+#[test]
+fn two_distant_spheres_interact_as_point_forces() {
+    // Sphere 2 held still at distance d across the line of centres' normal:
+    // the force on it per unit velocity of sphere 1 tends to
+    // -(6 pi mu a)^2 / (8 pi mu d) (1 + 1) for motion along the line.
+    let a = 5e-6;
+    let head = HeadResolution::default();
+    let fluid = Fluid {
+        viscosity: MU,
+        wall: false,
+    };
+    let mut scaled = Vec::new();
+    for d in [10.0 * a, 20.0 * a, 40.0 * a] {
+        let bodies = vec![
+            spheroid(a, a, 0.0),
+            Body::Spheroid(Spheroid {
+                center: Vector3::new(d, 0.0, 0.0),
+                axis: Vector3::x(),
+                semi_major: a,
+                semi_minor: a,
+            }),
+        ];
+        let mobility = Mobility::new(&Geometry { bodies }, &fluid, &head).unwrap();
+        let velocities: Vec<Vector3<f64>> = (0..mobility.len())
+            .map(|k| {
+                if mobility.nodes.body[k] == 0 {
+                    Vector3::x()
+                } else {
+                    Vector3::zeros()
+                }
+            })
+            .collect();
+        let forces = mobility.forces(&velocities);
+        let on_second: f64 = (0..mobility.len())
+            .filter(|&k| mobility.nodes.body[k] == 1)
+            .map(|k| forces[k].x)
+            .sum();
+        let point = -(6.0 * PI * MU * a).powi(2) * 2.0 / (8.0 * PI * MU * d);
+        scaled.push(on_second / point);
+    }
+    eprintln!("coupling over the point-force value at d/a 10, 20, 40: {scaled:?}");
+    // The next correction is O(a/d): halving a/d halves the distance to 1.
+    assert!((scaled[2] - 1.0).abs() < 0.1);
+    let rate = (
+        (scaled[0] - 1.0) / (scaled[1] - 1.0),
+        (scaled[1] - 1.0) / (scaled[2] - 1.0),
+    );
+    assert!(rate.0 > 1.7 && rate.1 > 1.7, "{rate:?}");
+}
