@@ -126,6 +126,27 @@ impl Error {
         }
     }
 
+    /// The same error naming `to` where it named `from` (a robot file's
+    /// field set by a flag of the command, named as the user gave it).
+    pub fn renamed(self, from: &str, to: &str) -> Self {
+        match self {
+            Error::InvalidParameter {
+                name,
+                value,
+                expected,
+            } if name == from => Error::InvalidParameter {
+                name: to.into(),
+                value,
+                expected,
+            },
+            Error::InvalidInput { name, message } if name == from => Error::InvalidInput {
+                name: to.into(),
+                message,
+            },
+            other => other,
+        }
+    }
+
     /// True for errors caused by the user's input (the CLI exits with 2 on
     /// these), false for numerical failures.
     pub fn is_input_error(&self) -> bool {

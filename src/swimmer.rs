@@ -111,6 +111,37 @@ pub struct Swimmer {
 }
 
 impl Swimmer {
+    /// What the nonlocal hydrodynamics sees of the straight robot
+    /// ([`crate::hydro::nonlocal`]): the head centred on the axis at the
+    /// wall distance (or the origin), along x, and each tail as `segments`
+    /// equal pieces from its joint (A along +x, B along -x).
+    pub fn nonlocal_geometry(&self, segments: usize) -> crate::hydro::nonlocal::Geometry {
+        use crate::hydro::nonlocal::{Body, Filament, Spheroid};
+        use nalgebra::Vector3;
+        let center = Vector3::new(0.0, 0.0, self.wall_distance.unwrap_or(0.0));
+        let mut bodies = vec![Body::Spheroid(Spheroid {
+            center,
+            axis: Vector3::x(),
+            semi_major: self.head.semi_major,
+            semi_minor: self.head.semi_minor,
+        })];
+        for (tail, sign) in [(self.tail_a, 1.0), (self.tail_b, -1.0)] {
+            if let Some(t) = tail {
+                let points = (0..=segments)
+                    .map(|k| {
+                        let x = self.head.semi_major + t.length * k as f64 / segments as f64;
+                        center + Vector3::x() * (sign * x)
+                    })
+                    .collect();
+                bodies.push(Body::Filament(Filament {
+                    points,
+                    radius: t.radius,
+                }));
+            }
+        }
+        crate::hydro::nonlocal::Geometry { bodies }
+    }
+
     /// The same robot mirrored through `x = 0`: tails A and B swapped.
     pub fn mirrored(&self) -> Swimmer {
         Swimmer {

@@ -8,6 +8,9 @@
 //!   [`crate::Swimmer::head_resistances`] and
 //!   [`crate::Swimmer::tail_coefficients`] give a swimmer's coefficients in
 //!   its fluid.
+//! - [`nonlocal`]: slender-body theory, fundamental solutions and Blake's
+//!   images: every body's flow acting on every other ([`Hydrodynamics`]
+//!   chooses).
 //! - [`resistance`]: the 6x6 resistance matrices of the head, of a tail of any
 //!   centreline shape, and of the whole robot (paper Eqs. 8-10).
 //!
@@ -19,12 +22,14 @@
 //! viscosity, a wall distance), never a robot: the robot's types build on
 //! these, not the other way round.
 
+pub mod choice;
 pub mod nonlocal;
 pub mod resistance;
 pub mod rft;
 pub mod spheroid;
 pub mod wall;
 
+pub use choice::Hydrodynamics;
 pub use resistance::{
     head_resistance, planar_block, robot_resistance, skew, straight_tail_resistance,
     tail_resistance,

@@ -13,6 +13,7 @@ pub mod indentation;
 pub mod pictures;
 pub mod predict;
 pub mod produced_by;
+pub mod resistance;
 pub mod simulate;
 pub mod sweep;
 pub mod uncertainty;

@@ -816,6 +816,26 @@ fn compare_models() {
     case.check();
 }
 
+// ------------------------------------------------------------ resistance
+
+#[test]
+fn resistance() {
+    let mut case = Case::new("resistance");
+    case.run_recording_stdout(&["resistance"]);
+    case.run_recording_stdout(&["resistance", "--hydro", "rft", "--wall-distance-um", "30"]);
+    case.run_recording_stdout(&["resistance", "--hydro", "nonlocal", "--segments", "16"]);
+    case.run_recording_stdout(&[
+        "resistance",
+        "--body",
+        "spheroid",
+        "--hydro",
+        "nonlocal",
+        "--wall-distance-um",
+        "30",
+    ]);
+    case.check();
+}
+
 // ---------------------------------------------------------- discriminate
 
 #[test]

@@ -49,6 +49,7 @@ fn spheroid_error(aspect: f64, head: &HeadResolution) -> f64 {
         z[(2, 2)] / exact.transverse - 1.0,
         z[(5, 5)] / exact.rotation - 1.0,
         z[(4, 4)] / exact.rotation - 1.0,
+        z[(3, 3)] / exact.axial_rotation - 1.0,
     ];
     errors.iter().fold(0.0_f64, |m, e| m.max(e.abs()))
 }
@@ -267,4 +268,101 @@ fn two_distant_spheres_interact_as_point_forces() {
         (scaled[1] - 1.0) / (scaled[2] - 1.0),
     );
     assert!(rate.0 > 1.7 && rate.1 > 1.7, "{rate:?}");
+}
+
+// ------------------------------------------------------ twotail resistance
+
+fn resistance_json(args: &[&str]) -> serde_json::Value {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_twotail"))
+        .arg("resistance")
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn entry(doc: &serde_json::Value, i: usize, j: usize) -> f64 {
+    doc["matrix"][i][j].as_f64().unwrap()
+}
+
+#[test]
+fn the_command_gives_the_exact_spheroid_and_the_wall_factors() {
+    // The default head, 80 x 25 um, in the default fluid (0.95 Pa s).
+    let nonlocal = resistance_json(&["--body", "spheroid", "--hydro", "nonlocal"]);
+    let exact = resistance_json(&["--body", "spheroid"]);
+    for (i, bound) in [(0, 1e-3), (1, 1e-3), (2, 1e-3), (4, 1e-3), (5, 1e-3)] {
+        let relative = entry(&nonlocal, i, i) / entry(&exact, i, i) - 1.0;
+        assert!(relative.abs() < bound, "{i}: {relative}");
+    }
+    // A 20 um sphere 20 um above the wall (h / a = 2): Brenner's normal factor.
+    let sphere = resistance_json(&[
+        "--body",
+        "spheroid",
+        "--hydro",
+        "nonlocal",
+        "--major-diameter-um",
+        "20",
+        "--minor-diameter-um",
+        "20",
+        "--wall-distance-um",
+        "20",
+    ]);
+    let stokes = 6.0 * PI * MU * 10e-6;
+    let normal = entry(&sphere, 2, 2) / stokes / brenner_normal_factor(2.0) - 1.0;
+    assert!(normal.abs() < 0.01, "{normal}");
+    // Under resistive-force theory at a wall only the planar block is given.
+    let planar = resistance_json(&["--wall-distance-um", "30"]);
+    assert!(planar["matrix"][2][2].is_null() && planar["matrix"][5][5].is_f64());
+    assert!(planar["note"].as_str().unwrap().contains("planar"));
+}
+
+#[test]
+fn the_robot_interacts_with_itself() {
+    // The nonlocal robot drags less than the sum of its isolated parts
+    // along its axis (each part shelters the others), and is symmetric.
+    let robot = resistance_json(&["--hydro", "nonlocal", "--segments", "24"]);
+    let rft = resistance_json(&[]);
+    let along = entry(&robot, 0, 0) / entry(&rft, 0, 0);
+    assert!(along < 1.0 && along > 0.5, "{along}");
+    for i in 0..6 {
+        for j in 0..i {
+            let scale = (entry(&robot, i, i) * entry(&robot, j, j)).sqrt();
+            let asymmetry = (entry(&robot, i, j) - entry(&robot, j, i)).abs() / scale;
+            assert!(asymmetry < 2e-3, "({i}, {j}): {asymmetry}");
+        }
+    }
+}
+
+#[test]
+fn bad_resistance_input_exits_2_and_names_the_flag() {
+    for (args, flag) in [
+        (&["--segments", "2"][..], "--segments"),
+        (
+            &["--body", "spheroid", "--minor-diameter-um", "100"][..],
+            "--minor-diameter-um",
+        ),
+        (&["--wall-distance-um", "5"][..], "--wall-distance-um"),
+        (&["--viscosity-pa-s", "-1"][..], "--viscosity-pa-s"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("z.json");
+        let run = std::process::Command::new(env!("CARGO_BIN_EXE_twotail"))
+            .arg("resistance")
+            .args(args)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(run.status.code(), Some(2), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&run.stderr).contains(flag),
+            "{args:?}"
+        );
+        assert!(!out.exists());
+    }
 }

@@ -66,6 +66,9 @@ enum Command {
     /// point's shapes, the time-domain model, the inverse design, exports), until Ctrl-C.
     #[cfg(feature = "serve")]
     Serve(twotail::serve::ServeOptions),
+    /// The 6x6 resistance matrix of the robot or of a spheroid, under resistive-force theory or
+    /// the nonlocal hydrodynamics, unbounded or at a wall (JSON).
+    Resistance(cmd::resistance::ResistanceArgs),
     /// Join the parts folders of a sharded `sweep`, `reversal`, `uncertainty` or `design steer`
     /// into its output, byte for byte that of one unsharded run; refuses incomplete or
     /// mismatched sets.
@@ -136,6 +139,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::FieldMap(a) => cmd::field_map::field_map(a),
         Command::Simulate(a) => cmd::simulate::simulate(a),
         Command::Indent(a) => cmd::indent::indent(a),
+        Command::Resistance(a) => cmd::resistance::resistance(a),
         Command::Fit(a) => cmd::fit::fit(a),
         Command::Uncertainty(a) => cmd::uncertainty::uncertainty(a),
         Command::Design(a) => cmd::design::design(a),

@@ -81,14 +81,14 @@ pub struct HeadResolution {
 }
 
 impl Default for HeadResolution {
-    /// 8 rings per unit aspect, at least 16, 6 points each, forces at 0.3 `b`:
-    /// the sphere to `4e-5`, the 80 x 25 um head to `4e-4` and aspect 10 to
-    /// `3e-4` of the exact resistances (`docs/verification.md`).
+    /// 8 rings per unit aspect, at least 16, 8 points each, forces at 0.3 `b`:
+    /// every resistance of the sphere to `1e-6`, of the 80 x 25 um head to
+    /// `4e-4` and of aspect 10 to `3e-4` (`docs/verification.md`).
     fn default() -> Self {
         HeadResolution {
             rings_per_aspect: 8.0,
             min_rings: 16,
-            points_per_ring: 6,
+            points_per_ring: 8,
             shrink: 0.3,
         }
     }

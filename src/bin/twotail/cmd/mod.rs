@@ -10,6 +10,7 @@ pub mod fit;
 pub mod indent;
 pub mod merge;
 pub mod params;
+pub mod resistance;
 pub mod simulate;
 pub mod steer;
 pub mod sweep;
