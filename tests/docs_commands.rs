@@ -98,6 +98,14 @@ const SKIP: &[(&str, &str)] = &[
         "the whole test suite, this test included: several minutes",
     ),
     (
+        "cargo test --release --test suite nonlocal",
+        "a part of the test suite, which CI runs",
+    ),
+    (
+        "cargo test --release --test suite nonlocal -- --ignored --nocapture",
+        "the heavy verification cases: about five minutes",
+    ),
+    (
         "cargo doc --open",
         "documents every dependency (minutes) and opens a browser",
     ),

@@ -51,7 +51,9 @@ fn spheroid_error(aspect: f64, head: &HeadResolution) -> f64 {
         z[(4, 4)] / exact.rotation - 1.0,
         z[(3, 3)] / exact.axial_rotation - 1.0,
     ];
-    errors.iter().fold(0.0_f64, |m, e| m.max(e.abs()))
+    let largest = errors.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
+    eprintln!("aspect {aspect}: relative errors {errors:?}, largest {largest:.1e}");
+    largest
 }
 
 #[test]
@@ -132,6 +134,9 @@ fn a_sphere_near_a_wall_matches_faxen_and_brenner() {
         let [parallel, normal, _] = sphere_wall_factors(ratio, &HeadResolution::default());
         let faxen = wall::translation_factor(1.0 / ratio);
         let brenner = brenner_normal_factor(ratio);
+        eprintln!(
+            "h/a {ratio}: parallel {parallel:.6} (Faxen {faxen:.6}), normal {normal:.6} (Brenner {brenner:.6})"
+        );
         assert!(
             (parallel / faxen - 1.0).abs() < 0.01,
             "h/a {ratio}: {parallel} vs {faxen}"

@@ -1,7 +1,7 @@
 //! `twotail resistance`: the 6x6 resistance of the head or of the robot
 //! ([`twotail::study::resistance`]).
 
-use crate::args::{Files, flagged};
+use crate::args::flagged;
 use clap::Args;
 use std::path::PathBuf;
 use twotail::study::resistance::ResistanceRequest;
@@ -16,9 +16,8 @@ pub struct ResistanceArgs {
 }
 
 pub fn resistance(args: ResistanceArgs) -> anyhow::Result<()> {
-    let files = Files::new()
-        .named_by(crate::args::flag_name)
-        .input("config", args.request.robot.config.as_deref())
+    let files = (args.request.robot)
+        .inputs(crate::args::flag_name)
         .output("out", args.out.as_deref());
     files.check().map_err(flagged)?;
     let result = args.request.compute().map_err(flagged)?;
