@@ -7,6 +7,7 @@
 //!   Taylor-series fundamental solution (`series`).
 
 pub mod elastica;
+pub mod fem;
 pub mod harmonic;
 mod series;
 

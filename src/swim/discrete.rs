@@ -1,0 +1,227 @@
+//! The steady-periodic model on finite-element tails: the first-order
+//! balance of the whole robot as one linear system in the head's motion
+//! and the tails' nodal deflections and slopes, and the second-order mean
+//! thrusts as quadratic forms of that solution
+//! ([docs/model.md section 4](crate::model_doc#4-the-steady-periodic-model)).
+//!
+//! With the generalised coordinates `q = (Y_h, theta, tail A's nodes, tail
+//! B's nodes)`, the balance of elastic, inertial, fluid and magnetic forces
+//! at the angular frequency `w` is
+//!
+//! ```text
+//! (K - w^2 M + i w R + m B0 e_theta e_theta^T) q = m B0 swing e_theta
+//! ```
+//!
+//! `K` and `M` assembled from [`crate::beam::fem`] (the joint node's
+//! deflection and slope are the clamp's, `Y = Y_h + theta x_j` and
+//! `Y' = sigma theta`), `R` the fluid's generalised resistance. The mean
+//! thrust of each body is `F_b = (w / 2) Re(i q^T K_b conj(q))` for a real
+//! matrix `K_b`, and `U = sum F_b / D` with `D` the axial drag.
+//!
+//! This module holds the local hydrodynamics (resistive-force theory): `R`
+//! is `zeta_n int N N^T` on each tail and `(xi_perp, xi_rot)` on the head,
+//! and `K_b` gives `F = (zeta_n - zeta_t) int <dY/dt dY/dx> dx` and
+//! `F_h = (xi_perp - xi_par) <theta dY_h/dt>`. It converges to
+//! [`super::steady::SteadyModel`], the exact solution of the same
+//! equations, at fourth order in the element length (a test checks it).
+
+use super::steady::SteadySolution;
+use crate::beam::{BeamModel, Section, fem::Element};
+use crate::error::{Error, Result};
+use crate::swimmer::Swimmer;
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64 as C;
+use std::f64::consts::PI;
+
+/// The assembled matrices of a robot on finite-element tails.
+#[derive(Debug, Clone)]
+pub struct DiscreteModel {
+    /// The robot's magnetic stiffness `m B0` and swing.
+    magnet: (f64, f64),
+    stiffness: DMatrix<f64>,
+    inertia: DMatrix<f64>,
+    resistance: DMatrix<f64>,
+    /// `K_b` of the head, tail A and tail B (zero for a missing tail).
+    thrust: [DMatrix<f64>; 3],
+    axial_drag: f64,
+}
+
+/// Where one node's two values come from: `(coordinate, factor)` pairs.
+type Map = [Vec<(usize, f64)>; 2];
+
+impl DiscreteModel {
+    /// Assembles `swimmer` with `segments` elements per tail under the beam
+    /// theory `beam` and resistive-force theory.
+    ///
+    /// # Errors
+    /// A swimmer out of range, or fewer than 2 segments.
+    pub fn local(swimmer: &Swimmer, beam: BeamModel, segments: usize) -> Result<DiscreteModel> {
+        swimmer.check()?;
+        if segments < 2 {
+            return Err(Error::invalid("segments", segments as f64, "at least 2"));
+        }
+        let tails = [(swimmer.tail_a, 1.0), (swimmer.tail_b, -1.0)];
+        let n = 2 + tails.iter().filter(|t| t.0.is_some()).count() * 2 * segments;
+        let head = swimmer.head_resistances()?;
+        let mut model = DiscreteModel {
+            magnet: (swimmer.head.magnetic_moment * swimmer.field, swimmer.swing),
+            stiffness: DMatrix::zeros(n, n),
+            inertia: DMatrix::zeros(n, n),
+            resistance: DMatrix::zeros(n, n),
+            thrust: std::array::from_fn(|_| DMatrix::zeros(n, n)),
+            axial_drag: head.axial,
+        };
+        model.resistance[(0, 0)] = head.transverse;
+        model.resistance[(1, 1)] = head.rotation;
+        model.thrust[0][(1, 0)] = -(head.transverse - head.axial);
+        let mut first = 2;
+        for (k, (tail, sigma)) in tails.iter().enumerate() {
+            let Some(tail) = tail else { continue };
+            let rft = swimmer.tail_coefficients(tail)?;
+            let joint = sigma * swimmer.head.semi_major;
+            let element = Element::new(&Section::new(tail, beam), tail.length / segments as f64);
+            for e in 0..segments {
+                let maps = [
+                    node_map(e, first, joint, *sigma),
+                    node_map(e + 1, first, joint, *sigma),
+                ];
+                model.add(
+                    &maps,
+                    &element,
+                    rft.normal,
+                    (rft.normal - rft.tangential) * sigma,
+                    k + 1,
+                );
+            }
+            model.axial_drag += rft.tangential * tail.length;
+            first += 2 * segments;
+        }
+        Ok(model)
+    }
+
+    /// Adds one element of tail `body` (1 or 2), its drag `zeta_n` and its
+    /// thrust factor `(zeta_n - zeta_t) sigma`.
+    fn add(&mut self, maps: &[Map; 2], element: &Element, zeta_n: f64, thrust: f64, body: usize) {
+        let rows: Vec<&Vec<(usize, f64)>> = maps.iter().flat_map(|m| m.iter()).collect();
+        for (a, row) in rows.iter().enumerate() {
+            for (b, column) in rows.iter().enumerate() {
+                for &(i, fi) in row.iter() {
+                    for &(j, fj) in column.iter() {
+                        let f = fi * fj;
+                        self.stiffness[(i, j)] += f * element.stiffness[(a, b)];
+                        self.inertia[(i, j)] += f * element.inertia[(a, b)];
+                        self.resistance[(i, j)] += f * zeta_n * element.gram[(a, b)];
+                        self.thrust[body][(i, j)] += f * thrust * element.slope[(a, b)];
+                    }
+                }
+            }
+        }
+    }
+
+    /// Solves at `frequency` (Hz, > 0).
+    ///
+    /// # Errors
+    /// A frequency out of range, a singular system or a non-finite result.
+    pub fn solve(&self, frequency: f64) -> Result<SteadySolution> {
+        crate::domain::FREQUENCY_HZ.check("frequency_hz", frequency)?;
+        let omega = 2.0 * PI * frequency;
+        let (stiffness, swing) = self.magnet;
+        let n = self.stiffness.nrows();
+        let mut a = DMatrix::from_fn(n, n, |i, j| {
+            C::new(
+                self.stiffness[(i, j)] - omega * omega * self.inertia[(i, j)],
+                omega * self.resistance[(i, j)],
+            )
+        });
+        a[(1, 1)] += stiffness;
+        let mut f = DVector::zeros(n);
+        f[1] = C::new(stiffness * swing, 0.0);
+        let q = a.clone().lu().solve(&f).ok_or_else(|| Error::Numerical {
+            what: format!("the finite-element balance at {frequency} Hz (singular)"),
+            residual: f64::INFINITY,
+            tolerance: 0.0,
+        })?;
+        let residual = (&a * &q - &f).norm() / f.norm();
+        let thrust = self.thrust.each_ref().map(|k| {
+            let kq = k.map(|v| C::new(v, 0.0)) * q.map(|v| v.conj());
+            omega / 2.0 * (C::i() * q.dot(&kq)).re
+        });
+        let velocity = thrust.iter().sum::<f64>() / self.axial_drag;
+        if !velocity.is_finite() {
+            return Err(Error::NonFinite {
+                quantity: "velocity".into(),
+                context: format!("{frequency} Hz"),
+            });
+        }
+        Ok(SteadySolution {
+            frequency,
+            velocity,
+            head_angle: q[1],
+            head_lateral: q[0],
+            thrust_head: thrust[0],
+            thrust_a: thrust[1],
+            thrust_b: thrust[2],
+            axial_drag: self.axial_drag,
+            balance_residual: residual,
+            sperm_numbers: [0.0, 0.0],
+            shape_a: None,
+            shape_b: None,
+        })
+    }
+}
+
+/// The coordinates of node `k` of the tail whose nodes 1.. start at
+/// coordinate `first`: node 0 is the clamp, `Y = Y_h + theta x_j`,
+/// `Y' = sigma theta`.
+fn node_map(k: usize, first: usize, joint: f64, sigma: f64) -> Map {
+    if k == 0 {
+        [vec![(0, 1.0), (1, joint)], vec![(1, sigma)]]
+    } else {
+        let i = first + 2 * (k - 1);
+        [vec![(i, 1.0)], vec![(i + 1, 1.0)]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Robot;
+    use crate::swim::steady::{SteadyModel, SteadyParams};
+
+    #[test]
+    fn the_elements_converge_to_the_exact_solution() {
+        let swimmer = Robot::default().swimmer().unwrap();
+        for beam in [BeamModel::EulerBernoulli, BeamModel::TimoshenkoRayleigh] {
+            let exact = SteadyModel::new(
+                &swimmer,
+                SteadyParams {
+                    beam,
+                    ..SteadyParams::default()
+                },
+            )
+            .unwrap();
+            for frequency in [1.0, 5.0, 20.0] {
+                let want = exact.solve(frequency).unwrap();
+                let errors: Vec<f64> = [8, 16, 32]
+                    .iter()
+                    .map(|&n| {
+                        let got = DiscreteModel::local(&swimmer, beam, n)
+                            .unwrap()
+                            .solve(frequency)
+                            .unwrap();
+                        let head =
+                            (got.head_angle - want.head_angle).norm() / want.head_angle.norm();
+                        let speed = (got.velocity - want.velocity).abs() / want.velocity.abs();
+                        head.max(speed)
+                    })
+                    .collect();
+                eprintln!("{beam} {frequency} Hz: errors at 8, 16, 32 elements {errors:?}");
+                assert!(errors[2] < 2e-6, "{beam} {frequency} Hz: {errors:?}");
+                if beam == BeamModel::EulerBernoulli {
+                    let order = (errors[0] / errors[1]).log2();
+                    assert!(order > 3.5, "{beam} {frequency} Hz: order {order}");
+                }
+            }
+        }
+    }
+}
