@@ -31,7 +31,7 @@ use crate::numerics::quadrature::{WeightDerivative, gauss_legendre};
 use nalgebra::{Matrix4, Vector4};
 
 /// The Hermite functions and their first derivative at `u = s / h`.
-fn shape(u: f64, h: f64) -> (Vector4<f64>, Vector4<f64>) {
+pub(crate) fn shape(u: f64, h: f64) -> (Vector4<f64>, Vector4<f64>) {
     let (u2, u3) = (u * u, u * u * u);
     let n = Vector4::new(
         1.0 - 3.0 * u2 + 2.0 * u3,

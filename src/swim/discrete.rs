@@ -28,6 +28,7 @@
 use super::steady::SteadySolution;
 use crate::beam::{BeamModel, Section, fem::Element};
 use crate::error::{Error, Result};
+use crate::hydro::nonlocal::HeadResolution;
 use crate::swimmer::Swimmer;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C;
@@ -47,7 +48,7 @@ pub struct DiscreteModel {
 }
 
 /// Where one node's two values come from: `(coordinate, factor)` pairs.
-type Map = [Vec<(usize, f64)>; 2];
+pub(super) type Map = [Vec<(usize, f64)>; 2];
 
 impl DiscreteModel {
     /// Assembles `swimmer` with `segments` elements per tail under the beam
@@ -56,28 +57,66 @@ impl DiscreteModel {
     /// # Errors
     /// A swimmer out of range, or fewer than 2 segments.
     pub fn local(swimmer: &Swimmer, beam: BeamModel, segments: usize) -> Result<DiscreteModel> {
+        let mut model = Self::beams(swimmer, beam, segments, true)?;
+        let head = swimmer.head_resistances()?;
+        model.resistance[(0, 0)] += head.transverse;
+        model.resistance[(1, 1)] += head.rotation;
+        model.thrust[0][(1, 0)] = -(head.transverse - head.axial);
+        model.axial_drag += head.axial;
+        Ok(model)
+    }
+
+    /// Assembles `swimmer` with `segments` elements per tail under the beam
+    /// theory `beam` and the nonlocal hydrodynamics ([docs/model.md section 4](crate::model_doc#the-steady-model-with-nonlocal-hydrodynamics))
+    /// of the head represented at `head`.
+    ///
+    /// # Errors
+    /// As [`Self::local`], and a body below the wall or a singular mobility.
+    pub fn nonlocal(
+        swimmer: &Swimmer,
+        beam: BeamModel,
+        segments: usize,
+        head: &HeadResolution,
+    ) -> Result<DiscreteModel> {
+        let mut model = Self::beams(swimmer, beam, segments, false)?;
+        let fluid = super::interaction::assemble(swimmer, segments, head)?;
+        model.resistance += fluid.resistance;
+        model.thrust = fluid.thrust;
+        model.axial_drag = fluid.axial_drag;
+        Ok(model)
+    }
+
+    /// The tails' elastic and inertial matrices, with resistive-force
+    /// theory's drag and thrust if `rft`.
+    fn beams(
+        swimmer: &Swimmer,
+        beam: BeamModel,
+        segments: usize,
+        rft: bool,
+    ) -> Result<DiscreteModel> {
         swimmer.check()?;
         if segments < 2 {
             return Err(Error::invalid("segments", segments as f64, "at least 2"));
         }
         let tails = [(swimmer.tail_a, 1.0), (swimmer.tail_b, -1.0)];
         let n = 2 + tails.iter().filter(|t| t.0.is_some()).count() * 2 * segments;
-        let head = swimmer.head_resistances()?;
         let mut model = DiscreteModel {
             magnet: (swimmer.head.magnetic_moment * swimmer.field, swimmer.swing),
             stiffness: DMatrix::zeros(n, n),
             inertia: DMatrix::zeros(n, n),
             resistance: DMatrix::zeros(n, n),
             thrust: std::array::from_fn(|_| DMatrix::zeros(n, n)),
-            axial_drag: head.axial,
+            axial_drag: 0.0,
         };
-        model.resistance[(0, 0)] = head.transverse;
-        model.resistance[(1, 1)] = head.rotation;
-        model.thrust[0][(1, 0)] = -(head.transverse - head.axial);
         let mut first = 2;
         for (k, (tail, sigma)) in tails.iter().enumerate() {
             let Some(tail) = tail else { continue };
-            let rft = swimmer.tail_coefficients(tail)?;
+            let c = swimmer.tail_coefficients(tail)?;
+            let (zeta_n, thrust) = if rft {
+                (c.normal, (c.normal - c.tangential) * sigma)
+            } else {
+                (0.0, 0.0)
+            };
             let joint = sigma * swimmer.head.semi_major;
             let element = Element::new(&Section::new(tail, beam), tail.length / segments as f64);
             for e in 0..segments {
@@ -85,15 +124,11 @@ impl DiscreteModel {
                     node_map(e, first, joint, *sigma),
                     node_map(e + 1, first, joint, *sigma),
                 ];
-                model.add(
-                    &maps,
-                    &element,
-                    rft.normal,
-                    (rft.normal - rft.tangential) * sigma,
-                    k + 1,
-                );
+                model.add(&maps, &element, zeta_n, thrust, k + 1);
             }
-            model.axial_drag += rft.tangential * tail.length;
+            if rft {
+                model.axial_drag += c.tangential * tail.length;
+            }
             first += 2 * segments;
         }
         Ok(model)
@@ -173,7 +208,7 @@ impl DiscreteModel {
 /// The coordinates of node `k` of the tail whose nodes 1.. start at
 /// coordinate `first`: node 0 is the clamp, `Y = Y_h + theta x_j`,
 /// `Y' = sigma theta`.
-fn node_map(k: usize, first: usize, joint: f64, sigma: f64) -> Map {
+pub(super) fn node_map(k: usize, first: usize, joint: f64, sigma: f64) -> Map {
     if k == 0 {
         [vec![(0, 1.0), (1, joint)], vec![(1, sigma)]]
     } else {
@@ -222,6 +257,62 @@ mod tests {
                     assert!(order > 3.5, "{beam} {frequency} Hz: order {order}");
                 }
             }
+        }
+    }
+
+    fn nonlocal(swimmer: &Swimmer) -> DiscreteModel {
+        DiscreteModel::nonlocal(
+            swimmer,
+            BeamModel::EulerBernoulli,
+            12,
+            &HeadResolution::default(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn nonlocal_identical_tails_do_not_swim() {
+        let mut swimmer = Robot::default().swimmer().unwrap();
+        let scale = nonlocal(&swimmer).solve(1.0).unwrap().velocity.abs();
+        swimmer.tail_b = swimmer.tail_a;
+        let model = nonlocal(&swimmer);
+        for f in [1.0, 5.0, 20.0] {
+            let s = model.solve(f).unwrap();
+            assert!(
+                s.velocity.abs() < 1e-5 * scale,
+                "{f} Hz: {} of {scale}",
+                s.velocity
+            );
+            let antisymmetry = (s.thrust_a + s.thrust_b).abs() / s.thrust_a.abs();
+            assert!(antisymmetry < 1e-5, "{f} Hz: {antisymmetry}");
+        }
+    }
+
+    #[test]
+    fn nonlocal_stiff_tails_do_not_swim_and_the_magnet_only_scales() {
+        // The scallop theorem: U ~ Sp^4 ~ 1 / E for nearly rigid tails,
+        // so 100 times stiffer tails swim 100 times slower.
+        let swimmer = Robot::default().swimmer().unwrap();
+        let stiffened = |factor: f64| {
+            let mut stiff = swimmer;
+            for t in [&mut stiff.tail_a, &mut stiff.tail_b].into_iter().flatten() {
+                t.youngs_modulus *= factor;
+                t.shear_modulus *= factor;
+            }
+            nonlocal(&stiff).solve(2.0).unwrap().velocity * factor
+        };
+        let ratio = stiffened(1e4) / stiffened(1e2);
+        assert!((ratio - 1.0).abs() < 0.01, "{ratio}");
+        // A stronger magnet changes the speed, never its sign.
+        let mut strong = swimmer;
+        strong.field *= 10.0;
+        let (weak, strong) = (nonlocal(&swimmer), nonlocal(&strong));
+        for f in [1.0, 3.0, 4.0, 5.0, 10.0] {
+            let (a, b) = (
+                weak.solve(f).unwrap().velocity,
+                strong.solve(f).unwrap().velocity,
+            );
+            assert!(a * b > 0.0, "{f} Hz: {a} {b}");
         }
     }
 }

@@ -8,6 +8,7 @@
 //!   overdamped ([docs/model.md section 5](crate::model_doc#5-the-time-domain-model)).
 
 pub mod discrete;
+mod interaction;
 pub mod steady;
 pub mod time_domain;
 

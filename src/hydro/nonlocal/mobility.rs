@@ -134,7 +134,7 @@ impl Mobility {
 
 /// `M`: block `(i, j)` is the kernel of element `j` at collocation point
 /// `i`, except within a filament, where it is slender-body theory's.
-fn assemble(nodes: &Nodes, fluid: &Fluid) -> Result<DMatrix<f64>> {
+pub(crate) fn assemble(nodes: &Nodes, fluid: &Fluid) -> Result<DMatrix<f64>> {
     let n = nodes.elements.len();
     let mut m = DMatrix::zeros(3 * n, 3 * n);
     for (i, x) in nodes.collocation.iter().enumerate() {
