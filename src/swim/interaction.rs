@@ -234,22 +234,13 @@ impl Pairs<'_> {
         x: &DMatrix<f64>,
         n: usize,
     ) -> [DMatrix<f64>; 3] {
-        let nodes = self.nodes;
+        use rayon::prelude::*;
+        let columns: Vec<Vec<(usize, [Vector3<f64>; 3])>> = (0..self.nodes.elements.len())
+            .into_par_iter()
+            .map(|j| self.column(j, weights))
+            .collect();
         let mut k = std::array::from_fn(|_| DMatrix::zeros(n, n));
-        for j in 0..nodes.elements.len() {
-            let mut u: Vec<(usize, [Vector3<f64>; 3])> = Vec::new();
-            for i in 0..nodes.collocation.len() {
-                for (p, e) in self.variations(i, j) {
-                    let g: [Vector3<f64>; 3] = std::array::from_fn(|b| {
-                        let w = &weights[b];
-                        e.transpose() * Vector3::new(w[3 * i], w[3 * i + 1], w[3 * i + 2])
-                    });
-                    match u.iter_mut().find(|(q, _)| *q == p) {
-                        Some((_, acc)) => (0..3).for_each(|b| acc[b] += g[b]),
-                        None => u.push((p, g)),
-                    }
-                }
-            }
+        for (j, u) in columns.into_iter().enumerate() {
             for (p, g) in u {
                 for (b, kb) in k.iter_mut().enumerate() {
                     for r in 0..n {
@@ -260,6 +251,24 @@ impl Pairs<'_> {
             }
         }
         k
+    }
+
+    /// `u_b[j][p] = sum_i E_ijp^T g_b,i` for element `j`, every `p`.
+    fn column(&self, j: usize, weights: &[DVector<f64>]) -> Vec<(usize, [Vector3<f64>; 3])> {
+        let mut u: Vec<(usize, [Vector3<f64>; 3])> = Vec::new();
+        for i in 0..self.nodes.collocation.len() {
+            for (p, e) in self.variations(i, j) {
+                let g: [Vector3<f64>; 3] = std::array::from_fn(|b| {
+                    let w = &weights[b];
+                    e.transpose() * Vector3::new(w[3 * i], w[3 * i + 1], w[3 * i + 2])
+                });
+                match u.iter_mut().find(|(q, _)| *q == p) {
+                    Some((_, acc)) => (0..3).for_each(|b| acc[b] += g[b]),
+                    None => u.push((p, g)),
+                }
+            }
+        }
+        u
     }
 
     /// `E_ijp` for every coordinate `p` that moves target `i` or element `j`.
