@@ -15,7 +15,7 @@ use crate::domain;
 use crate::error::{Error, Result};
 use crate::fs::Outputs;
 use crate::hydro::nonlocal::{Fluid, Geometry, HeadResolution, Mobility, Spheroid};
-use crate::hydro::{self, Hydrodynamics, RftCoefficients, SpheroidResistance};
+use crate::hydro::{self, Hydrodynamics, RftCoefficients};
 use crate::swimmer::Swimmer;
 use nalgebra::{Matrix6, Vector3};
 use serde_json::{Value, json};
@@ -340,21 +340,4 @@ impl ResistanceResult {
         outputs.add(out, self.json().into_bytes());
         outputs
     }
-
-    /// The resistance as a dense matrix, `None` if any entry is missing.
-    pub fn dense(&self) -> Option<Matrix6<f64>> {
-        let mut z = Matrix6::zeros();
-        for i in 0..6 {
-            for j in 0..6 {
-                z[(i, j)] = self.matrix[i][j]?;
-            }
-        }
-        Some(z)
-    }
-}
-
-/// The exact resistance of a spheroid (Chwang & Wu), for comparison.
-pub fn exact_spheroid(semi_major: f64, semi_minor: f64, viscosity: f64) -> Result<Matrix6<f64>> {
-    let s = SpheroidResistance::new(semi_major, semi_minor, viscosity)?;
-    Ok(hydro::head_resistance(&s, &Vector3::zeros(), &Vector3::x()))
 }

@@ -38,7 +38,6 @@ pub fn kernel(element: &Element, x: &Vector3<f64>, fluid: &Fluid) -> Matrix3<f64
 pub struct Mobility {
     /// The discretisation.
     pub nodes: Nodes,
-    fluid: Fluid,
     lu: Lu,
 }
 
@@ -62,11 +61,7 @@ impl Mobility {
                 tolerance: 0.0,
             });
         }
-        Ok(Mobility {
-            nodes,
-            fluid: *fluid,
-            lu,
-        })
+        Ok(Mobility { nodes, lu })
     }
 
     /// Number of nodes (elements).
@@ -77,11 +72,6 @@ impl Mobility {
     /// Whether the geometry has no node.
     pub fn is_empty(&self) -> bool {
         self.nodes.elements.is_empty()
-    }
-
-    /// The fluid it was assembled for.
-    pub fn fluid(&self) -> &Fluid {
-        &self.fluid
     }
 
     /// The forces on the fluid that give `velocities` at the collocation
