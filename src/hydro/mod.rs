@@ -31,8 +31,8 @@ pub mod wall;
 
 pub use choice::Hydrodynamics;
 pub use resistance::{
-    head_resistance, planar_block, robot_resistance, skew, straight_tail_resistance,
-    tail_resistance,
+    head_resistance, planar_block, robot_resistance, skew, straight_robot_resistance,
+    straight_tail_resistance, tail_resistance,
 };
 pub use rft::RftCoefficients;
 pub use spheroid::SpheroidResistance;

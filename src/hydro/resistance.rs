@@ -136,17 +136,21 @@ pub fn robot_resistance(swimmer: &crate::Swimmer) -> Result<Matrix6<f64>> {
             "none: the 6x6 resistance is that of unbounded fluid (near a wall only the planar block is modelled: hydro::head_of, hydro::tail_of)",
         ));
     }
-    let head = SpheroidResistance::new(
-        swimmer.head.semi_major,
-        swimmer.head.semi_minor,
-        swimmer.viscosity,
-    )?;
+    straight_robot_resistance(swimmer)
+}
+
+/// `Z_h + Z_A + Z_B` of the straight robot of a [`crate::Swimmer`] (as
+/// [`robot_resistance`]) from the swimmer's own coefficients,
+/// [`crate::Swimmer::head_resistances`] and
+/// [`crate::Swimmer::tail_coefficients`]: with a wall, the wall's, of which
+/// only the planar block ([`planar_block`]) is modelled.
+pub fn straight_robot_resistance(swimmer: &crate::Swimmer) -> Result<Matrix6<f64>> {
     let ex = Vector3::x();
-    let mut z = head_resistance(&head, &Vector3::zeros(), &ex);
+    let mut z = head_resistance(&swimmer.head_resistances()?, &Vector3::zeros(), &ex);
     let a = swimmer.head.semi_major;
     for (tail, sign) in [(swimmer.tail_a, 1.0), (swimmer.tail_b, -1.0)] {
         if let Some(t) = tail {
-            let rft = RftCoefficients::new(t.length, t.radius, swimmer.viscosity)?;
+            let rft = swimmer.tail_coefficients(&t)?;
             z += straight_tail_resistance(&rft, &(ex * (sign * a)), &(ex * sign), t.length);
         }
     }

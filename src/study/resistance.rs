@@ -15,7 +15,7 @@ use crate::domain;
 use crate::error::{Error, Result};
 use crate::fs::Outputs;
 use crate::hydro::nonlocal::{Fluid, Geometry, HeadResolution, Mobility, Spheroid};
-use crate::hydro::{self, Hydrodynamics, RftCoefficients};
+use crate::hydro::{self, Hydrodynamics};
 use crate::swimmer::Swimmer;
 use nalgebra::{Matrix6, Vector3};
 use serde_json::{Value, json};
@@ -192,19 +192,13 @@ impl ResistanceRequest {
     /// Resistive-force theory: the exact spheroid and Eq. 3 unbounded; the
     /// planar block of the wall coefficients at a wall.
     fn rft(&self, swimmer: &Swimmer) -> Result<Solved> {
-        let ex = Vector3::x();
-        let head = swimmer.head_resistances()?;
-        let mut z = hydro::head_resistance(&head, &Vector3::zeros(), &ex);
-        if self.body == ResistanceBody::Robot {
-            let a = swimmer.head.semi_major;
-            for (tail, sign) in [(swimmer.tail_a, 1.0), (swimmer.tail_b, -1.0)] {
-                if let Some(t) = tail {
-                    let rft: RftCoefficients = swimmer.tail_coefficients(&t)?;
-                    let base = ex * (sign * a);
-                    z += hydro::straight_tail_resistance(&rft, &base, &(ex * sign), t.length);
-                }
+        let z = match self.body {
+            ResistanceBody::Robot => hydro::straight_robot_resistance(swimmer)?,
+            ResistanceBody::Spheroid => {
+                let head = swimmer.head_resistances()?;
+                hydro::head_resistance(&head, &Vector3::zeros(), &Vector3::x())
             }
-        }
+        };
         if swimmer.wall_distance.is_none() {
             return Ok((full(&z), None, json!({})));
         }
@@ -310,9 +304,7 @@ fn resolution_document(
             semi_major,
             semi_minor,
             ..
-        }) => Some(
-            ((head.rings_per_aspect * semi_major / semi_minor).ceil() as usize).max(head.min_rings),
-        ),
+        }) => Some(head.rings(*semi_major, *semi_minor)),
         crate::hydro::nonlocal::Body::Filament(_) => None,
     });
     let tails = geometry.bodies.len() - 1;

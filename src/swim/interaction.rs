@@ -63,12 +63,11 @@ enum Source {
     Curve(Vec<(usize, Vector4<f64>)>),
 }
 
-/// What every pair of nodes needs: the discretisation, the fluid, the
-/// swimmer and how each node moves.
+/// What every pair of nodes needs: the discretisation, the fluid and how
+/// each node moves.
 struct Pairs<'a> {
     nodes: &'a Nodes,
     fluid: &'a Fluid,
-    viscosity: f64,
     motions: &'a [Motion],
 }
 
@@ -120,7 +119,6 @@ pub(crate) fn assemble(
     let pairs = Pairs {
         nodes: &nodes,
         fluid: &fluid,
-        viscosity: swimmer.viscosity,
         motions: &motions,
     };
     let thrust = pairs.thrust_forms(&weights, &x, n);
@@ -344,7 +342,7 @@ impl Pairs<'_> {
         x: &Vector3<f64>,
         images_only: bool,
     ) -> Matrix3<f64> {
-        let (mu, fluid) = (self.viscosity, self.fluid);
+        let (mu, fluid) = (self.fluid.viscosity, self.fluid);
         match (&self.nodes.elements[j], &self.motions[j].source) {
             (Element::Point(y), Source::Point(list)) => {
                 let d = list
@@ -428,7 +426,7 @@ impl Pairs<'_> {
             value += sigma * slope * (log - 3.0 - total);
         }
         let mut e = Matrix3::zeros();
-        e[(0, 1)] = value / (8.0 * PI * self.viscosity * h);
+        e[(0, 1)] = value / (8.0 * PI * self.fluid.viscosity * h);
         e
     }
 }

@@ -94,6 +94,14 @@ impl Default for HeadResolution {
     }
 }
 
+impl HeadResolution {
+    /// The rings of a spheroid of semi-axes `a >= b`:
+    /// `ceil(rings_per_aspect a / b)`, at least `min_rings`.
+    pub fn rings(&self, a: f64, b: f64) -> usize {
+        ((self.rings_per_aspect * a / b).ceil() as usize).max(self.min_rings)
+    }
+}
+
 /// Where the kernels act: a regularized segment or a point force.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Element {
@@ -195,7 +203,7 @@ fn spheroid_nodes(s: &Spheroid, res: &HeadResolution, wall: bool, nodes: &mut No
     if wall && (s.center.z - reach <= 0.0 || s.center.z.is_nan()) {
         return Err(Error::input("spheroid", "is not above the wall"));
     }
-    let rings = ((res.rings_per_aspect * a / b).ceil() as usize).max(res.min_rings);
+    let rings = res.rings(a, b);
     let inner_b = res.shrink * b;
     let inner_a = (a * a - b * b + inner_b * inner_b).sqrt();
     let (e1, e2) = perpendiculars(&axis);
