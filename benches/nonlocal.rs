@@ -1,6 +1,6 @@
 //! The nonlocal hydrodynamics: the default robot's 6x6 resistance (what
 //! `twotail resistance --hydro nonlocal` computes), the steady model's
-//! assembly on 24 elements per tail (once per robot) and one frequency
+//! assembly on 48 elements per tail (once per robot) and one frequency
 //! solved on 48 (the cost per point of a map).
 //!
 //! `cargo bench --bench nonlocal`.
@@ -35,8 +35,8 @@ fn steady(c: &mut Criterion) {
     let head = HeadResolution::default();
     let mut group = c.benchmark_group("nonlocal");
     group.sample_size(10);
-    group.bench_function("steady_assembly_24_segments", |b| {
-        b.iter(|| DiscreteModel::nonlocal(&swimmer, BeamModel::EulerBernoulli, 24, &head).unwrap())
+    group.bench_function("steady_assembly_48_segments", |b| {
+        b.iter(|| DiscreteModel::nonlocal(&swimmer, BeamModel::EulerBernoulli, 48, &head).unwrap())
     });
     let model = DiscreteModel::nonlocal(&swimmer, BeamModel::EulerBernoulli, 48, &head).unwrap();
     group.bench_function("steady_point_48_segments", |b| {

@@ -27,7 +27,7 @@
 //! these polynomials (degree at most 6).
 
 use super::Section;
-use crate::numerics::quadrature::{WeightDerivative, gauss_legendre};
+use crate::numerics::quadrature;
 use nalgebra::{Matrix4, Vector4};
 
 /// The Hermite functions and their first derivative at `u = s / h`.
@@ -51,7 +51,7 @@ pub(crate) fn shape(u: f64, h: f64) -> (Vector4<f64>, Vector4<f64>) {
 /// `int_0^h f(N, N') ds` by 4-point Gauss-Legendre.
 fn integrate(h: f64, f: impl Fn(&Vector4<f64>, &Vector4<f64>) -> Matrix4<f64>) -> Matrix4<f64> {
     let mut m = Matrix4::zeros();
-    for (x, w) in gauss_legendre(4, WeightDerivative::AtNode) {
+    for &(x, w) in quadrature::cached(4) {
         let (n, d) = shape((x + 1.0) / 2.0, h);
         m += f(&n, &d) * (w * h / 2.0);
     }

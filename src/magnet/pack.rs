@@ -22,8 +22,7 @@
 //! only like the logarithm of the pack's size over the distance to it.
 
 use crate::error::{Error, Result};
-use crate::numerics::quadrature::{self, WeightDerivative};
-use std::sync::OnceLock;
+use crate::numerics::quadrature;
 
 /// The default relative accuracy of the pack integral.
 pub const DEFAULT_TOLERANCE: f64 = 1e-10;
@@ -36,15 +35,10 @@ pub const MAX_ORDER: usize = 20;
 const MAX_DEPTH: u32 = 48;
 
 /// The `n`-point Gauss-Legendre nodes and weights on `[-1, 1]`, `1 <= n <= MAX_ORDER`:
-/// [`quadrature::gauss_legendre`] with `P_n'` of the weights at the
-/// converged node, computed once.
+/// [`quadrature::cached`] (`P_n'` of the weights at the converged node,
+/// computed once).
 pub fn legendre(n: usize) -> &'static [(f64, f64)] {
-    static RULES: OnceLock<Vec<Vec<(f64, f64)>>> = OnceLock::new();
-    &RULES.get_or_init(|| {
-        (0..=MAX_ORDER)
-            .map(|n| quadrature::gauss_legendre(n, WeightDerivative::AtNode))
-            .collect()
-    })[n]
+    quadrature::cached(n)
 }
 
 /// The Bernstein-ellipse parameter `r >= 1` of the point `re + i im`

@@ -77,6 +77,25 @@ pub fn gauss_legendre(n: usize, derivative: WeightDerivative) -> Vec<(f64, f64)>
     rule
 }
 
+/// The largest `n` of [`cached`].
+pub const MAX_CACHED: usize = 32;
+
+/// The `n`-point rule of [`gauss_legendre`] with `P_n'` at the converged
+/// node ([`WeightDerivative::AtNode`]), computed once per `n`, for
+/// `n <= MAX_CACHED` (hot loops that would otherwise recompute the nodes at
+/// every call).
+///
+/// # Panics
+/// If `n > MAX_CACHED` (a caller's constant, never user data).
+pub fn cached(n: usize) -> &'static [(f64, f64)] {
+    static RULES: std::sync::OnceLock<Vec<Vec<(f64, f64)>>> = std::sync::OnceLock::new();
+    &RULES.get_or_init(|| {
+        (0..=MAX_CACHED)
+            .map(|n| gauss_legendre(n, WeightDerivative::AtNode))
+            .collect()
+    })[n]
+}
+
 /// `P_n(x)` and `P_n'(x)` by the three-term recurrence (A&S 22.7.10,
 /// 22.8.5; `x` not `+-1`).
 fn legendre_and_derivative(n: usize, x: f64) -> (f64, f64) {

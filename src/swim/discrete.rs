@@ -16,7 +16,7 @@
 //! deflection and slope are the clamp's, `Y = Y_h + theta x_j` and
 //! `Y' = sigma theta`), `R` the fluid's generalised resistance. The mean
 //! thrust of each body is `F_b = (w / 2) Re(i q^T K_b conj(q))` for a real
-//! matrix `K_b`, and `U = sum F_b / D` with `D` the axial drag.
+//! matrix `K_b`, that is `(w / 2) (a^T K_b b - b^T K_b a)` with `q = a + i b`, and `U = sum F_b / D` with `D` the axial drag.
 //!
 //! This module holds the local hydrodynamics (resistive-force theory): `R`
 //! is `zeta_n int N N^T` on each tail and `(xi_perp, xi_rot)` on the head,
@@ -177,10 +177,11 @@ impl DiscreteModel {
             tolerance: 0.0,
         })?;
         let residual = (&a * &q - &f).norm() / f.norm();
-        let thrust = self.thrust.each_ref().map(|k| {
-            let kq = k.map(|v| C::new(v, 0.0)) * q.map(|v| v.conj());
-            omega / 2.0 * (C::i() * q.dot(&kq)).re
-        });
+        let (re, im) = (q.map(|v| v.re), q.map(|v| v.im));
+        let thrust = self
+            .thrust
+            .each_ref()
+            .map(|k| omega / 2.0 * (re.dot(&(k * &im)) - im.dot(&(k * &re))));
         let velocity = thrust.iter().sum::<f64>() / self.axial_drag;
         if !velocity.is_finite() {
             return Err(Error::NonFinite {

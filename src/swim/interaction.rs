@@ -22,16 +22,17 @@
 //! conj(q))` with a real `K_b` assembled once. The variation of a tail on
 //! itself is that of slender-body theory (the tangent turning in the local
 //! operator, the chord in the integral); every other pair's is the
-//! derivative of its kernel along the displacement, by a fourth-order
-//! central difference.
+//! derivative of its kernel along the displacement: two gradients per pair,
+//! by central differences ([`Gradient`]).
 
 use super::discrete::{Map, node_map};
-use crate::beam::fem::shape;
+use crate::beam::fem::shape as fem_shape;
 use crate::error::{Error, Result};
 use crate::hydro::nonlocal::geometry::{Element, Nodes};
 use crate::hydro::nonlocal::mobility::{self, Fluid};
 use crate::hydro::nonlocal::{HeadResolution, kernel, slender};
-use crate::numerics::quadrature::{WeightDerivative, gauss_legendre};
+use crate::numerics::lu::Lu;
+use crate::numerics::quadrature;
 use crate::swimmer::Swimmer;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3, Vector4};
 use std::f64::consts::PI;
@@ -74,6 +75,13 @@ struct Pairs<'a> {
 /// Gauss-Legendre points along an element for its displaced kernel.
 const CURVE_POINTS: usize = 12;
 
+/// Gauss-Legendre points along an element at least `FAR_LENGTHS` of its
+/// lengths (or blobs) from the collocation point.
+const FAR_POINTS: usize = 6;
+
+/// Distance, in element lengths, beyond which `FAR_POINTS` suffice.
+const FAR_LENGTHS: f64 = 3.0;
+
 /// Step of the central differences, per length scale of the pair.
 const STEP: f64 = 1e-5;
 
@@ -94,14 +102,18 @@ pub(crate) fn assemble(
     let motions = motions(swimmer, &nodes, segments);
     let n = 2 + 2 * segments * nodes.filaments.len();
     let (pu, pf) = maps(&motions, n);
-    let singular = || Error::Numerical {
-        what: "the nonlocal mobility matrix (singular)".into(),
-        residual: f64::INFINITY,
-        tolerance: 0.0,
-    };
-    let x = m.clone().lu().solve(&pu).ok_or_else(singular)?;
+    let mut lu = Lu::default();
+    if !lu.factor(&m) {
+        return Err(Error::Numerical {
+            what: "the nonlocal mobility matrix (singular)".into(),
+            residual: f64::INFINITY,
+            tolerance: 0.0,
+        });
+    }
+    let mut scratch = Vec::new();
+    let mut x = pu;
+    lu.solve_columns(&mut x);
     let resistance = pf.transpose() * &x;
-    let mt = m.transpose().lu();
     let mut weights = Vec::new();
     for body in 0..3 {
         let mut e = DVector::zeros(m.nrows());
@@ -110,7 +122,8 @@ pub(crate) fn assemble(
                 e[3 * k] = 1.0;
             }
         }
-        weights.push(mt.solve(&e).ok_or_else(singular)?);
+        lu.solve_transpose(e.as_mut_slice(), &mut scratch);
+        weights.push(e);
     }
     let axial_drag: f64 = weights
         .iter()
@@ -162,7 +175,7 @@ fn motions(swimmer: &Swimmer, nodes: &Nodes, segments: usize) -> Vec<Motion> {
                 node_map(e + 1, first, joint, *sigma),
             ];
             let coefficients = hermite_coefficients(&maps);
-            let (mid, _) = shape(0.5, h);
+            let (mid, _) = fem_shape(0.5, h);
             let mean = Vector4::new(0.5, h / 12.0, 0.5, -h / 12.0);
             out.push(Motion {
                 target: coefficients
@@ -223,6 +236,17 @@ fn maps(motions: &[Motion], n: usize) -> (DMatrix<f64>, DMatrix<f64>) {
     (pu, pf)
 }
 
+/// The kernel's first variation between element `j` and collocation point
+/// `i`, in a basis: the gradients with `x` along `e_x` and `e_y` of the
+/// kernel (a point force's, or integrated along a segment), and for a
+/// segment the `e_y` gradient weighted by each Hermite shape function.
+/// Every displacement here is parallel to the wall, along which the kernels
+/// depend on `x - y` alone, so moving the source by `v` is moving `x` by `-v`.
+struct Gradient {
+    target: [Matrix3<f64>; 2],
+    shape: Option<[Matrix3<f64>; 4]>,
+}
+
 /// The `K_b`: `-sum_j u_b[j][p] . X[j, r]` with
 /// `u_b[j][p] = sum_i E_ijp^T g_b,i`.
 impl Pairs<'_> {
@@ -233,46 +257,76 @@ impl Pairs<'_> {
         n: usize,
     ) -> [DMatrix<f64>; 3] {
         use rayon::prelude::*;
-        let columns: Vec<Vec<(usize, [Vector3<f64>; 3])>> = (0..self.nodes.elements.len())
+        let count = self.nodes.elements.len();
+        let columns: Vec<[DMatrix<f64>; 3]> = (0..count)
             .into_par_iter()
-            .map(|j| self.column(j, weights))
+            .map(|j| self.column(j, weights, n))
             .collect();
-        let mut k = std::array::from_fn(|_| DMatrix::zeros(n, n));
-        for (j, u) in columns.into_iter().enumerate() {
-            for (p, g) in u {
-                for (b, kb) in k.iter_mut().enumerate() {
-                    for r in 0..n {
-                        let xr = Vector3::new(x[(3 * j, r)], x[(3 * j + 1, r)], x[(3 * j + 2, r)]);
-                        kb[(p, r)] -= g[b].dot(&xr);
-                    }
-                }
+        std::array::from_fn(|b| {
+            let mut u = DMatrix::zeros(n, 3 * count);
+            for (j, column) in columns.iter().enumerate() {
+                u.columns_mut(3 * j, 3).copy_from(&column[b]);
             }
-        }
-        k
+            -(u * x)
+        })
     }
 
-    /// `u_b[j][p] = sum_i E_ijp^T g_b,i` for element `j`, every `p`.
-    fn column(&self, j: usize, weights: &[DVector<f64>]) -> Vec<(usize, [Vector3<f64>; 3])> {
-        let mut u: Vec<(usize, [Vector3<f64>; 3])> = Vec::new();
+    /// `u_b[j][p]` for element `j`, every `p`: rows `p`, columns the three
+    /// components, one matrix per body.
+    fn column(&self, j: usize, weights: &[DVector<f64>], n: usize) -> [DMatrix<f64>; 3] {
+        let mut u: [DMatrix<f64>; 3] = std::array::from_fn(|_| DMatrix::zeros(n, 3));
         for i in 0..self.nodes.collocation.len() {
-            for (p, e) in self.variations(i, j) {
-                let g: [Vector3<f64>; 3] = std::array::from_fn(|b| {
-                    let w = &weights[b];
-                    e.transpose() * Vector3::new(w[3 * i], w[3 * i + 1], w[3 * i + 2])
-                });
-                match u.iter_mut().find(|(q, _)| *q == p) {
-                    Some((_, acc)) => (0..3).for_each(|b| acc[b] += g[b]),
-                    None => u.push((p, g)),
+            let g: [Vector3<f64>; 3] = std::array::from_fn(|b| {
+                let w = &weights[b];
+                Vector3::new(w[3 * i], w[3 * i + 1], w[3 * i + 2])
+            });
+            let mut add = |p: usize, e: &Matrix3<f64>| {
+                for (ub, gb) in u.iter_mut().zip(&g) {
+                    let v = e.tr_mul(gb);
+                    for c in 0..3 {
+                        ub[(p, c)] += v[c];
+                    }
+                }
+            };
+            if let Some(gradient) = self.gradient(i, j) {
+                for (p, t) in &self.motions[i].target {
+                    add(*p, &(gradient.target[0] * t.x + gradient.target[1] * t.y));
+                }
+                match (&self.motions[j].source, &gradient.shape) {
+                    (Source::Point(list), _) => {
+                        for (p, v) in list {
+                            add(
+                                *p,
+                                &(-(gradient.target[0] * v.x + gradient.target[1] * v.y)),
+                            );
+                        }
+                    }
+                    (Source::Curve(list), Some(shape)) => {
+                        for (p, c) in list {
+                            let e = (0..4).fold(Matrix3::zeros(), |e, k| e - shape[k] * c[k]);
+                            add(*p, &e);
+                        }
+                    }
+                    (Source::Curve(_), None) => {}
+                }
+            }
+            if self.same_filament(i, j) {
+                for p in self.coordinates(i, j) {
+                    add(p, &self.slender_variation(i, j, p));
                 }
             }
         }
         u
     }
 
-    /// `E_ijp` for every coordinate `p` that moves target `i` or element `j`.
-    fn variations(&self, i: usize, j: usize) -> Vec<(usize, Matrix3<f64>)> {
-        let (nodes, motions) = (self.nodes, self.motions);
-        let same_filament = nodes.body[i] == nodes.body[j] && nodes.body[i] > 0;
+    fn same_filament(&self, i: usize, j: usize) -> bool {
+        let body = &self.nodes.body;
+        body[i] == body[j] && body[i] > 0
+    }
+
+    /// The coordinates that move target `i` or element `j`, once each.
+    fn coordinates(&self, i: usize, j: usize) -> Vec<usize> {
+        let motions = self.motions;
         let mut coordinates: Vec<usize> = motions[i].target.iter().map(|t| t.0).collect();
         match &motions[j].source {
             Source::Point(list) => coordinates.extend(list.iter().map(|t| t.0)),
@@ -280,101 +334,76 @@ impl Pairs<'_> {
         }
         coordinates.sort_unstable();
         coordinates.dedup();
-        let both_head = nodes.body[i] == 0 && nodes.body[j] == 0;
         coordinates
-            .into_iter()
-            .filter(|&p| !(both_head && p == 0))
-            .map(|p| {
-                let mut e = self.derivative(i, j, p, same_filament);
-                if same_filament {
-                    e += self.slender_variation(i, j, p);
-                }
-                (p, e)
-            })
-            .collect()
     }
 
-    /// The fourth-order central difference of the kernel of element `j` at
-    /// collocation point `i`, both displaced along coordinate `p` (the images
-    /// alone within a filament, whose direct part is slender-body theory's).
-    fn derivative(&self, i: usize, j: usize, p: usize, images_only: bool) -> Matrix3<f64> {
-        let (nodes, motions) = (self.nodes, self.motions);
+    /// The [`Gradient`] of element `j` at collocation point `i`: of its
+    /// kernel, or within a filament of its wall images alone (the direct
+    /// part is slender-body theory's); `None` where there is nothing to
+    /// vary. Second-order central differences of step `STEP` times the
+    /// kernel's length scale.
+    fn gradient(&self, i: usize, j: usize) -> Option<Gradient> {
+        let images_only = self.same_filament(i, j);
         if images_only && !self.fluid.wall {
-            return Matrix3::zeros();
+            return None;
         }
-        let target = motions[i]
-            .target
-            .iter()
-            .find(|t| t.0 == p)
-            .map_or(Vector3::zeros(), |t| t.1);
-        let x = nodes.collocation[i];
-        let scale = (x - nodes.elements[j].center())
-            .norm()
-            .max(match nodes.elements[j] {
-                Element::Segment(s) => s.blob.max(s.length()),
-                Element::Point(_) => 0.0,
-            });
-        let size = target
-            .norm()
-            .max(Self::source_size(&motions[j].source, p))
-            .max(1e-300);
-        let step = STEP * scale / size;
-        let at =
-            |lambda: f64| self.displaced_kernel(j, p, lambda, &(x + target * lambda), images_only);
-        (at(-2.0 * step) - at(2.0 * step) + (at(step) - at(-step)) * 8.0) / (12.0 * step)
-    }
-
-    fn source_size(source: &Source, p: usize) -> f64 {
-        match source {
-            Source::Point(list) => list.iter().find(|t| t.0 == p).map_or(0.0, |t| t.1.norm()),
-            Source::Curve(list) => list.iter().find(|t| t.0 == p).map_or(0.0, |t| t.1.amax()),
-        }
-    }
-
-    /// The kernel of element `j` at `x`, the element displaced by `lambda`
-    /// along coordinate `p`: a point force moved, or a segment bent into its
-    /// Hermite shape and integrated by Gauss-Legendre.
-    fn displaced_kernel(
-        &self,
-        j: usize,
-        p: usize,
-        lambda: f64,
-        x: &Vector3<f64>,
-        images_only: bool,
-    ) -> Matrix3<f64> {
-        let (mu, fluid) = (self.fluid.viscosity, self.fluid);
-        match (&self.nodes.elements[j], &self.motions[j].source) {
-            (Element::Point(y), Source::Point(list)) => {
-                let d = list
-                    .iter()
-                    .find(|t| t.0 == p)
-                    .map_or(Vector3::zeros(), |t| t.1);
-                mobility::kernel(&Element::Point(y + d * lambda), x, fluid)
+        let x = self.nodes.collocation[i];
+        match self.nodes.elements[j] {
+            Element::Point(y) => {
+                let element = Element::Point(y);
+                let target =
+                    self.differences(&x, &y, 0.0, |z| mobility::kernel(&element, z, self.fluid));
+                Some(Gradient {
+                    target,
+                    shape: None,
+                })
             }
-            (Element::Segment(s), Source::Curve(list)) => {
-                let c = list
-                    .iter()
-                    .find(|t| t.0 == p)
-                    .map_or(Vector4::zeros(), |t| t.1);
-                let h = s.length();
-                let mut g = Matrix3::zeros();
-                for (node, weight) in gauss_legendre(CURVE_POINTS, WeightDerivative::AtNode) {
+            Element::Segment(s) => {
+                let (mu, h) = (self.fluid.viscosity, s.length());
+                let mut target = [Matrix3::zeros(); 2];
+                let mut shape = [Matrix3::zeros(); 4];
+                let far = (x - s.midpoint()).norm() > FAR_LENGTHS * h.max(s.blob);
+                let points = if far { FAR_POINTS } else { CURVE_POINTS };
+                for &(node, weight) in quadrature::cached(points) {
                     let u = (node + 1.0) / 2.0;
-                    let (n, _) = shape(u, h);
-                    let y = s.start + (s.end - s.start) * u + Vector3::y() * (lambda * c.dot(&n));
-                    let point = if images_only {
-                        kernel::wall_images(x, &y, 0.0, mu)
-                    } else if fluid.wall {
-                        kernel::regularized_blake(x, &y, s.blob, mu)
-                    } else {
-                        kernel::regularized_stokeslet(x, &y, s.blob, mu)
-                    };
-                    g += point * (weight / 2.0);
+                    let y = s.start + (s.end - s.start) * u;
+                    let d = self.differences(&x, &y, s.blob, |z| {
+                        if images_only {
+                            kernel::wall_images(z, &y, 0.0, mu)
+                        } else if self.fluid.wall {
+                            kernel::regularized_blake(z, &y, s.blob, mu)
+                        } else {
+                            kernel::regularized_stokeslet(z, &y, s.blob, mu)
+                        }
+                    });
+                    let (n, _) = fem_shape(u, h);
+                    for c in 0..2 {
+                        target[c] += d[c] * (weight / 2.0);
+                    }
+                    for k in 0..4 {
+                        shape[k] += d[1] * (weight / 2.0 * n[k]);
+                    }
                 }
-                g
+                Some(Gradient {
+                    target,
+                    shape: Some(shape),
+                })
             }
-            _ => Matrix3::zeros(),
         }
+    }
+
+    /// `dG/dx_x` and `dG/dx_y` of `g` at `x` (its source at `y`, of blob
+    /// `blob`), by central differences.
+    fn differences(
+        &self,
+        x: &Vector3<f64>,
+        y: &Vector3<f64>,
+        blob: f64,
+        g: impl Fn(&Vector3<f64>) -> Matrix3<f64>,
+    ) -> [Matrix3<f64>; 2] {
+        let step = STEP * (x - y).norm().max(blob);
+        [Vector3::x(), Vector3::y()]
+            .map(|e| (g(&(x + e * step)) - g(&(x - e * step))) / (2.0 * step))
     }
 
     /// Slender-body theory's variation within a tail (module docs of
@@ -405,13 +434,13 @@ impl Pairs<'_> {
         let (ki, kj) = (i - range.start, j - range.start);
         let si = (ki as f64 + 0.5) * h;
         let delta = slender::DELTA_RADII * radius;
-        let (mid, _) = shape(0.5, h);
+        let (mid, _) = fem_shape(0.5, h);
         let y_i = ci.dot(&mid);
         let mut integral = 0.0;
-        for (node, weight) in gauss_legendre(CURVE_POINTS, WeightDerivative::AtNode) {
+        for &(node, weight) in quadrature::cached(CURVE_POINTS) {
             let u = (node + 1.0) / 2.0;
             let s = (kj as f64 + u) * h;
-            let (n, _) = shape(u, h);
+            let (n, _) = fem_shape(u, h);
             integral += weight * h / 2.0 * (y_i - cj.dot(&n))
                 / (si - s)
                 / ((si - s).powi(2) + delta * delta).sqrt();

@@ -24,7 +24,7 @@
 //! b^2) + b sqrt(1 + a^2)))`, and likewise for `[u / R]`.
 
 use super::kernel;
-use crate::numerics::quadrature::{WeightDerivative, gauss_legendre};
+use crate::numerics::quadrature;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
 
@@ -83,10 +83,10 @@ impl Segment {
         let length = self.length();
         let depth = x.z + self.start.z.min(self.end.z);
         let pieces = (length / depth).ceil().max(1.0) as usize;
-        let rule = gauss_legendre(IMAGE_POINTS, WeightDerivative::AtNode);
+        let rule = quadrature::cached(IMAGE_POINTS);
         let mut g = Matrix3::zeros();
         for k in 0..pieces {
-            for &(node, weight) in &rule {
+            for &(node, weight) in rule {
                 let s = (k as f64 + (node + 1.0) / 2.0) / pieces as f64;
                 let y = self.start + (self.end - self.start) * s;
                 g += kernel::wall_images(x, &y, self.blob, viscosity) * (weight / 2.0);
@@ -122,10 +122,10 @@ mod tests {
 
     /// `(1 / L) int S_e` by composite Gauss-Legendre on many pieces.
     fn by_quadrature(segment: &Segment, x: &Vector3<f64>, pieces: usize) -> Matrix3<f64> {
-        let rule = gauss_legendre(12, WeightDerivative::AtNode);
+        let rule = quadrature::cached(12);
         let mut g = Matrix3::zeros();
         for k in 0..pieces {
-            for &(node, weight) in &rule {
+            for &(node, weight) in rule {
                 let s = (k as f64 + (node + 1.0) / 2.0) / pieces as f64;
                 let y = segment.start + (segment.end - segment.start) * s;
                 g += kernel::regularized_stokeslet(x, &y, segment.blob, 1.0) * (weight / 2.0);
@@ -151,8 +151,8 @@ mod tests {
         ];
         for x in points {
             let exact = segment.unbounded(&x, 1.0);
-            let quadrature = by_quadrature(&segment, &x, 2000);
-            let error = (exact - quadrature).abs().max() / exact.abs().max();
+            let by_rule = by_quadrature(&segment, &x, 2000);
+            let error = (exact - by_rule).abs().max() / exact.abs().max();
             assert!(error < 1e-11, "{x}: {error}");
         }
     }
