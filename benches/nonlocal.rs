@@ -1,7 +1,8 @@
 //! The nonlocal hydrodynamics: the default robot's 6x6 resistance (what
 //! `twotail resistance --hydro nonlocal` computes), the steady model's
-//! assembly on 48 elements per tail (once per robot) and one frequency
-//! solved on 48 (the cost per point of a map).
+//! assembly at its default resolution (16 beam elements and 48 segments
+//! per tail; once per robot) and one frequency solved (the cost per point
+//! of a map).
 //!
 //! `cargo bench --bench nonlocal`.
 
@@ -10,7 +11,7 @@ use std::hint::black_box;
 use twotail::Robot;
 use twotail::beam::BeamModel;
 use twotail::hydro::nonlocal::{Fluid, HeadResolution, Mobility};
-use twotail::swim::discrete::DiscreteModel;
+use twotail::swim::discrete::{DiscreteModel, Resolution};
 
 fn resistance(c: &mut Criterion) {
     let swimmer = Robot::default().swimmer().unwrap();
@@ -32,14 +33,16 @@ fn resistance(c: &mut Criterion) {
 
 fn steady(c: &mut Criterion) {
     let swimmer = Robot::default().swimmer().unwrap();
-    let head = HeadResolution::default();
+    let resolution = Resolution::default();
     let mut group = c.benchmark_group("nonlocal");
     group.sample_size(10);
-    group.bench_function("steady_assembly_48_segments", |b| {
-        b.iter(|| DiscreteModel::nonlocal(&swimmer, BeamModel::EulerBernoulli, 48, &head).unwrap())
+    group.bench_function("steady_assembly_default", |b| {
+        b.iter(|| {
+            DiscreteModel::nonlocal(&swimmer, BeamModel::EulerBernoulli, &resolution).unwrap()
+        })
     });
-    let model = DiscreteModel::nonlocal(&swimmer, BeamModel::EulerBernoulli, 48, &head).unwrap();
-    group.bench_function("steady_point_48_segments", |b| {
+    let model = DiscreteModel::nonlocal(&swimmer, BeamModel::EulerBernoulli, &resolution).unwrap();
+    group.bench_function("steady_point_default", |b| {
         b.iter(|| model.solve(black_box(3.5)).unwrap())
     });
     group.finish();

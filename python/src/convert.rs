@@ -95,16 +95,21 @@ impl<'py> Kw<'_, 'py> {
         Ok((robot, twotail::data::setting::label(label, &set)))
     }
 
-    /// The model of `model=`, `beam=` and `segments=`.
+    /// The model of `model=`, `beam=`, `hydro=` and `segments=`.
     pub fn model(&self) -> PyResult<Model> {
         let beam = self
             .get::<String>("beam")?
             .map(|b| b.parse::<BeamModel>())
             .transpose();
+        let hydro = self
+            .get::<String>("hydro")?
+            .map(|h| h.parse::<twotail::hydro::Hydrodynamics>())
+            .transpose();
         let segments = self.get("segments")?;
         Model::named(
             &self.text("model", twotail::model::ModelKind::default().name())?,
             beam.map_err(to_py)?,
+            hydro.map_err(to_py)?,
             segments,
         )
         .map_err(to_py)

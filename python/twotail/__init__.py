@@ -180,12 +180,13 @@ def robot(robot: RobotArg = None, set: Optional[Mapping[str, Any]] = None) -> Di
 # Maps -------------------------------------------------------------------------
 
 
-def _map_kw(ratio, freq, robot, set, model, beam, segments, threads) -> Dict[str, Any]:
+def _map_kw(ratio, freq, robot, set, model, beam, hydro, segments, threads) -> Dict[str, Any]:
     kw = {
         "ratio": _c.grid("ratio", ratio),
         "freq": _c.grid("freq", freq),
         "model": _c.text("model", model),
         "beam": _c.text("beam", beam),
+        "hydro": _c.text("hydro", hydro),
         "segments": _c.whole("segments", segments),
         "threads": _c.threads(threads),
     }
@@ -199,6 +200,7 @@ def sweep(
     robot: RobotArg = None,
     model: Optional[str] = None,
     beam: Optional[str] = None,
+    hydro: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
     *,
@@ -224,6 +226,10 @@ def sweep(
     beam : {"timoshenko-rayleigh", "euler-bernoulli"}, optional
         The steady model's beam; default the model's own
         (Timoshenko-Rayleigh).
+    hydro : {"rft", "nonlocal"}, optional
+        The steady model's hydrodynamics: resistive-force theory (the
+        default) or nonlocal (every body's flow on every other, exact wall
+        images; about 0.2 ms a point and 0.1 s a robot).
     segments : int, optional
         Segments per tail of the nonlinear model, in [2, 400]; default the
         model's own (24).
@@ -246,7 +252,7 @@ def sweep(
         ``.grid(name)`` a column as an (n_ratio, n_freq) array,
         ``.to_xarray()`` and ``.to_pandas()``.
     """
-    kw = _map_kw(ratio, freq, robot, set, model, beam, segments, threads)
+    kw = _map_kw(ratio, freq, robot, set, model, beam, hydro, segments, threads)
     out = _call("sweep", kw, progress)
     return SweepResult(out["columns"], out["manifest"])
 
@@ -257,6 +263,7 @@ def reversal(
     robot: RobotArg = None,
     model: Optional[str] = None,
     beam: Optional[str] = None,
+    hydro: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
     *,
@@ -275,7 +282,7 @@ def reversal(
         several reversals appears once per reversal, one without any in the
         scan has ``reversal_hz`` NaN (the CSV's empty cell).
     """
-    kw = _map_kw(ratio, freq, robot, set, model, beam, segments, threads)
+    kw = _map_kw(ratio, freq, robot, set, model, beam, hydro, segments, threads)
     out = _call("reversal", kw, progress)
     return Table(out["columns"], out["manifest"])
 
@@ -559,6 +566,7 @@ def fit(
     sd: Optional[str] = None,
     model: Optional[str] = None,
     beam: Optional[str] = None,
+    hydro: Optional[str] = None,
     segments: Optional[int] = None,
     leave_one_out: Optional[bool] = None,
     threads: Optional[int] = None,
@@ -592,7 +600,7 @@ def fit(
     sd : {"spread", "mean"}, optional
         What the sds stand for: the between-robot spread (the default) or
         the error of the group mean.
-    model, beam, segments
+    model, beam, hydro, segments
         As :func:`sweep`'s.
     leave_one_out : bool, optional
         One refit per observation; default True.
@@ -617,6 +625,7 @@ def fit(
         "sd": _c.text("sd", sd),
         "model": _c.text("model", model),
         "beam": _c.text("beam", beam),
+        "hydro": _c.text("hydro", hydro),
         "segments": _c.whole("segments", segments),
         "leave_one_out": _c.flag("leave_one_out", leave_one_out),
         "threads": _c.threads(threads),
@@ -650,6 +659,7 @@ def uncertainty(
     bins: Optional[int] = None,
     model: Optional[str] = None,
     beam: Optional[str] = None,
+    hydro: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
     *,
@@ -680,7 +690,7 @@ def uncertainty(
         Frequencies (Hz) at which to report the speed.
     bins : int, optional
         Histogram bins; default 40.
-    model, beam, segments, threads, progress
+    model, beam, hydro, segments, threads, progress
         As :func:`sweep`'s.
     set : dict, optional
         Robot settings to change (see :func:`robot`).
@@ -701,6 +711,7 @@ def uncertainty(
         "bins": _c.whole("bins", bins),
         "model": _c.text("model", model),
         "beam": _c.text("beam", beam),
+        "hydro": _c.text("hydro", hydro),
         "segments": _c.whole("segments", segments),
         "threads": _c.threads(threads),
     }
@@ -932,6 +943,7 @@ def design_reversal(
     max_ratio: Optional[float] = None,
     model: Optional[str] = None,
     beam: Optional[str] = None,
+    hydro: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
     *,
@@ -950,7 +962,7 @@ def design_reversal(
         What stays fixed as the ratio changes; default fixed-short.
     max_ratio : float, optional
         The largest ratio searched, in (1.02, 100]; default 3.
-    model, beam, segments, threads
+    model, beam, hydro, segments, threads
         As :func:`sweep`'s.
     set : dict, optional
         Robot settings to change (not the ratio).
@@ -968,6 +980,7 @@ def design_reversal(
         "max_ratio": _c.real("max_ratio", max_ratio),
         "model": _c.text("model", model),
         "beam": _c.text("beam", beam),
+        "hydro": _c.text("hydro", hydro),
         "segments": _c.whole("segments", segments),
         "threads": _c.threads(threads),
     }
@@ -982,6 +995,7 @@ def design_steer(
     robot: RobotArg = None,
     model: Optional[str] = None,
     beam: Optional[str] = None,
+    hydro: Optional[str] = None,
     segments: Optional[int] = None,
     threads: Optional[int] = None,
     *,
@@ -1005,7 +1019,7 @@ def design_steer(
     robot : dict, str or path, optional
         The reference robot (its head, radii, material, fluid and band are
         kept); default Figure 2a.
-    model, beam, segments, threads, progress
+    model, beam, hydro, segments, threads, progress
         As :func:`sweep`'s.
     set : dict, optional
         Robot settings to change (not the ratio or the short tail).
@@ -1023,6 +1037,7 @@ def design_steer(
         "keep": _c.whole("keep", keep),
         "model": _c.text("model", model),
         "beam": _c.text("beam", beam),
+        "hydro": _c.text("hydro", hydro),
         "segments": _c.whole("segments", segments),
         "threads": _c.threads(threads),
     }

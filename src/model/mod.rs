@@ -19,8 +19,10 @@ pub mod reversal;
 
 use crate::beam::BeamModel;
 use crate::error::{Error, Result, require_within};
+use crate::hydro::Hydrodynamics;
 use crate::numerics::roots::BrentParams;
 use crate::robot::Robot;
+use crate::swim::discrete::{DiscreteModel, Resolution};
 use crate::swim::{SteadyModel, SteadyParams, SteadySolution, TailResponse};
 use crate::swimmer::Swimmer;
 use serde::{Deserialize, Serialize};
@@ -33,6 +35,12 @@ use std::str::FromStr;
 pub struct Steady {
     /// Beam theory of the tails. Default: Timoshenko-Rayleigh.
     pub beam: BeamModel,
+    /// Hydrodynamics: resistive-force theory (the default, left out of
+    /// serialised specs so that they keep their bytes) or the nonlocal
+    /// interaction of every body ([`crate::swim::discrete`], at its default
+    /// [`crate::swim::discrete::Resolution`]).
+    #[serde(skip_serializing_if = "is_rft")]
+    pub hydro: Hydrodynamics,
     /// Largest relative balance residual accepted from a solve, in
     /// `(0, 1e-2]`. Default `1e-8`.
     pub max_residual: f64,
@@ -48,11 +56,16 @@ impl Default for Steady {
     fn default() -> Self {
         Steady {
             beam: BeamModel::TimoshenkoRayleigh,
+            hydro: Hydrodynamics::Rft,
             max_residual: SteadyParams::default().max_residual,
             refine_rel_tol: BrentParams::default().rel_tol,
             zero_tolerance: 1e-9,
         }
     }
+}
+
+fn is_rft(hydro: &Hydrodynamics) -> bool {
+    *hydro == Hydrodynamics::Rft
 }
 
 /// Settings of the time-domain model ([`crate::swim::time_domain`]): the
@@ -185,10 +198,16 @@ impl Model {
 
     /// The model named `name` (`steady` or `nonlinear`) with its own
     /// settings, each defaulting to the model's: the steady model's `beam`
-    /// theory, the time-domain model's `segments` per tail. A setting the
+    /// theory and `hydro`dynamics, the time-domain model's `segments` per
+    /// tail. A setting the
     /// model does not take is refused, naming it, as is an unknown name or
     /// a setting out of range.
-    pub fn named(name: &str, beam: Option<BeamModel>, segments: Option<usize>) -> Result<Model> {
+    pub fn named(
+        name: &str,
+        beam: Option<BeamModel>,
+        hydro: Option<Hydrodynamics>,
+        segments: Option<usize>,
+    ) -> Result<Model> {
         let refuse = |setting: &str, why: &str| Error::InvalidInput {
             name: setting.into(),
             message: why.into(),
@@ -203,6 +222,7 @@ impl Model {
                 }
                 Model::Steady(Steady {
                     beam: beam.unwrap_or_default(),
+                    hydro: hydro.unwrap_or_default(),
                     ..Steady::default()
                 })
             }
@@ -211,6 +231,12 @@ impl Model {
                     return Err(refuse(
                         "beam",
                         "the time-domain model's tails are euler-bernoulli; timoshenko-rayleigh needs model steady",
+                    ));
+                }
+                if hydro == Some(Hydrodynamics::Nonlocal) {
+                    return Err(refuse(
+                        "hydro",
+                        "the time-domain model has resistive-force theory only (a nonlocal mobility would be refactorised at every step); nonlocal needs model steady",
                     ));
                 }
                 let d = TimeDomain::default();
@@ -244,6 +270,21 @@ impl Model {
         matches!(self, Model::Steady(_))
     }
 
+    /// The hydrodynamics (the time-domain model's is resistive-force
+    /// theory).
+    pub fn hydro(&self) -> Hydrodynamics {
+        match self {
+            Model::Steady(s) => s.hydro,
+            Model::TimeDomain(_) => Hydrodynamics::Rft,
+        }
+    }
+
+    /// True for the steady model with nonlocal hydrodynamics: a
+    /// finite-element solve per point and an assembly per robot.
+    pub fn is_nonlocal(&self) -> bool {
+        self.hydro() == Hydrodynamics::Nonlocal
+    }
+
     /// The beam theory of the tails (the time-domain tails are
     /// Euler-Bernoulli).
     pub fn beam(&self) -> BeamModel {
@@ -253,10 +294,14 @@ impl Model {
         }
     }
 
-    /// One line for tables: `steady model, timoshenko-rayleigh beams` or
-    /// `time-domain model, 32 segments per tail`.
+    /// One line for tables: `steady model, timoshenko-rayleigh beams` (and
+    /// `, nonlocal hydrodynamics`) or `time-domain model, 32 segments per
+    /// tail`.
     pub fn describe(&self) -> String {
         match self {
+            Model::Steady(s) if s.hydro == Hydrodynamics::Nonlocal => {
+                format!("steady model, {} beams, nonlocal hydrodynamics", s.beam)
+            }
             Model::Steady(s) => format!("steady model, {} beams", s.beam),
             Model::TimeDomain(t) => {
                 format!("time-domain model, {} segments per tail", t.segments)
@@ -314,12 +359,15 @@ impl Model {
         }
     }
 
-    /// Rough cost of one point on one core (s): about 2 us steady, 0.65 ms
-    /// per tail segment time-domain (21 ms at the default 32), as measured
-    /// on the 2-core test machine over 1-20 Hz (16, 32 and 64 segments:
-    /// 11, 21 and 38 ms a point). For warnings and the size limit's message.
+    /// Rough cost of one point on one core (s): about 2 us steady, 4 ms
+    /// steady with nonlocal hydrodynamics (3.7 ms measured, besides about
+    /// 0.13 s per robot for the assembly), 0.65 ms per tail segment
+    /// time-domain (21 ms at the default 32), as measured on the 2-core test
+    /// machine over 1-20 Hz (16, 32 and 64 segments: 11, 21 and 38 ms a
+    /// point). For warnings and the size limit's message.
     pub fn seconds_per_point(&self) -> f64 {
         match self {
+            Model::Steady(s) if s.hydro == Hydrodynamics::Nonlocal => 4e-3,
             Model::Steady(_) => 2e-6,
             Model::TimeDomain(t) => 6.5e-4 * t.segments as f64,
         }
@@ -342,16 +390,19 @@ impl Model {
         (time, on)
     }
 
-    /// A warning before `points` time-domain points on `threads` threads
-    /// (more than 200 of them), with a rough time estimate.
+    /// A warning before `points` time-domain points (more than 200 of
+    /// them) or nonlocal points (more than 20,000) on `threads` threads,
+    /// with a rough time estimate.
     pub fn warning(&self, points: usize, threads: usize) -> Option<String> {
-        if self.is_steady() || points <= 200 {
-            return None;
-        }
+        let kind = match self {
+            Model::TimeDomain(_) if points > 200 => "time-domain",
+            Model::Steady(s) if s.hydro == Hydrodynamics::Nonlocal && points > 20_000 => "nonlocal",
+            _ => return None,
+        };
         let s = self.seconds_per_point();
         let (time, on) = self.rough_time(points, threads);
         Some(format!(
-            "{points} time-domain points take roughly {time} on {on} (about {s:.2} s a point each); a coarser --ratio/--freq grid is quicker"
+            "{points} {kind} points take roughly {time} on {on} (about {s:.3} s a point each); a coarser --ratio/--freq grid is quicker"
         ))
     }
 
@@ -382,10 +433,17 @@ impl Model {
             ),
             Model::TimeDomain(t) => (seed_params(), Some((swimmer, *t))),
         };
+        let nonlocal = match self {
+            Model::Steady(s) if s.hydro == Hydrodynamics::Nonlocal => Some(Box::new(
+                DiscreteModel::nonlocal(&swimmer, s.beam, &Resolution::default())?,
+            )),
+            _ => None,
+        };
         Ok(ReadyModel {
             ratio: robot.tails.ratio,
             steady: SteadyModel::new(&swimmer, params)?,
             time_domain,
+            nonlocal,
         })
     }
 }
@@ -476,6 +534,9 @@ pub struct ReadyModel {
     steady: SteadyModel,
     /// The robot in SI and the settings of the time-domain model.
     time_domain: Option<(Swimmer, TimeDomain)>,
+    /// The steady model with nonlocal hydrodynamics (its sperm numbers and
+    /// checks are the steady model's).
+    nonlocal: Option<Box<DiscreteModel>>,
 }
 
 impl ReadyModel {
@@ -486,9 +547,9 @@ impl ReadyModel {
 
     /// The mean velocity (m/s) at `frequency` (Hz).
     pub fn velocity(&self, frequency: f64) -> Result<f64> {
-        match &self.time_domain {
-            None => Ok(self.steady.solve_with(frequency, &[None, None])?.velocity),
-            Some(_) => Ok(self.point(frequency)?.velocity),
+        match (&self.time_domain, &self.nonlocal) {
+            (None, None) => Ok(self.steady.solve_with(frequency, &[None, None])?.velocity),
+            _ => Ok(self.point(frequency)?.velocity),
         }
     }
 
@@ -522,7 +583,7 @@ impl ReadyModel {
     /// and every tail's sperm number there is at least
     /// [`crate::swim::steady::MODAL_SPERM_NUMBER`]; unchecked.
     pub(crate) fn modal_point(&self, frequency: f64) -> Option<Point> {
-        if self.time_domain.is_some() {
+        if self.time_domain.is_some() || self.nonlocal.is_some() {
             return None;
         }
         let s = self.steady.solve_modal(frequency).ok()??;
@@ -534,11 +595,14 @@ impl ReadyModel {
     /// the time-domain model, and with the steady one where no tail takes
     /// the Taylor-series path.
     pub(crate) fn scan_sample_is_full(&self, frequency: f64) -> bool {
-        self.time_domain.is_some() || self.steady.all_modal(frequency)
+        self.time_domain.is_some() || self.nonlocal.is_some() || self.steady.all_modal(frequency)
     }
 
     /// The point at `frequency` (Hz), unchecked, reusing `known`.
     fn solved(&self, frequency: f64, known: &[Option<TailResponse>; 2]) -> Result<Point> {
+        if let Some(model) = &self.nonlocal {
+            return self.nonlocal_point(model, frequency);
+        }
         match &self.time_domain {
             None => Ok(steady_point(
                 self.ratio,
@@ -548,11 +612,30 @@ impl ReadyModel {
         }
     }
 
+    /// The nonlocal steady point at `frequency` (Hz), with the steady
+    /// model's frequency and sperm-number checks and its residual bound.
+    fn nonlocal_point(&self, model: &DiscreteModel, frequency: f64) -> Result<Point> {
+        let sperm = self.steady.checked_sperm_numbers(frequency)?;
+        let mut s = model.solve(frequency)?;
+        s.sperm_numbers = sperm;
+        let bound = self.steady.params().max_residual;
+        if s.balance_residual.is_nan() || s.balance_residual > bound {
+            return Err(Error::Numerical {
+                what: format!("the nonlocal finite-element balance at {frequency} Hz"),
+                residual: s.balance_residual,
+                tolerance: bound,
+            });
+        }
+        Ok(steady_point(self.ratio, &s))
+    }
+
     /// Which tails (A, B) every model of `models` shares, in the steady
     /// model ([`SteadyModel::same_tail`]): none for fewer than two models or
     /// for the time-domain model.
     pub(crate) fn shared_tails(models: &[ReadyModel]) -> [bool; 2] {
-        let first = models.first().filter(|m| m.time_domain.is_none());
+        let first = models
+            .first()
+            .filter(|m| m.time_domain.is_none() && m.nonlocal.is_none());
         std::array::from_fn(|k| {
             first.is_some_and(|f| {
                 models.len() > 1 && models.iter().all(|m| m.steady.same_tail(&f.steady, k))
@@ -751,6 +834,25 @@ mod tests {
         }
         Model::steady().validate().unwrap();
         Model::time_domain().validate().unwrap();
+    }
+
+    #[test]
+    fn the_hydrodynamics_is_a_steady_setting_left_out_when_default() {
+        let rft = serde_json::to_string(&Model::steady()).unwrap();
+        assert!(!rft.contains("hydro"), "{rft}");
+        let nonlocal = Model::named("steady", None, Some(Hydrodynamics::Nonlocal), None).unwrap();
+        let json = serde_json::to_string(&nonlocal).unwrap();
+        assert!(json.contains(r#""hydro":"nonlocal""#), "{json}");
+        assert_eq!(serde_json::from_str::<Model>(&json).unwrap(), nonlocal);
+        assert!(nonlocal.is_nonlocal() && nonlocal.describe().contains("nonlocal"));
+        let refused = Model::named("nonlinear", None, Some(Hydrodynamics::Nonlocal), None);
+        assert!(
+            matches!(&refused, Err(Error::InvalidInput { name, .. }) if name == "hydro"),
+            "{refused:?}"
+        );
+        assert!(
+            serde_json::from_str::<Model>(r#"{"kind":"nonlinear","hydro":"nonlocal"}"#).is_err()
+        );
     }
 
     #[test]

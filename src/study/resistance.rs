@@ -22,7 +22,7 @@ use serde_json::{Value, json};
 use std::path::Path;
 
 /// Tail segments of the nonlocal hydrodynamics unless asked otherwise.
-pub const DEFAULT_SEGMENTS: usize = 48;
+pub const DEFAULT_SEGMENTS: usize = crate::hydro::nonlocal::DEFAULT_SEGMENTS;
 
 /// The valid range of the tail segments.
 pub const SEGMENTS: (usize, usize) = (4, 2000);

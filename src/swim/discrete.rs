@@ -28,7 +28,7 @@
 use super::steady::SteadySolution;
 use crate::beam::{BeamModel, Section, fem::Element};
 use crate::error::{Error, Result};
-use crate::hydro::nonlocal::HeadResolution;
+use crate::hydro::nonlocal::{DEFAULT_SEGMENTS, HeadResolution};
 use crate::swimmer::Swimmer;
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C;
@@ -45,6 +45,48 @@ pub struct DiscreteModel {
     /// `K_b` of the head, tail A and tail B (zero for a missing tail).
     thrust: [DMatrix<f64>; 3],
     axial_drag: f64,
+}
+
+/// The discretisation of the nonlocal model: beam elements per tail, each
+/// cut into hydrodynamic segments that move with its cubic, and the head's
+/// points.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Resolution {
+    /// Beam elements per tail, in `[2, 400]`. Default 16 (the elements
+    /// converge at fourth order; the reversal frequency moves by 1e-5 from
+    /// 16 to 48, docs/verification.md).
+    pub elements: usize,
+    /// Hydrodynamic segments per tail, a multiple of `elements`, at most
+    /// 2000. Default [`DEFAULT_SEGMENTS`].
+    pub segments: usize,
+    /// The head's points.
+    pub head: HeadResolution,
+}
+
+impl Default for Resolution {
+    fn default() -> Self {
+        Resolution {
+            elements: 16,
+            segments: DEFAULT_SEGMENTS,
+            head: HeadResolution::default(),
+        }
+    }
+}
+
+impl Resolution {
+    /// Checks the counts; the error names the setting.
+    pub fn check(&self) -> Result<()> {
+        crate::error::require_count("elements", self.elements, 2, 400)?;
+        crate::error::require_count("segments", self.segments, self.elements, 2000)?;
+        if !self.segments.is_multiple_of(self.elements) {
+            return Err(Error::invalid(
+                "segments",
+                self.segments as f64,
+                format!("a multiple of the {} elements", self.elements),
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// Where one node's two values come from: `(coordinate, factor)` pairs.
@@ -66,20 +108,26 @@ impl DiscreteModel {
         Ok(model)
     }
 
-    /// Assembles `swimmer` with `segments` elements per tail under the beam
-    /// theory `beam` and the nonlocal hydrodynamics ([docs/model.md section 4](crate::model_doc#the-steady-model-with-nonlocal-hydrodynamics))
-    /// of the head represented at `head`.
+    /// Assembles `swimmer` under the beam theory `beam` and the nonlocal
+    /// hydrodynamics ([docs/model.md section 4](crate::model_doc#the-steady-model-with-nonlocal-hydrodynamics))
+    /// at `resolution`.
     ///
     /// # Errors
-    /// As [`Self::local`], and a body below the wall or a singular mobility.
+    /// As [`Self::local`], a resolution out of range ([`Resolution::check`]),
+    /// a body below the wall or a singular mobility.
     pub fn nonlocal(
         swimmer: &Swimmer,
         beam: BeamModel,
-        segments: usize,
-        head: &HeadResolution,
+        resolution: &Resolution,
     ) -> Result<DiscreteModel> {
-        let mut model = Self::beams(swimmer, beam, segments, false)?;
-        let fluid = super::interaction::assemble(swimmer, segments, head)?;
+        resolution.check()?;
+        let mut model = Self::beams(swimmer, beam, resolution.elements, false)?;
+        let fluid = super::interaction::assemble(
+            swimmer,
+            resolution.elements,
+            resolution.segments,
+            &resolution.head,
+        )?;
         model.resistance += fluid.resistance;
         model.thrust = fluid.thrust;
         model.axial_drag = fluid.axial_drag;
@@ -171,12 +219,30 @@ impl DiscreteModel {
         a[(1, 1)] += stiffness;
         let mut f = DVector::zeros(n);
         f[1] = C::new(stiffness * swing, 0.0);
-        let q = a.clone().lu().solve(&f).ok_or_else(|| Error::Numerical {
-            what: format!("the finite-element balance at {frequency} Hz (singular)"),
-            residual: f64::INFINITY,
-            tolerance: 0.0,
-        })?;
-        let residual = (&a * &q - &f).norm() / f.norm();
+        // Deflections and slopes differ in scale by the element length
+        // squared: solve the symmetrically scaled system `(S A S) y = S f`,
+        // `S = |diag A|^(-1/2)`, and `q = S y`.
+        let scale = DVector::from_fn(n, |i, _| 1.0 / a[(i, i)].norm().sqrt());
+        let scaled = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * (scale[i] * scale[j]));
+        let rhs = f.component_mul(&scale.map(|v| C::new(v, 0.0)));
+        let y = scaled
+            .clone()
+            .lu()
+            .solve(&rhs)
+            .ok_or_else(|| Error::Numerical {
+                what: format!("the finite-element balance at {frequency} Hz (singular)"),
+                residual: f64::INFINITY,
+                tolerance: 0.0,
+            })?;
+        let q = y.component_mul(&scale.map(|v| C::new(v, 0.0)));
+        // The normwise backward error of the scaled solve,
+        // `|S A S y - S f| / (|S A S| |y| + |S f|)` in the max norm.
+        let row_norm = scaled
+            .row_iter()
+            .map(|r| r.iter().map(|v| v.norm()).sum::<f64>())
+            .fold(0.0, f64::max);
+        let max = |v: &DVector<C>| v.iter().map(|c| c.norm()).fold(0.0, f64::max);
+        let residual = max(&(&scaled * &y - &rhs)) / (row_norm * max(&y) + max(&rhs));
         let (re, im) = (q.map(|v| v.re), q.map(|v| v.im));
         let thrust = self
             .thrust
@@ -262,13 +328,12 @@ mod tests {
     }
 
     fn nonlocal(swimmer: &Swimmer) -> DiscreteModel {
-        DiscreteModel::nonlocal(
-            swimmer,
-            BeamModel::EulerBernoulli,
-            12,
-            &HeadResolution::default(),
-        )
-        .unwrap()
+        let resolution = Resolution {
+            elements: 6,
+            segments: 12,
+            head: HeadResolution::default(),
+        };
+        DiscreteModel::nonlocal(swimmer, BeamModel::EulerBernoulli, &resolution).unwrap()
     }
 
     #[test]

@@ -85,10 +85,12 @@ const FAR_LENGTHS: f64 = 3.0;
 /// Step of the central differences, per length scale of the pair.
 const STEP: f64 = 1e-5;
 
-/// Assembles `R`, the `K_b` and `D` for `swimmer` with `segments` elements
-/// per tail, in the fluid of the swimmer (unbounded, or its wall).
+/// Assembles `R`, the `K_b` and `D` for `swimmer` with `elements` beam
+/// elements per tail, each of `segments / elements` hydrodynamic segments,
+/// in the fluid of the swimmer (unbounded, or its wall).
 pub(crate) fn assemble(
     swimmer: &Swimmer,
+    elements: usize,
     segments: usize,
     head: &HeadResolution,
 ) -> Result<Interaction> {
@@ -99,8 +101,8 @@ pub(crate) fn assemble(
     let geometry = swimmer.nonlocal_geometry(segments);
     let nodes = geometry.nodes(head, fluid.wall)?;
     let m = mobility::assemble(&nodes, &fluid)?;
-    let motions = motions(swimmer, &nodes, segments);
-    let n = 2 + 2 * segments * nodes.filaments.len();
+    let motions = motions(swimmer, &nodes, elements, segments);
+    let n = 2 + 2 * elements * nodes.filaments.len();
     let (pu, pf) = maps(&motions, n);
     let mut lu = Lu::default();
     if !lu.factor(&m) {
@@ -148,8 +150,9 @@ fn body_of(body: usize, has_a: bool) -> usize {
     if body == 0 || has_a { body } else { 2 }
 }
 
-/// Each node's motion with `q`.
-fn motions(swimmer: &Swimmer, nodes: &Nodes, segments: usize) -> Vec<Motion> {
+/// Each node's motion with `q`: a tail segment moves with the cubic of the
+/// beam element it lies in (`segments / elements` segments an element).
+fn motions(swimmer: &Swimmer, nodes: &Nodes, elements: usize, segments: usize) -> Vec<Motion> {
     let center = Vector3::new(0.0, 0.0, swimmer.wall_distance.unwrap_or(0.0));
     let rigid = |p: &Vector3<f64>| vec![(0, Vector3::y()), (1, Vector3::z().cross(&(p - center)))];
     let mut out: Vec<Motion> = Vec::new();
@@ -164,34 +167,58 @@ fn motions(swimmer: &Swimmer, nodes: &Nodes, segments: usize) -> Vec<Motion> {
         }
     }
     let tails = [(swimmer.tail_a, 1.0), (swimmer.tail_b, -1.0)];
+    let per = segments / elements;
     let mut first = 2;
     for (tail, sigma) in tails.iter() {
         let Some(tail) = tail else { continue };
         let joint = sigma * swimmer.head.semi_major;
         let h = tail.length / segments as f64;
-        for e in 0..segments {
+        for e in 0..elements {
             let maps = [
                 node_map(e, first, joint, *sigma),
                 node_map(e + 1, first, joint, *sigma),
             ];
-            let coefficients = hermite_coefficients(&maps);
-            let (mid, _) = fem_shape(0.5, h);
-            let mean = Vector4::new(0.5, h / 12.0, 0.5, -h / 12.0);
-            out.push(Motion {
-                target: coefficients
-                    .iter()
-                    .map(|(p, c)| (*p, Vector3::y() * c.dot(&mid)))
-                    .collect(),
-                velocity: coefficients
-                    .iter()
-                    .map(|(p, c)| (*p, Vector3::y() * c.dot(&mean)))
-                    .collect(),
-                source: Source::Curve(coefficients),
-            });
+            let element = hermite_coefficients(&maps);
+            for k in 0..per {
+                let coefficients = restricted(&element, h * per as f64, k, per);
+                let (mid, _) = fem_shape(0.5, h);
+                let mean = Vector4::new(0.5, h / 12.0, 0.5, -h / 12.0);
+                out.push(Motion {
+                    target: coefficients
+                        .iter()
+                        .map(|(p, c)| (*p, Vector3::y() * c.dot(&mid)))
+                        .collect(),
+                    velocity: coefficients
+                        .iter()
+                        .map(|(p, c)| (*p, Vector3::y() * c.dot(&mean)))
+                        .collect(),
+                    source: Source::Curve(coefficients),
+                });
+            }
         }
-        first += 2 * segments;
+        first += 2 * elements;
     }
     out
+}
+
+/// The Hermite values `(Y_a, Y'_a, Y_b, Y'_b)` of piece `k` of `per` equal
+/// pieces of an element of length `length` whose own are `element`: its
+/// cubic's values `c . N(u)` and slopes `c . dN/ds` at the piece's ends,
+/// so that the piece's cubic is the element's.
+fn restricted(
+    element: &[(usize, Vector4<f64>)],
+    length: f64,
+    k: usize,
+    per: usize,
+) -> Vec<(usize, Vector4<f64>)> {
+    let [a, b] = [k, k + 1].map(|end| fem_shape(end as f64 / per as f64, length));
+    element
+        .iter()
+        .map(|(p, c)| {
+            let values = Vector4::new(c.dot(&a.0), c.dot(&a.1), c.dot(&b.0), c.dot(&b.1));
+            (*p, values)
+        })
+        .collect()
 }
 
 /// Per coordinate, the element's four Hermite values `(Y_a, Y'_a, Y_b, Y'_b)`.

@@ -215,6 +215,11 @@ impl SteadyModel {
         &self.head
     }
 
+    /// The settings it was built with.
+    pub fn params(&self) -> &SteadyParams {
+        &self.params
+    }
+
     /// `xi_par + sum zeta_t l`: the axial drag of the straight robot (N s/m).
     pub fn axial_drag(&self) -> f64 {
         self.head.axial
@@ -378,7 +383,7 @@ impl SteadyModel {
 
     /// Each tail's sperm number at `frequency` (Hz; 0 where the robot has
     /// no such tail), once [`SteadyModel::check_frequency`]'s checks pass.
-    fn checked_sperm_numbers(&self, frequency: f64) -> Result<[f64; 2]> {
+    pub(crate) fn checked_sperm_numbers(&self, frequency: f64) -> Result<[f64; 2]> {
         crate::domain::FREQUENCY_HZ.check("frequency_hz", frequency)?;
         let omega = 2.0 * PI * frequency;
         let numbers: [Option<f64>; 2] = std::array::from_fn(|k| {

@@ -6,11 +6,14 @@
 
 use nalgebra::{Matrix6, Vector3};
 use std::f64::consts::PI;
+use twotail::Robot;
+use twotail::beam::BeamModel;
 use twotail::hydro::nonlocal::{
     Body, Filament, Fluid, Geometry, HeadResolution, Mobility, Spheroid,
 };
 use twotail::hydro::{RftCoefficients, SpheroidResistance, wall};
 use twotail::reference::brenner_normal_factor;
+use twotail::swim::discrete::{DiscreteModel, Resolution};
 
 const MU: f64 = 0.95;
 
@@ -370,4 +373,82 @@ fn bad_resistance_input_exits_2_and_names_the_flag() {
         );
         assert!(!out.exists());
     }
+}
+
+// ------------------------------------------- the nonlocal steady model
+
+/// The default robot's lowest reversal in 2-6 Hz, by bisection on `U`.
+fn bisected_reversal(model: &DiscreteModel) -> f64 {
+    let (mut lo, mut hi) = (2.0, 6.0);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if model.solve(mid).unwrap().velocity > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn the_nonlocal_model_converges_in_its_beam_elements() {
+    // 48 hydrodynamic segments per tail; the beam elements converge at
+    // fourth order, so 8 and 16 elements give 48's reversal within 1e-5.
+    let swimmer = Robot::default().swimmer().unwrap();
+    let reversal = |elements: usize| {
+        let resolution = Resolution {
+            elements,
+            segments: 48,
+            head: HeadResolution::default(),
+        };
+        let model = DiscreteModel::nonlocal(&swimmer, BeamModel::EulerBernoulli, &resolution);
+        bisected_reversal(&model.unwrap())
+    };
+    let [coarse, default, fine] = [8, 16, 48].map(reversal);
+    for f in [coarse, default] {
+        assert!((f / fine - 1.0).abs() < 1e-5, "{coarse} {default} {fine}");
+    }
+    // Segments that do not divide into the elements are refused by name.
+    let odd = Resolution {
+        elements: 16,
+        segments: 50,
+        head: HeadResolution::default(),
+    };
+    let e = DiscreteModel::nonlocal(&swimmer, BeamModel::EulerBernoulli, &odd).unwrap_err();
+    assert!(e.to_string().contains("segments"), "{e}");
+}
+
+#[test]
+fn the_commands_take_the_nonlocal_model() {
+    // `reversal --hydro nonlocal` refines the library model's own root.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_twotail"))
+        .args(["reversal", "--ratio", "1.5", "--beam", "euler-bernoulli"])
+        .args(["--hydro", "nonlocal"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("nonlocal hydrodynamics"), "{text}");
+    let row = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("1.5"))
+        .unwrap();
+    let got: f64 = row.split_whitespace().nth(1).unwrap().parse().unwrap();
+    let swimmer = Robot::default().swimmer().unwrap();
+    let model =
+        DiscreteModel::nonlocal(&swimmer, BeamModel::EulerBernoulli, &Resolution::default());
+    let want = bisected_reversal(&model.unwrap());
+    assert!((got / want - 1.0).abs() < 1e-6, "{got} {want}");
+    // The time-domain model has no nonlocal option: exit 2, naming the flag.
+    let refused = std::process::Command::new(env!("CARGO_BIN_EXE_twotail"))
+        .args(["reversal", "--model", "nonlinear", "--hydro", "nonlocal"])
+        .output()
+        .unwrap();
+    assert_eq!(refused.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--hydro"));
 }

@@ -467,7 +467,7 @@ fn typed_columns_are_the_csv_cells_bit_for_bit() {
 fn a_long_run_note_counts_the_share_it_computes() {
     let ratios = Grid::parse("r", "1.2:2:30", 1.0, 100.0).unwrap();
     let freqs = Grid::parse("f", "1:20:20", 0.0, 1e6).unwrap();
-    let model = Model::named("nonlinear", None, None).unwrap();
+    let model = Model::named("nonlinear", None, None, None).unwrap();
     let spec = JobSpec::Sweep(SweepSpec::new(Robot::default(), model, &ratios, &freqs).unwrap());
     let whole = spec.long_run_note(1.0).unwrap();
     assert!(whole.starts_with("600 time-domain points"), "{whole}");

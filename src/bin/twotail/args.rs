@@ -59,6 +59,11 @@ pub struct ModelArgs {
     /// tails are euler-bernoulli).
     #[arg(long, value_enum)]
     pub beam: Option<BeamModel>,
+    /// Hydrodynamics of the steady model [default: rft]: resistive-force theory, or nonlocal
+    /// (every body's flow on every other, exact wall images; about 4 ms a point and 0.13 s a
+    /// robot).
+    #[arg(long, value_enum)]
+    pub hydro: Option<twotail::hydro::Hydrodynamics>,
     /// Segments per tail of the time-domain model, in [2, 400] [default: 32].
     #[arg(long, value_name = "N")]
     pub segments: Option<usize>,
@@ -68,7 +73,7 @@ impl ModelArgs {
     /// The model of the flags, validated; a flag the chosen model does not
     /// use is refused.
     pub fn model(&self) -> anyhow::Result<Model> {
-        Model::named(self.model.name(), self.beam, self.segments).map_err(flagged)
+        Model::named(self.model.name(), self.beam, self.hydro, self.segments).map_err(flagged)
     }
 }
 

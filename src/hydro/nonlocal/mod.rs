@@ -18,5 +18,10 @@ pub mod mobility;
 pub mod segment;
 pub mod slender;
 
+/// Segments per tail of the nonlocal models and resistances by default:
+/// there the default robot's reversal frequency is within `1e-3` of its
+/// converged value (6.4e-4 of 128 segments' at 48; docs/verification.md).
+pub const DEFAULT_SEGMENTS: usize = 48;
+
 pub use geometry::{Body, Filament, Geometry, HeadResolution, Spheroid};
 pub use mobility::{Fluid, Mobility};

@@ -205,7 +205,7 @@ impl View {
         let robot = self.robot()?;
         let ratios = Grid::parse_in("ratio", &self.ratio, &RATIO)?;
         let freqs = Grid::parse_in("freq", &self.freq, &FREQUENCY_HZ)?;
-        let model = Model::named("steady", Some(self.beam), None)?;
+        let model = Model::named("steady", Some(self.beam), None, None)?;
         SweepSpec::new(robot, model, &ratios, &freqs)
     }
 

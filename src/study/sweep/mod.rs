@@ -262,10 +262,11 @@ pub struct ReversalRow {
     pub balanced: bool,
 }
 
-/// `model` prepared for `robot` at each ratio.
+/// `model` prepared for `robot` at each ratio, in parallel (a nonlocal
+/// model assembles its hydrodynamics for each).
 fn prepared(robot: &Robot, ratios: &[f64], model: &Model) -> Result<Vec<ReadyModel>> {
     ratios
-        .iter()
+        .par_iter()
         .map(|&r| model.prepare(&robot.with_ratio(r)))
         .collect()
 }
@@ -285,9 +286,13 @@ pub fn grid_points(ratios: &Grid, frequencies: &Grid) -> Result<usize> {
 }
 
 /// Points per parallel work unit (and per progress report): 256 steady
-/// points, or one time-domain point.
+/// points, 8 nonlocal ones, or one time-domain point.
 fn block(model: &Model) -> usize {
-    if model.is_steady() { 256 } else { 1 }
+    match model {
+        _ if model.is_nonlocal() => 8,
+        _ if model.is_steady() => 256,
+        _ => 1,
+    }
 }
 
 /// Solves `model` for `robot` at every (ratio, frequency) of the grid, in
