@@ -8,6 +8,8 @@ pub mod design;
 pub mod discriminate;
 pub mod field;
 pub mod fit;
+#[cfg(feature = "plot")]
+pub mod hydro_map;
 pub mod indentation;
 #[cfg(feature = "plot")]
 pub mod pictures;

@@ -99,3 +99,36 @@ fn the_speeds_alone_and_the_joint_fits_obey_their_statistics() {
     assert!(speed_part(speeds) <= speed_part(fit(1, 2)) + 1e-6);
     assert_eq!(d.best(DataSet::Joint, Some(2.0)).unwrap().0.number, 2);
 }
+
+#[test]
+fn the_nonlocal_hydrodynamics_adds_variants_with_their_own_model() {
+    let request = |hydro: &str, model: &str| DiscriminateRequest {
+        sets: "radius_um".into(),
+        geometry: "fixed-long".into(),
+        hydros: hydro.into(),
+        model: model.into(),
+        ..DiscriminateRequest::default()
+    };
+    let spec = request("rft,nonlocal", "steady").spec().unwrap();
+    let variants = spec.variants();
+    // Two fluids, each under both hydrodynamics.
+    assert_eq!(variants.len(), 4);
+    let nonlocal: Vec<_> = variants
+        .iter()
+        .filter(|v| v.hydro == twotail::hydro::Hydrodynamics::Nonlocal)
+        .collect();
+    assert_eq!(nonlocal.len(), 2);
+    assert!(nonlocal.iter().all(|v| v.fluid().ends_with("(nonlocal)")));
+    let fit = spec.request(nonlocal[0], spec.data(DataSet::Reversals, None));
+    assert!(fit.predictor.model.is_nonlocal());
+    let rft = spec.request(&variants[0], spec.data(DataSet::Reversals, None));
+    assert!(!rft.predictor.model.is_nonlocal() && variants[0].fluid() == "unbounded");
+    for (hydro, model) in [
+        ("nonlocal", "nonlinear"),
+        ("rft,rft", "steady"),
+        ("bem", "steady"),
+    ] {
+        let e = request(hydro, model).spec().unwrap_err();
+        assert!(e.to_string().contains("hydro"), "{hydro} {model}: {e}");
+    }
+}

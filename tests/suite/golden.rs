@@ -836,6 +836,25 @@ fn resistance() {
     case.check();
 }
 
+// ------------------------------------------------------------- hydro-map
+
+#[test]
+fn hydro_map() {
+    // Three ratios, five frequencies: both maps' reversals and the
+    // difference picture.
+    let mut case = Case::new("hydro_map");
+    case.run_recording_stdout(&[
+        "hydro-map",
+        "--ratio",
+        "1.25,1.5,2",
+        "--freq",
+        "2:6:5",
+        "--out",
+        "hm",
+    ]);
+    case.check();
+}
+
 // ---------------------------------------------------------- discriminate
 
 #[test]

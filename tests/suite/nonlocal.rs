@@ -452,3 +452,17 @@ fn the_commands_take_the_nonlocal_model() {
     assert_eq!(refused.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&refused.stderr).contains("--hydro"));
 }
+
+#[test]
+fn hydro_map_refuses_bad_input_and_leaves_nothing() {
+    crate::common::rejected(
+        &["hydro-map", "--ratio", "0.5", "--freq", "2:6:5"],
+        &[],
+        &["--ratio", "0.5"],
+    );
+    crate::common::rejected(
+        &["hydro-map", "--ratio", "1.5", "--beam", "shell"],
+        &[],
+        &["--beam"],
+    );
+}

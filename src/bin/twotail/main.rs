@@ -69,6 +69,9 @@ enum Command {
     /// The 6x6 resistance matrix of the robot or of a spheroid, under resistive-force theory or
     /// the nonlocal hydrodynamics, unbounded or at a wall (JSON).
     Resistance(cmd::resistance::ResistanceArgs),
+    /// The velocity map under resistive-force theory and under the nonlocal hydrodynamics: each
+    /// ratio's reversal frequency under both (CSV) and the map's difference (picture).
+    HydroMap(cmd::hydro_map::HydroMapArgs),
     /// Join the parts folders of a sharded `sweep`, `reversal`, `uncertainty` or `design steer`
     /// into its output, byte for byte that of one unsharded run; refuses incomplete or
     /// mismatched sets.
@@ -140,6 +143,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Simulate(a) => cmd::simulate::simulate(a),
         Command::Indent(a) => cmd::indent::indent(a),
         Command::Resistance(a) => cmd::resistance::resistance(a),
+        Command::HydroMap(a) => cmd::hydro_map::hydro_map(a),
         Command::Fit(a) => cmd::fit::fit(a),
         Command::Uncertainty(a) => cmd::uncertainty::uncertainty(a),
         Command::Design(a) => cmd::design::design(a),

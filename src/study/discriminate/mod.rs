@@ -23,6 +23,7 @@ use crate::data::experiment::{ReversalRecord, SpeedRecord};
 use crate::data::geometry::Geometry;
 use crate::data::parameter::Parameter;
 use crate::error::{Error, Result};
+use crate::hydro::Hydrodynamics;
 use crate::robot::Robot;
 use crate::study::fit::render::Fitted;
 use crate::study::fit::{FitData, FitRequest, SdMeaning, fit, leave_one_out};
@@ -64,17 +65,24 @@ pub struct Variant {
     /// Near a wall (at [`DiscriminateSpec::wall_start_um`] unless the
     /// wall distance is fitted), or in unbounded fluid.
     pub near_wall: bool,
+    /// The steady model's hydrodynamics.
+    pub hydro: Hydrodynamics,
     /// The fitted parameters.
     pub parameters: Vec<Parameter>,
 }
 
 impl Variant {
-    /// `unbounded` or `near wall`.
-    pub fn fluid(&self) -> &'static str {
-        if self.near_wall {
+    /// `unbounded` or `near wall`, and ` (nonlocal)` under the nonlocal
+    /// hydrodynamics.
+    pub fn fluid(&self) -> String {
+        let fluid = if self.near_wall {
             "near wall"
         } else {
             "unbounded"
+        };
+        match self.hydro {
+            Hydrodynamics::Rft => fluid.to_string(),
+            Hydrodynamics::Nonlocal => format!("{fluid} (nonlocal)"),
         }
     }
 
@@ -130,6 +138,8 @@ pub struct DiscriminateSpec {
     /// The fluids: `false` unbounded, `true` near the wall (a set that fits
     /// the wall distance is fitted near the wall only).
     pub fluids: Vec<bool>,
+    /// The steady model's hydrodynamics, each a variant.
+    pub hydros: Vec<Hydrodynamics>,
     /// Where the near-wall fits start (um above the wall).
     pub wall_start_um: f64,
     /// The speeds' sds (um/s) of the joint fits, one fit each; empty: the
@@ -148,23 +158,27 @@ pub struct DiscriminateSpec {
 }
 
 impl DiscriminateSpec {
-    /// Every variant: each geometry, each fluid, each set, in that order
-    /// (a set fitting the wall distance near the wall only).
+    /// Every variant: each geometry, each fluid, each hydrodynamics, each
+    /// set, in that order (a set fitting the wall distance near the wall
+    /// only).
     pub fn variants(&self) -> Vec<Variant> {
         let mut out = Vec::new();
         for &geometry in &self.geometries {
             for &near_wall in &self.fluids {
-                for set in &self.sets {
-                    let fits_wall = set.contains(&Parameter::WallDistanceUm);
-                    if fits_wall && !near_wall {
-                        continue;
+                for &hydro in &self.hydros {
+                    for set in &self.sets {
+                        let fits_wall = set.contains(&Parameter::WallDistanceUm);
+                        if fits_wall && !near_wall {
+                            continue;
+                        }
+                        out.push(Variant {
+                            number: out.len() + 1,
+                            geometry,
+                            near_wall,
+                            hydro,
+                            parameters: set.clone(),
+                        });
                     }
-                    out.push(Variant {
-                        number: out.len() + 1,
-                        geometry,
-                        near_wall,
-                        parameters: set.clone(),
-                    });
                 }
             }
         }
@@ -273,12 +287,21 @@ impl DiscriminateSpec {
             speed_robot: Some(speed_robot),
             data,
             sd: self.sd,
-            predictor: self.predictor.clone(),
+            predictor: self.predictor_of(variant),
             parameters: variant.parameters.clone(),
             bounds: Vec::new(),
             geometries: vec![variant.geometry],
             leave_one_out: self.leave_one_out,
         }
+    }
+
+    /// The study's predictor with the variant's hydrodynamics.
+    fn predictor_of(&self, variant: &Variant) -> Predictor {
+        let mut predictor = self.predictor.clone();
+        if let crate::model::Model::Steady(s) = &mut predictor.model {
+            s.hydro = variant.hydro;
+        }
+        predictor
     }
 
     /// The names of the files the study writes in its folder.

@@ -9,6 +9,7 @@ use crate::data::measured::Measured;
 use crate::data::parameter::Parameter;
 use crate::data::robots;
 use crate::error::{Error, Result};
+use crate::hydro::Hydrodynamics;
 use crate::model::{Model, TimeDomain};
 use crate::plot::{PictureFormat, PictureSize};
 use crate::study::fit::SdMeaning;
@@ -186,6 +187,14 @@ pub struct DiscriminateRequest {
         )
     )]
     pub fluids: String,
+    /// Hydrodynamics of the steady model, comma-separated: rft, nonlocal (every body's flow on
+    /// every other, exact wall images: about 30 s a fit of one parameter on two cores, against
+    /// the milliseconds of rft; give --sets quick and few --geometry with it).
+    #[cfg_attr(
+        feature = "cli",
+        arg(long = "hydro", value_name = "LIST", default_value = "rft")
+    )]
+    pub hydros: String,
     /// Where the near-wall fits start (um above the wall).
     #[cfg_attr(feature = "cli", arg(long, value_name = "UM", default_value_t = DEFAULT_WALL_START_UM))]
     pub wall_start_um: f64,
@@ -240,6 +249,7 @@ impl Default for DiscriminateRequest {
             geometry: "fixed-short,fixed-long,fixed-total".into(),
             sets: "all".into(),
             fluids: "unbounded,near-wall".into(),
+            hydros: "rft".into(),
             wall_start_um: DEFAULT_WALL_START_UM,
             speed_sds_um_s: None,
             leave_one_out: true,
@@ -269,6 +279,24 @@ fn parse_fluids(text: &str) -> Result<Vec<bool>> {
             ));
         }
         out.push(near);
+    }
+    Ok(out)
+}
+
+/// The hydrodynamics of the list `text`, each once; nonlocal only with the
+/// steady `model`.
+fn parse_hydros(text: &str, model: &Model) -> Result<Vec<Hydrodynamics>> {
+    let mut out = Vec::new();
+    for item in text.split(',') {
+        let hydro: Hydrodynamics = item.trim().parse()?;
+        if out.contains(&hydro) {
+            return Err(Error::input("hydro", format!("'{hydro}' is listed twice")));
+        }
+        if hydro == Hydrodynamics::Nonlocal && !model.is_steady() {
+            let why = "nonlocal needs model steady (the time-domain model has rft only)";
+            return Err(Error::input("hydro", why));
+        }
+        out.push(hydro);
     }
     Ok(out)
 }
@@ -344,6 +372,7 @@ impl DiscriminateRequest {
             geometries: Geometry::parse_list("geometry", &self.geometry)?,
             sets: SetChoice::parse("sets", &self.sets)?.sets(),
             fluids: parse_fluids(&self.fluids)?,
+            hydros: parse_hydros(&self.hydros, &model)?,
             wall_start_um: self.wall_start_um,
             speed_sds_um_s: sds,
             leave_one_out: self.leave_one_out,
@@ -359,14 +388,20 @@ impl DiscriminateRequest {
     /// What the outputs record as the request.
     fn labels(&self, robot: Option<String>, segments: usize) -> ProducedBy {
         let label = self.speeds_config.as_deref().map(robots::label_of);
-        ProducedBy::new(robot)
+        let labels = ProducedBy::new(robot)
             .with("speeds_config", label)
             .with("model", &self.model)
             .with("segments", segments)
             .with("geometry", &self.geometry)
             .with("sets", &self.sets)
             .with("fluid", &self.fluids)
-            .with("leave_one_out", self.leave_one_out)
+            .with("leave_one_out", self.leave_one_out);
+        // Left out at its default, so that earlier outputs keep their bytes.
+        if self.hydros == "rft" {
+            labels
+        } else {
+            labels.with("hydro", &self.hydros)
+        }
     }
 }
 

@@ -7,6 +7,7 @@ pub mod discriminate;
 pub mod field;
 pub mod field_map;
 pub mod fit;
+pub mod hydro_map;
 pub mod indent;
 pub mod merge;
 pub mod params;
