@@ -94,6 +94,20 @@ def test_the_euler_bernoulli_beam_and_a_shipped_robot(cli, tmp_path):
     np.testing.assert_array_equal(ours["reversal_hz"], by_dict["reversal_hz"])
 
 
+def test_the_nonlocal_hydrodynamics(cli, tmp_path):
+    cli(
+        "reversal", "--ratio", "1.5", "--hydro", "nonlocal", "--out", "r.csv",
+        cwd=tmp_path,
+    )
+    ours = twotail.reversal([1.5], hydro="nonlocal")
+    assert_same_columns(ours, read_csv(tmp_path / "r.csv"))
+    rft = twotail.reversal([1.5])
+    # Every body's flow on every other lowers the reversal (docs/model.md).
+    assert ours["reversal_hz"][0] < 0.95 * rft["reversal_hz"][0]
+    with pytest.raises(ValueError, match="hydro"):
+        twotail.reversal([1.5], hydro="bem")
+
+
 def test_robots():
     default = twotail.default_robot()
     assert default["tails"]["short_length_um"] == 215.0

@@ -359,15 +359,15 @@ impl Model {
         }
     }
 
-    /// Rough cost of one point on one core (s): about 2 us steady, 4 ms
-    /// steady with nonlocal hydrodynamics (3.7 ms measured, besides about
-    /// 0.13 s per robot for the assembly), 0.65 ms per tail segment
+    /// Rough cost of one point on one core (s): about 2 us steady, 0.2 ms
+    /// steady with nonlocal hydrodynamics (0.18 ms measured, besides about
+    /// 0.11 s per robot for the assembly), 0.65 ms per tail segment
     /// time-domain (21 ms at the default 32), as measured on the 2-core test
     /// machine over 1-20 Hz (16, 32 and 64 segments: 11, 21 and 38 ms a
     /// point). For warnings and the size limit's message.
     pub fn seconds_per_point(&self) -> f64 {
         match self {
-            Model::Steady(s) if s.hydro == Hydrodynamics::Nonlocal => 4e-3,
+            Model::Steady(s) if s.hydro == Hydrodynamics::Nonlocal => 2e-4,
             Model::Steady(_) => 2e-6,
             Model::TimeDomain(t) => 6.5e-4 * t.segments as f64,
         }
@@ -391,18 +391,20 @@ impl Model {
     }
 
     /// A warning before `points` time-domain points (more than 200 of
-    /// them) or nonlocal points (more than 20,000) on `threads` threads,
+    /// them) or nonlocal points (more than 500,000) on `threads` threads,
     /// with a rough time estimate.
     pub fn warning(&self, points: usize, threads: usize) -> Option<String> {
-        let kind = match self {
-            Model::TimeDomain(_) if points > 200 => "time-domain",
-            Model::Steady(s) if s.hydro == Hydrodynamics::Nonlocal && points > 20_000 => "nonlocal",
+        let (kind, digits) = match self {
+            Model::TimeDomain(_) if points > 200 => ("time-domain", 2),
+            Model::Steady(s) if s.hydro == Hydrodynamics::Nonlocal && points > 500_000 => {
+                ("nonlocal", 4)
+            }
             _ => return None,
         };
         let s = self.seconds_per_point();
         let (time, on) = self.rough_time(points, threads);
         Some(format!(
-            "{points} {kind} points take roughly {time} on {on} (about {s:.3} s a point each); a coarser --ratio/--freq grid is quicker"
+            "{points} {kind} points take roughly {time} on {on} (about {s:.digits$} s a point each); a coarser --ratio/--freq grid is quicker"
         ))
     }
 

@@ -60,7 +60,7 @@ pub struct ModelArgs {
     #[arg(long, value_enum)]
     pub beam: Option<BeamModel>,
     /// Hydrodynamics of the steady model [default: rft]: resistive-force theory, or nonlocal
-    /// (every body's flow on every other, exact wall images; about 4 ms a point and 0.13 s a
+    /// (every body's flow on every other, exact wall images; about 0.2 ms a point and 0.1 s a
     /// robot).
     #[arg(long, value_enum)]
     pub hydro: Option<twotail::hydro::Hydrodynamics>,
