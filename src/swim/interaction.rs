@@ -27,11 +27,10 @@
 
 use super::discrete::{Map, node_map};
 use crate::beam::fem::shape as fem_shape;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::hydro::nonlocal::geometry::{Element, Nodes};
 use crate::hydro::nonlocal::mobility::{self, Fluid};
 use crate::hydro::nonlocal::{HeadResolution, kernel, slender};
-use crate::numerics::lu::Lu;
 use crate::numerics::quadrature;
 use crate::swimmer::Swimmer;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3, Vector4};
@@ -104,14 +103,7 @@ pub(crate) fn assemble(
     let motions = motions(swimmer, &nodes, elements, segments);
     let n = 2 + 2 * elements * nodes.filaments.len();
     let (pu, pf) = maps(&motions, n);
-    let mut lu = Lu::default();
-    if !lu.factor(&m) {
-        return Err(Error::Numerical {
-            what: "the nonlocal mobility matrix (singular)".into(),
-            residual: f64::INFINITY,
-            tolerance: 0.0,
-        });
-    }
+    let lu = mobility::factorised(&m)?;
     let mut scratch = Vec::new();
     let mut x = pu;
     lu.solve_columns(&mut x);

@@ -280,9 +280,9 @@ fn two_distant_spheres_interact_as_point_forces() {
 
 // ------------------------------------------------------ twotail resistance
 
-fn resistance_json(args: &[&str]) -> serde_json::Value {
+/// The standard output of `twotail args`, which must succeed.
+fn stdout_of(args: &[&str]) -> String {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_twotail"))
-        .arg("resistance")
         .args(args)
         .output()
         .unwrap();
@@ -291,7 +291,12 @@ fn resistance_json(args: &[&str]) -> serde_json::Value {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    serde_json::from_slice(&out.stdout).unwrap()
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn resistance_json(args: &[&str]) -> serde_json::Value {
+    let args: Vec<&str> = ["resistance"].iter().chain(args).copied().collect();
+    serde_json::from_str(&stdout_of(&args)).unwrap()
 }
 
 fn entry(doc: &serde_json::Value, i: usize, j: usize) -> f64 {
@@ -422,17 +427,15 @@ fn the_nonlocal_model_converges_in_its_beam_elements() {
 #[test]
 fn the_commands_take_the_nonlocal_model() {
     // `reversal --hydro nonlocal` refines the library model's own root.
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_twotail"))
-        .args(["reversal", "--ratio", "1.5", "--beam", "euler-bernoulli"])
-        .args(["--hydro", "nonlocal"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = stdout_of(&[
+        "reversal",
+        "--ratio",
+        "1.5",
+        "--beam",
+        "euler-bernoulli",
+        "--hydro",
+        "nonlocal",
+    ]);
     assert!(text.contains("nonlocal hydrodynamics"), "{text}");
     let row = text
         .lines()

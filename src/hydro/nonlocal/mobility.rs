@@ -52,15 +52,7 @@ impl Mobility {
             ));
         }
         let nodes = geometry.nodes(head, fluid.wall)?;
-        let matrix = assemble(&nodes, fluid)?;
-        let mut lu = Lu::default();
-        if !lu.factor(&matrix) {
-            return Err(Error::Numerical {
-                what: "the nonlocal mobility matrix (singular)".into(),
-                residual: f64::INFINITY,
-                tolerance: 0.0,
-            });
-        }
+        let lu = factorised(&assemble(&nodes, fluid)?)?;
         Ok(Mobility { nodes, lu })
     }
 
@@ -120,6 +112,19 @@ impl Mobility {
         }
         z
     }
+}
+
+/// The LU factors of a mobility matrix; an error if it is singular.
+pub(crate) fn factorised(matrix: &DMatrix<f64>) -> Result<Lu> {
+    let mut lu = Lu::default();
+    if !lu.factor(matrix) {
+        return Err(Error::Numerical {
+            what: "the nonlocal mobility matrix (singular)".into(),
+            residual: f64::INFINITY,
+            tolerance: 0.0,
+        });
+    }
+    Ok(lu)
 }
 
 /// `M`: block `(i, j)` is the kernel of element `j` at collocation point
