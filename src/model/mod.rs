@@ -265,6 +265,17 @@ impl Model {
         }
     }
 
+    /// The name a comparison of models labels it by: [`Model::name`], or
+    /// `nonlocal` for the steady model with nonlocal hydrodynamics (as
+    /// `FromStr` takes it).
+    pub fn label(&self) -> &'static str {
+        if self.is_nonlocal() {
+            "nonlocal"
+        } else {
+            self.name()
+        }
+    }
+
     /// True for the steady model.
     pub fn is_steady(&self) -> bool {
         matches!(self, Model::Steady(_))
@@ -471,14 +482,19 @@ impl fmt::Display for Model {
 
 impl FromStr for Model {
     type Err = Error;
-    /// `steady`, or `nonlinear` (also `time-domain`), with default settings.
+    /// `steady`, `nonlinear` (also `time-domain`) or `nonlocal` (the steady
+    /// model with nonlocal hydrodynamics), with default settings.
     fn from_str(s: &str) -> Result<Model> {
         match s.trim() {
             "steady" => Ok(Model::steady()),
+            "nonlocal" => Ok(Model::Steady(Steady {
+                hydro: Hydrodynamics::Nonlocal,
+                ..Steady::default()
+            })),
             "nonlinear" | "time-domain" => Ok(Model::time_domain()),
             other => Err(Error::InvalidInput {
                 name: "model".into(),
-                message: format!("unknown model '{other}': expected steady or nonlinear"),
+                message: format!("unknown model '{other}': expected steady, nonlinear or nonlocal"),
             }),
         }
     }
@@ -847,6 +863,11 @@ mod tests {
         assert!(json.contains(r#""hydro":"nonlocal""#), "{json}");
         assert_eq!(serde_json::from_str::<Model>(&json).unwrap(), nonlocal);
         assert!(nonlocal.is_nonlocal() && nonlocal.describe().contains("nonlocal"));
+        assert_eq!("nonlocal".parse::<Model>().unwrap(), nonlocal);
+        assert_eq!(
+            (nonlocal.label(), Model::steady().label()),
+            ("nonlocal", "steady")
+        );
         let refused = Model::named("nonlinear", None, Some(Hydrodynamics::Nonlocal), None);
         assert!(
             matches!(&refused, Err(Error::InvalidInput { name, .. }) if name == "hydro"),

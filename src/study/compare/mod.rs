@@ -112,7 +112,7 @@ impl CompareSpec {
         for m in &self.models {
             for &g in &self.geometries {
                 columns.push(Column {
-                    name: format!("{}_{}", m.name(), g.name().replace('-', "_")),
+                    name: format!("{}_{}", m.label(), g.name().replace('-', "_")),
                     predictor: Predictor::new(*m),
                     geometry: g,
                 });
@@ -416,7 +416,7 @@ impl Comparison {
         );
         out += &format!("{:>8} {:>16}", "freq_hz", "measured");
         for p in &self.predictors {
-            out += &format!(" {:>20}", p.model.name());
+            out += &format!(" {:>20}", p.model.label());
         }
         out += "\n";
         for (i, s) in speeds.iter().enumerate() {
@@ -433,7 +433,7 @@ impl Comparison {
             }
             out += "\n";
         }
-        let names: Vec<&str> = self.predictors.iter().map(|p| p.model.name()).collect();
+        let names: Vec<&str> = self.predictors.iter().map(|p| p.model.label()).collect();
         out + &statistics_block(&names, &self.speed_stats)
     }
 }
@@ -568,8 +568,8 @@ fn speeds_table(spec: &CompareSpec, c: &Comparison) -> crate::fs::table::Rows {
     .map(String::from)
     .to_vec();
     for p in &c.predictors {
-        head.push(format!("{}_velocity_um_s", p.model.name()));
-        head.push(format!("{}_residual_sd", p.model.name()));
+        head.push(format!("{}_velocity_um_s", p.model.label()));
+        head.push(format!("{}_residual_sd", p.model.label()));
     }
     let table: Vec<Vec<Option<f64>>> = spec
         .speeds
@@ -608,13 +608,13 @@ fn comparison_json(spec: &CompareSpec, c: &Comparison) -> serde_json::Value {
             "sd_meaning": spec.sd.name(),
             "sd_note": spec.sd.describe(),
             "reversals": c.columns.iter().zip(&c.reversal_stats).map(|(col, a)| statistics_json(&col.name, a)).collect::<Vec<_>>(),
-            "speeds": c.predictors.iter().zip(&c.speed_stats).map(|(p, a)| statistics_json(p.model.name(), a)).collect::<Vec<_>>(),
+            "speeds": c.predictors.iter().zip(&c.speed_stats).map(|(p, a)| statistics_json(p.model.label(), a)).collect::<Vec<_>>(),
             "assumed_speed_sd_um_s": c.speed_stats.first().and_then(|a| a.assumed_speed_sd),
         },
         "speeds": spec.speeds.iter().enumerate().map(|(i, s)| json!({
             "frequency_hz": s.frequency_hz, "measured_velocity_um_s": s.velocity_um_s, "measured_sd_um_s": s.sd_um_s,
             "models": c.predictors.iter().enumerate().map(|(k, p)| json!({
-                "model": p.model.name(), "velocity_um_s": c.speed(i, k)})).collect::<Vec<_>>(),
+                "model": p.model.label(), "velocity_um_s": c.speed(i, k)})).collect::<Vec<_>>(),
         })).collect::<Vec<_>>(),
     })
 }

@@ -77,13 +77,13 @@ pub fn parse_models(name: &str, text: &str, segments: usize) -> Result<Vec<Model
             steady => steady,
         };
         model.validate()?;
-        if out.iter().any(|q| q.name() == model.name()) {
+        if out.iter().any(|q| q.label() == model.label()) {
             return Err(Error::input(name, format!("'{m}' is listed twice")));
         }
         out.push(model);
     }
     if out.is_empty() {
-        let why = "no model given: expected steady, nonlinear or both";
+        let why = "no model given: expected steady, nonlinear, nonlocal or a list of them";
         return Err(Error::input(name, why));
     }
     Ok(out)

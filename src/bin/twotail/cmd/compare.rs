@@ -27,7 +27,7 @@ pub struct CompareArgs {
     #[arg(long, value_name = "FILE")]
     speeds: Option<PathBuf>,
     /// Models to run, comma-separated: steady, nonlinear (the time-domain one takes about a
-    /// minute here).
+    /// minute here), nonlocal (the steady model with nonlocal hydrodynamics, a few seconds).
     #[arg(long, value_name = "LIST", default_value_t = CompareRequest::default().models)]
     models: String,
     /// How the groups' tail lengths follow their ratio, one or more of fixed-short,
