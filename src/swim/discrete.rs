@@ -219,30 +219,11 @@ impl DiscreteModel {
         a[(1, 1)] += stiffness;
         let mut f = DVector::zeros(n);
         f[1] = C::new(stiffness * swing, 0.0);
-        // Deflections and slopes differ in scale by the element length
-        // squared: solve the symmetrically scaled system `(S A S) y = S f`,
-        // `S = |diag A|^(-1/2)`, and `q = S y`.
-        let scale = DVector::from_fn(n, |i, _| 1.0 / a[(i, i)].norm().sqrt());
-        let scaled = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * (scale[i] * scale[j]));
-        let rhs = f.component_mul(&scale.map(|v| C::new(v, 0.0)));
-        let y = scaled
-            .clone()
-            .lu()
-            .solve(&rhs)
-            .ok_or_else(|| Error::Numerical {
-                what: format!("the finite-element balance at {frequency} Hz (singular)"),
-                residual: f64::INFINITY,
-                tolerance: 0.0,
-            })?;
-        let q = y.component_mul(&scale.map(|v| C::new(v, 0.0)));
-        // The normwise backward error of the scaled solve,
-        // `|S A S y - S f| / (|S A S| |y| + |S f|)` in the max norm.
-        let row_norm = scaled
-            .row_iter()
-            .map(|r| r.iter().map(|v| v.norm()).sum::<f64>())
-            .fold(0.0, f64::max);
-        let max = |v: &DVector<C>| v.iter().map(|c| c.norm()).fold(0.0, f64::max);
-        let residual = max(&(&scaled * &y - &rhs)) / (row_norm * max(&y) + max(&rhs));
+        let (q, residual) = scaled_solve(&a, &f).ok_or_else(|| Error::Numerical {
+            what: format!("the finite-element balance at {frequency} Hz (singular)"),
+            residual: f64::INFINITY,
+            tolerance: 0.0,
+        })?;
         let (re, im) = (q.map(|v| v.re), q.map(|v| v.im));
         let thrust = self
             .thrust
@@ -270,6 +251,27 @@ impl DiscreteModel {
             shape_b: None,
         })
     }
+}
+
+/// Solves `A q = f` scaled symmetrically, `(S A S) y = S f`, `q = S y`,
+/// `S = |diag A|^(-1/2)` (deflections and slopes differ in scale by the
+/// element length squared), with the normwise backward error of the scaled
+/// solve, `|S A S y - S f| / (|S A S| |y| + |S f|)` in the max norm; `None`
+/// if it is singular.
+fn scaled_solve(a: &DMatrix<C>, f: &DVector<C>) -> Option<(DVector<C>, f64)> {
+    let n = a.nrows();
+    let scale = DVector::from_fn(n, |i, _| 1.0 / a[(i, i)].norm().sqrt());
+    let scaled = DMatrix::from_fn(n, n, |i, j| a[(i, j)] * (scale[i] * scale[j]));
+    let scale = scale.map(|v| C::new(v, 0.0));
+    let rhs = f.component_mul(&scale);
+    let y = scaled.clone().lu().solve(&rhs)?;
+    let row_norm = scaled
+        .row_iter()
+        .map(|r| r.iter().map(|v| v.norm()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let max = |v: &DVector<C>| v.iter().map(|c| c.norm()).fold(0.0, f64::max);
+    let residual = max(&(&scaled * &y - &rhs)) / (row_norm * max(&y) + max(&rhs));
+    Some((y.component_mul(&scale), residual))
 }
 
 /// The coordinates of node `k` of the tail whose nodes 1.. start at
